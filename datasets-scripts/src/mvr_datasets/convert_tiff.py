@@ -1,0 +1,182 @@
+"""Multichannel TIFF / OME-TIFF / ImageJ-hyperstack z-stacks (tifffile).
+
+Axes come from the file's metadata (tifffile's series axes: X, Y, Z, C, S samples, T, I/Q pages,
+...). A plain multi-page TIFF has pages along I or Q; they are taken as Z. ``axes=`` relabels the
+series axes (same length) when the metadata is missing or wrong, ``index={"T": 3}`` picks one entry
+of an extra axis. Every remaining axis other than X, Y, Z, C/S must have length 1.
+"""
+from __future__ import annotations
+
+import logging
+import os
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+
+from .errors import DatasetError, log
+from .volume import Volume, parse_crop, select_channels, to_float32, write_nifti
+
+_PAGE_AXES = "IQ"  # generic page sequence / unknown → treated as Z when no Z axis exists
+
+
+def _ome_info(ome_xml: str | None, series: int) -> tuple[list[str] | None, list[float | None]]:
+    if not ome_xml:
+        return None, [None, None, None]
+    try:
+        root = ET.fromstring(ome_xml)
+    except ET.ParseError:
+        return None, [None, None, None]
+    images = [el for el in root.iter() if el.tag.split("}")[-1] == "Image"]
+    if series >= len(images):
+        return None, [None, None, None]
+    pixels = next((el for el in images[series] if el.tag.split("}")[-1] == "Pixels"), None)
+    if pixels is None:
+        return None, [None, None, None]
+    names = []
+    for ch in pixels:
+        if ch.tag.split("}")[-1] == "Channel":
+            names.append(ch.get("Name") or ch.get("ID") or "")
+    spacing: list[float | None] = []
+    for a in "XYZ":
+        v = pixels.get(f"PhysicalSize{a}")
+        try:
+            spacing.append(float(v) if v is not None else None)
+        except ValueError:
+            spacing.append(None)
+    return (names if names and all(names) else None), spacing
+
+
+def _imagej_spacing(tf) -> list[float | None]:
+    out: list[float | None] = [None, None, None]
+    try:
+        page = tf.pages.first
+        for i, tag in enumerate(("XResolution", "YResolution")):
+            t = page.tags.get(tag)
+            if t is not None:
+                num, den = t.value
+                if num > 0 and den > 0 and num != den:
+                    out[i] = den / num
+        ij = tf.imagej_metadata or {}
+        if "spacing" in ij:
+            out[2] = float(ij["spacing"])
+    except Exception:  # metadata is optional
+        pass
+    return out
+
+
+def read_tiff(path: str | os.PathLike, *, series: int = 0, level: int = 0, channels=None,
+              crop: str | None = None, axes: str | None = None, index: dict[str, int] | None = None,
+              quiet: bool = False) -> Volume:
+    import tifffile
+
+    path = Path(path)
+    if not path.exists():
+        raise DatasetError(path, "file", "an existing TIFF file", "no such file")
+    index = {k.upper(): int(v) for k, v in (index or {}).items()}
+    # tifffile logs every damaged tag it skips; the error raised below says what is wrong instead
+    logging.getLogger("tifffile").setLevel(logging.CRITICAL)
+    try:
+        tf = tifffile.TiffFile(path)
+    except (tifffile.TiffFileError, ValueError, OSError, EOFError, IndexError) as e:
+        raise DatasetError(path, "header", "a TIFF / OME-TIFF file", f"{type(e).__name__}: {e}") from None
+    with tf:
+        if not tf.series:
+            raise DatasetError(path, "series", "at least one image series", "none")
+        if not (0 <= series < len(tf.series)):
+            raise DatasetError(path, "series", f"a series index in [0, {len(tf.series)})", str(series))
+        s = tf.series[series]
+        levels = s.levels
+        if not (0 <= level < len(levels)):
+            raise DatasetError(path, "level", f"a pyramid level in [0, {len(levels)})", str(level))
+        lv = levels[level]
+        file_axes = str(lv.axes).upper()
+        shape = tuple(int(n) for n in lv.shape)
+        if axes is not None:
+            ax = axes.upper()
+            if len(ax) != len(shape) or len(set(ax)) != len(ax):
+                raise DatasetError(path, "--axes", f"{len(shape)} distinct axis letters for shape {shape} "
+                                   f"(file says {file_axes!r})", repr(axes))
+        else:
+            ax = file_axes
+        for need in "XY":
+            if need not in ax:
+                raise DatasetError(path, "axes", "an X and a Y axis", repr(ax))
+        if "Z" not in ax:
+            pages = [a for a in _PAGE_AXES if a in ax and shape[ax.index(a)] > 1]
+            if len(pages) == 1:
+                ax = ax.replace(pages[0], "Z")
+        chan_axes = [a for a in "CS" if a in ax]
+        for a, n in zip(ax, shape):
+            if a in "XYZCS" or n == 1 or a in index:
+                continue
+            raise DatasetError(path, f"axis {a}", f"length 1, or pick one entry with --index {a}=I "
+                               f"(or relabel with --axes; file axes {file_axes!r}, shape {shape})", f"length {n}")
+        for a, i in index.items():
+            if a not in ax:
+                raise DatasetError(path, f"--index {a}", f"an axis of {ax!r}", "no such axis")
+            n = shape[ax.index(a)]
+            if not (0 <= i < n):
+                raise DatasetError(path, f"--index {a}", f"an index in [0, {n})", str(i))
+        try:
+            arr = lv.asarray()
+        except Exception as e:  # decoding errors, truncated strips, missing codecs
+            raise DatasetError(path, "image data", f"decodable pixel data of series {series} level {level}",
+                               f"{type(e).__name__}: {e}") from None
+        ome_names, ome_spacing = _ome_info(tf.ome_metadata, series) if tf.is_ome else (None, [None] * 3)
+        ij_spacing = _imagej_spacing(tf) if not tf.is_ome else [None] * 3
+        base_shape = tuple(int(n) for n in levels[0].shape)
+
+    if arr.shape != shape:
+        raise DatasetError(path, "image data", f"shape {shape}", str(arr.shape))
+    # pick single entries of extra axes, drop length-1 axes
+    sel, kept = [], []
+    for a, n in zip(ax, shape):
+        if a in index:
+            sel.append(index[a])
+        elif a in "XYZCS":
+            sel.append(slice(None))
+            kept.append(a)
+        else:
+            sel.append(0)
+    arr = arr[tuple(sel)]
+    # merge channel axes C and S into one C axis
+    if len(chan_axes) == 2:
+        ci, si = kept.index("C"), kept.index("S")
+        arr = np.moveaxis(arr, [ci, si], [-2, -1])
+        kept = [a for a in kept if a not in "CS"] + ["C", "S"]
+        arr = arr.reshape(arr.shape[:-2] + (arr.shape[-2] * arr.shape[-1],))
+        kept = kept[:-2] + ["C"]
+    elif chan_axes == ["S"]:
+        kept = ["C" if a == "S" else a for a in kept]
+    for a in "ZC":
+        if a not in kept:
+            arr = arr[..., None]
+            kept.append(a)
+    arr = np.transpose(arr, [kept.index(a) for a in "XYZC"])  # → X, Y, Z, C
+    nch = arr.shape[3]
+    names = ome_names if ome_names and len(ome_names) == nch else [f"c{i}" for i in range(nch)]
+    idx = select_channels(names, channels, path)
+    sx, sy, sz = parse_crop(crop, arr.shape[:3], path)
+    arr = arr[sx, sy, sz][..., idx]
+    data = to_float32(arr, path, "image data")
+    spacing = []
+    for k, (o, j) in enumerate(zip(ome_spacing, ij_spacing)):
+        v = o if o is not None else j
+        v = float(v) if v is not None and v > 0 else 1.0
+        axis = "XYZ"[k]
+        if axis in ax and level > 0:  # pyramid levels are downsampled in X/Y (sometimes Z)
+            full = base_shape[ax.index(axis)] if len(base_shape) == len(ax) else None
+            cur = shape[ax.index(axis)]
+            if full and cur:
+                v *= full / cur
+        spacing.append(v)
+    vol = Volume(np.asfortranarray(data), tuple(spacing), [names[i] for i in idx], str(path))  # type: ignore[arg-type]
+    log(f"tiff: {path.name} series {series} level {level} axes {file_axes}->{ax} -> {vol.describe()}", quiet=quiet)
+    return vol
+
+
+def convert_tiff(src, out, **kw) -> Volume:
+    vol = read_tiff(src, **kw)
+    write_nifti(vol, out)
+    return vol

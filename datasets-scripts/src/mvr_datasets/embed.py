@@ -1,0 +1,238 @@
+"""2-D embeddings of the voxels' value vectors: openTSNE or UMAP, seeded and reproducible.
+
+Steps:
+ 1. Drop background voxels (mask) and collapse identical value vectors (only unique rows are
+    embedded; duplicates get their twin's position — t-SNE/UMAP behave badly on exact duplicates).
+ 2. If more unique rows than ``max_points``: fit on a seeded uniform subsample and place the rest,
+    either with openTSNE's ``transform()`` (t-SNE only; in chunks, the reference embedding restored
+    after each because transform() shifts it in place) or by the median embedding position of the
+    k nearest fitted neighbours in data space (``knn``; works for both methods, faster).
+ 3. Background voxels are put at the lower-left corner (min x, min y) of the fitted embedding, so
+    they do not change the embedding's bounds (mvr normalises by the true min/max of all N points)
+    and lie outside the clusters; the scene's mask excludes them from rendering anyway.
+
+Reproducibility: the same input, options, seed and ``threads`` give a bitwise identical result
+(openTSNE's approximate neighbour search and Barnes–Hut split work by thread, so a different
+thread count gives a different, equally valid embedding; UMAP with a seed is single-threaded).
+"""
+from __future__ import annotations
+
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import DatasetError, log
+
+METHODS = ("tsne", "umap")
+PLACEMENTS = ("auto", "transform", "knn")
+
+
+@dataclass
+class EmbedOptions:
+    method: str = "tsne"
+    seed: int = 0
+    max_points: int = 20000
+    placement: str = "auto"          # auto = transform for t-SNE, knn for UMAP
+    knn_k: int = 10
+    threads: int = 1
+    # t-SNE
+    tsne_gradient: str = "auto"      # auto (openTSNE: BH below 10k points, else FFT) | bh | fft
+    perplexity: float = 30.0
+    n_iter: int = 500
+    early_exaggeration_iter: int = 250
+    neighbors: str = "auto"          # auto | exact | annoy | pynndescent
+    # UMAP
+    umap_neighbors: int = 15
+    umap_min_dist: float = 0.1
+    umap_epochs: int | None = None
+    quiet: bool = False
+    progress_every: int = 50
+
+
+@dataclass
+class EmbedResult:
+    embedding: np.ndarray            # (N, 2) float32
+    n_voxels: int
+    n_background: int
+    n_unique: int
+    n_fitted: int
+    n_placed: int
+    method: str
+    seconds: float
+    timings: dict = field(default_factory=dict)
+
+    def text(self) -> str:
+        return (f"{self.method}: {self.n_voxels} voxels, {self.n_background} background, {self.n_unique} unique, "
+                f"{self.n_fitted} fitted, {self.n_placed} placed, {self.seconds:.1f} s")
+
+
+def _progress_callback(opts: EmbedOptions, phase_len: list[int]):
+    state = {"phase": 0, "last": 0}
+
+    def cb(iteration, error, embedding):
+        if iteration < state["last"]:
+            state["phase"] += 1
+        state["last"] = iteration
+        names = ("early exaggeration", "optimisation")
+        ph = min(state["phase"], 1)
+        log(f"  t-SNE {names[ph]} {iteration}/{phase_len[ph]}: KL divergence {error:.3f}", quiet=opts.quiet)
+        return False
+
+    return cb
+
+
+def _fit_tsne(X: np.ndarray, opts: EmbedOptions):
+    import openTSNE
+
+    n = X.shape[0]
+    perplexity = float(min(opts.perplexity, max(1.0, (n - 1) / 3.0)))
+    grad = opts.tsne_gradient
+    if grad not in ("auto", "bh", "fft"):
+        raise DatasetError(None, "--tsne-gradient", "auto | bh | fft", repr(grad))
+    chosen = grad if grad != "auto" else ("bh" if n < 10_000 else "fft")  # openTSNE's own rule
+    log(f"  t-SNE on {n} points: perplexity {perplexity:g}, gradient {chosen}"
+        f"{' (auto)' if grad == 'auto' else ''}, neighbours {opts.neighbors}, {opts.threads} thread(s), "
+        f"seed {opts.seed}", quiet=opts.quiet)
+    cb = None if opts.quiet else _progress_callback(opts, [opts.early_exaggeration_iter, opts.n_iter])
+    tsne = openTSNE.TSNE(
+        n_components=2, perplexity=perplexity, n_iter=opts.n_iter,
+        early_exaggeration_iter=opts.early_exaggeration_iter, initialization="pca",
+        negative_gradient_method=grad, neighbors=opts.neighbors, n_jobs=opts.threads,
+        random_state=opts.seed, callbacks=cb, callbacks_every_iters=opts.progress_every, verbose=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", category=FutureWarning)
+        emb = tsne.fit(X)
+    return emb, f"t-SNE ({chosen})"
+
+
+def _fit_umap(X: np.ndarray, opts: EmbedOptions):
+    import umap
+
+    n = X.shape[0]
+    k = int(min(opts.umap_neighbors, max(2, n - 1)))
+    log(f"  UMAP on {n} points: n_neighbors {k}, min_dist {opts.umap_min_dist:g}, init pca, seed {opts.seed} "
+        "(first use in a process pays numba's JIT compile)", quiet=opts.quiet)
+    model = umap.UMAP(n_components=2, n_neighbors=k, min_dist=opts.umap_min_dist, init="pca",
+                      random_state=opts.seed, n_epochs=opts.umap_epochs, compatibility_layout=True,
+                      n_jobs=1, verbose=False)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*n_jobs.*overridden.*")
+        warnings.filterwarnings("ignore", category=FutureWarning)
+        warnings.filterwarnings("ignore", message=".*compatibility_layout.*")
+        model.fit(X)
+    return model, "UMAP"
+
+
+def _place_knn(Xfit: np.ndarray, Yfit: np.ndarray, Xrest: np.ndarray, k: int, opts: EmbedOptions) -> np.ndarray:
+    from sklearn.neighbors import NearestNeighbors
+
+    k = int(min(k, Xfit.shape[0]))
+    nn = NearestNeighbors(n_neighbors=k, n_jobs=opts.threads).fit(Xfit)
+    out = np.empty((Xrest.shape[0], 2), dtype=np.float64)
+    chunk = 50_000
+    for s in range(0, Xrest.shape[0], chunk):
+        _, idx = nn.kneighbors(Xrest[s:s + chunk])
+        out[s:s + chunk] = np.median(Yfit[idx], axis=1)
+        log(f"  k-NN median placement {min(s + chunk, Xrest.shape[0])}/{Xrest.shape[0]}", quiet=opts.quiet)
+    return out
+
+
+def _place_tsne_transform(emb, Xrest: np.ndarray, opts: EmbedOptions) -> np.ndarray:
+    ref = np.array(emb, dtype=np.float64, copy=True)
+    out = np.empty((Xrest.shape[0], 2), dtype=np.float64)
+    chunk = 20_000
+    for s in range(0, Xrest.shape[0], chunk):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", category=FutureWarning)
+            part = np.asarray(emb.transform(Xrest[s:s + chunk]), dtype=np.float64)
+        # transform() moves the reference embedding in place (a translation); undo it so all chunks
+        # and the fitted points share one frame
+        shift = (np.asarray(emb, dtype=np.float64) - ref).mean(axis=0)
+        out[s:s + chunk] = part - shift
+        emb[...] = ref
+        log(f"  t-SNE transform placement {min(s + chunk, Xrest.shape[0])}/{Xrest.shape[0]}", quiet=opts.quiet)
+    return out
+
+
+def embed_features(feat: np.ndarray, mask: np.ndarray | None = None, opts: EmbedOptions | None = None,
+                   source=None) -> EmbedResult:
+    """feat: (N, D) float32 value vectors (voxel order); mask: (N,) bool, True = background."""
+    opts = opts or EmbedOptions()
+    t0 = time.perf_counter()
+    timings: dict[str, float] = {}
+    if opts.method not in METHODS:
+        raise DatasetError(source, "--method", " | ".join(METHODS), repr(opts.method))
+    if opts.placement not in PLACEMENTS:
+        raise DatasetError(source, "--placement", " | ".join(PLACEMENTS), repr(opts.placement))
+    placement = opts.placement if opts.placement != "auto" else ("transform" if opts.method == "tsne" else "knn")
+    if opts.max_points < 10:
+        raise DatasetError(source, "--max-points", "at least 10", str(opts.max_points))
+    feat = np.asarray(feat, dtype=np.float32)
+    n = feat.shape[0]
+    mask = np.zeros(n, bool) if mask is None else np.asarray(mask, dtype=bool).reshape(-1)
+    if mask.shape != (n,):
+        raise DatasetError(source, "mask", f"({n},) voxels", str(mask.shape))
+    if not np.isfinite(feat).all():
+        raise DatasetError(source, "data", "finite values", "NaN/Inf")
+    fg = np.flatnonzero(~mask)
+    X = feat[fg]
+    uniq, inverse = np.unique(X, axis=0, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    nu = uniq.shape[0]
+    if nu < 5:
+        raise DatasetError(source, "data", "at least 5 distinct non-background value vectors to embed", str(nu))
+    timings["unique"] = time.perf_counter() - t0
+    rng = np.random.default_rng(opts.seed)
+    if nu > opts.max_points:
+        fit_idx = np.sort(rng.choice(nu, size=opts.max_points, replace=False))
+        rest = np.ones(nu, bool)
+        rest[fit_idx] = False
+        rest_idx = np.flatnonzero(rest)
+    else:
+        fit_idx, rest_idx = np.arange(nu), np.arange(0)
+    log(f"embed: {n} voxels, {int(mask.sum())} background, {nu} unique; fitting {fit_idx.size}"
+        + (f", placing {rest_idx.size} by {placement}" if rest_idx.size else ""), quiet=opts.quiet)
+    Xfit = uniq[fit_idx]
+    t1 = time.perf_counter()
+    if opts.method == "tsne":
+        model, label = _fit_tsne(Xfit, opts)
+        Yfit = np.array(model, dtype=np.float64, copy=True)
+    else:
+        model, label = _fit_umap(Xfit, opts)
+        Yfit = np.asarray(model.embedding_, dtype=np.float64).copy()
+    timings["fit"] = time.perf_counter() - t1
+    Yu = np.empty((nu, 2), dtype=np.float64)
+    Yu[fit_idx] = Yfit
+    if rest_idx.size:
+        t2 = time.perf_counter()
+        Xrest = uniq[rest_idx]
+        if placement == "knn":
+            Yu[rest_idx] = _place_knn(Xfit, Yfit, Xrest, opts.knn_k, opts)
+        elif opts.method == "tsne":
+            Yu[rest_idx] = _place_tsne_transform(model, Xrest, opts)
+        else:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                Yu[rest_idx] = model.transform(Xrest)
+        timings["place"] = time.perf_counter() - t2
+        label += f" + {placement} placement"
+    if not np.isfinite(Yu).all():
+        raise DatasetError(source, "embedding", "finite coordinates", "NaN/Inf from the optimiser")
+    out = np.empty((n, 2), dtype=np.float32)
+    out[fg] = Yu[inverse]
+    if mask.any():
+        out[mask] = Yu.min(axis=0)
+    secs = time.perf_counter() - t0
+    res = EmbedResult(out, n, int(mask.sum()), nu, int(fit_idx.size), int(rest_idx.size), label, secs, timings)
+    log(f"embed: done, {res.text()}", quiet=opts.quiet)
+    return res
+
+
+def normalized(emb: np.ndarray) -> np.ndarray:
+    """mvr's normalisation: u = (x − min)/(max − min) per axis over all N points; constant axis → 0.5."""
+    e = np.asarray(emb, dtype=np.float64)
+    lo, hi = e.min(axis=0), e.max(axis=0)
+    ext = hi - lo
+    return np.where(ext > 0, (e - lo) / np.where(ext > 0, ext, 1.0), 0.5)

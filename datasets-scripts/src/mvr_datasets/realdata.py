@@ -1,0 +1,136 @@
+"""Real multivariate volumes shipped inside Python packages, converted, embedded and written as
+mvr scenes by one call (``mvr-datasets realdata --out DIR``).
+
+  small_64D   dipy   dipy/data/files/small_64D.nii      diffusion MRI, 10x10x10 voxels, 65 values (b0 + 64 directions)
+  small_101D  dipy   dipy/data/files/small_101D.nii.gz  diffusion MRI, 6x10x10 voxels, 102 values
+  fmri1       nitime nitime/data/fmri1.nii.gz           BOLD fMRI, 10x10x18 voxels, 40 time points (TR 1.35 s)
+
+(nitime also ships fmri2.nii.gz, a second run of the same size.) The files are found through the
+packages' installed-file metadata, so neither package is imported. Every dataset: NIfTI → float32,
+all-zero voxels masked (none in these three), per-channel z-score, seeded t-SNE (openTSNE, exact
+neighbours below 1000 points / Annoy above, Barnes–Hut, 1 thread), default TF from k-means
+clusters. Output per dataset in DIR/NAME/: volume.nii, embedding.npy, [mask.npy], scene.json —
+written as one atomic group. Deterministic: the same seed gives byte-identical files.
+"""
+from __future__ import annotations
+
+import json
+import os
+import time
+from dataclasses import dataclass
+from importlib import metadata
+from pathlib import Path
+
+import numpy as np
+
+from .atomic import AtomicGroup, atomic_open
+from .convert_nifti import read_nifti
+from .default_tf import TfOptions, default_tf
+from .embed import EmbedOptions, embed_features
+from .errors import DatasetError, log
+from .prepare import prepare
+from .scene import build_scene, dumps
+from .volume import embedding_array, mask_array, write_nifti
+
+
+@dataclass(frozen=True)
+class RealDataset:
+    name: str
+    package: str
+    relpath: str
+    description: str
+    size: tuple[int, int, int]
+    dims: int
+
+
+DATASETS = (
+    RealDataset("small_64D", "dipy", "dipy/data/files/small_64D.nii",
+                "dipy diffusion MRI (b0 + 64 gradient directions)", (10, 10, 10), 65),
+    RealDataset("small_101D", "dipy", "dipy/data/files/small_101D.nii.gz",
+                "dipy diffusion MRI (102 volumes)", (6, 10, 10), 102),
+    RealDataset("fmri1", "nitime", "nitime/data/fmri1.nii.gz",
+                "nitime BOLD fMRI run 1 (40 time points, TR 1.35 s)", (10, 10, 18), 40),
+)
+
+
+def locate(ds: RealDataset) -> Path:
+    """Path of a data file inside an installed distribution (without importing it)."""
+    try:
+        dist = metadata.distribution(ds.package)
+    except metadata.PackageNotFoundError:
+        raise DatasetError(None, f"package {ds.package}", f"{ds.package} installed (it ships {ds.relpath}); "
+                           "run cmake/setup-venv.sh", "not installed") from None
+    p = Path(str(dist.locate_file(ds.relpath)))
+    if not p.is_file():
+        raise DatasetError(p, "file", f"{ds.relpath} inside {ds.package} {dist.version}", "missing")
+    return p
+
+
+def build_dataset(ds: RealDataset, out_dir: Path, *, method: str = "tsne", seed: int = 0, threads: int = 1,
+                  mode: str = "embedded", quiet: bool = False) -> dict:
+    src = locate(ds)
+    t0 = time.perf_counter()
+    vol = read_nifti(src)
+    if vol.size != ds.size or vol.dims != ds.dims:
+        raise DatasetError(src, "dim", f"{ds.size} x {ds.dims}", f"{vol.size} x {vol.dims}")
+    prep, bg, prep_rep = prepare(vol, normalisation="zscore", mask_zero=True)
+    t_load = time.perf_counter() - t0
+    log(f"realdata {ds.name}: {vol.describe()} from {src} ({vol.meta.get('input_dtype')}); {prep_rep.text()}",
+        quiet=quiet)
+    opts = EmbedOptions(method=method, seed=seed, threads=threads, quiet=quiet, progress_every=250)
+    res = embed_features(prep.features(), bg, opts, source=src)
+    tf = default_tf(res.embedding, bg, TfOptions(seed=seed))
+    d = out_dir / ds.name
+    vol_p, emb_p, mask_p, scene_p = d / "volume.nii", d / "embedding.npy", d / "mask.npy", d / "scene.json"
+    with AtomicGroup() as g:
+        write_nifti(prep, g.path(vol_p))
+        np.save(g.path(emb_p), embedding_array(res.embedding, prep.n_voxels), allow_pickle=False)
+        have_mask = bool(bg.any())
+        if have_mask:
+            np.save(g.path(mask_p), mask_array(bg), allow_pickle=False)
+        elif mask_p.exists():
+            mask_p.unlink()
+        scene = build_scene(scene_p, volume=vol_p, embedding=emb_p, mask=mask_p if have_mask else None,
+                            name=f"{ds.name} ({ds.description})", tf=tf, mode=mode)
+        with open(g.path(scene_p), "w", encoding="utf-8") as f:
+            f.write(dumps(scene))
+        g.commit()
+    w, h, z = vol.size
+    info = {
+        "name": ds.name, "source": f"{ds.package} {metadata.version(ds.package)}: {ds.relpath}",
+        "size": [w, h, z], "values": vol.dims, "voxels": vol.n_voxels, "background": int(bg.sum()),
+        "unique": res.n_unique, "method": res.method, "seed": seed, "regions": len(tf.regions),
+        "silhouette": round(tf.silhouette, 4), "load_s": round(t_load, 3),
+        "embed_s": round(res.seconds, 3), "scene": str(scene_p),
+    }
+    log(f"realdata {ds.name}: {len(tf.regions)} regions (silhouette {tf.silhouette:.3f}); "
+        f"embedding {res.seconds:.1f} s -> {scene_p}", quiet=quiet)
+    return info
+
+
+def build_all(out_dir: str | os.PathLike, *, names=None, method: str = "tsne", seed: int = 0, threads: int = 1,
+              mode: str = "embedded", quiet: bool = False) -> list[dict]:
+    out_dir = Path(out_dir)
+    chosen = list(DATASETS)
+    if names:
+        known = {d.name: d for d in DATASETS}
+        for n in names:
+            if n not in known:
+                raise DatasetError(None, "--only", "one of " + ", ".join(known), repr(n))
+        chosen = [known[n] for n in names]
+    infos = [build_dataset(ds, out_dir, method=method, seed=seed, threads=threads, mode=mode, quiet=quiet)
+             for ds in chosen]
+    # timings differ from run to run, so they go to a separate report, not into the scenes
+    with atomic_open(out_dir / "realdata-report.json", "w", encoding="utf-8") as f:
+        json.dump({"datasets": infos}, f, indent=2)
+        f.write("\n")
+    return infos
+
+
+def report_table(infos: list[dict]) -> str:
+    rows = [("dataset", "size", "values", "voxels", "regions", "embed s")]
+    for i in infos:
+        rows.append((i["name"], "x".join(str(s) for s in i["size"]), str(i["values"]), str(i["voxels"]),
+                     str(i["regions"]), f"{i['embed_s']:.2f}"))
+    wid = [max(len(r[c]) for r in rows) for c in range(len(rows[0]))]
+    return "\n".join("  ".join(v.ljust(wid[c]) for c, v in enumerate(r)) for r in rows)

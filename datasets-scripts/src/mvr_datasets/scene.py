@@ -1,0 +1,285 @@
+"""Writer (and strict checker) of mvr's scene JSON, version 1 (docs/scene-format.md).
+
+Only documented keys are ever written; ``validate_scene`` applies the same rules as mvr's strict
+reader (unknown keys, wrong types and out-of-range values are errors naming the key path) so a
+scene that passes here is accepted there.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+
+from .atomic import atomic_open
+from .errors import DatasetError
+
+MODES = ("nn", "preclass", "embedded", "full", "material-nn", "material-mc", "material-embedded",
+         "material-full", "mip")
+BACKENDS = ("hnsw", "faiss-ivf", "faiss-hnsw", "faiss-flat", "flann", "exact")
+AGGREGATIONS = ("weighted-mean", "median", "nearest")
+MAX_REGIONS = 255
+
+_FULL_DATA = {
+    "preset": ("enum", ("default", "reference")), "backend": ("enum", BACKENDS),
+    "k": ("int", 1, 256), "M": ("int", 2, 128), "ef_construction": ("int", 1, 4096), "ef": ("int", 1, 4096),
+    "nlist": ("int", 1, 1 << 20), "nprobe": ("int", 1, 1 << 20), "flann_trees": ("int", 1, 64),
+    "flann_checks": ("int", 1, 1 << 20), "aggregation": ("enum", AGGREGATIONS), "mst_filter": ("bool",),
+    "mst_slack": ("num", 0.0, 1.0), "index_cache": ("str",), "memory_budget_mb": ("int", 1, 1 << 20),
+    "threads": ("int", 0, 1024), "skip_masked": ("bool",), "wave_ert": ("bool",), "skip_tight_cells": ("bool",),
+    "tight_cell_data_eps": ("num", 0.0, 1e6), "tight_cell_embedding_eps": ("num", 0.0, 1.0),
+    "seed_from_corner": ("bool",), "field_factor": ("int", 0, 4),
+}
+
+
+class SceneError(DatasetError):
+    pass
+
+
+def _is_num(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _is_int(v) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+class _Checker:
+    def __init__(self, file) -> None:
+        self.file = file
+
+    def fail(self, path: str, expected: str, found=None):
+        raise SceneError(self.file, path, expected, None if found is None else json.dumps(found)[:80])
+
+    def obj(self, v, path: str, allowed: set[str], required: set[str] = frozenset()):  # type: ignore[assignment]
+        if not isinstance(v, dict):
+            self.fail(path, "an object", v)
+        for k in v:
+            if k not in allowed:
+                self.fail(f"{path}.{k}" if path else k, "no such key (unknown keys are errors)")
+        for k in required:
+            if k not in v:
+                self.fail(f"{path}.{k}" if path else k, "this required key")
+        return v
+
+    def num(self, v, path, lo, hi, lo_open=False):
+        if not _is_num(v) or v < lo or v > hi or (lo_open and v <= lo):
+            self.fail(path, f"a number in {'(' if lo_open else '['}{lo}, {hi}]", v)
+
+    def integer(self, v, path, lo, hi):
+        if not _is_int(v) or not (lo <= v <= hi):
+            self.fail(path, f"an integer in [{lo}, {hi}]", v)
+
+    def boolean(self, v, path):
+        if not isinstance(v, bool):
+            self.fail(path, "true or false", v)
+
+    def string(self, v, path, choices=None):
+        if not isinstance(v, str) or (choices is not None and v not in choices):
+            self.fail(path, "a string" if choices is None else " | ".join(choices), v)
+
+    def vec(self, v, path, n, lo=-math.inf, hi=math.inf):
+        if not isinstance(v, list) or len(v) != n or not all(_is_num(x) and lo <= x <= hi for x in v):
+            self.fail(path, f"an array of {n} numbers" + (f" in [{lo}, {hi}]" if math.isfinite(lo) else ""), v)
+
+
+def validate_scene(scene: dict, file=None) -> None:
+    c = _Checker(file)
+    c.obj(scene, "", {"mvr_scene", "name", "volume", "embedding", "transfer_function", "camera", "settings"},
+          {"mvr_scene", "volume", "embedding"})
+    if scene["mvr_scene"] != 1 or not _is_int(scene["mvr_scene"]):
+        c.fail("mvr_scene", "1", scene["mvr_scene"])
+    if "name" in scene:
+        c.string(scene["name"], "name")
+    vol = c.obj(scene["volume"], "volume", {"file", "mask"}, {"file"})
+    c.string(vol["file"], "volume.file")
+    if "mask" in vol:
+        c.string(vol["mask"], "volume.mask")
+    emb = c.obj(scene["embedding"], "embedding", {"file"}, {"file"})
+    c.string(emb["file"], "embedding.file")
+    n_regions = 0
+    if "transfer_function" in scene:
+        tf = c.obj(scene["transfer_function"], "transfer_function", {"regions", "global_alpha", "transitions"})
+        regions = tf.get("regions", [])
+        if not isinstance(regions, list) or len(regions) > MAX_REGIONS:
+            c.fail("transfer_function.regions", f"a list of at most {MAX_REGIONS} regions", None)
+        for i, r in enumerate(regions):
+            p = f"transfer_function.regions[{i}]"
+            c.obj(r, p, {"name", "shape", "min", "max", "points", "color", "gradient"}, {"shape"})
+            if "name" in r:
+                c.string(r["name"], p + ".name")
+            c.string(r["shape"], p + ".shape", ("rectangle", "polygon"))
+            if r["shape"] == "rectangle":
+                if "points" in r:
+                    c.fail(p + ".points", "no points for a rectangle")
+                for k in ("min", "max"):
+                    if k not in r:
+                        c.fail(f"{p}.{k}", "this required key")
+                    c.vec(r[k], f"{p}.{k}", 2, 0.0, 1.0)
+                if not (r["min"][0] < r["max"][0] and r["min"][1] < r["max"][1]):
+                    c.fail(p + ".max", "max > min on both axes (a non-degenerate rectangle)", r["max"])
+            else:
+                if "min" in r or "max" in r:
+                    c.fail(p + ".min", "no min/max for a polygon")
+                pts = r.get("points")
+                if not isinstance(pts, list) or len(pts) < 3:
+                    c.fail(p + ".points", "at least 3 points", pts)
+                for j, q in enumerate(pts):
+                    c.vec(q, f"{p}.points[{j}]", 2, 0.0, 1.0)
+            if "color" in r:
+                c.vec(r["color"], p + ".color", 4, 0.0, 1.0)
+            if "gradient" in r:
+                g = c.obj(r["gradient"], p + ".gradient",
+                          {"enabled", "type", "x_offset", "y_offset", "width", "height", "rotation_deg"})
+                gp = p + ".gradient"
+                if "enabled" in g:
+                    c.boolean(g["enabled"], gp + ".enabled")
+                if "type" in g:
+                    c.string(g["type"], gp + ".type", ("band", "radial"))
+                for k, lo, hi in (("x_offset", -1, 1), ("y_offset", -1, 1), ("width", 0.1, 5), ("height", 0.1, 5),
+                                  ("rotation_deg", 0, 90)):
+                    if k in g:
+                        c.num(g[k], f"{gp}.{k}", lo, hi)
+        n_regions = len(regions)
+        if "global_alpha" in tf:
+            ga = c.obj(tf["global_alpha"], "transfer_function.global_alpha", {"enabled", "value"})
+            if "enabled" in ga:
+                c.boolean(ga["enabled"], "transfer_function.global_alpha.enabled")
+            if "value" in ga:
+                c.num(ga["value"], "transfer_function.global_alpha.value", 0.0, 1.0)
+        if "transitions" in tf:
+            t = tf["transitions"]
+            m = n_regions + 1
+            if not isinstance(t, list) or len(t) != m:
+                c.fail("transfer_function.transitions", f"{m} rows ((regions + 1) x (regions + 1))",
+                       len(t) if isinstance(t, list) else t)
+            for i, row in enumerate(t):
+                if not isinstance(row, list) or len(row) != m:
+                    c.fail(f"transfer_function.transitions[{i}]", f"{m} cells", row)
+                for j, cell in enumerate(row):
+                    c.vec(cell, f"transfer_function.transitions[{i}][{j}]", 4, 0.0, 1.0)
+    if "camera" in scene:
+        cam = c.obj(scene["camera"], "camera", {"eye", "target", "up", "fov_y_deg", "near", "far"})
+        for k in ("eye", "target", "up"):
+            if k in cam:
+                c.vec(cam[k], f"camera.{k}", 3)
+        if "fov_y_deg" in cam:
+            c.num(cam["fov_y_deg"], "camera.fov_y_deg", 0.0, 180.0, lo_open=True)
+        for k in ("near", "far"):
+            if k in cam:
+                c.num(cam[k], f"camera.{k}", 0.0, 1e12, lo_open=True)
+    if "settings" in scene:
+        s = c.obj(scene["settings"], "settings", {"mode", "step_size", "clip_min", "clip_max", "ert_threshold",
+                                                 "shading", "clutter_removal", "mip_dimension",
+                                                 "empty_space_skipping", "background", "full_data"})
+        if "mode" in s:
+            c.string(s["mode"], "settings.mode", MODES)
+        if "step_size" in s:
+            c.num(s["step_size"], "settings.step_size", 0.01, 5.0)
+        for k in ("clip_min", "clip_max"):
+            if k in s:
+                c.vec(s[k], f"settings.{k}", 3, 0.0, 1.0)
+        if "clip_min" in s and "clip_max" in s and any(a > b for a, b in zip(s["clip_min"], s["clip_max"])):
+            c.fail("settings.clip_min", "clip_min <= clip_max on every axis", s["clip_min"])
+        if "ert_threshold" in s:
+            c.num(s["ert_threshold"], "settings.ert_threshold", 0.0, 1.0, lo_open=True)
+        for k in ("shading", "clutter_removal", "empty_space_skipping"):
+            if k in s:
+                c.boolean(s[k], f"settings.{k}")
+        if "mip_dimension" in s:
+            c.integer(s["mip_dimension"], "settings.mip_dimension", 0, 1 << 30)
+        if "background" in s:
+            c.vec(s["background"], "settings.background", 4, 0.0, 1.0)
+        if "full_data" in s:
+            fd = c.obj(s["full_data"], "settings.full_data", set(_FULL_DATA))
+            for k, v in fd.items():
+                spec = _FULL_DATA[k]
+                p = f"settings.full_data.{k}"
+                if spec[0] == "enum":
+                    c.string(v, p, spec[1])
+                elif spec[0] == "int":
+                    c.integer(v, p, spec[1], spec[2])
+                    if k == "field_factor" and v == 1:
+                        c.fail(p, "0 (off) or 2-4", v)
+                elif spec[0] == "num":
+                    c.num(v, p, spec[1], spec[2])
+                elif spec[0] == "bool":
+                    c.boolean(v, p)
+                else:
+                    c.string(v, p)
+
+
+def _rel(path: str | os.PathLike, scene_dir: Path) -> str:
+    p = Path(path).resolve()
+    try:
+        return os.path.relpath(p, scene_dir.resolve()).replace(os.sep, "/")
+    except ValueError:  # another drive on Windows
+        return p.as_posix()
+
+
+def _r(x: float) -> float:
+    return round(float(x), 6)
+
+
+def build_scene(scene_path: str | os.PathLike, *, volume: str | os.PathLike, embedding: str | os.PathLike,
+                mask: str | os.PathLike | None = None, name: str | None = None, tf=None,
+                mode: str = "embedded", dims: int | None = None) -> dict:
+    """tf: a default_tf.DefaultTf (or None: no transfer function)."""
+    d = Path(scene_path).parent
+    scene: dict = {"mvr_scene": 1}
+    if name:
+        scene["name"] = name
+    scene["volume"] = {"file": _rel(volume, d)}
+    if mask is not None:
+        scene["volume"]["mask"] = _rel(mask, d)
+    scene["embedding"] = {"file": _rel(embedding, d)}
+    if tf is not None:
+        scene["transfer_function"] = {
+            "regions": [{"name": r.name, "shape": "rectangle", "min": [_r(v) for v in r.min],
+                         "max": [_r(v) for v in r.max], "color": [_r(v) for v in r.color]} for r in tf.regions],
+            "transitions": [[[_r(v) for v in cell] for cell in row] for row in tf.transitions],
+        }
+    scene["settings"] = {"mode": mode}
+    validate_scene(scene, scene_path)
+    return scene
+
+
+def dumps(scene: dict) -> str:
+    """JSON with one transition-matrix row or region per line (readable, diff-friendly)."""
+    def enc(v, indent: int, key: str | None = None) -> str:
+        pad = "  " * indent
+        if isinstance(v, dict):
+            if not v:
+                return "{}"
+            inner = [f'{pad}  {json.dumps(k)}: {enc(x, indent + 1, k)}' for k, x in v.items()]
+            if key in ("volume", "embedding", "color", "gradient", "global_alpha") or indent >= 3:
+                return "{" + ", ".join(f"{json.dumps(k)}: {enc(x, 99, k)}" for k, x in v.items()) + "}"
+            return "{\n" + ",\n".join(inner) + "\n" + pad + "}"
+        if isinstance(v, list):
+            if key in ("regions", "transitions") and v:
+                return "[\n" + ",\n".join(f"{pad}  {enc(x, 99)}" for x in v) + "\n" + pad + "]"
+            return "[" + ", ".join(enc(x, 99) for x in v) + "]"
+        return json.dumps(v)
+
+    return enc(scene, 0) + "\n"
+
+
+def write_scene(scene: dict, path: str | os.PathLike) -> Path:
+    validate_scene(scene, path)
+    text = dumps(scene)
+    assert json.loads(text) == scene
+    with atomic_open(path, "w", encoding="utf-8") as f:
+        f.write(text)
+    return Path(path)
+
+
+def read_scene(path: str | os.PathLike) -> dict:
+    path = Path(path)
+    try:
+        scene = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise SceneError(path, "file", "an existing scene file", "no such file") from None
+    except json.JSONDecodeError as e:
+        raise SceneError(path, f"line {e.lineno}", "valid JSON", e.msg) from None
+    validate_scene(scene, path)
+    return scene

@@ -1,0 +1,17 @@
+# mvr::ann — nearest-neighbour indexes over voxel D-vectors (hnswlib, faiss, FLANN, exact) and the
+# on-disk index cache. The third-party headers are only included by .cpp files here (PRIVATE), so
+# users of mvr::ann never see them.
+file(GLOB_RECURSE MVR_ANN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(mvr_ann STATIC ${MVR_ANN_SOURCES})
+add_library(mvr::ann ALIAS mvr_ann)
+target_link_libraries(mvr_ann PUBLIC mvr::core
+                              PRIVATE faiss flann::flann_cpp mvr_hnswlib OpenMP::OpenMP_CXX)
+# Imported targets' include folders are SYSTEM already; say so explicitly for faiss and FLANN so a
+# future NO_SYSTEM_FROM_IMPORTED does not make -Werror trip on their headers.
+foreach(dep faiss flann::flann_cpp)
+  get_target_property(_inc ${dep} INTERFACE_INCLUDE_DIRECTORIES)
+  if(_inc)
+    target_include_directories(mvr_ann SYSTEM PRIVATE ${_inc})
+  endif()
+endforeach()
+mvr_warnings(mvr_ann)

@@ -1,0 +1,239 @@
+#include "ann/HnswIndex.h"
+
+#include "ann/IndexFile.h"
+#include "ann/ThreadCount.h"
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#include <hnswlib/hnswlib.h>
+#pragma GCC diagnostic pop
+
+#include <omp.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <system_error>
+
+namespace mvr::ann {
+
+using Hnsw = hnswlib::HierarchicalNSW<float>;
+
+struct HnswIndex::Impl {
+    // Declared before `alg`: the graph keeps a pointer into the space, so it must die first.
+    std::unique_ptr<hnswlib::L2Space> space;
+    std::unique_ptr<Hnsw> alg;
+};
+
+namespace {
+
+// hnswlib writes through its own std::ofstream and never reports a failed write. We recompute
+// the size its saveIndex must produce and compare it with the file it left behind.
+std::uint64_t expectedSaveSize(const Hnsw& a) {
+    std::uint64_t s = sizeof(a.offsetLevel0_) + sizeof(a.max_elements_) + sizeof(a.cur_element_count) +
+                      sizeof(a.size_data_per_element_) + sizeof(a.label_offset_) + sizeof(a.offsetData_) +
+                      sizeof(a.maxlevel_) + sizeof(a.enterpoint_node_) + sizeof(a.maxM_) + sizeof(a.maxM0_) +
+                      sizeof(a.M_) + sizeof(a.mult_) + sizeof(a.ef_construction_);
+    s += std::uint64_t(a.cur_element_count) * a.size_data_per_element_;
+    for (std::size_t i = 0; i < a.cur_element_count; ++i)
+        s += sizeof(unsigned int) + (a.element_levels_[i] > 0 ? a.size_links_per_element_ * a.element_levels_[i] : 0);
+    return s;
+}
+
+struct FileCloser {
+    void operator()(std::FILE* f) const {
+        if (f) std::fclose(f);
+    }
+};
+
+} // namespace
+
+HnswIndex::HnswIndex(int M, int efConstruction, int ef, int buildThreads)
+    : impl_(std::make_unique<Impl>()), M_(M), efConstruction_(efConstruction), ef_(ef), buildThreads_(buildThreads) {
+    if (M < 2) throw std::invalid_argument("HnswIndex: M must be ≥ 2");
+    if (efConstruction < 1) throw std::invalid_argument("HnswIndex: efConstruction must be ≥ 1");
+    if (ef < 1) throw std::invalid_argument("HnswIndex: ef must be ≥ 1");
+}
+
+HnswIndex::~HnswIndex() = default;
+
+std::string HnswIndex::buildParams() const {
+    return "M=" + std::to_string(M_) + ";efC=" + std::to_string(efConstruction_) + ";seed=" + std::to_string(kSeed);
+}
+
+SearchParams HnswIndex::searchParams() const {
+    SearchParams p;
+    p.ef = ef_;
+    return p;
+}
+
+void HnswIndex::setEf(int ef) {
+    if (ef < 1) throw std::invalid_argument("HnswIndex: ef must be ≥ 1");
+    ef_ = ef;
+    if (impl_->alg) impl_->alg->setEf(std::size_t(ef));
+}
+
+void HnswIndex::clearImpl() {
+    impl_->alg.reset();
+    impl_->space.reset();
+}
+
+void HnswIndex::buildImpl(const float* data, std::int64_t n, int d, const ProgressFn& progress) {
+    auto space = std::make_unique<hnswlib::L2Space>(std::size_t(d));
+    auto alg = std::make_unique<Hnsw>(space.get(), std::size_t(n), std::size_t(M_), std::size_t(efConstruction_), kSeed);
+    ProgressReporter report(progress, "add", n);
+    // Internal label = position; NeighborIndex maps positions to the caller's labels.
+    alg->addPoint(data, 0);
+    const int threads = std::min<std::int64_t>(resolveThreads(buildThreads_), std::max<std::int64_t>(n / 64, 1));
+    if (threads <= 1) {
+        for (std::int64_t i = 1; i < n; ++i) {
+            alg->addPoint(data + std::size_t(i) * std::size_t(d), std::size_t(i));
+            report.update(i + 1);
+        }
+    } else {
+        std::atomic<std::int64_t> done{1};
+        std::exception_ptr error;
+        std::mutex errorMutex;
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+        for (std::int64_t i = 1; i < n; ++i) {
+            try {
+                alg->addPoint(data + std::size_t(i) * std::size_t(d), std::size_t(i));
+            } catch (...) {
+                std::lock_guard lock(errorMutex);
+                if (!error) error = std::current_exception();
+            }
+            const std::int64_t c = done.fetch_add(1, std::memory_order_relaxed) + 1;
+            // One thread talks to the callback, so a ProgressFn need not be thread-safe.
+            if (omp_get_thread_num() == 0) report.update(c);
+        }
+        if (error) std::rethrow_exception(error);
+    }
+    report.finish();
+    alg->setEf(std::size_t(ef_));
+    impl_->alg = std::move(alg);
+    impl_->space = std::move(space);
+}
+
+void HnswIndex::searchImpl(const float* queries, std::int64_t nq, int k, std::int64_t* ids, float* sqDist,
+                           int threads) const {
+    const Hnsw& alg = *impl_->alg;
+    const int d = dims();
+    const int t = int(std::min<std::int64_t>(resolveThreads(threads), std::max<std::int64_t>(nq / 16, 1)));
+    std::exception_ptr error;
+    std::mutex errorMutex;
+    // searchKnn is const and safe to run concurrently once the graph is complete (each call takes
+    // its own visited list from hnswlib's locked pool).
+#pragma omp parallel for num_threads(t) schedule(dynamic, 32)
+    for (std::int64_t q = 0; q < nq; ++q) {
+        std::int64_t* outIds = ids + std::size_t(q) * std::size_t(k);
+        float* outDist = sqDist + std::size_t(q) * std::size_t(k);
+        try {
+            auto result = alg.searchKnn(queries + std::size_t(q) * std::size_t(d), std::size_t(k));
+            // The queue pops the farthest first.
+            int m = int(result.size());
+            for (int j = m; j < k; ++j) {
+                outIds[j] = -1;
+                outDist[j] = std::numeric_limits<float>::infinity();
+            }
+            while (!result.empty()) {
+                --m;
+                outIds[m] = std::int64_t(result.top().second);
+                outDist[m] = result.top().first;
+                result.pop();
+            }
+        } catch (...) {
+            std::lock_guard lock(errorMutex);
+            if (!error) error = std::current_exception();
+        }
+    }
+    if (error) std::rethrow_exception(error);
+}
+
+void HnswIndex::writePayload(std::FILE* f, const std::filesystem::path& scratchDir) const {
+    const Hnsw& alg = *impl_->alg;
+    const std::filesystem::path tmp = IndexFile::temporarySibling(scratchDir / "hnsw-payload");
+    struct Remove {
+        std::filesystem::path p;
+        ~Remove() {
+            std::error_code ec;
+            std::filesystem::remove(p, ec);
+        }
+    } cleanup{tmp};
+    // saveIndex is not const in hnswlib 0.6.2 although it only reads.
+    const_cast<Hnsw&>(alg).saveIndex(tmp.string());
+    const std::uint64_t expected = expectedSaveSize(alg);
+    std::error_code ec;
+    const std::uint64_t written = std::filesystem::file_size(tmp, ec);
+    if (ec || written != expected)
+        throw std::runtime_error("hnswlib saveIndex to " + tmp.string() + " failed: wrote " +
+                                 (ec ? std::string("nothing (") + ec.message() + ")" : std::to_string(written) + " bytes") +
+                                 ", expected " + std::to_string(expected));
+    std::unique_ptr<std::FILE, FileCloser> in(std::fopen(tmp.c_str(), "rb"));
+    if (!in) throw std::runtime_error("cannot reopen " + tmp.string() + ": " + std::strerror(errno));
+    IndexFile::copyRange(in.get(), f, expected, tmp);
+}
+
+void HnswIndex::readPayload(std::FILE* f, std::uint64_t bytes, std::int64_t n, int d) {
+    // hnswlib only loads from a named file: copy the (already verified) payload out.
+    const std::filesystem::path tmp = IndexFile::temporarySibling(std::filesystem::temp_directory_path() / "mvr-hnsw-load");
+    struct Remove {
+        std::filesystem::path p;
+        ~Remove() {
+            std::error_code ec;
+            std::filesystem::remove(p, ec);
+        }
+    } cleanup{tmp};
+    {
+        std::unique_ptr<std::FILE, FileCloser> out(std::fopen(tmp.c_str(), "wb"));
+        if (!out) throw std::runtime_error("cannot create " + tmp.string() + ": " + std::strerror(errno));
+        IndexFile::copyRange(f, out.get(), bytes, tmp);
+        std::FILE* raw = out.release();
+        if (std::fclose(raw) != 0) throw std::runtime_error("cannot write " + tmp.string());
+    }
+    auto space = std::make_unique<hnswlib::L2Space>(std::size_t(d));
+    // The space-only constructor leaves every member uninitialised; give the ones loadIndex reads
+    // before writing (num_deleted_ is only ever incremented there) defined values.
+    auto alg = std::make_unique<Hnsw>(space.get());
+    alg->num_deleted_ = 0;
+    alg->cur_element_count = 0;
+    alg->data_level0_memory_ = nullptr;
+    alg->linkLists_ = nullptr;
+    alg->visited_list_pool_ = nullptr;
+    try {
+        alg->loadIndex(tmp.string(), space.get());
+    } catch (...) {
+        // A half-loaded graph cannot be destroyed safely (its destructor walks arrays that may be
+        // partly allocated); leaking it is the lesser evil. Unreachable for verified payloads
+        // except on out-of-memory.
+        (void)alg.release();
+        throw;
+    }
+    if (std::int64_t(alg->cur_element_count) != n || alg->data_size_ != std::size_t(d) * sizeof(float) ||
+        alg->M_ != std::size_t(M_))
+        throw std::runtime_error("hnsw payload does not match its header (n, d or M)");
+    alg->setEf(std::size_t(ef_));
+    impl_->alg = std::move(alg);
+    impl_->space = std::move(space);
+}
+
+std::size_t HnswIndex::implMemoryBytes() const {
+    const Hnsw* a = impl_->alg.get();
+    if (!a) return 0;
+    std::size_t upper = 0;
+    for (std::size_t i = 0; i < a->cur_element_count; ++i)
+        if (a->element_levels_[i] > 0) upper += a->size_links_per_element_ * std::size_t(a->element_levels_[i]);
+    const std::size_t n = a->max_elements_;
+    return n * a->size_data_per_element_                // level-0 links + vector + label
+           + upper                                      // upper-level links
+           + n * (sizeof(char*) + sizeof(int) + sizeof(std::mutex)) // linkLists_, element_levels_, locks
+           + a->label_lookup_.size() * 32 + a->label_lookup_.bucket_count() * sizeof(void*) +
+           Hnsw::max_update_element_locks * sizeof(std::mutex) + n * sizeof(unsigned short); // one visited list
+}
+
+} // namespace mvr::ann

@@ -1,0 +1,49 @@
+#pragma once
+// hnswlib 0.6.2 HierarchicalNSW<float> with L2Space (squared Euclidean) — mvr's default backend.
+//
+// Determinism: with buildThreads == 1 the build is deterministic (points are inserted in order and
+// the level generator has a fixed seed), so two builds of the same data search identically. With
+// more threads insertion order depends on scheduling and the graph differs from run to run (hnswlib
+// supports concurrent addPoint; concurrent add and search it does not, and we never do that).
+// `ef` is a search-time parameter hnswlib does not store in its files; it is re-applied after load.
+#include "ann/NeighborIndex.h"
+
+#include <memory>
+
+namespace mvr::ann {
+
+class HnswIndex final : public NeighborIndex {
+public:
+    static constexpr std::uint64_t kSeed = 100; // hnswlib's default level-generator seed
+
+    explicit HnswIndex(int M = 16, int efConstruction = 200, int ef = 32, int buildThreads = 1);
+    ~HnswIndex() override;
+
+    AnnBackend backend() const override { return AnnBackend::Hnsw; }
+    std::string buildParams() const override;
+
+    void setSearchParams(const SearchParams& p) override { setEf(p.ef); }
+    SearchParams searchParams() const override;
+    void setEf(int ef);
+    int ef() const { return ef_; }
+    // 1 = deterministic serial build; 0 = all cores; does not change what the index means, so it
+    // is not a build parameter (not in the cache key).
+    void setBuildThreads(int threads) { buildThreads_ = threads; }
+    int buildThreads() const { return buildThreads_; }
+
+protected:
+    void buildImpl(const float* data, std::int64_t n, int d, const ProgressFn& progress) override;
+    void searchImpl(const float* queries, std::int64_t nq, int k, std::int64_t* ids, float* sqDist,
+                    int threads) const override;
+    void writePayload(std::FILE* f, const std::filesystem::path& scratchDir) const override;
+    void readPayload(std::FILE* f, std::uint64_t bytes, std::int64_t n, int d) override;
+    std::size_t implMemoryBytes() const override;
+    void clearImpl() override;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    int M_, efConstruction_, ef_, buildThreads_;
+};
+
+} // namespace mvr::ann

@@ -1,0 +1,186 @@
+#include "ann/IndexCache.h"
+
+#include "ann/ContentHash.h"
+#include "ann/IndexFile.h"
+#include "ann/NeighborIndexFactory.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <sstream>
+#include <system_error>
+
+namespace mvr::ann {
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string hex16(std::uint64_t v) {
+    char buf[17];
+    std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(v));
+    return buf;
+}
+
+} // namespace
+
+std::string IndexCacheResult::describe() const {
+    std::ostringstream s;
+    s.precision(3);
+    s << "ann index " << (index ? index->name() : std::string("<none>")) << ": ";
+    if (fromMemory)
+        s << "reused from memory";
+    else if (loaded)
+        s << "loaded from " << file.string() << " in " << loadSeconds << " s";
+    else
+        s << "built in " << buildSeconds << " s" << (saved ? ", saved to " + file.string() : std::string(", not saved"));
+    if (source)
+        s << "; " << source->uniqueCount() << " unique of " << source->keptCount() << " voxels ("
+          << source->duplicatesRemoved() << " duplicates, " << source->maskedCount() << " masked)";
+    s << "; key " << hex16(key);
+    if (!note.empty()) s << "; " << note;
+    return s.str();
+}
+
+std::filesystem::path IndexCache::defaultFolder() {
+    // XDG Base Directory spec: a relative XDG_CACHE_HOME is invalid and must be ignored.
+    if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg && std::filesystem::path(xdg).is_absolute())
+        return std::filesystem::path(xdg) / "mvr" / "index";
+    if (const char* home = std::getenv("HOME"); home && *home) return std::filesystem::path(home) / ".cache" / "mvr" / "index";
+    return std::filesystem::temp_directory_path() / "mvr-cache" / "index";
+}
+
+std::filesystem::path IndexCache::folderFor(const FullDataParams& params) {
+    return params.indexCache.empty() ? defaultFolder() : std::filesystem::path(params.indexCache);
+}
+
+bool IndexCache::isCached(AnnBackend backend) { return backend != AnnBackend::Exact && backend != AnnBackend::FaissFlat; }
+
+std::string IndexCache::fileName(AnnBackend backend, std::uint64_t key) {
+    return std::string(annBackendName(backend)) + "-" + hex16(key) + ".mvrann";
+}
+
+std::uint64_t IndexCache::key(const Volume& volume, const VoxelIndexSource& source, const NeighborIndex& index) {
+    ContentHash h;
+    h.addString("mvr::ann::IndexCache");
+    h.add(kKeyVersion);
+    h.add(IndexFileHeader::kFormatVersion);
+    h.addString(annBackendName(index.backend()));
+    h.addString(index.buildParams());
+    h.add(std::int64_t(volume.width()));
+    h.add(std::int64_t(volume.height()));
+    h.add(std::int64_t(volume.depth()));
+    h.add(std::int64_t(volume.dims()));
+    h.update(volume.values().data(), volume.values().size() * sizeof(float));
+    h.add(std::uint8_t(volume.hasMask()));
+    h.update(volume.mask().data(), volume.mask().size());
+    source.hashInto(h);
+    return h.digest();
+}
+
+std::shared_ptr<NeighborIndex> IndexCache::getOrBuild(const Volume& volume, const FullDataParams& params,
+                                                      const ProgressFn& progress) {
+    return lookup(volume, params, progress).index;
+}
+
+IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& params, const ProgressFn& progress) {
+    std::unique_ptr<NeighborIndex> fresh = makeNeighborIndex(params); // validates the parameters
+    const std::string buildParams = fresh->buildParams();
+    const SearchParams search = SearchParams::from(params);
+
+    // Same Volume revision (values and mask cannot change without a new revision) and same build:
+    // nothing on disk can be better than what we hold.
+    if (last_.result.index && last_.revision == volume.revision() && last_.backend == params.backend &&
+        last_.buildParams == buildParams) {
+        IndexCacheResult r = last_.result;
+        r.loaded = true;
+        r.fromMemory = true;
+        r.saved = false;
+        r.note.clear();
+        r.index->setSearchParams(search);
+        log(r.describe());
+        return r;
+    }
+
+    IndexCacheResult r;
+    auto t0 = std::chrono::steady_clock::now();
+    auto source = std::make_shared<VoxelIndexSource>(VoxelIndexSource::fromVolume(volume, progress, params.threads));
+    r.source = source;
+    r.dedupSeconds = secondsSince(t0);
+
+    t0 = std::chrono::steady_clock::now();
+    if (progress) progress(0.0, "hash");
+    r.key = key(volume, *source, *fresh);
+    if (progress) progress(1.0, "hash");
+    r.hashSeconds = secondsSince(t0);
+
+    bool folderOk = false;
+    if (isCached(params.backend)) {
+        const std::filesystem::path folder = folderFor(params);
+        std::error_code ec;
+        std::filesystem::create_directories(folder, ec);
+        if (ec || !std::filesystem::is_directory(folder)) {
+            r.note = "cache folder " + folder.string() + " unusable: " + (ec ? ec.message() : "not a directory");
+        } else {
+            folderOk = true;
+            r.file = folder / fileName(params.backend, r.key);
+        }
+    } else {
+        r.note = "not cached: " + std::string(annBackendName(params.backend)) + " builds by copying the data";
+    }
+
+    // Try the file. Every check failure is a reason to rebuild, never to use the file.
+    if (folderOk && std::filesystem::exists(r.file)) {
+        t0 = std::chrono::steady_clock::now();
+        try {
+            if (progress) progress(0.0, "load");
+            const IndexFileHeader h = IndexFile::peek(r.file);
+            if (h.key != r.key || h.backend != params.backend || h.params != buildParams || h.n != source->uniqueCount() ||
+                h.d != volume.dims())
+                throw std::runtime_error("header does not match this dataset/parameters");
+            fresh->load(r.file);
+            if (fresh->labels() != source->representatives()) throw std::runtime_error("labels do not match this dataset");
+            fresh->setSearchParams(search);
+            if (progress) progress(1.0, "load");
+            r.loadSeconds = secondsSince(t0);
+            r.loaded = true;
+        } catch (const std::exception& e) {
+            r.note = "rejected cache file (" + std::string(e.what()) + "), rebuilding";
+            log(r.note);
+            fresh = makeNeighborIndex(params); // a failed load may have left nothing usable
+        }
+    }
+
+    if (!r.loaded) {
+        t0 = std::chrono::steady_clock::now();
+        {
+            std::vector<float> unique = source->gatherUnique(volume, params.threads);
+            fresh->build(unique.data(), source->uniqueCount(), volume.dims(), source->representatives(), progress);
+        }
+        fresh->setSearchParams(search);
+        r.buildSeconds = secondsSince(t0);
+        if (folderOk) {
+            t0 = std::chrono::steady_clock::now();
+            try {
+                if (progress) progress(0.0, "save");
+                fresh->save(r.file, r.key);
+                if (progress) progress(1.0, "save");
+                r.saved = true;
+            } catch (const std::exception& e) {
+                const std::string why = "could not save the index (" + std::string(e.what()) + ")";
+                r.note = r.note.empty() ? why : r.note + "; " + why;
+                log(why);
+            }
+            r.saveSeconds = secondsSince(t0);
+        }
+    }
+
+    r.index = std::shared_ptr<NeighborIndex>(std::move(fresh));
+    last_ = Last{volume.revision(), params.backend, buildParams, r};
+    log(r.describe());
+    return r;
+}
+
+} // namespace mvr::ann

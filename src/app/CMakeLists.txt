@@ -1,0 +1,17 @@
+# Executables: the `mvr` CLI (headless) and, with the UI, `mvr-studio`.
+file(GLOB MVR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(mvr ${MVR_CLI_SOURCES})
+target_link_libraries(mvr PRIVATE mvr::core CLI11::CLI11)
+foreach(lib render)
+  if(TARGET mvr_${lib})
+    target_link_libraries(mvr PRIVATE mvr::${lib})
+    string(TOUPPER ${lib} LIB)
+    target_compile_definitions(mvr PRIVATE MVR_HAVE_${LIB}=1)
+  endif()
+endforeach()
+mvr_warnings(mvr)
+install(TARGETS mvr RUNTIME DESTINATION bin)
+
+if(MVR_BUILD_UI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/studio/CMakeLists.txt)
+  add_subdirectory(studio)
+endif()

@@ -1,0 +1,18 @@
+#pragma once
+// Sub-commands of the `mvr` CLI. Each registers its options on the parser and returns the
+// action to run when it was chosen; actions return the process exit code.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace mvr::cli {
+
+using Action = std::function<int()>;
+
+Action addInfoCommand(CLI::App& app);
+Action addPhantomCommand(CLI::App& app);
+#ifdef MVR_HAVE_RENDER
+Action addRenderCommand(CLI::App& app);
+#endif
+
+} // namespace mvr::cli

@@ -1,0 +1,43 @@
+// `mvr phantom --out DIR [--size N] [--dims D] [--seed S]`: the deterministic synthetic scene.
+#include "Commands.h"
+
+#include "core/Phantom.h"
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+namespace mvr::cli {
+
+Action addPhantomCommand(CLI::App& app) {
+    auto* cmd = app.add_subcommand("phantom", "Write the deterministic synthetic phantom scene into a folder");
+    struct Opts {
+        std::string out;
+        PhantomParams p;
+    };
+    auto o = std::make_shared<Opts>();
+    cmd->add_option("--out", o->out, "output folder (scene.json, volume.nrrd, embedding.npy, mask.npy, labels.npy)")
+        ->required();
+    cmd->add_option("--size", o->p.size, "volume extent N (N³ voxels)")->check(CLI::Range(1, 1024));
+    cmd->add_option("--dims", o->p.dims, "values per voxel D")->check(CLI::Range(1, 4096));
+    cmd->add_option("--seed", o->p.seed, "random seed");
+    return [o]() {
+        const auto t0 = std::chrono::steady_clock::now();
+        const Phantom ph = makePhantom(o->p);
+        const Scene s = writePhantom(ph, o->out);
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        std::printf("phantom %s: %d³ voxels × %d values, %lld background voxels masked, %d TF regions, written to %s "
+                    "in %.0f ms\n",
+                    s.name.c_str(), o->p.size, o->p.dims, static_cast<long long>(s.volume->maskedCount()),
+                    s.tf.regionCount(), o->out.c_str(), ms);
+        std::printf("structures: ");
+        std::vector<long long> counts(kPhantomClusters, 0);
+        for (auto l : ph.labels) ++counts[l];
+        for (int k = 0; k < kPhantomClusters; ++k)
+            std::printf("%s%s %lld", k ? ", " : "", std::string(phantomLabelName(PhantomLabel(k))).c_str(), counts[std::size_t(k)]);
+        std::printf(" voxels\n");
+        return 0;
+    };
+}
+
+} // namespace mvr::cli

@@ -1,0 +1,34 @@
+#pragma once
+// Optional alpha ramp of a TF region (SPEC §B.6.5), evaluated analytically instead of by
+// cropping a 2000² image. With region-local coordinates (s, t) ∈ [0,1]² (s along x, t along y,
+// t = 0 at the region's bottom), the point is rotated by −rotation about the region centre,
+// then mapped into the reference gradient image: X = xOffset + (1 − width)/2 + s·width,
+// Y = yOffset + (1 − height)/2 + t·height. Outside [0,1]² the gradient is 0.
+//   Band:   g = exp(−(X − ½)² / (2σ²)), σ = 0.117   (varies along X only)
+//   Radial: g = exp(−((X − ½)² + (Y − ½)²) / (2σ²)), σ = 0.166
+// The region's alpha is multiplied by g.
+namespace mvr {
+
+enum class GradientType { Band, Radial };
+
+struct AlphaGradient {
+    static constexpr double kBandSigma = 0.117;
+    static constexpr double kRadialSigma = 0.166;
+
+    bool enabled = false;
+    GradientType type = GradientType::Band;
+    double xOffset = 0.0;     // [-1, 1]
+    double yOffset = 0.0;     // [-1, 1]
+    double width = 1.0;       // [0.1, 5]
+    double height = 1.0;      // [0.1, 5]
+    double rotationDeg = 0.0; // [0, 90]
+
+    // Multiplier in [0,1] at region-local (s, t); 1 when disabled.
+    double factor(double s, double t) const;
+    // Throws std::invalid_argument naming the first parameter outside its range (or not finite).
+    // Checked even while disabled, so a stored gradient is always valid once switched on.
+    void validate() const;
+    bool operator==(const AlphaGradient&) const = default;
+};
+
+} // namespace mvr

@@ -1,0 +1,8 @@
+# mvr::core — the model (no Qt, no GL).
+file(GLOB_RECURSE MVR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(mvr_core STATIC ${MVR_CORE_SOURCES})
+add_library(mvr::core ALIAS mvr_core)
+target_include_directories(mvr_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
+target_link_libraries(mvr_core PUBLIC glm::glm nlohmann_json::nlohmann_json
+                               PRIVATE mvr_nifti mvr_teem PNG::PNG ZLIB::ZLIB)
+mvr_warnings(mvr_core)

@@ -1,0 +1,53 @@
+#include "core/Embedding.h"
+
+#include "core/Error.h"
+
+#include <cmath>
+#include <limits>
+
+namespace mvr {
+
+Embedding::Embedding(std::vector<float> xy, std::string source) : xy_(std::move(xy)), source_(std::move(source)) {
+    if (xy_.empty()) throw InputError(source_, "positions", "at least one 2-D point", "none");
+    if (xy_.size() % 2 != 0)
+        throw InputError(source_, "positions", "an even number of coordinates (N×2)", std::to_string(xy_.size()));
+    double lo[2] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+    double hi[2] = {std::numeric_limits<double>::lowest(), std::numeric_limits<double>::lowest()};
+    for (std::size_t i = 0; i < xy_.size(); ++i) {
+        const float v = xy_[i];
+        if (!std::isfinite(v))
+            throw InputError(source_, i % 2 ? "y" : "x", "finite coordinates",
+                             std::string(std::isnan(v) ? "NaN" : "Inf") + " at point " + std::to_string(i / 2));
+        lo[i % 2] = std::min(lo[i % 2], double(v));
+        hi[i % 2] = std::max(hi[i % 2], double(v));
+    }
+    bounds_ = {lo[0], hi[0], lo[1], hi[1]};
+    scaleX_ = hi[0] > lo[0] ? 1.0 / (hi[0] - lo[0]) : 0.0;
+    scaleY_ = hi[1] > lo[1] ? 1.0 / (hi[1] - lo[1]) : 0.0;
+}
+
+glm::dvec2 Embedding::normalized(std::int64_t i) const {
+    const glm::vec2 p = at(i);
+    const double u = scaleX_ > 0 ? (double(p.x) - bounds_.minX) * scaleX_ : 0.5;
+    const double v = scaleY_ > 0 ? (double(p.y) - bounds_.minY) * scaleY_ : 0.5;
+    return {u, v};
+}
+
+std::vector<float> Embedding::normalizedAll() const {
+    std::vector<float> out(xy_.size());
+    const std::int64_t n = size();
+    for (std::int64_t i = 0; i < n; ++i) {
+        const glm::dvec2 q = normalized(i);
+        out[std::size_t(2 * i)] = float(q.x);
+        out[std::size_t(2 * i + 1)] = float(q.y);
+    }
+    return out;
+}
+
+void Embedding::requireSize(std::int64_t voxels, const std::string& what) const {
+    if (size() != voxels)
+        throw InputError(source_, "N", std::to_string(voxels) + " points (one per " + what + ")",
+                         std::to_string(size()) + " points");
+}
+
+} // namespace mvr

@@ -1,0 +1,174 @@
+#include "core/Phantom.h"
+
+#include "core/Random.h"
+#include "core/io/EmbeddingIO.h"
+#include "core/io/Npy.h"
+#include "core/io/VolumeIO.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace mvr {
+
+std::string_view phantomLabelName(PhantomLabel l) {
+    switch (l) {
+    case PhantomLabel::Background: return "background";
+    case PhantomLabel::OuterShell: return "outer-shell";
+    case PhantomLabel::InnerShell: return "inner-shell";
+    case PhantomLabel::Tube: return "tube";
+    case PhantomLabel::Blob: return "blob";
+    case PhantomLabel::Tissue: return "tissue";
+    }
+    return "?";
+}
+
+namespace {
+
+struct Structure {
+    PhantomLabel label;  // hard label
+    PhantomLabel blend;  // second cluster for smooth boundaries
+    double weight;       // weight of `label` against `blend` (1 = pure)
+};
+
+// Geometry in normalised coordinates q = (p − centre)/(N/2), so the phantom scales with N.
+Structure classify(const glm::dvec3& q) {
+    const double r = glm::length(q);
+    if (r >= 0.85) return {PhantomLabel::Background, PhantomLabel::Background, 1.0};
+    // Tube along x through (y, z) = (0.25, −0.2): crosses both shells, sharp boundary.
+    const double dy = q.y - 0.25, dz = q.z + 0.2;
+    if (dy * dy + dz * dz < 0.1 * 0.1) return {PhantomLabel::Tube, PhantomLabel::Tube, 1.0};
+    if (r >= 0.70) return {PhantomLabel::OuterShell, PhantomLabel::OuterShell, 1.0};
+    if (r >= 0.45 && r < 0.55) return {PhantomLabel::InnerShell, PhantomLabel::InnerShell, 1.0};
+    // Four Gaussian blobs between the shells: smooth boundary into the tissue.
+    static const glm::dvec3 blobs[4] = {{0.62, 0.0, 0.0}, {-0.44, 0.44, 0.0}, {0.0, -0.44, 0.44}, {0.0, 0.0, -0.62}};
+    double w = 0.0;
+    for (const auto& b : blobs) {
+        const glm::dvec3 d = q - b;
+        w = std::max(w, std::exp(-glm::dot(d, d) / (2.0 * 0.05 * 0.05)));
+    }
+    if (w > 0.02) return {PhantomLabel::Blob, PhantomLabel::Tissue, w};
+    return {PhantomLabel::Tissue, PhantomLabel::Tissue, 1.0};
+}
+
+Rgba clusterColor(int k, float alpha) {
+    static const Rgba colours[kPhantomClusters] = {{0, 0, 0, 0},          {1.0f, 0.55f, 0.1f, 0},
+                                                   {0.2f, 0.8f, 1.0f, 0}, {0.9f, 0.15f, 0.2f, 0},
+                                                   {0.3f, 0.9f, 0.3f, 0}, {0.7f, 0.7f, 0.85f, 0}};
+    Rgba c = colours[k];
+    c.a = alpha;
+    return c;
+}
+
+} // namespace
+
+Phantom makePhantom(const PhantomParams& p) {
+    if (p.size < 1 || p.size > 1024) throw std::invalid_argument("phantom size must be in [1, 1024]");
+    if (p.dims < 1 || p.dims > Volume::kMaxDims)
+        throw std::invalid_argument("phantom dims must be in [1, " + std::to_string(Volume::kMaxDims) + "]");
+    Phantom ph;
+    ph.params = p;
+    Random rng(p.seed);
+
+    // Cluster centres: background exactly 0 (identical voxels); the others well separated. For
+    // small D the first coordinate alone separates them (k/5), so D = 1 still has distinct clusters.
+    ph.centres.assign(kPhantomClusters, std::vector<float>(std::size_t(p.dims), 0.f));
+    for (int k = 1; k < kPhantomClusters; ++k)
+        for (int d = 0; d < p.dims; ++d)
+            ph.centres[std::size_t(k)][std::size_t(d)] =
+                d == 0 ? float(k) / 5.f : float(rng.uniform(0.2, 1.0));
+    ph.layout.resize(kPhantomClusters);
+    ph.layout[0] = {0.f, 0.f};
+    for (int k = 1; k < kPhantomClusters; ++k) {
+        const double a = 1.5707963267948966 + (k - 1) * 1.2566370614359172; // 90° + k·72°
+        ph.layout[std::size_t(k)] = {float(10.0 * std::cos(a)), float(10.0 * std::sin(a))};
+    }
+
+    const int n = p.size;
+    const std::int64_t voxels = std::int64_t(n) * n * n;
+    std::vector<float> values(static_cast<std::size_t>(voxels * p.dims));
+    std::vector<float> xy(static_cast<std::size_t>(voxels * 2));
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(voxels));
+    ph.labels.resize(std::size_t(voxels));
+    const double half = n / 2.0;
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                const std::int64_t v = x + std::int64_t(n) * (y + std::int64_t(n) * z);
+                const glm::dvec3 q = (glm::dvec3(x + 0.5, y + 0.5, z + 0.5) - half) / half;
+                const Structure s = classify(q);
+                const int a = int(s.label), b = int(s.blend);
+                const double w = s.weight;
+                const PhantomLabel hard = (s.label == PhantomLabel::Blob && w <= 0.5) ? s.blend : s.label;
+                ph.labels[std::size_t(v)] = std::uint8_t(hard);
+                float* out = values.data() + v * p.dims;
+                if (s.label == PhantomLabel::Background) {
+                    mask[std::size_t(v)] = 1;
+                    for (int d = 0; d < p.dims; ++d) out[d] = 0.f;
+                } else {
+                    for (int d = 0; d < p.dims; ++d) {
+                        const double c = w * ph.centres[std::size_t(a)][std::size_t(d)] +
+                                         (1.0 - w) * ph.centres[std::size_t(b)][std::size_t(d)];
+                        out[d] = float(c + p.dataNoise * rng.normal());
+                    }
+                }
+                const double ex = w * ph.layout[std::size_t(a)][0] + (1.0 - w) * ph.layout[std::size_t(b)][0];
+                const double ey = w * ph.layout[std::size_t(a)][1] + (1.0 - w) * ph.layout[std::size_t(b)][1];
+                xy[std::size_t(2 * v)] = float(ex + p.embeddingSpread * rng.normal());
+                xy[std::size_t(2 * v + 1)] = float(ey + p.embeddingSpread * rng.normal());
+            }
+
+    ph.volume = Volume({n, n, n}, p.dims, std::move(values), "<phantom>");
+    std::vector<std::string> names;
+    for (int d = 0; d < p.dims; ++d) names.push_back("channel" + std::to_string(d));
+    ph.volume.setDimensionNames(std::move(names));
+    ph.volume.setMask(std::move(mask));
+    ph.embedding = Embedding(std::move(xy), "<phantom>");
+
+    // Default TF: a rectangle of ±3σ around each cluster's layout position, in normalised units.
+    const EmbeddingBounds& eb = ph.embedding.bounds();
+    const double sx = eb.maxX > eb.minX ? 1.0 / (eb.maxX - eb.minX) : 0.0;
+    const double sy = eb.maxY > eb.minY ? 1.0 / (eb.maxY - eb.minY) : 0.0;
+    static const float tfAlpha[kPhantomClusters] = {0.f, 0.15f, 0.4f, 0.6f, 0.5f, 0.02f};
+    static const float interiorAlpha[kPhantomClusters] = {0.f, 0.05f, 0.1f, 0.2f, 0.2f, 0.0f};
+    const double r = 3.0 * p.embeddingSpread;
+    for (int k = 1; k < kPhantomClusters; ++k) {
+        TfRegion reg;
+        reg.name = std::string(phantomLabelName(PhantomLabel(k)));
+        reg.shape = RegionShape::Rectangle;
+        const double cx = ph.layout[std::size_t(k)][0], cy = ph.layout[std::size_t(k)][1];
+        reg.rectMin = {(cx - r - eb.minX) * sx, (cy - r - eb.minY) * sy};
+        reg.rectMax = {(cx + r - eb.minX) * sx, (cy + r - eb.minY) * sy};
+        reg.color = clusterColor(k, tfAlpha[k]);
+        ph.tf.addRegion(reg);
+    }
+    for (int k = 1; k < kPhantomClusters; ++k) {
+        ph.tf.setTransition(k, k, clusterColor(k, interiorAlpha[k]));       // interior
+        ph.tf.setTransition(0, k, clusterColor(k, 0.85f));                  // air → k surface
+        for (int j = 1; j < kPhantomClusters; ++j)
+            if (j != k) ph.tf.setTransition(j, k, clusterColor(k, k == int(PhantomLabel::Tissue) ? 0.f : 0.6f));
+    }
+    return ph;
+}
+
+Scene writePhantom(const Phantom& ph, const std::filesystem::path& dir) {
+    std::filesystem::create_directories(dir);
+    io::writeVolume(ph.volume, dir / "volume.nrrd");
+    io::writeEmbedding(ph.embedding, dir / "embedding.npy");
+    io::writeMaskNpy(ph.volume.mask(), ph.volume.size(), dir / "mask.npy");
+    io::writeNpyUint8(dir / "labels.npy", ph.labels.data(), {std::int64_t(ph.labels.size())});
+    Scene s;
+    s.name = "phantom-" + std::to_string(ph.params.size) + "-d" + std::to_string(ph.params.dims) + "-s" +
+             std::to_string(ph.params.seed);
+    s.files = {"volume.nrrd", "mask.npy", "embedding.npy"};
+    s.tf = ph.tf;
+    const double n = ph.params.size;
+    Camera cam;
+    cam.target = glm::dvec3(n / 2.0);
+    cam.eye = cam.target + glm::dvec3(1.1, 0.8, 1.6) * n;
+    s.camera = cam;
+    saveScene(s, dir / "scene.json");
+    return loadScene(dir / "scene.json");
+}
+
+} // namespace mvr

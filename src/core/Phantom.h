@@ -1,0 +1,48 @@
+#pragma once
+// A deterministic synthetic scene whose right answer is known: a multichannel volume with
+// nested spherical shells (sharp boundaries), a tube along x, Gaussian blobs (smooth boundaries)
+// in a filling "tissue", and an all-zero background; each structure's D-dim values form a tight
+// cluster around a known centre, and the embedding places the clusters at fixed 2-D positions
+// with spread (a blob's smooth boundary blends both the data and the embedding linearly).
+#include "core/Embedding.h"
+#include "core/Scene.h"
+#include "core/TransferFunction.h"
+#include "core/Volume.h"
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string_view>
+#include <vector>
+
+namespace mvr {
+
+enum class PhantomLabel : std::uint8_t { Background = 0, OuterShell = 1, InnerShell = 2, Tube = 3, Blob = 4, Tissue = 5 };
+inline constexpr int kPhantomClusters = 6; // including background
+std::string_view phantomLabelName(PhantomLabel l);
+
+struct PhantomParams {
+    int size = 64;          // N: the volume is N³
+    int dims = 8;           // D: values per voxel, 1..550 (more allowed)
+    std::uint64_t seed = 1;
+    double dataNoise = 0.03;     // per-dimension σ of the D-dim values around their cluster centre
+    double embeddingSpread = 0.6; // σ of the 2-D spread around a cluster's layout position
+};
+
+struct Phantom {
+    PhantomParams params;
+    Volume volume;                       // mask = background voxels
+    Embedding embedding;
+    std::vector<std::uint8_t> labels;    // PhantomLabel per voxel (blob = where its weight > ½)
+    std::vector<std::array<float, 2>> layout; // layout position per cluster (raw embedding units)
+    std::vector<std::vector<float>> centres;  // D-dim centre per cluster
+    TransferFunction tf;                 // one rectangle per non-background cluster
+};
+
+Phantom makePhantom(const PhantomParams& p);
+
+// Writes DIR/volume.nrrd, DIR/embedding.npy, DIR/mask.npy, DIR/labels.npy and DIR/scene.json
+// (created folder if needed); returns the scene as loaded from those files.
+Scene writePhantom(const Phantom& ph, const std::filesystem::path& dir);
+
+} // namespace mvr

@@ -1,0 +1,108 @@
+#include "core/RenderSettings.h"
+
+#include "core/Error.h"
+
+#include <cmath>
+
+namespace mvr {
+
+namespace {
+constexpr std::array<std::string_view, 9> kModeNames = {"nn",          "preclass",    "embedded",
+                                                        "full",        "material-nn", "material-mc",
+                                                        "material-embedded", "material-full", "mip"};
+constexpr std::array<std::string_view, 6> kBackendNames = {"hnsw", "faiss-ivf", "faiss-hnsw",
+                                                           "faiss-flat", "flann", "exact"};
+constexpr std::array<std::string_view, 3> kAggregationNames = {"weighted-mean", "median", "nearest"};
+
+template <typename E, std::size_t N>
+std::optional<E> parseName(const std::array<std::string_view, N>& names, std::string_view s) {
+    for (std::size_t i = 0; i < N; ++i)
+        if (names[i] == s) return E(i);
+    return std::nullopt;
+}
+} // namespace
+
+std::string_view renderModeName(RenderMode m) { return kModeNames[std::size_t(m)]; }
+std::optional<RenderMode> parseRenderMode(std::string_view s) { return parseName<RenderMode>(kModeNames, s); }
+std::string renderModeChoices() {
+    std::string out;
+    for (auto n : kModeNames) out += (out.empty() ? "" : "|") + std::string(n);
+    return out;
+}
+bool isMaterialMode(RenderMode m) {
+    return m == RenderMode::MaterialNN || m == RenderMode::MaterialMC || m == RenderMode::MaterialEmbedded ||
+           m == RenderMode::MaterialFull;
+}
+bool isFullDataMode(RenderMode m) { return m == RenderMode::Full || m == RenderMode::MaterialFull; }
+
+std::string_view annBackendName(AnnBackend b) { return kBackendNames[std::size_t(b)]; }
+std::optional<AnnBackend> parseAnnBackend(std::string_view s) { return parseName<AnnBackend>(kBackendNames, s); }
+std::string_view aggregationName(Aggregation a) { return kAggregationNames[std::size_t(a)]; }
+std::optional<Aggregation> parseAggregation(std::string_view s) {
+    return parseName<Aggregation>(kAggregationNames, s);
+}
+
+FullDataParams FullDataParams::reference() {
+    // The reference plugin (§B.5.2/B.5.3): hnswlib M 16, efC 32, ef 8, k 1, plain weighted mean
+    // with the MST filter (it only acts for k > 1), no skipping.
+    FullDataParams p;
+    p.backend = AnnBackend::Hnsw;
+    p.k = 1;
+    p.M = 16;
+    p.efConstruction = 32;
+    p.ef = 8;
+    p.aggregation = Aggregation::WeightedMean;
+    p.mstFilter = true;
+    p.skipMasked = false;
+    p.waveErt = false;
+    p.skipTightCells = false;
+    p.seedFromCorner = false;
+    p.fieldFactor = 0;
+    return p;
+}
+
+FullDataParams FullDataParams::defaults() { return FullDataParams{}; }
+
+void RenderSettings::validate(const std::string& source, int dims) const {
+    auto bad = [&](const char* key, const std::string& expected, double found) {
+        throw InputError(source, std::string("settings.") + key, expected, std::to_string(found));
+    };
+    if (!(std::isfinite(stepSize) && stepSize >= kMinStep && stepSize <= kMaxStep))
+        bad("step_size", "a step in [0.01, 5] voxels", stepSize);
+    for (int i = 0; i < 3; ++i) {
+        if (!(std::isfinite(clipMin[i]) && clipMin[i] >= 0.0 && clipMin[i] <= 1.0))
+            bad("clip_min", "values in [0, 1]", clipMin[i]);
+        if (!(std::isfinite(clipMax[i]) && clipMax[i] >= 0.0 && clipMax[i] <= 1.0))
+            bad("clip_max", "values in [0, 1]", clipMax[i]);
+        if (clipMin[i] > clipMax[i]) bad("clip_min", "clip_min ≤ clip_max on every axis", clipMin[i]);
+    }
+    if (!(std::isfinite(ertThreshold) && ertThreshold > 0.0 && ertThreshold <= 1.0))
+        bad("ert_threshold", "a threshold in (0, 1]", ertThreshold);
+    if (mipDimension < 0 || (dims > 0 && mipDimension >= dims))
+        bad("mip_dimension", "a dimension in [0, " + std::to_string(dims) + ")", mipDimension);
+    for (int i = 0; i < 4; ++i)
+        if (!(std::isfinite(background[i]) && background[i] >= 0.0 && background[i] <= 1.0))
+            bad("background", "RGBA values in [0, 1]", background[i]);
+    const FullDataParams& f = fullData;
+    auto range = [&](const char* key, double v, double lo, double hi) {
+        if (!(std::isfinite(v) && v >= lo && v <= hi))
+            throw InputError(source, std::string("settings.full_data.") + key,
+                             "a value in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", std::to_string(v));
+    };
+    range("k", f.k, 1, 256);
+    range("M", f.M, 2, 128);
+    range("ef_construction", f.efConstruction, 1, 4096);
+    range("ef", f.ef, 1, 4096);
+    range("nlist", f.nlist, 1, 1 << 20);
+    range("nprobe", f.nprobe, 1, 1 << 20);
+    range("flann_trees", f.flannTrees, 1, 64);
+    range("flann_checks", f.flannChecks, 1, 1 << 20);
+    range("mst_slack", f.mstSlack, 0.0, 1.0);
+    range("memory_budget_mb", f.memoryBudgetMB, 1, 1 << 20);
+    range("threads", f.threads, 0, 1024);
+    range("tight_cell_data_eps", f.tightCellDataEps, 0.0, 1e6);
+    range("tight_cell_embedding_eps", f.tightCellEmbeddingEps, 0.0, 1.0);
+    if (f.fieldFactor != 0) range("field_factor", f.fieldFactor, 2, 4);
+}
+
+} // namespace mvr

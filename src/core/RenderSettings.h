@@ -1,0 +1,87 @@
+#pragma once
+// Every render option of SPEC A.1/A.2 with documented defaults; these are the values a host shows
+// at start-up and pushes to the renderer before the first frame (A.2.11).
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace mvr {
+
+enum class RenderMode { NN, Preclass, Embedded, Full, MaterialNN, MaterialMC, MaterialEmbedded, MaterialFull, MIP };
+
+inline constexpr std::array<RenderMode, 9> kAllRenderModes = {
+    RenderMode::NN,         RenderMode::Preclass,   RenderMode::Embedded,         RenderMode::Full,
+    RenderMode::MaterialNN, RenderMode::MaterialMC, RenderMode::MaterialEmbedded, RenderMode::MaterialFull,
+    RenderMode::MIP};
+
+std::string_view renderModeName(RenderMode m);         // "nn", "preclass", …, "mip"
+std::optional<RenderMode> parseRenderMode(std::string_view s);
+std::string renderModeChoices();                       // "nn|preclass|…" for messages
+bool isMaterialMode(RenderMode m);
+bool isFullDataMode(RenderMode m);
+
+enum class AnnBackend { Hnsw, FaissIvf, FaissHnsw, FaissFlat, Flann, Exact };
+std::string_view annBackendName(AnnBackend b);
+std::optional<AnnBackend> parseAnnBackend(std::string_view s);
+
+enum class Aggregation { WeightedMean, Median, Nearest };
+std::string_view aggregationName(Aggregation a);
+std::optional<Aggregation> parseAggregation(std::string_view s);
+
+// Parameters of the full-data pipeline (A.2.7). `reference()` is the reference plugin's choice,
+// `defaults()` mvr's, picked from the run-time-vs-error benchmark.
+struct FullDataParams {
+    AnnBackend backend = AnnBackend::Hnsw;
+    int k = 8;
+    int M = 16;
+    int efConstruction = 200;
+    int ef = 32;
+    int nlist = 1024;
+    int nprobe = 32;
+    int flannTrees = 8;
+    int flannChecks = 128;
+    Aggregation aggregation = Aggregation::WeightedMean;
+    bool mstFilter = true;
+    double mstSlack = 0.02;      // normalised embedding units
+    std::string indexCache;      // empty = user cache directory
+    int memoryBudgetMB = 256;
+    int threads = 0;             // 0 = all cores
+    bool skipMasked = true;
+    bool waveErt = true;
+    bool skipTightCells = true;
+    double tightCellDataEps = 0.05;      // relative to the data's RMS spread
+    double tightCellEmbeddingEps = 0.01; // normalised embedding units
+    bool seedFromCorner = false;
+    int fieldFactor = 0;                 // 0 = off, 2..4 = precomputed field at s× resolution
+
+    static FullDataParams reference();
+    static FullDataParams defaults();
+    bool operator==(const FullDataParams&) const = default;
+};
+
+struct RenderSettings {
+    static constexpr double kMinStep = 0.01, kMaxStep = 5.0;
+
+    RenderMode mode = RenderMode::Embedded;
+    double stepSize = 0.5;                      // voxels
+    glm::dvec3 clipMin{0.0}, clipMax{1.0};      // normalised clip box
+    double ertThreshold = 0.99;                 // early ray termination at accumulated alpha ≥ this
+    bool shading = false;
+    bool clutterRemoval = false;
+    int mipDimension = 0;
+    bool emptySpaceSkipping = true;
+    glm::dvec4 background{0.0, 0.0, 0.0, 1.0};
+    FullDataParams fullData = FullDataParams::defaults();
+
+    // Throws InputError naming the field (settings.<key>) for out-of-range values; `dims` is the
+    // volume's D when known (checks mip_dimension), or 0.
+    void validate(const std::string& source, int dims = 0) const;
+    bool operator==(const RenderSettings&) const = default;
+};
+
+} // namespace mvr

@@ -1,0 +1,373 @@
+#include "core/Scene.h"
+
+#include "core/StrictJson.h"
+#include "core/io/AtomicFile.h"
+#include "core/io/EmbeddingIO.h"
+#include "core/io/VolumeIO.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <sstream>
+
+namespace mvr {
+
+using nlohmann::json;
+
+namespace {
+
+json rgbaJson(const Rgba& c) { return json::array({c.r, c.g, c.b, c.a}); }
+json vecJson(const glm::dvec2& v) { return json::array({v.x, v.y}); }
+json vecJson(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
+json vecJson(const glm::dvec4& v) { return json::array({v.x, v.y, v.z, v.w}); }
+
+template <typename E>
+E enumValue(StrictObject& o, const std::string& key, std::optional<E> (*parse)(std::string_view), E fallback,
+            const std::string& choices) {
+    if (!o.has(key)) return fallback;
+    const std::string s = o.string(key);
+    auto v = parse(s);
+    if (!v) o.fail(key, "one of " + choices, "\"" + s + "\"");
+    return *v;
+}
+
+AlphaGradient gradientFromJson(StrictObject o) {
+    AlphaGradient g;
+    g.enabled = o.boolean("enabled", true);
+    const std::string type = o.string("type", "band");
+    if (type == "band")
+        g.type = GradientType::Band;
+    else if (type == "radial")
+        g.type = GradientType::Radial;
+    else
+        o.fail("type", "\"band\" or \"radial\"", "\"" + type + "\"");
+    g.xOffset = o.number("x_offset", -1.0, 1.0, 0.0);
+    g.yOffset = o.number("y_offset", -1.0, 1.0, 0.0);
+    g.width = o.number("width", 0.1, 5.0, 1.0);
+    g.height = o.number("height", 0.1, 5.0, 1.0);
+    g.rotationDeg = o.number("rotation_deg", 0.0, 90.0, 0.0);
+    o.finish();
+    return g;
+}
+
+json gradientToJson(const AlphaGradient& g) {
+    return json{{"enabled", g.enabled},          {"type", g.type == GradientType::Band ? "band" : "radial"},
+                {"x_offset", g.xOffset},         {"y_offset", g.yOffset},
+                {"width", g.width},              {"height", g.height},
+                {"rotation_deg", g.rotationDeg}};
+}
+
+constexpr double kCoordLimit = 1e6; // region coordinates may leave [0,1] but not absurdly
+
+TfRegion regionFromJson(StrictObject o) {
+    TfRegion r;
+    r.name = o.string("name", "");
+    const std::string shape = o.string("shape");
+    if (shape == "rectangle") {
+        r.shape = RegionShape::Rectangle;
+        r.rectMin = o.vec2("min", -kCoordLimit, kCoordLimit);
+        r.rectMax = o.vec2("max", -kCoordLimit, kCoordLimit);
+        if (!(r.rectMin.x < r.rectMax.x && r.rectMin.y < r.rectMax.y))
+            o.fail("max", "a rectangle with min < max on both axes");
+    } else if (shape == "polygon") {
+        r.shape = RegionShape::Polygon;
+        const json& pts = o.at("points");
+        if (!pts.is_array() || pts.size() < 3) o.fail("points", "an array of at least 3 [x, y] points", jsonTypeName(pts));
+        for (std::size_t i = 0; i < pts.size(); ++i)
+            r.polygon.push_back(StrictObject::vec2Value(pts[i], o.keyPath("points") + "[" + std::to_string(i) + "]",
+                                                        o.file(), -kCoordLimit, kCoordLimit));
+    } else {
+        o.fail("shape", "\"rectangle\" or \"polygon\"", "\"" + shape + "\"");
+    }
+    if (o.has("color")) r.color = StrictObject::rgbaValue(o.at("color"), o.keyPath("color"), o.file());
+    if (o.has("gradient")) r.gradient = gradientFromJson(o.object("gradient"));
+    o.finish();
+    return r;
+}
+
+json regionToJson(const TfRegion& r) {
+    json j;
+    if (!r.name.empty()) j["name"] = r.name;
+    if (r.shape == RegionShape::Rectangle) {
+        j["shape"] = "rectangle";
+        j["min"] = vecJson(r.rectMin);
+        j["max"] = vecJson(r.rectMax);
+    } else {
+        j["shape"] = "polygon";
+        json pts = json::array();
+        for (const auto& p : r.polygon) pts.push_back(vecJson(p));
+        j["points"] = pts;
+    }
+    j["color"] = rgbaJson(r.color);
+    j["gradient"] = gradientToJson(r.gradient);
+    return j;
+}
+
+TransferFunction tfFromJson(StrictObject o) {
+    TransferFunction tf;
+    if (o.has("regions")) {
+        const json& regions = o.at("regions");
+        const std::string path = o.keyPath("regions");
+        if (!regions.is_array()) throw InputError(o.file(), path, "an array of regions", jsonTypeName(regions));
+        if (regions.size() > std::size_t(TransferFunction::kMaxRegions))
+            throw InputError(o.file(), path, "at most " + std::to_string(TransferFunction::kMaxRegions) + " regions",
+                             std::to_string(regions.size()));
+        for (std::size_t i = 0; i < regions.size(); ++i) {
+            const std::string p = path + "[" + std::to_string(i) + "]";
+            TfRegion r = regionFromJson(StrictObject(regions[i], p, o.file()));
+            try {
+                tf.addRegion(std::move(r));
+            } catch (const std::invalid_argument& e) {
+                throw InputError(o.file(), p, "a valid region", e.what());
+            }
+        }
+    }
+    if (o.has("global_alpha")) {
+        StrictObject g = o.object("global_alpha");
+        GlobalAlpha ga;
+        ga.enabled = g.boolean("enabled", false);
+        ga.value = float(g.number("value", 0.0, 1.0, ga.value));
+        g.finish();
+        tf.setGlobalAlpha(ga);
+    }
+    if (o.has("transitions")) {
+        const json& t = o.at("transitions");
+        const std::string path = o.keyPath("transitions");
+        const std::size_t order = std::size_t(tf.regionCount() + 1);
+        if (!t.is_array() || t.size() != order)
+            throw InputError(o.file(), path, std::to_string(order) + " rows (regions + 1 for air)",
+                             t.is_array() ? std::to_string(t.size()) + " rows" : jsonTypeName(t));
+        MaterialTransitionTable table(tf.regionCount());
+        for (std::size_t from = 0; from < order; ++from) {
+            const json& row = t[from];
+            const std::string rp = path + "[" + std::to_string(from) + "]";
+            if (!row.is_array() || row.size() != order)
+                throw InputError(o.file(), rp, std::to_string(order) + " cells",
+                                 row.is_array() ? std::to_string(row.size()) + " cells" : jsonTypeName(row));
+            for (std::size_t to = 0; to < order; ++to)
+                table.set(int(from), int(to),
+                          StrictObject::rgbaValue(row[to], rp + "[" + std::to_string(to) + "]", o.file()));
+        }
+        tf.setTransitions(table);
+    }
+    o.finish();
+    return tf;
+}
+
+json tfToJson(const TransferFunction& tf) {
+    json regions = json::array();
+    for (const auto& r : tf.regions()) regions.push_back(regionToJson(r));
+    json table = json::array();
+    const auto& t = tf.transitions();
+    for (int from = 0; from < t.order(); ++from) {
+        json row = json::array();
+        for (int to = 0; to < t.order(); ++to) row.push_back(rgbaJson(t.at(from, to)));
+        table.push_back(row);
+    }
+    return json{{"regions", regions},
+                {"global_alpha", {{"enabled", tf.globalAlpha().enabled}, {"value", tf.globalAlpha().value}}},
+                {"transitions", table}};
+}
+
+Camera cameraFromJson(StrictObject o) {
+    Camera c;
+    constexpr double L = 1e9;
+    c.eye = o.vec3("eye", -L, L);
+    c.target = o.vec3("target", -L, L);
+    c.up = o.vec3("up", -L, L, c.up);
+    c.fovYDeg = o.number("fov_y_deg", 1e-3, 179.0, c.fovYDeg);
+    c.nearPlane = o.number("near", 1e-6, L, c.nearPlane);
+    c.farPlane = o.number("far", 1e-6, L, c.farPlane);
+    o.finish();
+    c.validate(o.file());
+    return c;
+}
+
+json cameraToJson(const Camera& c) {
+    return json{{"eye", vecJson(c.eye)},         {"target", vecJson(c.target)}, {"up", vecJson(c.up)},
+                {"fov_y_deg", c.fovYDeg},        {"near", c.nearPlane},         {"far", c.farPlane}};
+}
+
+FullDataParams fullDataFromJson(StrictObject o) {
+    FullDataParams p;
+    const std::string preset = o.string("preset", "default");
+    if (preset == "default")
+        p = FullDataParams::defaults();
+    else if (preset == "reference")
+        p = FullDataParams::reference();
+    else
+        o.fail("preset", "\"default\" or \"reference\"", "\"" + preset + "\"");
+    p.backend = enumValue<AnnBackend>(o, "backend", &parseAnnBackend, p.backend,
+                                      "hnsw|faiss-ivf|faiss-hnsw|faiss-flat|flann|exact");
+    p.k = o.integer("k", 1, 256, p.k);
+    p.M = o.integer("M", 2, 128, p.M);
+    p.efConstruction = o.integer("ef_construction", 1, 4096, p.efConstruction);
+    p.ef = o.integer("ef", 1, 4096, p.ef);
+    p.nlist = o.integer("nlist", 1, 1 << 20, p.nlist);
+    p.nprobe = o.integer("nprobe", 1, 1 << 20, p.nprobe);
+    p.flannTrees = o.integer("flann_trees", 1, 64, p.flannTrees);
+    p.flannChecks = o.integer("flann_checks", 1, 1 << 20, p.flannChecks);
+    p.aggregation = enumValue<Aggregation>(o, "aggregation", &parseAggregation, p.aggregation,
+                                           "weighted-mean|median|nearest");
+    p.mstFilter = o.boolean("mst_filter", p.mstFilter);
+    p.mstSlack = o.number("mst_slack", 0.0, 1.0, p.mstSlack);
+    p.indexCache = o.string("index_cache", p.indexCache);
+    p.memoryBudgetMB = o.integer("memory_budget_mb", 1, 1 << 20, p.memoryBudgetMB);
+    p.threads = o.integer("threads", 0, 1024, p.threads);
+    p.skipMasked = o.boolean("skip_masked", p.skipMasked);
+    p.waveErt = o.boolean("wave_ert", p.waveErt);
+    p.skipTightCells = o.boolean("skip_tight_cells", p.skipTightCells);
+    p.tightCellDataEps = o.number("tight_cell_data_eps", 0.0, 1e6, p.tightCellDataEps);
+    p.tightCellEmbeddingEps = o.number("tight_cell_embedding_eps", 0.0, 1.0, p.tightCellEmbeddingEps);
+    p.seedFromCorner = o.boolean("seed_from_corner", p.seedFromCorner);
+    p.fieldFactor = o.integer("field_factor", 0, 4, p.fieldFactor);
+    if (p.fieldFactor == 1) o.fail("field_factor", "0 (off) or a factor in [2, 4]", "1");
+    o.finish();
+    return p;
+}
+
+json fullDataToJson(const FullDataParams& p) {
+    return json{{"backend", annBackendName(p.backend)},
+                {"k", p.k},
+                {"M", p.M},
+                {"ef_construction", p.efConstruction},
+                {"ef", p.ef},
+                {"nlist", p.nlist},
+                {"nprobe", p.nprobe},
+                {"flann_trees", p.flannTrees},
+                {"flann_checks", p.flannChecks},
+                {"aggregation", aggregationName(p.aggregation)},
+                {"mst_filter", p.mstFilter},
+                {"mst_slack", p.mstSlack},
+                {"index_cache", p.indexCache},
+                {"memory_budget_mb", p.memoryBudgetMB},
+                {"threads", p.threads},
+                {"skip_masked", p.skipMasked},
+                {"wave_ert", p.waveErt},
+                {"skip_tight_cells", p.skipTightCells},
+                {"tight_cell_data_eps", p.tightCellDataEps},
+                {"tight_cell_embedding_eps", p.tightCellEmbeddingEps},
+                {"seed_from_corner", p.seedFromCorner},
+                {"field_factor", p.fieldFactor}};
+}
+
+RenderSettings settingsFromJson(StrictObject o) {
+    RenderSettings s;
+    s.mode = enumValue<RenderMode>(o, "mode", &parseRenderMode, s.mode, renderModeChoices());
+    s.stepSize = o.number("step_size", RenderSettings::kMinStep, RenderSettings::kMaxStep, s.stepSize);
+    s.clipMin = o.vec3("clip_min", 0.0, 1.0, s.clipMin);
+    s.clipMax = o.vec3("clip_max", 0.0, 1.0, s.clipMax);
+    s.ertThreshold = o.number("ert_threshold", 1e-6, 1.0, s.ertThreshold);
+    s.shading = o.boolean("shading", s.shading);
+    s.clutterRemoval = o.boolean("clutter_removal", s.clutterRemoval);
+    s.mipDimension = o.integer("mip_dimension", 0, 1 << 20, s.mipDimension);
+    s.emptySpaceSkipping = o.boolean("empty_space_skipping", s.emptySpaceSkipping);
+    s.background = o.vec4("background", 0.0, 1.0, s.background);
+    if (o.has("full_data")) s.fullData = fullDataFromJson(o.object("full_data"));
+    o.finish();
+    s.validate(o.file());
+    return s;
+}
+
+json settingsToJson(const RenderSettings& s) {
+    return json{{"mode", renderModeName(s.mode)},
+                {"step_size", s.stepSize},
+                {"clip_min", vecJson(s.clipMin)},
+                {"clip_max", vecJson(s.clipMax)},
+                {"ert_threshold", s.ertThreshold},
+                {"shading", s.shading},
+                {"clutter_removal", s.clutterRemoval},
+                {"mip_dimension", s.mipDimension},
+                {"empty_space_skipping", s.emptySpaceSkipping},
+                {"background", vecJson(s.background)},
+                {"full_data", fullDataToJson(s.fullData)}};
+}
+
+} // namespace
+
+std::filesystem::path Scene::resolve(const std::string& file) const {
+    const std::filesystem::path p(file);
+    return p.is_absolute() ? p : baseDir / p;
+}
+
+Camera Scene::effectiveCamera() const {
+    if (camera) return *camera;
+    return Camera::framing(volume ? volume->size() : VolumeSize{1, 1, 1});
+}
+
+bool Scene::sameDescription(const Scene& o) const {
+    return name == o.name && files == o.files && tf == o.tf && camera == o.camera && settings == o.settings;
+}
+
+Scene sceneFromJson(const json& j, const std::string& source) {
+    StrictObject root(j, "", source);
+    const int version = root.integer("mvr_scene", 0, 1 << 20);
+    if (version != Scene::kVersion)
+        root.fail("mvr_scene", "schema version " + std::to_string(Scene::kVersion), std::to_string(version));
+    Scene s;
+    s.name = root.string("name", "");
+    {
+        StrictObject v = root.object("volume");
+        s.files.volume = v.string("file");
+        s.files.mask = v.string("mask", "");
+        v.finish();
+    }
+    {
+        StrictObject e = root.object("embedding");
+        s.files.embedding = e.string("file");
+        e.finish();
+    }
+    if (root.has("transfer_function")) s.tf = tfFromJson(root.object("transfer_function"));
+    if (root.has("camera")) s.camera = cameraFromJson(root.object("camera"));
+    if (root.has("settings")) s.settings = settingsFromJson(root.object("settings"));
+    root.finish();
+    return s;
+}
+
+json sceneToJson(const Scene& s) {
+    json j;
+    j["mvr_scene"] = Scene::kVersion;
+    if (!s.name.empty()) j["name"] = s.name;
+    j["volume"] = json{{"file", s.files.volume}};
+    if (!s.files.mask.empty()) j["volume"]["mask"] = s.files.mask;
+    j["embedding"] = json{{"file", s.files.embedding}};
+    j["transfer_function"] = tfToJson(s.tf);
+    if (s.camera) j["camera"] = cameraToJson(*s.camera);
+    j["settings"] = settingsToJson(s.settings);
+    return j;
+}
+
+void loadSceneData(Scene& s) {
+    auto volume = std::make_shared<Volume>(io::readVolume(s.resolve(s.files.volume)));
+    if (!s.files.mask.empty()) {
+        const auto maskPath = s.resolve(s.files.mask);
+        volume->setMask(io::readMask(maskPath, volume->size()), maskPath.string());
+    }
+    auto embedding = std::make_shared<Embedding>(io::readEmbedding(s.resolve(s.files.embedding), volume->voxelCount()));
+    s.settings.validate(s.resolve(s.files.volume).string(), volume->dims());
+    s.volume = std::move(volume);
+    s.embedding = std::move(embedding);
+}
+
+Scene loadScene(const std::filesystem::path& file, bool loadData) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw InputError(file.string(), "", "a readable scene file");
+    json j;
+    try {
+        j = json::parse(in);
+    } catch (const json::parse_error& e) {
+        throw InputError(file.string(), "<syntax>", "valid JSON", e.what());
+    }
+    Scene s = sceneFromJson(j, file.string());
+    s.baseDir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+    if (loadData) loadSceneData(s);
+    return s;
+}
+
+void saveScene(const Scene& s, const std::filesystem::path& file) {
+    io::AtomicFile out(file);
+    out.stream() << sceneToJson(s).dump(2) << '\n';
+    out.commit();
+}
+
+} // namespace mvr

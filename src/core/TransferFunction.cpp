@@ -1,0 +1,218 @@
+#include "core/TransferFunction.h"
+
+#include "core/PolygonMath.h"
+#include "core/TfDetail.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace mvr {
+
+namespace {
+
+bool finite(const glm::dvec2& v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+
+std::string label(const TfRegion& r) { return r.name.empty() ? std::string("TF region") : "TF region '" + r.name + "'"; }
+
+void requireColor(const std::string& who, const Rgba& c) {
+    for (float v : {c.r, c.g, c.b, c.a})
+        if (!(std::isfinite(v) && v >= 0.f && v <= 1.f)) {
+            std::ostringstream msg;
+            msg << who << ": colour channels must be finite and in [0, 1], got " << v;
+            throw std::invalid_argument(msg.str());
+        }
+}
+
+void requireIndex(int i, int count, const char* what) {
+    if (i < 0 || i >= count)
+        throw std::out_of_range(std::string(what) + ": no region " + std::to_string(i) + " (have " +
+                                std::to_string(count) + ")");
+}
+
+bool sameGeometry(const TfRegion& a, const TfRegion& b) {
+    return a.shape == b.shape && a.rectMin == b.rectMin && a.rectMax == b.rectMax && a.polygon == b.polygon;
+}
+
+// Prefixes the region's position so a host can point at the offending list entry.
+[[noreturn]] void rethrowAt(int i, const std::invalid_argument& e) {
+    throw std::invalid_argument("region " + std::to_string(i) + ": " + e.what());
+}
+
+} // namespace
+
+glm::dvec2 TfRegion::boundsMin() const {
+    if (shape == RegionShape::Rectangle) return rectMin;
+    if (polygon.empty()) return glm::dvec2(0.0);
+    glm::dvec2 lo = polygon.front();
+    for (const glm::dvec2& v : polygon) lo = glm::dvec2(std::min(lo.x, v.x), std::min(lo.y, v.y));
+    return lo;
+}
+
+glm::dvec2 TfRegion::boundsMax() const {
+    if (shape == RegionShape::Rectangle) return rectMax;
+    if (polygon.empty()) return glm::dvec2(0.0);
+    glm::dvec2 hi = polygon.front();
+    for (const glm::dvec2& v : polygon) hi = glm::dvec2(std::max(hi.x, v.x), std::max(hi.y, v.y));
+    return hi;
+}
+
+bool TfRegion::contains(const glm::dvec2& p) const {
+    if (shape == RegionShape::Rectangle)
+        return p.x >= rectMin.x && p.x <= rectMax.x && p.y >= rectMin.y && p.y <= rectMax.y;
+    return detail::polygonContains(polygon, p);
+}
+
+double TfRegion::gradientFactor(const glm::dvec2& p) const { return detail::RegionGradientEval(*this)(p); }
+
+void TfRegion::validate() const {
+    const std::string who = label(*this);
+    if (shape == RegionShape::Rectangle) {
+        if (!finite(rectMin) || !finite(rectMax))
+            throw std::invalid_argument(who + ": rectangle corners must be finite");
+        if (!(rectMin.x < rectMax.x && rectMin.y < rectMax.y)) {
+            std::ostringstream msg;
+            msg << who << ": rectangle needs min < max on both axes (non-zero size), got min (" << rectMin.x << ", "
+                << rectMin.y << ") max (" << rectMax.x << ", " << rectMax.y << ")";
+            throw std::invalid_argument(msg.str());
+        }
+    } else if (shape == RegionShape::Polygon) {
+        if (polygon.size() < 3)
+            throw std::invalid_argument(who + ": polygon needs at least 3 vertices, got " +
+                                        std::to_string(polygon.size()));
+        for (std::size_t k = 0; k < polygon.size(); ++k)
+            if (!finite(polygon[k]))
+                throw std::invalid_argument(who + ": polygon vertex " + std::to_string(k) + " is not finite");
+        if (!detail::polygonHasArea(polygon))
+            throw std::invalid_argument(who + ": polygon encloses no area (collinear or self-cancelling outline)");
+    } else {
+        throw std::invalid_argument(who + ": unknown shape");
+    }
+    requireColor(who, color);
+    try {
+        gradient.validate();
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(who + ": " + e.what());
+    }
+}
+
+int TransferFunction::addRegion(TfRegion r) {
+    const int index = regionCount();
+    if (index >= kMaxRegions)
+        throw std::invalid_argument("transfer function: at most " + std::to_string(kMaxRegions) +
+                                    " regions (8-bit material ids)");
+    try {
+        r.validate();
+    } catch (const std::invalid_argument& e) {
+        rethrowAt(index, e);
+    }
+    // Grow a copy of the matrix first so an allocation failure leaves both lists untouched.
+    MaterialTransitionTable table = table_;
+    table.addMaterial();
+    regions_.push_back(std::move(r));
+    table_ = std::move(table);
+    colorRevision_ = materialRevision_ = transitionRevision_ = nextRevision();
+    return index;
+}
+
+void TransferFunction::setRegion(int i, TfRegion r) {
+    requireIndex(i, regionCount(), "setRegion");
+    try {
+        r.validate();
+    } catch (const std::invalid_argument& e) {
+        rethrowAt(i, e);
+    }
+    TfRegion& old = regions_[std::size_t(i)];
+    const bool geometry = !sameGeometry(old, r);
+    const bool look = geometry || !(old.color == r.color) || !(old.gradient == r.gradient);
+    old = std::move(r);
+    if (look) colorRevision_ = nextRevision();
+    if (geometry) materialRevision_ = nextRevision();
+}
+
+void TransferFunction::setRegionColor(int i, const Rgba& c) {
+    requireIndex(i, regionCount(), "setRegionColor");
+    TfRegion& r = regions_[std::size_t(i)];
+    try {
+        requireColor(label(r), c);
+    } catch (const std::invalid_argument& e) {
+        rethrowAt(i, e);
+    }
+    if (r.color == c) return;
+    r.color = c;
+    colorRevision_ = nextRevision();
+}
+
+void TransferFunction::setRegionGradient(int i, const AlphaGradient& g) {
+    requireIndex(i, regionCount(), "setRegionGradient");
+    TfRegion& r = regions_[std::size_t(i)];
+    try {
+        g.validate();
+    } catch (const std::invalid_argument& e) {
+        rethrowAt(i, e);
+    }
+    if (r.gradient == g) return;
+    r.gradient = g;
+    colorRevision_ = nextRevision();
+}
+
+void TransferFunction::removeRegion(int i) {
+    requireIndex(i, regionCount(), "removeRegion");
+    MaterialTransitionTable table = table_;
+    table.removeMaterial(i + 1);
+    regions_.erase(regions_.begin() + i);
+    table_ = std::move(table);
+    colorRevision_ = materialRevision_ = transitionRevision_ = nextRevision();
+}
+
+void TransferFunction::setGlobalAlpha(const GlobalAlpha& g) {
+    if (!(std::isfinite(g.value) && g.value >= 0.f && g.value <= 1.f)) {
+        std::ostringstream msg;
+        msg << "global alpha: value must be finite and in [0, 1], got " << g.value;
+        throw std::invalid_argument(msg.str());
+    }
+    if (globalAlpha_ == g) return;
+    globalAlpha_ = g;
+    colorRevision_ = nextRevision();
+}
+
+void TransferFunction::setTransition(int from, int to, const Rgba& c) {
+    if (table_.at(from, to) == c) return; // at() also bounds-checks
+    table_.set(from, to, c);
+    transitionRevision_ = nextRevision();
+}
+
+void TransferFunction::setTransitions(const MaterialTransitionTable& t) {
+    if (t.order() != regionCount() + 1)
+        throw std::invalid_argument("transitions: table must be " + std::to_string(regionCount() + 1) + "x" +
+                                    std::to_string(regionCount() + 1) + " (regions + air), got " +
+                                    std::to_string(t.order()) + "x" + std::to_string(t.order()));
+    if (table_ == t) return;
+    table_ = t;
+    transitionRevision_ = nextRevision();
+}
+
+float TransferFunction::regionAlphaAt(int i, const glm::dvec2& p) const {
+    requireIndex(i, regionCount(), "regionAlphaAt");
+    const TfRegion& r = regions_[std::size_t(i)];
+    return detail::regionAlpha(r, globalAlpha_, detail::RegionGradientEval(r)(p));
+}
+
+int TransferFunction::materialAt(const glm::dvec2& p) const {
+    for (int i = regionCount() - 1; i >= 0; --i)
+        if (regions_[std::size_t(i)].contains(p)) return i + 1;
+    return 0;
+}
+
+Rgba TransferFunction::colorAt(const glm::dvec2& p) const {
+    Rgba out{};
+    for (const TfRegion& r : regions_) {
+        if (!r.contains(p)) continue;
+        const float a = detail::regionAlpha(r, globalAlpha_, detail::RegionGradientEval(r)(p));
+        out = detail::sourceOver({r.color.r, r.color.g, r.color.b, a}, out);
+    }
+    return out;
+}
+
+} // namespace mvr

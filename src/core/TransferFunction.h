@@ -1,0 +1,102 @@
+#pragma once
+// The transfer function painted on the embedding: regions in normalised embedding coordinates
+// [0,1]² (y up), each with a colour, an optional alpha gradient and a material (its 1-based
+// position in the list), a global alpha override, and the material-transition matrix.
+#include "core/AlphaGradient.h"
+#include "core/Color.h"
+#include "core/MaterialTransitionTable.h"
+#include "core/Revision.h"
+
+#include <glm/vec2.hpp>
+
+#include <string>
+#include <vector>
+
+namespace mvr {
+
+enum class RegionShape { Rectangle, Polygon };
+
+struct TfRegion {
+    std::string name;
+    RegionShape shape = RegionShape::Rectangle;
+    // Rectangle: min corner and max corner. Polygon: the lasso vertices (≥ 3), closed implicitly;
+    // inside = even-odd rule. Both in normalised embedding coordinates.
+    glm::dvec2 rectMin{0.0}, rectMax{0.0};
+    std::vector<glm::dvec2> polygon;
+    Rgba color{122.f / 255.f, 122.f / 255.f, 1.f, 50.f / 255.f};
+    AlphaGradient gradient;
+
+    // Axis-aligned bounds (the rectangle itself, or the polygon's bounding box).
+    glm::dvec2 boundsMin() const;
+    glm::dvec2 boundsMax() const;
+    bool contains(const glm::dvec2& p) const;
+    // Region alpha multiplier from the gradient at p (1 without a gradient).
+    double gradientFactor(const glm::dvec2& p) const;
+    // Throws std::invalid_argument for a degenerate or non-finite shape (rectangle with min > max
+    // or zero size, polygon with < 3 vertices or no even-odd area), a colour channel outside [0,1]
+    // or an out-of-range gradient parameter.
+    void validate() const;
+    bool operator==(const TfRegion&) const = default;
+};
+
+struct GlobalAlpha {
+    bool enabled = false;
+    float value = 100.f / 255.f; // replaces every region's own alpha when enabled (gradients still apply)
+    bool operator==(const GlobalAlpha&) const = default;
+};
+
+class TransferFunction {
+public:
+    static constexpr int kMaxRegions = MaterialTransitionTable::kMaxMaterials;
+
+    const std::vector<TfRegion>& regions() const { return regions_; }
+    int regionCount() const { return int(regions_.size()); }
+    const TfRegion& region(int i) const { return regions_.at(std::size_t(i)); }
+
+    // Adds a region (material id = new count) and a transparent row/column in the matrix.
+    // Throws std::invalid_argument for a degenerate shape or past kMaxRegions.
+    // Returns the new region's index (its material id is index + 1).
+    int addRegion(TfRegion r);
+    // Replaces the geometry/colour/gradient of region i (its material stays i+1).
+    // Index errors throw std::out_of_range, invalid regions/colours/gradients std::invalid_argument;
+    // a failed call changes nothing. Setting an equal value keeps the revisions.
+    void setRegion(int i, TfRegion r);
+    void setRegionColor(int i, const Rgba& c);
+    void setRegionGradient(int i, const AlphaGradient& g);
+    // Removes region i: material ids of later regions shift down, matrix re-indexed (A.2.5).
+    void removeRegion(int i);
+
+    const GlobalAlpha& globalAlpha() const { return globalAlpha_; }
+    void setGlobalAlpha(const GlobalAlpha& g);
+
+    const MaterialTransitionTable& transitions() const { return table_; }
+    void setTransition(int from, int to, const Rgba& c);
+    // Replaces the whole matrix; its order must be regionCount()+1 (std::invalid_argument).
+    void setTransitions(const MaterialTransitionTable& t);
+
+    // Effective alpha of region i at p (global alpha override and gradient applied).
+    float regionAlphaAt(int i, const glm::dvec2& p) const;
+    // Material at normalised position p: 1 + index of the last region containing p, 0 = air.
+    int materialAt(const glm::dvec2& p) const;
+    // Colour at p: every containing region composited SourceOver in list order (straight alpha).
+    Rgba colorAt(const glm::dvec2& p) const;
+
+    // Revisions of the three derived tables, so a renderer re-uploads only what changed.
+    Revision colorRevision() const { return colorRevision_; }
+    Revision materialRevision() const { return materialRevision_; }
+    Revision transitionRevision() const { return transitionRevision_; }
+
+    bool operator==(const TransferFunction& o) const {
+        return regions_ == o.regions_ && globalAlpha_ == o.globalAlpha_ && table_ == o.table_;
+    }
+
+private:
+    std::vector<TfRegion> regions_;
+    GlobalAlpha globalAlpha_;
+    MaterialTransitionTable table_;
+    Revision colorRevision_ = nextRevision();
+    Revision materialRevision_ = nextRevision();
+    Revision transitionRevision_ = nextRevision();
+};
+
+} // namespace mvr

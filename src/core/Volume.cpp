@@ -1,0 +1,94 @@
+#include "core/Volume.h"
+
+#include "core/Error.h"
+
+#include <cmath>
+#include <limits>
+
+namespace mvr {
+
+std::int64_t Volume::checkedValueCount(VolumeSize size, std::int64_t dims, const std::string& source) {
+    auto axis = [&](int n, const char* name) {
+        if (n < 1 || n > kMaxExtent)
+            throw InputError(source, name, "an extent in [1, " + std::to_string(kMaxExtent) + "]", std::to_string(n));
+    };
+    axis(size.x, "size.x");
+    axis(size.y, "size.y");
+    axis(size.z, "size.z");
+    if (dims < 1 || dims > kMaxDims)
+        throw InputError(source, "dims", "a value count per voxel in [1, " + std::to_string(kMaxDims) + "]",
+                         std::to_string(dims));
+    // Each factor is < 2^15 and dims < 2^13, so the product fits in int64 without overflow.
+    const std::int64_t n = size.voxels() * dims;
+    if (n > kMaxValues)
+        throw InputError(source, "size", "W·H·Z·D ≤ " + std::to_string(kMaxValues) + " values",
+                         std::to_string(n) + " values");
+    return n;
+}
+
+Volume::Volume(VolumeSize size, int dims, std::vector<float> values, std::string source)
+    : size_(size), dims_(dims), values_(std::move(values)), source_(std::move(source)) {
+    const std::int64_t n = checkedValueCount(size, dims, source_);
+    if (std::int64_t(values_.size()) != n)
+        throw InputError(source_, "values", std::to_string(n) + " values (W·H·Z·D)", std::to_string(values_.size()));
+    ranges_.assign(std::size_t(dims_), ValueRange{std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest()});
+    const std::int64_t voxels = size_.voxels();
+    for (std::int64_t v = 0; v < voxels; ++v) {
+        const float* p = voxel(v);
+        for (int k = 0; k < dims_; ++k) {
+            const float x = p[k];
+            if (!std::isfinite(x)) {
+                const std::int64_t xx = v % size_.x, yy = (v / size_.x) % size_.y, zz = v / (std::int64_t(size_.x) * size_.y);
+                throw InputError(source_, "values", "finite values",
+                                 std::string(std::isnan(x) ? "NaN" : "Inf") + " at voxel (" + std::to_string(xx) + "," +
+                                     std::to_string(yy) + "," + std::to_string(zz) + ") dimension " + std::to_string(k));
+            }
+            ranges_[std::size_t(k)].min = std::min(ranges_[std::size_t(k)].min, x);
+            ranges_[std::size_t(k)].max = std::max(ranges_[std::size_t(k)].max, x);
+        }
+    }
+}
+
+void Volume::setSpacing(const glm::dvec3& s) {
+    for (int i = 0; i < 3; ++i)
+        if (!(std::isfinite(s[i]) && s[i] > 0.0))
+            throw InputError(source_, "spacing", "finite positive spacing", std::to_string(s[i]));
+    spacing_ = s;
+    revision_ = nextRevision();
+}
+
+void Volume::setOrigin(const glm::dvec3& o) {
+    for (int i = 0; i < 3; ++i)
+        if (!std::isfinite(o[i])) throw InputError(source_, "origin", "a finite origin", std::to_string(o[i]));
+    origin_ = o;
+    revision_ = nextRevision();
+}
+
+std::string Volume::dimensionName(int k) const {
+    if (k >= 0 && std::size_t(k) < names_.size() && !names_[std::size_t(k)].empty()) return names_[std::size_t(k)];
+    return "dim" + std::to_string(k);
+}
+
+void Volume::setDimensionNames(std::vector<std::string> names) {
+    if (!names.empty() && int(names.size()) != dims_)
+        throw InputError(source_, "dim_names", std::to_string(dims_) + " names (one per dimension)",
+                         std::to_string(names.size()));
+    names_ = std::move(names);
+}
+
+void Volume::setMask(std::vector<std::uint8_t> mask, const std::string& source) {
+    if (!mask.empty() && std::int64_t(mask.size()) != voxelCount())
+        throw InputError(source, "mask", std::to_string(voxelCount()) + " mask entries (one per voxel)",
+                         std::to_string(mask.size()));
+    for (auto& m : mask) m = m ? 1 : 0;
+    mask_ = std::move(mask);
+    revision_ = nextRevision();
+}
+
+std::int64_t Volume::maskedCount() const {
+    std::int64_t n = 0;
+    for (auto m : mask_) n += m;
+    return n;
+}
+
+} // namespace mvr

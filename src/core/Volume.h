@@ -1,0 +1,86 @@
+#pragma once
+// A W×H×Z grid with D float32 values per voxel, x fastest: value(v, k) = values[v·D + k],
+// v = x + y·W + z·W·H. World space of the renderer is voxel units: voxel i spans [i, i+1].
+#include "core/Revision.h"
+
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mvr {
+
+struct VolumeSize {
+    int x = 0, y = 0, z = 0;
+    std::int64_t voxels() const { return std::int64_t(x) * y * z; }
+    bool operator==(const VolumeSize&) const = default;
+};
+
+struct ValueRange {
+    float min = 0.f, max = 0.f;
+};
+
+class Volume {
+public:
+    // Largest accepted values; bigger requests are input errors, not allocations.
+    static constexpr int kMaxExtent = 1 << 15;       // per axis
+    static constexpr int kMaxDims = 4096;            // values per voxel
+    static constexpr std::int64_t kMaxValues = std::int64_t(1) << 34; // W·H·Z·D (64 GiB of float)
+
+    Volume() = default;
+    // Throws InputError (naming `source`) for a bad size, values.size() != W·H·Z·D, or NaN/Inf values.
+    Volume(VolumeSize size, int dims, std::vector<float> values, std::string source = "<memory>");
+
+    // Validates W, H, Z, D against the limits and for overflow of W·H·Z·D; returns W·H·Z·D.
+    static std::int64_t checkedValueCount(VolumeSize size, std::int64_t dims, const std::string& source);
+
+    const VolumeSize& size() const { return size_; }
+    int width() const { return size_.x; }
+    int height() const { return size_.y; }
+    int depth() const { return size_.z; }
+    int dims() const { return dims_; }
+    std::int64_t voxelCount() const { return size_.voxels(); }
+    bool empty() const { return dims_ == 0; }
+
+    const std::vector<float>& values() const { return values_; }
+    const float* voxel(std::int64_t v) const { return values_.data() + v * dims_; }
+    std::int64_t index(int x, int y, int z) const { return x + std::int64_t(size_.x) * (y + std::int64_t(size_.y) * z); }
+    float at(int x, int y, int z, int k) const { return values_[std::size_t(index(x, y, z) * dims_ + k)]; }
+    ValueRange range(int k) const { return ranges_.at(std::size_t(k)); }
+
+    // Physical voxel spacing and origin (metadata; rendering works in voxel units).
+    const glm::dvec3& spacing() const { return spacing_; }
+    const glm::dvec3& origin() const { return origin_; }
+    void setSpacing(const glm::dvec3& s);
+    void setOrigin(const glm::dvec3& o);
+
+    // One name per dimension, or none. Names default to "dim<k>".
+    const std::vector<std::string>& dimensionNames() const { return names_; }
+    std::string dimensionName(int k) const;
+    void setDimensionNames(std::vector<std::string> names);
+
+    // Optional mask: 1 = background/excluded (rendered as air, never searched). Empty = none.
+    const std::vector<std::uint8_t>& mask() const { return mask_; }
+    bool hasMask() const { return !mask_.empty(); }
+    bool masked(std::int64_t v) const { return !mask_.empty() && mask_[std::size_t(v)] != 0; }
+    void setMask(std::vector<std::uint8_t> mask, const std::string& source = "<memory>");
+    std::int64_t maskedCount() const;
+
+    const std::string& source() const { return source_; }
+    Revision revision() const { return revision_; }
+
+private:
+    VolumeSize size_;
+    int dims_ = 0;
+    std::vector<float> values_;
+    std::vector<ValueRange> ranges_;
+    glm::dvec3 spacing_{1.0}, origin_{0.0};
+    std::vector<std::string> names_;
+    std::vector<std::uint8_t> mask_;
+    std::string source_;
+    Revision revision_ = nextRevision();
+};
+
+} // namespace mvr

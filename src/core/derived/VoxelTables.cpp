@@ -1,0 +1,57 @@
+#include "core/derived/VoxelTables.h"
+
+namespace mvr {
+
+std::vector<float> premultipliedColorVolume(const Volume& v, const Embedding& e, const ColorTfImage& tf) {
+    const std::int64_t n = v.voxelCount();
+    e.requireSize(n);
+    std::vector<float> out(static_cast<std::size_t>(n * 4), 0.f);
+    for (std::int64_t i = 0; i < n; ++i) {
+        if (v.masked(i)) continue;
+        const glm::dvec2 q = e.normalized(i);
+        const Rgba& c = tf.at(texelIndex(q.x, tf.size), texelIndex(q.y, tf.size));
+        float* o = out.data() + 4 * i;
+        o[0] = c.r * c.a;
+        o[1] = c.g * c.a;
+        o[2] = c.b * c.a;
+        o[3] = c.a;
+    }
+    return out;
+}
+
+std::vector<float> embeddingVolume(const Volume& v, const Embedding& e) {
+    const std::int64_t n = v.voxelCount();
+    e.requireSize(n);
+    std::vector<float> out(static_cast<std::size_t>(n * 4), 0.f);
+    for (std::int64_t i = 0; i < n; ++i) {
+        if (v.masked(i)) continue;
+        const glm::dvec2 q = e.normalized(i);
+        float* o = out.data() + 4 * i;
+        o[0] = float(q.x);
+        o[1] = float(q.y);
+        o[2] = 1.f;
+    }
+    return out;
+}
+
+std::vector<float> channelVolume(const Volume& v, int channel) {
+    const std::int64_t n = v.voxelCount();
+    std::vector<float> out(static_cast<std::size_t>(n));
+    const float lo = v.range(channel).min;
+    for (std::int64_t i = 0; i < n; ++i) out[std::size_t(i)] = v.masked(i) ? lo : v.voxel(i)[channel];
+    return out;
+}
+
+std::vector<std::uint8_t> materialVolume(const Volume& v, const Embedding& e, const MaterialIdImage& ids) {
+    const std::int64_t n = v.voxelCount();
+    e.requireSize(n);
+    std::vector<std::uint8_t> out(static_cast<std::size_t>(n), 0);
+    for (std::int64_t i = 0; i < n; ++i) {
+        if (v.masked(i)) continue;
+        const glm::dvec2 q = e.normalized(i);
+        out[std::size_t(i)] = ids.at(texelIndex(q.x, ids.size), texelIndex(q.y, ids.size));
+    }
+    return out;
+}
+
+} // namespace mvr

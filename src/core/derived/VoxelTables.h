@@ -1,0 +1,26 @@
+#pragma once
+// CPU derivations of per-voxel tables that the renderer uploads as 3-D textures and the CPU
+// oracle samples. Each is a pure function of its inputs, so a cache can key it by revisions.
+#include "core/Embedding.h"
+#include "core/TfTextures.h"
+#include "core/Volume.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace mvr {
+
+// Premultiplied RGBA per voxel: the colour-TF texel at the voxel's normalised embedding position
+// (nearest, texelIndex); masked voxels are (0,0,0,0). Layout: 4 floats per voxel, x fastest.
+std::vector<float> premultipliedColorVolume(const Volume& v, const Embedding& e, const ColorTfImage& tf);
+
+// (u·o, v·o, o, 0) per voxel with o = 0 for masked voxels, 1 otherwise (4 floats per voxel).
+std::vector<float> embeddingVolume(const Volume& v, const Embedding& e);
+
+// One channel per voxel; masked voxels take the channel's minimum (so MIP ignores them).
+std::vector<float> channelVolume(const Volume& v, int channel);
+
+// Material ID per voxel (uint8): the material-ID texel at the voxel's embedding position; masked → 0.
+std::vector<std::uint8_t> materialVolume(const Volume& v, const Embedding& e, const MaterialIdImage& ids);
+
+} // namespace mvr

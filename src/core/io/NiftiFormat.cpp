@@ -1,0 +1,256 @@
+#include "core/io/NiftiFormat.h"
+
+#include "core/Error.h"
+#include "core/io/AtomicFile.h"
+#include "core/io/BinaryFile.h"
+#include "core/io/ByteOrder.h"
+#include "core/io/Extent.h"
+#include "core/io/ScalarDecode.h"
+
+#include <nifti2_io.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+namespace mvr::io {
+
+namespace {
+
+struct NiftiImageDeleter {
+    void operator()(nifti_image* n) const { nifti_image_free(n); }
+};
+using NiftiImagePtr = std::unique_ptr<nifti_image, NiftiImageDeleter>;
+
+struct FreeDeleter {
+    void operator()(void* p) const { std::free(p); }
+};
+
+std::optional<ScalarType> scalarTypeOf(int datatype) {
+    switch (datatype) {
+    case DT_UINT8: return ScalarType{'u', 1};
+    case DT_INT8: return ScalarType{'i', 1};
+    case DT_INT16: return ScalarType{'i', 2};
+    case DT_UINT16: return ScalarType{'u', 2};
+    case DT_INT32: return ScalarType{'i', 4};
+    case DT_UINT32: return ScalarType{'u', 4};
+    case DT_INT64: return ScalarType{'i', 8};
+    case DT_UINT64: return ScalarType{'u', 8};
+    case DT_FLOAT32: return ScalarType{'f', 4};
+    case DT_FLOAT64: return ScalarType{'f', 8};
+    default: return std::nullopt;
+    }
+}
+
+// pixdim is frequently 0 or negative in files from careless writers; the renderer only needs a
+// positive scale, so fall back to the magnitude, then to 1.
+double usableSpacing(double s) {
+    s = std::fabs(s);
+    return std::isfinite(s) && s > 0.0 ? s : 1.0;
+}
+
+double finiteOr0(double v) { return std::isfinite(v) ? v : 0.0; }
+
+// Streams gzip members into an AtomicFile so .nii.gz output never exists half-written either.
+class GzipSink {
+public:
+    GzipSink(AtomicFile& f, const std::filesystem::path& target) : f_(f), target_(target) {
+        if (deflateInit2(&z_, Z_DEFAULT_COMPRESSION, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+            throw std::runtime_error(target_.string() + ": cannot initialise gzip compression");
+    }
+    ~GzipSink() { deflateEnd(&z_); }
+    GzipSink(const GzipSink&) = delete;
+    GzipSink& operator=(const GzipSink&) = delete;
+
+    void write(const void* data, std::size_t n) { pump(static_cast<const unsigned char*>(data), n, Z_NO_FLUSH); }
+    void finish() { pump(nullptr, 0, Z_FINISH); }
+
+private:
+    void pump(const unsigned char* data, std::size_t n, int flush) {
+        // zlib takes 32-bit lengths; feed it in pieces.
+        do {
+            const std::size_t piece = std::min<std::size_t>(n, 1u << 30);
+            z_.next_in = const_cast<unsigned char*>(data);
+            z_.avail_in = uInt(piece);
+            const int mode = piece == n ? flush : Z_NO_FLUSH;
+            int rc;
+            do {
+                z_.next_out = out_;
+                z_.avail_out = sizeof out_;
+                rc = deflate(&z_, mode);
+                if (rc == Z_STREAM_ERROR) throw std::runtime_error(target_.string() + ": gzip compression failed");
+                writeBytes(f_, out_, sizeof out_ - z_.avail_out, target_);
+            } while (z_.avail_out == 0 || (mode == Z_FINISH && rc != Z_STREAM_END));
+            data += piece;
+            n -= piece;
+        } while (n > 0);
+    }
+
+    AtomicFile& f_;
+    const std::filesystem::path& target_;
+    z_stream z_{};
+    unsigned char out_[1 << 16];
+};
+
+bool endsWithGz(const std::filesystem::path& p) {
+    std::string ext = p.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext == ".gz";
+}
+
+} // namespace
+
+Volume readNiftiVolume(const std::filesystem::path& p) {
+    const std::string file = p.string();
+    regularFileSize(p); // a clear "no such file" before nifticlib's own message
+
+    // Header only: sizes are validated before nifticlib allocates the data.
+    NiftiImagePtr nim(nifti_image_read(file.c_str(), 0));
+    if (!nim)
+        throw InputError(file, "header", "a valid NIfTI-1 or NIfTI-2 header",
+                         "a header nifticlib rejects (its reason is printed on stderr)");
+
+    const std::int64_t ndim = nim->dim[0];
+    if (ndim < 1 || ndim > 7) throw InputError(file, "dim[0]", "a dimension count in [1, 7]", std::to_string(ndim));
+    std::int64_t d[8];
+    for (int i = 1; i < 8; ++i) d[i] = i <= ndim ? nim->dim[i] : 1;
+    if (d[6] != 1 || d[7] != 1)
+        throw InputError(file, "dim", "at most 5 dimensions", "dim[6] = " + std::to_string(d[6]) + ", dim[7] = " + std::to_string(d[7]));
+    std::int64_t dims;
+    if (d[5] == 1) dims = d[4];
+    else if (d[4] == 1) dims = d[5]; // 5-D vector convention: dim[4] (time) = 1, components in dim[5]
+    else
+        throw InputError(file, "dim", "4-D X,Y,Z,D or 5-D X,Y,Z,1,D",
+                         "dim[4] = " + std::to_string(d[4]) + " and dim[5] = " + std::to_string(d[5]));
+    VolumeSize size;
+    size.x = checkedExtent(d[1], file, "size.x");
+    size.y = checkedExtent(d[2], file, "size.y");
+    size.z = checkedExtent(d[3], file, "size.z");
+    const std::int64_t n = Volume::checkedValueCount(size, dims, file);
+
+    const auto type = scalarTypeOf(nim->datatype);
+    if (!type) {
+        const char* name = nifti_datatype_to_string(nim->datatype);
+        throw InputError(file, "datatype", "a scalar datatype (uint8, int8, int16, uint16, int32, uint32, int64, uint64, float32, float64)",
+                         std::string(name ? name : "unknown") + " (" + std::to_string(nim->datatype) + ")");
+    }
+    if (nim->nbyper != type->size) throw InputError(file, "bitpix", std::to_string(8 * type->size), std::to_string(8 * nim->nbyper));
+    const std::uint64_t bytes = std::uint64_t(n) * std::uint64_t(type->size);
+
+    // For uncompressed data, check the length ourselves: nifticlib's short-read message is vague.
+    if (nim->iname && !nifti_is_gzfile(nim->iname) && nim->iname_offset >= 0) {
+        const std::uint64_t have = regularFileSize(nim->iname);
+        const std::uint64_t need = std::uint64_t(nim->iname_offset) + bytes;
+        if (have < need)
+            throw InputError(nim->iname, "file length", std::to_string(need) + " bytes (header + W·H·Z·D·" + std::to_string(type->size) + ")",
+                             std::to_string(have) + " bytes");
+    }
+    if (nifti_image_load(nim.get()) < 0 || !nim->data)
+        throw InputError(file, "data", std::to_string(bytes) + " bytes of voxel data", "a short or unreadable data section");
+
+    double slope = nim->scl_slope, inter = nim->scl_inter;
+    const bool scaled = std::isfinite(slope) && slope != 0.0 && !(slope == 1.0 && inter == 0.0);
+    if (!std::isfinite(inter)) inter = 0.0;
+
+    // NIfTI stores each component as its own 3-D brick; interleave to values[v·D + k].
+    const std::int64_t voxels = size.voxels();
+    const auto* src = static_cast<const unsigned char*>(nim->data);
+    std::vector<float> values(static_cast<std::size_t>(n));
+    constexpr std::int64_t kChunk = 1 << 16;
+    std::vector<double> buf(std::size_t(std::min(kChunk, voxels)));
+    for (std::int64_t k = 0; k < dims; ++k) {
+        for (std::int64_t v0 = 0; v0 < voxels; v0 += kChunk) {
+            const std::int64_t m = std::min(kChunk, voxels - v0);
+            decodeToDouble(*type, kHostBigEndian, src + std::size_t(k * voxels + v0) * std::size_t(type->size), std::size_t(m), buf.data());
+            for (std::int64_t i = 0; i < m; ++i) {
+                const double x = scaled ? buf[std::size_t(i)] * slope + inter : buf[std::size_t(i)];
+                values[std::size_t((v0 + i) * dims + k)] = toFloatSaturating(x);
+            }
+        }
+    }
+    glm::dvec3 spacing(usableSpacing(nim->dx), usableSpacing(nim->dy), usableSpacing(nim->dz));
+    glm::dvec3 origin(0.0);
+    if (nim->qform_code > 0) origin = {finiteOr0(nim->qoffset_x), finiteOr0(nim->qoffset_y), finiteOr0(nim->qoffset_z)};
+    else if (nim->sform_code > 0)
+        origin = {finiteOr0(nim->sto_xyz.m[0][3]), finiteOr0(nim->sto_xyz.m[1][3]), finiteOr0(nim->sto_xyz.m[2][3])};
+    nim.reset(); // release the file's copy before building the Volume
+
+    Volume vol(size, int(dims), std::move(values), file);
+    vol.setSpacing(spacing);
+    vol.setOrigin(origin);
+    return vol;
+}
+
+void writeNiftiVolume(const Volume& v, const std::filesystem::path& p) {
+    const int D = v.dims();
+    const std::int64_t dimArg[8] = {D > 1 ? 4 : 3, v.width(), v.height(), v.depth(), D > 1 ? D : 1, 1, 1, 1};
+    const bool nifti1 = std::max({v.width(), v.height(), v.depth(), D}) <= 32767; // NIfTI-1 dims are int16
+
+    std::string header;
+    if (nifti1) {
+        std::unique_ptr<nifti_1_header, FreeDeleter> h(nifti_make_new_n1_header(dimArg, DT_FLOAT32));
+        if (!h) throw std::runtime_error(p.string() + ": cannot build a NIfTI-1 header");
+        for (int i = 0; i < 3; ++i) h->pixdim[i + 1] = float(v.spacing()[i]);
+        h->pixdim[0] = 1.f; // qfac
+        h->qform_code = NIFTI_XFORM_SCANNER_ANAT;
+        h->sform_code = 0;
+        h->quatern_b = h->quatern_c = h->quatern_d = 0.f;
+        h->qoffset_x = float(v.origin().x);
+        h->qoffset_y = float(v.origin().y);
+        h->qoffset_z = float(v.origin().z);
+        h->scl_slope = 1.f;
+        h->scl_inter = 0.f;
+        h->vox_offset = 352.f;
+        std::memcpy(h->magic, "n+1", 4);
+        header.assign(reinterpret_cast<const char*>(h.get()), sizeof(nifti_1_header));
+        header.append(4, '\0'); // no extensions
+    } else {
+        std::unique_ptr<nifti_2_header, FreeDeleter> h(nifti_make_new_n2_header(dimArg, DT_FLOAT32));
+        if (!h) throw std::runtime_error(p.string() + ": cannot build a NIfTI-2 header");
+        for (int i = 0; i < 3; ++i) h->pixdim[i + 1] = v.spacing()[i];
+        h->pixdim[0] = 1.0;
+        h->qform_code = NIFTI_XFORM_SCANNER_ANAT;
+        h->sform_code = 0;
+        h->quatern_b = h->quatern_c = h->quatern_d = 0.0;
+        h->qoffset_x = v.origin().x;
+        h->qoffset_y = v.origin().y;
+        h->qoffset_z = v.origin().z;
+        h->scl_slope = 1.0;
+        h->scl_inter = 0.0;
+        h->vox_offset = 544;
+        std::memcpy(h->magic, "n+2\0\r\n\032\n", 8);
+        header.assign(reinterpret_cast<const char*>(h.get()), sizeof(nifti_2_header));
+        header.append(4, '\0');
+    }
+
+    AtomicFile f(p);
+    std::optional<GzipSink> gz;
+    if (endsWithGz(p)) gz.emplace(f, p);
+    auto put = [&](const void* data, std::size_t n) {
+        if (gz) gz->write(data, n);
+        else writeBytes(f, data, n, p);
+    };
+    put(header.data(), header.size());
+    // Bricks: one 3-D block per component (the header is host-order, so is the data).
+    const std::int64_t voxels = v.voxelCount();
+    constexpr std::int64_t kChunk = 1 << 16;
+    std::vector<float> buf(std::size_t(std::min(kChunk, voxels)));
+    const float* values = v.values().data();
+    for (int k = 0; k < D; ++k) {
+        for (std::int64_t v0 = 0; v0 < voxels; v0 += kChunk) {
+            const std::int64_t m = std::min(kChunk, voxels - v0);
+            for (std::int64_t i = 0; i < m; ++i) buf[std::size_t(i)] = values[std::size_t((v0 + i) * D + k)];
+            put(buf.data(), std::size_t(m) * sizeof(float));
+        }
+    }
+    if (gz) gz->finish();
+    gz.reset();
+    f.commit();
+}
+
+} // namespace mvr::io

@@ -1,0 +1,227 @@
+#include "core/io/NrrdFormat.h"
+
+#include "core/Error.h"
+#include "core/io/AtomicFile.h"
+#include "core/io/BinaryFile.h"
+#include "core/io/ByteOrder.h"
+#include "core/io/Extent.h"
+#include "core/io/ScalarDecode.h"
+
+#include <teem/nrrd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace mvr::io {
+
+namespace {
+
+// Teem reports through biff, a global message queue; take and clear it.
+std::string biffMessage() {
+    char* err = biffGetDone(NRRD);
+    std::string s = err ? err : "";
+    std::free(err);
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+    for (char& c : s)
+        if (c == '\n') c = ' ';
+    return s.empty() ? "an error Teem did not describe" : s;
+}
+
+struct NrrdHandle {
+    Nrrd* n = nrrdNew();
+    bool ownsData = true;
+    ~NrrdHandle() {
+        if (ownsData) nrrdNuke(n);
+        else nrrdNix(n);
+    }
+    NrrdHandle() = default;
+    NrrdHandle(const NrrdHandle&) = delete;
+    NrrdHandle& operator=(const NrrdHandle&) = delete;
+};
+
+struct IoHandle {
+    NrrdIoState* nio = nrrdIoStateNew();
+    ~IoHandle() { nrrdIoStateNix(nio); }
+    IoHandle() = default;
+    IoHandle(const IoHandle&) = delete;
+    IoHandle& operator=(const IoHandle&) = delete;
+};
+
+std::optional<ScalarType> scalarTypeOf(int type) {
+    switch (type) {
+    case nrrdTypeChar: return ScalarType{'i', 1};
+    case nrrdTypeUChar: return ScalarType{'u', 1};
+    case nrrdTypeShort: return ScalarType{'i', 2};
+    case nrrdTypeUShort: return ScalarType{'u', 2};
+    case nrrdTypeInt: return ScalarType{'i', 4};
+    case nrrdTypeUInt: return ScalarType{'u', 4};
+    case nrrdTypeLLong: return ScalarType{'i', 8};
+    case nrrdTypeULLong: return ScalarType{'u', 8};
+    case nrrdTypeFloat: return ScalarType{'f', 4};
+    case nrrdTypeDouble: return ScalarType{'f', 8};
+    default: return std::nullopt;
+    }
+}
+
+struct Layout {
+    VolumeSize size;
+    std::int64_t dims = 1;
+    int type = nrrdTypeUnknown;
+    unsigned spatial[3] = {0, 1, 2}; // axis indices of x, y, z
+    bool componentsLast = false;
+    bool operator==(const Layout& o) const {
+        return size == o.size && dims == o.dims && type == o.type && componentsLast == o.componentsLast;
+    }
+};
+
+std::int64_t axisSize(const Nrrd* n, unsigned ax) {
+    const std::size_t s = n->axis[ax].size;
+    return s > std::size_t(INT64_MAX) ? INT64_MAX : std::int64_t(s);
+}
+
+bool isSpatialKind(int kind) { return kind == nrrdKindDomain || kind == nrrdKindSpace || kind == nrrdKindTime; }
+
+Layout layoutOf(const Nrrd* n, const std::string& file) {
+    Layout l;
+    l.type = n->type;
+    if (!scalarTypeOf(n->type))
+        throw InputError(file, "type", "a scalar type (int8 … uint64, float, double)",
+                         n->type == nrrdTypeBlock ? "block" : std::to_string(n->type));
+    if (n->dim != 3 && n->dim != 4)
+        throw InputError(file, "dimension", "3 (scalar X,Y,Z) or 4 (components plus X,Y,Z)", std::to_string(n->dim));
+    if (n->dim == 4) {
+        // NRRD puts the fastest axis first, so components first is the norm; accept them last
+        // only when the header says unmistakably that axes 0..2 are space and axis 3 is not.
+        const int k3 = n->axis[3].kind;
+        l.componentsLast = isSpatialKind(n->axis[0].kind) && isSpatialKind(n->axis[1].kind) &&
+                           isSpatialKind(n->axis[2].kind) && k3 != nrrdKindUnknown && !isSpatialKind(k3);
+        if (l.componentsLast) {
+            l.dims = axisSize(n, 3);
+        } else {
+            l.dims = axisSize(n, 0);
+            l.spatial[0] = 1, l.spatial[1] = 2, l.spatial[2] = 3;
+        }
+    }
+    l.size.x = checkedExtent(axisSize(n, l.spatial[0]), file, "size.x");
+    l.size.y = checkedExtent(axisSize(n, l.spatial[1]), file, "size.y");
+    l.size.z = checkedExtent(axisSize(n, l.spatial[2]), file, "size.z");
+    Volume::checkedValueCount(l.size, l.dims, file);
+    return l;
+}
+
+double usableSpacing(double s) {
+    s = std::fabs(s);
+    return std::isfinite(s) && s > 0.0 ? s : 1.0;
+}
+
+} // namespace
+
+Volume readNrrdVolume(const std::filesystem::path& p) {
+    const std::string file = p.string();
+    regularFileSize(p);
+
+    // Pass 1: header only, so absurd sizes are rejected before Teem allocates the data.
+    Layout layout;
+    {
+        NrrdHandle h;
+        IoHandle io;
+        io.nio->skipData = AIR_TRUE;
+        if (nrrdLoad(h.n, file.c_str(), io.nio)) throw InputError(file, "header", "a valid NRRD header", biffMessage());
+        layout = layoutOf(h.n, file);
+    }
+    auto h = std::make_unique<NrrdHandle>();
+    if (nrrdLoad(h->n, file.c_str(), nullptr)) throw InputError(file, "data", "a complete NRRD data section", biffMessage());
+    if (!(layoutOf(h->n, file) == layout)) throw InputError(file, "header", "a file that does not change while read", "a changed header");
+    if (!h->n->data) throw InputError(file, "data", "voxel data", "none");
+
+    const ScalarType type = *scalarTypeOf(layout.type);
+    const std::int64_t voxels = layout.size.voxels(), D = layout.dims;
+    std::vector<float> values(std::size_t(voxels * D));
+    const auto* src = static_cast<const unsigned char*>(h->n->data);
+    // Teem has already converted the data to host byte order.
+    if (!layout.componentsLast) {
+        decodeToFloat(type, kHostBigEndian, src, values.size(), values.data());
+    } else {
+        std::vector<float> brick(static_cast<std::size_t>(voxels));
+        for (std::int64_t k = 0; k < D; ++k) {
+            decodeToFloat(type, kHostBigEndian, src + std::size_t(k * voxels) * std::size_t(type.size), brick.size(), brick.data());
+            for (std::int64_t v = 0; v < voxels; ++v) values[std::size_t(v * D + k)] = brick[std::size_t(v)];
+        }
+    }
+
+    glm::dvec3 spacing(1.0), origin(0.0);
+    for (int i = 0; i < 3; ++i) {
+        double s = AIR_NAN, dir[NRRD_SPACE_DIM_MAX];
+        const int status = nrrdSpacingCalculate(h->n, layout.spatial[i], &s, dir);
+        if (status == nrrdSpacingStatusScalarNoSpace || status == nrrdSpacingStatusScalarWithSpace ||
+            status == nrrdSpacingStatusDirection)
+            spacing[i] = usableSpacing(s);
+    }
+    double o[NRRD_SPACE_DIM_MAX];
+    const unsigned sdim = nrrdSpaceOriginGet(h->n, o);
+    if (sdim >= 3 && std::isfinite(o[0]) && std::isfinite(o[1]) && std::isfinite(o[2])) origin = {o[0], o[1], o[2]};
+    h.reset(); // free Teem's copy of the data before the Volume validates ours
+
+    Volume vol(layout.size, int(D), std::move(values), file);
+    vol.setSpacing(spacing);
+    vol.setOrigin(origin);
+    return vol;
+}
+
+void writeNrrdVolume(const Volume& v, const std::filesystem::path& p) {
+    const int D = v.dims();
+    const unsigned dim = D > 1 ? 4 : 3;
+    std::size_t sizes[4];
+    int kinds[4];
+    double dirs[NRRD_DIM_MAX][NRRD_SPACE_DIM_MAX];
+    unsigned a = 0;
+    if (D > 1) {
+        sizes[a] = std::size_t(D);
+        kinds[a] = nrrdKindVector;
+        nrrdSpaceVecSetNaN(dirs[a]); // "none": the component axis has no direction
+        ++a;
+    }
+    const int extents[3] = {v.width(), v.height(), v.depth()};
+    for (int i = 0; i < 3; ++i, ++a) {
+        sizes[a] = std::size_t(extents[i]);
+        kinds[a] = nrrdKindSpace;
+        for (double& d : dirs[a]) d = 0.0;
+        dirs[a][i] = v.spacing()[i];
+    }
+    const double origin[3] = {v.origin().x, v.origin().y, v.origin().z};
+
+    NrrdHandle h;
+    h.ownsData = false; // wraps the Volume's values
+    if (nrrdWrap_nva(h.n, const_cast<float*>(v.values().data()), nrrdTypeFloat, dim, sizes) ||
+        nrrdSpaceDimensionSet(h.n, 3) || nrrdSpaceOriginSet(h.n, origin))
+        throw std::runtime_error(p.string() + ": cannot describe the NRRD: " + biffMessage());
+    nrrdAxisInfoSet_nva(h.n, nrrdAxisInfoKind, kinds);
+    nrrdAxisInfoSet_nva(h.n, nrrdAxisInfoSpaceDirection, dirs);
+
+    // Teem writes the header to a string; the data goes through AtomicFile like every writer.
+    IoHandle io;
+    io.nio->skipData = AIR_TRUE;
+    io.nio->skipFormatURL = AIR_TRUE;
+    if (nrrdIoStateEncodingSet(io.nio, nrrdEncodingRaw) || nrrdIoStateFormatSet(io.nio, nrrdFormatNRRD))
+        throw std::runtime_error(p.string() + ": cannot configure the NRRD writer: " + biffMessage());
+    char* header = nullptr;
+    if (nrrdStringWrite(&header, h.n, io.nio)) {
+        std::free(header);
+        throw std::runtime_error(p.string() + ": cannot write the NRRD header: " + biffMessage());
+    }
+    const std::string text = header ? header : "";
+    std::free(header);
+
+    AtomicFile f(p);
+    writeBytes(f, text.data(), text.size(), p);
+    // The header says "endian: <host>", and the data is written in host order to match.
+    writeBytes(f, v.values().data(), v.values().size() * sizeof(float), p);
+    f.commit();
+}
+
+} // namespace mvr::io

@@ -1,0 +1,202 @@
+#include "render/ReferenceRenderer.h"
+
+#include "core/Error.h"
+#include "core/RayGeometry.h"
+#include "core/derived/VoxelTables.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mvr {
+
+FloatRay shaderRay(const Camera& c, const glm::dvec3& boxLo, const glm::dvec3& boxHi, float step, int px, int py,
+                   int width, int height) {
+    // Same uniforms as Renderer::setCommonUniforms, same expressions as ray_setup.glsl.
+    const glm::dvec3 fd = glm::normalize(c.target - c.eye);
+    const glm::dvec3 rd = glm::normalize(glm::cross(fd, c.up));
+    const glm::dvec3 ud = glm::cross(rd, fd);
+    const double tanHalf = std::tan(glm::radians(c.fovYDeg) * 0.5);
+    const double aspect = double(width) / double(height);
+    const glm::vec3 eye(c.eye), f(fd), r(rd * (tanHalf * aspect)), u(ud * tanHalf);
+    const glm::vec3 lo(boxLo), hi(boxHi);
+    const float fx = float(px) + 0.5f;
+    const float fy = float(height - 1 - py) + 0.5f;
+    const glm::vec2 ndc(2.f * fx / float(width) - 1.f, 2.f * fy / float(height) - 1.f);
+    const glm::vec3 dirCam = f + r * ndc.x + u * ndc.y;
+    FloatRay ray;
+    ray.origin = eye + dirCam * float(c.nearPlane);
+    ray.dir = glm::normalize(dirCam);
+    float t0 = 0.f, t1 = 3.0e38f;
+    for (int i = 0; i < 3; ++i) {
+        if (std::abs(ray.dir[i]) < 1e-7f) {
+            if (ray.origin[i] < lo[i] || ray.origin[i] > hi[i]) return ray;
+            continue;
+        }
+        const float inv = 1.f / ray.dir[i];
+        const float a = (lo[i] - ray.origin[i]) * inv, b = (hi[i] - ray.origin[i]) * inv;
+        t0 = std::max(t0, std::min(a, b));
+        t1 = std::min(t1, std::max(a, b));
+    }
+    if (!(t1 - t0 > 1e-6f)) return ray;
+    ray.tEnter = t0;
+    ray.tExit = t1;
+    ray.samples = std::max(1, int(std::ceil((t1 - t0) / step)));
+    return ray;
+}
+
+ReferenceRenderer::ReferenceRenderer(const Scene& scene) : scene_(scene), mode_(scene.settings.mode) {
+    if (!scene.volume || !scene.embedding) throw InputError("<scene>", "volume/embedding", "loaded scene data");
+    const Volume& v = *scene.volume;
+    size_ = {v.width(), v.height(), v.depth()};
+    switch (mode_) {
+    case RenderMode::NN:
+    case RenderMode::Preclass:
+        tf_ = rasterizeColorTf(scene.tf);
+        colors_ = premultipliedColorVolume(v, *scene.embedding, tf_);
+        break;
+    case RenderMode::Embedded:
+        tf_ = rasterizeColorTf(scene.tf);
+        embedding_ = embeddingVolume(v, *scene.embedding);
+        break;
+    case RenderMode::MIP:
+        channel_ = channelVolume(v, scene.settings.mipDimension);
+        channelMin_ = v.range(scene.settings.mipDimension).min;
+        channelMax_ = v.range(scene.settings.mipDimension).max;
+        break;
+    default:
+        throw InputError("<scene>", "settings.mode", "a mode the oracle implements (nn, preclass, embedded, mip)",
+                         std::string(renderModeName(mode_)));
+    }
+}
+
+glm::dvec4 ReferenceRenderer::trilinear4(const std::vector<float>& data, const glm::dvec3& p) const {
+    // GL_LINEAR with CLAMP_TO_EDGE: texel centres at i + ½.
+    int i0[3], i1[3];
+    double f[3];
+    for (int a = 0; a < 3; ++a) {
+        const double x = p[a] - 0.5;
+        const double fl = std::floor(x);
+        f[a] = x - fl;
+        i0[a] = std::clamp(int(fl), 0, size_[a] - 1);
+        i1[a] = std::clamp(int(fl) + 1, 0, size_[a] - 1);
+    }
+    glm::dvec4 acc(0.0);
+    for (int c = 0; c < 8; ++c) {
+        const int x = (c & 1) ? i1[0] : i0[0], y = (c & 2) ? i1[1] : i0[1], z = (c & 4) ? i1[2] : i0[2];
+        const double w = ((c & 1) ? f[0] : 1 - f[0]) * ((c & 2) ? f[1] : 1 - f[1]) * ((c & 4) ? f[2] : 1 - f[2]);
+        const float* t = data.data() + 4 * (x + std::int64_t(size_.x) * (y + std::int64_t(size_.y) * z));
+        acc += w * glm::dvec4(t[0], t[1], t[2], t[3]);
+    }
+    return acc;
+}
+
+double ReferenceRenderer::trilinear1(const std::vector<float>& data, const glm::dvec3& p) const {
+    int i0[3], i1[3];
+    double f[3];
+    for (int a = 0; a < 3; ++a) {
+        const double x = p[a] - 0.5;
+        const double fl = std::floor(x);
+        f[a] = x - fl;
+        i0[a] = std::clamp(int(fl), 0, size_[a] - 1);
+        i1[a] = std::clamp(int(fl) + 1, 0, size_[a] - 1);
+    }
+    double acc = 0.0;
+    for (int c = 0; c < 8; ++c) {
+        const int x = (c & 1) ? i1[0] : i0[0], y = (c & 2) ? i1[1] : i0[1], z = (c & 4) ? i1[2] : i0[2];
+        const double w = ((c & 1) ? f[0] : 1 - f[0]) * ((c & 2) ? f[1] : 1 - f[1]) * ((c & 4) ? f[2] : 1 - f[2]);
+        acc += w * data[std::size_t(x + std::int64_t(size_.x) * (y + std::int64_t(size_.y) * z))];
+    }
+    return acc;
+}
+
+glm::dvec4 ReferenceRenderer::bilinearTf(double u, double v) const {
+    const int n = tf_.size;
+    const double x = u * n - 0.5, y = v * n - 0.5;
+    const double fx = std::floor(x), fy = std::floor(y);
+    const double ax = x - fx, ay = y - fy;
+    const int x0 = std::clamp(int(fx), 0, n - 1), x1 = std::clamp(int(fx) + 1, 0, n - 1);
+    const int y0 = std::clamp(int(fy), 0, n - 1), y1 = std::clamp(int(fy) + 1, 0, n - 1);
+    auto t = [&](int xx, int yy) {
+        const Rgba& c = tf_.at(xx, yy);
+        return glm::dvec4(c.r, c.g, c.b, c.a);
+    };
+    return (1 - ay) * ((1 - ax) * t(x0, y0) + ax * t(x1, y0)) + ay * ((1 - ax) * t(x0, y1) + ax * t(x1, y1));
+}
+
+glm::dvec4 ReferenceRenderer::sampleColor(const glm::dvec3& p) const {
+    switch (mode_) {
+    case RenderMode::NN: {
+        const int x = std::clamp(int(std::floor(p.x)), 0, size_.x - 1);
+        const int y = std::clamp(int(std::floor(p.y)), 0, size_.y - 1);
+        const int z = std::clamp(int(std::floor(p.z)), 0, size_.z - 1);
+        const float* c = colors_.data() + 4 * (x + std::int64_t(size_.x) * (y + std::int64_t(size_.y) * z));
+        if (c[3] <= 0.f) return glm::dvec4(0.0);
+        return {double(c[0]) / c[3], double(c[1]) / c[3], double(c[2]) / c[3], c[3]};
+    }
+    case RenderMode::Preclass: {
+        const glm::dvec4 c = trilinear4(colors_, p);
+        if (c.a <= 0.0) return glm::dvec4(0.0);
+        return {c.r / c.a, c.g / c.a, c.b / c.a, c.a};
+    }
+    case RenderMode::Embedded: {
+        const glm::dvec4 e = trilinear4(embedding_, p);
+        if (e.z < 0.5) return glm::dvec4(0.0);
+        return bilinearTf(e.x / e.z, e.y / e.z);
+    }
+    default: return glm::dvec4(0.0);
+    }
+}
+
+glm::dvec4 ReferenceRenderer::pixel(const Camera& camera, int px, int py, int width, int height) const {
+    const RenderSettings& s = scene_.settings;
+    const glm::dvec3 size(size_);
+    const ClipBox box = clipBoxVoxels(size, s.clipMin, s.clipMax);
+    const float step = float(s.stepSize);
+    const FloatRay r = shaderRay(camera, box.lo, box.hi, step, px, py, width, height);
+    glm::dvec4 acc(0.0);
+    if (mode_ == RenderMode::MIP) {
+        if (r.samples == 0) {
+            acc = glm::dvec4(0.0);
+        } else {
+            double m = channelMin_;
+            for (int i = 0; i < r.samples; ++i) {
+                const glm::vec3 p = r.origin + (r.tEnter + float(i) * step) * r.dir;
+                m = std::max(m, trilinear1(channel_, glm::dvec3(p)));
+            }
+            const double g = std::clamp((m - channelMin_) / std::max(channelMax_ - channelMin_, 1e-30), 0.0, 1.0);
+            acc = glm::dvec4(g, g, g, 1.0);
+        }
+    } else {
+        for (int i = 0; i < r.samples; ++i) {
+            const float t = r.tEnter + float(i) * step;
+            const glm::vec3 p = r.origin + t * r.dir;
+            const glm::dvec4 c = sampleColor(glm::dvec3(p));
+            if (c.a <= 0.0) continue;
+            const double len = std::min(double(step), double(r.tExit) - double(t));
+            const double a = c.a >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - std::clamp(c.a, 0.0, 1.0), len);
+            const double w = (1.0 - acc.a) * a;
+            acc += glm::dvec4(w * glm::dvec3(c), w);
+            if (acc.a >= s.ertThreshold) break;
+        }
+    }
+    const glm::dvec4 bg = s.background;
+    return {acc.r + (1 - acc.a) * bg.r, acc.g + (1 - acc.a) * bg.g, acc.b + (1 - acc.a) * bg.b,
+            acc.a + (1 - acc.a) * bg.a};
+}
+
+std::vector<float> ReferenceRenderer::render(const Camera& camera, int width, int height) const {
+    std::vector<float> out(std::size_t(width) * std::size_t(height) * 4);
+#pragma omp parallel for schedule(dynamic, 4)
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const glm::dvec4 c = pixel(camera, x, y, width, height);
+            float* o = out.data() + 4 * (std::size_t(y) * std::size_t(width) + std::size_t(x));
+            o[0] = float(c.r);
+            o[1] = float(c.g);
+            o[2] = float(c.b);
+            o[3] = float(c.a);
+        }
+    return out;
+}
+
+} // namespace mvr

@@ -1,0 +1,76 @@
+#pragma once
+// The one renderer every host shares (DESIGN: one renderer, three hosts). It needs a current
+// GL 4.5 core context whose functions were loaded (HeadlessContext or Qt), reads the Scene, and
+// renders one pass per mode into a float target; the host reads the image back or blits it.
+#include "core/Camera.h"
+#include "core/Scene.h"
+#include "core/io/Png.h"
+#include "render/VolumeTables.h"
+#include "render/gl/Framebuffer.h"
+#include "render/gl/GlLimits.h"
+#include "render/gl/Program.h"
+#include "render/gl/VertexArray.h"
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace mvr {
+
+struct FrameStats {
+    double cpuPrepareMs = 0.0; // table updates (CPU work + uploads)
+    double gpuMs = 0.0;        // the ray-casting pass (glFinish-bounded wall time)
+    std::int64_t bricks = 0, occupiedBricks = 0;
+};
+
+// A pass that is not a scene mode: the plain 1-D TF composite used as the benchmark's baseline.
+enum class BaselinePass { Composite1D };
+
+class Renderer {
+public:
+    explicit Renderer(const gl::GlLimits& limits);
+    ~Renderer();
+
+    // Renders `scene` (its settings.mode) seen by `camera` into the internal width×height float
+    // target. Throws InputError for a scene the mode cannot render (missing data, too large for
+    // the GL limits) and gl::GlError for GL failures.
+    FrameStats render(const Scene& scene, const Camera& camera, int width, int height);
+    FrameStats renderBaseline(const Scene& scene, const Camera& camera, int width, int height, BaselinePass pass);
+
+    // The last frame: straight RGBA floats (row 0 = top) and 8-bit (rounded, clamped).
+    std::vector<float> readFloat() const;
+    io::Image8 readImage() const;
+    const gl::Texture& colorTarget() const { return target_; }
+
+    // How often each GPU table was (re)built; for tests of the on-demand rule.
+    std::map<std::string, int> buildCounts() const;
+
+    // Drops every GL resource (call with the context current, e.g. before Qt replaces it).
+    void releaseGl();
+
+private:
+    const gl::Program& program(const std::string& fragment);
+    void prepareTarget(int width, int height);
+    void setCommonUniforms(const gl::Program& p, const Scene& s, const Camera& c, int w, int h);
+    FrameStats draw(const gl::Program& p);
+
+    gl::GlLimits limits_;
+    std::map<std::string, gl::Program> programs_;
+    std::unique_ptr<gl::VertexArray> vao_;
+    std::unique_ptr<gl::Framebuffer> fbo_;
+    gl::Texture target_;
+    int width_ = 0, height_ = 0;
+
+    ColorTfTable colorTf_;
+    ColorVolumeTable colorVolume_;
+    EmbeddingVolumeTable embeddingVolume_;
+    ChannelVolumeTable channelVolume_;
+    RampTable ramp_;
+    OccupancyTable occupancyColor_;
+    OccupancyTable occupancyEmbedding_;
+    gl::Texture emptyOccupancy_;
+};
+
+} // namespace mvr

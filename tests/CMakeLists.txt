@@ -1,0 +1,6 @@
+add_subdirectory(unit)
+foreach(dir render stress bench)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

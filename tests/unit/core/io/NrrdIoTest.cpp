@@ -1,0 +1,125 @@
+#include "IoTestUtil.h"
+
+#include "core/io/VolumeIO.h"
+
+#include <cmath>
+#include <limits>
+
+namespace mvr::io::test {
+namespace {
+
+class NrrdIo : public IoTest {};
+
+TEST_F(NrrdIo, ScalarRoundTripIsExact) {
+    Volume v = sampleVolume({5, 4, 3}, 1);
+    v.setSpacing({0.1, 1.0 / 3.0, 2.5}); // doubles that need all 17 digits
+    v.setOrigin({-1.5, 0.2, 1e6 + 0.1});
+    const fs::path p = path("v.nrrd");
+    writeVolume(v, p);
+    const std::string text = readFile(p);
+    EXPECT_TRUE(contains(text, "type: float")) << text.substr(0, 400);
+    EXPECT_TRUE(contains(text, "encoding: raw")) << text.substr(0, 400);
+    expectSameVolume(v, readVolume(p));
+}
+
+TEST_F(NrrdIo, MultivariateRoundTripPutsComponentsFirst) {
+    Volume v = sampleVolume({3, 4, 2}, 4);
+    v.setSpacing({0.5, 0.7, 0.9});
+    const fs::path p = path("v4.nrrd");
+    writeVolume(v, p);
+    const std::string text = readFile(p);
+    EXPECT_TRUE(contains(text, "sizes: 4 3 4 2")) << text.substr(0, 400);
+    EXPECT_TRUE(contains(text, "kinds: vector space space space")) << text.substr(0, 400);
+    const Volume r = readVolume(p);
+    expectSameVolume(v, r);
+    EXPECT_EQ(r.at(2, 3, 1, 3), v.at(2, 3, 1, 3));
+}
+
+TEST_F(NrrdIo, NhdrExtensionRoundTrips) {
+    const Volume v = sampleVolume({2, 3, 4}, 2);
+    writeVolume(v, path("v.nhdr"));
+    expectSameVolume(v, readVolume(path("v.nhdr")));
+}
+
+TEST_F(NrrdIo, ComponentsOnLastAxisAreTransposedAndBigEndianSwapped) {
+    // 2×1×1 voxels, 3 components on the last (slowest) axis, big-endian int16.
+    const std::string header = "NRRD0004\ntype: short\ndimension: 4\nsizes: 2 1 1 3\n"
+                               "kinds: space space space list\nspacings: 0.5 2 4 nan\nendian: big\nencoding: raw\n\n";
+    const fs::path p = path("last.nrrd");
+    writeFile(p, header + bytesOf(std::vector<std::int16_t>{1, 2, 10, 20, -100, 200}, /*bigEndian=*/true));
+    const Volume v = readVolume(p);
+    EXPECT_EQ(v.size(), (VolumeSize{2, 1, 1}));
+    ASSERT_EQ(v.dims(), 3);
+    EXPECT_EQ(v.values(), (std::vector<float>{1, 10, -100, 2, 20, 200}));
+    EXPECT_EQ(v.spacing(), glm::dvec3(0.5, 2.0, 4.0));
+}
+
+TEST_F(NrrdIo, ComponentsFirstWithoutKindsIsTheDefault) {
+    const std::string header = "NRRD0004\ntype: uchar\ndimension: 4\nsizes: 2 2 1 1\nencoding: raw\n\n";
+    const fs::path p = path("first.nrrd");
+    writeFile(p, header + bytesOf(std::vector<std::uint8_t>{1, 2, 3, 4}));
+    const Volume v = readVolume(p);
+    EXPECT_EQ(v.size(), (VolumeSize{2, 1, 1}));
+    EXPECT_EQ(v.dims(), 2);
+    EXPECT_EQ(v.values(), (std::vector<float>{1, 2, 3, 4}));
+}
+
+TEST_F(NrrdIo, SpacingFromSpaceDirectionsAndOrigin) {
+    const std::string header = "NRRD0004\ntype: double\ndimension: 3\nsizes: 2 1 1\nspace dimension: 3\n"
+                               "space directions: (0,0,-3) (0,0.25,0) (2,0,0)\nspace origin: (1,2,3)\nendian: little\nencoding: ascii\n\n";
+    const fs::path p = path("dir.nrrd");
+    writeFile(p, header + "1.5 -2.5\n");
+    const Volume v = readVolume(p);
+    EXPECT_EQ(v.values(), (std::vector<float>{1.5f, -2.5f}));
+    EXPECT_EQ(v.spacing(), glm::dvec3(3.0, 0.25, 2.0));
+    EXPECT_EQ(v.origin(), glm::dvec3(1.0, 2.0, 3.0));
+}
+
+TEST_F(NrrdIo, TruncatedDataIsAnInputError) {
+    writeVolume(sampleVolume({4, 4, 4}, 1), path("full.nrrd"));
+    std::string bytes = readFile(path("full.nrrd"));
+    bytes.resize(bytes.size() - 3);
+    const fs::path p = path("cut.nrrd");
+    writeFile(p, bytes);
+    expectInputError([&] { readVolume(p); }, p, "data");
+}
+
+TEST_F(NrrdIo, AbsurdSizesAreRejectedBeforeAllocating) {
+    const fs::path p = path("huge.nrrd");
+    writeFile(p, "NRRD0004\ntype: float\ndimension: 3\nsizes: 1000000000 1 1\nencoding: raw\n\n" + std::string(16, '\0'));
+    const auto e = expectInputError([&] { readVolume(p); }, p, "size.x");
+    ASSERT_TRUE(e);
+    EXPECT_TRUE(contains(e->what(), "1000000000")) << e->what();
+    const fs::path q = path("overflow.nrrd");
+    writeFile(q, "NRRD0004\ntype: float\ndimension: 4\nsizes: 4096 32768 32768 32768\nencoding: raw\n\n" + std::string(16, '\0'));
+    expectInputError([&] { readVolume(q); }, q, "size");
+}
+
+TEST_F(NrrdIo, WrongDimensionIsRejected) {
+    const fs::path p = path("2d.nrrd");
+    writeFile(p, "NRRD0004\ntype: float\ndimension: 2\nsizes: 2 2\nencoding: raw\n\n" + std::string(16, '\0'));
+    expectInputError([&] { readVolume(p); }, p, "dimension");
+}
+
+TEST_F(NrrdIo, NaNAndInfAreRejected) {
+    const std::string header = "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 1 1\nendian: little\nencoding: raw\n\n";
+    writeFile(path("nan.nrrd"), header + bytesOf(std::vector<float>{std::numeric_limits<float>::quiet_NaN(), 0.f}));
+    auto e = expectInputError([&] { readVolume(path("nan.nrrd")); }, path("nan.nrrd"), "values");
+    ASSERT_TRUE(e);
+    EXPECT_TRUE(contains(e->what(), "NaN"));
+    writeFile(path("inf.nrrd"), header + bytesOf(std::vector<float>{0.f, -std::numeric_limits<float>::infinity()}));
+    e = expectInputError([&] { readVolume(path("inf.nrrd")); }, path("inf.nrrd"), "values");
+    ASSERT_TRUE(e);
+    EXPECT_TRUE(contains(e->what(), "Inf"));
+}
+
+TEST_F(NrrdIo, GarbageHeaderIsAnInputError) {
+    writeFile(path("junk.nrrd"), "this is not a nrrd\n");
+    expectInputError([&] { readVolume(path("junk.nrrd")); }, path("junk.nrrd"), "header");
+    writeFile(path("badtype.nrrd"), "NRRD0004\ntype: quaternion\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n\n");
+    expectInputError([&] { readVolume(path("badtype.nrrd")); }, path("badtype.nrrd"), "header");
+    expectInputError([&] { readVolume(path("missing.nrrd")); }, path("missing.nrrd"), "file");
+}
+
+} // namespace
+} // namespace mvr::io::test
