@@ -1,5 +1,6 @@
 // Baseline for the benchmark: a plain 1-D TF composite of one channel (what a scalar volume
 // renderer does), measured in the same run as the modes it is compared with.
+#include "common/ray_setup.glsl"
 uniform sampler3D uChannelVolume;
 uniform sampler2D uRamp;     // 256×1 RGBA
 uniform vec2 uChannelRange;  // min, max

@@ -1,6 +1,7 @@
 // Mode `embedded` (Fig. 5.6c): trilinear interpolation of the voxels' normalised embedding
 // positions, then a bilinear colour-TF lookup. The volume stores (u·o, v·o, o) with o = 0 for
 // masked voxels, so masked neighbours do not drag the position; o < ½ is air.
+#include "common/ray_setup.glsl"
 #include "common/tf_lookup.glsl"
 uniform sampler3D uEmbeddingVolume;
 

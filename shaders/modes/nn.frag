@@ -1,5 +1,6 @@
 // Mode `nn` (thesis Fig. 5.6a): each sample takes the pre-classified colour of the voxel that
 // contains it. The colour volume is premultiplied RGBA; masked voxels are transparent.
+#include "common/ray_setup.glsl"
 uniform sampler3D uColorVolume;
 
 vec4 sampleColor(vec3 p) {

@@ -1,5 +1,6 @@
 // Mode `preclass` (Fig. 5.6b): trilinear interpolation of pre-classified per-voxel colours.
 // Colours are interpolated premultiplied (no dark fringes from transparent neighbours, §B.9.2).
+#include "common/ray_setup.glsl"
 uniform sampler3D uColorVolume;
 
 vec4 sampleColor(vec3 p) {

@@ -18,13 +18,14 @@ OmpThreadsScope::OmpThreadsScope(int threads) : previous_(omp_get_max_threads())
 }
 OmpThreadsScope::~OmpThreadsScope() { omp_set_num_threads(previous_); }
 
+FaissIndexBase::FaissIndexBase(int buildThreads) : buildThreads_(buildThreads) {}
 FaissIndexBase::~FaissIndexBase() = default;
 
 void FaissIndexBase::addChunked(faiss::Index& index, const float* data, std::int64_t n, int d,
                                 const ProgressFn& progress) const {
     OmpThreadsScope threads(buildThreads_);
     ProgressReporter report(progress, "add", n);
-    const std::int64_t chunk = std::max<std::int64_t>(n / 100, 1024);
+    const std::int64_t chunk = std::max<std::int64_t>(n / 100, 1);
     for (std::int64_t i = 0; i < n; i += chunk) {
         const std::int64_t m = std::min(chunk, n - i);
         index.add(m, data + std::size_t(i) * std::size_t(d));

@@ -19,7 +19,7 @@ public:
     void setBuildThreads(int threads) { buildThreads_ = threads; }
 
 protected:
-    explicit FaissIndexBase(int buildThreads) : buildThreads_(buildThreads) {}
+    explicit FaissIndexBase(int buildThreads); // out of line: ~unique_ptr<faiss::Index> needs the type
 
     // Adds n points in ~1 % chunks (faiss has no progress callback) with the build thread count.
     void addChunked(faiss::Index& index, const float* data, std::int64_t n, int d, const ProgressFn& progress) const;

@@ -24,22 +24,30 @@ constexpr int kBackendCount = 6;
 
 // Header fields as one byte string, so that exactly these bytes are hashed and written.
 std::vector<unsigned char> encode(const IndexFileHeader& h) {
-    std::vector<unsigned char> out;
-    auto put = [&](const auto& v) {
-        const auto* p = reinterpret_cast<const unsigned char*>(&v);
-        out.insert(out.end(), p, p + sizeof(v));
+    // Fixed part + parameter bytes, laid out with memcpy into a presized buffer (vector::insert of
+    // small ranges trips GCC 12's -Wstringop-overflow false positive).
+    constexpr std::size_t kFixed = sizeof(kMagic) + 4 * sizeof(std::uint32_t) + sizeof(std::int32_t) +
+                                   sizeof(std::int64_t) + 3 * sizeof(std::uint64_t);
+    std::vector<unsigned char> out(kFixed + h.params.size());
+    std::size_t at = 0;
+    auto put = [&](const void* p, std::size_t bytes) {
+        std::memcpy(out.data() + at, p, bytes);
+        at += bytes;
     };
-    out.insert(out.end(), kMagic, kMagic + sizeof(kMagic));
-    put(kByteOrderTag);
-    put(h.formatVersion);
-    put(std::uint32_t(h.backend));
-    put(std::int32_t(h.d));
-    put(std::int64_t(h.n));
-    put(h.key);
-    put(h.payloadBytes);
-    put(h.payloadHash);
-    put(std::uint32_t(h.params.size()));
-    out.insert(out.end(), h.params.begin(), h.params.end());
+    const std::uint32_t backend = std::uint32_t(h.backend), paramLen = std::uint32_t(h.params.size());
+    const std::int32_t d = h.d;
+    const std::int64_t n = h.n;
+    put(kMagic, sizeof(kMagic));
+    put(&kByteOrderTag, sizeof(kByteOrderTag));
+    put(&h.formatVersion, sizeof(h.formatVersion));
+    put(&backend, sizeof(backend));
+    put(&d, sizeof(d));
+    put(&n, sizeof(n));
+    put(&h.key, sizeof(h.key));
+    put(&h.payloadBytes, sizeof(h.payloadBytes));
+    put(&h.payloadHash, sizeof(h.payloadHash));
+    put(&paramLen, sizeof(paramLen));
+    if (!h.params.empty()) put(h.params.data(), h.params.size());
     return out;
 }
 

@@ -98,7 +98,7 @@ VoxelIndexSource VoxelIndexSource::fromVolume(const Volume& vol, const ProgressF
     const int t = resolveThreads(threads);
 
     // 1. Hash every kept voxel, in parallel, in ~1 % chunks so progress comes from this thread.
-    std::vector<std::uint64_t> hashOrGroup(std::size_t(n));
+    std::vector<std::uint64_t> hashOrGroup(static_cast<std::size_t>(n));
     {
         ProgressReporter report(progress, "dedup-hash", n);
         const std::int64_t chunk = std::max<std::int64_t>(n / 100, 4096);

@@ -45,7 +45,7 @@ Structure classify(const glm::dvec3& q) {
     double w = 0.0;
     for (const auto& b : blobs) {
         const glm::dvec3 d = q - b;
-        w = std::max(w, std::exp(-glm::dot(d, d) / (2.0 * 0.05 * 0.05)));
+        w = std::max(w, std::exp(-glm::dot(d, d) / (2.0 * 0.08 * 0.08)));
     }
     if (w > 0.02) return {PhantomLabel::Blob, PhantomLabel::Tissue, w};
     return {PhantomLabel::Tissue, PhantomLabel::Tissue, 1.0};
@@ -129,7 +129,7 @@ Phantom makePhantom(const PhantomParams& p) {
     const EmbeddingBounds& eb = ph.embedding.bounds();
     const double sx = eb.maxX > eb.minX ? 1.0 / (eb.maxX - eb.minX) : 0.0;
     const double sy = eb.maxY > eb.minY ? 1.0 / (eb.maxY - eb.minY) : 0.0;
-    static const float tfAlpha[kPhantomClusters] = {0.f, 0.15f, 0.4f, 0.6f, 0.5f, 0.02f};
+    static const float tfAlpha[kPhantomClusters] = {0.f, 0.05f, 0.3f, 0.6f, 0.6f, 0.01f};
     static const float interiorAlpha[kPhantomClusters] = {0.f, 0.05f, 0.1f, 0.2f, 0.2f, 0.0f};
     const double r = 3.0 * p.embeddingSpread;
     for (int k = 1; k < kPhantomClusters; ++k) {
@@ -165,7 +165,7 @@ Scene writePhantom(const Phantom& ph, const std::filesystem::path& dir) {
     const double n = ph.params.size;
     Camera cam;
     cam.target = glm::dvec3(n / 2.0);
-    cam.eye = cam.target + glm::dvec3(1.1, 0.8, 1.6) * n;
+    cam.eye = cam.target + glm::dvec3(0.8, 0.55, 1.2) * n;
     s.camera = cam;
     saveScene(s, dir / "scene.json");
     return loadScene(dir / "scene.json");

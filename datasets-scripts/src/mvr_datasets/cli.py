@@ -81,6 +81,7 @@ def convert_main(argv=None) -> int:
     t.add_argument("--crop", help="x0:x1,y0:y1,z0:z1 in the chosen level's voxels (half-open; empty = all)")
     t.add_argument("--axes", help="relabel the series axes, e.g. ZCYX for a plain page stack")
     t.add_argument("--index", action="append", metavar="AXIS=I", help="pick one entry of an extra axis (T=0)")
+    t.add_argument("--lenient", action="store_true", help="accept damaged files (read what tifffile can)")
 
     c = sub.add_parser("netcdf", help="NetCDF variables on one 3-D grid, one variable per value dimension")
     c.add_argument("input")
@@ -110,7 +111,8 @@ def convert_main(argv=None) -> int:
         from .convert_tiff import convert_tiff
 
         vol = convert_tiff(a.input, a.output, series=a.series, level=a.level, channels=a.channels, crop=a.crop,
-                           axes=a.axes, index=_index_arg(a.index, "--index"), quiet=a.quiet)
+                           axes=a.axes, index=_index_arg(a.index, "--index"), lenient=a.lenient,
+                           quiet=a.quiet)
     elif a.fmt == "netcdf":
         from .convert_netcdf import convert_netcdf
 

@@ -67,20 +67,57 @@ def _imagej_spacing(tf) -> list[float | None]:
 
 def read_tiff(path: str | os.PathLike, *, series: int = 0, level: int = 0, channels=None,
               crop: str | None = None, axes: str | None = None, index: dict[str, int] | None = None,
-              quiet: bool = False) -> Volume:
+              lenient: bool = False, quiet: bool = False) -> Volume:
     import tifffile
 
     path = Path(path)
     if not path.exists():
         raise DatasetError(path, "file", "an existing TIFF file", "no such file")
     index = {k.upper(): int(v) for k, v in (index or {}).items()}
-    # tifffile logs every damaged tag it skips; the error raised below says what is wrong instead
-    logging.getLogger("tifffile").setLevel(logging.CRITICAL)
+    # tifffile reads damaged files forgivingly (a truncated stack silently becomes one page) and
+    # only logs what it skipped: capture those messages and fail unless lenient.
+    tlog = logging.getLogger("tifffile")
+    catcher = _Catcher()
+    old_level, old_propagate = tlog.level, tlog.propagate
+    tlog.addHandler(catcher)
+    tlog.setLevel(logging.WARNING)
+    tlog.propagate = False
+    try:
+        return _read_tiff(path, tifffile, catcher, series, level, channels, crop, axes, index, lenient, quiet)
+    finally:
+        tlog.removeHandler(catcher)
+        tlog.setLevel(old_level)
+        tlog.propagate = old_propagate
+
+
+class _Catcher(logging.Handler):
+    def __init__(self) -> None:
+        super().__init__(logging.WARNING)
+        self.messages: list[str] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.messages.append(record.getMessage())
+
+
+def _damaged(path, catcher: _Catcher, lenient: bool, quiet: bool) -> None:
+    if not catcher.messages:
+        return
+    if lenient:
+        for m in catcher.messages:
+            log(f"tiff: {path.name}: warning: {m}", quiet=quiet)
+        catcher.messages.clear()
+        return
+    raise DatasetError(path, "structure", "an undamaged TIFF (pass --lenient to accept what tifffile can read)",
+                       "; ".join(dict.fromkeys(catcher.messages))[:300])
+
+
+def _read_tiff(path, tifffile, catcher, series, level, channels, crop, axes, index, lenient, quiet) -> Volume:
     try:
         tf = tifffile.TiffFile(path)
     except (tifffile.TiffFileError, ValueError, OSError, EOFError, IndexError) as e:
         raise DatasetError(path, "header", "a TIFF / OME-TIFF file", f"{type(e).__name__}: {e}") from None
     with tf:
+        _damaged(path, catcher, lenient, quiet)
         if not tf.series:
             raise DatasetError(path, "series", "at least one image series", "none")
         if not (0 <= series < len(tf.series)):
@@ -123,6 +160,7 @@ def read_tiff(path: str | os.PathLike, *, series: int = 0, level: int = 0, chann
         except Exception as e:  # decoding errors, truncated strips, missing codecs
             raise DatasetError(path, "image data", f"decodable pixel data of series {series} level {level}",
                                f"{type(e).__name__}: {e}") from None
+        _damaged(path, catcher, lenient, quiet)
         ome_names, ome_spacing = _ome_info(tf.ome_metadata, series) if tf.is_ome else (None, [None] * 3)
         ij_spacing = _imagej_spacing(tf) if not tf.is_ome else [None] * 3
         base_shape = tuple(int(n) for n in levels[0].shape)

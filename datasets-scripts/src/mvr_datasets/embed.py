@@ -72,7 +72,7 @@ def _progress_callback(opts: EmbedOptions, phase_len: list[int]):
     state = {"phase": 0, "last": 0}
 
     def cb(iteration, error, embedding):
-        if iteration < state["last"]:
+        if iteration <= state["last"]:
             state["phase"] += 1
         state["last"] = iteration
         names = ("early exaggeration", "optimisation")

@@ -91,7 +91,7 @@ def build_dataset(ds: RealDataset, out_dir: Path, *, method: str = "tsne", seed:
         elif mask_p.exists():
             mask_p.unlink()
         scene = build_scene(scene_p, volume=vol_p, embedding=emb_p, mask=mask_p if have_mask else None,
-                            name=f"{ds.name} ({ds.description})", tf=tf, mode=mode)
+                            name=f"{ds.name}: {ds.description}", tf=tf, mode=mode)
         with open(g.path(scene_p), "w", encoding="utf-8") as f:
             f.write(dumps(scene))
         g.commit()

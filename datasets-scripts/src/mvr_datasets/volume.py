@@ -87,7 +87,7 @@ def to_float32(arr: np.ndarray, file, field_name: str) -> np.ndarray:
         check_finite(arr, file, field_name)
         if arr.dtype.itemsize > 4 and arr.size:
             m = float(np.max(np.abs(arr)))
-            if m > np.finfo(np.float32).max:
+            if m > float(np.finfo(np.float32).max):
                 raise DatasetError(file, field_name, "values within the float32 range", f"|value| up to {m:g}")
     return np.asarray(arr, dtype=np.float32)  # native byte order
 

@@ -122,7 +122,7 @@ def voxelize(cloud: PointCloud, grid: tuple[int, int, int], bounds=None) -> tupl
     empty = counts == 0
     feat = np.zeros_like(sums)
     feat[~empty] = sums[~empty] / counts[~empty, None]
-    if np.abs(feat).max(initial=0) > np.finfo(np.float32).max:
+    if float(np.abs(feat).max(initial=0)) > float(np.finfo(np.float32).max):
         raise DatasetError(src, "values", "means within the float32 range", "overflow")
     vol = Volume.from_features(feat.astype(np.float32), (w, h, z), spacing=tuple(
         float(e / (s - 1)) if s > 1 and e > 0 else 1.0 for e, s in zip(extent, size)),

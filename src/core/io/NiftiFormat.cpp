@@ -142,16 +142,43 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
     if (nim->nbyper != type->size) throw InputError(file, "bitpix", std::to_string(8 * type->size), std::to_string(8 * nim->nbyper));
     const std::uint64_t bytes = std::uint64_t(n) * std::uint64_t(type->size);
 
-    // For uncompressed data, check the length ourselves: nifticlib's short-read message is vague.
-    if (nim->iname && !nifti_is_gzfile(nim->iname) && nim->iname_offset >= 0) {
+    // The data is read here rather than by nifti_image_load, which silently replaces NaN/Inf
+    // floats by 0 — they must be reported, not hidden. znzlib handles .gz transparently.
+    if (!nim->iname || nim->iname_offset < 0) throw InputError(file, "vox_offset", "a data offset", "none");
+    const bool gz = nifti_is_gzfile(nim->iname);
+    if (!gz) {
         const std::uint64_t have = regularFileSize(nim->iname);
         const std::uint64_t need = std::uint64_t(nim->iname_offset) + bytes;
         if (have < need)
             throw InputError(nim->iname, "file length", std::to_string(need) + " bytes (header + W·H·Z·D·" + std::to_string(type->size) + ")",
                              std::to_string(have) + " bytes");
     }
-    if (nifti_image_load(nim.get()) < 0 || !nim->data)
-        throw InputError(file, "data", std::to_string(bytes) + " bytes of voxel data", "a short or unreadable data section");
+    std::vector<unsigned char> raw;
+    {
+        znzFile fp = znzopen(nim->iname, "rb", gz ? 1 : 0);
+        if (znz_isnull(fp)) throw InputError(nim->iname, "file", "a readable file", "cannot open");
+        // fseek and gzseek disagree on return values; the position afterwards is what matters.
+        znzseek(fp, znz_off_t(nim->iname_offset), SEEK_SET);
+        if (znztell(fp) == znz_off_t(nim->iname_offset)) {
+            // Grow with the data actually decompressed: a tiny .nii.gz whose header claims
+            // gigabytes fails on a short read instead of allocating those gigabytes first.
+            constexpr std::size_t kStep = std::size_t(64) << 20;
+            while (raw.size() < bytes) {
+                const std::size_t want = std::min<std::size_t>(kStep, std::size_t(bytes - raw.size()));
+                const std::size_t at = raw.size();
+                raw.resize(at + want);
+                const std::size_t got = znzread(raw.data() + at, 1, want, fp);
+                raw.resize(at + got);
+                if (got < want) break;
+            }
+        }
+        znzclose(fp);
+        if (raw.size() != bytes)
+            throw InputError(nim->iname, "file length",
+                             std::to_string(std::uint64_t(nim->iname_offset) + bytes) + " bytes of (uncompressed) header and data",
+                             std::to_string(std::uint64_t(nim->iname_offset) + raw.size()) + " bytes");
+    }
+    const bool storedBigEndian = nim->byteorder == 2; // MSB_FIRST, which nifti2_io.h defines only for its own .c
 
     double slope = nim->scl_slope, inter = nim->scl_inter;
     const bool scaled = std::isfinite(slope) && slope != 0.0 && !(slope == 1.0 && inter == 0.0);
@@ -159,14 +186,14 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
 
     // NIfTI stores each component as its own 3-D brick; interleave to values[v·D + k].
     const std::int64_t voxels = size.voxels();
-    const auto* src = static_cast<const unsigned char*>(nim->data);
+    const unsigned char* src = raw.data();
     std::vector<float> values(static_cast<std::size_t>(n));
     constexpr std::int64_t kChunk = 1 << 16;
     std::vector<double> buf(std::size_t(std::min(kChunk, voxels)));
     for (std::int64_t k = 0; k < dims; ++k) {
         for (std::int64_t v0 = 0; v0 < voxels; v0 += kChunk) {
             const std::int64_t m = std::min(kChunk, voxels - v0);
-            decodeToDouble(*type, kHostBigEndian, src + std::size_t(k * voxels + v0) * std::size_t(type->size), std::size_t(m), buf.data());
+            decodeToDouble(*type, storedBigEndian, src + std::size_t(k * voxels + v0) * std::size_t(type->size), std::size_t(m), buf.data());
             for (std::int64_t i = 0; i < m; ++i) {
                 const double x = scaled ? buf[std::size_t(i)] * slope + inter : buf[std::size_t(i)];
                 values[std::size_t((v0 + i) * dims + k)] = toFloatSaturating(x);
@@ -178,7 +205,8 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
     if (nim->qform_code > 0) origin = {finiteOr0(nim->qoffset_x), finiteOr0(nim->qoffset_y), finiteOr0(nim->qoffset_z)};
     else if (nim->sform_code > 0)
         origin = {finiteOr0(nim->sto_xyz.m[0][3]), finiteOr0(nim->sto_xyz.m[1][3]), finiteOr0(nim->sto_xyz.m[2][3])};
-    nim.reset(); // release the file's copy before building the Volume
+    nim.reset();
+    raw = {}; // release the file's copy before the Volume validates ours
 
     Volume vol(size, int(dims), std::move(values), file);
     vol.setSpacing(spacing);

@@ -133,6 +133,17 @@ Volume readNrrdVolume(const std::filesystem::path& p) {
         io.nio->skipData = AIR_TRUE;
         if (nrrdLoad(h.n, file.c_str(), io.nio)) throw InputError(file, "header", "a valid NRRD header", biffMessage());
         layout = layoutOf(h.n, file);
+        // Teem allocates before it reads. For raw data in the header's own file, the file must
+        // at least hold the data, so a tiny file claiming gigabytes fails here without allocating.
+        const bool attached = !io.nio->dataFNArr || io.nio->dataFNArr->len == 0;
+        const std::uint64_t bytes = std::uint64_t(layout.size.voxels() * layout.dims) * std::uint64_t(scalarTypeOf(layout.type)->size);
+        if (attached && io.nio->encoding == nrrdEncodingRaw) {
+            const std::uint64_t have = regularFileSize(p);
+            if (have < bytes)
+                throw InputError(file, "file length", "at least " + std::to_string(bytes) + " bytes of raw data (W·H·Z·D·" +
+                                                          std::to_string(scalarTypeOf(layout.type)->size) + ")",
+                                 std::to_string(have) + " bytes in the whole file");
+        }
     }
     auto h = std::make_unique<NrrdHandle>();
     if (nrrdLoad(h->n, file.c_str(), nullptr)) throw InputError(file, "data", "a complete NRRD data section", biffMessage());
@@ -214,8 +225,10 @@ void writeNrrdVolume(const Volume& v, const std::filesystem::path& p) {
         std::free(header);
         throw std::runtime_error(p.string() + ": cannot write the NRRD header: " + biffMessage());
     }
-    const std::string text = header ? header : "";
+    std::string text = header ? header : "";
     std::free(header);
+    // With skipData Teem leaves out the blank line that ends an attached header.
+    if (text.size() < 2 || text.compare(text.size() - 2, 2, "\n\n") != 0) text += text.empty() || text.back() != '\n' ? "\n\n" : "\n";
 
     AtomicFile f(p);
     writeBytes(f, text.data(), text.size(), p);

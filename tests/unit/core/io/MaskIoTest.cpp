@@ -3,6 +3,8 @@
 #include "core/io/Npy.h"
 #include "core/io/VolumeIO.h"
 
+#include <cmath>
+
 namespace mvr::io::test {
 namespace {
 
@@ -26,6 +28,21 @@ TEST_F(MaskIo, FlatBoolAndFloatNpyMasksAreAccepted) {
     std::vector<float> f = {0.f, 0.5f, -1.f, 0.f};
     writeNpyFloat32(path("f.npy"), f.data(), {4});
     EXPECT_EQ(readMask(path("f.npy"), size), (std::vector<std::uint8_t>{0, 1, 1, 0}));
+}
+
+TEST_F(MaskIo, BoolNpyMaskAndNaNRejection) {
+    std::string h = "{'descr': '|b1', 'fortran_order': False, 'shape': (1, 1, 3), }";
+    while ((10 + h.size() + 1) % 64) h += ' ';
+    h += '\n';
+    std::string b = "\x93NUMPY\x01";
+    b += '\0';
+    b += char(h.size());
+    b += '\0';
+    writeFile(path("b.npy"), b + h + std::string("\x00\x01\x01", 3));
+    EXPECT_EQ(readMask(path("b.npy"), {3, 1, 1}), (std::vector<std::uint8_t>{0, 1, 1}));
+    const std::vector<float> f = {0.f, std::nanf("")};
+    writeNpyFloat32(path("nan.npy"), f.data(), {2});
+    expectInputError([&] { readMask(path("nan.npy"), {2, 1, 1}); }, path("nan.npy"), "mask");
 }
 
 TEST_F(MaskIo, WrongSizeIsNamed) {

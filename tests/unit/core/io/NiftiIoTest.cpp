@@ -2,6 +2,8 @@
 
 #include "core/io/VolumeIO.h"
 
+#include <zlib.h>
+
 #include <cmath>
 #include <limits>
 
@@ -36,6 +38,19 @@ struct Nifti1Header {
         return h;
     }
 };
+
+// The first fields of a NIfTI-2 header (offsets from nifti2.h); everything else zero.
+std::string nifti2Header(const std::int64_t (&dim)[8], std::int16_t datatype, std::int16_t bitpix) {
+    std::string h(544, '\0');
+    put<std::int32_t>(h, 0, 540);
+    h.replace(4, 8, std::string("n+2\0\r\n\032\n", 8));
+    put<std::int16_t>(h, 12, datatype);
+    put<std::int16_t>(h, 14, bitpix);
+    for (int i = 0; i < 8; ++i) put<std::int64_t>(h, std::size_t(16 + 8 * i), dim[i]);
+    for (int i = 0; i < 8; ++i) put<double>(h, std::size_t(104 + 8 * i), 1.0);
+    put<std::int64_t>(h, 168, 544); // vox_offset
+    return h;
+}
 
 class NiftiIo : public IoTest {};
 
@@ -157,6 +172,23 @@ TEST_F(NiftiIo, TruncatedGzipIsAnInputError) {
     EXPECT_THROW(readVolume(p), InputError);
 }
 
+TEST_F(NiftiIo, TinyFilesClaimingGigabytesFailOnLength) {
+    // 1024·1024·256 float32 = 1 GiB claimed, 64 bytes present.
+    Nifti1Header h;
+    h.dim[0] = 3, h.dim[1] = 1024, h.dim[2] = 1024, h.dim[3] = 256;
+    const std::string bytes = h.bytes() + std::string(64, '\0');
+    const fs::path plain = path("claim.nii");
+    writeFile(plain, bytes);
+    expectInputError([&] { readVolume(plain); }, plain, "file length");
+    // Compressed, the length is only known by decompressing: still a length error, not 1 GiB allocated up front.
+    const fs::path gz = path("claim.nii.gz");
+    gzFile g = gzopen(gz.c_str(), "wb");
+    ASSERT_NE(g, nullptr);
+    ASSERT_EQ(gzwrite(g, bytes.data(), unsigned(bytes.size())), int(bytes.size()));
+    gzclose(g);
+    expectInputError([&] { readVolume(gz); }, gz, "file length");
+}
+
 TEST_F(NiftiIo, HugeDimsAreRejectedBeforeAllocating) {
     // 32767³ voxels × 4096 values: every field is legal NIfTI-1, the product is absurd.
     Nifti1Header h;
@@ -164,6 +196,27 @@ TEST_F(NiftiIo, HugeDimsAreRejectedBeforeAllocating) {
     const fs::path p = path("huge.nii");
     writeFile(p, h.bytes() + std::string(64, '\0'));
     expectInputError([&] { readVolume(p); }, p, "size");
+}
+
+TEST_F(NiftiIo, Nifti2IsReadAndUsedForExtentsBeyondInt16) {
+    const std::int64_t dim[8] = {3, 2, 2, 1, 1, 1, 1, 1};
+    writeFile(path("n2.nii"), nifti2Header(dim, 512, 16) + bytesOf(std::vector<std::uint16_t>{1, 2, 3, 65535})); // DT_UINT16
+    EXPECT_EQ(readVolume(path("n2.nii")).values(), (std::vector<float>{1, 2, 3, 65535}));
+    // 32768 voxels wide does not fit NIfTI-1's int16 dim: the writer switches to NIfTI-2.
+    Volume wide = sampleVolume({32768, 1, 1}, 1);
+    wide.setSpacing({0.1, 0.2, 0.3}); // NIfTI-2 stores doubles: exact even when not float-representable
+    writeVolume(wide, path("wide.nii"));
+    EXPECT_EQ(readFile(path("wide.nii")).substr(4, 3), "n+2");
+    expectSameVolume(wide, readVolume(path("wide.nii")));
+}
+
+TEST_F(NiftiIo, AbsurdNifti2ExtentIsRejectedBeforeAllocating) {
+    const std::int64_t dim[8] = {3, 1000000000, 1, 1, 1, 1, 1, 1};
+    const fs::path p = path("absurd.nii");
+    writeFile(p, nifti2Header(dim, 16, 32) + std::string(16, '\0'));
+    const auto e = expectInputError([&] { readVolume(p); }, p, "size.x");
+    ASSERT_TRUE(e);
+    EXPECT_TRUE(contains(e->what(), "1000000000")) << e->what();
 }
 
 TEST_F(NiftiIo, NaNAndInfAreRejected) {

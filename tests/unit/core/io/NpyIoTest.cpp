@@ -107,7 +107,7 @@ TEST_F(NpyIo, TruncatedHeaderIsNamed) {
     expectInputError([&] { readNpy(path("h.npy")); }, path("h.npy"), "header");
     writeFile(path("h2.npy"), full.substr(0, 9));
     expectInputError([&] { readNpy(path("h2.npy")); }, path("h2.npy"), "file length");
-    writeFile(path("h3.npy"), std::string("\x93NUMPY\x02\x00\x10", 9));
+    writeFile(path("h3.npy"), std::string("\x93NUMPY\x02\x00\x10\x00\x00", 11));
     expectInputError([&] { readNpy(path("h3.npy")); }, path("h3.npy"), "header length");
 }
 
@@ -134,7 +134,8 @@ TEST_F(NpyIo, AbsurdShapesAreRejectedBeforeAllocating) {
         writeFile(p, npyBytes("{'descr': '<f8', 'fortran_order': False, 'shape': " + shape + ", }", std::string(8, '\0')));
         expectInputError([&] { readNpy(p); }, p, field);
     };
-    bad("(1000000000000, 1000000000000)", "file length"); // fits int64 but not the file
+    bad("(1000000000000, 1000000000000)", "shape");       // 10^24 elements overflows int64
+    bad("(1000000000000, 2)", "file length");             // fits int64 but not the file
     bad("(4611686018427387904, 4)", "shape");            // 2^62·4 overflows int64
     bad("(1152921504606846976, 1)", "shape");            // count fits, count·8 bytes overflows
     bad("(99999999999999999999,)", "header");            // beyond int64 in the text itself

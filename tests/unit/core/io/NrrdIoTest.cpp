@@ -86,18 +86,26 @@ TEST_F(NrrdIo, TruncatedDataIsAnInputError) {
 
 TEST_F(NrrdIo, AbsurdSizesAreRejectedBeforeAllocating) {
     const fs::path p = path("huge.nrrd");
-    writeFile(p, "NRRD0004\ntype: float\ndimension: 3\nsizes: 1000000000 1 1\nencoding: raw\n\n" + std::string(16, '\0'));
+    writeFile(p, "NRRD0004\ntype: float\ndimension: 3\nsizes: 1000000000 1 1\nendian: little\nencoding: raw\n\n" + std::string(16, '\0'));
     const auto e = expectInputError([&] { readVolume(p); }, p, "size.x");
     ASSERT_TRUE(e);
     EXPECT_TRUE(contains(e->what(), "1000000000")) << e->what();
     const fs::path q = path("overflow.nrrd");
-    writeFile(q, "NRRD0004\ntype: float\ndimension: 4\nsizes: 4096 32768 32768 32768\nencoding: raw\n\n" + std::string(16, '\0'));
+    writeFile(q, "NRRD0004\ntype: float\ndimension: 4\nsizes: 4096 32768 32768 32768\nendian: little\nencoding: raw\n\n" + std::string(16, '\0'));
     expectInputError([&] { readVolume(q); }, q, "size");
+}
+
+TEST_F(NrrdIo, TinyFileClaimingGigabytesFailsBeforeTeemAllocates) {
+    const fs::path p = path("claim.nrrd");
+    writeFile(p, "NRRD0004\ntype: float\ndimension: 3\nsizes: 1024 1024 256\nendian: little\nencoding: raw\n\n" + std::string(16, '\0'));
+    const auto e = expectInputError([&] { readVolume(p); }, p, "file length");
+    ASSERT_TRUE(e);
+    EXPECT_TRUE(contains(e->what(), std::to_string(1024ull * 1024 * 256 * 4))) << e->what();
 }
 
 TEST_F(NrrdIo, WrongDimensionIsRejected) {
     const fs::path p = path("2d.nrrd");
-    writeFile(p, "NRRD0004\ntype: float\ndimension: 2\nsizes: 2 2\nencoding: raw\n\n" + std::string(16, '\0'));
+    writeFile(p, "NRRD0004\ntype: float\ndimension: 2\nsizes: 2 2\nendian: little\nencoding: raw\n\n" + std::string(16, '\0'));
     expectInputError([&] { readVolume(p); }, p, "dimension");
 }
 

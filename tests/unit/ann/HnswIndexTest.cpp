@@ -1,0 +1,94 @@
+#include "AnnTestData.h"
+#include "ann/HnswIndex.h"
+
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+
+#include <csignal>
+
+namespace mvr::ann {
+namespace {
+
+using namespace test;
+
+TEST(HnswIndex, SingleThreadedBuildsAreDeterministic) {
+    const auto x = clusteredPoints(4000, 16, 10, 71);
+    const auto q = interpolatedQueries(x, 16, 500, 72);
+    HnswIndex a(16, 100, 16, 1), b(16, 100, 16, 1);
+    a.build(x.data(), 4000, 16, {});
+    b.build(x.data(), 4000, 16, {});
+    const Knn ra = search(a, q, 8, 2), rb = search(b, q, 8, 1);
+    EXPECT_EQ(ra.labels, rb.labels);
+    EXPECT_EQ(ra.dist, rb.dist);
+}
+
+TEST(HnswIndex, EfIsNotStoredInTheFileAndIsReappliedAfterLoad) {
+    TempDir dir;
+    const auto x = clusteredPoints(3000, 8, 8, 73);
+    const auto q = interpolatedQueries(x, 8, 400, 74);
+    HnswIndex a(16, 100, 64, 1);
+    a.build(x.data(), 3000, 8, {});
+    a.save(dir.path() / "h.mvrann");
+    HnswIndex b(16, 100, 4, 1);
+    b.load(dir.path() / "h.mvrann");
+    EXPECT_EQ(b.ef(), 4);
+    a.setEf(4);
+    EXPECT_EQ(search(b, q, 4).labels, search(a, q, 4).labels);
+    b.setEf(64);
+    a.setEf(64);
+    EXPECT_EQ(search(b, q, 4).labels, search(a, q, 4).labels);
+}
+
+TEST(HnswIndex, EfSmallerThanKStillReturnsK) {
+    const auto x = clusteredPoints(2000, 4, 4, 75);
+    HnswIndex a(8, 50, 2, 1);
+    a.build(x.data(), 2000, 4, {});
+    const auto q = interpolatedQueries(x, 4, 50, 76);
+    const Knn r = search(a, q, 10);
+    for (auto l : r.labels) EXPECT_GE(l, 0);
+}
+
+// hnswlib's saveIndex writes through an std::ofstream and never reports a failure (§B.9.1 #17:
+// the reference plugin's try/catch could not see it). Simulate a full disk with RLIMIT_FSIZE:
+// writes past the limit fail with EFBIG. The save must throw and leave nothing under the name.
+TEST(HnswIndex, SaveFailureOnAFullDiskIsReported) {
+    TempDir dir;
+    const auto x = clusteredPoints(5000, 16, 8, 77);
+    HnswIndex a(16, 40, 16, 1);
+    a.build(x.data(), 5000, 16, {});
+    const auto file = dir.path() / "h.mvrann";
+
+    struct sigaction ignore {}, previous {};
+    ignore.sa_handler = SIG_IGN;
+    sigaction(SIGXFSZ, &ignore, &previous);
+    rlimit old{};
+    getrlimit(RLIMIT_FSIZE, &old);
+    rlimit small = old;
+    small.rlim_cur = 64 * 1024; // the index is ≈ 1 MB
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+    std::string message;
+    try {
+        a.save(file);
+    } catch (const std::runtime_error& e) {
+        message = e.what();
+    }
+    setrlimit(RLIMIT_FSIZE, &old);
+    sigaction(SIGXFSZ, &previous, nullptr);
+
+    EXPECT_NE(message.find("hnswlib saveIndex"), std::string::npos) << message;
+    EXPECT_FALSE(std::filesystem::exists(file));
+    for (const auto& e : std::filesystem::directory_iterator(dir.path())) ADD_FAILURE() << "left behind: " << e.path();
+    // With room on the disk the same index saves fine.
+    EXPECT_NO_THROW(a.save(file));
+}
+
+TEST(HnswIndex, ParallelSearchEqualsSerialSearch) {
+    const auto x = clusteredPoints(3000, 16, 8, 79);
+    const auto q = interpolatedQueries(x, 16, 1000, 80);
+    HnswIndex a(16, 100, 32, 2);
+    a.build(x.data(), 3000, 16, {});
+    EXPECT_EQ(search(a, q, 5, 1).labels, search(a, q, 5, 2).labels);
+}
+
+} // namespace
+} // namespace mvr::ann
