@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine, builds mvr, generates the default phantom scene and runs the
-# main job on it: describe it, then (once the renderer exists) render it headless in every mode
-# into out/demo/ and print a table of mode, size and ms per frame.
+# main job on it: describe it, render it headless in every mode this build has into out/demo/,
+# and print a table of mode, size and ms per frame (median of 3).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash cmake/setup-debian.sh
@@ -12,6 +12,12 @@ OUT=out/demo
 mkdir -p "$OUT"
 "$MVR" phantom --out "$OUT/phantom" --size 64 --dims 8 --seed 1
 "$MVR" info "$OUT/phantom/scene.json"
-if "$MVR" render --help >/dev/null 2>&1; then
-  "$MVR" demo --scene "$OUT/phantom/scene.json" --out "$OUT" --size 512x512
-fi
+# Every mode this build renders (the CLI lists them), each to a PNG, with a timing table.
+SIZE=512x512
+printf '\n%-20s %-9s %12s   %s\n' mode size "ms/frame" image
+for mode in nn preclass embedded mip material-nn material-embedded material-mc full material-full; do
+  line=$("$MVR" render --scene "$OUT/phantom/scene.json" --mode "$mode" --size "$SIZE" --repeat 3 \
+         --out "$OUT/$mode.png" 2>/dev/null) || continue
+  ms=$(echo "$line" | sed -n 's/.*: \([0-9.]*\) ms per frame.*/\1/p')
+  printf '%-20s %-9s %12s   %s\n' "$mode" "$SIZE" "$ms" "$OUT/$mode.png"
+done

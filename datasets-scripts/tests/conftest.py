@@ -50,3 +50,12 @@ def blob_volume(rng):
     feat = (centres[lab] + rng.normal(scale=0.4, size=(lab.size, d))).astype(np.float32)
     vol = Volume.from_features(feat, (w, h, z), spacing=(1.0, 1.0, 2.0), channel_names=[f"m{i}" for i in range(d)])
     return vol, lab
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """No silent skips: a skipped test (e.g. a missing optional dependency) fails the run."""
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    skipped = reporter.stats.get("skipped", []) if reporter else []
+    if skipped and session.exitstatus == 0:
+        reporter.write_line(f"error: {len(skipped)} test(s) skipped; every test must run", red=True)
+        session.exitstatus = 1

@@ -62,6 +62,8 @@ void FaissIvfIndex::buildImpl(const float* data, std::int64_t n, int d, const Pr
     (void)quantizer.release();
     ivf->verbose = false;
     ivf->cp.verbose = false;
+    // Tiny indexes (n < 39, one list) are legitimate here; keep faiss from warning about them.
+    if (n < kMinPointsPerList) ivf->cp.min_points_per_centroid = 1;
 
     // Training sample: one point from each of `m` equal strata of the point order, at a seeded
     // random offset — reproducible, spread over the whole volume, no O(n) permutation.

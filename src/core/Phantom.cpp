@@ -139,6 +139,9 @@ Phantom makePhantom(const PhantomParams& p) {
         const double cx = ph.layout[std::size_t(k)][0], cy = ph.layout[std::size_t(k)][1];
         reg.rectMin = {(cx - r - eb.minX) * sx, (cy - r - eb.minY) * sy};
         reg.rectMax = {(cx + r - eb.minX) * sx, (cy + r - eb.minY) * sy};
+        // A constant embedding axis (a one-voxel phantom) normalises to ½: span the whole axis.
+        if (sx == 0.0) reg.rectMin.x = 0.0, reg.rectMax.x = 1.0;
+        if (sy == 0.0) reg.rectMin.y = 0.0, reg.rectMax.y = 1.0;
         reg.color = clusterColor(k, tfAlpha[k]);
         ph.tf.addRegion(reg);
     }

@@ -73,6 +73,15 @@ class DefaultTf:
 
 def cluster_embedding(u: np.ndarray, opts: TfOptions) -> tuple[np.ndarray, int, float, dict[int, float]]:
     """u: (M, 2) normalised positions → labels (M,), k, silhouette, {k: score}."""
+    from threadpoolctl import threadpool_limits
+
+    # k-means on a few thousand 2-D points is fastest single-threaded; OpenMP threads only spin
+    # (100x slower on a busy 2-core machine)
+    with threadpool_limits(limits=1):
+        return _cluster(u, opts)
+
+
+def _cluster(u: np.ndarray, opts: TfOptions) -> tuple[np.ndarray, int, float, dict[int, float]]:
     from sklearn.cluster import KMeans
     from sklearn.metrics import silhouette_score
 

@@ -108,8 +108,10 @@ def _fit_tsne(X: np.ndarray, opts: EmbedOptions):
 
 
 def _fit_umap(X: np.ndarray, opts: EmbedOptions):
+    import numba
     import umap
 
+    numba.set_num_threads(max(1, min(opts.threads, numba.config.NUMBA_NUM_THREADS)))
     n = X.shape[0]
     k = int(min(opts.umap_neighbors, max(2, n - 1)))
     log(f"  UMAP on {n} points: n_neighbors {k}, min_dist {opts.umap_min_dist:g}, init pca, seed {opts.seed} "
@@ -159,7 +161,17 @@ def _place_tsne_transform(emb, Xrest: np.ndarray, opts: EmbedOptions) -> np.ndar
 def embed_features(feat: np.ndarray, mask: np.ndarray | None = None, opts: EmbedOptions | None = None,
                    source=None) -> EmbedResult:
     """feat: (N, D) float32 value vectors (voxel order); mask: (N,) bool, True = background."""
+    from threadpoolctl import threadpool_limits
+
     opts = opts or EmbedOptions()
+    if opts.threads < 1:
+        raise DatasetError(source, "--threads", "at least 1", str(opts.threads))
+    # BLAS/OpenMP pools follow --threads too (oversubscribed OpenMP pools spin on busy machines)
+    with threadpool_limits(limits=opts.threads):
+        return _embed(feat, mask, opts, source)
+
+
+def _embed(feat, mask, opts: EmbedOptions, source) -> EmbedResult:
     t0 = time.perf_counter()
     timings: dict[str, float] = {}
     if opts.method not in METHODS:

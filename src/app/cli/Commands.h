@@ -13,6 +13,7 @@ Action addInfoCommand(CLI::App& app);
 Action addPhantomCommand(CLI::App& app);
 #ifdef MVR_HAVE_RENDER
 Action addRenderCommand(CLI::App& app);
+Action addBenchCommand(CLI::App& app);
 #endif
 
 } // namespace mvr::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     add("phantom", &mvr::cli::addPhantomCommand);
 #ifdef MVR_HAVE_RENDER
     add("render", &mvr::cli::addRenderCommand);
+    add("bench", &mvr::cli::addBenchCommand);
 #endif
     try {
         app.parse(argc, argv);

@@ -64,7 +64,9 @@ TEST_P(AnnBackendContract, MoreNeighboursThanPointsGivesMinusOneNeverAnIndex) {
                 EXPECT_GE(l, 100);
                 EXPECT_LE(l, 105);
                 EXPECT_TRUE(std::isfinite(dd));
-                if (j > 0 && r.labels[i * k + j - 1] >= 0) EXPECT_LE(r.dist[i * k + j - 1], dd);
+                if (j > 0 && r.labels[i * k + j - 1] >= 0) {
+                    EXPECT_LE(r.dist[i * k + j - 1], dd);
+                }
                 ++found;
             } else {
                 EXPECT_EQ(l, -1);
@@ -127,7 +129,9 @@ TEST_P(AnnBackendContract, LoadRejectsOtherBackendsAndOtherBuildParameters) {
     changed.nlist = 8;
     changed.flannTrees = 2;
     auto c = makeNeighborIndex(changed);
-    if (c->buildParams() != a->buildParams()) EXPECT_THROW(c->load(file), std::runtime_error);
+    if (c->buildParams() != a->buildParams()) {
+        EXPECT_THROW(c->load(file), std::runtime_error);
+    }
 }
 
 TEST_P(AnnBackendContract, LoadRejectsTruncatedAndCorruptFilesAndKeepsItsContents) {
@@ -200,7 +204,9 @@ TEST_P(AnnBackendContract, BuildReportsProgressToOne) {
     ASSERT_FALSE(calls.empty());
     EXPECT_EQ(calls.back().first, 1.0);
     for (std::size_t i = 1; i < calls.size(); ++i)
-        if (calls[i].second == calls[i - 1].second) EXPECT_GE(calls[i].first, calls[i - 1].first);
+        if (calls[i].second == calls[i - 1].second) {
+            EXPECT_GE(calls[i].first, calls[i - 1].first);
+        }
     // Backends that add point by point (all but FLANN, whose library has no hook) report each percent.
     if (GetParam() != AnnBackend::Flann) {
         std::size_t adds = 0;

@@ -78,7 +78,7 @@ TEST(DedupVoxelIndexSource, MaskedVoxelsAreAbsent) {
     const auto data = s.gatherUnique(vol);
     index.build(data.data(), s.uniqueCount(), 3, s.representatives());
     std::vector<float> q;
-    for (std::int64_t v = 6000 / 3 * 3; v < vol.voxelCount(); v += 3) q.insert(q.end(), vol.voxel(v), vol.voxel(v) + 3);
+    for (std::int64_t v = 0; v < vol.voxelCount(); v += 3) q.insert(q.end(), vol.voxel(v), vol.voxel(v) + 3);
     const Knn r = search(index, q, 4);
     for (auto l : r.labels) {
         ASSERT_GE(l, 0);

@@ -1,0 +1,194 @@
+// mvr_render_regress --case FILE --backend osmesa|egl --out DIR [--update] [--refs DIR] [--tolerances FILE]
+//
+// Renders one regression case (every variant of it) and compares each image with the case's
+// reference PNG and, when the case asks, with the CPU oracle. On a mismatch it writes
+// <out>/<name>[.variantK].{rendered,reference,diff}.png (and .oracle/.oracle-diff.png), prints the
+// statistics and exits 1. --update rewrites the reference from the first variant; the other
+// variants are still compared with it, so an update cannot paper over a variant that differs.
+// Exit codes: 0 pass, 1 image mismatch or missing reference, 2 invalid case/usage, 3 GL failure.
+#include "ImageCompare.h"
+#include "RegressionCase.h"
+#include "Tolerance.h"
+
+#include "core/Error.h"
+#include "core/io/Png.h"
+#include "render/HeadlessContext.h"
+#include "render/ReferenceRenderer.h"
+#include "render/Renderer.h"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+namespace fs = std::filesystem;
+using namespace mvr;
+using namespace mvr::test;
+
+namespace {
+
+constexpr double kDiffGain = 16.0; // a 1/255 difference shows as 16/255
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct Options {
+    std::string casePath, backend, out, refs, tolerances;
+    bool update = false;
+};
+
+std::string updateCommand(const Options& o) {
+    return "mvr_render_regress --case " + o.casePath + " --backend " + o.backend + " --out " + o.out + " --update";
+}
+
+bool sameImage(const io::Image8& a, const io::Image8& b) {
+    return a.width == b.width && a.height == b.height && a.rgba == b.rgba;
+}
+
+class CaseRun {
+public:
+    CaseRun(const Options& o, const RegressionCase& c) : o_(o), c_(c) {}
+
+    bool run(Renderer& renderer) {
+        const fs::path refPath = refsDir() / (c_.reference + ".png");
+        bool ok = true;
+        for (std::size_t k = 0; k < c_.variants.size(); ++k) {
+            const CaseVariant& v = c_.variants[k];
+            const std::string tag = c_.name + (v.label.empty() ? "" : "." + v.label);
+            const std::string what = v.overrides.empty() ? "" : " " + v.overrides.dump();
+            const auto t0 = std::chrono::steady_clock::now();
+            const FrameStats st = renderer.render(v.scene, v.camera, c_.width, c_.height);
+            const io::Image8 image = renderer.readImage();
+            const std::vector<float> floats = renderer.readFloat();
+            std::printf("%s%s: %s %dx%d, %.1f ms GPU, %.1f ms total, bricks %lld/%lld occupied\n", tag.c_str(),
+                        what.c_str(), std::string(renderModeName(v.scene.settings.mode)).c_str(), c_.width, c_.height,
+                        st.gpuMs, msSince(t0), static_cast<long long>(st.occupiedBricks),
+                        static_cast<long long>(st.bricks));
+
+            if (o_.update && k == 0) updateReference(refPath, image);
+            ok = compareWithReference(tag, refPath, image) && ok;
+            if (c_.oracle) ok = compareWithOracle(tag, v, floats) && ok;
+        }
+        return ok;
+    }
+
+private:
+    fs::path refsDir() const {
+        return o_.refs.empty() ? fs::absolute(c_.file).parent_path().parent_path() / "refs" : fs::path(o_.refs);
+    }
+
+    void updateReference(const fs::path& refPath, const io::Image8& image) {
+        if (fs::exists(refPath) && sameImage(io::readPng(refPath), image)) {
+            std::printf("  reference %s unchanged\n", refPath.string().c_str());
+            return;
+        }
+        fs::create_directories(refPath.parent_path());
+        io::writePng(refPath, image);
+        std::printf("  reference %s written — review it (git diff / an image viewer) before committing\n",
+                    refPath.string().c_str());
+    }
+
+    void writeFailure(const std::string& tag, const std::string& suffix, const io::Image8& img) const {
+        fs::create_directories(o_.out);
+        const fs::path p = fs::path(o_.out) / (tag + "." + suffix + ".png");
+        io::writePng(p, img);
+        std::printf("  wrote %s\n", p.string().c_str());
+    }
+
+    bool compareWithReference(const std::string& tag, const fs::path& refPath, const io::Image8& image) {
+        if (!fs::exists(refPath)) {
+            std::printf("FAIL %s: no reference image %s\n  create it with: %s\n", tag.c_str(),
+                        refPath.string().c_str(), updateCommand(o_).c_str());
+            writeFailure(tag, "rendered", image);
+            return false;
+        }
+        const io::Image8 ref = io::readPng(refPath);
+        const LevelImage a = levels(image), b = levels(ref);
+        const CompareStats s = compare(a, b, c_.tolerance.threshold);
+        if (passes(s, c_.tolerance)) {
+            std::printf("  reference: ok, %s; tolerance %s\n", describe(s, c_.tolerance.threshold).c_str(),
+                        describe(c_.tolerance).c_str());
+            return true;
+        }
+        std::printf("FAIL %s: differs from %s: %s%s; tolerance %s\n", tag.c_str(), refPath.string().c_str(),
+                    describe(s, c_.tolerance.threshold).c_str(),
+                    s.sizeMismatch ? (" (rendered " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                                      ", reference " + std::to_string(ref.width) + "x" + std::to_string(ref.height) + ")")
+                                         .c_str()
+                                   : "",
+                    describe(c_.tolerance).c_str());
+        writeFailure(tag, "rendered", image);
+        writeFailure(tag, "reference", ref);
+        writeFailure(tag, "diff", diffImage(a, b, kDiffGain));
+        std::printf("  if the change is intended: %s\n", updateCommand(o_).c_str());
+        return false;
+    }
+
+    bool compareWithOracle(const std::string& tag, const CaseVariant& v, const std::vector<float>& gpu) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::vector<float> cpu = ReferenceRenderer(v.scene).render(v.camera, c_.width, c_.height);
+        const LevelImage a = levels(gpu, c_.width, c_.height), b = levels(cpu, c_.width, c_.height);
+        const CompareStats s = compare(a, b, c_.oracleTolerance.threshold);
+        if (passes(s, c_.oracleTolerance)) {
+            std::printf("  oracle: ok, %s (%.0f ms)\n", describe(s, c_.oracleTolerance.threshold).c_str(), msSince(t0));
+            return true;
+        }
+        const std::size_t i = 4 * (std::size_t(s.worstY) * std::size_t(c_.width) + std::size_t(s.worstX));
+        std::printf("FAIL %s: differs from the CPU oracle: %s; tolerance %s\n"
+                    "  worst pixel (%d, %d): GPU (%.5f %.5f %.5f %.5f) oracle (%.5f %.5f %.5f %.5f)\n",
+                    tag.c_str(), describe(s, c_.oracleTolerance.threshold).c_str(),
+                    describe(c_.oracleTolerance).c_str(), s.worstX, s.worstY, gpu[i], gpu[i + 1], gpu[i + 2],
+                    gpu[i + 3], cpu[i], cpu[i + 1], cpu[i + 2], cpu[i + 3]);
+        writeFailure(tag, "rendered", toImage8(gpu, c_.width, c_.height));
+        writeFailure(tag, "oracle", toImage8(cpu, c_.width, c_.height));
+        writeFailure(tag, "oracle-diff", diffImage(a, b, kDiffGain));
+        return false;
+    }
+
+    const Options& o_;
+    const RegressionCase& c_;
+};
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"mvr render regression: render a case and compare it with its reference image"};
+    Options o;
+    app.add_option("--case", o.casePath, "case JSON (tests/render/cases/<name>.json)")->required();
+    app.add_option("--backend", o.backend, "GL backend osmesa|egl")->required();
+    app.add_option("--out", o.out, "folder for rendered/reference/diff images of a failure")->required();
+    app.add_flag("--update", o.update, "rewrite the reference image from this rendering");
+    app.add_option("--refs", o.refs, "reference folder (default: <case folder>/../refs)");
+    app.add_option("--tolerances", o.tolerances, "tolerance presets (default: <case folder>/../tolerances.json)");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        const fs::path casePath = fs::absolute(o.casePath);
+        const fs::path tolPath =
+            o.tolerances.empty() ? casePath.parent_path().parent_path() / "tolerances.json" : fs::path(o.tolerances);
+        const RegressionCase c = loadCase(casePath, loadTolerancePresets(tolPath));
+        auto ctx = HeadlessContext::create(parseGlBackend(o.backend));
+        std::printf("case %s%s%s on %s\n", c.name.c_str(), c.description.empty() ? "" : ": ",
+                    c.description.c_str(), ctx->description().c_str());
+        Renderer renderer(ctx->limits());
+        const bool ok = CaseRun(o, c).run(renderer);
+        std::printf("%s %s (%s)\n", ok ? "PASS" : "FAIL", c.name.c_str(), o.backend.c_str());
+        return ok ? 0 : 1;
+    } catch (const InputError& e) {
+        std::cerr << "error: " << e.what() << '\n';
+        return 2;
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "error: " << e.what() << '\n';
+        return 2;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << '\n';
+        return 3;
+    }
+}

@@ -1,0 +1,151 @@
+// The renderer's on-demand rule: an edit rebuilds exactly the GPU tables that depend on it, and
+// switching modes back and forth reuses what was built. Also: empty-space skipping never changes
+// a pixel (bit-exact float images with it on and off).
+#include "GlTestContext.h"
+
+#include "core/Phantom.h"
+#include "render/Renderer.h"
+
+#include <cstring>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mvr {
+namespace {
+
+using test::GlContextTest;
+using Counts = std::map<std::string, int>;
+
+constexpr int kW = 64, kH = 64;
+
+Scene phantomScene(int size = 32, int dims = 4) {
+    Phantom ph = makePhantom(PhantomParams{size, dims, 1});
+    Scene s;
+    s.name = "phantom";
+    s.tf = ph.tf;
+    s.volume = std::make_shared<Volume>(std::move(ph.volume));
+    s.embedding = std::make_shared<Embedding>(std::move(ph.embedding));
+    Camera cam;
+    cam.target = glm::dvec3(size / 2.0);
+    cam.eye = cam.target + glm::dvec3(1.1, 0.8, 1.6) * double(size);
+    s.camera = cam;
+    return s;
+}
+
+// Every table whose count differs between `before` and `after`, with the increment.
+Counts changed(const Counts& before, const Counts& after) {
+    Counts d;
+    for (const auto& [name, n] : after) {
+        const auto it = before.find(name);
+        const int prev = it == before.end() ? 0 : it->second;
+        if (n != prev) d[name] = n - prev;
+    }
+    return d;
+}
+
+int regionIndex(const TransferFunction& tf, PhantomLabel label) {
+    for (int i = 0; i < tf.regionCount(); ++i)
+        if (tf.region(i).name == phantomLabelName(label)) return i;
+    ADD_FAILURE() << "no region named " << phantomLabelName(label);
+    return 0;
+}
+
+using RendererResourcesTest = GlContextTest;
+
+TEST_P(RendererResourcesTest, ColourEditRebuildsOnlyTheColourTf) {
+    Scene s = phantomScene();
+    s.settings.mode = RenderMode::Embedded;
+    Renderer r(context().limits());
+    r.render(s, s.effectiveCamera(), kW, kH);
+    const Counts before = r.buildCounts();
+    EXPECT_EQ(before.at("color-tf"), 1);
+    EXPECT_EQ(before.at("embedding-volume"), 1);
+    EXPECT_EQ(before.at("occupancy-embedding"), 1);
+
+    const int i = regionIndex(s.tf, PhantomLabel::Tube);
+    Rgba c = s.tf.region(i).color;
+    c = {1.f - c.r, 0.5f * c.g, 0.25f + 0.5f * c.b, c.a}; // new rgb, same alpha
+    s.tf.setRegionColor(i, c);
+    r.render(s, s.effectiveCamera(), kW, kH);
+    // Not the embedding volume (TF-independent), not the occupancy (same visible set).
+    EXPECT_EQ(changed(before, r.buildCounts()), (Counts{{"color-tf", 1}}));
+}
+
+TEST_P(RendererResourcesTest, MakingARegionTransparentRebuildsTheOccupancy) {
+    Scene s = phantomScene();
+    s.settings.mode = RenderMode::Embedded;
+    Renderer r(context().limits());
+    const FrameStats first = r.render(s, s.effectiveCamera(), kW, kH);
+    const Counts before = r.buildCounts();
+
+    const int i = regionIndex(s.tf, PhantomLabel::Tube);
+    Rgba c = s.tf.region(i).color;
+    c.a = 0.f;
+    s.tf.setRegionColor(i, c);
+    const FrameStats second = r.render(s, s.effectiveCamera(), kW, kH);
+    const Counts d = changed(before, r.buildCounts());
+    EXPECT_EQ(d, (Counts{{"color-tf", 1}, {"occupancy-embedding", 1}}));
+    // Fewer visible regions can only empty bricks, never fill them.
+    EXPECT_LE(second.occupiedBricks, first.occupiedBricks);
+}
+
+TEST_P(RendererResourcesTest, SwitchingModesBackAndForthRebuildsNothing) {
+    Scene s = phantomScene();
+    Renderer r(context().limits());
+    s.settings.mode = RenderMode::NN;
+    r.render(s, s.effectiveCamera(), kW, kH);
+    s.settings.mode = RenderMode::Embedded;
+    r.render(s, s.effectiveCamera(), kW, kH);
+    const Counts afterFirstRound = r.buildCounts();
+    s.settings.mode = RenderMode::NN;
+    r.render(s, s.effectiveCamera(), kW, kH);
+    EXPECT_EQ(changed(afterFirstRound, r.buildCounts()), Counts{}) << "nn the second time";
+    s.settings.mode = RenderMode::Embedded;
+    r.render(s, s.effectiveCamera(), kW, kH);
+    EXPECT_EQ(changed(afterFirstRound, r.buildCounts()), Counts{}) << "embedded the second time";
+}
+
+class EssBitExactTest : public ::testing::TestWithParam<std::tuple<GlBackend, RenderMode>> {};
+
+TEST_P(EssBitExactTest, SkippingOnAndOffGiveIdenticalFloatImages) {
+    const auto [backend, mode] = GetParam();
+    auto ctx = HeadlessContext::create(backend);
+    Scene s = phantomScene(48, 4);
+    s.settings.mode = mode;
+    Renderer r(ctx->limits());
+    s.settings.emptySpaceSkipping = true;
+    const FrameStats st = r.render(s, s.effectiveCamera(), kW, kH);
+    const std::vector<float> on = r.readFloat();
+    // Otherwise the comparison proves nothing: the phantom's masked background must leave bricks empty.
+    ASSERT_GT(st.bricks, 0);
+    ASSERT_LT(st.occupiedBricks, st.bricks);
+    s.settings.emptySpaceSkipping = false;
+    r.render(s, s.effectiveCamera(), kW, kH);
+    const std::vector<float> off = r.readFloat();
+    ASSERT_EQ(on.size(), off.size());
+    std::size_t firstDiff = on.size();
+    for (std::size_t k = 0; k < on.size() && firstDiff == on.size(); ++k)
+        if (std::memcmp(&on[k], &off[k], sizeof(float)) != 0) firstDiff = k;
+    EXPECT_EQ(firstDiff, on.size()) << "first differing float at pixel (" << (firstDiff / 4) % kW << ", "
+                                    << (firstDiff / 4) / kW << ") channel " << firstDiff % 4 << ": on "
+                                    << (firstDiff < on.size() ? on[firstDiff] : 0.f) << " off "
+                                    << (firstDiff < on.size() ? off[firstDiff] : 0.f);
+}
+
+std::string essName(const ::testing::TestParamInfo<std::tuple<GlBackend, RenderMode>>& info) {
+    std::string mode(renderModeName(std::get<1>(info.param)));
+    return std::string(std::get<0>(info.param) == GlBackend::OsMesa ? "OsMesa_" : "Egl_") + mode;
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, EssBitExactTest,
+                         ::testing::Combine(::testing::Values(GlBackend::OsMesa, GlBackend::Egl),
+                                            ::testing::Values(RenderMode::Embedded, RenderMode::NN,
+                                                              RenderMode::Preclass)),
+                         essName);
+
+MVR_INSTANTIATE_FOR_BACKENDS(RendererResourcesTest);
+
+} // namespace
+} // namespace mvr
