@@ -45,6 +45,8 @@ log "installing $(grep -c '==' "$lock") pinned packages from requirements.lock"
 "$vpy" -m pip install --no-deps --progress-bar off -q -r "$lock"
 log "installing mvr_datasets (editable)"
 "$vpy" -m pip install --no-deps --no-build-isolation --progress-bar off -q -e "$ds"
+# setuptools leaves build metadata in the source tree; the installed copy is in the venv
+rm -rf "$ds/src/mvr_datasets.egg-info" "$ds/build"
 log "checking dependency consistency"
 "$vpy" -m pip check
 "$vpy" -c 'import mvr_datasets, numpy, openTSNE, umap, nibabel, tifffile, netCDF4, h5py, matplotlib' >/dev/null

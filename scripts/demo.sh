@@ -12,7 +12,7 @@ OUT=out/demo
 mkdir -p "$OUT"
 "$MVR" phantom --out "$OUT/phantom" --size 64 --dims 8 --seed 1
 "$MVR" info "$OUT/phantom/scene.json"
-# Every mode this build renders (the CLI lists them), each to a PNG, with a timing table.
+# Every mode, each to a PNG, with a timing table; modes this build does not render yet are skipped.
 SIZE=512x512
 printf '\n%-20s %-9s %12s   %s\n' mode size "ms/frame" image
 for mode in nn preclass embedded mip material-nn material-embedded material-mc full material-full; do
