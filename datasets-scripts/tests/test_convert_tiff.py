@@ -76,9 +76,11 @@ def test_rgb_samples_are_channels_and_extra_axis_index(tmp_path, rng):
     assert v.size == (6, 5, 4) and v.data[0, 0, 3, 2] == t[1, 3, 2, 0, 0]
 
 
-def test_zlib_compressed(tmp_path, zcyx):
-    tifffile.imwrite(tmp_path / "z.tif", zcyx, imagej=True, metadata={"axes": "ZCYX"}, compression="zlib")
-    assert read_tiff(tmp_path / "z.tif", quiet=True).data[1, 2, 3, 0] == zcyx[3, 0, 2, 1]
+@pytest.mark.parametrize("compression", ["zlib", "lzw", "zstd", "packbits"])
+def test_compressed(tmp_path, zcyx, compression):
+    tifffile.imwrite(tmp_path / "z.tif", zcyx, imagej=True, metadata={"axes": "ZCYX"}, compression=compression)
+    v = read_tiff(tmp_path / "z.tif", quiet=True)
+    np.testing.assert_array_equal(v.data, np.transpose(zcyx, (3, 2, 0, 1)))
 
 
 @pytest.mark.parametrize("case,field", [

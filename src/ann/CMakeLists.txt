@@ -15,3 +15,11 @@ foreach(dep faiss flann::flann_cpp)
   endif()
 endforeach()
 mvr_warnings(mvr_ann)
+
+# hnswlib 0.6.2 prefetches one link past the end of a full neighbour list (searchBaseLayer,
+# `*(datal + j + 1)`): a 4-byte read past a malloc'd block, harmless in practice (it only forms a
+# prefetch address) but fatal under AddressSanitizer. hnswlib is only instantiated in this file, so
+# only it is built without ASan; UBSan stays on.
+if(MVR_SANITIZE)
+  set_source_files_properties(HnswIndex.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=address)
+endif()

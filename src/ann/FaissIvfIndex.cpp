@@ -82,7 +82,10 @@ void FaissIvfIndex::buildImpl(const float* data, std::int64_t n, int d, const Pr
     }
     if (progress) progress(0.0, "train");
     {
-        OmpThreadsScope threads(buildThreads());
+        // k-means on a small sample is a few milliseconds of BLAS; OpenMP workers spinning around
+        // those calls cost far more than they save (measured on a loaded 2-core machine: 5000
+        // points, 64 lists, 0.03 s with one thread, 1–10 s with two).
+        OmpThreadsScope threads(m < kSerialTrainBelow ? 1 : buildThreads());
         ivf->train(m, train);
     }
     if (progress) progress(1.0, "train");

@@ -15,6 +15,7 @@ public:
     static constexpr int kTrainPointsPerList = 64;
     static constexpr int kMinPointsPerList = 39;
     static constexpr std::uint64_t kSampleSeed = 0x5EED1F;
+    static constexpr std::int64_t kSerialTrainBelow = 20000; // training points
 
     explicit FaissIvfIndex(int nlist = 1024, int nprobe = 32, int buildThreads = 0);
     ~FaissIvfIndex() override;

@@ -1,6 +1,7 @@
 #include "ann/NeighborIndex.h"
 
 #include "ann/IndexFile.h"
+#include "ann/ThreadCount.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -107,38 +108,36 @@ void NeighborIndex::search(const float* queries, std::int64_t nq, int k, std::in
     // negative distances from BLAS-based backends are clamped, and rows are re-sorted by
     // (distance, label) so all backends share one order and exact ties are deterministic.
     const std::int64_t n = n_;
-    for (std::int64_t q = nq - 1; q >= 0; --q) {
-        std::pair<float, std::int64_t> row[256];
-        std::vector<std::pair<float, std::int64_t>> big;
-        std::pair<float, std::int64_t>* r = row;
-        if (kEff > 256) {
-            big.resize(std::size_t(kEff));
-            r = big.data();
-        }
-        for (int j = 0; j < kEff; ++j) {
-            const std::int64_t id = ids[std::size_t(q) * kEff + j];
-            const float dd = dist[std::size_t(q) * kEff + j];
-            if (id < 0 || id >= n || !(dd == dd))
-                r[j] = {kInf, -1};
-            else
-                r[j] = {std::max(dd, 0.0f), labels_[std::size_t(id)]};
-        }
-        std::sort(r, r + kEff, [](const auto& a, const auto& b) {
-            if (a.first != b.first) return a.first < b.first;
-            // Missing entries (label −1, +inf) after real ones even if a real distance were +inf.
-            if ((a.second < 0) != (b.second < 0)) return b.second < 0;
-            return a.second < b.second;
-        });
-        // Row q of the output may overlap rows < q of the temporaries only when kEff == k, where
-        // the buffers are the same and row q is read completely before it is written.
-        for (int j = 0; j < k; ++j) {
-            const std::size_t o = std::size_t(q) * std::size_t(k) + std::size_t(j);
-            if (j < kEff) {
-                outLabels[o] = r[j].second;
-                outSqDist[o] = r[j].second < 0 ? kInf : r[j].first;
-            } else {
-                outLabels[o] = -1;
-                outSqDist[o] = kInf;
+    const int t = int(std::min<std::int64_t>(resolveThreads(threads), std::max<std::int64_t>(nq / 4096, 1)));
+#pragma omp parallel num_threads(t)
+    {
+        std::vector<std::pair<float, std::int64_t>> r(static_cast<std::size_t>(kEff));
+#pragma omp for schedule(static)
+        for (std::int64_t q = 0; q < nq; ++q) {
+            for (int j = 0; j < kEff; ++j) {
+                const std::int64_t id = ids[std::size_t(q) * kEff + j];
+                const float dd = dist[std::size_t(q) * kEff + j];
+                if (id < 0 || id >= n || !(dd == dd))
+                    r[std::size_t(j)] = {kInf, -1};
+                else
+                    r[std::size_t(j)] = {std::max(dd, 0.0f), labels_[std::size_t(id)]};
+            }
+            std::sort(r.begin(), r.end(), [](const auto& a, const auto& b) {
+                if (a.first != b.first) return a.first < b.first;
+                // Missing entries (label −1, +inf) after real ones even if a real distance were +inf.
+                if ((a.second < 0) != (b.second < 0)) return b.second < 0;
+                return a.second < b.second;
+            });
+            // When kEff == k the temporaries are the output itself: row q was read completely above.
+            for (int j = 0; j < k; ++j) {
+                const std::size_t o = std::size_t(q) * std::size_t(k) + std::size_t(j);
+                if (j < kEff) {
+                    outLabels[o] = r[std::size_t(j)].second;
+                    outSqDist[o] = r[std::size_t(j)].second < 0 ? kInf : r[std::size_t(j)].first;
+                } else {
+                    outLabels[o] = -1;
+                    outSqDist[o] = kInf;
+                }
             }
         }
     }

@@ -23,7 +23,8 @@ if(OPENGL_egl_LIBRARY)
 else()
   set(MVR_EGL_LINK OpenGL::EGL)
 endif()
-target_link_libraries(mvr_render PUBLIC mvr::core mvr_glad
+# The full-data modes (FullDataRenderer) drive the pipeline.
+target_link_libraries(mvr_render PUBLIC mvr::core mvr::pipeline mvr_glad
                                  PRIVATE ${MVR_EGL_LINK} PkgConfig::OSMESA OpenMP::OpenMP_CXX)
 mvr_warnings(mvr_render)
 

@@ -10,8 +10,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
-#include <map>
-#include <mutex>
 #include <string_view>
 #include <vector>
 
@@ -58,26 +56,13 @@ bool hasExtension(const char* list, std::string_view name) {
 template <class F> F eglProc(const char* name) { return reinterpret_cast<F>(eglGetProcAddress(name)); }
 
 // eglGetPlatformDisplay returns the same EGLDisplay for the same platform and device, and
-// eglInitialize/eglTerminate are not reference counted: count here, so that destroying one
-// context does not terminate the display under another.
-std::mutex g_displayMutex;
-std::map<EGLDisplay, int> g_displayRefs;
-
-bool acquireDisplay(EGLDisplay display, EGLint& major, EGLint& minor) {
-    const std::lock_guard lock(g_displayMutex);
-    if (eglInitialize(display, &major, &minor) != EGL_TRUE) return false;
-    ++g_displayRefs[display];
-    return true;
-}
-
-void releaseDisplay(EGLDisplay display) {
-    const std::lock_guard lock(g_displayMutex);
-    const auto it = g_displayRefs.find(display);
-    if (it == g_displayRefs.end()) return;
-    if (--it->second == 0) {
-        g_displayRefs.erase(it);
-        eglTerminate(display);
-    }
+// eglInitialize/eglTerminate are not reference counted, so terminating one context's display
+// would pull it from under every other context on it. Displays therefore stay initialised until
+// the process ends (what most EGL programs do): Mesa also unloads its driver on eglTerminate,
+// so the next context would pay the driver and LLVM start-up again, and LeakSanitizer could no
+// longer attribute the driver's never-freed caches to it (tests/lsan.supp).
+bool initialiseDisplay(EGLDisplay display, EGLint& major, EGLint& minor) {
+    return eglInitialize(display, &major, &minor) == EGL_TRUE;
 }
 
 struct Candidate {
@@ -177,17 +162,12 @@ EglContext::EglContext() : HeadlessContext(GlBackend::Egl) {
             continue;
         }
         EGLint major = 0, minor = 0;
-        if (!acquireDisplay(display, major, minor)) {
+        if (!initialiseDisplay(display, major, minor)) {
             fail("eglInitialize");
             continue;
         }
-        // From here on every failure gives the display back before trying the next one.
-        const auto giveUp = [&](const std::string& step) {
-            fail(step);
-            releaseDisplay(display);
-        };
         if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) {
-            giveUp("eglBindAPI(EGL_OPENGL_API)");
+            fail("eglBindAPI(EGL_OPENGL_API)");
             continue;
         }
         const char* extensions = eglQueryString(display, EGL_EXTENSIONS);
@@ -197,7 +177,7 @@ EglContext::EglContext() : HeadlessContext(GlBackend::Egl) {
         EGLConfig config = nullptr;
         EGLint configs = 0;
         if (eglChooseConfig(display, configAttribs, &config, 1, &configs) != EGL_TRUE || configs < 1) {
-            giveUp(std::string("eglChooseConfig(EGL_OPENGL_BIT") + (surfaceless ? "" : ", EGL_PBUFFER_BIT") + ")" +
+            fail(std::string("eglChooseConfig(EGL_OPENGL_BIT") + (surfaceless ? "" : ", EGL_PBUFFER_BIT") + ")" +
                    (configs < 1 ? " — no matching config" : ""));
             continue;
         }
@@ -218,7 +198,7 @@ EglContext::EglContext() : HeadlessContext(GlBackend::Egl) {
             if (context != EGL_NO_CONTEXT || !withDebug) break;
         }
         if (context == EGL_NO_CONTEXT) {
-            giveUp("eglCreateContext(OpenGL 4.5 core)");
+            fail("eglCreateContext(OpenGL 4.5 core)");
             continue;
         }
         EGLSurface surface = EGL_NO_SURFACE;
@@ -228,7 +208,6 @@ EglContext::EglContext() : HeadlessContext(GlBackend::Egl) {
             if (surface == EGL_NO_SURFACE) {
                 fail("eglCreatePbufferSurface(16x16)");
                 eglDestroyContext(display, context);
-                releaseDisplay(display);
                 continue;
             }
         }
@@ -236,7 +215,6 @@ EglContext::EglContext() : HeadlessContext(GlBackend::Egl) {
             fail("eglMakeCurrent");
             if (surface != EGL_NO_SURFACE) eglDestroySurface(display, surface);
             eglDestroyContext(display, context);
-            releaseDisplay(display);
             continue;
         }
         // Made current only to prove the combination works; HeadlessContext::makeCurrent binds it
@@ -260,7 +238,6 @@ EglContext::~EglContext() {
     doneCurrent();
     if (surface_ != EGL_NO_SURFACE) eglDestroySurface(display_, surface_);
     eglDestroyContext(display_, context_);
-    releaseDisplay(display_);
 }
 
 gl::GlProc EglContext::getProcAddress(const char* name) const { return eglGetProcAddress(name); }

@@ -3,6 +3,7 @@
 #include "core/Error.h"
 #include "core/RayGeometry.h"
 #include "core/derived/VoxelTables.h"
+#include "render/MaterialReference.h"
 
 #include <algorithm>
 #include <cmath>
@@ -48,6 +49,10 @@ ReferenceRenderer::ReferenceRenderer(const Scene& scene) : scene_(scene), mode_(
     if (!scene.volume || !scene.embedding) throw InputError("<scene>", "volume/embedding", "loaded scene data");
     const Volume& v = *scene.volume;
     size_ = {v.width(), v.height(), v.depth()};
+    if (isTwoStepMaterialMode(mode_)) {
+        material_ = std::make_shared<const MaterialReference>(scene);
+        return;
+    }
     switch (mode_) {
     case RenderMode::NN:
     case RenderMode::Preclass:
@@ -148,6 +153,7 @@ glm::dvec4 ReferenceRenderer::sampleColor(const glm::dvec3& p) const {
 }
 
 glm::dvec4 ReferenceRenderer::pixel(const Camera& camera, int px, int py, int width, int height) const {
+    if (material_) return material_->pixel(camera, px, py, width, height);
     const RenderSettings& s = scene_.settings;
     const glm::dvec3 size(size_);
     const ClipBox box = clipBoxVoxels(size, s.clipMin, s.clipMax);

@@ -10,6 +10,7 @@
 
 #include <glm/vec4.hpp>
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct FloatRay {
 // The shader's setupRay(), in float.
 FloatRay shaderRay(const Camera& c, const glm::dvec3& boxLo, const glm::dvec3& boxHi, float step, int px, int py,
                    int width, int height);
+
+class MaterialReference; // the two-step material modes (MaterialReference.h)
 
 class ReferenceRenderer {
 public:
@@ -47,6 +50,7 @@ private:
     std::vector<float> embedding_; // (u·o, v·o, o, 0)
     std::vector<float> channel_;
     double channelMin_ = 0, channelMax_ = 0;
+    std::shared_ptr<const MaterialReference> material_; // set for material-nn/-embedded/-mc
 };
 
 } // namespace mvr

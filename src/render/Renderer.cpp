@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/RayGeometry.h"
+#include "render/MaterialReference.h" // isTwoStepMaterialMode
 #include "render/ShaderLibrary.h"
 #include "render/gl/GlError.h"
 
@@ -43,6 +44,9 @@ void Renderer::releaseGl() {
     for (GpuTable* t : std::initializer_list<GpuTable*>{&colorTf_, &colorVolume_, &embeddingVolume_, &channelVolume_,
                                                          &ramp_, &occupancyColor_, &occupancyEmbedding_})
         t->release();
+    for (GpuTable* t : std::initializer_list<GpuTable*>{&materialIds_, &materialVolume_, &cleanMaterialVolume_,
+                                                         &transitions_, &mcTables_})
+        t->release();
 }
 
 std::map<std::string, int> Renderer::buildCounts() const {
@@ -52,7 +56,12 @@ std::map<std::string, int> Renderer::buildCounts() const {
             {channelVolume_.name(), channelVolume_.builds()},
             {"occupancy-color", occupancyColor_.builds()},
             {"occupancy-embedding", occupancyEmbedding_.builds()},
-            {"embedding-bounds", occupancyEmbedding_.boundsBuilds()}};
+            {"embedding-bounds", occupancyEmbedding_.boundsBuilds()},
+            {materialIds_.name(), materialIds_.builds()},
+            {materialVolume_.name(), materialVolume_.builds()},
+            {cleanMaterialVolume_.name(), cleanMaterialVolume_.builds()},
+            {transitions_.name(), transitions_.builds()},
+            {mcTables_.name(), mcTables_.builds()}};
 }
 
 const gl::Program& Renderer::program(const std::string& fragment) {
@@ -127,6 +136,7 @@ FrameStats Renderer::draw(const gl::Program& p) {
 }
 
 FrameStats Renderer::render(const Scene& scene, const Camera& camera, int width, int height) {
+    if (isTwoStepMaterialMode(scene.settings.mode)) return renderMaterial(scene, camera, width, height);
     requireData(scene);
     const RenderSettings& rs = scene.settings;
     const char* frag = fragmentFor(rs.mode);

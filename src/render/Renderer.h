@@ -5,6 +5,7 @@
 #include "core/Camera.h"
 #include "core/Scene.h"
 #include "core/io/Png.h"
+#include "render/MaterialTables.h" // two-step material modes
 #include "render/VolumeTables.h"
 #include "render/gl/Framebuffer.h"
 #include "render/gl/GlLimits.h"
@@ -55,6 +56,8 @@ private:
     void prepareTarget(int width, int height);
     void setCommonUniforms(const gl::Program& p, const Scene& s, const Camera& c, int w, int h);
     FrameStats draw(const gl::Program& p);
+    // Two-step material modes (material-nn, material-embedded, material-mc): RendererMaterial.cpp.
+    FrameStats renderMaterial(const Scene& scene, const Camera& camera, int width, int height);
 
     gl::GlLimits limits_;
     std::map<std::string, gl::Program> programs_;
@@ -71,6 +74,13 @@ private:
     OccupancyTable occupancyColor_;
     OccupancyTable occupancyEmbedding_;
     gl::Texture emptyOccupancy_;
+
+    // Tables of the two-step material modes.
+    MaterialIdImageTable materialIds_;
+    MaterialVolumeTable materialVolume_;
+    CleanMaterialVolumeTable cleanMaterialVolume_;
+    TransitionTable transitions_;
+    McTriangleTable mcTables_;
 };
 
 } // namespace mvr

@@ -117,6 +117,7 @@ io::Image8 diffImage(const LevelImage& a, const LevelImage& b, double gain) {
 std::string describe(const CompareStats& s, double threshold) {
     if (s.sizeMismatch) return "image sizes differ";
     char buf[256];
+    if (s.maxDiff == 0.0) return "identical";
     std::snprintf(buf, sizeof buf,
                   "%.4f%% of pixels over %g/255 (%lld px), max diff %.3g/255 at (%d, %d) [R %.3g G %.3g B %.3g A %.3g], "
                   "SSIM %.5f",

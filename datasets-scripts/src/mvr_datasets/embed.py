@@ -61,11 +61,12 @@ class EmbedResult:
     n_placed: int
     method: str
     seconds: float
+    cpu_seconds: float = 0.0
     timings: dict = field(default_factory=dict)
 
     def text(self) -> str:
         return (f"{self.method}: {self.n_voxels} voxels, {self.n_background} background, {self.n_unique} unique, "
-                f"{self.n_fitted} fitted, {self.n_placed} placed, {self.seconds:.1f} s")
+                f"{self.n_fitted} fitted, {self.n_placed} placed, {self.seconds:.1f} s ({self.cpu_seconds:.1f} s CPU)")
 
 
 def _progress_callback(opts: EmbedOptions, phase_len: list[int]):
@@ -173,6 +174,7 @@ def embed_features(feat: np.ndarray, mask: np.ndarray | None = None, opts: Embed
 
 def _embed(feat, mask, opts: EmbedOptions, source) -> EmbedResult:
     t0 = time.perf_counter()
+    c0 = time.process_time()
     timings: dict[str, float] = {}
     if opts.method not in METHODS:
         raise DatasetError(source, "--method", " | ".join(METHODS), repr(opts.method))
@@ -237,7 +239,8 @@ def _embed(feat, mask, opts: EmbedOptions, source) -> EmbedResult:
     if mask.any():
         out[mask] = Yu.min(axis=0)
     secs = time.perf_counter() - t0
-    res = EmbedResult(out, n, int(mask.sum()), nu, int(fit_idx.size), int(rest_idx.size), label, secs, timings)
+    res = EmbedResult(out, n, int(mask.sum()), nu, int(fit_idx.size), int(rest_idx.size), label, secs,
+                      time.process_time() - c0, timings)
     log(f"embed: done, {res.text()}", quiet=opts.quiet)
     return res
 

@@ -15,6 +15,8 @@ class DatasetError(Exception):
         self.file = None if file is None else os.fspath(file)
         self.field = field
         self.expected = expected
+        if found is not None:
+            found = " ".join(str(found).split())  # library messages can span lines
         self.found = found
         parts = []
         if self.file is not None:

@@ -101,7 +101,7 @@ def build_dataset(ds: RealDataset, out_dir: Path, *, method: str = "tsne", seed:
         "size": [w, h, z], "values": vol.dims, "voxels": vol.n_voxels, "background": int(bg.sum()),
         "unique": res.n_unique, "method": res.method, "seed": seed, "regions": len(tf.regions),
         "silhouette": round(tf.silhouette, 4), "load_s": round(t_load, 3),
-        "embed_s": round(res.seconds, 3), "scene": str(scene_p),
+        "embed_s": round(res.seconds, 3), "embed_cpu_s": round(res.cpu_seconds, 3), "scene": str(scene_p),
     }
     log(f"realdata {ds.name}: {len(tf.regions)} regions (silhouette {tf.silhouette:.3f}); "
         f"embedding {res.seconds:.1f} s -> {scene_p}", quiet=quiet)
@@ -128,9 +128,9 @@ def build_all(out_dir: str | os.PathLike, *, names=None, method: str = "tsne", s
 
 
 def report_table(infos: list[dict]) -> str:
-    rows = [("dataset", "size", "values", "voxels", "regions", "embed s")]
+    rows = [("dataset", "size", "values", "voxels", "regions", "embed s", "embed CPU s")]
     for i in infos:
         rows.append((i["name"], "x".join(str(s) for s in i["size"]), str(i["values"]), str(i["voxels"]),
-                     str(i["regions"]), f"{i['embed_s']:.2f}"))
+                     str(i["regions"]), f"{i['embed_s']:.2f}", f"{i['embed_cpu_s']:.2f}"))
     wid = [max(len(r[c]) for r in rows) for c in range(len(rows[0]))]
     return "\n".join("  ".join(v.ljust(wid[c]) for c, v in enumerate(r)) for r in rows)

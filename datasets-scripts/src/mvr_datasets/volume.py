@@ -212,9 +212,14 @@ def read_mask(path: str | os.PathLike, size: tuple[int, int, int]) -> np.ndarray
     w, h, z = size
     n = w * h * z
     try:
-        m = np.load(path, allow_pickle=False)
+        with open(path, "rb") as f:
+            magic = f.read(6)
     except FileNotFoundError:
         raise DatasetError(path, "file", "an existing .npy mask file", "no such file") from None
+    if magic != b"\x93NUMPY":
+        raise DatasetError(path, "header", "a .npy file (magic \\x93NUMPY)", repr(magic))
+    try:
+        m = np.load(path, allow_pickle=False)
     except (ValueError, OSError, EOFError) as e:
         raise DatasetError(path, "header", "a .npy array", str(e)) from None
     if m.dtype.kind not in "biuf":

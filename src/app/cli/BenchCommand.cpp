@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -36,6 +37,7 @@ struct Config {
     std::optional<RenderMode> mode; // empty = the baseline
     bool ess = true;
     std::vector<double> times;
+    std::int64_t bricks = 0; // 0 = the pass uses no occupancy grid, so ESS cannot change it
     std::string label() const {
         return mode ? std::string(renderModeName(*mode)) + "/ess-" + (ess ? "on" : "off") : "baseline";
     }
@@ -186,13 +188,15 @@ Action addBenchCommand(CLI::App& app) {
             std::vector<Config> configs{Config{}};
             for (RenderMode m : modes)
                 for (bool ess : essList) configs.push_back(Config{m, ess, {}});
-            auto renderOnce = [&](const Config& c) {
+            auto renderOnce = [&](Config& c) {
                 if (!c.mode) return baseRenderer.renderBaseline(scene, cam, w, h, BaselinePass::Composite1D).gpuMs;
                 scene.settings.mode = *c.mode;
                 scene.settings.emptySpaceSkipping = c.ess;
-                return modeRenderer.render(scene, cam, w, h).gpuMs;
+                const FrameStats st = modeRenderer.render(scene, cam, w, h);
+                c.bricks = st.bricks;
+                return st.gpuMs;
             };
-            for (const Config& c : configs)
+            for (Config& c : configs)
                 for (int i = 0; i < o->warmup; ++i) {
                     const double ms = renderOnce(c);
                     std::printf("[%s] warm-up %s: %.1f ms\n", sizeNames[si].c_str(), c.label().c_str(), ms);
@@ -222,8 +226,11 @@ Action addBenchCommand(CLI::App& app) {
             }
             if (essList.size() == 2)
                 for (std::size_t mi = 0; mi < modes.size(); ++mi) {
-                    const double on = median(configs[1 + 2 * mi].times), off = median(configs[2 + 2 * mi].times);
-                    speedups[si][mi] = on > 0 ? off / on : NAN;
+                    const Config &cOn = configs[1 + 2 * mi], &cOff = configs[2 + 2 * mi];
+                    const double on = median(cOn.times), off = median(cOff.times);
+                    // A mode without an occupancy grid (mip) renders the same pass either way:
+                    // its "speed-up" would be noise, so it is reported as n/a.
+                    speedups[si][mi] = cOn.bricks > 0 && on > 0 ? off / on : NAN;
                 }
         }
 
@@ -235,9 +242,14 @@ Action addBenchCommand(CLI::App& app) {
         if (essList.size() == 2) {
             std::printf("\nESS speed-up (median ESS off / median ESS on):\n");
             for (std::size_t si = 0; si < sizes.size(); ++si)
-                for (std::size_t mi = 0; mi < modes.size(); ++mi)
-                    std::printf("%-10s %-10s %7.2fx\n", sizeNames[si].c_str(),
-                                std::string(renderModeName(modes[mi])).c_str(), speedups[si][mi]);
+                for (std::size_t mi = 0; mi < modes.size(); ++mi) {
+                    const std::string m(renderModeName(modes[mi]));
+                    if (std::isfinite(speedups[si][mi]))
+                        std::printf("%-10s %-10s %7.2fx\n", sizeNames[si].c_str(), m.c_str(), speedups[si][mi]);
+                    else
+                        std::printf("%-10s %-10s     n/a (no empty-space skipping in this mode)\n",
+                                    sizeNames[si].c_str(), m.c_str());
+                }
         }
 
         const std::filesystem::path dir(o->out);
@@ -258,7 +270,8 @@ Action addBenchCommand(CLI::App& app) {
             csv << "size,mode,speedup\n";
             for (std::size_t si = 0; si < sizes.size(); ++si)
                 for (std::size_t mi = 0; mi < modes.size(); ++mi)
-                    csv << sizeNames[si] << ',' << renderModeName(modes[mi]) << ',' << speedups[si][mi] << '\n';
+                    csv << sizeNames[si] << ',' << renderModeName(modes[mi]) << ','
+                        << (std::isfinite(speedups[si][mi]) ? std::to_string(speedups[si][mi]) : "n/a") << '\n';
         }
         writePlot(dir / "bench.png", rows, sizeNames, modes, essList, speedups,
                   "mvr bench: " + what + ", " + backend + ", " + std::to_string(o->runs) + " runs");

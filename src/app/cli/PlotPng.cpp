@@ -207,8 +207,11 @@ void drawBarChart(Canvas& cv, int x, int y, int w, int h, const BarChart& ch) {
         for (int s = 0; s < int(ch.values.size()); ++s) {
             if (g >= int(ch.values[std::size_t(s)].size())) continue;
             const double v = ch.values[std::size_t(s)][std::size_t(g)];
-            if (!std::isfinite(v)) continue;
             const int bx0 = int(gx + barW * s), bx1 = int(gx + barW * (s + 1)) - 1;
+            if (!std::isfinite(v)) { // say so, rather than leave a gap that reads as zero
+                cv.text((bx0 + bx1) / 2, bottom - 10, "n/a", kAxis, 1, Align::Centre);
+                continue;
+            }
             cv.fillRect(bx0, yOf(v), bx1, bottom, seriesColour(std::size_t(s)));
             char buf[32];
             std::snprintf(buf, sizeof buf, "%.2f", v);

@@ -163,6 +163,7 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
             // Grow with the data actually decompressed: a tiny .nii.gz whose header claims
             // gigabytes fails on a short read instead of allocating those gigabytes first.
             constexpr std::size_t kStep = std::size_t(64) << 20;
+            if (!gz) raw.reserve(std::size_t(bytes)); // the length check above vouches for it
             while (raw.size() < bytes) {
                 const std::size_t want = std::min<std::size_t>(kStep, std::size_t(bytes - raw.size()));
                 const std::size_t at = raw.size();

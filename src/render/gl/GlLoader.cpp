@@ -58,16 +58,22 @@ void checkContext(int gladVersion) {
 void loadGl(const GlGetProcAddress& getProcAddress) {
     if (!getProcAddress) throw GlError("loadGl: empty getProcAddress function");
     const int version = gladLoadGLUserPtr(&viaFunction, const_cast<GlGetProcAddress*>(&getProcAddress));
+    ++g_generation; // even on failure: the pointers have changed, holders must reload
     checkContext(version);
-    ++g_generation;
 }
 
 void loadGl(GlProc (*getProcAddress)(void* user, const char* name), void* user) {
     if (getProcAddress == nullptr) throw GlError("loadGl: null getProcAddress function");
     CallbackAndUser c{getProcAddress, user};
     const int version = gladLoadGLUserPtr(&viaCallback, &c);
-    checkContext(version);
     ++g_generation;
+    checkContext(version);
+}
+
+void loadGlFromObjectPointers(void* (*getProcAddress)(const char* name)) {
+    if (getProcAddress == nullptr) throw GlError("loadGl: null getProcAddress function");
+    // POSIX guarantees that object and function pointers convert (dlsym relies on it).
+    loadGl([getProcAddress](const char* name) { return reinterpret_cast<GlProc>(getProcAddress(name)); });
 }
 
 std::uint64_t glLoadGeneration() { return g_generation.load(); }

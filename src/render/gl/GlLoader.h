@@ -23,7 +23,11 @@ void loadGl(const GlGetProcAddress& getProcAddress);
 // The same with a C-style callback and a user pointer (e.g. a QOpenGLContext*).
 void loadGl(GlProc (*getProcAddress)(void* user, const char* name), void* user);
 
-// Incremented by every successful loadGl; lets callers see whether someone else reloaded glad
+// For loaders that return the address as void* (SDL_GL_GetProcAddress, glfwGetProcAddress-style
+// wrappers). Function pointers (eglGetProcAddress, OSMesaGetProcAddress) go to the first overload.
+void loadGlFromObjectPointers(void* (*getProcAddress)(const char* name));
+
+// Incremented by every loadGl (a failed one too: it leaves glad's pointers changed); lets callers see whether someone else reloaded glad
 // since they did (e.g. a Qt host loading between two headless renders).
 std::uint64_t glLoadGeneration();
 

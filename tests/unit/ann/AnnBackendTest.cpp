@@ -215,7 +215,7 @@ TEST_P(AnnBackendContract, BuildReportsProgressToOne) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(All, AnnBackendContract,
+INSTANTIATE_TEST_SUITE_P(Ann, AnnBackendContract,
                          ::testing::Values(AnnBackend::Hnsw, AnnBackend::FaissIvf, AnnBackend::FaissHnsw,
                                            AnnBackend::FaissFlat, AnnBackend::Flann, AnnBackend::Exact),
                          backendParamName);

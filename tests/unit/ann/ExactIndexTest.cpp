@@ -29,7 +29,7 @@ TEST_P(ExactIndexVsNaive, IdenticalLabelsAndDistances) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Dims, ExactIndexVsNaive, ::testing::Values(3, 16));
+INSTANTIATE_TEST_SUITE_P(Exact, ExactIndexVsNaive, ::testing::Values(3, 16));
 
 TEST(ExactIndex, TiesGoToTheSmallerLabelNotTheSmallerPosition) {
     // Four copies of one point with labels in descending order of position.

@@ -126,6 +126,22 @@ TEST(HeadlessSwitching, OsMesaThenEglThenOsMesaInOneProcess) {
     EXPECT_FLOAT_EQ(clearAndRead(7.5f), 7.5f);
 }
 
+gl::GlProc nullProc(void*, const char*) { return nullptr; }
+void* objectProc(const char*) { return nullptr; }
+
+TEST(HeadlessLoader, FailedLoadThrowsAndMakeCurrentRecovers) {
+    auto context = HeadlessContext::create(GlBackend::OsMesa);
+    EXPECT_THROW(gl::loadGl(&nullProc, nullptr), gl::GlError);
+    EXPECT_THROW(gl::loadGl([](const char*) -> gl::GlProc { return nullptr; }), gl::GlError);
+    EXPECT_THROW(gl::loadGlFromObjectPointers(&objectProc), gl::GlError);
+    context->makeCurrent(); // sees the changed load generation and reloads
+    EXPECT_FLOAT_EQ(clearAndRead(1.25f), 1.25f);
+    // A host-style load through the C callback form works too.
+    gl::loadGl([](void* user, const char* name) { return static_cast<HeadlessContext*>(user)->getProcAddress(name); },
+               context.get());
+    EXPECT_FLOAT_EQ(clearAndRead(2.25f), 2.25f);
+}
+
 TEST(HeadlessSwitching, EglThenOsMesaThenEgl) {
     auto egl = HeadlessContext::create(GlBackend::Egl);
     EXPECT_FLOAT_EQ(clearAndRead(1.0f), 1.0f);

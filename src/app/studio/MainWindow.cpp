@@ -1,0 +1,290 @@
+#include "MainWindow.h"
+
+#include "ui/MaterialMatrixWidget.h"
+#include "ui/SceneDocument.h"
+#include "ui/SettingsPanel.h"
+#include "ui/TfEditorWidget.h"
+#include "ui/VolumeViewWidget.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDialog>
+#include <QDialogButtonBox>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLineEdit>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QSpinBox>
+#include <QStatusBar>
+#include <QUndoStack>
+
+#include <exception>
+
+namespace mvr::studio {
+
+namespace {
+
+const QString kSceneFilter = QObject::tr("mvr scenes (*.json);;All files (*)");
+const QString kVolumeFilter = QObject::tr("Volumes (*.nrrd *.nhdr *.nii *.nii.gz *.raw *.bin);;All files (*)");
+const QString kEmbeddingFilter = QObject::tr("Embeddings (*.npy *.csv *.f32 *.raw *.bin);;All files (*)");
+const QString kMaskFilter = QObject::tr("Masks (*.npy *.nrrd *.nii *.nii.gz *.raw);;All files (*)");
+
+// A file field with a browse button.
+QWidget* fileRow(QWidget* parent, QLineEdit*& edit, const QString& caption, const QString& filter) {
+    auto* w = new QWidget(parent);
+    auto* h = new QHBoxLayout(w);
+    h->setContentsMargins(0, 0, 0, 0);
+    edit = new QLineEdit(w);
+    edit->setMinimumWidth(320);
+    auto* browse = new QPushButton(QObject::tr("Browse…"), w);
+    h->addWidget(edit, 1);
+    h->addWidget(browse);
+    QLineEdit* e = edit;
+    QObject::connect(browse, &QPushButton::clicked, w, [w, e, caption, filter] {
+        const QString f = QFileDialog::getOpenFileName(w, caption, QFileInfo(e->text()).path(), filter);
+        if (!f.isEmpty()) e->setText(f);
+    });
+    return w;
+}
+
+QWidget* scrollable(QWidget* content) {
+    auto* area = new QScrollArea;
+    area->setWidget(content);
+    area->setWidgetResizable(true);
+    area->setFrameShape(QFrame::NoFrame);
+    area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    return area;
+}
+
+} // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+    doc_ = new ui::SceneDocument(this);
+    view_ = new ui::VolumeViewWidget(doc_, this);
+    setCentralWidget(view_);
+
+    tfEditor_ = new ui::TfEditorWidget(doc_);
+    tfDock_ = new QDockWidget(tr("Transfer function"), this);
+    tfDock_->setObjectName(QStringLiteral("tfDock"));
+    tfDock_->setWidget(tfEditor_);
+    addDockWidget(Qt::LeftDockWidgetArea, tfDock_);
+
+    settings_ = new ui::SettingsPanel(doc_);
+    settingsDock_ = new QDockWidget(tr("Render settings"), this);
+    settingsDock_->setObjectName(QStringLiteral("settingsDock"));
+    settingsDock_->setWidget(scrollable(settings_));
+    addDockWidget(Qt::RightDockWidgetArea, settingsDock_);
+
+    matrix_ = new ui::MaterialMatrixWidget(doc_);
+    matrixDock_ = new QDockWidget(tr("Material transitions"), this);
+    matrixDock_->setObjectName(QStringLiteral("matrixDock"));
+    matrixDock_->setWidget(matrix_);
+    addDockWidget(Qt::RightDockWidgetArea, matrixDock_);
+    resizeDocks({tfDock_}, {440}, Qt::Horizontal);
+    resizeDocks({settingsDock_}, {330}, Qt::Horizontal);
+
+    buildMenus();
+    connect(doc_, &ui::SceneDocument::dirtyChanged, this, [this] { updateTitle(); });
+    connect(doc_, &ui::SceneDocument::filePathChanged, this, [this] { updateTitle(); });
+    connect(doc_, &ui::SceneDocument::dataChanged, this, [this] { updateTitle(); });
+    updateTitle();
+    statusBar()->showMessage(tr("Open a scene (Ctrl+O), a volume + embedding (Ctrl+Shift+O) or a phantom (Ctrl+N)."));
+}
+
+MainWindow::~MainWindow() = default;
+
+void MainWindow::buildMenus() {
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    file->addAction(tr("&New phantom…"), QKeySequence::New, this, &MainWindow::newPhantomDialog);
+    file->addAction(tr("&Open scene…"), QKeySequence::Open, this, &MainWindow::openSceneDialog);
+    file->addAction(tr("Open &data…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O), this,
+                    &MainWindow::openDataDialog);
+    file->addSeparator();
+    file->addAction(tr("&Save"), QKeySequence::Save, this, [this] { save(); });
+    file->addAction(tr("Save &as…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), this, [this] { saveAs(); });
+    file->addSeparator();
+    file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    QAction* undo = doc_->undoStack()->createUndoAction(this, tr("&Undo"));
+    undo->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Z));
+    QAction* redo = doc_->undoStack()->createRedoAction(this, tr("&Redo"));
+    redo->setShortcuts({QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
+    edit->addAction(undo);
+    edit->addAction(redo);
+
+    QMenu* view = menuBar()->addMenu(tr("&View"));
+    view->addAction(tr("&Reset camera"), QKeySequence(Qt::CTRL | Qt::Key_0), view_, &ui::VolumeViewWidget::resetCamera);
+    view->addSeparator();
+    view->addAction(tfDock_->toggleViewAction());
+    view->addAction(matrixDock_->toggleViewAction());
+    view->addAction(settingsDock_->toggleViewAction());
+
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("&About mvr-studio"), this, [this] {
+        QMessageBox::about(this, tr("About mvr-studio"),
+                           tr("<b>mvr-studio</b> — multivariate volume rendering with transfer functions painted on a "
+                              "2-D embedding of the voxels.<br><br>OpenGL: %1")
+                               .arg(view_->glDescription().toHtmlEscaped()));
+    });
+}
+
+void MainWindow::updateTitle() {
+    const ui::SceneDocument& d = *doc_;
+    QString name = d.filePath().isEmpty() ? QString::fromStdString(d.scene().name) : QFileInfo(d.filePath()).fileName();
+    if (name.isEmpty()) name = tr("untitled");
+    setWindowTitle(tr("%1[*] — mvr-studio").arg(name));
+    setWindowModified(d.isDirty());
+}
+
+void MainWindow::report(const QString& what, const QString& message) {
+    lastError_ = message;
+    statusBar()->showMessage(what + QStringLiteral(": ") + message.section(QLatin1Char('\n'), 0, 0));
+    if (dialogs_) QMessageBox::critical(this, what, message);
+}
+
+bool MainWindow::openScene(const QString& path) {
+    try {
+        doc_->loadFile(path);
+    } catch (const std::exception& e) {
+        report(tr("Cannot open %1").arg(QFileInfo(path).fileName()), QString::fromStdString(e.what()));
+        return false;
+    }
+    lastError_.clear();
+    statusBar()->showMessage(tr("Opened %1").arg(path));
+    return true;
+}
+
+bool MainWindow::openData(const QString& volume, const QString& embedding, const QString& mask) {
+    try {
+        doc_->loadData(volume, embedding, mask);
+    } catch (const std::exception& e) {
+        report(tr("Cannot open the data"), QString::fromStdString(e.what()));
+        return false;
+    }
+    lastError_.clear();
+    statusBar()->showMessage(tr("Opened %1 with %2").arg(volume, embedding));
+    return true;
+}
+
+bool MainWindow::newPhantom(const PhantomParams& p) {
+    try {
+        doc_->newPhantom(p);
+    } catch (const std::exception& e) {
+        report(tr("Cannot generate the phantom"), QString::fromStdString(e.what()));
+        return false;
+    }
+    lastError_.clear();
+    statusBar()->showMessage(tr("Generated a phantom of %1 voxels with %2 values per voxel")
+                                 .arg(QStringLiteral("%1×%1×%1").arg(p.size))
+                                 .arg(p.dims));
+    return true;
+}
+
+bool MainWindow::saveTo(const QString& path) {
+    try {
+        doc_->save(path);
+    } catch (const std::exception& e) {
+        report(tr("Cannot save %1").arg(QFileInfo(path).fileName()), QString::fromStdString(e.what()));
+        return false;
+    }
+    lastError_.clear();
+    statusBar()->showMessage(tr("Saved %1").arg(path));
+    return true;
+}
+
+bool MainWindow::save() {
+    if (!doc_->hasData()) return false;
+    if (doc_->filePath().isEmpty()) return saveAs();
+    return saveTo(doc_->filePath());
+}
+
+bool MainWindow::saveAs() {
+    if (!doc_->hasData()) return false;
+    QString start = doc_->filePath();
+    if (start.isEmpty()) start = QString::fromStdString(doc_->scene().name) + QStringLiteral(".json");
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save scene"), start, kSceneFilter);
+    if (path.isEmpty()) return false;
+    return saveTo(path);
+}
+
+bool MainWindow::confirmDiscard() {
+    if (!doc_->isDirty() || !dialogs_) return true;
+    const auto answer = QMessageBox::question(this, tr("Unsaved changes"),
+                                              tr("The scene has unsaved changes. Save them first?"),
+                                              QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+    if (answer == QMessageBox::Cancel) return false;
+    if (answer == QMessageBox::Save) return save();
+    return true;
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+    if (confirmDiscard())
+        e->accept();
+    else
+        e->ignore();
+}
+
+void MainWindow::openSceneDialog() {
+    if (!confirmDiscard()) return;
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open scene"), QFileInfo(doc_->filePath()).path(), kSceneFilter);
+    if (!path.isEmpty()) openScene(path);
+}
+
+void MainWindow::openDataDialog() {
+    if (!confirmDiscard()) return;
+    QDialog dlg(this);
+    dlg.setWindowTitle(tr("Open volume and embedding"));
+    auto* form = new QFormLayout(&dlg);
+    QLineEdit *volume = nullptr, *embedding = nullptr, *mask = nullptr;
+    form->addRow(tr("Volume"), fileRow(&dlg, volume, tr("Volume file"), kVolumeFilter));
+    form->addRow(tr("Embedding (N×2)"), fileRow(&dlg, embedding, tr("Embedding file"), kEmbeddingFilter));
+    form->addRow(tr("Mask (optional)"), fileRow(&dlg, mask, tr("Mask file"), kMaskFilter));
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Open | QDialogButtonBox::Cancel, &dlg);
+    form->addRow(buttons);
+    connect(buttons, &QDialogButtonBox::accepted, &dlg, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &dlg, &QDialog::reject);
+    if (dlg.exec() != QDialog::Accepted) return;
+    openData(volume->text().trimmed(), embedding->text().trimmed(), mask->text().trimmed());
+}
+
+void MainWindow::newPhantomDialog() {
+    if (!confirmDiscard()) return;
+    QDialog dlg(this);
+    dlg.setWindowTitle(tr("New phantom"));
+    auto* form = new QFormLayout(&dlg);
+    auto* size = new QSpinBox(&dlg);
+    size->setRange(4, 512);
+    size->setValue(64);
+    size->setSuffix(tr(" ³ voxels"));
+    auto* dims = new QSpinBox(&dlg);
+    dims->setRange(1, 550);
+    dims->setValue(8);
+    auto* seed = new QSpinBox(&dlg);
+    seed->setRange(1, 1000000);
+    seed->setValue(1);
+    form->addRow(tr("Size N"), size);
+    form->addRow(tr("Values per voxel D"), dims);
+    form->addRow(tr("Seed"), seed);
+    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dlg);
+    form->addRow(buttons);
+    connect(buttons, &QDialogButtonBox::accepted, &dlg, &QDialog::accept);
+    connect(buttons, &QDialogButtonBox::rejected, &dlg, &QDialog::reject);
+    if (dlg.exec() != QDialog::Accepted) return;
+    PhantomParams p;
+    p.size = size->value();
+    p.dims = dims->value();
+    p.seed = std::uint64_t(seed->value());
+    QApplication::setOverrideCursor(Qt::WaitCursor);
+    newPhantom(p);
+    QApplication::restoreOverrideCursor();
+}
+
+} // namespace mvr::studio

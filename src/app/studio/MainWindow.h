@@ -1,0 +1,72 @@
+#pragma once
+// mvr-studio's main window: the volume view in the centre, docks for the TF editor, the material
+// matrix and the render settings, and the File menu that opens a scene JSON, a volume +
+// embedding pair or a generated phantom, and saves the user's work (TF, camera, settings) into
+// the scene JSON. Errors from bad files are shown with the full InputError text.
+#include "core/Phantom.h"
+
+#include <QMainWindow>
+#include <QString>
+
+class QDockWidget;
+
+namespace mvr::ui {
+class MaterialMatrixWidget;
+class SceneDocument;
+class SettingsPanel;
+class TfEditorWidget;
+class VolumeViewWidget;
+} // namespace mvr::ui
+
+namespace mvr::studio {
+
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    explicit MainWindow(QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    ui::SceneDocument* document() const { return doc_; }
+    ui::VolumeViewWidget* view() const { return view_; }
+    ui::TfEditorWidget* tfEditor() const { return tfEditor_; }
+    ui::MaterialMatrixWidget* materialMatrix() const { return matrix_; }
+    ui::SettingsPanel* settingsPanel() const { return settings_; }
+    QDockWidget* tfDock() const { return tfDock_; }
+
+    // Each returns false after reporting the error (a message box, or only lastError() when
+    // dialogs are off, as in tests).
+    bool openScene(const QString& path);
+    bool openData(const QString& volume, const QString& embedding, const QString& mask = {});
+    bool newPhantom(const PhantomParams& p);
+    bool saveTo(const QString& path);
+    bool save(); // to the current file, or Save As when there is none
+
+    void setDialogsEnabled(bool on) { dialogs_ = on; }
+    QString lastError() const { return lastError_; }
+
+protected:
+    void closeEvent(QCloseEvent* e) override;
+
+private:
+    void buildMenus();
+    void updateTitle();
+    void report(const QString& what, const QString& message);
+    bool saveAs();
+    void openSceneDialog();
+    void openDataDialog();
+    void newPhantomDialog();
+    bool confirmDiscard();
+
+    ui::SceneDocument* doc_ = nullptr;
+    ui::VolumeViewWidget* view_ = nullptr;
+    ui::TfEditorWidget* tfEditor_ = nullptr;
+    ui::MaterialMatrixWidget* matrix_ = nullptr;
+    ui::SettingsPanel* settings_ = nullptr;
+    QDockWidget* tfDock_ = nullptr;
+    QDockWidget* matrixDock_ = nullptr;
+    QDockWidget* settingsDock_ = nullptr;
+    bool dialogs_ = true;
+    QString lastError_;
+};
+
+} // namespace mvr::studio

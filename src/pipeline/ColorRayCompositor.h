@@ -1,0 +1,22 @@
+#pragma once
+// `full` mode: colour = bilinear colour-TF lookup at the estimated position (the `embedded`
+// mode's lookup: texel centres at (x+½)/S, CLAMP_TO_EDGE), air samples are skipped.
+#include "core/TfTextures.h"
+#include "pipeline/RayCompositor.h"
+
+namespace mvr::pipeline {
+
+class ColorRayCompositor final : public RayCompositor {
+public:
+    // `tf` must outlive the compositor.
+    ColorRayCompositor(const ColorTfImage& tf, double step, double ertThreshold)
+        : RayCompositor(step, ertThreshold), tf_(tf) {}
+    void advance(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos, std::int32_t known,
+                 bool complete) const override;
+    static glm::dvec4 bilinear(const ColorTfImage& tf, double u, double v);
+
+private:
+    const ColorTfImage& tf_;
+};
+
+} // namespace mvr::pipeline

@@ -1,0 +1,24 @@
+#pragma once
+// The CPU path of sample collection (see SampleCollector for the interpolation rule). Positions
+// are evaluated in double from the planned ray; accumulation is in double, results are float.
+#include "core/Volume.h"
+#include "pipeline/SampleCollector.h"
+
+namespace mvr::pipeline {
+
+class CpuSampleCollector final : public SampleCollector {
+public:
+    // `volume` must outlive the collector. threads 0 = all cores.
+    explicit CpuSampleCollector(const Volume& volume, int threads = 0) : volume_(volume), threads_(threads) {}
+    std::string name() const override { return "cpu"; }
+    void collect(const RayPlan& plan, std::span<const SampleSegment> segments, float* values, float* weights) override;
+
+    // One sample at voxel-space position p (values: dims floats). Returns the weight o.
+    static float sampleAt(const Volume& volume, const glm::dvec3& p, float* values);
+
+private:
+    const Volume& volume_;
+    int threads_;
+};
+
+} // namespace mvr::pipeline

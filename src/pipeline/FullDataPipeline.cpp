@@ -1,0 +1,225 @@
+#include "pipeline/FullDataPipeline.h"
+
+#include "ann/ThreadCount.h"
+#include "pipeline/CpuSampleCollector.h"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+namespace mvr::pipeline {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+} // namespace
+
+FullDataPipeline::FullDataPipeline() = default;
+FullDataPipeline::~FullDataPipeline() = default;
+
+double FullDataPipeline::progress() const {
+    if (!cache_.valid()) return 0.0;
+    const std::int64_t total = cache_.plan().totalSamples;
+    return total > 0 ? double(cache_.doneSamples()) / double(total) : 1.0;
+}
+
+void FullDataPipeline::report(const std::string& stage) const {
+    if (progress_) progress_(progress(), stage);
+}
+
+bool FullDataPipeline::prepare(std::shared_ptr<const Volume> volume, std::shared_ptr<const Embedding> embedding,
+                               const FullDataParams& params, const ViewSpec& viewIn) {
+    if (!volume || !embedding || volume->empty()) throw std::invalid_argument("FullDataPipeline: no volume/embedding");
+    embedding->requireSize(volume->voxelCount());
+    clearCancel();
+    ViewSpec view = viewIn;
+    view.volumeSize = volume->size();
+
+    const auto t0 = Clock::now();
+    ann::ProgressFn indexProgress;
+    if (progress_) indexProgress = [this](double f, const std::string& s) { progress_(f, "index:" + s); };
+    const std::uint64_t oldGeneration = resources_.generation();
+    resources_.update(*volume, *embedding, params, indexProgress, provider_);
+    const double indexSeconds = since(t0);
+
+    if (!cpuCollector_ || cpuCollectorVolume_ != volume.get() || params.threads != params_.threads) {
+        cpuCollector_ = std::make_shared<CpuSampleCollector>(*volume, params.threads);
+        cpuCollectorVolume_ = volume.get();
+    }
+    volume_ = std::move(volume);
+    embedding_ = std::move(embedding);
+    params_ = params;
+    resolver_ = std::make_unique<PositionResolver>(*volume_, resources_, params_);
+    cursor_ = 0;
+
+    const PositionCacheKey key = PositionCacheKey::make(view, *volume_, *embedding_, params_, resources_.generation());
+    if (cache_.valid() && cache_.key() == key) return false;
+
+    const auto t1 = Clock::now();
+    RayPlan plan = RayPlanner::plan(view);
+    BatchLimits limits;
+    limits.memoryBudgetBytes = std::int64_t(params_.memoryBudgetMB) << 20;
+    limits.bytesPerSample = bytesPerInFlightSample(volume_->dims(), params_.k) + std::int64_t(sizeof(glm::dvec3));
+    limits.maxPositionBytes = maxPositionBytes_;
+    limits.waveLength = params_.waveErt ? waveLength_ : 0;
+    std::vector<RayBatch> batches = RayPlanner::batches(plan, limits);
+    stats_ = {};
+    stats_.indexSeconds = resources_.generation() != oldGeneration ? indexSeconds : 0.0;
+    stats_.rays = std::int64_t(plan.rays.size());
+    stats_.plannedSamples = plan.totalSamples;
+    cache_.reset(key, std::move(plan), std::move(batches));
+    states_.assign(cache_.plan().rays.size(), CompositeState{});
+    stateRevision_.assign(cache_.plan().rays.size(), 0);
+    stats_.planSeconds = since(t1);
+    return true;
+}
+
+void FullDataPipeline::setCompositor(const RayCompositor* compositor, std::uint64_t revision) {
+    compositor_ = compositor;
+    if (!compositor || revision == compositorRevision_) return;
+    compositorRevision_ = revision;
+    if (!cache_.valid()) return;
+    // Retired rays were opaque under the previous TF; keep those that still are.
+    std::vector<std::size_t> retired;
+    for (std::size_t r = 0; r < cache_.plan().rays.size(); ++r)
+        if (cache_.retired(r)) retired.push_back(r);
+    const int threads = ann::resolveThreads(params_.threads);
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+    for (std::int64_t i = 0; i < std::int64_t(retired.size()); ++i) {
+        const std::size_t r = retired[std::size_t(i)];
+        CompositeState s;
+        const PlannedRay& ray = cache_.plan().rays[r];
+        compositor->advance(s, ray, cache_.rayPositions(r), cache_.resolved(r), cache_.resolved(r) >= ray.samples);
+        states_[r] = s;
+        stateRevision_[r] = revision;
+    }
+    for (std::size_t r : retired) {
+        if (states_[r].terminated) continue;
+        cache_.setRetired(r, false);
+        ++stats_.resumedRays;
+        cursor_ = 0;
+    }
+}
+
+StepReport FullDataPipeline::step() {
+    touched_.clear();
+    if (!cache_.valid()) throw std::logic_error("FullDataPipeline::step before prepare");
+    StepReport rep;
+    if (cache_.complete()) {
+        rep.done = true;
+        return rep;
+    }
+    if (cancelRequested()) {
+        rep.cancelled = true;
+        return rep;
+    }
+    const auto& batches = cache_.batches();
+    while (cursor_ < batches.size() && cache_.batchComplete(cursor_)) ++cursor_;
+    if (cursor_ == batches.size()) {
+        // Only reachable if bookkeeping and batches disagree; rescan from the start.
+        cursor_ = 0;
+        while (cursor_ < batches.size() && cache_.batchComplete(cursor_)) ++cursor_;
+        if (cursor_ == batches.size()) throw std::logic_error("FullDataPipeline: incomplete rays in no batch");
+    }
+    const auto t0 = Clock::now();
+    const std::size_t b = cursor_;
+    const bool finished = processBatch(b);
+    stats_.totalSeconds += since(t0);
+    rep.batch = b;
+    rep.cancelled = !finished;
+    rep.done = cache_.complete();
+    report("positions");
+    return rep;
+}
+
+bool FullDataPipeline::run() {
+    for (;;) {
+        const StepReport r = step();
+        if (r.done) return true;
+        if (r.cancelled) return false;
+    }
+}
+
+bool FullDataPipeline::processBatch(std::size_t b) {
+    const RayBatch batch = cache_.batches()[b];
+    const RayPlan& plan = cache_.plan();
+    const double step = plan.view.step;
+    const int d = volume_->dims();
+    const int threads = ann::resolveThreads(params_.threads);
+    const bool ert = params_.waveErt && compositor_;
+    SampleCollector& collector = collector_ ? *collector_ : *cpuCollector_;
+    touched_.push_back(b);
+    cache_.touchBatch(b);
+    ++stats_.batches;
+
+    std::vector<std::size_t> live;
+    for (std::size_t r = batch.rayBegin; r < batch.rayEnd; ++r)
+        if (!cache_.rayComplete(r)) live.push_back(r);
+    if (ert) {
+        // States of rays resumed after a cancel or a TF edit are rebuilt from their prefix.
+        for (std::size_t r : live) {
+            if (stateRevision_[r] == compositorRevision_) continue;
+            CompositeState s;
+            compositor_->advance(s, plan.rays[r], cache_.rayPositions(r), cache_.resolved(r), false);
+            states_[r] = s;
+            stateRevision_[r] = compositorRevision_;
+        }
+    }
+    const std::int32_t wave = std::max<std::int32_t>(1, batch.waveLength);
+    while (!live.empty()) {
+        if (cancelRequested()) return false;
+        segments_.clear();
+        std::int64_t rows = 0;
+        for (std::size_t r : live) {
+            const std::int32_t begin = cache_.resolved(r);
+            const std::int32_t count = std::min(plan.rays[r].samples - begin, wave);
+            segments_.push_back({std::uint32_t(r), begin, count, rows});
+            rows += count;
+        }
+        values_.resize(std::size_t(rows) * std::size_t(d));
+        weights_.resize(std::size_t(rows));
+        points_.resize(std::size_t(rows));
+        out_.resize(std::size_t(rows));
+
+        auto t0 = Clock::now();
+        collector.collect(plan, segments_, values_.data(), weights_.data());
+#pragma omp parallel for num_threads(threads) schedule(static)
+        for (std::int64_t s = 0; s < std::int64_t(segments_.size()); ++s) {
+            const SampleSegment& seg = segments_[std::size_t(s)];
+            const PlannedRay& ray = plan.rays[seg.ray];
+            for (std::int32_t i = 0; i < seg.count; ++i)
+                points_[std::size_t(seg.outOffset + i)] = ray.samplePosition(seg.begin + i, step);
+        }
+        stats_.collectSeconds += since(t0);
+
+        resolver_->resolve(rows, points_.data(), values_.data(), weights_.data(), out_.data(), nullptr, stats_.counts,
+                           stats_.timings);
+        for (const SampleSegment& seg : segments_)
+            cache_.write(seg.ray, seg.begin, seg.count, out_.data() + seg.outOffset);
+        ++stats_.waves;
+
+        if (ert) {
+            t0 = Clock::now();
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+            for (std::int64_t i = 0; i < std::int64_t(live.size()); ++i) {
+                const std::size_t r = live[std::size_t(i)];
+                const PlannedRay& ray = plan.rays[r];
+                compositor_->advance(states_[r], ray, cache_.rayPositions(r), cache_.resolved(r),
+                                     cache_.resolved(r) >= ray.samples);
+            }
+            for (std::size_t r : live) {
+                if (states_[r].terminated && !cache_.rayComplete(r)) {
+                    cache_.setRetired(r, true);
+                    ++stats_.retiredRays;
+                }
+            }
+            stats_.ertSeconds += since(t0);
+        }
+        live.erase(std::remove_if(live.begin(), live.end(), [&](std::size_t r) { return cache_.rayComplete(r); }),
+                   live.end());
+        if (!live.empty()) report("positions");
+    }
+    return true;
+}
+
+} // namespace mvr::pipeline

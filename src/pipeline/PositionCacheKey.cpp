@@ -1,0 +1,59 @@
+#include "pipeline/PositionCacheKey.h"
+
+namespace mvr::pipeline {
+
+FullDataParams PositionCacheKey::positionParams(const FullDataParams& p) {
+    FullDataParams q;
+    // Start from a fixed baseline so fields that do not matter compare equal.
+    q = FullDataParams{};
+    q.indexCache.clear();
+    q.memoryBudgetMB = 0;
+    q.threads = 0;
+    q.skipMasked = false;
+    q.waveErt = false;
+    q.fieldFactor = 0;
+    q.backend = p.backend;
+    q.k = p.k;
+    q.M = q.efConstruction = q.ef = q.nlist = q.nprobe = q.flannTrees = q.flannChecks = 0;
+    switch (p.backend) {
+    case AnnBackend::Hnsw:
+    case AnnBackend::FaissHnsw:
+        q.M = p.M;
+        q.efConstruction = p.efConstruction;
+        q.ef = p.ef;
+        break;
+    case AnnBackend::FaissIvf:
+        q.nlist = p.nlist;
+        q.nprobe = p.nprobe;
+        break;
+    case AnnBackend::Flann:
+        q.flannTrees = p.flannTrees;
+        q.flannChecks = p.flannChecks;
+        break;
+    case AnnBackend::FaissFlat:
+    case AnnBackend::Exact: break;
+    }
+    q.aggregation = p.aggregation;
+    // The MST filter only acts on ≥ 2 neighbours; the aggregation of one neighbour is that neighbour.
+    q.mstFilter = p.k > 1 && p.mstFilter;
+    q.mstSlack = q.mstFilter ? p.mstSlack : 0.0;
+    if (p.k == 1) q.aggregation = Aggregation::Nearest;
+    q.skipTightCells = p.skipTightCells;
+    q.seedFromCorner = p.seedFromCorner;
+    q.tightCellDataEps = (p.skipTightCells || p.seedFromCorner) ? p.tightCellDataEps : 0.0;
+    q.tightCellEmbeddingEps = p.skipTightCells ? p.tightCellEmbeddingEps : 0.0;
+    return q;
+}
+
+PositionCacheKey PositionCacheKey::make(const ViewSpec& view, const Volume& v, const Embedding& e,
+                                        const FullDataParams& p, std::uint64_t indexGeneration) {
+    PositionCacheKey k;
+    k.view = view;
+    k.volume = v.revision();
+    k.embedding = e.revision();
+    k.indexGeneration = indexGeneration;
+    k.search = positionParams(p);
+    return k;
+}
+
+} // namespace mvr::pipeline

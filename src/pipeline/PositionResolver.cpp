@@ -1,0 +1,165 @@
+#include "pipeline/PositionResolver.h"
+
+#include "ann/ThreadCount.h"
+#include "pipeline/Footprint.h"
+#include "pipeline/RayCompositor.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+namespace mvr::pipeline {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+enum RowKind : std::uint8_t { kAir = 0, kTight = 1, kCorner = 2, kSearch = 3, kAirSearch = 4 };
+
+} // namespace
+
+PositionResolver::PositionResolver(const Volume& volume, const SearchResources& resources, const FullDataParams& params)
+    : volume_(volume), res_(resources), params_(params), estimator_(EstimatorParams::from(params)) {}
+
+bool PositionResolver::estimateFromRow(const PositionEstimator& est, const LabelPositions& positions,
+                                       const std::int64_t* labels, const float* sqDist, int k, glm::dvec2& out) {
+    std::array<Candidate, PositionEstimator::kMaxCandidates> c;
+    int m = 0;
+    for (int j = 0; j < k && m < PositionEstimator::kMaxCandidates; ++j) {
+        if (labels[j] < 0 || labels[j] >= positions.size()) continue;
+        c[std::size_t(m++)] = {labels[j], std::sqrt(double(std::max(sqDist[j], 0.f))), positions.at(labels[j])};
+    }
+    return est.estimate(std::span<const Candidate>(c.data(), std::size_t(m)), out);
+}
+
+void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const float* values, const float* weights,
+                               glm::vec2* out, SampleClass* classes, ResolveCounts& counts, ResolveTimings& timings) {
+    if (n <= 0) return;
+    const int threads = ann::resolveThreads(params_.threads);
+    const int d = volume_.dims();
+    const int k = params_.k;
+    const VolumeSize size = volume_.size();
+    const TightCellMap* tight = params_.skipTightCells ? res_.tightCells() : nullptr;
+    const bool seed = params_.seedFromCorner;
+    const double tau2 = std::pow(params_.tightCellDataEps * res_.dataSpread(), 2.0);
+    const std::vector<float>& own = res_.ownPositions();
+    const LabelPositions& labelPos = res_.labelPositions();
+    cls_.resize(std::size_t(n));
+
+    auto t0 = Clock::now();
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 256)
+    for (std::int64_t i = 0; i < n; ++i) {
+        if (weights[i] < 0.5f) {
+            cls_[std::size_t(i)] = params_.skipMasked ? kAir : kAirSearch;
+            out[i] = glm::vec2(kAirPosition);
+            continue;
+        }
+        const Footprint fp = footprint(points[i], size);
+        if (tight && tight->tight(fp.cell)) {
+            glm::dvec2 acc(0.0);
+            for (int c = 0; c < 8; ++c)
+                acc += fp.weight[c] * glm::dvec2(own[std::size_t(2 * fp.voxel[c])], own[std::size_t(2 * fp.voxel[c] + 1)]);
+            out[i] = glm::vec2(acc);
+            cls_[std::size_t(i)] = kTight;
+            continue;
+        }
+        if (seed) {
+            std::array<Candidate, 8> cand;
+            int m = 0;
+            const float* x = values + i * d;
+            for (int c = 0; c < 8; ++c) {
+                const std::int64_t v = fp.voxel[c];
+                if (volume_.masked(v)) continue;
+                bool dup = false;
+                for (int j = 0; j < m && !dup; ++j) dup = cand[std::size_t(j)].label == v;
+                if (dup) continue;
+                const float* y = volume_.voxel(v);
+                double s = 0.0;
+                for (int j = 0; j < d; ++j) {
+                    const double t = double(x[j]) - double(y[j]);
+                    s += t * t;
+                }
+                cand[std::size_t(m++)] = {v, s, glm::dvec2(0.0)};
+            }
+            // Insertion sort by (distance, label): at most 8 entries.
+            for (int a = 1; a < m; ++a)
+                for (int b = a; b > 0; --b) {
+                    Candidate& lo = cand[std::size_t(b - 1)];
+                    Candidate& hi = cand[std::size_t(b)];
+                    if (hi.distance < lo.distance || (hi.distance == lo.distance && hi.label < lo.label))
+                        std::swap(lo, hi);
+                    else
+                        break;
+                }
+            if (m > 0 && cand[0].distance <= tau2) {
+                const int use = std::min(m, k);
+                for (int j = 0; j < use; ++j) {
+                    cand[std::size_t(j)].distance = std::sqrt(cand[std::size_t(j)].distance);
+                    cand[std::size_t(j)].position = labelPos.at(cand[std::size_t(j)].label);
+                }
+                glm::dvec2 p;
+                if (estimator_.estimate(std::span<const Candidate>(cand.data(), std::size_t(use)), p)) {
+                    out[i] = glm::vec2(p);
+                    cls_[std::size_t(i)] = kCorner;
+                    continue;
+                }
+            }
+        }
+        cls_[std::size_t(i)] = kSearch;
+    }
+    queryRow_.clear();
+    for (std::int64_t i = 0; i < n; ++i)
+        if (cls_[std::size_t(i)] >= kSearch) queryRow_.push_back(i);
+    const std::int64_t nq = std::int64_t(queryRow_.size());
+    queries_.resize(std::size_t(nq) * std::size_t(d));
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::int64_t q = 0; q < nq; ++q)
+        std::copy_n(values + queryRow_[std::size_t(q)] * d, d, queries_.data() + q * d);
+    timings.classifySeconds += since(t0);
+
+    t0 = Clock::now();
+    labels_.resize(std::size_t(nq) * std::size_t(k));
+    dist_.resize(labels_.size());
+    if (nq > 0) {
+        // One batched call, outside any OpenMP region of ours (PLATFORM.md: nested pools are slow).
+        res_.index().index->setSearchParams(ann::SearchParams::from(params_));
+        res_.index().index->search(queries_.data(), nq, k, labels_.data(), dist_.data(), params_.threads);
+    }
+    timings.searchSeconds += since(t0);
+
+    t0 = Clock::now();
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 256)
+    for (std::int64_t q = 0; q < nq; ++q) {
+        const std::int64_t i = queryRow_[std::size_t(q)];
+        if (cls_[std::size_t(i)] == kAirSearch) continue; // searched for the reference's cost, then air
+        glm::dvec2 p;
+        if (estimateFromRow(estimator_, labelPos, labels_.data() + q * k, dist_.data() + q * k, k, p)) {
+            out[i] = glm::vec2(p);
+        } else {
+            out[i] = glm::vec2(kAirPosition);
+            cls_[std::size_t(i)] = kAir; // no neighbour at all (an index of fully masked data)
+        }
+    }
+    timings.estimateSeconds += since(t0);
+
+    for (std::int64_t i = 0; i < n; ++i) {
+        const std::uint8_t c = cls_[std::size_t(i)];
+        switch (c) {
+        case kAir: ++counts.air; break;
+        case kAirSearch: ++counts.air, ++counts.airSearched; break;
+        case kTight: ++counts.tight; break;
+        case kCorner: ++counts.corner; break;
+        default: ++counts.searched; break;
+        }
+        if (classes) {
+            classes[i] = c == kTight     ? SampleClass::Tight
+                         : c == kCorner  ? SampleClass::Corner
+                         : c == kSearch  ? SampleClass::Searched
+                                         : SampleClass::Air;
+        }
+    }
+}
+
+} // namespace mvr::pipeline

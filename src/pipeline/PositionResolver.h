@@ -1,0 +1,70 @@
+#pragma once
+// Turns collected samples (voxel-space position, D-vector, mask weight) into normalised embedding
+// positions: classify (air / tight cell / corner / search), one batched neighbour search for all
+// samples that need it, then the PositionEstimator. Shared by the per-frame pipeline and the
+// camera-independent PositionField, so both resolve a point identically.
+//
+// Strategies (FullDataParams), each switchable:
+//  * skipMasked: air samples (weight < ½) are not searched. Off, they are searched like the
+//    reference plugin searched every sample, and then discarded — same image, reference cost.
+//  * skipTightCells: samples in a TightCellMap cell take the trilinear interpolation of their
+//    corners' own normalised positions (the `embedded` mode's position).
+//  * seedFromCorner: hnswlib (and the other backends behind NeighborIndex) cannot start a search
+//    from a given entry point, so the seed is used as an acceptance test instead: when the nearest
+//    unmasked corner voxel lies within tightCellDataEps · spread of the sample in data space, the
+//    k nearest distinct corners are taken as the neighbours and the search is skipped.
+#include "core/RenderSettings.h"
+#include "core/Volume.h"
+#include "pipeline/PositionEstimator.h"
+#include "pipeline/SampleClass.h"
+#include "pipeline/SearchResources.h"
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace mvr::pipeline {
+
+struct ResolveTimings {
+    double classifySeconds = 0, searchSeconds = 0, estimateSeconds = 0;
+    ResolveTimings& operator+=(const ResolveTimings& o) {
+        classifySeconds += o.classifySeconds;
+        searchSeconds += o.searchSeconds;
+        estimateSeconds += o.estimateSeconds;
+        return *this;
+    }
+};
+
+class PositionResolver {
+public:
+    // References must outlive the resolver.
+    PositionResolver(const Volume& volume, const SearchResources& resources, const FullDataParams& params);
+
+    // n rows: points[i] (voxel space), values + i·D, weights[i] → out[i] (kAirPosition for air)
+    // and, when `classes` is given, the class of every row.
+    void resolve(std::int64_t n, const glm::dvec3* points, const float* values, const float* weights,
+                 glm::vec2* out, SampleClass* classes, ResolveCounts& counts, ResolveTimings& timings);
+
+    // The neighbours (labels and squared distances, k per row) the last resolve() searched, in
+    // the order of its query rows; for the benchmark's exact reference.
+    const std::vector<std::int64_t>& lastLabels() const { return labels_; }
+
+    // Estimates from k sorted neighbour rows (labels −1 skipped). Returns false if none is valid.
+    static bool estimateFromRow(const PositionEstimator& est, const LabelPositions& positions,
+                                const std::int64_t* labels, const float* sqDist, int k, glm::dvec2& out);
+
+private:
+    const Volume& volume_;
+    const SearchResources& res_;
+    FullDataParams params_;
+    PositionEstimator estimator_;
+    std::vector<std::uint8_t> cls_;
+    std::vector<std::int64_t> queryRow_;
+    std::vector<float> queries_;
+    std::vector<std::int64_t> labels_;
+    std::vector<float> dist_;
+};
+
+} // namespace mvr::pipeline

@@ -1,0 +1,82 @@
+#pragma once
+// What resolving a sample position needs besides the sample itself: the neighbour index over the
+// unmasked voxels, what its labels stand for (LabelPositions), the voxels' own normalised
+// positions (tight-cell interpolation), the tight-cell map and the data spread. Each is a derived
+// resource keyed by its inputs (DESIGN idea 2) and rebuilt only when one of them changed; the
+// index itself comes from ann::IndexCache (memory, then disk, then build).
+//
+// IndexProvider::shared() keeps the last few indexes of this process in memory, so the renderer,
+// the field builder and the benchmark share one build per (volume, backend, build parameters).
+// Not for concurrent use with different search parameters on one index (the search parameters of
+// the caller are applied right before each search).
+#include "ann/IndexCache.h"
+#include "ann/NeighborIndex.h"
+#include "ann/VoxelIndexSource.h"
+#include "core/Embedding.h"
+#include "core/Volume.h"
+#include "pipeline/LabelPositions.h"
+#include "pipeline/TightCellMap.h"
+
+#include <cstdint>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace mvr::pipeline {
+
+struct IndexHandle {
+    std::shared_ptr<ann::NeighborIndex> index;
+    std::shared_ptr<const ann::VoxelIndexSource> source;
+    std::uint64_t generation = 0; // unique per index object handed out
+    ann::IndexCacheResult info;   // how it was obtained (built/loaded, timings)
+};
+
+class IndexProvider {
+public:
+    static IndexProvider& shared();
+    // The index for these data and build parameters; `progress` sees the build/load stages.
+    IndexHandle get(const Volume& volume, const FullDataParams& params, const ann::ProgressFn& progress = {});
+    void clear();
+    void setCapacity(std::size_t n) { capacity_ = n; }
+
+private:
+    struct Entry {
+        Revision volume;
+        AnnBackend backend;
+        std::string buildParams;
+        IndexHandle handle;
+    };
+    std::mutex mutex_;
+    std::list<Entry> entries_; // most recent first
+    std::size_t capacity_ = 4;
+    std::uint64_t nextGeneration_ = 1;
+};
+
+class SearchResources {
+public:
+    // Makes every resource match the inputs; cheap when nothing changed.
+    void update(const Volume& volume, const Embedding& embedding, const FullDataParams& params,
+                const ann::ProgressFn& progress = {}, IndexProvider* provider = nullptr);
+
+    const IndexHandle& index() const { return index_; }
+    const LabelPositions& labelPositions() const { return labels_; }
+    const std::vector<float>& ownPositions() const { return own_; } // N×2 normalised, per voxel
+    const TightCellMap* tightCells() const { return tight_.cells() ? &tight_ : nullptr; }
+    double dataSpread() const { return spread_; }
+    std::uint64_t generation() const { return index_.generation; }
+
+private:
+    IndexHandle index_;
+    Revision labelsVolume_ = 0, labelsEmbedding_ = 0;
+    std::uint64_t labelsGeneration_ = 0;
+    LabelPositions labels_;
+    Revision ownEmbedding_ = 0;
+    std::vector<float> own_;
+    TightCellMap tight_;
+    Revision spreadVolume_ = 0;
+    double spread_ = 0;
+};
+
+} // namespace mvr::pipeline

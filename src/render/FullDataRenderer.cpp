@@ -1,0 +1,390 @@
+#include "render/FullDataRenderer.h"
+
+#include "core/Error.h"
+#include "core/derived/VoxelTables.h"
+#include "pipeline/RayPlanner.h"
+#include "render/ShaderLibrary.h"
+#include "render/gl/GlError.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <unistd.h>
+
+namespace mvr {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+struct GpuRay {
+    float entrySpan[4];
+    float dir[4];
+    std::int32_t info[4];
+};
+static_assert(sizeof(GpuRay) == 48);
+
+GpuRay gpuRay(const pipeline::PlannedRay& r, std::int32_t resolved, std::int64_t offset) {
+    const glm::dvec3 e = r.origin + r.tEnter * r.dir;
+    return {{float(e.x), float(e.y), float(e.z), float(r.tExit - r.tEnter)},
+            {float(r.dir.x), float(r.dir.y), float(r.dir.z), 0.f},
+            {r.pixel, r.samples, resolved, std::int32_t(offset)}};
+}
+
+std::uint64_t bitsOf(double v) {
+    std::uint64_t u;
+    std::memcpy(&u, &v, sizeof u);
+    return u;
+}
+
+ann::ProgressFn terminalProgress() {
+    if (!::isatty(2)) return {};
+    auto last = std::make_shared<std::pair<std::string, int>>("", -1);
+    return [last](double f, const std::string& stage) {
+        const int pct = int(f * 100.0);
+        if (stage == last->first && pct == last->second) return;
+        last->first = stage;
+        last->second = pct;
+        std::fprintf(stderr, "\r[full-data] %-20s %3d %%%s", stage.c_str(), pct, f >= 1.0 ? "\n" : "");
+        std::fflush(stderr);
+    };
+}
+} // namespace
+
+FullDataRenderer::FullDataRenderer(const gl::GlLimits& limits) : limits_(limits) {
+    setProgress(terminalProgress());
+    // One batch's positions are bound as one SSBO.
+    pipeline_.setMaxPositionBytes(std::min<std::int64_t>(64ll << 20, limits.maxShaderStorageBlockSize));
+}
+
+FullDataRenderer::~FullDataRenderer() = default;
+
+void FullDataRenderer::setProgress(ann::ProgressFn progress) {
+    progress_ = progress;
+    pipeline_.setProgress(std::move(progress));
+}
+
+void FullDataRenderer::releaseGl() {
+    programs_.clear();
+    atlas_.release();
+    gpuCollector_.reset();
+    colorTf_.release();
+    materialIdsTex_ = gl::Texture();
+    transitionsTex_ = gl::Texture();
+    voxelMaterialsTex_ = gl::Texture();
+    materialIdsRev_ = transitionsRev_ = 0;
+    std::fill(std::begin(voxelMaterialsKey_), std::end(voxelMaterialsKey_), 0);
+    batches_.clear();
+    shownVersion_.clear();
+    shownTarget_ = 0;
+    fieldTex_ = gl::Texture();
+    fieldTexKey_ = {};
+    fieldRays_.clear();
+    fieldRayCounts_.clear();
+    fieldView_ = {};
+}
+
+pipeline::ViewSpec FullDataRenderer::viewOf(const Scene& scene, const Camera& camera, int width, int height) {
+    pipeline::ViewSpec v;
+    v.camera = camera;
+    v.width = width;
+    v.height = height;
+    v.clipMin = scene.settings.clipMin;
+    v.clipMax = scene.settings.clipMax;
+    v.step = scene.settings.stepSize;
+    v.volumeSize = scene.volume->size();
+    return v;
+}
+
+const gl::Program& FullDataRenderer::program(bool material, bool field) {
+    const std::string name = std::string("modes/full_composite.comp") + (material ? "+material" : "") +
+                             (field ? "+field" : "");
+    auto it = programs_.find(name);
+    if (it != programs_.end()) return it->second;
+    const std::string defines = std::string("#define MATERIAL ") + (material ? "1" : "0") + "\n#define FIELD " +
+                                (field ? "1" : "0") + "\n";
+    gl::Program p = gl::Program::compute(
+        name, ShaderLibrary::embedded().stage(GL_COMPUTE_SHADER, "modes/full_composite.comp", defines));
+    return programs_.emplace(name, std::move(p)).first->second;
+}
+
+void FullDataRenderer::updateTables(const Scene& scene, bool material) {
+    const TransferFunction& tf = scene.tf;
+    if (!material) {
+        colorTf_.update(tf);
+        return;
+    }
+    if (!materialIdsTex_ || materialIdsRev_ != tf.materialRevision()) {
+        materialIds_ = rasterizeMaterialIds(tf);
+        if (!materialIdsTex_ || materialIdsTex_.width() != materialIds_.size) {
+            materialIdsTex_ = gl::Texture::create2D(GL_R8UI, materialIds_.size, materialIds_.size);
+            materialIdsTex_.setFilter(GL_NEAREST, GL_NEAREST);
+            materialIdsTex_.setWrap(GL_CLAMP_TO_EDGE);
+        }
+        materialIdsTex_.upload(GL_RED_INTEGER, GL_UNSIGNED_BYTE, materialIds_.texels.data());
+        materialIdsRev_ = tf.materialRevision();
+    }
+    if (!transitionsTex_ || transitionsRev_ != tf.transitionRevision()) {
+        transitions_ = rasterizeTransitions(tf);
+        if (!transitionsTex_) {
+            transitionsTex_ = gl::Texture::create2D(GL_RGBA32F, TransitionImage::kSize, TransitionImage::kSize);
+            transitionsTex_.setFilter(GL_NEAREST, GL_NEAREST);
+            transitionsTex_.setWrap(GL_CLAMP_TO_EDGE);
+        }
+        transitionsTex_.upload(GL_RGBA, GL_FLOAT, transitions_.texels.data());
+        transitionsRev_ = tf.transitionRevision();
+    }
+    const Revision key[3] = {scene.volume->revision(), scene.embedding->revision(), tf.materialRevision()};
+    if (!voxelMaterialsTex_ || !std::equal(key, key + 3, voxelMaterialsKey_)) {
+        voxelMaterials_ = materialVolume(*scene.volume, *scene.embedding, materialIds_);
+        const VolumeSize s = scene.volume->size();
+        voxelMaterialsTex_ = gl::Texture::create3D(GL_R8UI, s.x, s.y, s.z);
+        voxelMaterialsTex_.setFilter(GL_NEAREST, GL_NEAREST);
+        voxelMaterialsTex_.setWrap(GL_CLAMP_TO_EDGE);
+        voxelMaterialsTex_.upload(GL_RED_INTEGER, GL_UNSIGNED_BYTE, voxelMaterials_.data());
+        std::copy(key, key + 3, voxelMaterialsKey_);
+    }
+}
+
+std::uint64_t FullDataRenderer::compositorRevision(const Scene& scene, bool material) {
+    const RenderSettings& s = scene.settings;
+    std::vector<std::uint64_t> key = {material ? 1u : 0u, bitsOf(s.stepSize), bitsOf(s.ertThreshold)};
+    if (material) {
+        key.insert(key.end(), {materialIdsRev_, transitionsRev_, voxelMaterialsKey_[0], voxelMaterialsKey_[1],
+                               voxelMaterialsKey_[2], s.clutterRemoval ? 1u : 0u});
+    } else {
+        key.push_back(colorTf_.revision());
+    }
+    if (key != compositorKey_ || !compositor_) {
+        compositorKey_ = key;
+        ++compositorRevision_;
+        if (material)
+            compositor_ = std::make_unique<pipeline::MaterialRayCompositor>(
+                materialIds_, transitions_, voxelMaterials_, scene.volume->size(), s.clutterRemoval, s.stepSize,
+                s.ertThreshold);
+        else
+            compositor_ = std::make_unique<pipeline::ColorRayCompositor>(colorTf_.image(), s.stepSize, s.ertThreshold);
+    }
+    return compositorRevision_;
+}
+
+void FullDataRenderer::clearTarget(const Scene& scene, const gl::Texture& target) {
+    const glm::vec4 bg(scene.settings.background);
+    glClearTexImage(target.id(), 0, GL_RGBA, GL_FLOAT, &bg[0]);
+}
+
+void FullDataRenderer::uploadBatch(std::size_t b) {
+    const pipeline::PositionCache& cache = pipeline_.cache();
+    const pipeline::RayBatch& batch = cache.batches()[b];
+    BatchGpu& g = batches_[b];
+    std::vector<GpuRay> rays;
+    rays.reserve(batch.rays());
+    for (std::size_t r = batch.rayBegin; r < batch.rayEnd; ++r) {
+        const pipeline::PlannedRay& pr = cache.plan().rays[r];
+        rays.push_back(gpuRay(pr, cache.resolved(r), pr.firstSample - batch.firstSample));
+    }
+    if (!g.rays) {
+        g.rays = gl::Buffer(rays.size() * sizeof(GpuRay));
+        g.positions = gl::Buffer(std::size_t(std::max<std::int64_t>(batch.samples, 1)) * sizeof(glm::vec2));
+        g.open = gl::Buffer(std::max<std::size_t>(rays.size(), 1) * sizeof(std::int32_t));
+    }
+    g.rays.upload(std::span<const GpuRay>(rays));
+    g.positions.upload(0, std::size_t(batch.samples) * sizeof(glm::vec2), cache.positions().data() + batch.firstSample);
+    g.rayCount = rays.size();
+    g.version = cache.batchVersion(b);
+}
+
+void FullDataRenderer::bindCommon(const gl::Program& p, const Scene& scene, bool material, int width, int height,
+                                  const gl::Texture& target) {
+    const RenderSettings& s = scene.settings;
+    p.use();
+    p.setUniform("uImageSize", glm::ivec2(width, height));
+    p.setUniform("uStep", float(s.stepSize));
+    p.setUniform("uErtThreshold", float(s.ertThreshold));
+    p.setUniform("uBackground", glm::vec4(s.background));
+    target.bindImage(0, GL_WRITE_ONLY);
+    if (material) {
+        materialIdsTex_.bind(1);
+        transitionsTex_.bind(2);
+        voxelMaterialsTex_.bind(3);
+        p.setUniform("uMaterialIds", 1);
+        p.setUniform("uTransitions", 2);
+        p.setUniform("uVoxelMaterials", 3);
+        p.setUniform("uMaterialIdSize", materialIds_.size);
+        p.setUniform("uClutterRemoval", s.clutterRemoval);
+    } else {
+        colorTf_.texture().bind(1);
+        p.setUniform("uColorTf", 1);
+    }
+}
+
+void FullDataRenderer::compositeBatch(std::size_t b, const Scene& scene, bool material, int width, int height,
+                                      const gl::Texture& target) {
+    const BatchGpu& g = batches_[b];
+    if (!g.rays || g.rayCount == 0) return;
+    const gl::Program& p = program(material, false);
+    bindCommon(p, scene, material, width, height, target);
+    g.rays.bindBase(GL_SHADER_STORAGE_BUFFER, 0);
+    g.positions.bindBase(GL_SHADER_STORAGE_BUFFER, 1);
+    g.open.bindBase(GL_SHADER_STORAGE_BUFFER, 2);
+    p.setUniform("uRayCount", unsigned(g.rayCount));
+    const glm::uvec2 grid = computeGrid(std::int64_t(g.rayCount), 64, limits_);
+    glDispatchCompute(grid.x, grid.y, 1);
+}
+
+FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera& camera, int width, int height,
+                                               const gl::Texture& target) {
+    if (!scene.volume || !scene.embedding)
+        throw InputError(scene.name.empty() ? "<scene>" : scene.name, "volume/embedding", "loaded scene data");
+    const RenderSettings& rs = scene.settings;
+    const bool material = rs.mode == RenderMode::MaterialFull;
+    if (!isFullDataMode(rs.mode))
+        throw InputError("<scene>", "settings.mode", "full or material-full", std::string(renderModeName(rs.mode)));
+    if (target.width() != width || target.height() != height || target.internalFormat() != GL_RGBA32F)
+        throw gl::GlError("FullDataRenderer: target must be an RGBA32F texture of the image size");
+    updateTables(scene, material);
+    if (rs.fullData.fieldFactor > 0) return renderField(scene, camera, width, height, target, material);
+
+    FullDataFrameInfo info;
+    const auto t0 = Clock::now();
+    const FullDataParams& params = rs.fullData;
+    if (collectorKind_ == FullDataCollector::Gpu) {
+        atlas_.update(*scene.volume, limits_);
+        if (!gpuCollector_) gpuCollector_ = std::make_shared<FullDataGpuCollector>(atlas_, limits_);
+        pipeline_.setCollector(gpuCollector_);
+    } else {
+        pipeline_.setCollector(nullptr);
+    }
+    info.newRun = pipeline_.prepare(scene.volume, scene.embedding, params, viewOf(scene, camera, width, height));
+    const pipeline::PositionCache& cache = pipeline_.cache();
+    if (info.newRun) {
+        batches_.clear();
+        batches_.resize(cache.batches().size());
+        shownVersion_.assign(cache.batches().size(), 0);
+        shownTarget_ = 0;
+    }
+    const std::uint64_t rev = compositorRevision(scene, material);
+    pipeline_.setCompositor(compositor_.get(), rev);
+    const pipeline::StepReport step = pipeline_.step();
+    info.pipelineMs = msSince(t0);
+
+    const auto t1 = Clock::now();
+    const std::uint64_t shownKey = rev ^ (bitsOf(rs.background.r) * 3) ^ (bitsOf(rs.background.g) * 5) ^
+                                   (bitsOf(rs.background.b) * 7) ^ (bitsOf(rs.background.a) * 11);
+    const bool all = shownTarget_ != target.id() || shownWidth_ != width || shownHeight_ != height ||
+                     shownCompositor_ != shownKey;
+    if (all) {
+        clearTarget(scene, target);
+        std::fill(shownVersion_.begin(), shownVersion_.end(), 0);
+        shownTarget_ = target.id();
+        shownWidth_ = width;
+        shownHeight_ = height;
+        shownCompositor_ = shownKey;
+        info.recomposited = true;
+    }
+    for (std::size_t b = 0; b < cache.batches().size(); ++b) {
+        if (cache.batchVersion(b) == shownVersion_[b]) continue;
+        if (batches_[b].version != cache.batchVersion(b)) uploadBatch(b);
+        compositeBatch(b, scene, material, width, height, target);
+        shownVersion_[b] = cache.batchVersion(b);
+        ++info.compositedBatches;
+    }
+    glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT);
+    glFinish();
+    info.compositeMs = msSince(t1);
+    info.done = step.done || pipeline_.done();
+    info.progress = pipeline_.progress();
+    info.stats = pipeline_.stats();
+    return info;
+}
+
+FullDataFrameInfo FullDataRenderer::render(const Scene& scene, const Camera& camera, int width, int height,
+                                           const gl::Texture& target) {
+    FullDataFrameInfo total;
+    bool first = true;
+    for (;;) {
+        FullDataFrameInfo i = renderStep(scene, camera, width, height, target);
+        total.newRun = total.newRun || i.newRun;
+        total.recomposited = total.recomposited || (first && i.recomposited);
+        total.field = i.field;
+        total.pipelineMs += i.pipelineMs;
+        total.compositeMs += i.compositeMs;
+        total.fieldBuildMs += i.fieldBuildMs;
+        total.compositedBatches += i.compositedBatches;
+        total.done = i.done;
+        total.progress = i.progress;
+        total.stats = i.stats;
+        first = false;
+        if (i.done || pipeline_.cancelRequested()) break;
+    }
+    return total;
+}
+
+FullDataFrameInfo FullDataRenderer::renderField(const Scene& scene, const Camera& camera, int width, int height,
+                                                const gl::Texture& target, bool material) {
+    FullDataFrameInfo info;
+    info.field = true;
+    const FullDataParams& params = scene.settings.fullData;
+    const auto t0 = Clock::now();
+    fieldResources_.update(*scene.volume, *scene.embedding, params, progress_);
+    const auto key = pipeline::PositionField::keyFor(*scene.volume, *scene.embedding, params, params.fieldFactor,
+                                                     fieldResources_.generation());
+    if (!field_.valid() || !(field_.key() == key)) {
+        std::atomic<bool> never{false};
+        field_.build(*scene.volume, *scene.embedding, params, params.fieldFactor, fieldResources_, progress_, &never);
+        info.fieldBuildMs = msSince(t0);
+        info.newRun = true;
+    }
+    if (!fieldTex_ || !(fieldTexKey_ == key)) {
+        const glm::ivec3 s = field_.size();
+        fieldTex_ = gl::Texture::create3D(GL_RGBA32F, s.x, s.y, s.z);
+        fieldTex_.setFilter(GL_LINEAR, GL_LINEAR);
+        fieldTex_.setWrap(GL_CLAMP_TO_EDGE);
+        fieldTex_.upload(GL_RGBA, GL_FLOAT, field_.data().data());
+        fieldTexKey_ = key;
+    }
+    const auto t1 = Clock::now();
+    const pipeline::ViewSpec view = viewOf(scene, camera, width, height);
+    if (fieldRays_.empty() || !(view == fieldView_)) {
+        fieldPlan_ = pipeline::RayPlanner::plan(view);
+        fieldView_ = view;
+        fieldRays_.clear();
+        fieldRayCounts_.clear();
+        const std::size_t perChunk =
+            std::size_t(std::max<std::int64_t>(1, limits_.maxShaderStorageBlockSize / std::int64_t(sizeof(GpuRay))));
+        for (std::size_t b = 0; b < fieldPlan_.rays.size(); b += perChunk) {
+            const std::size_t e = std::min(fieldPlan_.rays.size(), b + perChunk);
+            std::vector<GpuRay> rays;
+            rays.reserve(e - b);
+            for (std::size_t r = b; r < e; ++r) rays.push_back(gpuRay(fieldPlan_.rays[r], fieldPlan_.rays[r].samples, 0));
+            fieldRays_.push_back(gl::Buffer::fromVector(rays));
+            fieldRayCounts_.push_back(e - b);
+        }
+    }
+    clearTarget(scene, target);
+    const gl::Program& p = program(material, true);
+    bindCommon(p, scene, material, width, height, target);
+    fieldTex_.bind(4);
+    p.setUniform("uField", 4);
+    const VolumeSize vs = scene.volume->size();
+    p.setUniform("uVolumeSize", glm::vec3(float(vs.x), float(vs.y), float(vs.z)));
+    gl::Buffer open(sizeof(std::int32_t) * std::max<std::size_t>(1, fieldRayCounts_.empty() ? 1 : *std::max_element(fieldRayCounts_.begin(), fieldRayCounts_.end())));
+    open.bindBase(GL_SHADER_STORAGE_BUFFER, 2);
+    for (std::size_t c = 0; c < fieldRays_.size(); ++c) {
+        fieldRays_[c].bindBase(GL_SHADER_STORAGE_BUFFER, 0);
+        p.setUniform("uRayCount", unsigned(fieldRayCounts_[c]));
+        const glm::uvec2 grid = computeGrid(std::int64_t(fieldRayCounts_[c]), 64, limits_);
+        glDispatchCompute(grid.x, grid.y, 1);
+    }
+    glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT);
+    glFinish();
+    shownTarget_ = 0; // the cached-position image is no longer what the target shows
+    info.compositeMs = msSince(t1);
+    info.done = true;
+    info.progress = 1.0;
+    info.recomposited = true;
+    return info;
+}
+
+} // namespace mvr

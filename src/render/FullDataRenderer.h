@@ -1,0 +1,129 @@
+#pragma once
+// Modes `full` and `material-full` on the GPU (SPEC §B.5 with A.2.7–A.2.9): drives a
+// pipeline::FullDataPipeline (positions per camera and viewport, progressive, cancellable) and
+// composites its cached positions with a compute pass (shaders/modes/full_composite.comp) into
+// the renderer's RGBA32F target. A TF edit (or full ↔ material-full) re-composites from the cache
+// without a new search; a camera, size, clip, step, data or parameter change starts a new run.
+// With FullDataParams::fieldFactor = s the camera-independent PositionField is built once and
+// every frame samples it along the rays (no search per frame).
+//
+// Progressive use (Qt host): call renderStep() once per frame until FullDataFrameInfo::done;
+// every call first re-plans if the view changed, so a resize or camera move during a run never
+// composites stale pixel lists (reference bug §B.9.1 #14). Headless: render() steps to the end.
+// Needs the GL context current for every call.
+#include "core/Scene.h"
+#include "core/TfTextures.h"
+#include "pipeline/ColorRayCompositor.h"
+#include "pipeline/FullDataPipeline.h"
+#include "pipeline/MaterialRayCompositor.h"
+#include "pipeline/PositionField.h"
+#include "render/FullDataAtlas.h"
+#include "render/FullDataGpuCollector.h"
+#include "render/VolumeTables.h"
+#include "render/gl/Buffer.h"
+#include "render/gl/GlLimits.h"
+#include "render/gl/Program.h"
+#include "render/gl/Texture.h"
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mvr {
+
+enum class FullDataCollector { Cpu, Gpu };
+
+struct FullDataFrameInfo {
+    bool newRun = false;        // this call started a new run (view, data or parameters changed)
+    bool done = false;          // every ray complete (the image is final)
+    bool recomposited = false;  // the whole image was re-composited (TF or mode edit, new target)
+    bool field = false;         // rendered from the position field
+    double pipelineMs = 0.0;    // neighbour searches etc. of this call
+    double compositeMs = 0.0;   // GPU compositing (+ uploads) of this call
+    double fieldBuildMs = 0.0;  // position field built in this call
+    std::size_t compositedBatches = 0;
+    double progress = 0.0;
+    pipeline::PipelineStats stats; // of the current run
+};
+
+class FullDataRenderer {
+public:
+    explicit FullDataRenderer(const gl::GlLimits& limits);
+    ~FullDataRenderer();
+
+    // Steps the run to completion (or until cancelled) and composites into `target`, which must
+    // be an RGBA32F width×height texture.
+    FullDataFrameInfo render(const Scene& scene, const Camera& camera, int width, int height, const gl::Texture& target);
+    // One progressive step: (re)prepare, process one batch, composite what changed.
+    FullDataFrameInfo renderStep(const Scene& scene, const Camera& camera, int width, int height,
+                                 const gl::Texture& target);
+
+    void setCollector(FullDataCollector c) { collectorKind_ = c; }
+    FullDataCollector collector() const { return collectorKind_; }
+    // (fraction, stage) of index builds, field builds and runs; default: a line on stderr when
+    // stderr is a terminal.
+    void setProgress(ann::ProgressFn progress);
+    void requestCancel() { pipeline_.requestCancel(); }
+    pipeline::FullDataPipeline& pipeline() { return pipeline_; }
+    const pipeline::PositionField& field() const { return field_; }
+    void releaseGl();
+
+    static pipeline::ViewSpec viewOf(const Scene& scene, const Camera& camera, int width, int height);
+
+private:
+    struct BatchGpu {
+        gl::Buffer rays, positions, open;
+        std::uint64_t version = 0;
+        std::size_t rayCount = 0;
+    };
+    const gl::Program& program(bool material, bool field);
+    void updateTables(const Scene& scene, bool material);
+    std::uint64_t compositorRevision(const Scene& scene, bool material);
+    void uploadBatch(std::size_t b);
+    void compositeBatch(std::size_t b, const Scene& scene, bool material, int width, int height, const gl::Texture& target);
+    void bindCommon(const gl::Program& p, const Scene& scene, bool material, int width, int height,
+                    const gl::Texture& target);
+    FullDataFrameInfo renderField(const Scene& scene, const Camera& camera, int width, int height,
+                                  const gl::Texture& target, bool material);
+    void clearTarget(const Scene& scene, const gl::Texture& target);
+
+    gl::GlLimits limits_;
+    pipeline::FullDataPipeline pipeline_;
+    ann::ProgressFn progress_;
+    FullDataCollector collectorKind_ = FullDataCollector::Cpu;
+    FullDataAtlas atlas_;
+    std::shared_ptr<FullDataGpuCollector> gpuCollector_;
+    std::map<std::string, gl::Program> programs_;
+
+    // TF tables (GPU) and their CPU images for the CPU compositors.
+    ColorTfTable colorTf_;
+    Revision materialIdsRev_ = 0, transitionsRev_ = 0, voxelMaterialsKey_[3] = {0, 0, 0};
+    MaterialIdImage materialIds_;
+    TransitionImage transitions_;
+    std::vector<std::uint8_t> voxelMaterials_;
+    gl::Texture materialIdsTex_, transitionsTex_, voxelMaterialsTex_;
+    std::unique_ptr<pipeline::RayCompositor> compositor_;
+    std::vector<std::uint64_t> compositorKey_;
+    std::uint64_t compositorRevision_ = 0;
+
+    // What the target currently shows.
+    std::vector<BatchGpu> batches_;
+    const pipeline::RayPlan* plannedFor_ = nullptr;
+    std::uint64_t shownCompositor_ = 0;
+    GLuint shownTarget_ = 0;
+    int shownWidth_ = 0, shownHeight_ = 0;
+    std::vector<std::uint64_t> shownVersion_;
+
+    // Field path.
+    pipeline::SearchResources fieldResources_;
+    pipeline::PositionField field_;
+    gl::Texture fieldTex_;
+    pipeline::PositionField::Key fieldTexKey_;
+    pipeline::ViewSpec fieldView_;
+    pipeline::RayPlan fieldPlan_;
+    std::vector<gl::Buffer> fieldRays_;
+    std::vector<std::size_t> fieldRayCounts_;
+};
+
+} // namespace mvr

@@ -1,0 +1,66 @@
+#include "render/MaterialTables.h"
+
+#include "core/MarchingCubesTables.h"
+#include "core/derived/MaterialCleanup.h"
+#include "core/derived/VoxelTables.h"
+
+namespace mvr {
+
+namespace {
+void uploadIdVolume(gl::Texture& t, VolumeSize s, const std::vector<std::uint8_t>& data) {
+    if (!t || t.width() != s.x || t.height() != s.y || t.depth() != s.z) {
+        t = gl::Texture::create3D(GL_R8UI, s.x, s.y, s.z);
+        t.setFilter(GL_NEAREST, GL_NEAREST);
+        t.setWrap(GL_CLAMP_TO_EDGE);
+    }
+    t.upload(GL_RED_INTEGER, GL_UNSIGNED_BYTE, data.data());
+}
+} // namespace
+
+void MaterialIdImageTable::update(const TransferFunction& tf) {
+    if (!needsBuild({tf.materialRevision(), 0, 0, 0})) return;
+    image_ = rasterizeMaterialIds(tf);
+    revision_ = nextRevision();
+    if (!texture_ || texture_.width() != image_.size) {
+        texture_ = gl::Texture::create2D(GL_R8UI, image_.size, image_.size);
+        texture_.setFilter(GL_NEAREST, GL_NEAREST);
+        texture_.setWrap(GL_CLAMP_TO_EDGE);
+    }
+    texture_.upload(GL_RED_INTEGER, GL_UNSIGNED_BYTE, image_.texels.data());
+}
+
+void MaterialVolumeTable::update(const Volume& v, const Embedding& e, const MaterialIdImageTable& ids) {
+    if (!needsBuild({v.revision(), e.revision(), ids.revision(), 0})) return;
+    data_ = materialVolume(v, e, ids.image());
+    revision_ = nextRevision();
+    uploadIdVolume(texture_, v.size(), data_);
+}
+
+void CleanMaterialVolumeTable::update(const Volume& v, const MaterialVolumeTable& raw) {
+    if (!needsBuild({v.revision(), raw.revision(), 1, 0})) return;
+    uploadIdVolume(texture_, v.size(), removeIsolatedVoxels(raw.data(), v.size()));
+}
+
+void TransitionTable::update(const TransferFunction& tf) {
+    if (!needsBuild({tf.transitionRevision(), 0, 0, 0})) return;
+    const TransitionImage img = rasterizeTransitions(tf);
+    if (!texture_) {
+        texture_ = gl::Texture::create2D(GL_RGBA32F, TransitionImage::kSize, TransitionImage::kSize);
+        texture_.setFilter(GL_NEAREST, GL_NEAREST);
+        texture_.setWrap(GL_CLAMP_TO_EDGE);
+    }
+    texture_.upload(GL_RGBA, GL_FLOAT, img.texels.data());
+}
+
+void McTriangleTable::update() {
+    if (!needsBuild({1, 0, 0, 0})) return;
+    std::vector<std::int8_t> data(256 * 16);
+    for (std::size_t c = 0; c < 256; ++c)
+        for (std::size_t k = 0; k < 16; ++k) data[c * 16 + k] = mc::kTriTable[c][k];
+    texture_ = gl::Texture::create2D(GL_R8I, 16, 256);
+    texture_.setFilter(GL_NEAREST, GL_NEAREST);
+    texture_.setWrap(GL_CLAMP_TO_EDGE);
+    texture_.upload(GL_RED_INTEGER, GL_BYTE, data.data());
+}
+
+} // namespace mvr

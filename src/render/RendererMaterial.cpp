@@ -1,0 +1,80 @@
+// Renderer: the two-step material modes (material-nn, material-embedded, material-mc). Kept in
+// its own file so the basic-mode code in Renderer.cpp stays as it is; the tables live in
+// MaterialTables, the oracle in MaterialReference.
+#include "render/MaterialReference.h"
+#include "render/Renderer.h"
+
+#include "core/Error.h"
+
+#include <algorithm>
+#include <chrono>
+
+namespace mvr {
+
+namespace {
+const char* materialFragment(RenderMode m) {
+    switch (m) {
+    case RenderMode::MaterialNN: return "modes/material_nn.frag";
+    case RenderMode::MaterialEmbedded: return "modes/material_embedded.frag";
+    case RenderMode::MaterialMC: return "modes/material_mc.frag";
+    default: return nullptr;
+    }
+}
+} // namespace
+
+FrameStats Renderer::renderMaterial(const Scene& scene, const Camera& camera, int width, int height) {
+    const std::string name = scene.name.empty() ? "<scene>" : scene.name;
+    if (!scene.volume || !scene.embedding) throw InputError(name, "volume/embedding", "loaded scene data");
+    const RenderSettings& rs = scene.settings;
+    const char* frag = materialFragment(rs.mode);
+    if (!frag)
+        throw InputError(name, "settings.mode", "material-nn, material-embedded or material-mc",
+                         std::string(renderModeName(rs.mode)));
+    const Volume& vol = *scene.volume;
+    const Embedding& emb = *scene.embedding;
+    emb.requireSize(vol.voxelCount());
+    const std::int64_t maxExtent = std::max({vol.width(), vol.height(), vol.depth()});
+    if (maxExtent > limits_.max3DTextureSize)
+        throw InputError(vol.source(), "size",
+                         "extents ≤ GL_MAX_3D_TEXTURE_SIZE = " + std::to_string(limits_.max3DTextureSize),
+                         std::to_string(maxExtent));
+    rs.validate(scene.name, vol.dims());
+    camera.validate();
+
+    const auto t0 = std::chrono::steady_clock::now();
+    prepareTarget(width, height);
+    const gl::Program& p = program(frag);
+    setCommonUniforms(p, scene, camera, width, height);
+    materialIds_.update(scene.tf);
+    materialVolume_.update(vol, emb, materialIds_);
+    transitions_.update(scene.tf);
+    const gl::Texture* materials = &materialVolume_.texture();
+    if (rs.mode == RenderMode::MaterialMC && rs.clutterRemoval) {
+        cleanMaterialVolume_.update(vol, materialVolume_);
+        materials = &cleanMaterialVolume_.texture();
+    }
+    materials->bind(0);
+    transitions_.texture().bind(1);
+    p.setUniform("uMaterialVolume", 0);
+    p.setUniform("uTransitions", 1);
+    p.setUniform("uShading", rs.shading);
+    p.setUniform("uClutterRemoval", rs.clutterRemoval);
+    if (rs.mode == RenderMode::MaterialEmbedded) {
+        embeddingVolume_.update(vol, emb);
+        embeddingVolume_.texture().bind(2);
+        materialIds_.texture().bind(3);
+        p.setUniform("uEmbeddingVolume", 2);
+        p.setUniform("uMaterialIds", 3);
+    }
+    if (rs.mode == RenderMode::MaterialMC) {
+        mcTables_.update();
+        mcTables_.texture().bind(4);
+        p.setUniform("uMcTriTable", 4);
+    }
+    const double prepare = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    FrameStats st = draw(p);
+    st.cpuPrepareMs = prepare;
+    return st;
+}
+
+} // namespace mvr

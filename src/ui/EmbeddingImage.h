@@ -1,0 +1,47 @@
+#pragma once
+// Pictures of the embedding for the TF editor: a log-density map in a perceptual colour map, or
+// (for small N) the points themselves; and the per-region voxel counts shown on hover.
+#include "core/Embedding.h"
+#include "core/TransferFunction.h"
+
+#include <QColor>
+#include <QImage>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mvr::ui {
+
+enum class ColorMap { Viridis, Magma };
+// t in [0,1] (clamped); piecewise-linear through the maps' nine reference stops.
+QColor colorMapAt(ColorMap m, double t);
+
+// side×side image of the normalised embedding (row 0 = top = v 1): points binned into a grid of
+// about 2 px cells, colour = colorMapAt(log(1 + n) / log(1 + max n)), empty cells transparent.
+QImage densityImage(const Embedding& e, int side, ColorMap m);
+// side×side image with one dot per point (meant for N ≤ kMaxPointsDisplay).
+QImage pointsImage(const Embedding& e, int side);
+inline constexpr std::int64_t kMaxPointsDisplay = 20000;
+
+// How many embedding points (= voxels) lie inside a region's shape, cached per geometry so
+// hovering stays cheap; masked voxels (rendered as air) are not counted.
+class RegionVoxelCounter {
+public:
+    void setData(std::shared_ptr<const Embedding> e, std::vector<std::uint8_t> mask = {});
+    std::int64_t count(const TfRegion& r);
+    // Points that are counted at all (the embedding size minus masked voxels).
+    std::int64_t total() const { return total_; }
+    int cachedGeometries() const { return int(cache_.size()); }
+
+private:
+    std::shared_ptr<const Embedding> embedding_;
+    std::vector<float> uv_; // normalised positions, interleaved
+    std::vector<std::uint8_t> mask_;
+    std::int64_t total_ = 0;
+    std::map<std::string, std::int64_t> cache_;
+};
+
+} // namespace mvr::ui

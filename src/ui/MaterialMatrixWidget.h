@@ -1,0 +1,44 @@
+#pragma once
+// The material-transition matrix of the two-step TF (SPEC §B.3.2, §B.6.7): an (M+1)² table,
+// row = from material, column = to material, index 0 = air; headers coloured with the region
+// colours; diagonal cells (interior colours) marked. Selecting a cell loads its colour into the
+// picker; editing the picker writes that cell. The table follows region creation and deletion
+// (the model re-indexes rows and columns, A.2.5).
+#include <QPoint>
+#include <QWidget>
+
+class QLabel;
+class QTableWidget;
+
+namespace mvr::ui {
+
+class ColorPicker;
+class SceneDocument;
+
+class MaterialMatrixWidget : public QWidget {
+    Q_OBJECT
+public:
+    static constexpr int kCellSize = 22;
+
+    explicit MaterialMatrixWidget(SceneDocument* doc, QWidget* parent = nullptr);
+
+    QTableWidget* table() const { return table_; }
+    ColorPicker* colorPicker() const { return picker_; }
+    // (from, to) of the selected cell; (0, 0) = air → air by default.
+    int selectedFrom() const { return from_; }
+    int selectedTo() const { return to_; }
+    void selectCell(int from, int to);
+
+private:
+    void rebuild();
+    void refreshPicker();
+
+    SceneDocument* doc_;
+    QTableWidget* table_ = nullptr;
+    QLabel* cellLabel_ = nullptr;
+    ColorPicker* picker_ = nullptr;
+    int from_ = 0, to_ = 0;
+    bool updating_ = false;
+};
+
+} // namespace mvr::ui

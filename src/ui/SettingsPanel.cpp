@@ -1,0 +1,259 @@
+#include "ui/SettingsPanel.h"
+
+#include "core/Error.h"
+#include "ui/QtConvert.h"
+#include "ui/SceneDocument.h"
+
+#include <QCheckBox>
+#include <QColorDialog>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPainter>
+#include <QSignalBlocker>
+#include <QToolButton>
+#include <QVBoxLayout>
+
+#include <algorithm>
+
+namespace mvr::ui {
+
+namespace {
+
+QString modeLabel(RenderMode m) {
+    switch (m) {
+    case RenderMode::NN: return QObject::tr("nn — nearest voxel, colour TF");
+    case RenderMode::Preclass: return QObject::tr("preclass — interpolated TF colours");
+    case RenderMode::Embedded: return QObject::tr("embedded — interpolated 2-D positions");
+    case RenderMode::Full: return QObject::tr("full — full-data search");
+    case RenderMode::MaterialNN: return QObject::tr("material-nn — voxel DDA, materials");
+    case RenderMode::MaterialMC: return QObject::tr("material-mc — marching-cubes surfaces");
+    case RenderMode::MaterialEmbedded: return QObject::tr("material-embedded — 2-D positions → materials");
+    case RenderMode::MaterialFull: return QObject::tr("material-full — full data → materials");
+    case RenderMode::MIP: return QObject::tr("mip — maximum of one dimension");
+    }
+    return QString::fromLatin1(renderModeName(m).data(), qsizetype(renderModeName(m).size()));
+}
+
+QDoubleSpinBox* spin(QWidget* parent, double lo, double hi, double step) {
+    auto* s = new QDoubleSpinBox(parent);
+    s->setDecimals(SettingsPanel::kDecimals);
+    s->setRange(lo, hi);
+    s->setSingleStep(step);
+    s->setKeyboardTracking(false); // one edit per committed value, not per keystroke
+    return s;
+}
+
+QIcon swatch(const QColor& c) {
+    QPixmap pm(28, 16);
+    pm.fill(c);
+    QPainter p(&pm);
+    p.setPen(QColor(60, 60, 60));
+    p.drawRect(0, 0, pm.width() - 1, pm.height() - 1);
+    return QIcon(pm);
+}
+
+} // namespace
+
+SettingsPanel::SettingsPanel(SceneDocument* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
+    auto* root = new QVBoxLayout(this);
+    root->setContentsMargins(4, 4, 4, 4);
+    auto* form = new QFormLayout;
+    form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    form->setVerticalSpacing(4);
+    dataset_ = new QLabel(this);
+    dataset_->setWordWrap(true);
+    form->addRow(tr("Dataset"), dataset_);
+
+    mode_ = new QComboBox(this);
+    for (RenderMode m : kAllRenderModes) mode_->addItem(modeLabel(m), int(m));
+    // The long labels show in the pop-up; the box itself stays narrow enough for a dock.
+    mode_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    mode_->setMinimumContentsLength(16);
+    form->addRow(tr("Render mode"), mode_);
+    step_ = spin(this, RenderSettings::kMinStep, RenderSettings::kMaxStep, 0.05);
+    step_->setSuffix(tr(" voxels"));
+    form->addRow(tr("Step size"), step_);
+    const char* axes[3] = {"X", "Y", "Z"};
+    for (int a = 0; a < 3; ++a) {
+        auto* row = new QHBoxLayout;
+        clipMin_[a] = spin(this, 0.0, 1.0, 0.05);
+        clipMax_[a] = spin(this, 0.0, 1.0, 0.05);
+        row->addWidget(clipMin_[a]);
+        row->addWidget(new QLabel(QStringLiteral("–"), this));
+        row->addWidget(clipMax_[a]);
+        form->addRow(tr("%1 clip range").arg(QLatin1String(axes[a])), row);
+    }
+    ert_ = spin(this, 0.01, 1.0, 0.01);
+    ert_->setToolTip(tr("Early ray termination at this accumulated opacity"));
+    form->addRow(tr("ERT threshold"), ert_);
+    shading_ = new QCheckBox(tr("Surface shading (material modes)"), this);
+    form->addRow(QString(), shading_);
+    clutter_ = new QCheckBox(tr("Clutter removal (material modes)"), this);
+    form->addRow(QString(), clutter_);
+    mipDim_ = new QComboBox(this);
+    mipDim_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    mipDim_->setMinimumContentsLength(10);
+    mipDim_->setToolTip(tr("The dimension the mip mode shows"));
+    form->addRow(tr("MIP dimension"), mipDim_);
+    ess_ = new QCheckBox(tr("Empty-space skipping"), this);
+    form->addRow(QString(), ess_);
+    background_ = new QToolButton(this);
+    background_->setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+    background_->setIconSize(QSize(28, 16));
+    form->addRow(tr("Background"), background_);
+    root->addLayout(form);
+    error_ = new QLabel(this);
+    error_->setWordWrap(true);
+    error_->setStyleSheet(QStringLiteral("color: #b00020"));
+    error_->hide();
+    root->addWidget(error_);
+    root->addStretch(1);
+
+    connect(mode_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        if (updating_ || i < 0) return;
+        RenderSettings s = doc_->scene().settings;
+        s.mode = RenderMode(mode_->itemData(i).toInt());
+        write(s);
+    });
+    connect(step_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        if (updating_) return;
+        RenderSettings s = doc_->scene().settings;
+        s.stepSize = v;
+        write(s);
+    });
+    for (int a = 0; a < 3; ++a) {
+        // Keep min ≤ max: moving one end past the other drags the other along.
+        connect(clipMin_[a], &QDoubleSpinBox::valueChanged, this, [this, a](double v) {
+            if (updating_) return;
+            RenderSettings s = doc_->scene().settings;
+            s.clipMin[a] = v;
+            s.clipMax[a] = std::max(s.clipMax[a], v);
+            write(s);
+        });
+        connect(clipMax_[a], &QDoubleSpinBox::valueChanged, this, [this, a](double v) {
+            if (updating_) return;
+            RenderSettings s = doc_->scene().settings;
+            s.clipMax[a] = v;
+            s.clipMin[a] = std::min(s.clipMin[a], v);
+            write(s);
+        });
+    }
+    connect(ert_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+        if (updating_) return;
+        RenderSettings s = doc_->scene().settings;
+        s.ertThreshold = v;
+        write(s);
+    });
+    auto toggle = [this](QCheckBox* box, bool RenderSettings::*field) {
+        connect(box, &QCheckBox::toggled, this, [this, field](bool on) {
+            if (updating_) return;
+            RenderSettings s = doc_->scene().settings;
+            s.*field = on;
+            write(s);
+        });
+    };
+    toggle(shading_, &RenderSettings::shading);
+    toggle(clutter_, &RenderSettings::clutterRemoval);
+    toggle(ess_, &RenderSettings::emptySpaceSkipping);
+    connect(mipDim_, &QComboBox::currentIndexChanged, this, [this](int i) {
+        if (updating_ || i < 0) return;
+        RenderSettings s = doc_->scene().settings;
+        s.mipDimension = i;
+        write(s);
+    });
+    connect(background_, &QToolButton::clicked, this, [this] {
+        const glm::dvec4 b = doc_->scene().settings.background;
+        const QColor c = QColorDialog::getColor(QColor::fromRgbF(float(b.r), float(b.g), float(b.b), float(b.a)), this,
+                                                tr("Background"),
+                                                QColorDialog::ShowAlphaChannel | QColorDialog::DontUseNativeDialog);
+        if (!c.isValid()) return;
+        RenderSettings s = doc_->scene().settings;
+        s.background = glm::dvec4(c.redF(), c.greenF(), c.blueF(), c.alphaF());
+        write(s);
+    });
+
+    connect(doc_, &SceneDocument::settingsChanged, this, &SettingsPanel::refresh);
+    connect(doc_, &SceneDocument::dataChanged, this, &SettingsPanel::refreshDataset);
+    refreshDataset();
+    refresh();
+}
+
+void SettingsPanel::write(RenderSettings s) {
+    try {
+        doc_->setSettings(s);
+        error_->hide();
+    } catch (const InputError& e) {
+        error_->setText(QString::fromStdString(e.what()));
+        error_->show();
+        refresh(); // the controls go back to what the scene holds
+    }
+}
+
+void SettingsPanel::refreshDataset() {
+    const Scene& sc = doc_->scene();
+    updating_ = true;
+    const QSignalBlocker b(mipDim_);
+    mipDim_->clear();
+    if (sc.volume) {
+        const Volume& v = *sc.volume;
+        dataset_->setText(tr("%1 · %2×%3×%4 · D %5")
+                              .arg(sc.name.empty() ? tr("(unnamed)") : qstr(sc.name))
+                              .arg(v.width())
+                              .arg(v.height())
+                              .arg(v.depth())
+                              .arg(v.dims()));
+        for (int k = 0; k < v.dims(); ++k) mipDim_->addItem(QStringLiteral("%1: %2").arg(k).arg(qstr(v.dimensionName(k))));
+    } else {
+        dataset_->setText(tr("(no data loaded)"));
+    }
+    updating_ = false;
+    refresh();
+}
+
+void SettingsPanel::refresh() {
+    const RenderSettings& s = doc_->scene().settings;
+    updating_ = true;
+    mode_->setCurrentIndex(mode_->findData(int(s.mode)));
+    step_->setValue(s.stepSize);
+    for (int a = 0; a < 3; ++a) {
+        clipMin_[a]->setValue(s.clipMin[a]);
+        clipMax_[a]->setValue(s.clipMax[a]);
+    }
+    ert_->setValue(s.ertThreshold);
+    shading_->setChecked(s.shading);
+    clutter_->setChecked(s.clutterRemoval);
+    ess_->setChecked(s.emptySpaceSkipping);
+    if (s.mipDimension < mipDim_->count()) mipDim_->setCurrentIndex(s.mipDimension);
+    const bool material = isMaterialMode(s.mode);
+    shading_->setEnabled(material);
+    clutter_->setEnabled(material);
+    mipDim_->setEnabled(s.mode == RenderMode::MIP && mipDim_->count() > 0);
+    shownBackground_ = s.background;
+    const QColor bg = QColor::fromRgbF(float(s.background.r), float(s.background.g), float(s.background.b),
+                                       float(s.background.a));
+    background_->setIcon(swatch(bg));
+    background_->setText(bg.name(QColor::HexArgb));
+    updating_ = false;
+}
+
+RenderSettings SettingsPanel::panelState() const {
+    RenderSettings s = doc_->scene().settings;
+    s.mode = RenderMode(mode_->currentData().toInt());
+    s.stepSize = step_->value();
+    for (int a = 0; a < 3; ++a) {
+        s.clipMin[a] = clipMin_[a]->value();
+        s.clipMax[a] = clipMax_[a]->value();
+    }
+    s.ertThreshold = ert_->value();
+    s.shading = shading_->isChecked();
+    s.clutterRemoval = clutter_->isChecked();
+    s.emptySpaceSkipping = ess_->isChecked();
+    if (mipDim_->count() > 0) s.mipDimension = mipDim_->currentIndex();
+    s.background = shownBackground_;
+    return s;
+}
+
+} // namespace mvr::ui

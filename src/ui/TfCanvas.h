@@ -1,0 +1,124 @@
+#pragma once
+// The painting surface of the TF editor (SPEC §B.6.1–§B.6.3): the embedding (density or points)
+// in a centred square plot with y up, the TF as the renderer sees it, and the regions with a 2 px
+// outline and a delete handle. Mouse: drag on empty space creates a rectangle or a lasso (tool
+// R / L); a press on a region's delete handle deletes it, within 10 px of an edge resizes that edge
+// (two at a corner), inside moves it. Keys: Delete/Backspace remove the selected region, Escape
+// cancels a shape being drawn, Ctrl+Z / Ctrl+Shift+Z (or Ctrl+Y) undo/redo.
+// Every edit goes to the SceneDocument's TF; one drag is one undo step.
+#include "core/TransferFunction.h"
+#include "ui/EmbeddingImage.h"
+
+#include <QImage>
+#include <QPointF>
+#include <QRandomGenerator>
+#include <QRectF>
+#include <QVector>
+#include <QWidget>
+
+#include <glm/vec2.hpp>
+
+namespace mvr::ui {
+
+class SceneDocument;
+
+class TfCanvas : public QWidget {
+    Q_OBJECT
+public:
+    enum class Tool { Rectangle, Lasso };
+    enum class Display { Density, Points };
+    static constexpr double kEdgeTolerance = 10.0; // px, for resizing
+    static constexpr double kHandleSize = 10.0;    // px, the delete handle's side
+    static constexpr double kMargin = 14.0;        // px around the plot square (room for handles)
+    static constexpr double kMinDragPx = 3.0;      // smaller rectangles count as clicks
+
+    explicit TfCanvas(SceneDocument* doc, QWidget* parent = nullptr);
+
+    // The plot square: side min(w, h) − 2·kMargin, centred. Normalised (u, v) ∈ [0,1]² maps to
+    // x = left + u·side, y = top + (1 − v)·side.
+    QRectF plotRect() const;
+    QPointF toWidget(const glm::dvec2& uv) const;
+    glm::dvec2 toNormalized(const QPointF& p) const;
+    // The delete handle of region i: the kHandleSize square just outside its top-right corner.
+    QRectF deleteHandle(int i) const;
+
+    Tool tool() const { return tool_; }
+    void setTool(Tool t);
+    Display display() const { return display_; }
+    void setDisplay(Display d);
+    bool pointsAvailable() const;
+    ColorMap colorMap() const { return colorMap_; }
+    void setColorMap(ColorMap m);
+
+    int selectedRegion() const { return selected_; }
+    void setSelectedRegion(int i);
+    // The colour the next created region gets (random hue, alpha 50/255; SPEC §B.6.2).
+    const Rgba& newRegionColor() const { return newColor_; }
+    void setNewRegionColor(const Rgba& c) { newColor_ = c; }
+
+    QString hoverText() const { return hoverText_; }
+    RegionVoxelCounter& voxelCounter() { return counter_; }
+
+signals:
+    void selectionChanged(int region);
+    void toolChanged(Tool tool);
+    void hoverTextChanged(const QString& text);
+
+protected:
+    bool event(QEvent* e) override;
+    void paintEvent(QPaintEvent* e) override;
+    void mousePressEvent(QMouseEvent* e) override;
+    void mouseMoveEvent(QMouseEvent* e) override;
+    void mouseReleaseEvent(QMouseEvent* e) override;
+    void keyPressEvent(QKeyEvent* e) override;
+    void leaveEvent(QEvent* e) override;
+    void resizeEvent(QResizeEvent* e) override;
+
+private:
+    enum class Drag { None, CreateRect, CreateLasso, Move, Resize };
+    struct Edges {
+        bool left = false, right = false, top = false, bottom = false;
+        bool any() const { return left || right || top || bottom; }
+    };
+
+    void onTfChanged();
+    void onDataChanged();
+    QRectF regionRect(const TfRegion& r) const; // widget-space bounds
+    Edges edgesAt(const TfRegion& r, const QPointF& p) const;
+    Qt::CursorShape cursorFor(const QPointF& p) const;
+    // Candidates for a press, in the order they are checked: the selected region, then topmost first.
+    QVector<int> hitOrder() const;
+    void updateHover(const QPointF& p);
+    void applyDrag(const QPointF& p);
+    void finishCreate(const QPointF& p);
+    void deleteRegion(int i);
+    void pickNextColor();
+    const QImage& embeddingImage();
+    const QImage& tfImage();
+
+    SceneDocument* doc_;
+    Tool tool_ = Tool::Rectangle;
+    Display display_ = Display::Density;
+    ColorMap colorMap_ = ColorMap::Viridis;
+    int selected_ = -1;
+
+    Drag drag_ = Drag::None;
+    QPointF pressPos_, currentPos_;
+    QVector<QPointF> lasso_;
+    int dragIndex_ = -1;
+    TfRegion dragStart_;
+    Edges dragEdges_;
+
+    Rgba newColor_;
+    QRandomGenerator rng_{20240607u};
+    QString hoverText_;
+    RegionVoxelCounter counter_;
+
+    QImage embeddingImage_;
+    QSize embeddingImageSize_;
+    bool embeddingImageValid_ = false;
+    QImage tfImage_;
+    bool tfImageValid_ = false;
+};
+
+} // namespace mvr::ui

@@ -1,0 +1,265 @@
+// glad first: Qt's qopengl.h (pulled in by QOpenGLWidget) must not precede it.
+#include "render/Renderer.h"
+#include "render/gl/Framebuffer.h"
+#include "render/gl/GlError.h"
+#include "render/gl/GlLimits.h"
+#include "render/gl/GlLoader.h"
+
+#include "ui/VolumeViewWidget.h"
+
+#include "ui/SceneDocument.h"
+
+#include <QLabel>
+#include <QMouseEvent>
+#include <QOpenGLContext>
+#include <QSurfaceFormat>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <exception>
+
+namespace mvr::ui {
+
+struct VolumeViewWidget::Gl {
+    explicit Gl(const gl::GlLimits& limits) : renderer(limits) {}
+    Renderer renderer;
+    gl::Framebuffer blit; // reads the renderer's float target
+};
+
+namespace {
+QSurfaceFormat coreFormat() {
+    QSurfaceFormat f;
+    f.setRenderableType(QSurfaceFormat::OpenGL);
+    f.setVersion(4, 5);
+    f.setProfile(QSurfaceFormat::CoreProfile);
+    f.setDepthBufferSize(0);
+    f.setStencilBufferSize(0);
+    f.setSamples(0);
+    return f;
+}
+
+gl::GlProc qtProc(void* user, const char* name) {
+    return reinterpret_cast<gl::GlProc>(static_cast<QOpenGLContext*>(user)->getProcAddress(name));
+}
+} // namespace
+
+void VolumeViewWidget::setDefaultSurfaceFormat() { QSurfaceFormat::setDefaultFormat(coreFormat()); }
+
+VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenGLWidget(parent), doc_(doc) {
+    setFormat(coreFormat());
+    setMinimumSize(200, 200);
+    setFocusPolicy(Qt::StrongFocus);
+    overlay_ = new QLabel(this);
+    overlay_->setWordWrap(true);
+    overlay_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    overlay_->setStyleSheet(QStringLiteral("QLabel { color: #ffe0e0; background: rgba(40, 0, 0, 190); padding: 8px;"
+                                           " border-radius: 4px; }"));
+    overlay_->hide();
+    connect(doc_, &SceneDocument::tfChanged, this, qOverload<>(&VolumeViewWidget::update));
+    connect(doc_, &SceneDocument::settingsChanged, this, qOverload<>(&VolumeViewWidget::update));
+    connect(doc_, &SceneDocument::cameraChanged, this, [this] {
+        if (!ownCameraChange_) trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
+        update();
+    });
+    connect(doc_, &SceneDocument::dataChanged, this, [this] {
+        trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
+        update();
+    });
+    trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
+}
+
+VolumeViewWidget::~VolumeViewWidget() {
+    // QOpenGLWidget's destructor destroys the context (emitting aboutToBeDestroyed) after this
+    // part of the object is gone: release now and cut the connection.
+    if (context()) {
+        disconnect(context(), nullptr, this, nullptr);
+        releaseGl();
+    }
+}
+
+void VolumeViewWidget::ensureGlLoaded() {
+    // glad's pointers are process-wide; a headless context (tests, thumbnails) may have loaded
+    // its own since our last frame.
+    if (glGeneration_ != 0 && glGeneration_ == gl::glLoadGeneration()) return;
+    gl::loadGl(&qtProc, context());
+    glGeneration_ = gl::glLoadGeneration();
+}
+
+void VolumeViewWidget::initializeGL() {
+    // Qt replaces the context when the widget moves to another top-level window (docking,
+    // undocking): every resource is re-created here, and dropped when the old context goes.
+    connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &VolumeViewWidget::releaseGl, Qt::DirectConnection);
+    initError_.clear();
+    keyValid_ = frameValid_ = false;
+    try {
+        glGeneration_ = 0;
+        ensureGlLoaded();
+        const gl::GlLimits limits = gl::GlLimits::query();
+        glDescription_ = QString::fromStdString(limits.renderer + ", " + limits.version);
+        gl_ = std::make_unique<Gl>(limits);
+    } catch (const std::exception& e) {
+        gl_.reset();
+        initError_ = tr("OpenGL 4.5 core is not available: %1").arg(QString::fromStdString(e.what()));
+    }
+}
+
+void VolumeViewWidget::releaseGl() {
+    if (!gl_) return;
+    // From aboutToBeDestroyed (which does not make the context current) or from our destructor.
+    makeCurrent();
+    try {
+        ensureGlLoaded();
+        gl_->renderer.releaseGl();
+        gl_.reset(); // the blit framebuffer is deleted while the context is current
+    } catch (const std::exception&) {
+        // Nothing to show any more; the GL objects die with the context anyway.
+    }
+    gl_.reset();
+    doneCurrent();
+    keyValid_ = frameValid_ = false;
+}
+
+void VolumeViewWidget::resizeGL(int, int) { update(); }
+
+void VolumeViewWidget::resizeEvent(QResizeEvent* e) {
+    QOpenGLWidget::resizeEvent(e);
+    overlay_->setMaximumWidth(std::max(100, width() - 24));
+    overlay_->move(12, 12);
+    overlay_->adjustSize();
+}
+
+VolumeViewWidget::FrameKey VolumeViewWidget::currentKey(int w, int h) const {
+    const Scene& s = doc_->scene();
+    FrameKey k;
+    k.volume = s.volume ? s.volume->revision() : 0;
+    k.embedding = s.embedding ? s.embedding->revision() : 0;
+    k.color = s.tf.colorRevision();
+    k.material = s.tf.materialRevision();
+    k.transition = s.tf.transitionRevision();
+    k.settings = s.settings;
+    k.camera = s.effectiveCamera();
+    k.width = w;
+    k.height = h;
+    return k;
+}
+
+void VolumeViewWidget::showOverlay(const QString& text) {
+    if (text.isEmpty()) {
+        overlay_->hide();
+        return;
+    }
+    overlay_->setText(text);
+    overlay_->adjustSize();
+    overlay_->show();
+}
+
+void VolumeViewWidget::paintGL() {
+    const double dpr = devicePixelRatioF();
+    const int w = std::max(1, int(width() * dpr)), h = std::max(1, int(height() * dpr));
+    QString message = initError_;
+    bool blit = false;
+    if (gl_) {
+        try {
+            ensureGlLoaded();
+            if (!doc_->hasData()) {
+                message = tr("No data loaded — File ▸ Open scene…, Open data… or New phantom…");
+                keyValid_ = frameValid_ = false;
+                error_.clear();
+            } else {
+                const FrameKey key = currentKey(w, h);
+                if (!keyValid_ || !(key == lastKey_)) {
+                    lastKey_ = key;
+                    keyValid_ = true;
+                    frameValid_ = false;
+                    try {
+                        const Scene& s = doc_->scene();
+                        const FrameStats st = gl_->renderer.render(s, key.camera, w, h);
+                        frameValid_ = true;
+                        error_.clear();
+                        ++renderCount_;
+                        emit frameRendered(st.gpuMs);
+                    } catch (const std::exception& e) {
+                        // InputError (e.g. a mode this build does not render) or GlError: show it.
+                        error_ = QString::fromStdString(e.what());
+                    }
+                }
+                message = error_;
+                blit = frameValid_;
+            }
+            const GLuint target = defaultFramebufferObject();
+            glBindFramebuffer(GL_FRAMEBUFFER, target);
+            glViewport(0, 0, w, h);
+            if (blit) {
+                gl_->blit.attachColor(0, gl_->renderer.colorTarget());
+                glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->blit.id());
+                glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
+                glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+                glBindFramebuffer(GL_FRAMEBUFFER, target);
+                // The frame is composited over the background already; force alpha to 1 so a
+                // translucent background cannot make the window compositor blend it again.
+                glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
+                glClearColor(0.f, 0.f, 0.f, 1.f);
+                glClear(GL_COLOR_BUFFER_BIT);
+                glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+            } else {
+                glClearColor(0.16f, 0.16f, 0.18f, 1.f);
+                glClear(GL_COLOR_BUFFER_BIT);
+            }
+            glUseProgram(0);
+            glBindVertexArray(0);
+        } catch (const std::exception& e) {
+            message = QString::fromStdString(e.what());
+            frameValid_ = false;
+        }
+    }
+    showOverlay(message);
+    if (progressPending()) update();
+}
+
+void VolumeViewWidget::setCameraFromTrackball() {
+    ownCameraChange_ = true;
+    try {
+        doc_->setCamera(trackball_.camera());
+    } catch (const std::exception&) {
+        // A degenerate camera (cannot happen with the trackball's own state) is simply not applied.
+    }
+    ownCameraChange_ = false;
+}
+
+void VolumeViewWidget::resetCamera() {
+    const Scene& s = doc_->scene();
+    if (!s.volume) return;
+    trackball_.reset(s.volume->size());
+    setCameraFromTrackball();
+}
+
+void VolumeViewWidget::mousePressEvent(QMouseEvent* e) {
+    lastPos_ = e->position();
+    e->accept();
+}
+
+void VolumeViewWidget::mouseMoveEvent(QMouseEvent* e) {
+    const QPointF p = e->position();
+    const double dx = p.x() - lastPos_.x(), dy = p.y() - lastPos_.y();
+    lastPos_ = p;
+    if (!doc_->hasData()) return;
+    // Only exactly-left or exactly-right drags navigate (SPEC §B.8.2).
+    if (e->buttons() == Qt::LeftButton)
+        trackball_.rotate(dx, dy);
+    else if (e->buttons() == Qt::RightButton)
+        trackball_.pan(dx, dy, width(), height());
+    else
+        return;
+    setCameraFromTrackball();
+}
+
+void VolumeViewWidget::mouseReleaseEvent(QMouseEvent* e) { e->accept(); }
+
+void VolumeViewWidget::wheelEvent(QWheelEvent* e) {
+    if (!doc_->hasData()) return;
+    trackball_.zoom(e->angleDelta().y());
+    setCameraFromTrackball();
+    e->accept();
+}
+
+} // namespace mvr::ui

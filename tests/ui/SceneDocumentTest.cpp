@@ -1,0 +1,189 @@
+// SceneDocument: undo/redo of TF edits, merging, dirty flag, and saving/reopening the user's
+// work (A.2.12) — for generated data (written next to the scene) and for file-backed data.
+#include "UiTestUtil.h"
+
+#include "core/Error.h"
+#include "ui/SceneDocument.h"
+
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace mvr;
+using mvr::ui::SceneDocument;
+
+class SceneDocumentTest : public QObject {
+    Q_OBJECT
+private slots:
+    void loadingSetsTrackballCameraAndIsClean() {
+        SceneDocument doc;
+        QSignalSpy data(&doc, &SceneDocument::dataChanged);
+        doc.setScene(uitest::phantomScene(16));
+        QCOMPARE(data.count(), 1);
+        QVERIFY(doc.scene().camera.has_value());
+        TrackballCamera tb;
+        tb.reset(doc.scene().volume->size());
+        QVERIFY(*doc.scene().camera == tb.camera()); // SPEC §B.8.2 reset on load
+        QVERIFY(!doc.isDirty());
+        QVERIFY(!doc.undoStack()->canUndo());
+    }
+
+    void editsUndoRedoExactly() {
+        SceneDocument doc;
+        doc.setScene(uitest::phantomScene(16));
+        const TransferFunction t0 = doc.tf();
+        QSignalSpy tfSpy(&doc, &SceneDocument::tfChanged);
+        QVERIFY(doc.editTf("recolour", [](TransferFunction& tf) { tf.setRegionColor(0, {0.1f, 0.2f, 0.3f, 0.4f}); }));
+        const TransferFunction t1 = doc.tf();
+        QVERIFY(doc.editTf("delete", [](TransferFunction& tf) { tf.removeRegion(1); }));
+        const TransferFunction t2 = doc.tf();
+        QCOMPARE(t2.regionCount(), t0.regionCount() - 1);
+        QCOMPARE(tfSpy.count(), 2);
+        QVERIFY(doc.isDirty());
+        doc.undoStack()->undo();
+        QVERIFY(doc.tf() == t1);
+        doc.undoStack()->undo();
+        QVERIFY(doc.tf() == t0);
+        QVERIFY(!doc.isDirty()); // back at the clean state
+        doc.undoStack()->redo();
+        doc.undoStack()->redo();
+        QVERIFY(doc.tf() == t2);
+    }
+
+    void failedOrNoOpEditsLeaveNoStep() {
+        SceneDocument doc;
+        doc.setScene(uitest::phantomScene(16));
+        const TransferFunction t0 = doc.tf();
+        QString error;
+        QVERIFY(!doc.editTf("bad", [](TransferFunction& tf) { tf.setRegionColor(0, {2.f, 0.f, 0.f, 1.f}); }, 0, &error));
+        QVERIFY(error.contains("colour"));
+        QVERIFY(doc.tf() == t0);
+        QVERIFY(doc.editTf("same", [](TransferFunction& tf) { tf.setRegionColor(0, tf.region(0).color); }));
+        QVERIFY(!doc.undoStack()->canUndo());
+        QVERIFY(!doc.isDirty());
+    }
+
+    void mergedEditsAreOneStep() {
+        SceneDocument doc;
+        doc.setScene(uitest::phantomScene(16));
+        const TransferFunction t0 = doc.tf();
+        for (int i = 1; i <= 5; ++i)
+            doc.editTf("drag", [i](TransferFunction& tf) { tf.setRegionColor(0, {0.1f * float(i), 0.f, 0.f, 1.f}); }, 7);
+        doc.endMerge();
+        doc.editTf("drag", [](TransferFunction& tf) { tf.setRegionColor(0, {0.f, 1.f, 0.f, 1.f}); }, 7);
+        QCOMPARE(doc.undoStack()->count(), 2);
+        doc.undoStack()->undo();
+        QCOMPARE(doc.tf().region(0).color, (Rgba{0.5f, 0.f, 0.f, 1.f}));
+        doc.undoStack()->undo();
+        QVERIFY(doc.tf() == t0);
+        // A merged gesture that returns to where it started leaves no step at all.
+        doc.undoStack()->clear();
+        doc.editTf("drag", [](TransferFunction& tf) { tf.setRegionColor(0, {0.f, 0.f, 1.f, 1.f}); }, 8);
+        doc.editTf("drag", [&](TransferFunction& tf) { tf.setRegionColor(0, t0.region(0).color); }, 8);
+        QCOMPARE(doc.undoStack()->count(), 0);
+    }
+
+    void settingsAndCameraMarkDirtyAndValidate() {
+        SceneDocument doc;
+        doc.setScene(uitest::phantomScene(16));
+        QSignalSpy spy(&doc, &SceneDocument::settingsChanged);
+        RenderSettings s = doc.scene().settings;
+        s.stepSize = 0.25;
+        doc.setSettings(s);
+        QCOMPARE(spy.count(), 1);
+        QVERIFY(doc.isDirty());
+        s.mipDimension = 99; // D = 4
+        QVERIFY_THROWS_EXCEPTION(InputError, doc.setSettings(s));
+        QCOMPARE(doc.scene().settings.mipDimension, 0);
+    }
+
+    void saveGeneratedDataAndReopen() {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        SceneDocument doc;
+        doc.setScene(uitest::phantomScene(12));
+        QVERIFY(doc.hasGeneratedData());
+        doc.editTf("recolour", [](TransferFunction& tf) {
+            tf.setRegionColor(2, {0.25f, 0.5f, 0.75f, 0.125f});
+            AlphaGradient g;
+            g.enabled = true;
+            g.type = GradientType::Radial;
+            g.xOffset = 0.125;
+            g.rotationDeg = 30;
+            tf.setRegionGradient(1, g);
+            tf.setTransition(1, 2, {0.5f, 0.25f, 0.125f, 0.75f});
+            tf.setGlobalAlpha({true, 0.5f});
+        });
+        RenderSettings s = doc.scene().settings;
+        s.mode = RenderMode::MIP;
+        s.mipDimension = 2;
+        s.clipMin = {0.1, 0.2, 0.3};
+        doc.setSettings(s);
+        Camera c = *doc.scene().camera;
+        c.eye += glm::dvec3(3.0, -2.0, 1.0);
+        doc.setCamera(c);
+        const QString path = dir.filePath("work/my scene.json");
+        std::filesystem::create_directories(std::filesystem::path(dir.filePath("work").toStdString()));
+        doc.save(path);
+        QVERIFY(!doc.isDirty());
+        QVERIFY(!doc.hasGeneratedData());
+        QCOMPARE(doc.scene().files.volume, std::string("my scene.volume.nrrd"));
+        QVERIFY(QFile::exists(dir.filePath("work/my scene.volume.nrrd")));
+        QVERIFY(QFile::exists(dir.filePath("work/my scene.embedding.npy")));
+        QVERIFY(QFile::exists(dir.filePath("work/my scene.mask.npy")));
+
+        SceneDocument again;
+        again.loadFile(path);
+        QVERIFY(again.scene().tf == doc.scene().tf);
+        QVERIFY(again.scene().settings == doc.scene().settings);
+        QVERIFY(*again.scene().camera == c);
+        QCOMPARE(again.scene().volume->values(), doc.scene().volume->values());
+        QCOMPARE(again.scene().embedding->raw(), doc.scene().embedding->raw());
+        QCOMPARE(again.scene().volume->mask(), doc.scene().volume->mask());
+    }
+
+    void saveElsewhereRebasesFileReferences() {
+        QTemporaryDir dir;
+        PhantomParams p;
+        p.size = 10;
+        p.dims = 3;
+        const auto a = std::filesystem::path(dir.filePath("a").toStdString());
+        writePhantom(makePhantom(p), a);
+        SceneDocument doc;
+        doc.loadFile(QString::fromStdString((a / "scene.json").string()));
+        const auto b = std::filesystem::path(dir.filePath("b/c").toStdString());
+        std::filesystem::create_directories(b);
+        doc.save(QString::fromStdString((b / "copy.json").string()));
+        QCOMPARE(doc.scene().files.volume, std::string("../../a/volume.nrrd"));
+        QVERIFY(!std::filesystem::exists(b / "copy.volume.nrrd")); // referenced, not rewritten
+        SceneDocument again;
+        again.loadFile(QString::fromStdString((b / "copy.json").string()));
+        QCOMPARE(again.scene().volume->values(), doc.scene().volume->values());
+        QVERIFY(again.scene().tf == doc.scene().tf);
+    }
+
+    void badFileThrowsAndChangesNothing() {
+        QTemporaryDir dir;
+        SceneDocument doc;
+        doc.setScene(uitest::phantomScene(12));
+        const TransferFunction before = doc.tf();
+        const QString bad = dir.filePath("bad.json");
+        std::ofstream(bad.toStdString()) << R"({"mvr_scene": 1, "volume": {"file": "missing.nrrd"}, "embedding": {"file": "e.npy"}})";
+        bool threw = false;
+        try {
+            doc.loadFile(bad);
+        } catch (const InputError& e) {
+            threw = true;
+            QVERIFY(std::string(e.what()).find("missing.nrrd") != std::string::npos);
+        }
+        QVERIFY(threw);
+        QVERIFY(doc.tf() == before);
+        QVERIFY(doc.hasData());
+    }
+};
+
+MVR_UI_TEST(SceneDocumentTest);
+#include "SceneDocumentTest.moc"

@@ -1,0 +1,65 @@
+#pragma once
+// Helpers shared by the UI tests.
+#include "core/Phantom.h"
+#include "core/RenderSettings.h"
+#include "core/Scene.h"
+
+#include <QObject>
+#include <QString>
+
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace mvr::uitest {
+
+// The phantom as an in-memory scene (no files), like File ▸ New phantom.
+inline Scene phantomScene(int size, int dims = 4) {
+    PhantomParams p;
+    p.size = size;
+    p.dims = dims;
+    Phantom ph = makePhantom(p);
+    Scene s;
+    s.name = "phantom-test";
+    s.tf = ph.tf;
+    s.volume = std::make_shared<Volume>(std::move(ph.volume));
+    s.embedding = std::make_shared<Embedding>(std::move(ph.embedding));
+    return s;
+}
+
+inline bool near(double a, double b, double tol = 1e-12) { return std::abs(a - b) <= tol; }
+
+// Field-by-field comparison; doubles within `tol` (the panel shows 4 decimals). Returns "" when
+// equal, else the first differing field.
+inline std::string settingsDifference(const RenderSettings& a, const RenderSettings& b, double tol) {
+    if (a.mode != b.mode) return "mode " + std::string(renderModeName(a.mode)) + " vs " + std::string(renderModeName(b.mode));
+    if (!near(a.stepSize, b.stepSize, tol)) return "step_size";
+    for (int i = 0; i < 3; ++i) {
+        if (!near(a.clipMin[i], b.clipMin[i], tol)) return "clip_min[" + std::to_string(i) + "]";
+        if (!near(a.clipMax[i], b.clipMax[i], tol)) return "clip_max[" + std::to_string(i) + "]";
+    }
+    if (!near(a.ertThreshold, b.ertThreshold, tol)) return "ert_threshold";
+    if (a.shading != b.shading) return "shading";
+    if (a.clutterRemoval != b.clutterRemoval) return "clutter_removal";
+    if (a.mipDimension != b.mipDimension) return "mip_dimension";
+    if (a.emptySpaceSkipping != b.emptySpaceSkipping) return "empty_space_skipping";
+    for (int i = 0; i < 4; ++i)
+        if (!near(a.background[i], b.background[i], 1.0 / 65535.0 + 1e-9)) return "background";
+    if (!(a.fullData == b.fullData)) return "full_data";
+    return {};
+}
+
+// Test classes register themselves here; UiTestMain runs one (by class name) or all.
+struct TestRegistry {
+    static std::vector<std::function<QObject*()>>& factories() {
+        static std::vector<std::function<QObject*()>> f;
+        return f;
+    }
+    explicit TestRegistry(std::function<QObject*()> f) { factories().push_back(std::move(f)); }
+};
+
+} // namespace mvr::uitest
+
+#define MVR_UI_TEST(Class) static const mvr::uitest::TestRegistry registry##Class([]() -> QObject* { return new Class; })

@@ -1,0 +1,412 @@
+// The pipeline end to end on small phantoms against the exact CPU oracle: batches, waves,
+// cancellation, the cache key and the reference bugs §B.9.1 #12, #14, #15, #17.
+#include "PipelineTestUtil.h"
+
+#include "core/derived/VoxelTables.h"
+#include "pipeline/MaterialRayCompositor.h"
+#include "pipeline/PositionCacheKey.h"
+
+#include <atomic>
+
+using namespace mvr;
+using namespace mvr::pipeline;
+using namespace mvr::pipeline::test;
+
+namespace {
+
+std::vector<glm::vec2> runToEnd(const SmallScene& s, const FullDataParams& p, const ViewSpec& v,
+                                FullDataPipeline& pipe, const RayCompositor* comp = nullptr) {
+    pipe.prepare(s.volume, s.embedding, p, v);
+    pipe.setCompositor(comp, 1);
+    EXPECT_TRUE(pipe.run());
+    return pipe.cache().positions();
+}
+
+int regionOf(const MaterialIdImage& ids, const glm::vec2& p) {
+    if (isAir(p)) return -1;
+    return ids.at(texelIndex(p.x, ids.size), texelIndex(p.y, ids.size));
+}
+
+} // namespace
+
+TEST(FullDataPipeline, ExactBackendReproducesTheOracle) {
+    const SmallScene s = smallPhantom(14, 4);
+    const FullDataParams p = exactParams(8);
+    const ViewSpec v = viewOf(*s.volume, 24, 20);
+    FullDataPipeline pipe;
+    const auto pos = runToEnd(s, p, v, pipe);
+    const auto oracle = oraclePositions(*s.volume, *s.embedding, pipe.cache().plan(), p);
+    ASSERT_EQ(pos.size(), oracle.size());
+    std::int64_t air = 0;
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+        EXPECT_EQ(pos[i], oracle[i]) << "sample " << i;
+        air += isAir(pos[i]);
+    }
+    EXPECT_GT(air, 0);
+    EXPECT_LT(air, std::int64_t(pos.size()));
+    // Planned == collected for every ray (§B.9.1 #12): every slot was written, none beyond.
+    for (std::size_t r = 0; r < pipe.cache().plan().rays.size(); ++r)
+        EXPECT_EQ(pipe.cache().resolved(r), pipe.cache().plan().rays[r].samples);
+    for (const glm::vec2& q : pos) EXPECT_NE(q.x, kUnresolvedPosition);
+    EXPECT_EQ(pipe.stats().counts.total(), pipe.cache().plan().totalSamples);
+}
+
+TEST(FullDataPipeline, TinyMemoryBudgetGivesManyBatchesAndTheSamePositions) {
+    const SmallScene s = smallPhantom(14, 4);
+    const ViewSpec v = viewOf(*s.volume, 24, 20);
+    FullDataParams p = exactParams(4);
+    FullDataPipeline big, tiny;
+    const auto a = runToEnd(s, p, v, big);
+    p.memoryBudgetMB = 1;
+    tiny.setMaxPositionBytes(8 * 300); // ≤ 300 samples per batch
+    const auto b = runToEnd(s, p, v, tiny);
+    EXPECT_EQ(big.cache().batches().size(), 1u);
+    EXPECT_GT(tiny.cache().batches().size(), 10u);
+    EXPECT_EQ(a, b);
+}
+
+TEST(FullDataPipeline, DefaultPresetAgreesWithExactSearchOnTfRegions) {
+    // The shipped default (hnswlib, its k/ef, MST, tight cells, wave ERT …) against exact search
+    // with the same estimator: ≥ 99 % of the non-air samples it resolved land in the same TF region.
+    const SmallScene s = smallPhantom(16, 6);
+    const ViewSpec v = viewOf(*s.volume, 32, 32);
+    FullDataParams p = FullDataParams::defaults();
+    p.indexCache = tempCacheFolder();
+    p.threads = 1; // deterministic hnswlib build
+    p.fieldFactor = 0;
+    const ColorTfImage tf = rasterizeColorTf(s.tf);
+    const MaterialIdImage ids = rasterizeMaterialIds(s.tf);
+    const ColorRayCompositor comp(tf, v.step, 0.99);
+    FullDataPipeline pipe;
+    const auto pos = runToEnd(s, p, v, pipe, &comp);
+    const auto oracle = oraclePositions(*s.volume, *s.embedding, pipe.cache().plan(), p);
+    std::int64_t same = 0, n = 0;
+    for (std::size_t r = 0; r < pipe.cache().plan().rays.size(); ++r) {
+        const PlannedRay& ray = pipe.cache().plan().rays[r];
+        for (std::int32_t i = 0; i < pipe.cache().resolved(r); ++i) {
+            const glm::vec2 o = oracle[std::size_t(ray.firstSample + i)];
+            if (isAir(o)) continue;
+            ++n;
+            same += regionOf(ids, pos[std::size_t(ray.firstSample + i)]) == regionOf(ids, o);
+        }
+    }
+    ASSERT_GT(n, 1000);
+    EXPECT_GE(double(same) / double(n), 0.99) << same << " of " << n;
+}
+
+TEST(FullDataPipeline, WaveErtGivesTheSameImageWithFewerSearches) {
+    const SmallScene s = smallPhantom(16, 4);
+    const ViewSpec v = viewOf(*s.volume, 24, 24, 0.5);
+    TransferFunction tf = s.tf;
+    for (int i = 0; i < tf.regionCount(); ++i) {
+        Rgba c = tf.region(i).color;
+        c.a = 0.9f; // opaque enough that rays terminate
+        tf.setRegionColor(i, c);
+    }
+    const ColorTfImage img = rasterizeColorTf(tf);
+    const ColorRayCompositor comp(img, v.step, 0.99);
+    FullDataParams p = exactParams(4);
+    FullDataPipeline plain, waves;
+    runToEnd(s, p, v, plain, &comp);
+    p.waveErt = true;
+    waves.setWaveLength(4);
+    runToEnd(s, p, v, waves, &comp);
+    EXPECT_GT(waves.stats().retiredRays, 0);
+    EXPECT_LT(waves.stats().counts.searched, plain.stats().counts.searched);
+    EXPECT_LE(maxColorDiff(compositeCache(comp, plain.cache()), compositeCache(comp, waves.cache())), 1e-12);
+}
+
+TEST(FullDataPipeline, TfEditAfterWaveErtResumesRaysThatAreNoLongerOpaque) {
+    const SmallScene s = smallPhantom(16, 4);
+    const ViewSpec v = viewOf(*s.volume, 20, 20, 0.5);
+    TransferFunction opaque = s.tf, clear = s.tf;
+    for (int i = 0; i < opaque.regionCount(); ++i) {
+        Rgba c = opaque.region(i).color;
+        c.a = 0.95f;
+        opaque.setRegionColor(i, c);
+        c.a = 0.02f;
+        clear.setRegionColor(i, c);
+    }
+    const ColorTfImage a = rasterizeColorTf(opaque), b = rasterizeColorTf(clear);
+    const ColorRayCompositor ca(a, v.step, 0.99), cb(b, v.step, 0.99);
+    FullDataParams p = exactParams(4);
+    p.waveErt = true;
+    FullDataPipeline pipe;
+    pipe.setWaveLength(4);
+    runToEnd(s, p, v, pipe, &ca);
+    const std::int64_t searchedBefore = pipe.stats().counts.searched;
+    ASSERT_GT(pipe.stats().retiredRays, 0);
+    // The TF edit keeps the cache (no new run) but resumes the rays that became transparent.
+    EXPECT_FALSE(pipe.prepare(s.volume, s.embedding, p, v));
+    pipe.setCompositor(&cb, 2);
+    EXPECT_GT(pipe.stats().resumedRays, 0);
+    EXPECT_FALSE(pipe.done());
+    EXPECT_TRUE(pipe.run());
+    EXPECT_GT(pipe.stats().counts.searched, searchedBefore);
+    FullDataPipeline fresh;
+    runToEnd(s, p, v, fresh, &cb);
+    EXPECT_LE(maxColorDiff(compositeCache(cb, pipe.cache()), compositeCache(cb, fresh.cache())), 1e-12);
+}
+
+TEST(FullDataPipeline, CancelledRunStaysConsistentAndResumesToTheSameResult) {
+    const SmallScene s = smallPhantom(14, 4);
+    const ViewSpec v = viewOf(*s.volume, 24, 20);
+    FullDataParams p = exactParams(4);
+    p.memoryBudgetMB = 1;
+    FullDataPipeline ref;
+    ref.setMaxPositionBytes(8 * 400);
+    const auto want = runToEnd(s, p, v, ref);
+
+    FullDataPipeline pipe;
+    pipe.setMaxPositionBytes(8 * 400);
+    int calls = 0;
+    pipe.setProgress([&](double, const std::string& stage) {
+        if (stage == "positions" && ++calls == 3) pipe.requestCancel(); // from "another thread"
+    });
+    EXPECT_TRUE(pipe.prepare(s.volume, s.embedding, p, v));
+    EXPECT_FALSE(pipe.run());
+    const PositionCache& c = pipe.cache();
+    EXPECT_FALSE(c.complete());
+    EXPECT_GT(c.doneSamples(), 0);
+    // Consistent: exactly the resolved prefixes are written, and they are correct already.
+    for (std::size_t r = 0; r < c.plan().rays.size(); ++r) {
+        const PlannedRay& ray = c.plan().rays[r];
+        for (std::int32_t i = 0; i < ray.samples; ++i) {
+            const glm::vec2 q = c.positions()[std::size_t(ray.firstSample + i)];
+            if (i < c.resolved(r)) EXPECT_EQ(q, want[std::size_t(ray.firstSample + i)]);
+            else EXPECT_EQ(q.x, kUnresolvedPosition);
+        }
+    }
+    // The next run with the same inputs resumes (no new run) and ends with the same positions.
+    EXPECT_FALSE(pipe.prepare(s.volume, s.embedding, p, v));
+    EXPECT_TRUE(pipe.run());
+    EXPECT_EQ(pipe.cache().positions(), want);
+}
+
+TEST(FullDataPipeline, ViewChangeDuringARunStartsAFreshPlan) {
+    // Reference bug §B.9.1 #14: a resize or camera move during a run reused stale pixel lists.
+    const SmallScene s = smallPhantom(14, 4);
+    FullDataParams p = exactParams(4);
+    p.memoryBudgetMB = 1;
+    FullDataPipeline pipe;
+    pipe.setMaxPositionBytes(8 * 300);
+    ViewSpec big = viewOf(*s.volume, 30, 30);
+    EXPECT_TRUE(pipe.prepare(s.volume, s.embedding, p, big));
+    pipe.step();
+    pipe.step();
+    ViewSpec small = viewOf(*s.volume, 9, 7, 0.5, 1.1);
+    EXPECT_TRUE(pipe.prepare(s.volume, s.embedding, p, small));
+    EXPECT_EQ(pipe.cache().plan().view.width, 9);
+    for (const PlannedRay& r : pipe.cache().plan().rays) EXPECT_LT(r.pixel, 9 * 7);
+    EXPECT_TRUE(pipe.run());
+    FullDataPipeline fresh;
+    fresh.setMaxPositionBytes(8 * 300);
+    EXPECT_EQ(runToEnd(s, p, small, fresh), pipe.cache().positions());
+}
+
+TEST(FullDataPipeline, EmptyViewCompletesWithoutBatches) {
+    const SmallScene s = smallPhantom(8, 2);
+    ViewSpec v = viewOf(*s.volume, 16, 16);
+    v.camera.target = v.camera.eye + (v.camera.eye - v.camera.target); // looking away
+    FullDataPipeline pipe;
+    EXPECT_TRUE(pipe.prepare(s.volume, s.embedding, exactParams(2), v));
+    EXPECT_TRUE(pipe.cache().batches().empty());
+    const StepReport r = pipe.step();
+    EXPECT_TRUE(r.done);
+    EXPECT_FALSE(r.batch.has_value());
+    EXPECT_DOUBLE_EQ(pipe.progress(), 1.0);
+}
+
+TEST(FullDataPipeline, KIsARealSetting) {
+    // Reference bug §B.9.1 #15: k was 1 or 9 depending on the shading toggle. Here k alone decides,
+    // and the render settings' shading flag is not an input of the pipeline at all.
+    const SmallScene s = smallPhantom(12, 4);
+    const ViewSpec v = viewOf(*s.volume, 16, 16);
+    FullDataPipeline a, b, c;
+    FullDataParams p1 = exactParams(1), p5 = exactParams(5);
+    const auto k1 = runToEnd(s, p1, v, a), k5 = runToEnd(s, p5, v, b);
+    EXPECT_NE(k1, k5);
+    EXPECT_EQ(k1, oraclePositions(*s.volume, *s.embedding, a.cache().plan(), p1));
+    EXPECT_EQ(k5, oraclePositions(*s.volume, *s.embedding, b.cache().plan(), p5));
+    RenderSettings shaded;
+    shaded.shading = true;
+    shaded.fullData = p5;
+    EXPECT_EQ(runToEnd(s, shaded.fullData, v, c), k5);
+}
+
+TEST(FullDataPipeline, CacheKeyHasEveryPositionInputAndNothingElse) {
+    // Reference bug §B.9.1 #17 (a key that missed its inputs), for the position cache.
+    const SmallScene s = smallPhantom(10, 3);
+    const ViewSpec v = viewOf(*s.volume, 12, 10);
+    const FullDataParams p = exactParams(4);
+    FullDataPipeline pipe;
+    EXPECT_TRUE(pipe.prepare(s.volume, s.embedding, p, v));
+    EXPECT_TRUE(pipe.run());
+    // Same inputs, and changes that do not move positions: the cache is kept.
+    EXPECT_FALSE(pipe.prepare(s.volume, s.embedding, p, v));
+    FullDataParams q = p;
+    q.threads = 1;
+    q.memoryBudgetMB = 7;
+    q.skipMasked = !p.skipMasked;
+    q.nprobe = 3; // not a parameter of the exact backend
+    q.fieldFactor = 0;
+    EXPECT_FALSE(pipe.prepare(s.volume, s.embedding, q, v));
+    EXPECT_TRUE(pipe.done());
+    // Every position input invalidates.
+    auto changes = [&](auto edit) {
+        FullDataPipeline fresh;
+        fresh.prepare(s.volume, s.embedding, p, v);
+        FullDataParams pp = p;
+        ViewSpec vv = v;
+        auto vol = s.volume;
+        auto emb = s.embedding;
+        edit(pp, vv, vol, emb);
+        return fresh.prepare(vol, emb, pp, vv);
+    };
+    using P = FullDataParams;
+    using V = ViewSpec;
+    using Vol = std::shared_ptr<const Volume>;
+    using Emb = std::shared_ptr<const Embedding>;
+    EXPECT_TRUE(changes([](P& pp, V&, Vol&, Emb&) { pp.k = 5; }));
+    EXPECT_TRUE(changes([](P& pp, V&, Vol&, Emb&) { pp.aggregation = Aggregation::Median; }));
+    EXPECT_TRUE(changes([](P& pp, V&, Vol&, Emb&) { pp.mstSlack = 0.3; }));
+    EXPECT_TRUE(changes([](P& pp, V&, Vol&, Emb&) { pp.mstFilter = !pp.mstFilter; }));
+    EXPECT_TRUE(changes([](P& pp, V&, Vol&, Emb&) { pp.skipTightCells = true; }));
+    EXPECT_TRUE(changes([](P& pp, V&, Vol&, Emb&) { pp.seedFromCorner = true; }));
+    EXPECT_TRUE(changes([](P&, V& vv, Vol&, Emb&) { vv.width = 13; }));
+    EXPECT_TRUE(changes([](P&, V& vv, Vol&, Emb&) { vv.step = 0.25; }));
+    EXPECT_TRUE(changes([](P&, V& vv, Vol&, Emb&) { vv.clipMax.x = 0.9; }));
+    EXPECT_TRUE(changes([](P&, V& vv, Vol&, Emb&) { vv.camera.eye.x += 0.01; }));
+    EXPECT_TRUE(changes([](P&, V&, Vol& vol, Emb&) { vol = std::make_shared<const Volume>(*vol); }));
+    EXPECT_TRUE(changes([](P&, V&, Vol&, Emb& emb) { emb = std::make_shared<const Embedding>(emb->raw()); }));
+    FullDataParams h = p, h2 = p;
+    h.backend = h2.backend = AnnBackend::Hnsw;
+    h2.ef = h.ef + 1;
+    EXPECT_NE(PositionCacheKey::positionParams(h), PositionCacheKey::positionParams(h2));
+    h2 = h;
+    h2.nprobe = h.nprobe + 5; // an IVF parameter does not matter to hnswlib
+    EXPECT_EQ(PositionCacheKey::positionParams(h), PositionCacheKey::positionParams(h2));
+}
+
+TEST(FullDataPipeline, TightCellsInterpolateLikeEmbeddedModeAndSkipSearches) {
+    const SmallScene s = smallPhantom(16, 4);
+    const ViewSpec v = viewOf(*s.volume, 24, 24);
+    FullDataParams p = exactParams(4);
+    p.skipTightCells = true;
+    p.tightCellDataEps = 0.6;
+    p.tightCellEmbeddingEps = 0.2;
+    FullDataPipeline pipe;
+    const auto pos = runToEnd(s, p, v, pipe);
+    EXPECT_GT(pipe.stats().counts.tight, 0);
+    const TightCellMap* map = pipe.resources().tightCells();
+    ASSERT_NE(map, nullptr);
+    const std::vector<float> ev = embeddingVolume(*s.volume, *s.embedding);
+    std::int64_t checked = 0;
+    for (const PlannedRay& r : pipe.cache().plan().rays)
+        for (std::int32_t i = 0; i < r.samples; ++i) {
+            const glm::dvec3 x = r.samplePosition(i, v.step);
+            const Footprint fp = footprint(x, s.volume->size());
+            float w[8];
+            CpuSampleCollector::sampleAt(*s.volume, x, w);
+            if (!map->tight(fp.cell)) continue;
+            glm::dvec3 e(0.0);
+            for (int c = 0; c < 8; ++c)
+                e += fp.weight[c] * glm::dvec3(ev[std::size_t(4 * fp.voxel[c])], ev[std::size_t(4 * fp.voxel[c] + 1)],
+                                               ev[std::size_t(4 * fp.voxel[c] + 2)]);
+            const glm::vec2 q = pos[std::size_t(r.firstSample + i)];
+            EXPECT_NEAR(q.x, e.x / e.z, 1e-6);
+            EXPECT_NEAR(q.y, e.y / e.z, 1e-6);
+            ++checked;
+        }
+    EXPECT_EQ(checked, pipe.stats().counts.tight);
+}
+
+TEST(FullDataPipeline, MaskedSamplesAreAirAndOnlySearchedWhenAskedTo) {
+    const SmallScene s = smallPhantom(14, 4);
+    const ViewSpec v = viewOf(*s.volume, 20, 20);
+    FullDataParams p = exactParams(2);
+    FullDataPipeline skip, search;
+    const auto a = runToEnd(s, p, v, skip);
+    p.skipMasked = false;
+    const auto b = runToEnd(s, p, v, search);
+    EXPECT_EQ(a, b); // air either way
+    EXPECT_EQ(skip.stats().counts.airSearched, 0);
+    EXPECT_GT(search.stats().counts.airSearched, 0);
+    EXPECT_EQ(search.stats().counts.airSearched, search.stats().counts.air);
+}
+
+TEST(FullDataPipeline, FieldGridPointsHoldTheirResolvedPositions) {
+    const SmallScene s = smallPhantom(8, 3);
+    FullDataParams p = exactParams(4);
+    SearchResources res;
+    res.update(*s.volume, *s.embedding, p);
+    PositionField field;
+    ASSERT_TRUE(field.build(*s.volume, *s.embedding, p, 2, res));
+    EXPECT_EQ(field.size(), glm::ivec3(16));
+    const ann::VoxelIndexSource src = ann::VoxelIndexSource::fromVolume(*s.volume);
+    const std::vector<float> unique = src.gatherUnique(*s.volume);
+    ann::ExactIndex index;
+    index.build(unique.data(), src.uniqueCount(), s.volume->dims(), src.representatives());
+    const LabelPositions lp(*s.volume, *s.embedding, src);
+    const PositionEstimator est(EstimatorParams::from(p));
+    std::vector<float> x(3);
+    std::int64_t labels[4];
+    float dist[4];
+    for (int z = 0; z < 16; z += 3)
+        for (int y = 0; y < 16; y += 2)
+            for (int xx = 0; xx < 16; ++xx) {
+                const glm::dvec3 q = (glm::dvec3(xx, y, z) + 0.5) / 2.0;
+                const float o = CpuSampleCollector::sampleAt(*s.volume, q, x.data());
+                const glm::vec2 f = field.positionAt(q);
+                if (o < 0.5f) {
+                    EXPECT_TRUE(isAir(f));
+                    continue;
+                }
+                index.search(x.data(), 1, 4, labels, dist, 1);
+                glm::dvec2 want;
+                ASSERT_TRUE(PositionResolver::estimateFromRow(est, lp, labels, dist, 4, want));
+                EXPECT_NEAR(f.x, want.x, 1e-6);
+                EXPECT_NEAR(f.y, want.y, 1e-6);
+            }
+}
+
+TEST(MaterialRayCompositor, ClutterRemovalReplacesOneSampleSpikesAndTheLastSamplesCount) {
+    // Reference bug §B.9.1 #11: clutter removal never reached material-full, and its last two
+    // samples were never composited.
+    TransferFunction tf;
+    TfRegion a, b;
+    a.rectMin = {0.0, 0.0};
+    a.rectMax = {0.5, 1.0};
+    b.rectMin = {0.5, 0.0};
+    b.rectMax = {1.0, 1.0};
+    tf.addRegion(a);
+    tf.addRegion(b);
+    tf.setTransition(1, 1, {1, 0, 0, 0.1f});
+    tf.setTransition(2, 2, {0, 1, 0, 0.1f});
+    tf.setTransition(1, 2, {0, 0, 1, 0.5f});
+    tf.setTransition(2, 1, {1, 1, 0, 0.5f});
+    const MaterialIdImage ids = rasterizeMaterialIds(tf, 64);
+    const TransitionImage tr = rasterizeTransitions(tf);
+    const std::vector<std::uint8_t> voxels(8 * 8 * 8, 1); // every voxel is material 1
+    PlannedRay ray;
+    ray.origin = {0.5, 4.0, 4.0};
+    ray.dir = {1, 0, 0};
+    ray.tEnter = 0.0;
+    ray.tExit = 7.0;
+    ray.samples = 7;
+    // Materials 1 1 1 2 1 1 1: a one-sample spike of material 2 at sample 3.
+    std::vector<glm::vec2> pos(7, glm::vec2(0.25f, 0.5f));
+    pos[3] = glm::vec2(0.75f, 0.5f);
+    const MaterialRayCompositor off(ids, tr, voxels, {8, 8, 8}, false, 1.0, 0.99);
+    const MaterialRayCompositor on(ids, tr, voxels, {8, 8, 8}, true, 1.0, 0.99);
+    const glm::dvec4 with = on.composite(ray, pos.data(), 7), without = off.composite(ray, pos.data(), 7);
+    EXPECT_GT(without.b, 0.1); // the 1→2 interface (blue) shows without clutter removal
+    EXPECT_NEAR(with.b, 0.0, 1e-12);
+    // With the spike removed every centre 1 … 6 is an interior sample of material 1: six segments.
+    const double expectA = 1.0 - std::pow(0.9, 6);
+    EXPECT_NEAR(with.a, expectA, 1e-9);
+    // Incremental == in one go.
+    CompositeState st;
+    for (std::int32_t k = 1; k <= 7; ++k) on.advance(st, ray, pos.data(), k, k == 7);
+    EXPECT_NEAR(st.acc.a, with.a, 1e-12);
+}
