@@ -3,10 +3,12 @@
 // same conventions as the basic modes (common/compositing.glsl) and the CPU compositors
 // (pipeline/ColorRayCompositor, pipeline/MaterialRayCompositor), which are the oracle.
 //   MATERIAL 0: colour = bilinear colour-TF lookup at the position.
-//   MATERIAL 1: position → material id (nearest texel) → two-step material compositing on a
-//               5-sample window with optional clutter removal (pipeline/MaterialRayCompositor).
+//   MATERIAL 1: position → material id (nearest texel) → the two-step compositing shared by the
+//               material modes (common/two_step.glsl), one piece per sample, 5-sample spike rule
+//               with the NN fallback (pipeline/MaterialRayCompositor is the CPU mirror).
 //   FIELD 1:    positions come from the field texture (u·o, v·o, o) at entry + i·Δ·dir.
 #include "common/full_rays.glsl"
+#include "common/ray_setup.glsl" // uniforms uStep, uVolumeSize (no per-pixel set-up is used here)
 #include "common/compositing.glsl"
 
 #ifndef MATERIAL
@@ -28,18 +30,14 @@ layout(rgba32f, binding = 0) uniform writeonly image2D uTarget;
 
 uniform uint uRayCount;
 uniform ivec2 uImageSize;
-uniform float uStep;
 
 #if FIELD
 uniform sampler3D uField;
-uniform vec3 uVolumeSize;
 #endif
 #if MATERIAL
+#include "common/two_step.glsl" // uTransitions, uMaterialVolume, uClutterRemoval, transitionColor, isSpike5
 uniform usampler2D uMaterialIds;
-uniform sampler2D uTransitions; // texel (x = to/current, y = from/previous)
-uniform usampler3D uVoxelMaterials;
 uniform int uMaterialIdSize;
-uniform bool uClutterRemoval;
 #else
 uniform sampler2D uColorTf;
 #endif
@@ -64,11 +62,6 @@ int materialOf(vec2 p) {
     if (p.x < 0.0) return 0;
     return int(texelFetch(uMaterialIds, ivec2(texelIndex(p.x, uMaterialIdSize), texelIndex(p.y, uMaterialIdSize)), 0).r);
 }
-int voxelMaterialAt(vec3 p) {
-    ivec3 size = textureSize(uVoxelMaterials, 0);
-    ivec3 v = clamp(ivec3(floor(p)), ivec3(0), size - 1);
-    return int(texelFetch(uVoxelMaterials, v, 0).r);
-}
 #endif
 
 void main() {
@@ -86,25 +79,31 @@ void main() {
     bool terminated = false;
 #if MATERIAL
     if (known >= 1) {
-        int prev2 = -1;
-        int prev1 = materialOf(positionOf(r, 0));
+        // The ray's material before sample 0: air through a face, its first material when it
+        // starts inside the box (tEnter clamped to the near plane, stored in dir.w).
+        int first = materialOf(positionOf(r, 0));
+        int w0 = r.dir.w <= 0.0 ? first : 0;
+        int w1 = w0;
+        TwoStep s;
+        twoStepBegin(s, w1);
         bool complete = known >= n;
-        for (int i = 1; i < n && !terminated; ++i) {
-            if (!complete && i + 2 >= known) break;
-            int cur = materialOf(positionOf(r, i));
-            int next1 = materialOf(positionOf(r, min(i + 1, n - 1)));
-            int next2 = materialOf(positionOf(r, min(i + 2, n - 1)));
-            if (uClutterRemoval && prev2 == prev1 && next1 == next2 && cur != prev1 && cur != next1)
-                cur = voxelMaterialAt(r.entrySpan.xyz + (float(i) * uStep) * r.dir.xyz);
-            vec4 c = texelFetch(uTransitions, ivec2(cur, prev1), 0);
-            if (c.a > 0.0) {
-                float a = cur == prev1 ? correctOpacity(c.a, min(uStep, span - float(i) * uStep)) : clamp(c.a, 0.0, 1.0);
-                compositeSample(acc, c.rgb, a);
-                if (acc.a >= uErtThreshold) terminated = true;
+        for (int c = 0; c < n; ++c) {
+            if (!complete && c + 2 >= known) break;
+            int w2 = materialOf(positionOf(r, c));
+            int w3 = materialOf(positionOf(r, min(c + 1, n - 1)));
+            int w4 = materialOf(positionOf(r, min(c + 2, n - 1)));
+            if (uClutterRemoval && isSpike5(w0, w1, w2, w3, w4))
+                w2 = voxelMaterial(ivec3(floor(r.entrySpan.xyz + (float(c) * uStep) * r.dir.xyz)));
+            if (w2 != s.cur) twoStepCross(s, w2, transitionColor(s.cur, w2));
+            twoStepInterior(s, min(uStep, span - float(c) * uStep));
+            if (twoStepDone(s)) {
+                terminated = true;
+                break;
             }
-            prev2 = prev1;
-            prev1 = cur;
+            w0 = w1;
+            w1 = w2;
         }
+        acc = s.acc;
     }
 #else
     for (int i = 0; i < known; ++i) {

@@ -22,36 +22,37 @@ void MaterialRayCompositor::advance(CompositeState& s, const PlannedRay& ray, co
                                     bool complete) const {
     const std::int32_t n = ray.samples;
     known = std::min(known, n);
-    if (s.next == 0) {
-        // Sample 0 is only ever "previous": the first centre is sample 1.
-        if (known < 1) return;
-        s.prev2 = -1;
-        s.prev1 = materialAt(pos[0]);
-        s.next = 1;
-    }
     auto idAt = [&](std::int32_t j) { return materialAt(pos[std::min(j, n - 1)]); };
-    // Centre i needs samples up to i + 2 (or the end of the ray, then the last one repeats).
+    auto composite = [&](const Rgba& t, double a) {
+        const double w = (1.0 - s.acc.a) * a;
+        s.acc += glm::dvec4(w * glm::dvec3(t.r, t.g, t.b), w);
+    };
+    if (s.next == 0 && s.prev1 < 0) {
+        if (known < 1) return;
+        // The ray's material before sample 0: air through a face, the first material when the
+        // ray starts inside the box (tEnter is clamped to the near plane, so it is exactly 0).
+        const int outside = ray.tEnter <= 0.0 ? idAt(0) : 0;
+        s.prev2 = s.prev1 = outside;
+        s.current = outside;
+    }
+    // Sample c needs c + 2 known (or the end of the ray: the last sample repeats).
     while (!s.terminated && s.next < n && (complete || s.next + 2 < known)) {
-        const std::int32_t i = s.next;
-        int cur = idAt(i);
-        const int next1 = idAt(i + 1), next2 = idAt(i + 2);
-        if (clutter_ && s.prev2 == s.prev1 && next1 == next2 && cur != s.prev1 && cur != next1)
-            cur = voxelMaterialAt(ray.samplePosition(i, step_));
-        const Rgba& t = transitions_.at(cur, s.prev1);
-        if (t.a > 0.f) {
-            double a = t.a;
-            if (cur == s.prev1) {
-                const double len = ray.segmentLength(i, step_);
-                a = a >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - std::clamp(a, 0.0, 1.0), len);
-            } else {
-                a = std::clamp(a, 0.0, 1.0);
-            }
-            const double w = (1.0 - s.acc.a) * a;
-            s.acc += glm::dvec4(w * glm::dvec3(t.r, t.g, t.b), w);
-            if (s.acc.a >= ert_) s.terminated = true;
+        const std::int32_t c = s.next;
+        int m = idAt(c);
+        if (clutter_ && s.prev2 == s.prev1 && idAt(c + 1) == idAt(c + 2) && m != s.prev1 && m != idAt(c + 1))
+            m = voxelMaterialAt(ray.samplePosition(c, step_));
+        if (m != s.current) {
+            const Rgba& t = transitions_.at(m, s.current);
+            if (t.a > 0.f) composite(t, std::min(double(t.a), 1.0));
+            s.current = m;
         }
+        const Rgba& in = transitions_.at(s.current, s.current);
+        const double len = ray.segmentLength(c, step_);
+        if (len > 0.0 && in.a > 0.f)
+            composite(in, in.a >= 1.f ? 1.0 : 1.0 - std::pow(1.0 - std::clamp(double(in.a), 0.0, 1.0), len));
+        if (s.acc.a >= ert_) s.terminated = true;
         s.prev2 = s.prev1;
-        s.prev1 = cur;
+        s.prev1 = m;
         ++s.next;
     }
 }

@@ -1,18 +1,21 @@
 #pragma once
 // `material-full`: the estimated position → material id (nearest texel of the material-ID image,
-// air samples → 0) → the two-step material compositing of SPEC §B.3 on a 5-sample window, with
-// the reference's bugs fixed (§B.9.1 #11):
-//  * window slots m[i−2 … i+2] around the composited centre i; sample 0 only serves as the first
-//    "previous" (as in the reference); slot i−2 of the first centre is "none" (never equal to an
-//    id); past the last sample the window repeats the last id (the ray is padded by two frozen
-//    samples, so the last two samples are composited too — the reference dropped them);
-//  * colour = T[prev][cur] (transition image at x = cur, y = prev); prev == cur is interior:
-//    α corrected by the segment length; otherwise an interface: full α, once per crossing;
-//  * clutter removal (when enabled — in the reference its uniform was never set): a one-sample
-//    spike (m[i−2] = m[i−1], m[i+1] = m[i+2], m[i] differs from both) is replaced by the material
-//    of the voxel that contains the centre's own position (per-voxel materials, addressed in voxel
-//    units), and the replacement is written back so later "previous" comparisons see it;
-//  * ERT at ertThreshold; the caller composites the background (degenerate rays included).
+// air samples → 0) → the two-step material compositing of SPEC §B.3, with exactly the semantics
+// of the other material modes (shaders/common/two_step.glsl, used by material-embedded; this is
+// its CPU mirror for the full-data pipeline, which cannot depend on src/render):
+//  * the ray's current material starts as air (0) when it enters the clip box through a face,
+//    as its first sample's material when it starts inside (camera inside the box);
+//  * every sample c is one piece of length min(Δ, tExit − t_c): a material different from the
+//    current one first composites the interface T[cur][new] once at full α, then the piece
+//    composites the interior T[m][m] with α' = 1 − (1 − α)^len — interiors whatever the
+//    interface α. No shading (the reference's material-full had none);
+//  * clutter removal (reference bug §B.9.1 #11: its uniform was never set in material-full) uses
+//    the 5-sample spike rule on the window m[c−2 … c+2] (the two slots before the first sample
+//    hold the outside material, indices past the end repeat the last sample) and replaces a spike
+//    by the material of the voxel containing the sample (per-voxel materials in voxel units — the
+//    reference used unnormalised texture coordinates); the replacement is written back so the
+//    following windows see it;
+//  * ERT once α ≥ ertThreshold; the caller composites the background (degenerate rays too).
 #include "core/TfTextures.h"
 #include "core/Volume.h"
 #include "pipeline/RayCompositor.h"

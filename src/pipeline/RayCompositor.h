@@ -25,7 +25,9 @@ inline bool isAir(const glm::vec2& p) { return p.x < 0.f; }
 struct CompositeState {
     glm::dvec4 acc{0.0};  // premultiplied accumulated colour, alpha
     std::int32_t next = 0; // first sample (colour) / window centre (material) not composited yet
-    std::int32_t prev2 = -1, prev1 = -1; // material: (clutter-corrected) ids of the two samples before `next`
+    // material-full: (clutter-corrected) ids of the two samples before `next` (−1 before the
+    // first call) and the ray's current material.
+    std::int32_t prev2 = -1, prev1 = -1, current = 0;
     bool terminated = false; // reached the ERT threshold: nothing after can change the pixel
 };
 

@@ -28,7 +28,7 @@ static_assert(sizeof(GpuRay) == 48);
 GpuRay gpuRay(const pipeline::PlannedRay& r, std::int32_t resolved, std::int64_t offset) {
     const glm::dvec3 e = r.origin + r.tEnter * r.dir;
     return {{float(e.x), float(e.y), float(e.z), float(r.tExit - r.tEnter)},
-            {float(r.dir.x), float(r.dir.y), float(r.dir.z), 0.f},
+            {float(r.dir.x), float(r.dir.y), float(r.dir.z), float(r.tEnter)},
             {r.pixel, r.samples, resolved, std::int32_t(offset)}};
 }
 
@@ -203,6 +203,8 @@ void FullDataRenderer::bindCommon(const gl::Program& p, const Scene& scene, bool
     p.setUniform("uStep", float(s.stepSize));
     p.setUniform("uErtThreshold", float(s.ertThreshold));
     p.setUniform("uBackground", glm::vec4(s.background));
+    const VolumeSize vs = scene.volume->size();
+    p.setUniform("uVolumeSize", glm::vec3(float(vs.x), float(vs.y), float(vs.z)));
     target.bindImage(0, GL_WRITE_ONLY);
     if (material) {
         materialIdsTex_.bind(1);
@@ -210,7 +212,7 @@ void FullDataRenderer::bindCommon(const gl::Program& p, const Scene& scene, bool
         voxelMaterialsTex_.bind(3);
         p.setUniform("uMaterialIds", 1);
         p.setUniform("uTransitions", 2);
-        p.setUniform("uVoxelMaterials", 3);
+        p.setUniform("uMaterialVolume", 3);
         p.setUniform("uMaterialIdSize", materialIds_.size);
         p.setUniform("uClutterRemoval", s.clutterRemoval);
     } else {
@@ -367,8 +369,6 @@ FullDataFrameInfo FullDataRenderer::renderField(const Scene& scene, const Camera
     bindCommon(p, scene, material, width, height, target);
     fieldTex_.bind(4);
     p.setUniform("uField", 4);
-    const VolumeSize vs = scene.volume->size();
-    p.setUniform("uVolumeSize", glm::vec3(float(vs.x), float(vs.y), float(vs.z)));
     gl::Buffer open(sizeof(std::int32_t) * std::max<std::size_t>(1, fieldRayCounts_.empty() ? 1 : *std::max_element(fieldRayCounts_.begin(), fieldRayCounts_.end())));
     open.bindBase(GL_SHADER_STORAGE_BUFFER, 2);
     for (std::size_t c = 0; c < fieldRays_.size(); ++c) {

@@ -91,6 +91,7 @@ void VolumeViewWidget::initializeGL() {
     connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &VolumeViewWidget::releaseGl, Qt::DirectConnection);
     initError_.clear();
     keyValid_ = frameValid_ = false;
+    ++glInitCount_;
     try {
         glGeneration_ = 0;
         ensureGlLoaded();
@@ -171,6 +172,7 @@ void VolumeViewWidget::paintGL() {
                     lastKey_ = key;
                     keyValid_ = true;
                     frameValid_ = false;
+                    ++renderAttempts_;
                     try {
                         const Scene& s = doc_->scene();
                         const FrameStats st = gl_->renderer.render(s, key.camera, w, h);

@@ -35,6 +35,10 @@ public:
 
     // Frames actually rendered (not just re-blitted): tests check the render-on-change rule.
     int renderCount() const { return renderCount_; }
+    // Render attempts, failed ones (errors) included.
+    int renderAttempts() const { return renderAttempts_; }
+    // How often GL was (re)initialised: once per context Qt gave the widget.
+    int glInitCount() const { return glInitCount_; }
     bool hasFrame() const { return frameValid_; }
     // Empty when the last frame rendered.
     QString errorText() const { return error_; }
@@ -90,6 +94,8 @@ private:
     bool keyValid_ = false;
     bool frameValid_ = false;
     int renderCount_ = 0;
+    int renderAttempts_ = 0;
+    int glInitCount_ = 0;
     QString error_;
     QLabel* overlay_ = nullptr;
 };

@@ -19,6 +19,8 @@
 #include <QSlider>
 #include <QSpinBox>
 #include <QTableWidget>
+#include <QToolButton>
+#include <QUndoStack>
 #include <QTest>
 
 #include <memory>
@@ -323,7 +325,9 @@ private slots:
     }
 
     void hoverShowsCoordinatesAndVoxelCount() {
-        drawRect({0.3, 0.3}, {0.7, 0.7});
+        // Nearly the whole plot: the phantom's centre cluster is its (masked) background, which
+        // is not counted; the other clusters are.
+        drawRect({0.02, 0.02}, {0.98, 0.98});
         const Plot P = plot();
         const QPoint p = P.px(0.5, 0.5);
         hover(p);
@@ -336,6 +340,7 @@ private slots:
         for (std::int64_t i = 0; i < s.embedding->size(); ++i)
             if (!s.volume->masked(i) && tf().region(0).contains(s.embedding->normalized(i))) ++n;
         QVERIFY(n > 0);
+        QVERIFY(n < s.embedding->size());
         const QString text = canvas->hoverText();
         QVERIFY2(text.contains(QStringLiteral("x %1, y %2").arg(x, y)), qPrintable(text));
         QVERIFY2(text.contains(QStringLiteral("%1 voxels").arg(n)), qPrintable(text));

@@ -1,6 +1,6 @@
 // mvr-studio: the standalone Qt application.
 //   mvr-studio [scene.json] [--phantom N[,D]] [--geometry WxH] [--mode M] [--select-region I]
-//              [--screenshot out.png]
+//              [--rotate DX,DY] [--screenshot out.png]
 // --screenshot renders the first frame, saves a picture of the whole window and exits (used for
 // docs/screenshots; exits 1 if the frame did not render).
 #include "MainWindow.h"
@@ -38,9 +38,11 @@ int main(int argc, char** argv) {
     QCommandLineOption mode(QStringLiteral("mode"), QStringLiteral("initial render mode"), QStringLiteral("mode"));
     QCommandLineOption select(QStringLiteral("select-region"), QStringLiteral("select TF region I (1-based)"),
                               QStringLiteral("I"));
+    QCommandLineOption rotate(QStringLiteral("rotate"), QStringLiteral("rotate the camera by a left drag of DX,DY pixels"),
+                              QStringLiteral("DX,DY"));
     QCommandLineOption shot(QStringLiteral("screenshot"), QStringLiteral("save a picture of the window and exit"),
                             QStringLiteral("file.png"));
-    cli.addOptions({phantom, geometry, mode, select, shot});
+    cli.addOptions({phantom, geometry, mode, select, rotate, shot});
     cli.process(app);
 
     mvr::studio::MainWindow w;
@@ -79,6 +81,12 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "mvr-studio: %s\n", e.what());
             return 2;
         }
+    }
+    if (cli.isSet(rotate) && w.document()->hasData()) {
+        const QStringList d = cli.value(rotate).split(QLatin1Char(','));
+        mvr::TrackballCamera tb(w.document()->scene().effectiveCamera());
+        tb.rotate(d.value(0).toDouble(), d.value(1).toDouble());
+        w.document()->setCamera(tb.camera());
     }
     if (cli.isSet(select)) w.tfEditor()->canvas()->setSelectedRegion(cli.value(select).toInt() - 1);
     w.show();

@@ -4,7 +4,9 @@
 
 #include "core/derived/VoxelTables.h"
 #include "pipeline/MaterialRayCompositor.h"
+#include "pipeline/Footprint.h"
 #include "pipeline/PositionCacheKey.h"
+#include "pipeline/PositionField.h"
 
 #include <atomic>
 
@@ -173,8 +175,11 @@ TEST(FullDataPipeline, CancelledRunStaysConsistentAndResumesToTheSameResult) {
         const PlannedRay& ray = c.plan().rays[r];
         for (std::int32_t i = 0; i < ray.samples; ++i) {
             const glm::vec2 q = c.positions()[std::size_t(ray.firstSample + i)];
-            if (i < c.resolved(r)) EXPECT_EQ(q, want[std::size_t(ray.firstSample + i)]);
-            else EXPECT_EQ(q.x, kUnresolvedPosition);
+            if (i < c.resolved(r)) {
+                EXPECT_EQ(q, want[std::size_t(ray.firstSample + i)]);
+            } else {
+                EXPECT_EQ(q.x, kUnresolvedPosition);
+            }
         }
     }
     // The next run with the same inputs resumes (no new run) and ends with the same positions.
@@ -277,7 +282,13 @@ TEST(FullDataPipeline, CacheKeyHasEveryPositionInputAndNothingElse) {
     EXPECT_TRUE(changes([](P&, V& vv, Vol&, Emb&) { vv.step = 0.25; }));
     EXPECT_TRUE(changes([](P&, V& vv, Vol&, Emb&) { vv.clipMax.x = 0.9; }));
     EXPECT_TRUE(changes([](P&, V& vv, Vol&, Emb&) { vv.camera.eye.x += 0.01; }));
-    EXPECT_TRUE(changes([](P&, V&, Vol& vol, Emb&) { vol = std::make_shared<const Volume>(*vol); }));
+    EXPECT_TRUE(changes([](P&, V&, Vol& vol, Emb&) {
+        std::vector<float> values = vol->values();
+        values[0] += 0.5f; // other data of the same shape (a copy would share the revision)
+        auto changed = std::make_shared<Volume>(vol->size(), vol->dims(), values);
+        changed->setMask(vol->mask());
+        vol = changed;
+    }));
     EXPECT_TRUE(changes([](P&, V&, Vol&, Emb& emb) { emb = std::make_shared<const Embedding>(emb->raw()); }));
     FullDataParams h = p, h2 = p;
     h.backend = h2.backend = AnnBackend::Hnsw;
@@ -389,10 +400,10 @@ TEST(MaterialRayCompositor, ClutterRemovalReplacesOneSampleSpikesAndTheLastSampl
     const TransitionImage tr = rasterizeTransitions(tf);
     const std::vector<std::uint8_t> voxels(8 * 8 * 8, 1); // every voxel is material 1
     PlannedRay ray;
-    ray.origin = {0.5, 4.0, 4.0};
+    ray.origin = {-0.5, 4.0, 4.0};
     ray.dir = {1, 0, 0};
-    ray.tEnter = 0.0;
-    ray.tExit = 7.0;
+    ray.tEnter = 1.0; // enters through the x = 0.5 face: the ray starts in air
+    ray.tExit = 8.0;
     ray.samples = 7;
     // Materials 1 1 1 2 1 1 1: a one-sample spike of material 2 at sample 3.
     std::vector<glm::vec2> pos(7, glm::vec2(0.25f, 0.5f));
@@ -402,9 +413,10 @@ TEST(MaterialRayCompositor, ClutterRemovalReplacesOneSampleSpikesAndTheLastSampl
     const glm::dvec4 with = on.composite(ray, pos.data(), 7), without = off.composite(ray, pos.data(), 7);
     EXPECT_GT(without.b, 0.1); // the 1→2 interface (blue) shows without clutter removal
     EXPECT_NEAR(with.b, 0.0, 1e-12);
-    // With the spike removed every centre 1 … 6 is an interior sample of material 1: six segments.
-    const double expectA = 1.0 - std::pow(0.9, 6);
-    EXPECT_NEAR(with.a, expectA, 1e-9);
+    // With the spike removed: the (transparent) air → 1 interface, then seven interior pieces of 1,
+    // the last two included (the reference never composited them).
+    const double expectA = 1.0 - std::pow(0.9, 7);
+    EXPECT_NEAR(with.a, expectA, 1e-7); // alpha 0.1f is stored as float
     // Incremental == in one go.
     CompositeState st;
     for (std::int32_t k = 1; k <= 7; ++k) on.advance(st, ray, pos.data(), k, k == 7);

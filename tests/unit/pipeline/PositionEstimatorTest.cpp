@@ -64,7 +64,8 @@ TEST(PositionEstimator, SlackIsInNormalisedUnitsSoTheEmbeddingScaleDoesNotMatter
 TEST(PositionEstimator, TiesBetweenEqualComponentsGoToTheSmallestLabel) {
     // Two pairs, equally far apart: the pair holding label 2 wins whatever the input order.
     std::vector<Candidate> c = {{7, 0.1, {0.1, 0.1}}, {9, 0.1, {0.1, 0.11}}, {2, 0.1, {0.9, 0.9}}, {5, 0.1, {0.9, 0.91}}};
-    PositionEstimator est({Aggregation::WeightedMean, true, 0.0});
+    // Slack 0.001: both pairs (≈ 0.01 apart; not bit-equal in double) stay joined, far pairs are cut.
+    PositionEstimator est({Aggregation::WeightedMean, true, 0.001});
     glm::dvec2 first;
     ASSERT_TRUE(est.estimate(c, first));
     EXPECT_NEAR(first.x, 0.9, 1e-12);

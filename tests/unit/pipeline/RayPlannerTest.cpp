@@ -93,7 +93,9 @@ TEST(RayPlanner, BatchesRespectTheBudgetAndCoverEveryRayOnce) {
             }
             EXPECT_EQ(samples, b.samples);
             EXPECT_LE(inflight * l.bytesPerSample, l.memoryBudgetBytes);
-            if (wave > 0) EXPECT_LE(b.waveLength, wave);
+            if (wave > 0) {
+                EXPECT_LE(b.waveLength, wave);
+            }
         }
         EXPECT_EQ(next, plan.rays.size());
         EXPECT_GT(batches.size(), 3u);

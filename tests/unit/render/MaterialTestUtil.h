@@ -18,7 +18,8 @@
 namespace mvr::test {
 
 // A scene whose material volume equals `labels` (0 = air via the mask): label k places the
-// voxel's embedding at the centre of cell k−1 of a 16×16 grid and region k covers that cell.
+// voxel's embedding at the centre of cell k−1 of a 16×16 grid and region k covers that whole cell
+// (neighbouring cells touch, so an interpolated position between them never passes through air).
 // Every transition starts transparent; set them with scene.tf.setTransition.
 inline Scene labelScene(VolumeSize size, const std::vector<std::uint8_t>& labels, int materials) {
     const std::int64_t n = std::int64_t(size.x) * size.y * size.z;
@@ -54,8 +55,8 @@ inline Scene labelScene(VolumeSize size, const std::vector<std::uint8_t>& labels
         const double cx = (k - 1) % 16, cy = (k - 1) / 16;
         // A constant axis normalises to ½: the region spans it.
         const double rx = b.maxX - b.minX, ry = b.maxY - b.minY;
-        r.rectMin = {rx > 0 ? (cx + 0.1 - b.minX) / rx : 0.0, ry > 0 ? (cy + 0.1 - b.minY) / ry : 0.0};
-        r.rectMax = {rx > 0 ? (cx + 0.9 - b.minX) / rx : 1.0, ry > 0 ? (cy + 0.9 - b.minY) / ry : 1.0};
+        r.rectMin = {rx > 0 ? (cx - b.minX) / rx : 0.0, ry > 0 ? (cy - b.minY) / ry : 0.0};
+        r.rectMax = {rx > 0 ? (cx + 1.0 - b.minX) / rx : 1.0, ry > 0 ? (cy + 1.0 - b.minY) / ry : 1.0};
         r.color = {1.f, 1.f, 1.f, 1.f};
         s.tf.addRegion(r);
     }

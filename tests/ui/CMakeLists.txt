@@ -1,0 +1,50 @@
+# UI tests (label `ui`). The widget tests need no GL and run on Qt's offscreen platform; the
+# studio tests open mvr-studio's MainWindow with a real GL 4.5 core context under xvfb-run
+# (PLATFORM.md: offscreen gives no usable GL context). See README.md for updating the
+# screenshot reference.
+if(NOT TARGET mvr_ui)
+  return()
+endif()
+
+add_executable(mvr_ui_tests UiTestMain.cpp UiTestUtil.h SceneDocumentTest.cpp TfEditorTest.cpp MaterialMatrixTest.cpp
+                            SettingsPanelTest.cpp)
+set_target_properties(mvr_ui_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(mvr_ui_tests PRIVATE mvr::ui Qt6::Test)
+target_compile_definitions(mvr_ui_tests PRIVATE MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+mvr_warnings(mvr_ui_tests)
+foreach(cls SceneDocumentTest TfEditorTest MaterialMatrixTest SettingsPanelTest)
+  add_test(NAME ui.widgets.${cls} COMMAND mvr_ui_tests ${cls})
+  set_tests_properties(ui.widgets.${cls} PROPERTIES LABELS ui TIMEOUT 60)
+  set_property(TEST ui.widgets.${cls} APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+endforeach()
+
+if(NOT TARGET mvr_studio_lib)
+  return()
+endif()
+find_program(MVR_XVFB_RUN xvfb-run)
+add_executable(mvr_studio_gui_tests UiTestMain.cpp UiTestUtil.h StudioGuiTest.cpp)
+set_target_properties(mvr_studio_gui_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(mvr_studio_gui_tests PRIVATE mvr_studio_lib Qt6::Test)
+target_compile_definitions(mvr_studio_gui_tests PRIVATE MVR_UI_GL_TESTS=1 MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                       MVR_UI_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
+mvr_warnings(mvr_studio_gui_tests)
+if(NOT MVR_XVFB_RUN)
+  message(STATUS "xvfb-run not found: the mvr-studio GUI tests (ui.studio.*) are not registered")
+  return()
+endif()
+set(MVR_STUDIO_TESTS
+    first-frame firstFrameMatchesHeadless
+    render-on-change rendersOnlyOnChange
+    every-mode everyModeRendersOrExplains
+    context-replacement contextReplacementRecreatesResources
+    screenshot screenshotMatchesReference)
+while(MVR_STUDIO_TESTS)
+  list(POP_FRONT MVR_STUDIO_TESTS name fn)
+  add_test(NAME ui.studio.${name}
+           COMMAND ${MVR_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:mvr_studio_gui_tests> StudioGuiTest ${fn})
+  # xvfb-run -a picks a display number racily: one at a time.
+  set_tests_properties(ui.studio.${name} PROPERTIES LABELS ui TIMEOUT 90 RESOURCE_LOCK xvfb)
+  set_property(TEST ui.studio.${name} APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=xcb)
+  set_property(TEST ui.studio.${name} APPEND PROPERTY ENVIRONMENT XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}/xdg)
+endwhile()
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/xdg)

@@ -1,0 +1,282 @@
+// mvr-studio's MainWindow with a real GL context (run under xvfb-run): the first rendered frame
+// equals a headless render of the same scene, settings and camera; frames render only on change;
+// every mode either renders or explains why not; a replaced context (undocking) re-creates the GL
+// resources; and a screenshot of the whole window matches tests/ui/refs/studio.png.
+// glad (through the render headers) must come before Qt's GL headers.
+#include "render/HeadlessContext.h"
+#include "render/Renderer.h"
+
+#include "MainWindow.h"
+#include "UiTestUtil.h"
+
+#include "core/io/Png.h"
+#include "ui/SceneDocument.h"
+#include "ui/SettingsPanel.h"
+#include "ui/TfCanvas.h"
+#include "ui/TfEditorWidget.h"
+#include "ui/VolumeViewWidget.h"
+
+#include <QComboBox>
+#include <QDir>
+#include <QLabel>
+#include <QTest>
+#include <QWheelEvent>
+
+#include <memory>
+#include <set>
+#include <thread>
+
+using namespace mvr;
+using mvr::studio::MainWindow;
+
+namespace {
+
+constexpr int kPhantomSize = 24;
+const QSize kWindowSize(1280, 800);
+
+std::unique_ptr<MainWindow> phantomWindow() {
+    auto w = std::make_unique<MainWindow>();
+    w->setDialogsEnabled(false);
+    w->resize(kWindowSize);
+    PhantomParams p;
+    p.size = kPhantomSize;
+    if (!w->newPhantom(p)) qFatal("phantom: %s", qPrintable(w->lastError()));
+    return w;
+}
+
+// The renderer on a headless context, in a thread of its own: a thread has one current context,
+// and the Qt (GLX) context stays current on the GUI thread.
+io::Image8 headlessRender(const Scene& scene, const Camera& camera, int w, int h, std::string& error) {
+    io::Image8 out;
+    std::thread t([&] {
+        try {
+            auto ctx = HeadlessContext::create();
+            Renderer r(ctx->limits());
+            r.render(scene, camera, w, h);
+            out = r.readImage();
+        } catch (const std::exception& e) {
+            error = e.what();
+        }
+    });
+    t.join();
+    return out;
+}
+
+struct Diff {
+    std::int64_t pixels = 0, over = 0;
+    int maxDiff = 0;
+};
+
+// Pixels whose largest RGB difference exceeds `tol` (alpha is 1 in both by construction).
+Diff compare(const QImage& a, const QImage& b, int tol) {
+    Diff d;
+    const QImage x = a.convertToFormat(QImage::Format_RGBA8888), y = b.convertToFormat(QImage::Format_RGBA8888);
+    for (int r = 0; r < x.height(); ++r) {
+        const uchar* p = x.constScanLine(r);
+        const uchar* q = y.constScanLine(r);
+        for (int c = 0; c < x.width(); ++c) {
+            int m = 0;
+            for (int k = 0; k < 3; ++k) m = std::max(m, std::abs(int(p[4 * c + k]) - int(q[4 * c + k])));
+            d.maxDiff = std::max(d.maxDiff, m);
+            if (m > tol) ++d.over;
+            ++d.pixels;
+        }
+    }
+    return d;
+}
+
+QImage toQImage(const io::Image8& img) {
+    QImage q(img.width, img.height, QImage::Format_RGBA8888);
+    for (int y = 0; y < img.height; ++y)
+        std::memcpy(q.scanLine(y), img.rgba.data() + std::size_t(y) * std::size_t(img.width) * 4, std::size_t(img.width) * 4);
+    return q;
+}
+
+QString outDir() {
+    const QString d = QStringLiteral(MVR_UI_TEST_OUT);
+    QDir().mkpath(d);
+    return d;
+}
+
+} // namespace
+
+class StudioGuiTest : public QObject {
+    Q_OBJECT
+
+    // Waits until the view attempted a render after `attempts` (or timed out).
+    static bool waitForAttempt(ui::VolumeViewWidget* v, int attempts) {
+        return QTest::qWaitFor([&] { return v->renderAttempts() > attempts; }, 30000);
+    }
+
+private slots:
+    void firstFrameMatchesHeadless() {
+        auto w = phantomWindow();
+        w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+        ui::VolumeViewWidget* view = w->view();
+        QVERIFY(waitForAttempt(view, 0));
+        QTest::qWait(50); // let layout settle; a resize renders again at the final size
+        QVERIFY2(view->errorText().isEmpty(), qPrintable(view->errorText()));
+        QVERIFY(view->hasFrame());
+        qInfo("GL: %s", qPrintable(view->glDescription()));
+
+        // The state the user sees: the settings panel, the scene's camera.
+        const RenderSettings shown = w->settingsPanel()->panelState();
+        const std::string diff = uitest::settingsDifference(shown, w->document()->scene().settings, 0.5e-4);
+        QVERIFY2(diff.empty(), diff.c_str());
+        Scene scene = w->document()->scene(); // shares the loaded data
+        scene.settings = shown;
+        const Camera camera = scene.effectiveCamera();
+
+        const QImage frame = view->grabFramebuffer();
+        const int fw = int(view->width() * view->devicePixelRatioF()), fh = int(view->height() * view->devicePixelRatioF());
+        QCOMPARE(frame.size(), QSize(fw, fh));
+        std::string error;
+        const io::Image8 ref = headlessRender(scene, camera, fw, fh, error);
+        QVERIFY2(error.empty(), error.c_str());
+        const QImage refImage = toQImage(ref);
+        frame.save(outDir() + QStringLiteral("/first-frame.png"));
+        refImage.save(outDir() + QStringLiteral("/first-frame-headless.png"));
+        const Diff d = compare(frame, refImage, 2);
+        qInfo("first frame %dx%d: %lld of %lld pixels over 2/255 (max %d)", fw, fh, qlonglong(d.over), qlonglong(d.pixels),
+              d.maxDiff);
+        QVERIFY2(double(d.over) <= 0.001 * double(d.pixels), "the view's first frame differs from the headless render");
+        // Not a trivially empty picture.
+        std::set<QRgb> colours;
+        for (int y = 0; y < frame.height(); y += 7)
+            for (int x = 0; x < frame.width(); x += 7) colours.insert(frame.pixel(x, y));
+        QVERIFY(colours.size() > 20);
+    }
+
+    void rendersOnlyOnChange() {
+        auto w = phantomWindow();
+        w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+        ui::VolumeViewWidget* view = w->view();
+        QVERIFY(waitForAttempt(view, 0));
+        QTest::qWait(100);
+        const int frames = view->renderCount();
+        view->update(); // a repaint without a change re-blits the last frame
+        QTest::qWait(100);
+        QCOMPARE(view->renderCount(), frames);
+        (void)view->grabFramebuffer();
+        QCOMPARE(view->renderCount(), frames);
+
+        w->document()->editTf("recolour", [](TransferFunction& tf) { tf.setRegionColor(0, {1.f, 0.f, 0.f, 0.5f}); });
+        QVERIFY(QTest::qWaitFor([&] { return view->renderCount() == frames + 1; }, 20000));
+
+        // Left drag rotates by exactly the trackball rule (SPEC §B.8.2).
+        TrackballCamera expected(*w->document()->scene().camera);
+        expected.rotate(20, -10);
+        const QPoint c = view->rect().center();
+        QTest::mousePress(view, Qt::LeftButton, {}, c);
+        QTest::mouseMove(view, c + QPoint(20, -10));
+        QTest::mouseRelease(view, Qt::LeftButton, {}, c + QPoint(20, -10));
+        const Camera got = *w->document()->scene().camera;
+        QVERIFY(glm::length(got.eye - expected.camera().eye) < 1e-9);
+        QVERIFY(glm::length(got.up - expected.camera().up) < 1e-9);
+        QVERIFY(QTest::qWaitFor([&] { return view->renderCount() == frames + 2; }, 20000));
+        // Wheel zoom: 12 units per notch.
+        const double before = view->trackball().distance();
+        QWheelEvent wheel(QPointF(c), view->mapToGlobal(QPointF(c)), QPoint(), QPoint(0, 120), Qt::NoButton,
+                          Qt::NoModifier, Qt::NoScrollPhase, false);
+        QApplication::sendEvent(view, &wheel);
+        QCOMPARE(view->trackball().distance(), before - 12.0);
+        QVERIFY(QTest::qWaitFor([&] { return view->renderCount() == frames + 3; }, 20000));
+        QVERIFY(w->document()->isDirty());
+    }
+
+    void everyModeRendersOrExplains() {
+        auto w = phantomWindow();
+        w->resize(1000, 560); // a smaller view: nine modes on two shared cores
+        w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+        ui::VolumeViewWidget* view = w->view();
+        QVERIFY(waitForAttempt(view, 0));
+        QComboBox* modes = w->settingsPanel()->modeBox();
+        int rendered = 0;
+        for (int i = 0; i < modes->count(); ++i) {
+            const RenderMode m = RenderMode(modes->itemData(i).toInt());
+            if (m == w->document()->scene().settings.mode) continue;
+            const int attempts = view->renderAttempts();
+            modes->setCurrentIndex(i);
+            QCOMPARE(w->document()->scene().settings.mode, m);
+            QVERIFY2(waitForAttempt(view, attempts), renderModeName(m).data());
+            QTest::qWait(20);
+            const QString err = view->errorText();
+            if (err.isEmpty()) {
+                QVERIFY(view->hasFrame());
+                ++rendered;
+            } else {
+                // A mode this build cannot render says so in the view instead of crashing.
+                QVERIFY(!view->hasFrame());
+                const QLabel* overlay = view->findChild<QLabel*>();
+                QVERIFY(overlay && overlay->isVisible());
+                QCOMPARE(overlay->text(), err);
+                qInfo("%s: %s", renderModeName(m).data(), qPrintable(err));
+            }
+        }
+        QVERIFY(rendered >= 3); // nn, preclass, mip at least (embedded is the start mode)
+    }
+
+    void contextReplacementRecreatesResources() {
+        auto w = phantomWindow();
+        w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+        ui::VolumeViewWidget* view = w->view();
+        QVERIFY(waitForAttempt(view, 0));
+        QTest::qWait(50);
+        const QImage before = view->grabFramebuffer();
+        const int inits = view->glInitCount();
+        // Undock: the view moves to a top-level window of its own, Qt gives it a new context.
+        w->takeCentralWidget();
+        view->setParent(nullptr);
+        view->resize(before.size());
+        view->show();
+        QVERIFY(QTest::qWaitForWindowExposed(view));
+        QVERIFY(QTest::qWaitFor([&] { return view->glInitCount() > inits && view->hasFrame(); }, 20000));
+        const QImage after = view->grabFramebuffer();
+        QCOMPARE(after.size(), before.size());
+        const Diff d = compare(before, after, 2);
+        QVERIFY2(d.over == 0, "a re-created context renders the same frame");
+        // And back (dock): works again.
+        const int inits2 = view->glInitCount();
+        w->setCentralWidget(view);
+        QVERIFY(QTest::qWaitFor([&] { return view->glInitCount() > inits2 && view->hasFrame(); }, 20000));
+        QVERIFY(view->errorText().isEmpty());
+    }
+
+    void screenshotMatchesReference() {
+        auto w = phantomWindow();
+        w->tfEditor()->canvas()->setSelectedRegion(2);
+        w->show();
+        QVERIFY(QTest::qWaitForWindowExposed(w.get()));
+        QVERIFY(waitForAttempt(w->view(), 0));
+        QTest::qWait(200);
+        QVERIFY(w->view()->hasFrame());
+        const QImage shot = w->grab().toImage().convertToFormat(QImage::Format_RGB32);
+        QCOMPARE(shot.size(), kWindowSize);
+        shot.save(outDir() + QStringLiteral("/studio.png"));
+        const QString refPath = QStringLiteral(MVR_SOURCE_DIR "/tests/ui/refs/studio.png");
+        if (qEnvironmentVariableIsSet("MVR_UPDATE_UI_REFS")) {
+            QVERIFY(shot.save(refPath));
+            qInfo("wrote %s", qPrintable(refPath));
+            return;
+        }
+        QImage ref(refPath);
+        QVERIFY2(!ref.isNull(), qPrintable(QStringLiteral("no reference image %1; create it with: "
+                                                          "MVR_UPDATE_UI_REFS=1 ctest -R ui.studio.screenshot")
+                                               .arg(refPath)));
+        QCOMPARE(ref.size(), shot.size());
+        const Diff d = compare(shot, ref, 16);
+        qInfo("screenshot: %lld of %lld pixels over 16/255 (%.2f %%)", qlonglong(d.over), qlonglong(d.pixels),
+              100.0 * double(d.over) / double(d.pixels));
+        QVERIFY2(double(d.over) <= 0.05 * double(d.pixels),
+                 qPrintable(QStringLiteral("the window differs from %1 (see %2/studio.png); if the change is intended: "
+                                           "MVR_UPDATE_UI_REFS=1 ctest -R ui.studio.screenshot")
+                                .arg(refPath, outDir())));
+    }
+};
+
+MVR_UI_TEST(StudioGuiTest);
+#include "StudioGuiTest.moc"

@@ -1,0 +1,315 @@
+// The GPU side of the full-data modes against their CPU twins, on both headless backends: the
+// compute-shader sample collector (atlas without bleeding, dispatch limits, SSBO-sized chunks),
+// the compositor for `full` and `material-full`, the position field, TF-edit re-composites
+// without a new search, progressive steps and view changes during a run.
+#include "GlTestContext.h"
+
+#include "core/Phantom.h"
+#include "core/TfTextures.h"
+#include "core/derived/VoxelTables.h"
+#include "pipeline/ColorRayCompositor.h"
+#include "pipeline/CpuSampleCollector.h"
+#include "pipeline/MaterialRayCompositor.h"
+#include "pipeline/RayPlanner.h"
+#include "render/FullDataAtlas.h"
+#include "render/FullDataGpuCollector.h"
+#include "render/FullDataRenderer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <unistd.h>
+
+using namespace mvr;
+using mvr::test::GlContextTest;
+
+namespace {
+
+Scene phantomScene(int n, int dims, std::uint64_t seed = 5) {
+    PhantomParams p;
+    p.size = n;
+    p.dims = dims;
+    p.seed = seed;
+    const Phantom ph = makePhantom(p);
+    Scene s;
+    s.name = "full-data-test";
+    s.volume = std::make_shared<Volume>(ph.volume);
+    s.embedding = std::make_shared<Embedding>(ph.embedding);
+    s.tf = ph.tf;
+    s.settings.mode = RenderMode::Full;
+    FullDataParams& f = s.settings.fullData;
+    f = FullDataParams::defaults();
+    f.backend = AnnBackend::Exact;
+    f.k = 4;
+    f.fieldFactor = 0;
+    f.threads = 2;
+    f.indexCache = (std::filesystem::temp_directory_path() / ("mvr-fdr-test-" + std::to_string(::getpid()))).string();
+    s.settings.background = {0.1, 0.2, 0.3, 1.0};
+    return s;
+}
+
+Camera orbitCamera(double n, double az, double dist = 1.7) {
+    Camera c;
+    c.target = glm::dvec3(n / 2);
+    c.eye = c.target + dist * n * glm::dvec3(std::sin(az), 0.5, std::cos(az));
+    return c;
+}
+
+// Pixel (x, y) of an RGBA32F texture, row 0 = top.
+glm::dvec4 texel(const std::vector<float>& gl, int w, int h, int x, int y) {
+    const float* p = gl.data() + 4 * (std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x));
+    return {p[0], p[1], p[2], p[3]};
+}
+
+gl::Texture makeTarget(int w, int h) {
+    gl::Texture t = gl::Texture::create2D(GL_RGBA32F, w, h);
+    t.setFilter(GL_NEAREST, GL_NEAREST);
+    return t;
+}
+
+glm::dvec4 withBackground(const glm::dvec4& acc, const glm::dvec4& bg) {
+    return {acc.r + (1 - acc.a) * bg.r, acc.g + (1 - acc.a) * bg.g, acc.b + (1 - acc.a) * bg.b,
+            acc.a + (1 - acc.a) * bg.a};
+}
+
+// Compares the GPU image with the CPU compositor over every pixel (background where no ray).
+void expectImageMatchesCache(const std::vector<float>& gl, int w, int h, const pipeline::RayCompositor& comp,
+                             const pipeline::PositionCache& cache, const glm::dvec4& bg, double tol = 2.0 / 255.0) {
+    std::vector<glm::dvec4> want(std::size_t(w) * std::size_t(h), bg);
+    for (std::size_t r = 0; r < cache.plan().rays.size(); ++r) {
+        const pipeline::PlannedRay& ray = cache.plan().rays[r];
+        want[std::size_t(ray.pixel)] = withBackground(comp.composite(ray, cache.rayPositions(r), cache.resolved(r)), bg);
+    }
+    int bad = 0;
+    double worst = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const glm::dvec4 g = texel(gl, w, h, x, y), c = want[std::size_t(y * w + x)];
+            double d = 0;
+            for (int k = 0; k < 4; ++k) d = std::max(d, std::abs(g[k] - c[k]));
+            worst = std::max(worst, d);
+            bad += d > tol;
+        }
+    EXPECT_EQ(bad, 0) << "worst difference " << worst * 255 << "/255";
+}
+
+} // namespace
+
+class FullDataGl : public GlContextTest {};
+
+TEST_P(FullDataGl, GpuCollectorMatchesCpuCollectorWithoutBleeding) {
+    // D = 9 → 3 bricks (values + weight); a limit of 2 bricks per axis forces a 2-D brick grid, a
+    // small row limit forces several dispatches. Rays enter through every face and the mask's
+    // silhouette, where bleeding between bricks or a wrong clamp would show first.
+    Scene s = phantomScene(12, 9);
+    gl::GlLimits limits = context().limits();
+    limits.max3DTextureSize = 24;
+    FullDataAtlas atlas;
+    atlas.update(*s.volume, limits);
+    EXPECT_EQ(atlas.layout().bricks, 3);
+    EXPECT_EQ(atlas.layout().grid, glm::ivec3(2, 2, 1));
+    FullDataGpuCollector gpu(atlas, limits);
+    gpu.setMaxRowsPerDispatch(777);
+    pipeline::CpuSampleCollector cpu(*s.volume, 2);
+    const pipeline::RayPlan plan =
+        pipeline::RayPlanner::plan(FullDataRenderer::viewOf(s, orbitCamera(12, 0.7, 1.4), 40, 32));
+    std::vector<pipeline::SampleSegment> segs;
+    std::int64_t rows = 0;
+    for (std::size_t r = 0; r < plan.rays.size(); ++r) {
+        // Odd slices of rays, in reverse order: segments need not be whole rays or sorted.
+        const std::int32_t n = plan.rays[r].samples, begin = n / 3;
+        segs.push_back({std::uint32_t(r), begin, n - begin, rows});
+        rows += n - begin;
+    }
+    std::reverse(segs.begin(), segs.end());
+    const int d = s.volume->dims();
+    std::vector<float> va(std::size_t(rows) * std::size_t(d), 0.f), vb(va.size(), 0.f);
+    std::vector<float> wa(std::size_t(rows), 0.f), wb(wa.size(), 0.f);
+    cpu.collect(plan, segs, va.data(), wa.data());
+    gpu.collect(plan, segs, vb.data(), wb.data());
+    EXPECT_GT(gpu.dispatches(), 3);
+    double worstV = 0, worstW = 0;
+    for (std::int64_t i = 0; i < rows; ++i) {
+        worstW = std::max(worstW, double(std::abs(wa[std::size_t(i)] - wb[std::size_t(i)])));
+        if (wa[std::size_t(i)] < 0.01f) continue; // values are 0/0-guarded there
+        for (int j = 0; j < d; ++j)
+            worstV = std::max(worstV, double(std::abs(va[std::size_t(i * d + j)] - vb[std::size_t(i * d + j)])));
+    }
+    EXPECT_LT(worstW, 1e-4);
+    EXPECT_LT(worstV, 1e-3);
+}
+
+TEST_P(FullDataGl, FullModeCompositesTheCacheLikeTheCpuAndReusesItForTfEdits) {
+    Scene s = phantomScene(16, 4);
+    const int w = 48, h = 40;
+    const Camera cam = orbitCamera(16, 0.6);
+    gl::Texture target = makeTarget(w, h);
+    FullDataRenderer r(context().limits());
+    r.setProgress({});
+    const FullDataFrameInfo first = r.render(s, cam, w, h, target);
+    EXPECT_TRUE(first.newRun);
+    EXPECT_TRUE(first.done);
+    const pipeline::PositionCache& cache = r.pipeline().cache();
+    {
+        const ColorTfImage tf = rasterizeColorTf(s.tf);
+        const pipeline::ColorRayCompositor comp(tf, s.settings.stepSize, s.settings.ertThreshold);
+        expectImageMatchesCache(target.download<float>(), w, h, comp, cache, s.settings.background);
+    }
+    // Colour-only TF edit: no new run, not one sample resolved again (wave ERT is on, but no
+    // ray changes opacity), and the image follows the new TF.
+    ASSERT_TRUE(s.settings.fullData.waveErt);
+    const std::int64_t resolvedBefore = r.pipeline().stats().counts.total();
+    for (int i = 0; i < s.tf.regionCount(); ++i) {
+        Rgba c = s.tf.region(i).color;
+        s.tf.setRegionColor(i, {c.b, c.r, 0.5f * c.g, c.a});
+    }
+    const FullDataFrameInfo edit = r.render(s, cam, w, h, target);
+    EXPECT_FALSE(edit.newRun);
+    EXPECT_TRUE(edit.recomposited);
+    EXPECT_EQ(r.pipeline().stats().counts.total(), resolvedBefore);
+    const ColorTfImage tf2 = rasterizeColorTf(s.tf);
+    const pipeline::ColorRayCompositor comp2(tf2, s.settings.stepSize, s.settings.ertThreshold);
+    expectImageMatchesCache(target.download<float>(), w, h, comp2, cache, s.settings.background);
+    // An opacity edit may resume rays that early ray termination had retired; still no new run.
+    for (int i = 0; i < s.tf.regionCount(); ++i) s.tf.setRegionColor(i, {0.9f, 0.1f, 0.6f, 0.05f});
+    const FullDataFrameInfo edit2 = r.render(s, cam, w, h, target);
+    EXPECT_FALSE(edit2.newRun);
+    EXPECT_TRUE(edit2.done);
+    const ColorTfImage tf3 = rasterizeColorTf(s.tf);
+    const pipeline::ColorRayCompositor comp3(tf3, s.settings.stepSize, s.settings.ertThreshold);
+    expectImageMatchesCache(target.download<float>(), w, h, comp3, cache, s.settings.background);
+    // A camera change starts a new run.
+    EXPECT_TRUE(r.render(s, orbitCamera(16, 0.9), w, h, target).newRun);
+}
+
+TEST_P(FullDataGl, MaterialFullCompositesWithClutterRemoval) {
+    Scene s = phantomScene(16, 4);
+    s.settings.mode = RenderMode::MaterialFull;
+    s.settings.clutterRemoval = true;
+    const int w = 40, h = 40;
+    const Camera cam = orbitCamera(16, 2.0);
+    gl::Texture target = makeTarget(w, h);
+    FullDataRenderer r(context().limits());
+    r.setProgress({});
+    r.render(s, cam, w, h, target);
+    const MaterialIdImage ids = rasterizeMaterialIds(s.tf);
+    const TransitionImage tr = rasterizeTransitions(s.tf);
+    const std::vector<std::uint8_t> voxels = materialVolume(*s.volume, *s.embedding, ids);
+    const pipeline::MaterialRayCompositor on(ids, tr, voxels, s.volume->size(), true, s.settings.stepSize,
+                                             s.settings.ertThreshold);
+    const std::vector<float> withClutter = target.download<float>();
+    expectImageMatchesCache(withClutter, w, h, on, r.pipeline().cache(), s.settings.background);
+    // Clutter removal is a real switch in material-full (reference bug §B.9.1 #11): toggling it
+    // re-composites (no new run) and changes the image on this noisy phantom.
+    s.settings.clutterRemoval = false;
+    const FullDataFrameInfo off = r.render(s, cam, w, h, target);
+    EXPECT_FALSE(off.newRun);
+    const pipeline::MaterialRayCompositor offc(ids, tr, voxels, s.volume->size(), false, s.settings.stepSize,
+                                               s.settings.ertThreshold);
+    const std::vector<float> without = target.download<float>();
+    expectImageMatchesCache(without, w, h, offc, r.pipeline().cache(), s.settings.background);
+    EXPECT_NE(withClutter, without);
+}
+
+TEST_P(FullDataGl, ProgressiveStepsEndWithTheHeadlessImageAndSurviveAResize) {
+    Scene s = phantomScene(14, 4);
+    s.settings.fullData.memoryBudgetMB = 1;
+    const Camera cam = orbitCamera(14, 1.2);
+    FullDataRenderer ref(context().limits());
+    ref.setProgress({});
+    ref.pipeline().setMaxPositionBytes(8 * 500);
+    gl::Texture small = makeTarget(20, 16);
+    ref.render(s, cam, 20, 16, small);
+    const std::vector<float> want = small.download<float>();
+
+    FullDataRenderer r(context().limits());
+    r.setProgress({});
+    r.pipeline().setMaxPositionBytes(8 * 500);
+    gl::Texture big = makeTarget(36, 30);
+    FullDataFrameInfo i = r.renderStep(s, cam, 36, 30, big);
+    EXPECT_TRUE(i.newRun);
+    EXPECT_FALSE(i.done);
+    i = r.renderStep(s, cam, 36, 30, big);
+    EXPECT_FALSE(i.done);
+    // Resize mid-run (reference bug §B.9.1 #14): a fresh plan for the new size.
+    gl::Texture small2 = makeTarget(20, 16);
+    int steps = 0;
+    do {
+        i = r.renderStep(s, cam, 20, 16, small2);
+        if (steps == 0) {
+            EXPECT_TRUE(i.newRun);
+        }
+        ++steps;
+    } while (!i.done && steps < 10000);
+    EXPECT_GT(steps, 2);
+    EXPECT_EQ(small2.download<float>(), want);
+}
+
+TEST_P(FullDataGl, GpuCollectorGivesTheSameImage) {
+    Scene s = phantomScene(14, 6);
+    const Camera cam = orbitCamera(14, 0.4);
+    gl::Texture a = makeTarget(32, 28), b = makeTarget(32, 28);
+    FullDataRenderer cpu(context().limits()), gpu(context().limits());
+    cpu.setProgress({});
+    gpu.setProgress({});
+    gpu.setCollector(FullDataCollector::Gpu);
+    cpu.render(s, cam, 32, 28, a);
+    gpu.render(s, cam, 32, 28, b);
+    const std::vector<float> ia = a.download<float>(), ib = b.download<float>();
+    int over = 0;
+    for (std::size_t i = 0; i < ia.size(); ++i) over += std::abs(ia[i] - ib[i]) > 2.0 / 255.0;
+    // Float differences can flip an exact tie between two neighbours; allow a handful of pixels.
+    EXPECT_LE(over, int(ia.size() / 4 / 100));
+}
+
+TEST_P(FullDataGl, FieldModeRendersTheFieldAlongTheRays) {
+    Scene s = phantomScene(10, 4);
+    s.settings.fullData.fieldFactor = 2;
+    const int w = 32, h = 32;
+    const Camera cam = orbitCamera(10, 0.8);
+    gl::Texture target = makeTarget(w, h);
+    FullDataRenderer r(context().limits());
+    r.setProgress({});
+    const FullDataFrameInfo i = r.render(s, cam, w, h, target);
+    EXPECT_TRUE(i.field);
+    EXPECT_TRUE(r.field().valid());
+    // CPU: the field sampled at every planned sample, composited like `full`.
+    const pipeline::RayPlan plan = pipeline::RayPlanner::plan(FullDataRenderer::viewOf(s, cam, w, h));
+    std::vector<glm::vec2> pos(std::size_t(plan.totalSamples));
+    for (const pipeline::PlannedRay& ray : plan.rays)
+        for (std::int32_t k = 0; k < ray.samples; ++k)
+            pos[std::size_t(ray.firstSample + k)] = r.field().positionAt(ray.samplePosition(k, plan.view.step));
+    const ColorTfImage tf = rasterizeColorTf(s.tf);
+    const pipeline::ColorRayCompositor comp(tf, s.settings.stepSize, s.settings.ertThreshold);
+    const std::vector<float> gl = target.download<float>();
+    int bad = 0;
+    for (const pipeline::PlannedRay& ray : plan.rays) {
+        const glm::dvec4 want = withBackground(comp.composite(ray, pos.data() + ray.firstSample, ray.samples),
+                                               s.settings.background);
+        const glm::dvec4 got = texel(gl, w, h, ray.pixel % w, ray.pixel / w);
+        for (int k = 0; k < 4; ++k) bad += std::abs(want[k] - got[k]) > 2.0 / 255.0;
+    }
+    EXPECT_LE(bad, 2);
+    // A second frame from another camera costs no search (the field is camera-independent).
+    const FullDataFrameInfo j = r.render(s, orbitCamera(10, 2.0), w, h, target);
+    EXPECT_FALSE(j.newRun);
+    EXPECT_EQ(j.fieldBuildMs, 0.0);
+}
+
+TEST_P(FullDataGl, EmptyViewIsBackground) {
+    Scene s = phantomScene(8, 2);
+    Camera cam = orbitCamera(8, 0.3);
+    cam.target = cam.eye + (cam.eye - cam.target); // looking away
+    gl::Texture target = makeTarget(16, 16);
+    FullDataRenderer r(context().limits());
+    r.setProgress({});
+    const FullDataFrameInfo i = r.render(s, cam, 16, 16, target);
+    EXPECT_TRUE(i.done);
+    const std::vector<float> img = target.download<float>();
+    for (std::size_t p = 0; p < img.size(); p += 4) {
+        EXPECT_FLOAT_EQ(img[p + 0], 0.1f);
+        EXPECT_FLOAT_EQ(img[p + 2], 0.3f);
+    }
+}
+
+MVR_INSTANTIATE_FOR_BACKENDS(FullDataGl);
