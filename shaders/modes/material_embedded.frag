@@ -30,6 +30,15 @@ int nnMaterial(vec3 p) {
 
 #include "common/material_surface.glsl"
 
+// Shading needs the surface refinement; its code is compiled only into the shaded variant
+// (modes/material_embedded_shaded.frag defines MVR_MATERIAL_SHADING), because a SIMD software
+// rasteriser pays for code it skips. The renderer picks the variant from settings.shading.
+#ifdef MVR_MATERIAL_SHADING
+const bool kShadingVariant = true;
+#else
+const bool kShadingVariant = false;
+#endif
+
 out vec4 fragColor;
 
 vec3 samplePos(RayInfo r, int i) {
@@ -53,31 +62,59 @@ void main() {
     TwoStep s;
     twoStepBegin(s, w1);
     vec3 entryN = rayEntryNormal(r);
-    for (int c = 0; c < n; ++c) {
-        float t = r.tEnter + float(c) * uStep;
-        vec3 p = r.origin + t * r.dir;
-        if (uClutterRemoval && isSpike5(w0, w1, w2, w3, w4)) w2 = nnMaterial(p);
-        if (w2 != s.cur) {
-            vec4 col = transitionColor(s.cur, w2);
-            if (twoStepWantsShading(col)) {
-                if (c == 0) {
-                    col.rgb = phongHeadlight(col.rgb, p, entryN, kPhongSmooth);
-                } else {
-                    vec3 surf, nrm;
-                    if (findSurface(samplePos(r, c - 1), uStep * r.dir, 10, 0.5, surf) &&
-                        estimateNormal(surf, r.dir, uStep, w2, w0, w1, w3, w4, nrm))
-                        col.rgb = phongHeadlight(col.rgb, surf, nrm, kPhongSmooth);
+    // SIMD software rasterisers (llvmpipe) execute both sides of every `if` under a lane mask, so
+    // the expensive surface refinement must not sit inside the per-sample loop: the inner loop
+    // marches until a sample needs it and leaves; the refinement runs once per outer iteration (as
+    // often as the busiest lane needs it, not once per sample), then the march resumes at the same
+    // sample. Re-entering repeats the sample's clutter rule, which is idempotent.
+    bool haveShaded = false;
+    vec3 shadedRgb = vec3(0.0);
+    bool done = false;
+    int c = 0;
+    for (int outer = 0; outer < 2 * n + 2 && c < n && !done; ++outer) {
+        bool refine = false;
+        for (; c < n; ++c) {
+            float t = r.tEnter + float(c) * uStep;
+            vec3 p = r.origin + t * r.dir;
+            if (uClutterRemoval && isSpike5(w0, w1, w2, w3, w4)) w2 = nnMaterial(p);
+            if (w2 != s.cur) {
+                vec4 col = transitionColor(s.cur, w2);
+                if (kShadingVariant && twoStepWantsShading(col)) {
+                    if (c == 0) {
+                        col.rgb = phongHeadlight(col.rgb, p, entryN, kPhongSmooth);
+                    } else if (!haveShaded) {
+                        refine = true;
+                        break;
+                    } else {
+                        col.rgb = shadedRgb;
+                    }
                 }
+                haveShaded = false;
+                twoStepCross(s, w2, col);
             }
-            twoStepCross(s, w2, col);
+            twoStepInterior(s, min(uStep, r.tExit - t));
+            if (twoStepDone(s)) {
+                done = true;
+                break;
+            }
+            w0 = w1;
+            w1 = w2;
+            w2 = w3;
+            w3 = w4;
+            if (c + 3 < n) w4 = materialAt(samplePos(r, c + 3));
         }
-        twoStepInterior(s, min(uStep, r.tExit - t));
-        if (twoStepDone(s)) break;
-        w0 = w1;
-        w1 = w2;
-        w2 = w3;
-        w3 = w4;
-        if (c + 3 < n) w4 = materialAt(samplePos(r, c + 3));
+#ifdef MVR_MATERIAL_SHADING
+        if (refine) {
+            // Bisection-refined surface position (light position only) and three-probe normal;
+            // either failing leaves the interface unshaded.
+            shadedRgb = transitionColor(s.cur, w2).rgb;
+            vec3 surf, nrm;
+            if (findSurface(samplePos(r, c - 1), uStep * r.dir, 10, 0.5, surf) &&
+                estimateNormal(surf, r.dir, uStep, w2, w0, w1, w3, w4, nrm))
+                shadedRgb = phongHeadlight(shadedRgb, surf, nrm, kPhongSmooth);
+            haveShaded = true;
+        }
+#endif
     }
     fragColor = finishPixel(s.acc);
 }

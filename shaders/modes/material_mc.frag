@@ -81,87 +81,110 @@ void main() {
     ddaInit(d, p0, r.dir, len, 0.5);
     float tLast = 0.0; // distance of the last event (interiors are composited up to each event)
     int guard = ddaMaxCells();
-    for (int it = 0; it < guard && !twoStepDone(s); ++it) {
-        float tStart = d.t;
-        float tEnd = ddaSegmentEnd(d);
+    int cells = 0;
+    bool done = twoStepDone(s);
+    // SIMD software rasterisers (llvmpipe) execute both sides of every `if` under a lane mask, so
+    // the triangle work must not sit in the per-cell loop: the inner loop crosses cells whose
+    // corners all hold the current material and leaves at a cell that may hold a surface; the
+    // outer loop intersects that cell's triangles (as often as the busiest lane needs it).
+    for (int outer = 0; outer < guard && !done; ++outer) {
+        bool surfaceCell = false;
         int mats[8];
         int index = 0;
-        for (int k = 0; k < 8; ++k) {
-            mats[k] = voxelMaterial(d.cell + kCorner[k]);
-            if (mats[k] != s.cur) index |= 1 << k;
-        }
-        if (index != 0) {
-            // The majority of the differing corners, ties to the lowest ID.
-            int other = -1, best = 0;
+        for (; cells < guard; ++cells) {
+            index = 0;
             for (int k = 0; k < 8; ++k) {
-                if (mats[k] == s.cur) continue;
-                int count = 0;
-                for (int j = 0; j < 8; ++j) count += mats[j] == mats[k] ? 1 : 0;
-                if (count > best || (count == best && mats[k] < other)) {
-                    best = count;
-                    other = mats[k];
+                mats[k] = voxelMaterial(d.cell + kCorner[k]);
+                if (mats[k] != s.cur) index |= 1 << k;
+            }
+            if (index != 0) {
+                surfaceCell = true;
+                break;
+            }
+            float tEnd = ddaSegmentEnd(d);
+            twoStepInterior(s, tEnd - tLast);
+            tLast = tEnd;
+            if (twoStepDone(s) || tEnd >= len) {
+                done = true;
+                break;
+            }
+            ddaAdvance(d);
+        }
+        if (!surfaceCell) break;
+        ++cells;
+        float tStart = d.t;
+        float tEnd = ddaSegmentEnd(d);
+        // The majority of the differing corners, ties to the lowest ID.
+        int other = -1, best = 0;
+        for (int k = 0; k < 8; ++k) {
+            if (mats[k] == s.cur) continue;
+            int count = 0;
+            for (int j = 0; j < 8; ++j) count += mats[j] == mats[k] ? 1 : 0;
+            if (count > best || (count == best && mats[k] < other)) {
+                best = count;
+                other = mats[k];
+            }
+        }
+        if (index == 255) {
+            // No corner holds the current material: switch at the cell's entry.
+            twoStepInterior(s, tStart - tLast);
+            tLast = tStart;
+            vec3 fn = ddaFaceNormal(d, lastNormal);
+            crossInto(s, other, p0 + tStart * r.dir, fn);
+            lastNormal = fn;
+        } else {
+            vec3 a = p0 + tStart * r.dir;
+            float segLen = tEnd - tStart;
+            vec3 origin = vec3(d.cell) + 0.5;
+            float ht[3];
+            vec3 hn[3];
+            int hits = 0;
+            for (int k = 0; k < 15; k += 3) {
+                int e0 = texelFetch(uMcTriTable, ivec2(k, index), 0).r;
+                if (e0 < 0) break;
+                int e1 = texelFetch(uMcTriTable, ivec2(k + 1, index), 0).r;
+                int e2 = texelFetch(uMcTriTable, ivec2(k + 2, index), 0).r;
+                vec3 q0 = edgeMidpoint(origin, e0);
+                vec3 q1 = edgeMidpoint(origin, e1);
+                vec3 q2 = edgeMidpoint(origin, e2);
+                float t = triangleHit(a, r.dir, q0, q1, q2);
+                if (!(t > kMtMinT && t <= segLen)) continue;
+                bool dup = false;
+                for (int h = 0; h < hits; ++h) dup = dup || abs(ht[h] - t) < kMtDuplicate;
+                if (dup) continue;
+                vec3 nrm = cross(q1 - q0, q2 - q0);
+                float nl = length(nrm);
+                nrm = nl > 1e-12 ? nrm / nl : lastNormal;
+                if (dot(nrm, r.dir) > 0.0) nrm = -nrm;
+                // Insert sorted, keeping the 3 nearest.
+                int pos = hits;
+                while (pos > 0 && ht[pos - 1] > t) {
+                    if (pos < 3) {
+                        ht[pos] = ht[pos - 1];
+                        hn[pos] = hn[pos - 1];
+                    }
+                    --pos;
+                }
+                if (pos < 3) {
+                    ht[pos] = t;
+                    hn[pos] = nrm;
+                    hits = min(hits + 1, 3);
                 }
             }
-            if (index == 255) {
-                twoStepInterior(s, tStart - tLast);
-                tLast = tStart;
-                vec3 fn = ddaFaceNormal(d, lastNormal);
-                crossInto(s, other, p0 + tStart * r.dir, fn);
-                lastNormal = fn;
-            } else {
-                vec3 a = p0 + tStart * r.dir;
-                float segLen = tEnd - tStart;
-                vec3 origin = vec3(d.cell) + 0.5;
-                float ht[3];
-                vec3 hn[3];
-                int hits = 0;
-                for (int k = 0; k < 15; k += 3) {
-                    int e0 = texelFetch(uMcTriTable, ivec2(k, index), 0).r;
-                    if (e0 < 0) break;
-                    int e1 = texelFetch(uMcTriTable, ivec2(k + 1, index), 0).r;
-                    int e2 = texelFetch(uMcTriTable, ivec2(k + 2, index), 0).r;
-                    vec3 q0 = edgeMidpoint(origin, e0);
-                    vec3 q1 = edgeMidpoint(origin, e1);
-                    vec3 q2 = edgeMidpoint(origin, e2);
-                    float t = triangleHit(a, r.dir, q0, q1, q2);
-                    if (!(t > kMtMinT && t <= segLen)) continue;
-                    bool dup = false;
-                    for (int h = 0; h < hits; ++h) dup = dup || abs(ht[h] - t) < kMtDuplicate;
-                    if (dup) continue;
-                    vec3 nrm = cross(q1 - q0, q2 - q0);
-                    float nl = length(nrm);
-                    nrm = nl > 1e-12 ? nrm / nl : lastNormal;
-                    if (dot(nrm, r.dir) > 0.0) nrm = -nrm;
-                    // Insert sorted, keeping the 3 nearest.
-                    int pos = hits;
-                    while (pos > 0 && ht[pos - 1] > t) {
-                        if (pos < 3) {
-                            ht[pos] = ht[pos - 1];
-                            hn[pos] = hn[pos - 1];
-                        }
-                        --pos;
-                    }
-                    if (pos < 3) {
-                        ht[pos] = t;
-                        hn[pos] = nrm;
-                        hits = min(hits + 1, 3);
-                    }
-                }
-                int here = s.cur;
-                for (int h = 0; h < hits; ++h) {
-                    float th = tStart + ht[h];
-                    twoStepInterior(s, th - tLast);
-                    tLast = th;
-                    crossInto(s, (h % 2 == 0) ? other : here, p0 + th * r.dir, hn[h]);
-                    lastNormal = hn[h];
-                    if (twoStepDone(s)) break;
-                }
+            int here = s.cur;
+            for (int h = 0; h < hits; ++h) {
+                float th = tStart + ht[h];
+                twoStepInterior(s, th - tLast);
+                tLast = th;
+                crossInto(s, (h % 2 == 0) ? other : here, p0 + th * r.dir, hn[h]);
+                lastNormal = hn[h];
+                if (twoStepDone(s)) break;
             }
         }
         if (twoStepDone(s)) break;
         twoStepInterior(s, tEnd - tLast);
         tLast = tEnd;
-        if (tEnd >= len) break;
+        if (twoStepDone(s) || tEnd >= len) break;
         ddaAdvance(d);
     }
     fragColor = finishPixel(s.acc);

@@ -28,7 +28,19 @@ void FullDataPipeline::report(const std::string& stage) const {
 }
 
 bool FullDataPipeline::prepare(std::shared_ptr<const Volume> volume, std::shared_ptr<const Embedding> embedding,
-                               const FullDataParams& params, const ViewSpec& viewIn) {
+                               const FullDataParams& params, const ViewSpec& view) {
+    return prepareImpl(std::move(volume), std::move(embedding), params, view, nullptr, 0);
+}
+
+bool FullDataPipeline::preparePlan(std::shared_ptr<const Volume> volume, std::shared_ptr<const Embedding> embedding,
+                                   const FullDataParams& params, RayPlan plan, std::uint64_t planId) {
+    const ViewSpec view = plan.view;
+    return prepareImpl(std::move(volume), std::move(embedding), params, view, &plan, planId);
+}
+
+bool FullDataPipeline::prepareImpl(std::shared_ptr<const Volume> volume, std::shared_ptr<const Embedding> embedding,
+                                   const FullDataParams& params, const ViewSpec& viewIn, const RayPlan* given,
+                                   std::uint64_t planId) {
     if (!volume || !embedding || volume->empty()) throw std::invalid_argument("FullDataPipeline: no volume/embedding");
     embedding->requireSize(volume->voxelCount());
     clearCancel();
@@ -52,11 +64,13 @@ bool FullDataPipeline::prepare(std::shared_ptr<const Volume> volume, std::shared
     resolver_ = std::make_unique<PositionResolver>(*volume_, resources_, params_);
     cursor_ = 0;
 
-    const PositionCacheKey key = PositionCacheKey::make(view, *volume_, *embedding_, params_, resources_.generation());
+    PositionCacheKey key = PositionCacheKey::make(view, *volume_, *embedding_, params_, resources_.generation());
+    key.planId = planId;
     if (cache_.valid() && cache_.key() == key) return false;
 
     const auto t1 = Clock::now();
-    RayPlan plan = RayPlanner::plan(view);
+    RayPlan plan = given ? *given : RayPlanner::plan(view);
+    plan.view.volumeSize = view.volumeSize;
     BatchLimits limits;
     limits.memoryBudgetBytes = std::int64_t(params_.memoryBudgetMB) << 20;
     limits.bytesPerSample = bytesPerInFlightSample(volume_->dims(), params_.k) + std::int64_t(sizeof(glm::dvec3));

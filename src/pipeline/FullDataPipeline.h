@@ -68,6 +68,10 @@ public:
     // the cache is kept (complete or resumable). Obtains/builds the index on first use.
     bool prepare(std::shared_ptr<const Volume> volume, std::shared_ptr<const Embedding> embedding,
                  const FullDataParams& params, const ViewSpec& view);
+    // The same on a given plan (e.g. a seeded subset of a view's rays, RayPlanner::subset);
+    // `planId` tells plans of one view apart in the cache key (0 = the whole view).
+    bool preparePlan(std::shared_ptr<const Volume> volume, std::shared_ptr<const Embedding> embedding,
+                     const FullDataParams& params, RayPlan plan, std::uint64_t planId);
     // The compositor that decides early ray termination (null: none). A new `revision` re-checks
     // the retired rays against it. The compositor must stay alive while the pipeline uses it.
     void setCompositor(const RayCompositor* compositor, std::uint64_t revision);
@@ -90,6 +94,8 @@ public:
     const std::vector<std::size_t>& touchedBatches() const { return touched_; }
 
 private:
+    bool prepareImpl(std::shared_ptr<const Volume> volume, std::shared_ptr<const Embedding> embedding,
+                     const FullDataParams& params, const ViewSpec& view, const RayPlan* plan, std::uint64_t planId);
     // Returns false when cancelled part-way (the cache is consistent either way).
     bool processBatch(std::size_t b);
     void report(const std::string& stage) const;

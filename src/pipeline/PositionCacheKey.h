@@ -24,6 +24,7 @@ struct PositionCacheKey {
     ViewSpec view;
     Revision volume = 0, embedding = 0;
     std::uint64_t indexGeneration = 0; // changes whenever the pipeline gets a different index object
+    std::uint64_t planId = 0;          // 0 = every ray of the view; else a caller-chosen subset
     FullDataParams search;             // normalised: only the position-relevant fields are kept
 
     static PositionCacheKey make(const ViewSpec& view, const Volume& v, const Embedding& e, const FullDataParams& p,

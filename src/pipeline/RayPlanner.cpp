@@ -82,6 +82,21 @@ RayPlan RayPlanner::plan(const ViewSpec& view) {
     return plan;
 }
 
+RayPlan RayPlanner::subset(const RayPlan& plan, const std::vector<std::size_t>& indices) {
+    RayPlan out;
+    out.view = plan.view;
+    out.rays.reserve(indices.size());
+    std::int64_t next = 0;
+    for (std::size_t i : indices) {
+        PlannedRay r = plan.rays.at(i);
+        r.firstSample = next;
+        next += r.samples;
+        out.rays.push_back(r);
+    }
+    out.totalSamples = next;
+    return out;
+}
+
 std::vector<RayBatch> RayPlanner::batches(const RayPlan& plan, const BatchLimits& limits) {
     std::vector<RayBatch> out;
     if (plan.rays.empty()) return out;

@@ -33,6 +33,9 @@ public:
     // Batches of consecutive rays; every ray is in exactly one batch; no batch is empty; an empty
     // plan gives no batches (callers must not index into an empty list, §B.9.1 #14).
     static std::vector<RayBatch> batches(const RayPlan& plan, const BatchLimits& limits);
+    // The rays `indices` (ascending) of `plan`, with firstSample renumbered: a sub-plan for the
+    // benchmark's seeded subsets of rays.
+    static RayPlan subset(const RayPlan& plan, const std::vector<std::size_t>& indices);
     // Rank of pixel (x, y) in the progressive order within its 8×8 tile (0 … 63).
     static int ditherRank(int x, int y);
 };

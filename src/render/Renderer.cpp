@@ -47,6 +47,7 @@ void Renderer::releaseGl() {
     for (GpuTable* t : std::initializer_list<GpuTable*>{&materialIds_, &materialVolume_, &cleanMaterialVolume_,
                                                          &transitions_, &mcTables_})
         t->release();
+    if (fullData_) fullData_->releaseGl();
 }
 
 std::map<std::string, int> Renderer::buildCounts() const {
@@ -137,6 +138,7 @@ FrameStats Renderer::draw(const gl::Program& p) {
 
 FrameStats Renderer::render(const Scene& scene, const Camera& camera, int width, int height) {
     if (isTwoStepMaterialMode(scene.settings.mode)) return renderMaterial(scene, camera, width, height);
+    if (isFullDataMode(scene.settings.mode)) return renderFullData(scene, camera, width, height, false, nullptr);
     requireData(scene);
     const RenderSettings& rs = scene.settings;
     const char* frag = fragmentFor(rs.mode);

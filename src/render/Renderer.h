@@ -5,6 +5,7 @@
 #include "core/Camera.h"
 #include "core/Scene.h"
 #include "core/io/Png.h"
+#include "render/FullDataRenderer.h" // full-data modes (full, material-full)
 #include "render/MaterialTables.h" // two-step material modes
 #include "render/VolumeTables.h"
 #include "render/gl/Framebuffer.h"
@@ -39,6 +40,12 @@ public:
     // the GL limits) and gl::GlError for GL failures.
     FrameStats render(const Scene& scene, const Camera& camera, int width, int height);
     FrameStats renderBaseline(const Scene& scene, const Camera& camera, int width, int height, BaselinePass pass);
+    // Full-data modes (full, material-full; FullDataRendererBridge.cpp): render() runs their
+    // pipeline to completion; a host that wants progressive display calls renderStep() once per
+    // frame until *done (for the other modes it is render()). fullData() gives the pipeline's
+    // settings: collector, progress callback, cancellation.
+    FrameStats renderStep(const Scene& scene, const Camera& camera, int width, int height, bool* done = nullptr);
+    FullDataRenderer& fullData();
 
     // The last frame: straight RGBA floats (row 0 = top) and 8-bit (rounded, clamped).
     std::vector<float> readFloat() const;
@@ -58,6 +65,7 @@ private:
     FrameStats draw(const gl::Program& p);
     // Two-step material modes (material-nn, material-embedded, material-mc): RendererMaterial.cpp.
     FrameStats renderMaterial(const Scene& scene, const Camera& camera, int width, int height);
+    FrameStats renderFullData(const Scene& scene, const Camera& camera, int width, int height, bool step, bool* done);
 
     gl::GlLimits limits_;
     std::map<std::string, gl::Program> programs_;
@@ -81,6 +89,9 @@ private:
     CleanMaterialVolumeTable cleanMaterialVolume_;
     TransitionTable transitions_;
     McTriangleTable mcTables_;
+
+    // The full-data modes (created on first use).
+    std::unique_ptr<FullDataRenderer> fullData_;
 };
 
 } // namespace mvr

@@ -12,10 +12,12 @@
 namespace mvr {
 
 namespace {
-const char* materialFragment(RenderMode m) {
+const char* materialFragment(RenderMode m, bool shading) {
     switch (m) {
     case RenderMode::MaterialNN: return "modes/material_nn.frag";
-    case RenderMode::MaterialEmbedded: return "modes/material_embedded.frag";
+    case RenderMode::MaterialEmbedded:
+        // The refinement code is compiled only where it is used (material_embedded.frag).
+        return shading ? "modes/material_embedded_shaded.frag" : "modes/material_embedded.frag";
     case RenderMode::MaterialMC: return "modes/material_mc.frag";
     default: return nullptr;
     }
@@ -26,7 +28,7 @@ FrameStats Renderer::renderMaterial(const Scene& scene, const Camera& camera, in
     const std::string name = scene.name.empty() ? "<scene>" : scene.name;
     if (!scene.volume || !scene.embedding) throw InputError(name, "volume/embedding", "loaded scene data");
     const RenderSettings& rs = scene.settings;
-    const char* frag = materialFragment(rs.mode);
+    const char* frag = materialFragment(rs.mode, rs.shading);
     if (!frag)
         throw InputError(name, "settings.mode", "material-nn, material-embedded or material-mc",
                          std::string(renderModeName(rs.mode)));

@@ -125,6 +125,7 @@ void MaterialMatrixWidget::rebuild() {
     if (table_->rowCount() != n) {
         table_->setRowCount(n);
         table_->setColumnCount(n);
+        cellsValid_ = false;
     }
     for (int k = 0; k < n; ++k) {
         const QColor bg = k == 0 ? QColor(235, 235, 235) : opaque(tf.region(k - 1).color);
@@ -148,7 +149,11 @@ void MaterialMatrixWidget::rebuild() {
             h->setForeground(headerText(bg));
         }
     }
-    for (int from = 0; from < n; ++from)
+    // Cells only when the matrix changed: a region drag re-emits tfChanged on every mouse move.
+    const bool cells = !cellsValid_ || cellsRevision_ != tf.transitionRevision();
+    cellsValid_ = true;
+    cellsRevision_ = tf.transitionRevision();
+    for (int from = 0; from < n && cells; ++from)
         for (int to = 0; to < n; ++to) {
             QTableWidgetItem* it = table_->item(from, to);
             if (!it) {

@@ -4,6 +4,8 @@
 // colours; diagonal cells (interior colours) marked. Selecting a cell loads its colour into the
 // picker; editing the picker writes that cell. The table follows region creation and deletion
 // (the model re-indexes rows and columns, A.2.5).
+#include "core/Revision.h"
+
 #include <QPoint>
 #include <QWidget>
 
@@ -39,6 +41,8 @@ private:
     ColorPicker* picker_ = nullptr;
     int from_ = 0, to_ = 0;
     bool updating_ = false;
+    bool cellsValid_ = false;
+    Revision cellsRevision_ = 0;
 };
 
 } // namespace mvr::ui

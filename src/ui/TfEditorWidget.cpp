@@ -35,7 +35,7 @@ constexpr int kGradientKeyBase = 20; // + field
 constexpr int kGlobalAlphaKey = 40;
 constexpr int kPreviewSide = 84;
 
-QPixmap gradientPreviewPixmap(const TfRegion* r, bool globalOn) {
+QPixmap gradientPreviewPixmap(const TfRegion* r) {
     QImage img(kPreviewSide, kPreviewSide, QImage::Format_ARGB32);
     const int cell = 7;
     for (int y = 0; y < kPreviewSide; ++y)
@@ -43,11 +43,10 @@ QPixmap gradientPreviewPixmap(const TfRegion* r, bool globalOn) {
             const int bg = ((x / cell + y / cell) % 2) ? 205 : 250;
             QColor out(bg, bg, bg);
             if (r) {
-                // Region-local (s, t), t up; the factor the TF applies to the region's alpha. The
-                // preview shows the ramp at full strength so it stays visible for faint regions.
+                // Region-local (s, t), t up: the factor the gradient multiplies the region's alpha
+                // by, shown at full strength so the ramp stays visible for faint regions.
                 const double s = (x + 0.5) / kPreviewSide, t = 1.0 - (y + 0.5) / kPreviewSide;
-                const double g = r->gradient.factor(s, t);
-                const double a = (globalOn ? 1.0 : std::max(0.35, double(r->color.a))) * g;
+                const double a = r->gradient.factor(s, t);
                 const QColor c = opaque(r->color);
                 out = QColor(int(std::lround(c.red() * a + bg * (1 - a))), int(std::lround(c.green() * a + bg * (1 - a))),
                              int(std::lround(c.blue() * a + bg * (1 - a))));
@@ -162,7 +161,7 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     g->addWidget(gradRotation_, 3, 1);
     gradPreview_ = new QLabel(gradientBox_);
     gradPreview_->setFixedSize(kPreviewSide, kPreviewSide);
-    gradPreview_->setToolTip(tr("The region's alpha across its bounding box"));
+    gradPreview_->setToolTip(tr("The gradient's alpha factor across the region's bounding box"));
     g->addWidget(gradPreview_, 0, 4, 4, 1, Qt::AlignCenter);
     g->setColumnStretch(1, 1);
     g->setColumnStretch(3, 1);
@@ -336,7 +335,7 @@ void TfEditorWidget::refreshPreview() {
     const int i = canvas_->selectedRegion();
     const TransferFunction& tf = doc_->tf();
     const TfRegion* r = i >= 0 && i < tf.regionCount() ? &tf.region(i) : nullptr;
-    gradPreview_->setPixmap(gradientPreviewPixmap(r, tf.globalAlpha().enabled));
+    gradPreview_->setPixmap(gradientPreviewPixmap(r));
 }
 
 } // namespace mvr::ui

@@ -37,6 +37,7 @@ set(MVR_STUDIO_TESTS
     render-on-change rendersOnlyOnChange
     every-mode everyModeRendersOrExplains
     context-replacement contextReplacementRecreatesResources
+    save-reopen saveAndReopenThroughTheWindow
     screenshot screenshotMatchesReference)
 while(MVR_STUDIO_TESTS)
   list(POP_FRONT MVR_STUDIO_TESTS name fn)

@@ -166,6 +166,45 @@ private slots:
         QVERIFY(again.scene().tf == doc.scene().tf);
     }
 
+    void openDataPairAndSaveIt() {
+        // File ▸ Open data…: a volume + embedding (+ mask) without a scene; Save references them.
+        QTemporaryDir dir;
+        PhantomParams p;
+        p.size = 10;
+        p.dims = 3;
+        const auto a = std::filesystem::path(dir.filePath("data").toStdString());
+        writePhantom(makePhantom(p), a);
+        SceneDocument doc;
+        doc.loadData(QString::fromStdString((a / "volume.nrrd").string()), QString::fromStdString((a / "embedding.npy").string()),
+                     QString::fromStdString((a / "mask.npy").string()));
+        QVERIFY(doc.hasData());
+        QVERIFY(!doc.hasGeneratedData());
+        QCOMPARE(doc.tf().regionCount(), 0);
+        QVERIFY(doc.scene().volume->hasMask());
+        QVERIFY(doc.scene().camera.has_value());
+        doc.save(dir.filePath("s.json"));
+        QCOMPARE(doc.scene().files.embedding, std::string("data/embedding.npy"));
+        QCOMPARE(doc.scene().files.mask, std::string("data/mask.npy"));
+        SceneDocument again;
+        again.loadFile(dir.filePath("s.json"));
+        QCOMPARE(again.scene().embedding->raw(), doc.scene().embedding->raw());
+        // An embedding of another size is refused with both counts; the document keeps its scene.
+        PhantomParams q = p;
+        q.size = 8;
+        const auto b = std::filesystem::path(dir.filePath("other").toStdString());
+        writePhantom(makePhantom(q), b);
+        bool threw = false;
+        try {
+            doc.loadData(QString::fromStdString((a / "volume.nrrd").string()),
+                         QString::fromStdString((b / "embedding.npy").string()));
+        } catch (const InputError& e) {
+            threw = true;
+            QVERIFY2(std::string(e.what()).find("512") != std::string::npos, e.what());
+        }
+        QVERIFY(threw);
+        QCOMPARE(doc.scene().embedding->size(), std::int64_t(1000));
+    }
+
     void badFileThrowsAndChangesNothing() {
         QTemporaryDir dir;
         SceneDocument doc;

@@ -18,7 +18,11 @@
 
 #include <QComboBox>
 #include <QDir>
+#include <QDockWidget>
+#include <QElapsedTimer>
+#include <QFile>
 #include <QLabel>
+#include <QTemporaryDir>
 #include <QTest>
 #include <QWheelEvent>
 
@@ -34,12 +38,12 @@ namespace {
 constexpr int kPhantomSize = 24;
 const QSize kWindowSize(1280, 800);
 
-std::unique_ptr<MainWindow> phantomWindow() {
+std::unique_ptr<MainWindow> phantomWindow(int size = kPhantomSize) {
     auto w = std::make_unique<MainWindow>();
     w->setDialogsEnabled(false);
     w->resize(kWindowSize);
     PhantomParams p;
-    p.size = kPhantomSize;
+    p.size = size;
     if (!w->newPhantom(p)) qFatal("phantom: %s", qPrintable(w->lastError()));
     return w;
 }
@@ -187,8 +191,11 @@ private slots:
     }
 
     void everyModeRendersOrExplains() {
-        auto w = phantomWindow();
-        w->resize(1000, 560); // a smaller view: nine modes on two shared cores
+        // A small phantom in a small view: nine modes (the full-data ones search per sample) on
+        // two shared cores. The docks are hidden; their widgets still drive the scene.
+        auto w = phantomWindow(12);
+        for (QDockWidget* d : w->findChildren<QDockWidget*>()) d->hide();
+        w->resize(260, 280);
         w->show();
         QVERIFY(QTest::qWaitForWindowExposed(w.get()));
         ui::VolumeViewWidget* view = w->view();
@@ -199,9 +206,12 @@ private slots:
             const RenderMode m = RenderMode(modes->itemData(i).toInt());
             if (m == w->document()->scene().settings.mode) continue;
             const int attempts = view->renderAttempts();
+            QElapsedTimer timer;
+            timer.start();
             modes->setCurrentIndex(i);
             QCOMPARE(w->document()->scene().settings.mode, m);
             QVERIFY2(waitForAttempt(view, attempts), renderModeName(m).data());
+            qInfo("%s: %lld ms", renderModeName(m).data(), qlonglong(timer.elapsed()));
             QTest::qWait(20);
             const QString err = view->errorText();
             if (err.isEmpty()) {
@@ -217,6 +227,7 @@ private slots:
             }
         }
         QVERIFY(rendered >= 3); // nn, preclass, mip at least (embedded is the start mode)
+        QVERIFY(w->view()->width() < 300);
     }
 
     void contextReplacementRecreatesResources() {
@@ -244,6 +255,52 @@ private slots:
         w->setCentralWidget(view);
         QVERIFY(QTest::qWaitFor([&] { return view->glInitCount() > inits2 && view->hasFrame(); }, 20000));
         QVERIFY(view->errorText().isEmpty());
+    }
+
+    void saveAndReopenThroughTheWindow() {
+        // The user's work (TF, camera, settings) goes into the scene JSON; the generated phantom's
+        // data is written next to it; reopening restores all of it (A.2.12).
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        auto w = phantomWindow();
+        w->document()->editTf("paint", [](TransferFunction& tf) {
+            TfRegion r;
+            r.shape = RegionShape::Polygon;
+            r.polygon = {{0.1, 0.1}, {0.4, 0.15}, {0.3, 0.45}};
+            r.color = {0.2f, 0.9f, 0.4f, 0.3f};
+            tf.addRegion(r);
+            tf.setTransition(0, tf.regionCount(), {1.f, 1.f, 1.f, 0.8f});
+        });
+        w->settingsPanel()->modeBox()->setCurrentIndex(0);
+        TrackballCamera tb(*w->document()->scene().camera);
+        tb.rotate(30, 10);
+        w->document()->setCamera(tb.camera());
+        QVERIFY(w->isWindowModified() || w->document()->isDirty());
+        const QString path = dir.filePath(QStringLiteral("work.json"));
+        QVERIFY2(w->saveTo(path), qPrintable(w->lastError()));
+        QVERIFY(!w->document()->isDirty());
+        QVERIFY(QFile::exists(dir.filePath(QStringLiteral("work.volume.nrrd"))));
+
+        MainWindow again;
+        again.setDialogsEnabled(false);
+        QVERIFY2(again.openScene(path), qPrintable(again.lastError()));
+        const Scene& a = again.document()->scene();
+        const Scene& b = w->document()->scene();
+        QVERIFY(a.tf == b.tf);
+        QVERIFY(a.settings == b.settings);
+        QVERIFY(*a.camera == *b.camera);
+        QCOMPARE(again.settingsPanel()->modeBox()->currentIndex(), 0);
+        QCOMPARE(a.volume->values(), b.volume->values());
+
+        // A bad file: the window keeps its scene and reports the whole InputError text.
+        const QString bad = dir.filePath(QStringLiteral("bad.json"));
+        QFile f(bad);
+        QVERIFY(f.open(QIODevice::WriteOnly));
+        f.write(R"({"mvr_scene": 1, "volume": {"file": "work.volume.nrrd"}, "embedding": {"file": "nope.npy"}})");
+        f.close();
+        QVERIFY(!again.openScene(bad));
+        QVERIFY2(again.lastError().contains(QStringLiteral("nope.npy")), qPrintable(again.lastError()));
+        QVERIFY(again.document()->scene().tf == b.tf);
     }
 
     void screenshotMatchesReference() {

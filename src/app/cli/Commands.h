@@ -14,6 +14,7 @@ Action addPhantomCommand(CLI::App& app);
 #ifdef MVR_HAVE_RENDER
 Action addRenderCommand(CLI::App& app);
 Action addBenchCommand(CLI::App& app);
+Action addBenchFullCommand(CLI::App& app); // BenchFullCommand.cpp: the full-data pipeline
 #endif
 
 } // namespace mvr::cli

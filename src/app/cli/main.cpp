@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
 #ifdef MVR_HAVE_RENDER
     add("render", &mvr::cli::addRenderCommand);
     add("bench", &mvr::cli::addBenchCommand);
+    add("bench-full", &mvr::cli::addBenchFullCommand);
 #endif
     try {
         app.parse(argc, argv);

@@ -1,0 +1,711 @@
+// `mvr bench-full --scene S.json | --phantom N[,D] [--size 512x512] [--rays 2000] [--seed 1]
+//                 [--configs all|name,…] [--gl egl|osmesa] [--tf-edit] [--out DIR]`
+//
+// Run time against error for the full-data pipeline (SPEC A.3, DESIGN idea 5). On a seeded random
+// subset of the view's rays (every ray with --rays 0) each configuration of the grid — the
+// reference plugin's preset, backends, M / efConstruction / ef, k, MST on/off, aggregation, each
+// "skip what a scene does not need" strategy and the position field factor s — resolves every
+// sample it needs; its time is measured on those rays and extrapolated to the frame by the ray
+// count (time per frame ≈ time × rays in the view / rays measured; time per sample = time / planned
+// samples). The error is measured on the same rays against exact search:
+//
+//   ground truth = exact k-NN (faiss IndexFlatL2, exact up to float rounding) over every unmasked
+//   voxel, for every non-air sample, with the configuration's own estimator (k, MST, slack,
+//   aggregation) — "what this estimator gives without approximate search and without skipping";
+//   a second column compares with one common truth for all rows: exact search with the
+//   default preset's estimator.
+//
+//   region error = fraction of the relevant samples whose TF region (the top-most region at the
+//   position, i.e. its material id) differs from the truth; relevant = the non-air truth samples
+//   up to where the truth's composite terminates (ERT), a sample the configuration did not resolve
+//   there counts as differing.
+//   image error = per measured pixel, mean |Δ| over RGB and the fraction of pixels with a channel
+//   off by more than 2/255 (CPU compositing of both position sets, same TF and background).
+//
+// Field rows (s = 2, 3, 4): the field is built once (its build time is a column of its own); the
+// frame time is a GPU render of the whole view from the field, the error uses the field's
+// position at every sample of the measured rays.
+//
+// --tf-edit additionally renders the whole view with the default preset through the renderer,
+// then edits the TF (colours only, then opacities) and reports the re-composite time against the
+// full run. Writes DIR/bench_full.csv and DIR/bench_full.png (Pareto plot: time vs region error).
+#ifdef MVR_HAVE_RENDER
+#include "CliCommon.h"
+#include "Commands.h"
+#include "PlotPng.h"
+
+#include "ann/NeighborIndex.h"
+#include "core/Phantom.h"
+#include "core/Random.h"
+#include "core/Scene.h"
+#include "core/TfTextures.h"
+#include "pipeline/ColorRayCompositor.h"
+#include "pipeline/CpuSampleCollector.h"
+#include "pipeline/FullDataPipeline.h"
+#include "pipeline/PositionField.h"
+#include "pipeline/PositionResolver.h"
+#include "pipeline/RayPlanner.h"
+#include "pipeline/SearchResources.h"
+#include "render/FullDataRenderer.h"
+#include "render/HeadlessContext.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace mvr::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::vector<std::string> splitCommas(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    for (std::string item; std::getline(ss, item, ',');)
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+Scene phantomScene(const std::string& spec) {
+    const std::vector<std::string> parts = splitCommas(spec);
+    PhantomParams p;
+    try {
+        if (parts.empty() || parts.size() > 2) throw std::invalid_argument(spec);
+        p.size = std::stoi(parts[0]);
+        if (parts.size() == 2) p.dims = std::stoi(parts[1]);
+        if (p.size < 2 || p.size > 1024 || p.dims < 1 || p.dims > 4096) throw std::invalid_argument(spec);
+    } catch (const std::logic_error&) {
+        throw CLI::ValidationError("--phantom", "expected N or N,D (2 ≤ N ≤ 1024, 1 ≤ D ≤ 4096), got '" + spec + "'");
+    }
+    std::printf("generating the phantom %d³ × %d ...\n", p.size, p.dims);
+    std::fflush(stdout);
+    Phantom ph = makePhantom(p);
+    Scene s;
+    s.name = "phantom-" + std::to_string(p.size) + "-d" + std::to_string(p.dims) + "-s" + std::to_string(p.seed);
+    s.tf = ph.tf;
+    // The camera `mvr phantom` writes into scene.json (core/Phantom.cpp writePhantom).
+    Camera cam;
+    cam.target = glm::dvec3(p.size / 2.0);
+    cam.eye = cam.target + glm::dvec3(0.8, 0.55, 1.2) * double(p.size);
+    s.camera = cam;
+    s.volume = std::make_shared<Volume>(std::move(ph.volume));
+    s.embedding = std::make_shared<Embedding>(std::move(ph.embedding));
+    return s;
+}
+
+struct Config {
+    std::string name, group;
+    FullDataParams p;
+};
+
+// The grid. Rows vary one thing at a time from a base, so each row's effect is readable.
+std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cacheFolder) {
+    std::vector<Config> g;
+    auto add = [&](std::string name, std::string group, FullDataParams p) {
+        p.indexCache = cacheFolder;
+        p.threads = def.threads;
+        p.memoryBudgetMB = def.memoryBudgetMB;
+        g.push_back({std::move(name), std::move(group), p});
+    };
+    const FullDataParams ref = FullDataParams::reference();
+    add("reference", "preset", ref);
+    // Base: hnswlib M16 efC200 ef32, k 8, MST, weighted mean, nothing skipped.
+    FullDataParams base = FullDataParams::defaults();
+    base.backend = AnnBackend::Hnsw;
+    base.M = 16;
+    base.efConstruction = 200;
+    base.ef = 32;
+    base.k = 8;
+    base.mstFilter = true;
+    base.mstSlack = 0.02;
+    base.aggregation = Aggregation::WeightedMean;
+    base.skipMasked = false;
+    base.waveErt = false;
+    base.skipTightCells = false;
+    base.seedFromCorner = false;
+    base.fieldFactor = 0;
+    add("base", "base", base);
+    // Strategies, cumulative then one at a time on top of skip-masked.
+    FullDataParams sm = base;
+    sm.skipMasked = true;
+    add("base+mask", "skip", sm);
+    FullDataParams t = sm;
+    t.waveErt = true;
+    add("base+mask+ert", "skip", t);
+    t = sm;
+    t.skipTightCells = true;
+    add("base+mask+tight", "skip", t);
+    t = sm;
+    t.seedFromCorner = true;
+    add("base+mask+corner", "skip", t);
+    t = sm;
+    t.waveErt = t.skipTightCells = true;
+    add("base+mask+ert+tight", "skip", t);
+    t.seedFromCorner = true;
+    add("base+mask+ert+tight+corner", "skip", t);
+    // Search parameters (with mask + ERT + tight, the strategies that cost no accuracy first).
+    FullDataParams s = sm;
+    s.waveErt = s.skipTightCells = true;
+    for (int ef : {8, 16, 64}) {
+        FullDataParams q = s;
+        q.ef = ef;
+        add("hnsw ef" + std::to_string(ef), "hnsw", q);
+    }
+    {
+        FullDataParams q = s;
+        q.M = 8;
+        q.efConstruction = 100;
+        q.ef = 16;
+        add("hnsw M8 efC100 ef16", "hnsw", q);
+        q = s;
+        q.efConstruction = 32;
+        q.ef = 16;
+        add("hnsw M16 efC32 ef16", "hnsw", q);
+    }
+    for (int k : {1, 4, 16}) {
+        FullDataParams q = s;
+        q.k = k;
+        q.ef = std::max(q.ef, k);
+        add("k" + std::to_string(k), "k", q);
+    }
+    {
+        FullDataParams q = s;
+        q.mstFilter = false;
+        add("mst off", "estimator", q);
+        q = s;
+        q.aggregation = Aggregation::Median;
+        add("median", "estimator", q);
+        q = s;
+        q.aggregation = Aggregation::Nearest;
+        add("nearest", "estimator", q);
+    }
+    {
+        FullDataParams q = s;
+        q.backend = AnnBackend::FaissIvf;
+        q.nlist = 1024;
+        q.nprobe = 8;
+        add("faiss-ivf nprobe8", "backend", q);
+        q.nprobe = 32;
+        add("faiss-ivf nprobe32", "backend", q);
+        q = s;
+        q.backend = AnnBackend::FaissHnsw;
+        add("faiss-hnsw", "backend", q);
+        q = s;
+        q.backend = AnnBackend::Flann;
+        add("flann", "backend", q);
+    }
+    for (int f : {2, 3, 4}) {
+        FullDataParams q = s;
+        q.fieldFactor = f;
+        q.waveErt = false;
+        add("field s" + std::to_string(f), "field", q);
+    }
+    add("default", "preset", def);
+    return g;
+}
+
+struct EstimatorKey {
+    int k;
+    Aggregation a;
+    bool mst;
+    double slack;
+    bool operator<(const EstimatorKey& o) const {
+        return std::tie(k, a, mst, slack) < std::tie(o.k, o.a, o.mst, o.slack);
+    }
+    static EstimatorKey of(const FullDataParams& p) {
+        const FullDataParams q = pipeline::PositionCacheKey::positionParams(p);
+        return {q.k, q.aggregation, q.mstFilter, q.mstSlack};
+    }
+};
+
+// Exact neighbours of every non-air sample of the measured rays (kMax per sample).
+struct Truth {
+    int kMax = 0;
+    std::vector<std::int64_t> row; // per sample: row into labels/dist, −1 = air
+    std::vector<std::int64_t> labels;
+    std::vector<float> dist;
+    double seconds = 0;
+    std::int64_t queries = 0;
+};
+
+struct Row {
+    Config c;
+    double seconds = 0, frameSeconds = 0, usPerSample = 0, buildSeconds = 0, indexSeconds = 0;
+    pipeline::ResolveCounts counts;
+    std::int64_t retired = 0;
+    double regionOwn = 0, regionCommon = 0, imageMeanAbs = 0, imageOver = 0;
+    std::int64_t relevant = 0;
+};
+
+int regionOf(const MaterialIdImage& ids, const glm::vec2& p) {
+    if (pipeline::isAir(p)) return -1;
+    return ids.at(texelIndex(p.x, ids.size), texelIndex(p.y, ids.size));
+}
+
+glm::dvec4 finish(const glm::dvec4& acc, const glm::dvec4& bg) {
+    return {acc.r + (1 - acc.a) * bg.r, acc.g + (1 - acc.a) * bg.g, acc.b + (1 - acc.a) * bg.b,
+            acc.a + (1 - acc.a) * bg.a};
+}
+
+struct ErrorStats {
+    double region = 0, meanAbs = 0, over = 0;
+    std::int64_t relevant = 0;
+};
+
+// Positions `pos` with resolved prefixes `known` against truth positions `truth` (all resolved).
+ErrorStats compare(const pipeline::RayPlan& plan, const std::vector<glm::vec2>& pos, const std::vector<std::int32_t>& known,
+                   const std::vector<glm::vec2>& truth, const pipeline::ColorRayCompositor& comp,
+                   const MaterialIdImage& ids, const glm::dvec4& bg) {
+    ErrorStats e;
+    std::int64_t differ = 0, relevant = 0, over = 0;
+    double absSum = 0;
+    for (std::size_t r = 0; r < plan.rays.size(); ++r) {
+        const pipeline::PlannedRay& ray = plan.rays[r];
+        const glm::vec2* t = truth.data() + ray.firstSample;
+        const glm::vec2* p = pos.data() + ray.firstSample;
+        pipeline::CompositeState st;
+        comp.advance(st, ray, t, ray.samples, true);
+        const std::int32_t last = st.terminated ? st.next : ray.samples; // samples [0, last) matter
+        for (std::int32_t i = 0; i < last; ++i) {
+            if (pipeline::isAir(t[i])) continue;
+            ++relevant;
+            if (i >= known[r] || regionOf(ids, p[i]) != regionOf(ids, t[i])) ++differ;
+        }
+        const glm::dvec4 a = finish(st.acc, bg), b = finish(comp.composite(ray, p, known[r]), bg);
+        double m = 0;
+        for (int k = 0; k < 3; ++k) {
+            absSum += std::abs(a[k] - b[k]);
+            m = std::max(m, std::abs(a[k] - b[k]));
+        }
+        over += m > 2.0 / 255.0;
+    }
+    e.relevant = relevant;
+    e.region = relevant ? double(differ) / double(relevant) : 0.0;
+    e.meanAbs = plan.rays.empty() ? 0.0 : absSum / (3.0 * double(plan.rays.size()));
+    e.over = plan.rays.empty() ? 0.0 : double(over) / double(plan.rays.size());
+    return e;
+}
+
+std::string fmt(double v, const char* f = "%.4g") {
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return b;
+}
+
+// Scatter plot of (frame time, region error) with the Pareto front; log axes.
+void writeParetoPlot(const std::filesystem::path& file, const std::vector<Row>& rows, const std::string& title) {
+    plot::Canvas cv(1100, 760);
+    const int x0 = 90, y0 = 60, w = 760, h = 600;
+    double tmin = 1e300, tmax = 0, emin = 1e300, emax = 0;
+    const double floorErr = 1e-5;
+    for (const Row& r : rows) {
+        tmin = std::min(tmin, r.frameSeconds);
+        tmax = std::max(tmax, r.frameSeconds);
+        const double e = std::max(r.regionOwn, floorErr);
+        emin = std::min(emin, e);
+        emax = std::max(emax, e);
+    }
+    const double lt0 = std::floor(std::log10(std::max(tmin, 1e-4))), lt1 = std::ceil(std::log10(std::max(tmax, 1e-3)));
+    const double le0 = std::floor(std::log10(emin)), le1 = std::max(le0 + 1, std::ceil(std::log10(emax)));
+    auto X = [&](double t) { return x0 + int((std::log10(std::max(t, 1e-9)) - lt0) / std::max(lt1 - lt0, 1.0) * w); };
+    auto Y = [&](double e) {
+        return y0 + h - int((std::log10(std::max(e, floorErr)) - le0) / std::max(le1 - le0, 1.0) * h);
+    };
+    const plot::Rgb8 grey{200, 200, 200}, black{0, 0, 0};
+    for (double d = lt0; d <= lt1; d += 1) {
+        cv.line(X(std::pow(10, d)), y0, X(std::pow(10, d)), y0 + h, grey);
+        cv.text(X(std::pow(10, d)), y0 + h + 8, fmt(std::pow(10, d), "%g") + " s", black, 1, plot::Align::Centre);
+    }
+    for (double d = le0; d <= le1; d += 1) {
+        cv.line(x0, Y(std::pow(10, d)), x0 + w, Y(std::pow(10, d)), grey);
+        cv.text(x0 - 8, Y(std::pow(10, d)) - 3, fmt(std::pow(10, d), "%g"), black, 1, plot::Align::Right);
+    }
+    cv.strokeRect(x0, y0, x0 + w, y0 + h, black);
+    cv.text(x0 + w / 2, 20, title, black, 2, plot::Align::Centre);
+    cv.text(x0 + w / 2, y0 + h + 30, "time per frame (s, log; measured on the ray subset, extrapolated)", black, 1,
+            plot::Align::Centre);
+    cv.textVertical(22, y0 + h / 2, "fraction of samples in another TF region than exact search (log)", black);
+    // Pareto front: sorted by time, keep strictly decreasing error.
+    std::vector<const Row*> order;
+    for (const Row& r : rows) order.push_back(&r);
+    std::sort(order.begin(), order.end(), [](const Row* a, const Row* b) { return a->frameSeconds < b->frameSeconds; });
+    std::vector<const Row*> front;
+    double best = 1e300;
+    for (const Row* r : order)
+        if (r->regionOwn < best) {
+            best = r->regionOwn;
+            front.push_back(r);
+        }
+    for (std::size_t i = 1; i < front.size(); ++i)
+        cv.line(X(front[i - 1]->frameSeconds), Y(front[i - 1]->regionOwn), X(front[i]->frameSeconds),
+                Y(front[i]->regionOwn), {230, 120, 0}, 2, 4);
+    std::map<std::string, std::size_t> groups;
+    int legendY = y0;
+    for (const Row& r : rows) {
+        if (!groups.count(r.c.group)) {
+            const std::size_t gi = groups.size();
+            groups[r.c.group] = gi;
+            cv.fillRect(x0 + w + 20, legendY, x0 + w + 30, legendY + 10, plot::seriesColour(gi));
+            cv.text(x0 + w + 36, legendY + 2, r.c.group, black);
+            legendY += 16;
+        }
+    }
+    legendY += 10;
+    int idx = 0;
+    for (const Row& r : rows) {
+        const plot::Rgb8 c = plot::seriesColour(groups[r.c.group]);
+        const int px = X(r.frameSeconds), py = Y(r.regionOwn);
+        cv.fillRect(px - 3, py - 3, px + 4, py + 4, c);
+        cv.strokeRect(px - 4, py - 4, px + 4, py + 4, black);
+        const std::string tag = std::to_string(++idx);
+        cv.text(px + 6, py - 9, tag, black);
+        if (legendY < y0 + h + 60) {
+            cv.text(x0 + w + 20, legendY, tag + " " + r.c.name, black);
+            legendY += 11;
+        }
+    }
+    cv.save(file);
+}
+
+} // namespace
+
+Action addBenchFullCommand(CLI::App& app) {
+    auto* cmd = app.add_subcommand("bench-full", "Run time against error of the full-data pipeline configurations");
+    struct Opts {
+        std::string scene, phantom, size = "512x512", configs = "all", gl, out = "bench-full";
+        int rays = 2000, threads = 0;
+        std::uint64_t seed = 1;
+        bool tfEdit = false, fullFrameDefault = false;
+    };
+    auto o = std::make_shared<Opts>();
+    auto* sceneOpt = cmd->add_option("--scene", o->scene, "scene JSON");
+    auto* phantomOpt = cmd->add_option("--phantom", o->phantom, "the phantom N³ with D values: N[,D] (D 8)");
+    sceneOpt->excludes(phantomOpt);
+    cmd->add_option("--size", o->size, "image size WxH")->capture_default_str();
+    cmd->add_option("--rays", o->rays, "rays measured per configuration (seeded random subset; 0 = all)")
+        ->check(CLI::Range(0, 1 << 30))
+        ->capture_default_str();
+    cmd->add_option("--seed", o->seed, "seed of the ray subset")->capture_default_str();
+    cmd->add_option("--configs", o->configs, "'all' or comma-separated configuration names")->capture_default_str();
+    cmd->add_option("--threads", o->threads, "threads (0 = all cores)")->capture_default_str();
+    cmd->add_option("--gl", o->gl, "GL backend osmesa|egl (default: $MVR_GL or egl)");
+    cmd->add_flag("--tf-edit", o->tfEdit, "also time a full-view run of the default preset and TF-edit re-composites");
+    cmd->add_flag("--full-frame-default", o->fullFrameDefault,
+                  "with --tf-edit: report the full-view run's time next to the extrapolated one");
+    cmd->add_option("--out", o->out, "output folder (bench_full.csv, bench_full.png)")->capture_default_str();
+    return [o]() {
+        if (o->scene.empty() == o->phantom.empty())
+            throw CLI::ValidationError("--scene/--phantom", "give exactly one of --scene S.json or --phantom N[,D]");
+        // OpenBLAS does not recognise this CPU family and falls back to a slow generic kernel
+        // (PLATFORM.md); pick the kernel the CPU really has, unless the user chose one.
+        if (!std::getenv("OPENBLAS_CORETYPE")) {
+            std::ifstream cpuinfo("/proc/cpuinfo");
+            std::string all((std::istreambuf_iterator<char>(cpuinfo)), std::istreambuf_iterator<char>());
+            if (all.find(" avx512f") != std::string::npos) setenv("OPENBLAS_CORETYPE", "SkylakeX", 0);
+            else if (all.find(" avx2") != std::string::npos) setenv("OPENBLAS_CORETYPE", "Haswell", 0);
+        }
+        const auto [w, h] = parseSize(o->size);
+        Scene scene = o->scene.empty() ? phantomScene(o->phantom) : loadScene(o->scene);
+        const Camera cam = scene.effectiveCamera();
+        std::filesystem::create_directories(o->out);
+        const std::string cacheFolder = (std::filesystem::path(o->out) / "index-cache").string();
+        FullDataParams def = FullDataParams::defaults();
+        def.threads = o->threads;
+        std::vector<Config> grid = makeGrid(def, cacheFolder);
+        if (o->configs != "all") {
+            std::vector<Config> pick;
+            for (const std::string& n : splitCommas(o->configs)) {
+                auto it = std::find_if(grid.begin(), grid.end(), [&](const Config& c) { return c.name == n; });
+                if (it == grid.end()) {
+                    std::string names;
+                    for (const Config& c : grid) names += (names.empty() ? "" : ", ") + c.name;
+                    throw CLI::ValidationError("--configs", "unknown configuration '" + n + "'; known: " + names);
+                }
+                pick.push_back(*it);
+            }
+            grid = pick;
+        }
+        const RenderSettings& rs = scene.settings;
+        const pipeline::ViewSpec view = FullDataRenderer::viewOf(scene, cam, w, h);
+        const pipeline::RayPlan full = pipeline::RayPlanner::plan(view);
+        std::vector<std::size_t> pick(full.rays.size());
+        std::iota(pick.begin(), pick.end(), std::size_t(0));
+        if (o->rays > 0 && std::size_t(o->rays) < pick.size()) {
+            Random rng(o->seed);
+            for (std::size_t i = 0; i < std::size_t(o->rays); ++i)
+                std::swap(pick[i], pick[i + std::size_t(rng.next() % std::uint64_t(pick.size() - i))]);
+            pick.resize(std::size_t(o->rays));
+            std::sort(pick.begin(), pick.end());
+        }
+        const pipeline::RayPlan sub = pipeline::RayPlanner::subset(full, pick);
+        const double scale = sub.rays.empty() ? 0.0 : double(full.rays.size()) / double(sub.rays.size());
+        const VolumeSize vs = scene.volume->size();
+        std::printf("bench-full %s (%dx%dx%d, D %d) at %dx%d, step %g: %zu rays hit (%lld samples); measuring %zu rays "
+                    "(%lld samples, seed %llu), ×%.1f to the frame\n",
+                    scene.name.c_str(), vs.x, vs.y, vs.z, scene.volume->dims(), w, h, rs.stepSize, full.rays.size(),
+                    (long long)full.totalSamples, sub.rays.size(), (long long)sub.totalSamples,
+                    (unsigned long long)o->seed, scale);
+        std::fflush(stdout);
+
+        const ColorTfImage tf = rasterizeColorTf(scene.tf);
+        const MaterialIdImage ids = rasterizeMaterialIds(scene.tf);
+        const pipeline::ColorRayCompositor comp(tf, rs.stepSize, rs.ertThreshold);
+        auto progress = [](double f, const std::string& stage) {
+            static std::string last;
+            static int lastPct = -1;
+            const int pct = int(f * 100);
+            if (stage == last && pct == lastPct) return;
+            last = stage;
+            lastPct = pct;
+            std::fprintf(stderr, "\r  %-22s %3d %%   ", stage.c_str(), pct);
+            if (f >= 1.0) std::fprintf(stderr, "\n");
+            std::fflush(stderr);
+        };
+
+        // --- exact neighbours of every non-air sample of the measured rays ---
+        Truth truth;
+        {
+            int kMax = EstimatorKey::of(def).k;
+            for (const Config& c : grid) kMax = std::max(kMax, EstimatorKey::of(c.p).k);
+            truth.kMax = kMax;
+            const int d = scene.volume->dims();
+            std::vector<float> values(std::size_t(sub.totalSamples) * std::size_t(d)), weights(std::size_t(sub.totalSamples));
+            pipeline::CpuSampleCollector cpu(*scene.volume, o->threads);
+            std::vector<pipeline::SampleSegment> segs;
+            for (std::size_t r = 0; r < sub.rays.size(); ++r)
+                segs.push_back({std::uint32_t(r), 0, sub.rays[r].samples, sub.rays[r].firstSample});
+            cpu.collect(sub, segs, values.data(), weights.data());
+            truth.row.assign(std::size_t(sub.totalSamples), -1);
+            std::vector<float> queries;
+            for (std::int64_t i = 0; i < sub.totalSamples; ++i) {
+                if (weights[std::size_t(i)] < 0.5f) continue;
+                truth.row[std::size_t(i)] = truth.queries++;
+                queries.insert(queries.end(), values.begin() + i * d, values.begin() + (i + 1) * d);
+            }
+            FullDataParams ep = def;
+            ep.backend = AnnBackend::FaissFlat;
+            ep.indexCache = cacheFolder;
+            std::printf("exact %d-NN of %lld samples (faiss IndexFlatL2) ...\n", kMax, (long long)truth.queries);
+            std::fflush(stdout);
+            pipeline::IndexHandle exact = pipeline::IndexProvider::shared().get(*scene.volume, ep, progress);
+            truth.labels.resize(std::size_t(truth.queries) * std::size_t(kMax));
+            truth.dist.resize(truth.labels.size());
+            const auto t0 = Clock::now();
+            const std::int64_t chunk = 20000;
+            for (std::int64_t q = 0; q < truth.queries; q += chunk) {
+                const std::int64_t n = std::min(chunk, truth.queries - q);
+                exact.index->search(queries.data() + q * d, n, kMax, truth.labels.data() + q * kMax,
+                                    truth.dist.data() + q * kMax, o->threads);
+                progress(double(q + n) / double(std::max<std::int64_t>(truth.queries, 1)), "exact search");
+            }
+            truth.seconds = secondsSince(t0);
+            std::printf("exact search: %.1f s (%.0f queries/s)\n", truth.seconds,
+                        double(truth.queries) / std::max(truth.seconds, 1e-9));
+        }
+        pipeline::SearchResources truthRes;
+        {
+            FullDataParams ep = def;
+            ep.backend = AnnBackend::FaissFlat;
+            ep.indexCache = cacheFolder;
+            ep.skipTightCells = false;
+            truthRes.update(*scene.volume, *scene.embedding, ep);
+        }
+        std::map<EstimatorKey, std::vector<glm::vec2>> truthPositions;
+        auto truthFor = [&](const FullDataParams& p) -> const std::vector<glm::vec2>& {
+            const EstimatorKey key = EstimatorKey::of(p);
+            auto it = truthPositions.find(key);
+            if (it != truthPositions.end()) return it->second;
+            std::vector<glm::vec2> pos(std::size_t(sub.totalSamples), glm::vec2(pipeline::kAirPosition));
+            const pipeline::PositionEstimator est(pipeline::EstimatorParams::from(p));
+            for (std::int64_t i = 0; i < sub.totalSamples; ++i) {
+                const std::int64_t q = truth.row[std::size_t(i)];
+                if (q < 0) continue;
+                glm::dvec2 out;
+                if (pipeline::PositionResolver::estimateFromRow(est, truthRes.labelPositions(),
+                                                                truth.labels.data() + q * truth.kMax,
+                                                                truth.dist.data() + q * truth.kMax, key.k, out))
+                    pos[std::size_t(i)] = glm::vec2(out);
+            }
+            return truthPositions.emplace(key, std::move(pos)).first->second;
+        };
+        const std::vector<glm::vec2>& common = truthFor(def);
+
+        std::unique_ptr<HeadlessContext> ctx;
+        std::unique_ptr<FullDataRenderer> fieldRenderer;
+        std::unique_ptr<gl::Texture> target;
+        auto gl = [&]() {
+            if (!ctx) {
+                ctx = HeadlessContext::create(o->gl.empty() ? defaultGlBackend() : parseGlBackend(o->gl));
+                target = std::make_unique<gl::Texture>(gl::Texture::create2D(GL_RGBA32F, w, h));
+            }
+        };
+
+        std::vector<Row> rows;
+        for (const Config& c : grid) {
+            std::printf("[%zu/%zu] %s ...\n", rows.size() + 1, grid.size(), c.name.c_str());
+            std::fflush(stdout);
+            Row row;
+            row.c = c;
+            std::vector<glm::vec2> pos;
+            std::vector<std::int32_t> known(sub.rays.size());
+            if (c.p.fieldFactor > 0) {
+                gl();
+                Scene fs = scene;
+                fs.settings.mode = RenderMode::Full;
+                fs.settings.fullData = c.p;
+                fieldRenderer = std::make_unique<FullDataRenderer>(ctx->limits());
+                fieldRenderer->setProgress(progress);
+                const FullDataFrameInfo first = fieldRenderer->render(fs, cam, w, h, *target);
+                row.buildSeconds = first.fieldBuildMs / 1000.0;
+                std::vector<double> frames;
+                for (int i = 0; i < 3; ++i) frames.push_back(fieldRenderer->render(fs, cam, w, h, *target).compositeMs / 1000.0);
+                row.frameSeconds = median(frames);
+                row.seconds = row.frameSeconds / std::max(scale, 1e-12);
+                row.counts = fieldRenderer->field().counts();
+                pos.assign(std::size_t(sub.totalSamples), glm::vec2(pipeline::kAirPosition));
+                for (std::size_t r = 0; r < sub.rays.size(); ++r) {
+                    const pipeline::PlannedRay& ray = sub.rays[r];
+                    for (std::int32_t i = 0; i < ray.samples; ++i)
+                        pos[std::size_t(ray.firstSample + i)] = fieldRenderer->field().positionAt(ray.samplePosition(i, rs.stepSize));
+                    known[r] = ray.samples;
+                }
+                row.usPerSample = row.frameSeconds * 1e6 / double(std::max<std::int64_t>(full.totalSamples, 1));
+                fieldRenderer.reset();
+            } else {
+                pipeline::FullDataPipeline pipe;
+                pipe.setProgress(progress);
+                pipe.preparePlan(scene.volume, scene.embedding, c.p, sub, 1);
+                row.indexSeconds = pipe.stats().indexSeconds;
+                // The index is ready now; time the run itself (planning excluded: it is the same
+                // for every configuration and costs milliseconds).
+                pipe.setCompositor(&comp, 1);
+                const auto t0 = Clock::now();
+                pipe.run();
+                row.seconds = secondsSince(t0);
+                row.counts = pipe.stats().counts;
+                row.retired = pipe.stats().retiredRays;
+                pos = pipe.cache().positions();
+                for (std::size_t r = 0; r < sub.rays.size(); ++r) known[r] = pipe.cache().resolved(r);
+                row.frameSeconds = row.seconds * scale;
+                row.usPerSample = row.seconds * 1e6 / double(std::max<std::int64_t>(sub.totalSamples, 1));
+            }
+            const ErrorStats own = compare(sub, pos, known, truthFor(c.p), comp, ids, rs.background);
+            const ErrorStats com = compare(sub, pos, known, common, comp, ids, rs.background);
+            row.regionOwn = own.region;
+            row.regionCommon = com.region;
+            row.imageMeanAbs = own.meanAbs;
+            row.imageOver = own.over;
+            row.relevant = own.relevant;
+            std::printf("    %.3f s on the subset → %.2f s per frame, %.3f µs/sample; searched %lld, tight %lld, corner %lld, "
+                        "air %lld (searched %lld); region error %.5f (common %.5f), image mean |Δ| %.5f, over 2/255 %.4f\n",
+                        row.seconds, row.frameSeconds, row.usPerSample, (long long)row.counts.searched,
+                        (long long)row.counts.tight, (long long)row.counts.corner, (long long)row.counts.air,
+                        (long long)row.counts.airSearched, row.regionOwn, row.regionCommon, row.imageMeanAbs,
+                        row.imageOver);
+            std::fflush(stdout);
+            rows.push_back(row);
+        }
+
+        // --- CSV ---
+        const Row* reference = nullptr;
+        for (const Row& r : rows)
+            if (r.c.name == "reference") reference = &r;
+        const std::filesystem::path csv = std::filesystem::path(o->out) / "bench_full.csv";
+        {
+            std::ofstream f(csv);
+            f << "config,group,backend,M,efC,ef,nlist,nprobe,k,mst,mst_slack,aggregation,skip_masked,wave_ert,tight_cells,"
+                 "corner_seed,field,rays_measured,rays_frame,samples_measured,samples_frame,searched,tight,corner,air,"
+                 "air_searched,retired_rays,seconds_measured,seconds_per_frame,us_per_sample,speedup_vs_reference,"
+                 "field_build_s,region_error,region_error_common,image_mean_abs,image_over_2_255,relevant_samples,"
+                 "exact_queries,exact_seconds\n";
+            for (const Row& r : rows) {
+                const FullDataParams& p = r.c.p;
+                f << '"' << r.c.name << "\"," << r.c.group << ',' << annBackendName(p.backend) << ',' << p.M << ','
+                  << p.efConstruction << ',' << p.ef << ',' << p.nlist << ',' << p.nprobe << ',' << p.k << ','
+                  << p.mstFilter << ',' << p.mstSlack << ',' << aggregationName(p.aggregation) << ',' << p.skipMasked
+                  << ',' << p.waveErt << ',' << p.skipTightCells << ',' << p.seedFromCorner << ',' << p.fieldFactor
+                  << ',' << sub.rays.size() << ',' << full.rays.size() << ',' << sub.totalSamples << ','
+                  << full.totalSamples << ',' << r.counts.searched << ',' << r.counts.tight << ',' << r.counts.corner
+                  << ',' << r.counts.air << ',' << r.counts.airSearched << ',' << r.retired << ',' << fmt(r.seconds, "%.6g")
+                  << ',' << fmt(r.frameSeconds, "%.6g") << ',' << fmt(r.usPerSample, "%.6g") << ','
+                  << (reference ? fmt(reference->frameSeconds / std::max(r.frameSeconds, 1e-12), "%.4g") : "")
+                  << ',' << fmt(r.buildSeconds, "%.4g") << ',' << fmt(r.regionOwn, "%.6g") << ','
+                  << fmt(r.regionCommon, "%.6g") << ',' << fmt(r.imageMeanAbs, "%.6g") << ',' << fmt(r.imageOver, "%.6g")
+                  << ',' << r.relevant << ',' << truth.queries << ',' << fmt(truth.seconds, "%.4g") << '\n';
+            }
+        }
+        // --- table ---
+        std::printf("\n%-28s %10s %9s %9s %8s %10s %10s %9s %9s\n", "config", "s/frame", "µs/samp", "speedup",
+                    "build s", "region", "common", "img|Δ|", ">2/255");
+        for (const Row& r : rows)
+            std::printf("%-28s %10.3f %9.3f %9.1f %8.1f %10.5f %10.5f %9.5f %9.4f\n", r.c.name.c_str(), r.frameSeconds,
+                        r.usPerSample, reference ? reference->frameSeconds / std::max(r.frameSeconds, 1e-12) : 0.0,
+                        r.buildSeconds, r.regionOwn, r.regionCommon, r.imageMeanAbs, r.imageOver);
+        const std::filesystem::path png = std::filesystem::path(o->out) / "bench_full.png";
+        char title[256];
+        std::snprintf(title, sizeof title, "full-data pipeline, %s at %dx%d", scene.name.c_str(), w, h);
+        writeParetoPlot(png, rows, title);
+        std::printf("\nwrote %s and %s\n", csv.c_str(), png.c_str());
+
+        // --- TF edit against a full run, on the whole view ---
+        if (o->tfEdit) {
+            gl();
+            Scene s = scene;
+            s.settings.mode = RenderMode::Full;
+            s.settings.fullData = def;
+            s.settings.fullData.indexCache = cacheFolder;
+            FullDataRenderer r(ctx->limits());
+            r.setProgress(progress);
+            // Obtain the index first so the run's time is the frame's, not the build's.
+            pipeline::IndexProvider::shared().get(*s.volume, s.settings.fullData, progress);
+            const auto t0 = Clock::now();
+            const FullDataFrameInfo run = r.render(s, cam, w, h, *target);
+            const double runSeconds = secondsSince(t0);
+            for (int i = 0; i < s.tf.regionCount(); ++i) {
+                Rgba col = s.tf.region(i).color;
+                s.tf.setRegionColor(i, {col.g, col.b, col.r, col.a});
+            }
+            const auto t1 = Clock::now();
+            const FullDataFrameInfo edit = r.render(s, cam, w, h, *target);
+            const double editSeconds = secondsSince(t1);
+            for (int i = 0; i < s.tf.regionCount(); ++i) {
+                Rgba col = s.tf.region(i).color;
+                col.a *= 0.5f;
+                s.tf.setRegionColor(i, col);
+            }
+            const auto t2 = Clock::now();
+            const FullDataFrameInfo alpha = r.render(s, cam, w, h, *target);
+            const double alphaSeconds = secondsSince(t2);
+            std::printf("\nTF edit (default preset, whole %dx%d view, %zu rays, %lld samples):\n", w, h,
+                        full.rays.size(), (long long)full.totalSamples);
+            std::printf("  full run                         %9.3f s (pipeline %.3f s, composite %.3f s; searched %lld)\n",
+                        runSeconds, run.pipelineMs / 1000, run.compositeMs / 1000, (long long)run.stats.counts.searched);
+            std::printf("  colour edit (re-composite only)  %9.4f s → %.0f× faster (new run: %s)\n", editSeconds,
+                        runSeconds / std::max(editSeconds, 1e-9), edit.newRun ? "yes" : "no");
+            std::printf("  opacity ×½ (ERT rays resume)     %9.4f s → %.0f× faster; rays resumed %lld\n", alphaSeconds,
+                        runSeconds / std::max(alphaSeconds, 1e-9), (long long)alpha.stats.resumedRays);
+            for (const Row& row : rows)
+                if (row.c.name == "default")
+                    std::printf("  extrapolated default frame from the subset: %.3f s (measured full view %.3f s)\n",
+                                row.frameSeconds, runSeconds);
+        }
+        return 0;
+    };
+}
+
+} // namespace mvr::cli
+#endif
