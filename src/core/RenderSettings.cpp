@@ -26,7 +26,10 @@ std::string_view renderModeName(RenderMode m) { return kModeNames[std::size_t(m)
 std::optional<RenderMode> parseRenderMode(std::string_view s) { return parseName<RenderMode>(kModeNames, s); }
 std::string renderModeChoices() {
     std::string out;
-    for (auto n : kModeNames) out += (out.empty() ? "" : "|") + std::string(n);
+    for (auto n : kModeNames) {
+        if (!out.empty()) out += '|';
+        out += n;
+    }
     return out;
 }
 bool isMaterialMode(RenderMode m) {

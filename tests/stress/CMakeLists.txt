@@ -9,7 +9,7 @@ if(NOT MVR_STRESS_SOURCES)
 endif()
 add_executable(mvr_stress_tests ${MVR_STRESS_SOURCES})
 target_link_libraries(mvr_stress_tests PRIVATE mvr::render GTest::gtest_main GTest::gmock)
-# The unit tests' helpers (GlTestContext.h, render/MaterialTestUtil.h) are shared.
+# The unit tests' helpers (render/GlTestContext.h, render/MaterialTestUtil.h) are shared.
 target_include_directories(mvr_stress_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/unit)
 target_compile_definitions(mvr_stress_tests PRIVATE MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mvr_warnings(mvr_stress_tests)

@@ -4,7 +4,7 @@
 // hundred seeded random cameras inside and outside. Every image must be finite (no NaN/Inf
 // pixel), rendering must not fail, and rendering the same frame twice must give identical bits.
 // A sample of the frames is also compared with the CPU oracle (loosely: these are worst cases).
-#include "GlTestContext.h"
+#include "render/GlTestContext.h"
 #include "render/MaterialTestUtil.h"
 
 #include "core/Random.h"
