@@ -4,8 +4,8 @@
 // window with two samples of look-ahead (the position freezes at the last sample, so the last
 // samples reach the window centre) feeds the spike rule with the NN fallback (the material of the
 // voxel containing the sample). Each sample is one two-step piece over its segment
-// min(Δ, tExit − t). Shading (0.1 / 1.0 / 64) places the light at the bisection-refined surface
-// and uses the three-probe normal; the entry into the clip box uses the face normal.
+// min(Δ, tExit − t). Shading (0.1 / 1.0 / 64, headlight) evaluates Phong at the bisection-refined
+// surface position with the three-probe normal; the entry into the clip box uses its face normal.
 #include "common/ray_setup.glsl"
 #include "common/two_step.glsl"
 
@@ -105,7 +105,7 @@ void main() {
         }
 #ifdef MVR_MATERIAL_SHADING
         if (refine) {
-            // Bisection-refined surface position (light position only) and three-probe normal;
+            // Bisection-refined surface position (used for lighting only) and three-probe normal;
             // either failing leaves the interface unshaded.
             shadedRgb = transitionColor(s.cur, w2).rgb;
             vec3 surf, nrm;

@@ -9,9 +9,19 @@ namespace mvr::pipeline {
 
 SampleCollector::~SampleCollector() = default;
 
-float CpuSampleCollector::sampleAt(const Volume& volume, const glm::dvec3& p, float* values) {
+float CpuSampleCollector::sampleAt(const Volume& volume, const glm::dvec3& p, float* values, bool airValues) {
     const int d = volume.dims();
     const Footprint fp = footprint(p, volume.size());
+    double o = 0.0;
+    bool use[8];
+    for (int c = 0; c < 8; ++c) {
+        use[c] = fp.weight[c] != 0.0 && !volume.masked(fp.voxel[c]);
+        if (use[c]) o += fp.weight[c];
+    }
+    if (o <= 0.0 || (o < 0.5 && !airValues)) {
+        std::fill(values, values + d, 0.f);
+        return float(o);
+    }
     double acc[512];
     std::vector<double> big;
     double* a = acc;
@@ -21,20 +31,14 @@ float CpuSampleCollector::sampleAt(const Volume& volume, const glm::dvec3& p, fl
     } else {
         std::fill(acc, acc + d, 0.0);
     }
-    double o = 0.0;
     for (int c = 0; c < 8; ++c) {
+        if (!use[c]) continue;
         const double w = fp.weight[c];
-        if (w == 0.0 || volume.masked(fp.voxel[c])) continue;
-        o += w;
         const float* x = volume.voxel(fp.voxel[c]);
         for (int j = 0; j < d; ++j) a[j] += w * double(x[j]);
     }
-    if (o > 0.0) {
-        const double inv = 1.0 / o;
-        for (int j = 0; j < d; ++j) values[j] = float(a[j] * inv);
-    } else {
-        std::fill(values, values + d, 0.f);
-    }
+    const double inv = 1.0 / o;
+    for (int j = 0; j < d; ++j) values[j] = float(a[j] * inv);
     return float(o);
 }
 
@@ -50,7 +54,7 @@ void CpuSampleCollector::collect(const RayPlan& plan, std::span<const SampleSegm
         for (std::int32_t i = 0; i < seg.count; ++i) {
             const std::int64_t row = seg.outOffset + i;
             const glm::dvec3 p = r.samplePosition(seg.begin + i, step);
-            weights[row] = sampleAt(volume_, p, values + row * d);
+            weights[row] = sampleAt(volume_, p, values + row * d, airValues_);
         }
     }
 }

@@ -11,14 +11,18 @@ public:
     // `volume` must outlive the collector. threads 0 = all cores.
     explicit CpuSampleCollector(const Volume& volume, int threads = 0) : volume_(volume), threads_(threads) {}
     std::string name() const override { return "cpu"; }
+    // Whether air samples (o < ½) get their values (only needed when they are searched anyway,
+    // skipMasked off); without, they cost only the mask lookups and their values are 0.
+    void setAirValues(bool on) { airValues_ = on; }
     void collect(const RayPlan& plan, std::span<const SampleSegment> segments, float* values, float* weights) override;
 
     // One sample at voxel-space position p (values: dims floats). Returns the weight o.
-    static float sampleAt(const Volume& volume, const glm::dvec3& p, float* values);
+    static float sampleAt(const Volume& volume, const glm::dvec3& p, float* values, bool airValues = true);
 
 private:
     const Volume& volume_;
     int threads_;
+    bool airValues_ = true;
 };
 
 } // namespace mvr::pipeline

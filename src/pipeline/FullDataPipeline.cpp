@@ -58,6 +58,7 @@ bool FullDataPipeline::prepareImpl(std::shared_ptr<const Volume> volume, std::sh
         cpuCollector_ = std::make_shared<CpuSampleCollector>(*volume, params.threads);
         cpuCollectorVolume_ = volume.get();
     }
+    cpuCollector_->setAirValues(!params.skipMasked);
     volume_ = std::move(volume);
     embedding_ = std::move(embedding);
     params_ = params;

@@ -30,6 +30,7 @@
 #include "pipeline/PositionResolver.h"
 #include "pipeline/RayCompositor.h"
 #include "pipeline/RayPlanner.h"
+#include "pipeline/CpuSampleCollector.h"
 #include "pipeline/SampleCollector.h"
 #include "pipeline/SearchResources.h"
 
@@ -103,7 +104,8 @@ private:
     std::shared_ptr<const Volume> volume_;
     std::shared_ptr<const Embedding> embedding_;
     FullDataParams params_;
-    std::shared_ptr<SampleCollector> collector_, cpuCollector_;
+    std::shared_ptr<SampleCollector> collector_;
+    std::shared_ptr<CpuSampleCollector> cpuCollector_;
     const Volume* cpuCollectorVolume_ = nullptr;
     IndexProvider* provider_ = nullptr;
     ann::ProgressFn progress_;

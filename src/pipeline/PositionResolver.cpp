@@ -59,9 +59,13 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
         const Footprint fp = footprint(points[i], size);
         if (tight && tight->tight(fp.cell)) {
             glm::dvec2 acc(0.0);
-            for (int c = 0; c < 8; ++c)
+            double o = 0.0;
+            for (int c = 0; c < 8; ++c) {
+                if (volume_.masked(fp.voxel[c])) continue;
+                o += fp.weight[c];
                 acc += fp.weight[c] * glm::dvec2(own[std::size_t(2 * fp.voxel[c])], own[std::size_t(2 * fp.voxel[c] + 1)]);
-            out[i] = glm::vec2(acc);
+            }
+            out[i] = glm::vec2(acc / o); // o ≥ ½: this is not an air sample
             cls_[std::size_t(i)] = kTight;
             continue;
         }

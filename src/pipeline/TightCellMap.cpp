@@ -51,26 +51,31 @@ TightCellMap::TightCellMap(const Volume& v, const Embedding& e, double dataEps, 
         for (std::int64_t cell = w * 64; cell < std::min(cells_, (w + 1) * 64); ++cell) {
             std::int64_t c[8];
             cellCorners(cell, s, c);
-            bool ok = true;
-            for (int k = 0; k < 8 && ok; ++k) ok = !v.masked(c[k]);
-            if (!ok) continue;
+            // Only the unmasked corners count (the sample's data and position are o-weighted
+            // means over them); a cell of masked corners only holds air samples.
+            std::int64_t u[8];
+            int m = 0;
+            for (int k = 0; k < 8; ++k)
+                if (!v.masked(c[k])) u[m++] = c[k];
+            if (m == 0) continue;
             glm::dvec2 em(0.0);
-            for (int k = 0; k < 8; ++k) em += glm::dvec2(pos[std::size_t(2 * c[k])], pos[std::size_t(2 * c[k] + 1)]);
-            em /= 8.0;
-            for (int k = 0; k < 8 && ok; ++k) {
-                const glm::dvec2 q(pos[std::size_t(2 * c[k])], pos[std::size_t(2 * c[k] + 1)]);
+            for (int k = 0; k < m; ++k) em += glm::dvec2(pos[std::size_t(2 * u[k])], pos[std::size_t(2 * u[k] + 1)]);
+            em /= double(m);
+            bool ok = true;
+            for (int k = 0; k < m && ok; ++k) {
+                const glm::dvec2 q(pos[std::size_t(2 * u[k])], pos[std::size_t(2 * u[k] + 1)]);
                 const glm::dvec2 dq = q - em;
                 ok = dq.x * dq.x + dq.y * dq.y <= embR2;
             }
             if (!ok) continue;
             std::fill(mean.begin(), mean.end(), 0.0);
-            for (int k = 0; k < 8; ++k) {
-                const float* x = v.voxel(c[k]);
+            for (int k = 0; k < m; ++k) {
+                const float* x = v.voxel(u[k]);
                 for (int j = 0; j < d; ++j) mean[std::size_t(j)] += x[j];
             }
-            for (double& m : mean) m /= 8.0;
-            for (int k = 0; k < 8 && ok; ++k) {
-                const float* x = v.voxel(c[k]);
+            for (double& mm : mean) mm /= double(m);
+            for (int k = 0; k < m && ok; ++k) {
+                const float* x = v.voxel(u[k]);
                 double r2 = 0.0;
                 for (int j = 0; j < d; ++j) {
                     const double t2 = x[j] - mean[std::size_t(j)];

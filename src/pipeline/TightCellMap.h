@@ -1,11 +1,13 @@
 #pragma once
-// Which dual cells (see Footprint) are "tight": all eight corner voxels unmasked and lying in one
-// tight cluster both in data space (every corner within dataEps · spread of the corners' mean,
-// spread = √(Σ_d var_d) over the unmasked voxels, so the threshold is scale-free) and in the
-// embedding (every corner within embeddingEps of the corners' mean, normalised units). A sample in
-// a tight cell gets the trilinear interpolation of its corners' normalised embedding positions —
-// the `embedded` mode's answer — instead of a neighbour search: when the corners agree in data and
-// embedding, the search could only return a point of the same cluster.
+// Which dual cells (see Footprint) are "tight": the cell's unmasked corner voxels (at least one)
+// lie in one tight cluster both in data space (every such corner within dataEps · spread of their
+// mean, spread = √(Σ_d var_d) over the unmasked voxels, so the threshold is scale-free) and in the
+// embedding (every such corner within embeddingEps of their mean, normalised units). A sample in a
+// tight cell gets the o-weighted trilinear interpolation of its unmasked corners' normalised
+// embedding positions — the `embedded` mode's answer — instead of a neighbour search: when the
+// corners agree in data and embedding, the search could only return a point of the same cluster.
+// Masked corners do not break tightness: the sample's own data is the o-weighted mean of the
+// unmasked corners too (SampleCollector), so the silhouette of a masked volume stays cheap.
 //
 // A derived resource: built once per (volume, embedding, eps) and shared by every frame.
 #include "core/Embedding.h"

@@ -102,6 +102,54 @@ glm::dvec3 phongHeadlight(const glm::dvec3& c, const glm::dvec3& pos, const glm:
     return glm::clamp(k.x * c + k.y * nl * c + glm::dvec3(s), 0.0, 1.0);
 }
 
+std::optional<glm::dvec3> findSurface(const MaterialFn& materialAt, glm::dvec3 low, const glm::dvec3& stepVec,
+                                      int iterations, double bias) {
+    const int mLow = materialAt(low);
+    glm::dvec3 high = low + stepVec;
+    int mHigh = materialAt(high);
+    for (int k = 0; k < 5 && mHigh == mLow; ++k) {
+        high += stepVec;
+        mHigh = materialAt(high);
+    }
+    if (mHigh == mLow) return std::nullopt;
+    for (int i = 0; i < iterations; ++i) {
+        const glm::dvec3 mid = low + bias * (high - low);
+        if (materialAt(mid) != mLow) high = mid;
+        else low = mid;
+    }
+    return 0.5 * (low + high);
+}
+
+std::optional<glm::dvec3> estimateNormal(const MaterialFn& materialAt, const MaterialFn& nnMaterial, bool clutter,
+                                         const glm::dvec3& surfacePos, const glm::dvec3& dir, double stepLen,
+                                         int cur, int w0, int w1, int w3, int w4) {
+    glm::dvec3 e1, e2;
+    orthonormalBasis(dir, e1, e2);
+    const double offset = std::clamp(0.2 * stepLen, 0.1, 0.5);
+    const glm::dvec3 halfStep = 0.5 * stepLen * dir;
+    glm::dvec3 found[3];
+    int failed = 0;
+    for (int k = 0; k < 3; ++k) {
+        const glm::dvec3 start = surfacePos + offset * probeDirection(e1, e2, k);
+        int m = materialAt(start);
+        if (clutter && isSpike5(w0, w1, m, w3, w4)) m = nnMaterial(start);
+        const std::optional<glm::dvec3> q = findSurface(materialAt, start, m == cur ? -halfStep : halfStep, 5, 0.2);
+        if (q) {
+            found[k] = *q;
+        } else {
+            found[k] = surfacePos;
+            ++failed;
+        }
+    }
+    if (failed >= 2) return std::nullopt;
+    const glm::dvec3 c = glm::cross(found[1] - found[2], found[0] - found[2]);
+    const double l = glm::length(c);
+    if (!(l > 1e-8)) return std::nullopt;
+    glm::dvec3 n = c / l;
+    if (glm::dot(n, dir) > 0.0) n = -n;
+    return n;
+}
+
 int majorityOther(const std::array<int, 8>& corners, int current) {
     int other = -1, best = 0;
     for (int k = 0; k < 8; ++k) {
@@ -203,50 +251,16 @@ int MaterialReference::materialAt(const glm::dvec3& p) const {
 
 std::optional<glm::dvec3> MaterialReference::findSurface(glm::dvec3 low, const glm::dvec3& stepVec, int iterations,
                                                          double bias) const {
-    const int mLow = materialAt(low);
-    glm::dvec3 high = low + stepVec;
-    int mHigh = materialAt(high);
-    for (int k = 0; k < 5 && mHigh == mLow; ++k) {
-        high += stepVec;
-        mHigh = materialAt(high);
-    }
-    if (mHigh == mLow) return std::nullopt;
-    for (int i = 0; i < iterations; ++i) {
-        const glm::dvec3 mid = low + bias * (high - low);
-            if (materialAt(mid) != mLow) high = mid;
-        else low = mid;
-    }
-    return 0.5 * (low + high);
+    return material::findSurface([this](const glm::dvec3& p) { return materialAt(p); }, low, stepVec, iterations,
+                                 bias);
 }
 
 std::optional<glm::dvec3> MaterialReference::estimateNormal(const glm::dvec3& surfacePos, const glm::dvec3& dir,
                                                             double stepLen, int cur, int w0, int w1, int w3,
                                                             int w4) const {
-    glm::dvec3 e1, e2;
-    orthonormalBasis(dir, e1, e2);
-    const double offset = std::clamp(0.2 * stepLen, 0.1, 0.5);
-    const glm::dvec3 halfStep = 0.5 * stepLen * dir;
-    glm::dvec3 found[3];
-    int failed = 0;
-    for (int k = 0; k < 3; ++k) {
-        const glm::dvec3 start = surfacePos + offset * probeDirection(e1, e2, k);
-        int m = materialAt(start);
-        if (scene_.settings.clutterRemoval && isSpike5(w0, w1, m, w3, w4)) m = nnMaterial(start);
-        const std::optional<glm::dvec3> q = findSurface(start, m == cur ? -halfStep : halfStep, 5, 0.2);
-        if (q) {
-            found[k] = *q;
-        } else {
-            found[k] = surfacePos;
-            ++failed;
-        }
-    }
-    if (failed >= 2) return std::nullopt;
-    const glm::dvec3 c = glm::cross(found[1] - found[2], found[0] - found[2]);
-    const double l = glm::length(c);
-    if (!(l > 1e-8)) return std::nullopt;
-    glm::dvec3 n = c / l;
-    if (glm::dot(n, dir) > 0.0) n = -n;
-    return n;
+    return material::estimateNormal([this](const glm::dvec3& p) { return materialAt(p); },
+                                    [this](const glm::dvec3& p) { return nnMaterial(p); },
+                                    scene_.settings.clutterRemoval, surfacePos, dir, stepLen, cur, w0, w1, w3, w4);
 }
 
 glm::dvec3 MaterialReference::entryNormal(const FloatRay& r) const {

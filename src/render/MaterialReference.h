@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -56,6 +57,19 @@ inline int clutter3(int prev, int cur, int next) { return (cur != prev && cur !=
 inline bool isSpike5(int m0, int m1, int m2, int m3, int m4) {
     return m0 == m1 && m3 == m4 && m2 != m1 && m2 != m3;
 }
+// material_surface.glsl, for any way of classifying a position (material-embedded: interpolated
+// embedding → ID; material-full later: its own). `materialAt` is the sample classifier,
+// `nnMaterial` the clutter fallback (the material of the voxel containing the position).
+using MaterialFn = std::function<int(const glm::dvec3&)>;
+// Bisection (B.3.5) along low → low + k·stepVec, k ≤ 6; nullopt when no change is found.
+std::optional<glm::dvec3> findSurface(const MaterialFn& materialAt, glm::dvec3 low, const glm::dvec3& stepVec,
+                                      int iterations, double bias);
+// Three-probe normal (B.3.6 fixed), facing the viewer; nullopt when ≥ 2 probes fail or the probe
+// triangle is degenerate.
+std::optional<glm::dvec3> estimateNormal(const MaterialFn& materialAt, const MaterialFn& nnMaterial, bool clutter,
+                                         const glm::dvec3& surfacePos, const glm::dvec3& dir, double stepLen,
+                                         int cur, int w0, int w1, int w3, int w4);
+
 // The "other" material of a marching-cubes cell: the most frequent corner material that differs
 // from `current`, ties to the lowest ID; -1 when every corner is `current`.
 int majorityOther(const std::array<int, 8>& corners, int current);

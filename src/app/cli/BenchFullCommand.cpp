@@ -30,11 +30,14 @@
 // then edits the TF (colours only, then opacities) and reports the re-composite time against the
 // full run. Writes DIR/bench_full.csv and DIR/bench_full.png (Pareto plot: time vs region error).
 #ifdef MVR_HAVE_RENDER
+#include "BenchFullExact.h"
 #include "CliCommon.h"
 #include "Commands.h"
 #include "PlotPng.h"
 
+#include "ann/ExactIndex.h"
 #include "ann/NeighborIndex.h"
+#include "ann/VoxelIndexSource.h"
 #include "core/Phantom.h"
 #include "core/Random.h"
 #include "core/Scene.h"
@@ -107,6 +110,8 @@ Scene phantomScene(const std::string& spec) {
     return s;
 }
 
+std::string fmt(double v, const char* f = "%.4g");
+
 struct Config {
     std::string name, group;
     FullDataParams p;
@@ -157,9 +162,22 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
     add("base+mask+ert+tight", "skip", t);
     t.seedFromCorner = true;
     add("base+mask+ert+tight+corner", "skip", t);
-    // Search parameters (with mask + ERT + tight, the strategies that cost no accuracy first).
+    // The thresholds of the tight-cell and corner strategies (data: relative to the data's spread;
+    // embedding: normalised units).
+    for (auto [de, ee] : {std::pair{0.15, 0.05}, std::pair{0.3, 0.1}, std::pair{0.5, 0.15}}) {
+        FullDataParams q = sm;
+        q.waveErt = q.skipTightCells = true;
+        q.tightCellDataEps = de;
+        q.tightCellEmbeddingEps = ee;
+        add("tight d" + fmt(de, "%g") + " e" + fmt(ee, "%g"), "skip", q);
+        q.seedFromCorner = true;
+        add("tight+corner d" + fmt(de, "%g") + " e" + fmt(ee, "%g"), "skip", q);
+    }
+    // Search parameters and estimators on top of the skip strategies.
     FullDataParams s = sm;
-    s.waveErt = s.skipTightCells = true;
+    s.waveErt = s.skipTightCells = s.seedFromCorner = true;
+    s.tightCellDataEps = 0.3;
+    s.tightCellEmbeddingEps = 0.1;
     for (int ef : {8, 16, 64}) {
         FullDataParams q = s;
         q.ef = ef;
@@ -300,7 +318,7 @@ ErrorStats compare(const pipeline::RayPlan& plan, const std::vector<glm::vec2>& 
     return e;
 }
 
-std::string fmt(double v, const char* f = "%.4g") {
+std::string fmt(double v, const char* f) {
     char b[64];
     std::snprintf(b, sizeof b, f, v);
     return b;
@@ -478,6 +496,7 @@ Action addBenchFullCommand(CLI::App& app) {
 
         // --- exact neighbours of every non-air sample of the measured rays ---
         Truth truth;
+        pipeline::LabelPositions truthLabels;
         {
             int kMax = EstimatorKey::of(def).k;
             for (const Config& c : grid) kMax = std::max(kMax, EstimatorKey::of(c.p).k);
@@ -496,33 +515,51 @@ Action addBenchFullCommand(CLI::App& app) {
                 truth.row[std::size_t(i)] = truth.queries++;
                 queries.insert(queries.end(), values.begin() + i * d, values.begin() + (i + 1) * d);
             }
-            FullDataParams ep = def;
-            ep.backend = AnnBackend::FaissFlat;
-            ep.indexCache = cacheFolder;
-            std::printf("exact %d-NN of %lld samples (faiss IndexFlatL2) ...\n", kMax, (long long)truth.queries);
+            std::printf("exact %d-NN of %lld samples ...\n", kMax, (long long)truth.queries);
             std::fflush(stdout);
-            pipeline::IndexHandle exact = pipeline::IndexProvider::shared().get(*scene.volume, ep, progress);
+            const ann::VoxelIndexSource src = ann::VoxelIndexSource::fromVolume(*scene.volume, {}, o->threads);
+            const std::vector<float> uniq = src.gatherUnique(*scene.volume, o->threads);
+            auto t0 = Clock::now();
+            const BenchFullExact exact(uniq.data(), src.uniqueCount(), d, src.representatives(), o->threads);
+            std::printf("  %lld groups over %lld points in %.1f s\n", (long long)exact.groups(),
+                        (long long)src.uniqueCount(), secondsSince(t0));
             truth.labels.resize(std::size_t(truth.queries) * std::size_t(kMax));
             truth.dist.resize(truth.labels.size());
-            const auto t0 = Clock::now();
-            const std::int64_t chunk = 20000;
+            t0 = Clock::now();
+            const std::int64_t chunk = 5000;
             for (std::int64_t q = 0; q < truth.queries; q += chunk) {
                 const std::int64_t n = std::min(chunk, truth.queries - q);
-                exact.index->search(queries.data() + q * d, n, kMax, truth.labels.data() + q * kMax,
-                                    truth.dist.data() + q * kMax, o->threads);
+                exact.search(queries.data() + q * d, n, kMax, truth.labels.data() + q * kMax, truth.dist.data() + q * kMax);
                 progress(double(q + n) / double(std::max<std::int64_t>(truth.queries, 1)), "exact search");
             }
             truth.seconds = secondsSince(t0);
-            std::printf("exact search: %.1f s (%.0f queries/s)\n", truth.seconds,
+            std::printf("  exact search: %.1f s (%.0f queries/s)\n", truth.seconds,
                         double(truth.queries) / std::max(truth.seconds, 1e-9));
-        }
-        pipeline::SearchResources truthRes;
-        {
-            FullDataParams ep = def;
-            ep.backend = AnnBackend::FaissFlat;
-            ep.indexCache = cacheFolder;
-            ep.skipTightCells = false;
-            truthRes.update(*scene.volume, *scene.embedding, ep);
+            // Cross-check the pruned search against brute force on a seeded sample of the queries.
+            {
+                ann::ExactIndex brute;
+                brute.build(uniq.data(), src.uniqueCount(), d, src.representatives());
+                const std::int64_t m = std::min<std::int64_t>(100, truth.queries);
+                std::vector<float> qs;
+                std::vector<std::int64_t> which;
+                Random rq(o->seed + 7);
+                for (std::int64_t i = 0; i < m; ++i) {
+                    const std::int64_t q = std::int64_t(rq.next() % std::uint64_t(truth.queries));
+                    which.push_back(q);
+                    qs.insert(qs.end(), queries.begin() + q * d, queries.begin() + (q + 1) * d);
+                }
+                std::vector<std::int64_t> bl(std::size_t(m) * std::size_t(kMax));
+                std::vector<float> bd(bl.size());
+                brute.search(qs.data(), m, kMax, bl.data(), bd.data(), o->threads);
+                std::int64_t same = 0;
+                for (std::int64_t i = 0; i < m; ++i)
+                    same += std::equal(bl.begin() + i * kMax, bl.begin() + (i + 1) * kMax,
+                                       truth.labels.begin() + which[std::size_t(i)] * kMax);
+                std::printf("  cross-check against brute force: %lld of %lld queries identical\n", (long long)same,
+                            (long long)m);
+                if (same != m) throw std::runtime_error("bench-full: the pruned exact search disagrees with brute force");
+            }
+            truthLabels = pipeline::LabelPositions(*scene.volume, *scene.embedding, src);
         }
         std::map<EstimatorKey, std::vector<glm::vec2>> truthPositions;
         auto truthFor = [&](const FullDataParams& p) -> const std::vector<glm::vec2>& {
@@ -535,7 +572,7 @@ Action addBenchFullCommand(CLI::App& app) {
                 const std::int64_t q = truth.row[std::size_t(i)];
                 if (q < 0) continue;
                 glm::dvec2 out;
-                if (pipeline::PositionResolver::estimateFromRow(est, truthRes.labelPositions(),
+                if (pipeline::PositionResolver::estimateFromRow(est, truthLabels,
                                                                 truth.labels.data() + q * truth.kMax,
                                                                 truth.dist.data() + q * truth.kMax, key.k, out))
                     pos[std::size_t(i)] = glm::vec2(out);
@@ -598,6 +635,12 @@ Action addBenchFullCommand(CLI::App& app) {
                 row.seconds = secondsSince(t0);
                 row.counts = pipe.stats().counts;
                 row.retired = pipe.stats().retiredRays;
+                const pipeline::PipelineStats& ps = pipe.stats();
+                std::printf("    collect %.3f s, classify %.3f s, search %.3f s (%.0f queries/s), estimate %.3f s, ert %.3f s, "
+                            "%lld batches, %lld waves\n",
+                            ps.collectSeconds, ps.timings.classifySeconds, ps.timings.searchSeconds,
+                            double(ps.counts.queries()) / std::max(ps.timings.searchSeconds, 1e-9),
+                            ps.timings.estimateSeconds, ps.ertSeconds, (long long)ps.batches, (long long)ps.waves);
                 pos = pipe.cache().positions();
                 for (std::size_t r = 0; r < sub.rays.size(); ++r) known[r] = pipe.cache().resolved(r);
                 row.frameSeconds = row.seconds * scale;

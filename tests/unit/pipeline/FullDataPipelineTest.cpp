@@ -318,7 +318,7 @@ TEST(FullDataPipeline, TightCellsInterpolateLikeEmbeddedModeAndSkipSearches) {
             const glm::dvec3 x = r.samplePosition(i, v.step);
             const Footprint fp = footprint(x, s.volume->size());
             float w[8];
-            CpuSampleCollector::sampleAt(*s.volume, x, w);
+            if (CpuSampleCollector::sampleAt(*s.volume, x, w) < 0.5f) continue; // air
             if (!map->tight(fp.cell)) continue;
             glm::dvec3 e(0.0);
             for (int c = 0; c < 8; ++c)

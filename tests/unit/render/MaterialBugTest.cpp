@@ -340,6 +340,36 @@ TEST_P(MaterialBugTest, ClutterRemovalDropsIsolatedVoxels) {
     }
 }
 
+// A.2.1: images agree across step sizes 0.25 / 0.5 / 1.0 (interiors exactly opacity-corrected,
+// interfaces once per crossing). material-nn and material-mc do not step at all: identical bits.
+TEST_P(MaterialBugTest, ImagesAgreeAcrossStepSizes) {
+    static const auto ph = test::sharedPhantom(32);
+    const Camera cam = test::orbitCamera(32, 30, 25, 1.8);
+    for (RenderMode m : kModes) {
+        SCOPED_TRACE(std::string(renderModeName(m)));
+        Scene s = prepared(test::phantomScene(*ph), m);
+        s.settings.shading = true;
+        s.settings.stepSize = 0.25;
+        const Frame fine = renderGl(context(), s, cam, 64, 64);
+        for (double step : {0.5, 1.0}) {
+            s.settings.stepSize = step;
+            const Frame coarse = renderGl(context(), s, cam, 64, 64);
+            double sum = 0, maxd = 0;
+            for (std::size_t i = 0; i < fine.rgba.size(); ++i) {
+                const double d = std::abs(double(fine.rgba[i]) - double(coarse.rgba[i]));
+                sum += d;
+                maxd = std::max(maxd, d);
+            }
+            const double mean = sum / double(fine.rgba.size());
+            if (m == RenderMode::MaterialEmbedded)
+                EXPECT_LT(mean, 3.0 / 255) << "step " << step;
+            else
+                EXPECT_EQ(maxd, 0.0) << "step " << step;
+            RecordProperty(std::string(renderModeName(m)) + "_step" + std::to_string(step), std::to_string(mean * 255));
+        }
+    }
+}
+
 MVR_INSTANTIATE_FOR_BACKENDS(MaterialBugTest);
 
 } // namespace
