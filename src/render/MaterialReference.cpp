@@ -477,7 +477,7 @@ glm::dvec4 MaterialReference::castMC(const FloatRay& r, const glm::dvec3& eye) c
     return s.acc;
 }
 
-glm::dvec4 MaterialReference::pixel(const Camera& camera, int px, int py, int width, int height) const {
+glm::dvec4 MaterialReference::accumulate(const Camera& camera, int px, int py, int width, int height) const {
     const RenderSettings& st = scene_.settings;
     const FloatRay r = shaderRay(camera, glm::dvec3(boxLo_), glm::dvec3(boxHi_), float(st.stepSize), px, py, width,
                                  height);
@@ -491,24 +491,7 @@ glm::dvec4 MaterialReference::pixel(const Camera& camera, int px, int py, int wi
         default: break;
         }
     }
-    const glm::dvec4 bg = st.background;
-    return {acc.r + (1 - acc.a) * bg.r, acc.g + (1 - acc.a) * bg.g, acc.b + (1 - acc.a) * bg.b,
-            acc.a + (1 - acc.a) * bg.a};
-}
-
-std::vector<float> MaterialReference::render(const Camera& camera, int width, int height) const {
-    std::vector<float> out(std::size_t(width) * std::size_t(height) * 4);
-#pragma omp parallel for schedule(dynamic, 4)
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-            const glm::dvec4 c = pixel(camera, x, y, width, height);
-            float* o = out.data() + 4 * (std::size_t(y) * std::size_t(width) + std::size_t(x));
-            o[0] = float(c.r);
-            o[1] = float(c.g);
-            o[2] = float(c.b);
-            o[3] = float(c.a);
-        }
-    return out;
+    return acc;
 }
 
 } // namespace mvr

@@ -99,8 +99,9 @@ public:
     explicit MaterialReference(const Scene& scene);
 
     // Straight RGBA after the background, row 0 = top (like Renderer::readFloat()).
-    std::vector<float> render(const Camera& camera, int width, int height) const;
-    glm::dvec4 pixel(const Camera& camera, int px, int py, int width, int height) const;
+    // Accumulated (premultiplied-free, straight) colour of one pixel before the background;
+    // ReferenceRenderer applies the background and loops over pixels.
+    glm::dvec4 accumulate(const Camera& camera, int px, int py, int width, int height) const;
 
     // Pieces, public for tests.
     int voxelMaterial(const glm::ivec3& v) const; // clamped to the volume

@@ -74,8 +74,8 @@ ReferenceRenderer::ReferenceRenderer(const Scene& scene) : scene_(scene), mode_(
     }
 }
 
-glm::dvec4 ReferenceRenderer::trilinear4(const std::vector<float>& data, const glm::dvec3& p) const {
-    // GL_LINEAR with CLAMP_TO_EDGE: texel centres at i + ½.
+template <int C>
+glm::dvec4 ReferenceRenderer::trilinear(const std::vector<float>& data, const glm::dvec3& p) const {
     int i0[3], i1[3];
     double f[3];
     for (int a = 0; a < 3; ++a) {
@@ -89,27 +89,8 @@ glm::dvec4 ReferenceRenderer::trilinear4(const std::vector<float>& data, const g
     for (int c = 0; c < 8; ++c) {
         const int x = (c & 1) ? i1[0] : i0[0], y = (c & 2) ? i1[1] : i0[1], z = (c & 4) ? i1[2] : i0[2];
         const double w = ((c & 1) ? f[0] : 1 - f[0]) * ((c & 2) ? f[1] : 1 - f[1]) * ((c & 4) ? f[2] : 1 - f[2]);
-        const float* t = data.data() + 4 * (x + std::int64_t(size_.x) * (y + std::int64_t(size_.y) * z));
-        acc += w * glm::dvec4(t[0], t[1], t[2], t[3]);
-    }
-    return acc;
-}
-
-double ReferenceRenderer::trilinear1(const std::vector<float>& data, const glm::dvec3& p) const {
-    int i0[3], i1[3];
-    double f[3];
-    for (int a = 0; a < 3; ++a) {
-        const double x = p[a] - 0.5;
-        const double fl = std::floor(x);
-        f[a] = x - fl;
-        i0[a] = std::clamp(int(fl), 0, size_[a] - 1);
-        i1[a] = std::clamp(int(fl) + 1, 0, size_[a] - 1);
-    }
-    double acc = 0.0;
-    for (int c = 0; c < 8; ++c) {
-        const int x = (c & 1) ? i1[0] : i0[0], y = (c & 2) ? i1[1] : i0[1], z = (c & 4) ? i1[2] : i0[2];
-        const double w = ((c & 1) ? f[0] : 1 - f[0]) * ((c & 2) ? f[1] : 1 - f[1]) * ((c & 4) ? f[2] : 1 - f[2]);
-        acc += w * data[std::size_t(x + std::int64_t(size_.x) * (y + std::int64_t(size_.y) * z))];
+        const float* t = data.data() + C * (x + std::int64_t(size_.x) * (y + std::int64_t(size_.y) * z));
+        for (int k = 0; k < C; ++k) acc[k] += w * t[k];
     }
     return acc;
 }
@@ -139,12 +120,12 @@ glm::dvec4 ReferenceRenderer::sampleColor(const glm::dvec3& p) const {
         return {double(c[0]) / c[3], double(c[1]) / c[3], double(c[2]) / c[3], c[3]};
     }
     case RenderMode::Preclass: {
-        const glm::dvec4 c = trilinear4(colors_, p);
+        const glm::dvec4 c = trilinear<4>(colors_, p);
         if (c.a <= 0.0) return glm::dvec4(0.0);
         return {c.r / c.a, c.g / c.a, c.b / c.a, c.a};
     }
     case RenderMode::Embedded: {
-        const glm::dvec4 e = trilinear4(embedding_, p);
+        const glm::dvec4 e = trilinear<4>(embedding_, p);
         if (e.z < 0.5) return glm::dvec4(0.0);
         return bilinearTf(e.x / e.z, e.y / e.z);
     }
@@ -152,8 +133,8 @@ glm::dvec4 ReferenceRenderer::sampleColor(const glm::dvec3& p) const {
     }
 }
 
-glm::dvec4 ReferenceRenderer::pixel(const Camera& camera, int px, int py, int width, int height) const {
-    if (material_) return material_->pixel(camera, px, py, width, height);
+glm::dvec4 ReferenceRenderer::accumulate(const Camera& camera, int px, int py, int width, int height) const {
+    if (material_) return material_->accumulate(camera, px, py, width, height);
     const RenderSettings& s = scene_.settings;
     const glm::dvec3 size(size_);
     const ClipBox box = clipBoxVoxels(size, s.clipMin, s.clipMax);
@@ -167,7 +148,7 @@ glm::dvec4 ReferenceRenderer::pixel(const Camera& camera, int px, int py, int wi
             double m = channelMin_;
             for (int i = 0; i < r.samples; ++i) {
                 const glm::vec3 p = r.origin + (r.tEnter + float(i) * step) * r.dir;
-                m = std::max(m, trilinear1(channel_, glm::dvec3(p)));
+                m = std::max(m, trilinear<1>(channel_, glm::dvec3(p)).x);
             }
             const double g = std::clamp((m - channelMin_) / std::max(channelMax_ - channelMin_, 1e-30), 0.0, 1.0);
             acc = glm::dvec4(g, g, g, 1.0);
@@ -185,7 +166,12 @@ glm::dvec4 ReferenceRenderer::pixel(const Camera& camera, int px, int py, int wi
             if (acc.a >= s.ertThreshold) break;
         }
     }
-    const glm::dvec4 bg = s.background;
+    return acc;
+}
+
+glm::dvec4 ReferenceRenderer::pixel(const Camera& camera, int px, int py, int width, int height) const {
+    const glm::dvec4 acc = accumulate(camera, px, py, width, height);
+    const glm::dvec4 bg = scene_.settings.background;
     return {acc.r + (1 - acc.a) * bg.r, acc.g + (1 - acc.a) * bg.g, acc.b + (1 - acc.a) * bg.b,
             acc.a + (1 - acc.a) * bg.a};
 }

@@ -35,11 +35,14 @@ public:
     // Straight RGBA per pixel after the background, row 0 = top (like Renderer::readFloat()).
     std::vector<float> render(const Camera& camera, int width, int height) const;
     glm::dvec4 pixel(const Camera& camera, int px, int py, int width, int height) const;
+    // The pixel's accumulated colour before the background.
+    glm::dvec4 accumulate(const Camera& camera, int px, int py, int width, int height) const;
 
 private:
     glm::dvec4 sampleColor(const glm::dvec3& p) const; // straight RGBA of one sample
-    glm::dvec4 trilinear4(const std::vector<float>& data, const glm::dvec3& p) const;
-    double trilinear1(const std::vector<float>& data, const glm::dvec3& p) const;
+    // GL_LINEAR + CLAMP_TO_EDGE over C floats per voxel (texel centres at i + ½).
+    template <int C>
+    glm::dvec4 trilinear(const std::vector<float>& data, const glm::dvec3& p) const;
     glm::dvec4 bilinearTf(double u, double v) const;
 
     const Scene& scene_;
