@@ -47,5 +47,11 @@ while(MVR_STUDIO_TESTS)
   set_tests_properties(ui.studio.${name} PROPERTIES LABELS ui TIMEOUT 90 RESOURCE_LOCK xvfb)
   set_property(TEST ui.studio.${name} APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=xcb)
   set_property(TEST ui.studio.${name} APPEND PROPERTY ENVIRONMENT XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}/xdg)
+  if(MVR_SANITIZE)
+    # Under Xvfb, LeakSanitizer reports blocks allocated by libdbus and from llvmpipe's JIT-compiled
+    # code (no module to suppress by). Address and UB checks stay on; leak checking of our code is
+    # covered by every other test.
+    set_property(TEST ui.studio.${name} APPEND PROPERTY ENVIRONMENT ASAN_OPTIONS=detect_leaks=0:abort_on_error=1)
+  endif()
 endwhile()
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/xdg)
