@@ -3,11 +3,32 @@
 #include "ann/ThreadCount.h"
 #include "pipeline/Footprint.h"
 
+#include <algorithm>
 #include <vector>
 
 namespace mvr::pipeline {
 
 SampleCollector::~SampleCollector() = default;
+
+CpuSampleCollector::CpuSampleCollector(const Volume& volume, int threads) : volume_(volume), threads_(threads) {
+    if (!volume.hasMask()) return;
+    const VolumeSize s = volume.size();
+    const std::int64_t cells = cellCount(s);
+    airCells_.assign(std::size_t((cells + 63) / 64), 0);
+    const int t = ann::resolveThreads(threads);
+#pragma omp parallel for num_threads(t) schedule(static)
+    for (std::int64_t w = 0; w < std::int64_t(airCells_.size()); ++w) {
+        std::uint64_t word = 0;
+        for (std::int64_t cell = w * 64; cell < std::min(cells, (w + 1) * 64); ++cell) {
+            std::int64_t c[8];
+            cellCorners(cell, s, c);
+            bool air = true;
+            for (int k = 0; k < 8 && air; ++k) air = volume.masked(c[k]);
+            if (air) word |= std::uint64_t(1) << (cell & 63);
+        }
+        airCells_[std::size_t(w)] = word;
+    }
+}
 
 float CpuSampleCollector::sampleAt(const Volume& volume, const glm::dvec3& p, float* values, bool airValues) {
     const int d = volume.dims();
@@ -54,6 +75,14 @@ void CpuSampleCollector::collect(const RayPlan& plan, std::span<const SampleSegm
         for (std::int32_t i = 0; i < seg.count; ++i) {
             const std::int64_t row = seg.outOffset + i;
             const glm::dvec3 p = r.samplePosition(seg.begin + i, step);
+            if (!airValues_ && !airCells_.empty()) {
+                const std::int64_t cell = cellOf(p, volume_.size());
+                if ((airCells_[std::size_t(cell >> 6)] >> (cell & 63)) & 1u) {
+                    std::fill(values + row * d, values + (row + 1) * d, 0.f);
+                    weights[row] = 0.f;
+                    continue;
+                }
+            }
             weights[row] = sampleAt(volume_, p, values + row * d, airValues_);
         }
     }

@@ -4,12 +4,15 @@
 #include "core/Volume.h"
 #include "pipeline/SampleCollector.h"
 
+#include <cstdint>
+#include <vector>
+
 namespace mvr::pipeline {
 
 class CpuSampleCollector final : public SampleCollector {
 public:
     // `volume` must outlive the collector. threads 0 = all cores.
-    explicit CpuSampleCollector(const Volume& volume, int threads = 0) : volume_(volume), threads_(threads) {}
+    explicit CpuSampleCollector(const Volume& volume, int threads = 0);
     std::string name() const override { return "cpu"; }
     // Whether air samples (o < ½) get their values (only needed when they are searched anyway,
     // skipMasked off); without, they cost only the mask lookups and their values are 0.
@@ -23,6 +26,9 @@ private:
     const Volume& volume_;
     int threads_;
     bool airValues_ = true;
+    // One bit per dual cell whose eight corners are all masked: its samples are air for the
+    // price of one lookup (most of a masked volume's bounding box is such cells).
+    std::vector<std::uint64_t> airCells_;
 };
 
 } // namespace mvr::pipeline

@@ -48,6 +48,17 @@ inline Footprint footprint(const glm::dvec3& p, const VolumeSize& s) {
     return fp;
 }
 
+// Only the dual cell of a position (footprint(p, s).cell, without the weights).
+inline std::int64_t cellOf(const glm::dvec3& p, const VolumeSize& s) {
+    const int size[3] = {s.x, s.y, s.z};
+    int c[3];
+    for (int a = 0; a < 3; ++a) {
+        const double fl = std::clamp(std::floor(p[a] - 0.5), -1.0, double(size[a]));
+        c[a] = std::clamp(int(fl) + 1, 0, size[a]);
+    }
+    return c[0] + std::int64_t(s.x + 1) * (c[1] + std::int64_t(s.y + 1) * c[2]);
+}
+
 // The corner voxels of a dual cell (same clamping as footprint()).
 inline void cellCorners(std::int64_t cell, const VolumeSize& s, std::int64_t out[8]) {
     const int cx = int(cell % (s.x + 1));

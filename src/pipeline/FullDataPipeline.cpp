@@ -59,15 +59,20 @@ bool FullDataPipeline::prepareImpl(std::shared_ptr<const Volume> volume, std::sh
         cpuCollectorVolume_ = volume.get();
     }
     cpuCollector_->setAirValues(!params.skipMasked);
+    const bool sameParams = params == params_;
     volume_ = std::move(volume);
     embedding_ = std::move(embedding);
     params_ = params;
-    resolver_ = std::make_unique<PositionResolver>(*volume_, resources_, params_);
     cursor_ = 0;
 
     PositionCacheKey key = PositionCacheKey::make(view, *volume_, *embedding_, params_, resources_.generation());
     key.planId = planId;
-    if (cache_.valid() && cache_.key() == key) return false;
+    if (cache_.valid() && cache_.key() == key) {
+        // The resolver keeps per-run state (the corners' neighbourhoods): keep it with the cache.
+        if (!resolver_ || !sameParams) resolver_ = std::make_unique<PositionResolver>(*volume_, resources_, params_);
+        return false;
+    }
+    resolver_ = std::make_unique<PositionResolver>(*volume_, resources_, params_);
 
     const auto t1 = Clock::now();
     RayPlan plan = given ? *given : RayPlanner::plan(view);

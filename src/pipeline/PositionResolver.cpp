@@ -98,7 +98,11 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
                         break;
                 }
             if (m > 0 && cand[0].distance <= tau2) {
-                const int use = std::min(m, k);
+                // Only the corners that look like the sample (within τ of the nearest one): at a
+                // boundary the corners of the other side must not vote.
+                const double limit = std::pow(std::sqrt(cand[0].distance) + std::sqrt(tau2), 2.0);
+                int use = 1;
+                while (use < std::min(m, k) && cand[std::size_t(use)].distance <= limit) ++use;
                 for (int j = 0; j < use; ++j) {
                     cand[std::size_t(j)].distance = std::sqrt(cand[std::size_t(j)].distance);
                     cand[std::size_t(j)].position = labelPos.at(cand[std::size_t(j)].label);
@@ -116,6 +120,7 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
     queryRow_.clear();
     for (std::int64_t i = 0; i < n; ++i)
         if (cls_[std::size_t(i)] >= kSearch) queryRow_.push_back(i);
+
     const std::int64_t nq = std::int64_t(queryRow_.size());
     queries_.resize(std::size_t(nq) * std::size_t(d));
 #pragma omp parallel for num_threads(threads) schedule(static)

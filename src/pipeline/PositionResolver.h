@@ -11,8 +11,13 @@
 //    corners' own normalised positions (the `embedded` mode's position).
 //  * seedFromCorner: hnswlib (and the other backends behind NeighborIndex) cannot start a search
 //    from a given entry point, so the seed is used as an acceptance test instead: when the nearest
-//    unmasked corner voxel lies within tightCellDataEps · spread of the sample in data space, the
-//    k nearest distinct corners are taken as the neighbours and the search is skipped.
+//    unmasked corner voxel lies within τ = tightCellDataEps · spread of the sample in data space,
+//    the distinct corners within τ of that nearest one (at most k) are taken as the neighbours and
+//    the search is skipped. Corners of the other side of a boundary do not vote; a sample between
+//    clusters (no corner within τ) is searched. (A truly seeded variant — the k nearest among the
+//    pooled neighbourhoods of the corner voxels, one index search per voxel — was measured on the
+//    128³ phantom: no faster per frame and 3× the region error of searching, because the exact
+//    neighbours of a mixture often belong to a third cluster; it was removed.)
 #include "core/RenderSettings.h"
 #include "core/Volume.h"
 #include "pipeline/PositionEstimator.h"

@@ -66,6 +66,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 namespace mvr::cli {
@@ -144,24 +145,13 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
     base.seedFromCorner = false;
     base.fieldFactor = 0;
     add("base", "base", base);
-    // Strategies, cumulative then one at a time on top of skip-masked.
+    // Strategies, one at a time on top of skip-masked, then combined.
     FullDataParams sm = base;
     sm.skipMasked = true;
     add("base+mask", "skip", sm);
     FullDataParams t = sm;
     t.waveErt = true;
     add("base+mask+ert", "skip", t);
-    t = sm;
-    t.skipTightCells = true;
-    add("base+mask+tight", "skip", t);
-    t = sm;
-    t.seedFromCorner = true;
-    add("base+mask+corner", "skip", t);
-    t = sm;
-    t.waveErt = t.skipTightCells = true;
-    add("base+mask+ert+tight", "skip", t);
-    t.seedFromCorner = true;
-    add("base+mask+ert+tight+corner", "skip", t);
     // The thresholds of the tight-cell and corner strategies (data: relative to the data's spread;
     // embedding: normalised units).
     for (auto [de, ee] : {std::pair{0.15, 0.05}, std::pair{0.3, 0.1}, std::pair{0.5, 0.15}}) {
@@ -169,68 +159,98 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         q.waveErt = q.skipTightCells = true;
         q.tightCellDataEps = de;
         q.tightCellEmbeddingEps = ee;
-        add("tight d" + fmt(de, "%g") + " e" + fmt(ee, "%g"), "skip", q);
-        q.seedFromCorner = true;
-        add("tight+corner d" + fmt(de, "%g") + " e" + fmt(ee, "%g"), "skip", q);
+        add("+tight d" + fmt(de, "%g") + " e" + fmt(ee, "%g"), "skip", q);
     }
-    // Search parameters and estimators on top of the skip strategies.
+    for (double de : {0.1, 0.2, 0.3, 0.4, 0.5}) {
+        FullDataParams q = sm;
+        q.waveErt = q.seedFromCorner = true;
+        q.tightCellDataEps = de;
+        add("+corner d" + fmt(de, "%g"), "skip", q);
+        q.skipTightCells = true;
+        q.tightCellEmbeddingEps = 0.1;
+        add("+tight+corner d" + fmt(de, "%g") + " e0.1", "skip", q);
+    }
+    // Search parameters and estimators on top of mask + ERT + tight cells.
     FullDataParams s = sm;
-    s.waveErt = s.skipTightCells = s.seedFromCorner = true;
+    s.waveErt = s.skipTightCells = true;
     s.tightCellDataEps = 0.3;
     s.tightCellEmbeddingEps = 0.1;
     for (int ef : {8, 16, 64}) {
         FullDataParams q = s;
         q.ef = ef;
-        add("hnsw ef" + std::to_string(ef), "hnsw", q);
+        add("S ef" + std::to_string(ef), "hnsw", q);
     }
     {
         FullDataParams q = s;
         q.M = 8;
         q.efConstruction = 100;
         q.ef = 16;
-        add("hnsw M8 efC100 ef16", "hnsw", q);
+        add("S M8 efC100 ef16", "hnsw", q);
         q = s;
         q.efConstruction = 32;
         q.ef = 16;
-        add("hnsw M16 efC32 ef16", "hnsw", q);
+        add("S M16 efC32 ef16", "hnsw", q);
     }
     for (int k : {1, 4, 16}) {
         FullDataParams q = s;
         q.k = k;
         q.ef = std::max(q.ef, k);
-        add("k" + std::to_string(k), "k", q);
+        add("S k" + std::to_string(k), "k", q);
+        if (k == 4) {
+            q.ef = 16;
+            add("S k4 ef16", "k", q);
+            q.ef = 8;
+            add("S k4 ef8", "k", q);
+        }
     }
     {
         FullDataParams q = s;
         q.mstFilter = false;
-        add("mst off", "estimator", q);
+        add("S mst off", "estimator", q);
         q = s;
         q.aggregation = Aggregation::Median;
-        add("median", "estimator", q);
+        add("S median", "estimator", q);
         q = s;
         q.aggregation = Aggregation::Nearest;
-        add("nearest", "estimator", q);
+        add("S nearest", "estimator", q);
     }
     {
         FullDataParams q = s;
         q.backend = AnnBackend::FaissIvf;
         q.nlist = 1024;
         q.nprobe = 8;
-        add("faiss-ivf nprobe8", "backend", q);
+        add("S faiss-ivf nprobe8", "backend", q);
         q.nprobe = 32;
-        add("faiss-ivf nprobe32", "backend", q);
+        add("S faiss-ivf nprobe32", "backend", q);
         q = s;
         q.backend = AnnBackend::FaissHnsw;
-        add("faiss-hnsw", "backend", q);
+        add("S faiss-hnsw", "backend", q);
         q = s;
         q.backend = AnnBackend::Flann;
-        add("flann", "backend", q);
+        add("S flann", "backend", q);
+    }
+    // Search parameters, k and the MST slack on top of mask + ERT + tight cells + corners.
+    FullDataParams cb = s;
+    cb.seedFromCorner = true;
+    for (auto [k, ef] : {std::pair{8, 16}, std::pair{4, 16}, std::pair{4, 8}, std::pair{2, 8}}) {
+        FullDataParams q = cb;
+        q.k = k;
+        q.ef = ef;
+        add("C k" + std::to_string(k) + " ef" + std::to_string(ef), "corner+", q);
+    }
+    for (double slack : {0.05, 0.1, 0.2}) {
+        FullDataParams q = cb;
+        q.mstSlack = slack;
+        add("C slack " + fmt(slack, "%g"), "corner+", q);
+        q.k = 4;
+        q.ef = 8;
+        add("C k4 ef8 slack " + fmt(slack, "%g"), "corner+", q);
     }
     for (int f : {2, 3, 4}) {
         FullDataParams q = s;
         q.fieldFactor = f;
         q.waveErt = false;
-        add("field s" + std::to_string(f), "field", q);
+        add("S field s" + std::to_string(f), "field", q);
     }
     add("default", "preset", def);
     return g;
@@ -263,6 +283,7 @@ struct Truth {
 struct Row {
     Config c;
     double seconds = 0, frameSeconds = 0, usPerSample = 0, buildSeconds = 0, indexSeconds = 0;
+    std::vector<double> times; // of every timing round
     pipeline::ResolveCounts counts;
     std::int64_t retired = 0;
     double regionOwn = 0, regionCommon = 0, imageMeanAbs = 0, imageOver = 0;
@@ -399,13 +420,57 @@ void writeParetoPlot(const std::filesystem::path& file, const std::vector<Row>& 
     cv.save(file);
 }
 
+// OpenMP's wait policy and OpenBLAS's kernel are read when the libraries load, so they can only
+// be chosen by starting the process again with them in the environment:
+//  * OMP_WAIT_POLICY=passive: the pipeline alternates many short parallel regions (ours and the
+//    backends'); with the default spin-waiting, idle team threads burn the other core, which on a
+//    shared 2-core machine slowed runs down by up to 10× (measured). The user's choice wins.
+//  * OPENBLAS_CORETYPE: OpenBLAS 0.3.21 does not recognise this CPU family and falls back to a
+//    slow generic kernel (PLATFORM.md); pick the kernel the CPU has (faiss backends use BLAS).
+void reexecWithRuntimeSettings() {
+    if (std::getenv("MVR_BENCH_FULL_REEXEC")) return;
+    bool change = false;
+    if (!std::getenv("OMP_WAIT_POLICY")) {
+        setenv("OMP_WAIT_POLICY", "passive", 0);
+        change = true;
+    }
+    if (!std::getenv("OPENBLAS_CORETYPE")) {
+        std::ifstream cpuinfo("/proc/cpuinfo");
+        const std::string all((std::istreambuf_iterator<char>(cpuinfo)), std::istreambuf_iterator<char>());
+        const char* core = all.find(" avx512f") != std::string::npos ? "SkylakeX"
+                           : all.find(" avx2") != std::string::npos  ? "Haswell"
+                                                                     : nullptr;
+        if (core) {
+            setenv("OPENBLAS_CORETYPE", core, 0);
+            change = true;
+        }
+    }
+    if (!change) return;
+    setenv("MVR_BENCH_FULL_REEXEC", "1", 1);
+    std::ifstream in("/proc/self/cmdline", std::ios::binary);
+    const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::string> args;
+    for (std::size_t i = 0; i < raw.size();) {
+        const std::size_t e = raw.find('\0', i);
+        args.push_back(raw.substr(i, e == std::string::npos ? std::string::npos : e - i));
+        if (e == std::string::npos) break;
+        i = e + 1;
+    }
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    std::fflush(stdout);
+    ::execv("/proc/self/exe", argv.data());
+    // exec failed: carry on with the settings we have.
+}
+
 } // namespace
 
 Action addBenchFullCommand(CLI::App& app) {
     auto* cmd = app.add_subcommand("bench-full", "Run time against error of the full-data pipeline configurations");
     struct Opts {
-        std::string scene, phantom, size = "512x512", configs = "all", gl, out = "bench-full";
-        int rays = 2000, threads = 0;
+        std::string scene, phantom, size = "512x512", configs = "all", frameConfigs, gl, out = "bench-full";
+        int rays = 2000, threads = 0, repeat = 3;
         std::uint64_t seed = 1;
         bool tfEdit = false, fullFrameDefault = false;
     };
@@ -418,7 +483,12 @@ Action addBenchFullCommand(CLI::App& app) {
         ->check(CLI::Range(0, 1 << 30))
         ->capture_default_str();
     cmd->add_option("--seed", o->seed, "seed of the ray subset")->capture_default_str();
+    cmd->add_option("--repeat", o->repeat, "timing rounds per configuration (median)")
+        ->check(CLI::Range(1, 100))
+        ->capture_default_str();
     cmd->add_option("--configs", o->configs, "'all' or comma-separated configuration names")->capture_default_str();
+    cmd->add_option("--frame-configs", o->frameConfigs,
+                    "comma-separated configurations also run on every ray of the view (measured, not extrapolated)");
     cmd->add_option("--threads", o->threads, "threads (0 = all cores)")->capture_default_str();
     cmd->add_option("--gl", o->gl, "GL backend osmesa|egl (default: $MVR_GL or egl)");
     cmd->add_flag("--tf-edit", o->tfEdit, "also time a full-view run of the default preset and TF-edit re-composites");
@@ -428,14 +498,7 @@ Action addBenchFullCommand(CLI::App& app) {
     return [o]() {
         if (o->scene.empty() == o->phantom.empty())
             throw CLI::ValidationError("--scene/--phantom", "give exactly one of --scene S.json or --phantom N[,D]");
-        // OpenBLAS does not recognise this CPU family and falls back to a slow generic kernel
-        // (PLATFORM.md); pick the kernel the CPU really has, unless the user chose one.
-        if (!std::getenv("OPENBLAS_CORETYPE")) {
-            std::ifstream cpuinfo("/proc/cpuinfo");
-            std::string all((std::istreambuf_iterator<char>(cpuinfo)), std::istreambuf_iterator<char>());
-            if (all.find(" avx512f") != std::string::npos) setenv("OPENBLAS_CORETYPE", "SkylakeX", 0);
-            else if (all.find(" avx2") != std::string::npos) setenv("OPENBLAS_CORETYPE", "Haswell", 0);
-        }
+        reexecWithRuntimeSettings();
         const auto [w, h] = parseSize(o->size);
         Scene scene = o->scene.empty() ? phantomScene(o->phantom) : loadScene(o->scene);
         const Camera cam = scene.effectiveCamera();
@@ -479,6 +542,8 @@ Action addBenchFullCommand(CLI::App& app) {
                     (unsigned long long)o->seed, scale);
         std::fflush(stdout);
 
+        std::printf("data spread √(Σ var) = %.4g (the unit of tight_cell_data_eps)\n",
+                    pipeline::TightCellMap::dataSpread(*scene.volume));
         const ColorTfImage tf = rasterizeColorTf(scene.tf);
         const MaterialIdImage ids = rasterizeMaterialIds(scene.tf);
         const pipeline::ColorRayCompositor comp(tf, rs.stepSize, rs.ertThreshold);
@@ -600,6 +665,13 @@ Action addBenchFullCommand(CLI::App& app) {
             std::vector<glm::vec2> pos;
             std::vector<std::int32_t> known(sub.rays.size());
             if (c.p.fieldFactor > 0) {
+                const std::int64_t bytes = std::int64_t(vs.x) * vs.y * vs.z * c.p.fieldFactor * c.p.fieldFactor *
+                                           c.p.fieldFactor * 16;
+                if (bytes > pipeline::PositionField::kMaxBytes) {
+                    std::printf("    skipped: the field would take %lld MiB (limit %lld MiB)\n", (long long)(bytes >> 20),
+                                (long long)(pipeline::PositionField::kMaxBytes >> 20));
+                    continue;
+                }
                 gl();
                 Scene fs = scene;
                 fs.settings.mode = RenderMode::Full;
@@ -660,7 +732,29 @@ Action addBenchFullCommand(CLI::App& app) {
                         (long long)row.counts.airSearched, row.regionOwn, row.regionCommon, row.imageMeanAbs,
                         row.imageOver);
             std::fflush(stdout);
+            row.times.push_back(row.seconds);
             rows.push_back(row);
+        }
+        // More timing rounds, round-robin over the configurations, so a slow phase of a shared
+        // machine hits all of them alike; the time is the median of the rounds.
+        for (int rep = 1; rep < o->repeat; ++rep) {
+            std::printf("timing round %d of %d ...\n", rep + 1, o->repeat);
+            std::fflush(stdout);
+            for (Row& row : rows) {
+                if (row.c.p.fieldFactor > 0) continue;
+                pipeline::FullDataPipeline pipe;
+                pipe.preparePlan(scene.volume, scene.embedding, row.c.p, sub, 1);
+                pipe.setCompositor(&comp, 1);
+                const auto t0 = Clock::now();
+                pipe.run();
+                row.times.push_back(secondsSince(t0));
+            }
+        }
+        for (Row& row : rows) {
+            if (row.c.p.fieldFactor > 0) continue;
+            row.seconds = median(row.times);
+            row.frameSeconds = row.seconds * scale;
+            row.usPerSample = row.seconds * 1e6 / double(std::max<std::int64_t>(sub.totalSamples, 1));
         }
 
         // --- CSV ---
@@ -703,6 +797,44 @@ Action addBenchFullCommand(CLI::App& app) {
         std::snprintf(title, sizeof title, "full-data pipeline, %s at %dx%d", scene.name.c_str(), w, h);
         writeParetoPlot(png, rows, title);
         std::printf("\nwrote %s and %s\n", csv.c_str(), png.c_str());
+
+        // --- whole-view runs of chosen configurations (time measured, not extrapolated) ---
+        if (!o->frameConfigs.empty()) {
+            const std::vector<Config> all = makeGrid(def, cacheFolder);
+            std::vector<std::pair<std::string, double>> frames;
+            for (const std::string& n : splitCommas(o->frameConfigs)) {
+                auto it = std::find_if(all.begin(), all.end(), [&](const Config& c) { return c.name == n; });
+                if (it == all.end() || it->p.fieldFactor > 0)
+                    throw CLI::ValidationError("--frame-configs", "unknown or field configuration '" + n + "'");
+                std::printf("whole view, %s ...\n", n.c_str());
+                std::fflush(stdout);
+                pipeline::FullDataPipeline pipe;
+                pipe.setProgress(progress);
+                pipe.prepare(scene.volume, scene.embedding, it->p, view);
+                pipe.setCompositor(&comp, 1);
+                const auto t0 = Clock::now();
+                pipe.run();
+                const double sec = secondsSince(t0);
+                const pipeline::PipelineStats& ps = pipe.stats();
+                std::printf("    %.2f s for %lld rays, %lld samples (%lld batches, %lld waves): searched %lld, tight %lld, "
+                            "corner %lld, air %lld; collect %.2f s, classify %.2f s, search %.2f s, estimate %.2f s, "
+                            "ert %.2f s\n",
+                            sec, (long long)ps.rays, (long long)ps.plannedSamples, (long long)ps.batches,
+                            (long long)ps.waves, (long long)ps.counts.searched, (long long)ps.counts.tight,
+                            (long long)ps.counts.corner, (long long)ps.counts.air, ps.collectSeconds,
+                            ps.timings.classifySeconds, ps.timings.searchSeconds, ps.timings.estimateSeconds,
+                            ps.ertSeconds);
+                std::fflush(stdout);
+                frames.emplace_back(n, sec);
+            }
+            std::ofstream f(std::filesystem::path(o->out) / "bench_full_frames.csv");
+            f << "config,seconds_whole_view,speedup_vs_first\n";
+            for (const auto& [n, sec] : frames) {
+                f << '"' << n << "\"," << fmt(sec, "%.6g") << ',' << fmt(frames.front().second / sec, "%.4g") << '\n';
+                std::printf("  %-28s %9.2f s  (%.1f× faster than %s)\n", n.c_str(), sec, frames.front().second / sec,
+                            frames.front().first.c_str());
+            }
+        }
 
         // --- TF edit against a full run, on the whole view ---
         if (o->tfEdit) {

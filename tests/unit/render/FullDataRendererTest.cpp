@@ -14,6 +14,7 @@
 #include "render/FullDataAtlas.h"
 #include "render/FullDataGpuCollector.h"
 #include "render/FullDataRenderer.h"
+#include "render/Renderer.h"
 
 #include <gtest/gtest.h>
 
@@ -309,6 +310,32 @@ TEST_P(FullDataGl, EmptyViewIsBackground) {
     for (std::size_t p = 0; p < img.size(); p += 4) {
         EXPECT_FLOAT_EQ(img[p + 0], 0.1f);
         EXPECT_FLOAT_EQ(img[p + 2], 0.3f);
+    }
+}
+
+TEST_P(FullDataGl, RendererRunsBothFullModesHeadlessAndProgressively) {
+    Scene s = phantomScene(12, 4);
+    s.settings.fullData.memoryBudgetMB = 1;
+    const Camera cam = orbitCamera(12, 0.5);
+    for (RenderMode mode : {RenderMode::Full, RenderMode::MaterialFull}) {
+        s.settings.mode = mode;
+        Renderer headless(context().limits()), progressive(context().limits());
+        headless.fullData().setProgress({});
+        progressive.fullData().setProgress({});
+        progressive.fullData().pipeline().setMaxPositionBytes(8 * 400);
+        headless.render(s, cam, 24, 20);
+        const std::vector<float> want = headless.readFloat();
+        bool done = false;
+        int frames = 0;
+        while (!done && frames < 10000) {
+            progressive.renderStep(s, cam, 24, 20, &done);
+            ++frames;
+        }
+        EXPECT_GT(frames, 1) << renderModeName(mode);
+        EXPECT_EQ(progressive.readFloat(), want) << renderModeName(mode);
+        double lit = 0;
+        for (std::size_t i = 0; i < want.size(); i += 4) lit += std::abs(want[i] - 0.1f) + std::abs(want[i + 2] - 0.3f);
+        EXPECT_GT(lit, 0.5) << renderModeName(mode) << ": nothing but background";
     }
 }
 
