@@ -123,4 +123,18 @@ int texelIndex(double u, int size) {
     return f >= double(size) ? size - 1 : int(f);
 }
 
+glm::dvec4 sampleColorTfBilinear(const ColorTfImage& tf, double u, double v) {
+    const int n = tf.size;
+    const double x = u * n - 0.5, y = v * n - 0.5;
+    const double fx = std::floor(x), fy = std::floor(y);
+    const double ax = x - fx, ay = y - fy;
+    const int x0 = std::clamp(int(fx), 0, n - 1), x1 = std::clamp(int(fx) + 1, 0, n - 1);
+    const int y0 = std::clamp(int(fy), 0, n - 1), y1 = std::clamp(int(fy) + 1, 0, n - 1);
+    auto t = [&](int xx, int yy) {
+        const Rgba& c = tf.at(xx, yy);
+        return glm::dvec4(c.r, c.g, c.b, c.a);
+    };
+    return (1 - ay) * ((1 - ax) * t(x0, y0) + ax * t(x1, y0)) + ay * ((1 - ax) * t(x0, y1) + ax * t(x1, y1));
+}
+
 } // namespace mvr

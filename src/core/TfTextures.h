@@ -9,6 +9,8 @@
 #include "core/Color.h"
 #include "core/TransferFunction.h"
 
+#include <glm/vec4.hpp>
+
 #include <cstdint>
 #include <vector>
 
@@ -40,6 +42,10 @@ constexpr int kMaterialIdSize = 1024;
 ColorTfImage rasterizeColorTf(const TransferFunction& tf, int size = kColorTfSize);
 MaterialIdImage rasterizeMaterialIds(const TransferFunction& tf, int size = kMaterialIdSize);
 TransitionImage rasterizeTransitions(const TransferFunction& tf);
+
+// GL_LINEAR + CLAMP_TO_EDGE lookup of the colour TF at normalised (u, v), in double: the CPU twin of
+// the shaders' texture(uColorTf, uv), used by the oracle and the full-data CPU compositor.
+glm::dvec4 sampleColorTfBilinear(const ColorTfImage& tf, double u, double v);
 
 // Nearest lookup of a normalised position (clamped to [0,1]²): texel floor(u·S), clamped to S−1.
 // NaN maps to 0; size < 1 throws std::invalid_argument.

@@ -13,7 +13,6 @@ public:
         : RayCompositor(step, ertThreshold), tf_(tf) {}
     void advance(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos, std::int32_t known,
                  bool complete) const override;
-    static glm::dvec4 bilinear(const ColorTfImage& tf, double u, double v);
 
 private:
     const ColorTfImage& tf_;

@@ -95,20 +95,6 @@ glm::dvec4 ReferenceRenderer::trilinear(const std::vector<float>& data, const gl
     return acc;
 }
 
-glm::dvec4 ReferenceRenderer::bilinearTf(double u, double v) const {
-    const int n = tf_.size;
-    const double x = u * n - 0.5, y = v * n - 0.5;
-    const double fx = std::floor(x), fy = std::floor(y);
-    const double ax = x - fx, ay = y - fy;
-    const int x0 = std::clamp(int(fx), 0, n - 1), x1 = std::clamp(int(fx) + 1, 0, n - 1);
-    const int y0 = std::clamp(int(fy), 0, n - 1), y1 = std::clamp(int(fy) + 1, 0, n - 1);
-    auto t = [&](int xx, int yy) {
-        const Rgba& c = tf_.at(xx, yy);
-        return glm::dvec4(c.r, c.g, c.b, c.a);
-    };
-    return (1 - ay) * ((1 - ax) * t(x0, y0) + ax * t(x1, y0)) + ay * ((1 - ax) * t(x0, y1) + ax * t(x1, y1));
-}
-
 glm::dvec4 ReferenceRenderer::sampleColor(const glm::dvec3& p) const {
     switch (mode_) {
     case RenderMode::NN: {
@@ -127,7 +113,7 @@ glm::dvec4 ReferenceRenderer::sampleColor(const glm::dvec3& p) const {
     case RenderMode::Embedded: {
         const glm::dvec4 e = trilinear<4>(embedding_, p);
         if (e.z < 0.5) return glm::dvec4(0.0);
-        return bilinearTf(e.x / e.z, e.y / e.z);
+        return sampleColorTfBilinear(tf_, e.x / e.z, e.y / e.z);
     }
     default: return glm::dvec4(0.0);
     }

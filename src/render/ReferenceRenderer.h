@@ -43,7 +43,6 @@ private:
     // GL_LINEAR + CLAMP_TO_EDGE over C floats per voxel (texel centres at i + ½).
     template <int C>
     glm::dvec4 trilinear(const std::vector<float>& data, const glm::dvec3& p) const;
-    glm::dvec4 bilinearTf(double u, double v) const;
 
     const Scene& scene_;
     RenderMode mode_;
