@@ -1,0 +1,14 @@
+# The benchmark harness itself is `mvr bench` (render modes vs the plain 1-D TF composite) and
+# `mvr bench-full` (full-data configurations: time vs error against exact search). These smoke tests
+# run both on a tiny phantom and check that the table, CSV and plot are written; the numbers
+# themselves are never asserted (performance is shown by the harness, not by timed tests).
+if(NOT TARGET mvr)
+  return()
+endif()
+set(out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
+add_test(NAME bench.smoke.modes
+         COMMAND sh -c "rm -rf '${out}/modes' && '$<TARGET_FILE:mvr>' bench --phantom 16,4 --sizes 32x32 --runs 1 --warmup 0 --ess both --out '${out}/modes' && test -s '${out}/modes/bench.csv' && test -s '${out}/modes/bench.png' && grep -q '^32x32,embedded,on,' '${out}/modes/bench.csv'")
+add_test(NAME bench.smoke.full
+         COMMAND sh -c "rm -rf '${out}/full' && '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 40 --repeat 1 --configs reference,default --out '${out}/full' && test -s '${out}/full/bench_full.csv' && test -s '${out}/full/bench_full.png' && grep -q '^\"reference\",' '${out}/full/bench_full.csv'")
+set_tests_properties(bench.smoke.modes bench.smoke.full PROPERTIES LABELS bench TIMEOUT 300)
+set_property(TEST bench.smoke.full APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)
