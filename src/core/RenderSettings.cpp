@@ -64,7 +64,33 @@ FullDataParams FullDataParams::reference() {
     return p;
 }
 
-FullDataParams FullDataParams::defaults() { return FullDataParams{}; }
+FullDataParams FullDataParams::defaults() {
+    // Chosen with `mvr bench-full` on the 128³ × 8 phantom at 512² (src/pipeline/README.md): the
+    // fastest configuration on the time/error Pareto front whose TF-region error against exact
+    // search stays well under the reference preset's: hnswlib M 16 / efC 200, k = 2 (larger k
+    // costs time without lowering the error here: hnswlib's recall saturates at ≈ 0.95 on
+    // clustered data, and the MST filter turns the remaining misses into position jumps), ef 12
+    // (ef 8 is 10 % faster at 128³ but falls below 99 % agreement on 16³ volumes, where boundary
+    // samples dominate); every skipping strategy on, with the tight-cell / corner thresholds
+    // 0.4 · spread (data) and 0.1 (embedding).
+    FullDataParams p;
+    p.backend = AnnBackend::Hnsw;
+    p.M = 16;
+    p.efConstruction = 200;
+    p.ef = 12;
+    p.k = 2;
+    p.aggregation = Aggregation::WeightedMean;
+    p.mstFilter = true;
+    p.mstSlack = 0.1;
+    p.skipMasked = true;
+    p.waveErt = true;
+    p.skipTightCells = true;
+    p.tightCellDataEps = 0.4;
+    p.tightCellEmbeddingEps = 0.1;
+    p.seedFromCorner = true;
+    p.fieldFactor = 0;
+    return p;
+}
 
 void RenderSettings::validate(const std::string& source, int dims) const {
     auto bad = [&](const char* key, const std::string& expected, double found) {

@@ -10,15 +10,49 @@ RayCompositor::~RayCompositor() = default;
 void ColorRayCompositor::advance(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos, std::int32_t known,
                                  bool) const {
     const std::int32_t n = std::min(known, ray.samples);
+    const int size = tf_.size;
+    const float scale = float(size);
+    const Rgba* texels = tf_.texels.data();
+    // All but the last segment have length Δ: cache (1 − α)^Δ for the last α seen (runs of
+    // samples in one flat TF region repeat it).
+    double lastA = -1.0, lastT = 1.0;
     for (; s.next < n && !s.terminated; ++s.next) {
         const glm::vec2 p = pos[s.next];
         if (isAir(p)) continue;
-        const glm::dvec4 c = sampleColorTfBilinear(tf_, p.x, p.y);
-        if (c.a <= 0.0) continue;
+        // core's sampleColorTfBilinear, inlined with the texel coordinates in float (as the GLSL
+        // texture() computes them): this loop is the whole cost of a TF-edit re-composite.
+        const float x = p.x * scale - 0.5f, y = p.y * scale - 0.5f;
+        const float fx = std::floor(x), fy = std::floor(y);
+        const float ax = x - fx, ay = y - fy;
+        const int ix = int(fx), iy = int(fy);
+        const int x0 = std::clamp(ix, 0, size - 1), x1 = std::clamp(ix + 1, 0, size - 1);
+        const int y0 = std::clamp(iy, 0, size - 1), y1 = std::clamp(iy + 1, 0, size - 1);
+        const Rgba& t00 = texels[std::size_t(y0) * std::size_t(size) + std::size_t(x0)];
+        const Rgba& t10 = texels[std::size_t(y0) * std::size_t(size) + std::size_t(x1)];
+        const Rgba& t01 = texels[std::size_t(y1) * std::size_t(size) + std::size_t(x0)];
+        const Rgba& t11 = texels[std::size_t(y1) * std::size_t(size) + std::size_t(x1)];
+        const double w00 = double(1 - ax) * (1 - ay), w10 = double(ax) * (1 - ay), w01 = double(1 - ax) * ay,
+                     w11 = double(ax) * ay;
+        const double ca = w00 * t00.a + w10 * t10.a + w01 * t01.a + w11 * t11.a;
+        if (ca <= 0.0) continue;
         const double len = ray.segmentLength(s.next, step_);
-        const double a = c.a >= 1.0 ? 1.0 : 1.0 - std::pow(1.0 - std::clamp(c.a, 0.0, 1.0), len);
+        double a;
+        if (ca >= 1.0) {
+            a = 1.0;
+        } else if (len == step_) {
+            if (ca != lastA) {
+                lastA = ca;
+                lastT = std::pow(1.0 - ca, len);
+            }
+            a = 1.0 - lastT;
+        } else {
+            a = 1.0 - std::pow(1.0 - std::clamp(ca, 0.0, 1.0), len);
+        }
+        const glm::dvec3 c(w00 * t00.r + w10 * t10.r + w01 * t01.r + w11 * t11.r,
+                           w00 * t00.g + w10 * t10.g + w01 * t01.g + w11 * t11.g,
+                           w00 * t00.b + w10 * t10.b + w01 * t01.b + w11 * t11.b);
         const double w = (1.0 - s.acc.a) * a;
-        s.acc += glm::dvec4(w * glm::dvec3(c), w);
+        s.acc += glm::dvec4(w * c, w);
         if (s.acc.a >= ert_) s.terminated = true;
     }
 }

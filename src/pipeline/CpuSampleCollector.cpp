@@ -2,6 +2,7 @@
 
 #include "ann/ThreadCount.h"
 #include "pipeline/Footprint.h"
+#include "pipeline/TightCellMap.h"
 
 #include <algorithm>
 #include <vector>
@@ -33,38 +34,32 @@ CpuSampleCollector::CpuSampleCollector(const Volume& volume, int threads) : volu
 float CpuSampleCollector::sampleAt(const Volume& volume, const glm::dvec3& p, float* values, bool airValues) {
     const int d = volume.dims();
     const Footprint fp = footprint(p, volume.size());
+    double w[8];
     double o = 0.0;
-    bool use[8];
     for (int c = 0; c < 8; ++c) {
-        use[c] = fp.weight[c] != 0.0 && !volume.masked(fp.voxel[c]);
-        if (use[c]) o += fp.weight[c];
+        w[c] = volume.masked(fp.voxel[c]) ? 0.0 : fp.weight[c];
+        o += w[c];
     }
-    if (o <= 0.0 || (o < 0.5 && !airValues)) {
+    if (o <= 0.0) {
         std::fill(values, values + d, 0.f);
-        return float(o);
+        return 0.f;
     }
-    double acc[512];
-    std::vector<double> big;
-    double* a = acc;
-    if (d > 512) {
-        big.assign(std::size_t(d), 0.0);
-        a = big.data();
-    } else {
-        std::fill(acc, acc + d, 0.0);
-    }
-    for (int c = 0; c < 8; ++c) {
-        if (!use[c]) continue;
-        const double w = fp.weight[c];
-        const float* x = volume.voxel(fp.voxel[c]);
-        for (int j = 0; j < d; ++j) a[j] += w * double(x[j]);
-    }
+    if (o < 0.5 && !airValues) return float(o); // air: nobody reads its values
+    // Normalised weights first, then one pass per dimension block (accumulated in double).
     const double inv = 1.0 / o;
-    for (int j = 0; j < d; ++j) values[j] = float(a[j] * inv);
+    for (double& x : w) x *= inv;
+    const float* v[8];
+    for (int c = 0; c < 8; ++c) v[c] = volume.voxel(fp.voxel[c]);
+    for (int j = 0; j < d; ++j) {
+        const double a = w[0] * v[0][j] + w[1] * v[1][j] + w[2] * v[2][j] + w[3] * v[3][j] + w[4] * v[4][j] +
+                         w[5] * v[5][j] + w[6] * v[6][j] + w[7] * v[7][j];
+        values[j] = float(a);
+    }
     return float(o);
 }
 
 void CpuSampleCollector::collect(const RayPlan& plan, std::span<const SampleSegment> segments, float* values,
-                                 float* weights) {
+                                 float* weights, glm::dvec3* points) {
     const int d = volume_.dims();
     const double step = plan.view.step;
     const int threads = ann::resolveThreads(threads_);
@@ -75,15 +70,24 @@ void CpuSampleCollector::collect(const RayPlan& plan, std::span<const SampleSegm
         for (std::int32_t i = 0; i < seg.count; ++i) {
             const std::int64_t row = seg.outOffset + i;
             const glm::dvec3 p = r.samplePosition(seg.begin + i, step);
-            if (!airValues_ && !airCells_.empty()) {
+            if ((!airValues_ && !airCells_.empty()) || tight_) {
                 const std::int64_t cell = cellOf(p, volume_.size());
-                if ((airCells_[std::size_t(cell >> 6)] >> (cell & 63)) & 1u) {
-                    std::fill(values + row * d, values + (row + 1) * d, 0.f);
+                if (!airValues_ && !airCells_.empty() && ((airCells_[std::size_t(cell >> 6)] >> (cell & 63)) & 1u)) {
                     weights[row] = 0.f;
+                    continue;
+                }
+                if (tight_ && tight_->tight(cell)) {
+                    const Footprint fp = footprint(p, volume_.size());
+                    double o = 0.0;
+                    for (int c = 0; c < 8; ++c)
+                        if (!volume_.masked(fp.voxel[c])) o += fp.weight[c];
+                    weights[row] = float(o);
+                    if (points && o >= 0.5) points[row] = p;
                     continue;
                 }
             }
             weights[row] = sampleAt(volume_, p, values + row * d, airValues_);
+            if (points && weights[row] >= 0.5f) points[row] = p;
         }
     }
 }

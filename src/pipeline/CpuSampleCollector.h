@@ -15,9 +15,14 @@ public:
     explicit CpuSampleCollector(const Volume& volume, int threads = 0);
     std::string name() const override { return "cpu"; }
     // Whether air samples (o < ½) get their values (only needed when they are searched anyway,
-    // skipMasked off); without, they cost only the mask lookups and their values are 0.
+    // skipMasked off); without, they cost only the mask lookups and their values are left
+    // unwritten (nobody reads them).
     void setAirValues(bool on) { airValues_ = on; }
-    void collect(const RayPlan& plan, std::span<const SampleSegment> segments, float* values, float* weights) override;
+    // Samples in a tight cell of `map` (null: none) get their weight but no values: the resolver
+    // interpolates their positions from the corners and never reads their data.
+    void setSkipValuesIn(const class TightCellMap* map) { tight_ = map; }
+    void collect(const RayPlan& plan, std::span<const SampleSegment> segments, float* values, float* weights,
+                 glm::dvec3* points = nullptr) override;
 
     // One sample at voxel-space position p (values: dims floats). Returns the weight o.
     static float sampleAt(const Volume& volume, const glm::dvec3& p, float* values, bool airValues = true);
@@ -29,6 +34,7 @@ private:
     // One bit per dual cell whose eight corners are all masked: its samples are air for the
     // price of one lookup (most of a masked volume's bounding box is such cells).
     std::vector<std::uint64_t> airCells_;
+    const TightCellMap* tight_ = nullptr;
 };
 
 } // namespace mvr::pipeline

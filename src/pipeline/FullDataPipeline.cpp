@@ -59,6 +59,7 @@ bool FullDataPipeline::prepareImpl(std::shared_ptr<const Volume> volume, std::sh
         cpuCollectorVolume_ = volume.get();
     }
     cpuCollector_->setAirValues(!params.skipMasked);
+    cpuCollector_->setSkipValuesIn(params.skipTightCells ? resources_.tightCells() : nullptr);
     const bool sameParams = params == params_;
     volume_ = std::move(volume);
     embedding_ = std::move(embedding);
@@ -163,7 +164,6 @@ bool FullDataPipeline::run() {
 bool FullDataPipeline::processBatch(std::size_t b) {
     const RayBatch batch = cache_.batches()[b];
     const RayPlan& plan = cache_.plan();
-    const double step = plan.view.step;
     const int d = volume_->dims();
     const int threads = ann::resolveThreads(params_.threads);
     const bool ert = params_.waveErt && compositor_;
@@ -202,20 +202,15 @@ bool FullDataPipeline::processBatch(std::size_t b) {
         out_.resize(std::size_t(rows));
 
         auto t0 = Clock::now();
-        collector.collect(plan, segments_, values_.data(), weights_.data());
-#pragma omp parallel for num_threads(threads) schedule(static)
-        for (std::int64_t s = 0; s < std::int64_t(segments_.size()); ++s) {
-            const SampleSegment& seg = segments_[std::size_t(s)];
-            const PlannedRay& ray = plan.rays[seg.ray];
-            for (std::int32_t i = 0; i < seg.count; ++i)
-                points_[std::size_t(seg.outOffset + i)] = ray.samplePosition(seg.begin + i, step);
-        }
+        collector.collect(plan, segments_, values_.data(), weights_.data(), points_.data());
         stats_.collectSeconds += since(t0);
 
         resolver_->resolve(rows, points_.data(), values_.data(), weights_.data(), out_.data(), nullptr, stats_.counts,
                            stats_.timings);
+        writes_.clear();
         for (const SampleSegment& seg : segments_)
-            cache_.write(seg.ray, seg.begin, seg.count, out_.data() + seg.outOffset);
+            writes_.push_back({seg.ray, seg.begin, seg.count, out_.data() + seg.outOffset});
+        cache_.write(writes_, threads);
         ++stats_.waves;
 
         if (ert) {

@@ -128,6 +128,7 @@ private:
     std::vector<float> values_, weights_;
     std::vector<glm::dvec3> points_;
     std::vector<glm::vec2> out_;
+    std::vector<PositionCache::Write> writes_;
     std::unique_ptr<PositionResolver> resolver_;
 };
 

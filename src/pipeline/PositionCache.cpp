@@ -1,6 +1,7 @@
 #include "pipeline/PositionCache.h"
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace mvr::pipeline {
@@ -11,6 +12,8 @@ void PositionCache::reset(const PositionCacheKey& key, RayPlan plan, std::vector
     batches_ = std::move(batches);
     positions_.assign(std::size_t(plan_.totalSamples), glm::vec2(kUnresolvedPosition));
     resolved_.assign(plan_.rays.size(), 0);
+    firstSolid_.assign(plan_.rays.size(), std::numeric_limits<std::int32_t>::max());
+    lastSolid_.assign(plan_.rays.size(), -1);
     retired_.assign(plan_.rays.size(), 0);
     batchVersion_.assign(batches_.size(), 1);
     incompleteRays_ = std::int64_t(plan_.rays.size());
@@ -25,6 +28,8 @@ void PositionCache::clear() {
     batches_.clear();
     positions_ = {};
     resolved_ = {};
+    firstSolid_ = {};
+    lastSolid_ = {};
     retired_ = {};
     batchVersion_.clear();
     incompleteRays_ = doneSamples_ = 0;
@@ -57,8 +62,36 @@ void PositionCache::write(std::size_t ray, std::int32_t begin, std::int32_t coun
     const bool was = rayComplete(ray);
     const std::int64_t wasDone = doneOf(ray);
     std::copy_n(pos, count, positions_.data() + r.firstSample + begin);
+    updateSolid(ray, begin, count);
     resolved_[ray] = begin + count;
     updateCounts(ray, was, wasDone);
+}
+
+void PositionCache::write(const std::vector<Write>& writes, int threads) {
+    for (const Write& w : writes)
+        if (w.begin != resolved_[w.ray] || w.begin + w.count > plan_.rays[w.ray].samples)
+            throw std::logic_error("PositionCache::write: not the continuation of the resolved prefix");
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+    for (std::int64_t i = 0; i < std::int64_t(writes.size()); ++i) {
+        const Write& w = writes[std::size_t(i)];
+        std::copy_n(w.pos, w.count, positions_.data() + plan_.rays[w.ray].firstSample + w.begin);
+        updateSolid(w.ray, w.begin, w.count); // rays are distinct: no two threads touch one entry
+    }
+    for (const Write& w : writes) {
+        const bool was = rayComplete(w.ray);
+        const std::int64_t wasDone = doneOf(w.ray);
+        resolved_[w.ray] = w.begin + w.count;
+        updateCounts(w.ray, was, wasDone);
+    }
+}
+
+void PositionCache::updateSolid(std::size_t ray, std::int32_t begin, std::int32_t count) {
+    const glm::vec2* p = positions_.data() + plan_.rays[ray].firstSample;
+    for (std::int32_t i = begin; i < begin + count; ++i) {
+        if (isAir(p[i])) continue;
+        firstSolid_[ray] = std::min(firstSolid_[ray], i);
+        lastSolid_[ray] = std::max(lastSolid_[ray], i);
+    }
 }
 
 void PositionCache::setRetired(std::size_t ray, bool retired) {

@@ -35,6 +35,10 @@ public:
     const std::vector<glm::vec2>& positions() const { return positions_; }
     const glm::vec2* rayPositions(std::size_t ray) const { return positions_.data() + plan_.rays[ray].firstSample; }
     std::int32_t resolved(std::size_t ray) const { return resolved_[ray]; }
+    // [first, last] non-air sample among the resolved ones (first > last when there is none): the
+    // colour compositing can skip the air around them.
+    std::int32_t firstSolid(std::size_t ray) const { return firstSolid_[ray]; }
+    std::int32_t lastSolid(std::size_t ray) const { return lastSolid_[ray]; }
     bool retired(std::size_t ray) const { return retired_[ray] != 0; }
     bool rayComplete(std::size_t ray) const {
         return retired_[ray] != 0 || resolved_[ray] >= plan_.rays[ray].samples;
@@ -50,6 +54,13 @@ public:
 
     // Mutation (FullDataPipeline only).
     void write(std::size_t ray, std::int32_t begin, std::int32_t count, const glm::vec2* pos);
+    // Many continuations at once (rays distinct): the copies run on `threads` threads.
+    struct Write {
+        std::size_t ray;
+        std::int32_t begin, count;
+        const glm::vec2* pos;
+    };
+    void write(const std::vector<Write>& writes, int threads);
     void setRetired(std::size_t ray, bool retired);
     void touchBatch(std::size_t batch) { ++batchVersion_[batch]; }
 
@@ -57,6 +68,7 @@ public:
 
 private:
     void updateCounts(std::size_t ray, bool wasComplete, std::int64_t wasDone);
+    void updateSolid(std::size_t ray, std::int32_t begin, std::int32_t count);
     std::int64_t doneOf(std::size_t ray) const {
         return rayComplete(ray) ? plan_.rays[ray].samples : resolved_[ray];
     }
@@ -66,7 +78,7 @@ private:
     RayPlan plan_;
     std::vector<RayBatch> batches_;
     std::vector<glm::vec2> positions_;
-    std::vector<std::int32_t> resolved_;
+    std::vector<std::int32_t> resolved_, firstSolid_, lastSolid_;
     std::vector<std::uint8_t> retired_;
     std::vector<std::uint64_t> batchVersion_;
     std::int64_t incompleteRays_ = 0, doneSamples_ = 0;

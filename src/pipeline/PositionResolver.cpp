@@ -44,6 +44,7 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
     const TightCellMap* tight = params_.skipTightCells ? res_.tightCells() : nullptr;
     const bool seed = params_.seedFromCorner;
     const double tau2 = std::pow(params_.tightCellDataEps * res_.dataSpread(), 2.0);
+    const double embR2 = params_.tightCellEmbeddingEps * params_.tightCellEmbeddingEps;
     const std::vector<float>& own = res_.ownPositions();
     const LabelPositions& labelPos = res_.labelPositions();
     cls_.resize(std::size_t(n));
@@ -98,17 +99,29 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
                         break;
                 }
             if (m > 0 && cand[0].distance <= tau2) {
-                // Only the corners that look like the sample (within τ of the nearest one): at a
-                // boundary the corners of the other side must not vote.
+                // Only the corners that look like the sample (within τ of the nearest one) vote: at
+                // a boundary the corners of the other side must not. And they must agree in the
+                // embedding (all within embEps of their mean): then any voxel this close to them in
+                // data space lands in the same place, which is what makes skipping the search safe.
+                // Where nearby voxels scatter in the embedding (noisy real data) the sample is searched.
                 const double limit = std::pow(std::sqrt(cand[0].distance) + std::sqrt(tau2), 2.0);
-                int use = 1;
-                while (use < std::min(m, k) && cand[std::size_t(use)].distance <= limit) ++use;
-                for (int j = 0; j < use; ++j) {
-                    cand[std::size_t(j)].distance = std::sqrt(cand[std::size_t(j)].distance);
+                int near = 1;
+                while (near < m && cand[std::size_t(near)].distance <= limit) ++near;
+                glm::dvec2 mean(0.0);
+                for (int j = 0; j < near; ++j) {
                     cand[std::size_t(j)].position = labelPos.at(cand[std::size_t(j)].label);
+                    mean += cand[std::size_t(j)].position;
                 }
+                mean /= double(near);
+                bool coherent = true;
+                for (int j = 0; j < near && coherent; ++j) {
+                    const glm::dvec2 dq = cand[std::size_t(j)].position - mean;
+                    coherent = dq.x * dq.x + dq.y * dq.y <= embR2;
+                }
+                const int use = coherent ? std::min(near, k) : 0;
+                for (int j = 0; j < use; ++j) cand[std::size_t(j)].distance = std::sqrt(cand[std::size_t(j)].distance);
                 glm::dvec2 p;
-                if (estimator_.estimate(std::span<const Candidate>(cand.data(), std::size_t(use)), p)) {
+                if (use > 0 && estimator_.estimate(std::span<const Candidate>(cand.data(), std::size_t(use)), p)) {
                     out[i] = glm::vec2(p);
                     cls_[std::size_t(i)] = kCorner;
                     continue;
@@ -123,7 +136,7 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
 
     const std::int64_t nq = std::int64_t(queryRow_.size());
     queries_.resize(std::size_t(nq) * std::size_t(d));
-#pragma omp parallel for num_threads(threads) schedule(static)
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1024)
     for (std::int64_t q = 0; q < nq; ++q)
         std::copy_n(values + queryRow_[std::size_t(q)] * d, d, queries_.data() + q * d);
     timings.classifySeconds += since(t0);
@@ -153,14 +166,16 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
     }
     timings.estimateSeconds += since(t0);
 
+    std::int64_t air = 0, airSearched = 0, tightN = 0, corner = 0, searched = 0;
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 4096) reduction(+ : air, airSearched, tightN, corner, searched)
     for (std::int64_t i = 0; i < n; ++i) {
         const std::uint8_t c = cls_[std::size_t(i)];
         switch (c) {
-        case kAir: ++counts.air; break;
-        case kAirSearch: ++counts.air, ++counts.airSearched; break;
-        case kTight: ++counts.tight; break;
-        case kCorner: ++counts.corner; break;
-        default: ++counts.searched; break;
+        case kAir: ++air; break;
+        case kAirSearch: ++air, ++airSearched; break;
+        case kTight: ++tightN; break;
+        case kCorner: ++corner; break;
+        default: ++searched; break;
         }
         if (classes) {
             classes[i] = c == kTight     ? SampleClass::Tight
@@ -169,6 +184,11 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
                                          : SampleClass::Air;
         }
     }
+    counts.air += air;
+    counts.airSearched += airSearched;
+    counts.tight += tightN;
+    counts.corner += corner;
+    counts.searched += searched;
 }
 
 } // namespace mvr::pipeline

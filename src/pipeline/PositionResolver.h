@@ -12,9 +12,14 @@
 //  * seedFromCorner: hnswlib (and the other backends behind NeighborIndex) cannot start a search
 //    from a given entry point, so the seed is used as an acceptance test instead: when the nearest
 //    unmasked corner voxel lies within τ = tightCellDataEps · spread of the sample in data space,
-//    the distinct corners within τ of that nearest one (at most k) are taken as the neighbours and
+//    and the corners within τ of that nearest one agree in the embedding (all within
+//    tightCellEmbeddingEps of their mean), the nearest k of them are taken as the neighbours and
 //    the search is skipped. Corners of the other side of a boundary do not vote; a sample between
-//    clusters (no corner within τ) is searched. (A truly seeded variant — the k nearest among the
+//    clusters (no corner within τ), or whose near corners scatter in the embedding (noisy real
+//    data: measured on fmri1, accepting without that check cost 9–17 % of the TF regions), is
+//    searched. (Adding the corners to the index's answer as
+//    extra candidates was measured too: no change in error at 128³, +0.1 % agreement at 16³, and
+//    ≈ 0.5 s per 512² frame; dropped.) (A truly seeded variant — the k nearest among the
 //    pooled neighbourhoods of the corner voxels, one index search per voxel — was measured on the
 //    128³ phantom: no faster per frame and 3× the region error of searching, because the exact
 //    neighbours of a mixture often belong to a third cluster; it was removed.)

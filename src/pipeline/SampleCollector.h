@@ -11,6 +11,8 @@
 // (FullDataGpuCollector); tests hold them to the same samples within float tolerance.
 #include "pipeline/RayPlan.h"
 
+#include <glm/vec3.hpp>
+
 #include <cstdint>
 #include <span>
 #include <string>
@@ -29,9 +31,10 @@ public:
     virtual ~SampleCollector();
     virtual std::string name() const = 0;
     // values: rows × dims floats, weights: rows floats (rows = Σ count). Segments may come in any
-    // order and must not overlap in the output.
+    // order and must not overlap in the output. `points` (optional, rows entries): the voxel-space
+    // position of every row whose weight is ≥ ½ (other rows are left as they are).
     virtual void collect(const RayPlan& plan, std::span<const SampleSegment> segments, float* values,
-                         float* weights) = 0;
+                         float* weights, glm::dvec3* points = nullptr) = 0;
 };
 
 } // namespace mvr::pipeline

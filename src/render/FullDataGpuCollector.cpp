@@ -34,7 +34,7 @@ FullDataGpuCollector::FullDataGpuCollector(const FullDataAtlas& atlas, const gl:
 }
 
 void FullDataGpuCollector::collect(const pipeline::RayPlan& plan, std::span<const pipeline::SampleSegment> segments,
-                                   float* values, float* weights) {
+                                   float* values, float* weights, glm::dvec3* points) {
     if (segments.empty()) return;
     const int d = atlas_.dims();
     const std::int64_t rowBytes = std::int64_t(d + 1) * 4;
@@ -101,6 +101,14 @@ void FullDataGpuCollector::collect(const pipeline::RayPlan& plan, std::span<cons
         }
     }
     flush();
+    if (points) {
+        // The CPU's double positions (the resolver's footprints are computed from them).
+        for (const pipeline::SampleSegment& s : segments) {
+            const pipeline::PlannedRay& ray = plan.rays[s.ray];
+            for (std::int32_t i = 0; i < s.count; ++i)
+                if (weights[s.outOffset + i] >= 0.5f) points[s.outOffset + i] = ray.samplePosition(s.begin + i, step);
+        }
+    }
 }
 
 } // namespace mvr

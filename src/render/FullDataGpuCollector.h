@@ -21,7 +21,7 @@ public:
     FullDataGpuCollector(const FullDataAtlas& atlas, const gl::GlLimits& limits);
     std::string name() const override { return "gpu"; }
     void collect(const pipeline::RayPlan& plan, std::span<const pipeline::SampleSegment> segments, float* values,
-                 float* weights) override;
+                 float* weights, glm::dvec3* points = nullptr) override;
     // Rows per dispatch (bounded by the SSBO limit; tests lower it to force several dispatches).
     void setMaxRowsPerDispatch(std::int64_t rows) { maxRows_ = rows; }
     std::int64_t dispatches() const { return dispatches_; }

@@ -147,14 +147,28 @@ void FullDataRenderer::updateTables(const Scene& scene, bool material) {
     }
 }
 
-std::uint64_t FullDataRenderer::compositorRevision(const Scene& scene, bool material) {
+FullDataRenderer::CompositorRevisions FullDataRenderer::compositorRevision(const Scene& scene, bool material) {
     const RenderSettings& s = scene.settings;
     std::vector<std::uint64_t> key = {material ? 1u : 0u, bitsOf(s.stepSize), bitsOf(s.ertThreshold)};
+    std::vector<std::uint64_t> ert = key;
     if (material) {
         key.insert(key.end(), {materialIdsRev_, transitionsRev_, voxelMaterialsKey_[0], voxelMaterialsKey_[1],
                                voxelMaterialsKey_[2], s.clutterRemoval ? 1u : 0u});
+        ert = key;
     } else {
         key.push_back(colorTf_.revision());
+        if (key != compositorKey_) {
+            // Retirement depends on the TF's opacity only: a colour edit keeps every retired ray.
+            std::uint64_t h = 1469598103934665603ull;
+            for (const Rgba& t : colorTf_.image().texels) {
+                std::uint32_t a;
+                std::memcpy(&a, &t.a, sizeof a);
+                h = (h ^ a) * 1099511628211ull;
+            }
+            ert.push_back(h);
+        } else {
+            ert = ertKey_;
+        }
     }
     if (key != compositorKey_ || !compositor_) {
         compositorKey_ = key;
@@ -166,10 +180,49 @@ std::uint64_t FullDataRenderer::compositorRevision(const Scene& scene, bool mate
         else
             compositor_ = std::make_unique<pipeline::ColorRayCompositor>(colorTf_.image(), s.stepSize, s.ertThreshold);
     }
-    return compositorRevision_;
+    if (ert != ertKey_) {
+        ertKey_ = ert;
+        ++ertRevision_;
+    }
+    return {ertRevision_, compositorRevision_};
 }
 
-void FullDataRenderer::clearTarget(const Scene& scene, const gl::Texture& target) {
+bool FullDataRenderer::compositesOnCpu() const {
+    if (compositing_ != FullDataCompositing::Auto) return compositing_ == FullDataCompositing::Cpu;
+    const std::string& r = limits_.renderer;
+    return r.find("llvmpipe") != std::string::npos || r.find("softpipe") != std::string::npos ||
+           r.find("swrast") != std::string::npos;
+}
+
+void FullDataRenderer::compositeBatchCpu(std::size_t b, const Scene& scene, int width, int height) {
+    const pipeline::PositionCache& cache = pipeline_.cache();
+    const pipeline::RayBatch& batch = cache.batches()[b];
+    const glm::dvec4 bg = scene.settings.background;
+#pragma omp parallel for schedule(dynamic, 64)
+    for (std::int64_t i = std::int64_t(batch.rayBegin); i < std::int64_t(batch.rayEnd); ++i) {
+        const std::size_t r = std::size_t(i);
+        const pipeline::PlannedRay& ray = cache.plan().rays[r];
+        glm::dvec4 acc(0.0);
+        if (scene.settings.mode == RenderMode::Full) {
+            // Colour compositing skips air, so only [first, last] non-air sample matter.
+            pipeline::CompositeState st;
+            st.next = cache.firstSolid(r);
+            const std::int32_t end = std::min(cache.resolved(r), cache.lastSolid(r) + 1);
+            if (st.next < end) compositor_->advance(st, ray, cache.rayPositions(r), end, end >= ray.samples);
+            acc = st.acc;
+        } else {
+            acc = compositor_->composite(ray, cache.rayPositions(r), cache.resolved(r));
+        }
+        const int x = ray.pixel % width, y = ray.pixel / width;
+        float* o = image_.data() + 4 * (std::size_t(height - 1 - y) * std::size_t(width) + std::size_t(x));
+        o[0] = float(acc.r + (1 - acc.a) * bg.r);
+        o[1] = float(acc.g + (1 - acc.a) * bg.g);
+        o[2] = float(acc.b + (1 - acc.a) * bg.b);
+        o[3] = float(acc.a + (1 - acc.a) * bg.a);
+    }
+}
+
+void FullDataRenderer::clearTarget(const Scene& scene, gl::Texture& target) {
     const glm::vec4 bg(scene.settings.background);
     glClearTexImage(target.id(), 0, GL_RGBA, GL_FLOAT, &bg[0]);
 }
@@ -184,6 +237,10 @@ void FullDataRenderer::uploadBatch(std::size_t b) {
         const pipeline::PlannedRay& pr = cache.plan().rays[r];
         rays.push_back(gpuRay(pr, cache.resolved(r), pr.firstSample - batch.firstSample));
     }
+    // Neighbouring invocations run in lock-step (SIMD lanes on llvmpipe, warps on GPUs); rays in
+    // progressive order have wildly different lengths, so sort them by length: one lane's long
+    // ray no longer keeps seven short ones waiting. Each ray carries its pixel, so order is free.
+    std::stable_sort(rays.begin(), rays.end(), [](const GpuRay& x, const GpuRay& y) { return x.info[2] > y.info[2]; });
     if (!g.rays) {
         g.rays = gl::Buffer(rays.size() * sizeof(GpuRay));
         g.positions = gl::Buffer(std::size_t(std::max<std::int64_t>(batch.samples, 1)) * sizeof(glm::vec2));
@@ -196,7 +253,7 @@ void FullDataRenderer::uploadBatch(std::size_t b) {
 }
 
 void FullDataRenderer::bindCommon(const gl::Program& p, const Scene& scene, bool material, int width, int height,
-                                  const gl::Texture& target) {
+                                  gl::Texture& target) {
     const RenderSettings& s = scene.settings;
     p.use();
     p.setUniform("uImageSize", glm::ivec2(width, height));
@@ -222,7 +279,7 @@ void FullDataRenderer::bindCommon(const gl::Program& p, const Scene& scene, bool
 }
 
 void FullDataRenderer::compositeBatch(std::size_t b, const Scene& scene, bool material, int width, int height,
-                                      const gl::Texture& target) {
+                                      gl::Texture& target) {
     const BatchGpu& g = batches_[b];
     if (!g.rays || g.rayCount == 0) return;
     const gl::Program& p = program(material, false);
@@ -236,7 +293,7 @@ void FullDataRenderer::compositeBatch(std::size_t b, const Scene& scene, bool ma
 }
 
 FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera& camera, int width, int height,
-                                               const gl::Texture& target) {
+                                               gl::Texture& target) {
     if (!scene.volume || !scene.embedding)
         throw InputError(scene.name.empty() ? "<scene>" : scene.name, "volume/embedding", "loaded scene data");
     const RenderSettings& rs = scene.settings;
@@ -266,18 +323,25 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
         shownVersion_.assign(cache.batches().size(), 0);
         shownTarget_ = 0;
     }
-    const std::uint64_t rev = compositorRevision(scene, material);
-    pipeline_.setCompositor(compositor_.get(), rev);
+    const CompositorRevisions rev = compositorRevision(scene, material);
+    pipeline_.setCompositor(compositor_.get(), rev.ert);
     const pipeline::StepReport step = pipeline_.step();
     info.pipelineMs = msSince(t0);
 
     const auto t1 = Clock::now();
-    const std::uint64_t shownKey = rev ^ (bitsOf(rs.background.r) * 3) ^ (bitsOf(rs.background.g) * 5) ^
-                                   (bitsOf(rs.background.b) * 7) ^ (bitsOf(rs.background.a) * 11);
+    const bool cpu = compositesOnCpu();
+    const std::uint64_t shownKey = rev.shown ^ (bitsOf(rs.background.r) * 3) ^ (bitsOf(rs.background.g) * 5) ^
+                                   (bitsOf(rs.background.b) * 7) ^ (bitsOf(rs.background.a) * 11) ^ (cpu ? 13u : 0u);
     const bool all = shownTarget_ != target.id() || shownWidth_ != width || shownHeight_ != height ||
                      shownCompositor_ != shownKey;
     if (all) {
-        clearTarget(scene, target);
+        if (cpu) {
+            const glm::vec4 bg(rs.background);
+            image_.resize(std::size_t(width) * std::size_t(height) * 4);
+            for (std::size_t i = 0; i < image_.size(); i += 4) std::copy(&bg[0], &bg[0] + 4, image_.begin() + std::ptrdiff_t(i));
+        } else {
+            clearTarget(scene, target);
+        }
         std::fill(shownVersion_.begin(), shownVersion_.end(), 0);
         shownTarget_ = target.id();
         shownWidth_ = width;
@@ -287,11 +351,16 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
     }
     for (std::size_t b = 0; b < cache.batches().size(); ++b) {
         if (cache.batchVersion(b) == shownVersion_[b]) continue;
-        if (batches_[b].version != cache.batchVersion(b)) uploadBatch(b);
-        compositeBatch(b, scene, material, width, height, target);
+        if (cpu) {
+            compositeBatchCpu(b, scene, width, height);
+        } else {
+            if (batches_[b].version != cache.batchVersion(b)) uploadBatch(b);
+            compositeBatch(b, scene, material, width, height, target);
+        }
         shownVersion_[b] = cache.batchVersion(b);
         ++info.compositedBatches;
     }
+    if (cpu && (all || info.compositedBatches > 0)) target.upload(GL_RGBA, GL_FLOAT, image_.data());
     glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT);
     glFinish();
     info.compositeMs = msSince(t1);
@@ -302,7 +371,7 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
 }
 
 FullDataFrameInfo FullDataRenderer::render(const Scene& scene, const Camera& camera, int width, int height,
-                                           const gl::Texture& target) {
+                                           gl::Texture& target) {
     FullDataFrameInfo total;
     bool first = true;
     for (;;) {
@@ -324,7 +393,7 @@ FullDataFrameInfo FullDataRenderer::render(const Scene& scene, const Camera& cam
 }
 
 FullDataFrameInfo FullDataRenderer::renderField(const Scene& scene, const Camera& camera, int width, int height,
-                                                const gl::Texture& target, bool material) {
+                                                gl::Texture& target, bool material) {
     FullDataFrameInfo info;
     info.field = true;
     const FullDataParams& params = scene.settings.fullData;

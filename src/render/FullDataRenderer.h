@@ -33,6 +33,10 @@
 namespace mvr {
 
 enum class FullDataCollector { Cpu, Gpu };
+// Where cached positions are composited into the image. Auto: the GPU, except on a software
+// rasteriser (llvmpipe, softpipe, swrast), where the CPU compositor on the host's cores is
+// faster than the same work in the rasteriser's compute shaders (measured ≈ 3× on 2 cores).
+enum class FullDataCompositing { Auto, Gpu, Cpu };
 
 struct FullDataFrameInfo {
     bool newRun = false;        // this call started a new run (view, data or parameters changed)
@@ -54,13 +58,15 @@ public:
 
     // Steps the run to completion (or until cancelled) and composites into `target`, which must
     // be an RGBA32F width×height texture.
-    FullDataFrameInfo render(const Scene& scene, const Camera& camera, int width, int height, const gl::Texture& target);
+    FullDataFrameInfo render(const Scene& scene, const Camera& camera, int width, int height, gl::Texture& target);
     // One progressive step: (re)prepare, process one batch, composite what changed.
     FullDataFrameInfo renderStep(const Scene& scene, const Camera& camera, int width, int height,
-                                 const gl::Texture& target);
+                                 gl::Texture& target);
 
     void setCollector(FullDataCollector c) { collectorKind_ = c; }
     FullDataCollector collector() const { return collectorKind_; }
+    void setCompositing(FullDataCompositing c) { compositing_ = c; }
+    bool compositesOnCpu() const;
     // (fraction, stage) of index builds, field builds and runs; default: a line on stderr when
     // stderr is a terminal.
     void setProgress(ann::ProgressFn progress);
@@ -79,14 +85,20 @@ private:
     };
     const gl::Program& program(bool material, bool field);
     void updateTables(const Scene& scene, bool material);
-    std::uint64_t compositorRevision(const Scene& scene, bool material);
+    // Revisions of what decides early ray termination (`ert`: for `full` only the TF's opacity) and
+    // of what the image shows (`shown`: every input of the compositing).
+    struct CompositorRevisions {
+        std::uint64_t ert = 0, shown = 0;
+    };
+    CompositorRevisions compositorRevision(const Scene& scene, bool material);
+    void compositeBatchCpu(std::size_t b, const Scene& scene, int width, int height);
     void uploadBatch(std::size_t b);
-    void compositeBatch(std::size_t b, const Scene& scene, bool material, int width, int height, const gl::Texture& target);
+    void compositeBatch(std::size_t b, const Scene& scene, bool material, int width, int height, gl::Texture& target);
     void bindCommon(const gl::Program& p, const Scene& scene, bool material, int width, int height,
-                    const gl::Texture& target);
+                    gl::Texture& target);
     FullDataFrameInfo renderField(const Scene& scene, const Camera& camera, int width, int height,
-                                  const gl::Texture& target, bool material);
-    void clearTarget(const Scene& scene, const gl::Texture& target);
+                                  gl::Texture& target, bool material);
+    void clearTarget(const Scene& scene, gl::Texture& target);
 
     gl::GlLimits limits_;
     pipeline::FullDataPipeline pipeline_;
@@ -104,8 +116,10 @@ private:
     std::vector<std::uint8_t> voxelMaterials_;
     gl::Texture materialIdsTex_, transitionsTex_, voxelMaterialsTex_;
     std::unique_ptr<pipeline::RayCompositor> compositor_;
-    std::vector<std::uint64_t> compositorKey_;
-    std::uint64_t compositorRevision_ = 0;
+    std::vector<std::uint64_t> compositorKey_, ertKey_;
+    std::uint64_t compositorRevision_ = 0, ertRevision_ = 0;
+    FullDataCompositing compositing_ = FullDataCompositing::Auto;
+    std::vector<float> image_; // CPU compositing: the image, GL row order
 
     // What the target currently shows.
     std::vector<BatchGpu> batches_;

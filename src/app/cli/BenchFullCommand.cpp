@@ -238,6 +238,19 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         q.ef = ef;
         add("C k" + std::to_string(k) + " ef" + std::to_string(ef), "corner+", q);
     }
+    for (double de : {0.4, 0.5}) {
+        FullDataParams q = cb;
+        q.k = 4;
+        q.ef = 8;
+        q.tightCellDataEps = de;
+        add("C k4 ef8 d" + fmt(de, "%g"), "corner+", q);
+        q.k = 2;
+        add("C k2 ef8 d" + fmt(de, "%g"), "corner+", q);
+        for (int ef : {12, 16, 32}) {
+            q.ef = ef;
+            add("C k2 ef" + std::to_string(ef) + " d" + fmt(de, "%g"), "corner+", q);
+        }
+    }
     for (double slack : {0.05, 0.1, 0.2}) {
         FullDataParams q = cb;
         q.mstSlack = slack;
@@ -347,8 +360,8 @@ std::string fmt(double v, const char* f) {
 
 // Scatter plot of (frame time, region error) with the Pareto front; log axes.
 void writeParetoPlot(const std::filesystem::path& file, const std::vector<Row>& rows, const std::string& title) {
-    plot::Canvas cv(1100, 760);
-    const int x0 = 90, y0 = 60, w = 760, h = 600;
+    plot::Canvas cv(1400, 900);
+    const int x0 = 90, y0 = 60, w = 760, h = 700;
     double tmin = 1e300, tmax = 0, emin = 1e300, emax = 0;
     const double floorErr = 1e-5;
     for (const Row& r : rows) {
@@ -394,28 +407,33 @@ void writeParetoPlot(const std::filesystem::path& file, const std::vector<Row>& 
                 Y(front[i]->regionOwn), {230, 120, 0}, 2, 4);
     std::map<std::string, std::size_t> groups;
     int legendY = y0;
+    const int lx = x0 + w + 20;
     for (const Row& r : rows) {
         if (!groups.count(r.c.group)) {
             const std::size_t gi = groups.size();
             groups[r.c.group] = gi;
-            cv.fillRect(x0 + w + 20, legendY, x0 + w + 30, legendY + 10, plot::seriesColour(gi));
-            cv.text(x0 + w + 36, legendY + 2, r.c.group, black);
+            cv.fillRect(lx, legendY, lx + 10, legendY + 10, plot::seriesColour(gi));
+            cv.strokeRect(lx, legendY, lx + 10, legendY + 10, black);
+            if (gi >= 8) cv.line(lx, legendY, lx + 10, legendY + 10, black); // colours repeat after 8
+            cv.text(lx + 16, legendY + 2, r.c.group, black);
             legendY += 16;
         }
     }
     legendY += 10;
+    const int perColumn = (y0 + h + 60 - legendY) / 11;
     int idx = 0;
     for (const Row& r : rows) {
-        const plot::Rgb8 c = plot::seriesColour(groups[r.c.group]);
+        const std::size_t gi = groups[r.c.group];
+        const plot::Rgb8 c = plot::seriesColour(gi);
         const int px = X(r.frameSeconds), py = Y(r.regionOwn);
         cv.fillRect(px - 3, py - 3, px + 4, py + 4, c);
         cv.strokeRect(px - 4, py - 4, px + 4, py + 4, black);
+        if (gi >= 8) cv.line(px - 4, py - 4, px + 4, py + 4, black);
         const std::string tag = std::to_string(++idx);
-        cv.text(px + 6, py - 9, tag, black);
-        if (legendY < y0 + h + 60) {
-            cv.text(x0 + w + 20, legendY, tag + " " + r.c.name, black);
-            legendY += 11;
-        }
+        const bool named = r.c.name == "reference" || r.c.name == "default";
+        cv.text(px + 6, py - 9, named ? tag + " " + r.c.name : tag, black, named ? 2 : 1);
+        const int col = (idx - 1) / std::max(perColumn, 1), rowInCol = (idx - 1) % std::max(perColumn, 1);
+        cv.text(lx + col * 260, legendY + rowInCol * 11, tag + " " + r.c.name, black);
     }
     cv.save(file);
 }
@@ -869,8 +887,10 @@ Action addBenchFullCommand(CLI::App& app) {
                         full.rays.size(), (long long)full.totalSamples);
             std::printf("  full run                         %9.3f s (pipeline %.3f s, composite %.3f s; searched %lld)\n",
                         runSeconds, run.pipelineMs / 1000, run.compositeMs / 1000, (long long)run.stats.counts.searched);
-            std::printf("  colour edit (re-composite only)  %9.4f s → %.0f× faster (new run: %s)\n", editSeconds,
-                        runSeconds / std::max(editSeconds, 1e-9), edit.newRun ? "yes" : "no");
+            std::printf("  colour edit (re-composite only)  %9.4f s → %.0f× faster (new run: %s; CPU %.1f ms, GPU composite "
+                        "%.1f ms)\n",
+                        editSeconds, runSeconds / std::max(editSeconds, 1e-9), edit.newRun ? "yes" : "no",
+                        edit.pipelineMs, edit.compositeMs);
             std::printf("  opacity ×½ (ERT rays resume)     %9.4f s → %.0f× faster; rays resumed %lld\n", alphaSeconds,
                         runSeconds / std::max(alphaSeconds, 1e-9), (long long)alpha.stats.resumedRays);
             for (const Row& row : rows)

@@ -62,6 +62,15 @@ glm::dvec4 texel(const std::vector<float>& gl, int w, int h, int x, int y) {
     return {p[0], p[1], p[2], p[3]};
 }
 
+// The renderer picks CPU compositing on llvmpipe; these tests hold the GPU pass to the CPU
+// oracle, so they ask for it explicitly (one test below compares the two paths).
+std::unique_ptr<FullDataRenderer> gpuRenderer(const gl::GlLimits& limits) {
+    auto r = std::make_unique<FullDataRenderer>(limits);
+    r->setProgress({});
+    r->setCompositing(FullDataCompositing::Gpu);
+    return r;
+}
+
 gl::Texture makeTarget(int w, int h) {
     gl::Texture t = gl::Texture::create2D(GL_RGBA32F, w, h);
     t.setFilter(GL_NEAREST, GL_NEAREST);
@@ -145,8 +154,8 @@ TEST_P(FullDataGl, FullModeCompositesTheCacheLikeTheCpuAndReusesItForTfEdits) {
     const int w = 48, h = 40;
     const Camera cam = orbitCamera(16, 0.6);
     gl::Texture target = makeTarget(w, h);
-    FullDataRenderer r(context().limits());
-    r.setProgress({});
+    auto rPtr = gpuRenderer(context().limits());
+    FullDataRenderer& r = *rPtr;
     const FullDataFrameInfo first = r.render(s, cam, w, h, target);
     EXPECT_TRUE(first.newRun);
     EXPECT_TRUE(first.done);
@@ -190,8 +199,8 @@ TEST_P(FullDataGl, MaterialFullCompositesWithClutterRemoval) {
     const int w = 40, h = 40;
     const Camera cam = orbitCamera(16, 2.0);
     gl::Texture target = makeTarget(w, h);
-    FullDataRenderer r(context().limits());
-    r.setProgress({});
+    auto rPtr = gpuRenderer(context().limits());
+    FullDataRenderer& r = *rPtr;
     r.render(s, cam, w, h, target);
     const MaterialIdImage ids = rasterizeMaterialIds(s.tf);
     const TransitionImage tr = rasterizeTransitions(s.tf);
@@ -216,15 +225,15 @@ TEST_P(FullDataGl, ProgressiveStepsEndWithTheHeadlessImageAndSurviveAResize) {
     Scene s = phantomScene(14, 4);
     s.settings.fullData.memoryBudgetMB = 1;
     const Camera cam = orbitCamera(14, 1.2);
-    FullDataRenderer ref(context().limits());
-    ref.setProgress({});
+    auto refPtr = gpuRenderer(context().limits());
+    FullDataRenderer& ref = *refPtr;
     ref.pipeline().setMaxPositionBytes(8 * 500);
     gl::Texture small = makeTarget(20, 16);
     ref.render(s, cam, 20, 16, small);
     const std::vector<float> want = small.download<float>();
 
-    FullDataRenderer r(context().limits());
-    r.setProgress({});
+    auto rPtr = gpuRenderer(context().limits());
+    FullDataRenderer& r = *rPtr;
     r.pipeline().setMaxPositionBytes(8 * 500);
     gl::Texture big = makeTarget(36, 30);
     FullDataFrameInfo i = r.renderStep(s, cam, 36, 30, big);
@@ -250,9 +259,8 @@ TEST_P(FullDataGl, GpuCollectorGivesTheSameImage) {
     Scene s = phantomScene(14, 6);
     const Camera cam = orbitCamera(14, 0.4);
     gl::Texture a = makeTarget(32, 28), b = makeTarget(32, 28);
-    FullDataRenderer cpu(context().limits()), gpu(context().limits());
-    cpu.setProgress({});
-    gpu.setProgress({});
+    auto cpuPtr = gpuRenderer(context().limits()), gpuPtr = gpuRenderer(context().limits());
+    FullDataRenderer &cpu = *cpuPtr, &gpu = *gpuPtr;
     gpu.setCollector(FullDataCollector::Gpu);
     cpu.render(s, cam, 32, 28, a);
     gpu.render(s, cam, 32, 28, b);
@@ -269,8 +277,8 @@ TEST_P(FullDataGl, FieldModeRendersTheFieldAlongTheRays) {
     const int w = 32, h = 32;
     const Camera cam = orbitCamera(10, 0.8);
     gl::Texture target = makeTarget(w, h);
-    FullDataRenderer r(context().limits());
-    r.setProgress({});
+    auto rPtr = gpuRenderer(context().limits());
+    FullDataRenderer& r = *rPtr;
     const FullDataFrameInfo i = r.render(s, cam, w, h, target);
     EXPECT_TRUE(i.field);
     EXPECT_TRUE(r.field().valid());
@@ -295,6 +303,26 @@ TEST_P(FullDataGl, FieldModeRendersTheFieldAlongTheRays) {
     const FullDataFrameInfo j = r.render(s, orbitCamera(10, 2.0), w, h, target);
     EXPECT_FALSE(j.newRun);
     EXPECT_EQ(j.fieldBuildMs, 0.0);
+    // material-full from the same field: the two-step compositing of the field's positions.
+    s.settings.mode = RenderMode::MaterialFull;
+    s.settings.clutterRemoval = true;
+    const FullDataFrameInfo m = r.render(s, cam, w, h, target);
+    EXPECT_TRUE(m.field);
+    EXPECT_FALSE(m.newRun);
+    const MaterialIdImage ids = rasterizeMaterialIds(s.tf);
+    const TransitionImage tr = rasterizeTransitions(s.tf);
+    const std::vector<std::uint8_t> voxels = materialVolume(*s.volume, *s.embedding, ids);
+    const pipeline::MaterialRayCompositor mc(ids, tr, voxels, s.volume->size(), true, s.settings.stepSize,
+                                             s.settings.ertThreshold);
+    const std::vector<float> mgl = target.download<float>();
+    int mbad = 0;
+    for (const pipeline::PlannedRay& ray : plan.rays) {
+        const glm::dvec4 want = withBackground(mc.composite(ray, pos.data() + ray.firstSample, ray.samples),
+                                               s.settings.background);
+        const glm::dvec4 got = texel(mgl, w, h, ray.pixel % w, ray.pixel / w);
+        for (int k = 0; k < 4; ++k) mbad += std::abs(want[k] - got[k]) > 2.0 / 255.0;
+    }
+    EXPECT_LE(mbad, 4);
 }
 
 TEST_P(FullDataGl, EmptyViewIsBackground) {
@@ -302,14 +330,47 @@ TEST_P(FullDataGl, EmptyViewIsBackground) {
     Camera cam = orbitCamera(8, 0.3);
     cam.target = cam.eye + (cam.eye - cam.target); // looking away
     gl::Texture target = makeTarget(16, 16);
-    FullDataRenderer r(context().limits());
-    r.setProgress({});
+    auto rPtr = gpuRenderer(context().limits());
+    FullDataRenderer& r = *rPtr;
     const FullDataFrameInfo i = r.render(s, cam, 16, 16, target);
     EXPECT_TRUE(i.done);
     const std::vector<float> img = target.download<float>();
     for (std::size_t p = 0; p < img.size(); p += 4) {
         EXPECT_FLOAT_EQ(img[p + 0], 0.1f);
         EXPECT_FLOAT_EQ(img[p + 2], 0.3f);
+    }
+}
+
+TEST_P(FullDataGl, CpuAndGpuCompositingGiveTheSameImage) {
+    Scene s = phantomScene(14, 4);
+    const Camera cam = orbitCamera(14, 0.9);
+    for (RenderMode mode : {RenderMode::Full, RenderMode::MaterialFull}) {
+        s.settings.mode = mode;
+        s.settings.clutterRemoval = mode == RenderMode::MaterialFull;
+        gl::Texture a = makeTarget(30, 26), b = makeTarget(30, 26);
+        auto gpu = gpuRenderer(context().limits());
+        auto cpu = gpuRenderer(context().limits());
+        cpu->setCompositing(FullDataCompositing::Cpu);
+        EXPECT_FALSE(gpu->compositesOnCpu());
+        EXPECT_TRUE(cpu->compositesOnCpu());
+        gpu->render(s, cam, 30, 26, a);
+        cpu->render(s, cam, 30, 26, b);
+        const std::vector<float> ia = a.download<float>(), ib = b.download<float>();
+        double worst = 0;
+        for (std::size_t i = 0; i < ia.size(); ++i) worst = std::max(worst, double(std::abs(ia[i] - ib[i])));
+        EXPECT_LT(worst, 2.0 / 255.0) << renderModeName(mode);
+        // A TF edit re-composites on either path without a new run.
+        TransferFunction tf = s.tf;
+        Scene edited = s;
+        for (int i = 0; i < edited.tf.regionCount(); ++i) edited.tf.setRegionColor(i, {0.2f, 0.9f, 0.4f, 0.3f});
+        edited.tf.setTransition(1, 1, {0.9f, 0.9f, 0.1f, 0.2f});
+        EXPECT_FALSE(gpu->render(edited, cam, 30, 26, a).newRun);
+        EXPECT_FALSE(cpu->render(edited, cam, 30, 26, b).newRun);
+        const std::vector<float> ea = a.download<float>(), eb = b.download<float>();
+        worst = 0;
+        for (std::size_t i = 0; i < ea.size(); ++i) worst = std::max(worst, double(std::abs(ea[i] - eb[i])));
+        EXPECT_LT(worst, 2.0 / 255.0) << renderModeName(mode) << " after a TF edit";
+        EXPECT_NE(ea, ia);
     }
 }
 
