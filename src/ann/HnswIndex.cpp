@@ -1,14 +1,8 @@
 #include "ann/HnswIndex.h"
 
+#include "ann/HnswSearch.h"
 #include "ann/IndexFile.h"
 #include "ann/ThreadCount.h"
-
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#pragma GCC diagnostic ignored "-Wsign-compare"
-#include <hnswlib/hnswlib.h>
-#pragma GCC diagnostic pop
 
 #include <omp.h>
 
@@ -29,6 +23,32 @@ struct HnswIndex::Impl {
     // Declared before `alg`: the graph keeps a pointer into the space, so it must die first.
     std::unique_ptr<hnswlib::L2Space> space;
     std::unique_ptr<Hnsw> alg;
+    // Search scratch (one per concurrently searching thread), reused across calls; dropped with
+    // the graph.
+    std::mutex poolMutex;
+    std::vector<std::unique_ptr<HnswSearch>> pool;
+
+    void adopt(std::unique_ptr<Hnsw> a, std::unique_ptr<hnswlib::L2Space> s) {
+        reset();
+        alg = std::move(a);
+        space = std::move(s);
+    }
+
+    std::unique_ptr<HnswSearch> takeSearcher() {
+        std::lock_guard lock(poolMutex);
+        if (pool.empty()) return std::make_unique<HnswSearch>(*alg);
+        auto s = std::move(pool.back());
+        pool.pop_back();
+        return s;
+    }
+    void giveBack(std::unique_ptr<HnswSearch> s) {
+        std::lock_guard lock(poolMutex);
+        pool.push_back(std::move(s));
+    }
+    void reset() {
+        std::lock_guard lock(poolMutex);
+        pool.clear();
+    }
 };
 
 namespace {
@@ -80,6 +100,7 @@ void HnswIndex::setEf(int ef) {
 }
 
 void HnswIndex::clearImpl() {
+    impl_->reset();
     impl_->alg.reset();
     impl_->space.reset();
 }
@@ -116,12 +137,11 @@ void HnswIndex::buildImpl(const float* data, std::int64_t n, int d, const Progre
     }
     report.finish();
     alg->setEf(std::size_t(ef_));
-    impl_->alg = std::move(alg);
-    impl_->space = std::move(space);
+    impl_->adopt(std::move(alg), std::move(space));
 }
 
-void HnswIndex::searchImpl(const float* queries, std::int64_t nq, int k, std::int64_t* ids, float* sqDist,
-                           int threads) const {
+void HnswIndex::searchLibrary(const float* queries, std::int64_t nq, int k, std::int64_t* ids, float* sqDist,
+                              int threads) const {
     const Hnsw& alg = *impl_->alg;
     const int d = dims();
     const int t = int(std::min<std::int64_t>(resolveThreads(threads), std::max<std::int64_t>(nq / 16, 1)));
@@ -135,8 +155,7 @@ void HnswIndex::searchImpl(const float* queries, std::int64_t nq, int k, std::in
         float* outDist = sqDist + std::size_t(q) * std::size_t(k);
         try {
             auto result = alg.searchKnn(queries + std::size_t(q) * std::size_t(d), std::size_t(k));
-            // The queue pops the farthest first.
-            int m = int(result.size());
+            int m = int(result.size()); // the queue pops the farthest first
             for (int j = m; j < k; ++j) {
                 outIds[j] = -1;
                 outDist[j] = std::numeric_limits<float>::infinity();
@@ -151,6 +170,42 @@ void HnswIndex::searchImpl(const float* queries, std::int64_t nq, int k, std::in
             std::lock_guard lock(errorMutex);
             if (!error) error = std::current_exception();
         }
+    }
+    if (error) std::rethrow_exception(error);
+}
+
+void HnswIndex::searchImpl(const float* queries, std::int64_t nq, int k, std::int64_t* ids, float* sqDist,
+                           int threads) const {
+    if (librarySearch_) {
+        searchLibrary(queries, nq, k, ids, sqDist, threads);
+        return;
+    }
+    const int d = dims();
+    const int t = int(std::min<std::int64_t>(resolveThreads(threads), std::max<std::int64_t>(nq / 16, 1)));
+    std::exception_ptr error;
+    std::mutex errorMutex;
+    Impl& impl = *impl_;
+#pragma omp parallel num_threads(t)
+    {
+        std::unique_ptr<HnswSearch> searcher;
+        try {
+            searcher = impl.takeSearcher();
+        } catch (...) {
+            std::lock_guard lock(errorMutex);
+            if (!error) error = std::current_exception();
+        }
+#pragma omp for schedule(dynamic, 32)
+        for (std::int64_t q = 0; q < nq; ++q) {
+            if (!searcher) continue;
+            std::int64_t* outIds = ids + std::size_t(q) * std::size_t(k);
+            float* outDist = sqDist + std::size_t(q) * std::size_t(k);
+            const int m = searcher->search(queries + std::size_t(q) * std::size_t(d), k, ef_, outIds, outDist);
+            for (int j = m; j < k; ++j) {
+                outIds[j] = -1;
+                outDist[j] = std::numeric_limits<float>::infinity();
+            }
+        }
+        if (searcher) impl.giveBack(std::move(searcher));
     }
     if (error) std::rethrow_exception(error);
 }
@@ -218,8 +273,7 @@ void HnswIndex::readPayload(std::FILE* f, std::uint64_t bytes, std::int64_t n, i
         alg->M_ != std::size_t(M_))
         throw std::runtime_error("hnsw payload does not match its header (n, d or M)");
     alg->setEf(std::size_t(ef_));
-    impl_->alg = std::move(alg);
-    impl_->space = std::move(space);
+    impl_->adopt(std::move(alg), std::move(space));
 }
 
 std::size_t HnswIndex::implMemoryBytes() const {
@@ -233,7 +287,8 @@ std::size_t HnswIndex::implMemoryBytes() const {
            + upper                                      // upper-level links
            + n * (sizeof(char*) + sizeof(int) + sizeof(std::mutex)) // linkLists_, element_levels_, locks
            + a->label_lookup_.size() * 32 + a->label_lookup_.bucket_count() * sizeof(void*) +
-           Hnsw::max_update_element_locks * sizeof(std::mutex) + n * sizeof(unsigned short); // one visited list
+           Hnsw::max_update_element_locks * sizeof(std::mutex) +
+           std::size_t(resolveThreads(0)) * n * sizeof(std::uint32_t); // search scratch per thread
 }
 
 } // namespace mvr::ann

@@ -30,6 +30,11 @@ public:
     // is not a build parameter (not in the cache key).
     void setBuildThreads(int threads) { buildThreads_ = threads; }
     int buildThreads() const { return buildThreads_; }
+    // Searches with hnswlib's own searchKnn instead of mvr's scratch-buffer search (HnswSearch.h):
+    // the same results, slower (shared atomic counters, a mutex and allocations per query). Kept
+    // as the oracle the faster path is tested against.
+    void setLibrarySearch(bool on) { librarySearch_ = on; }
+    bool librarySearch() const { return librarySearch_; }
 
 protected:
     void buildImpl(const float* data, std::int64_t n, int d, const ProgressFn& progress) override;
@@ -43,7 +48,11 @@ protected:
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
+    void searchLibrary(const float* queries, std::int64_t nq, int k, std::int64_t* ids, float* sqDist,
+                       int threads) const;
+
     int M_, efConstruction_, ef_, buildThreads_;
+    bool librarySearch_ = false;
 };
 
 } // namespace mvr::ann

@@ -58,6 +58,16 @@ float CpuSampleCollector::sampleAt(const Volume& volume, const glm::dvec3& p, fl
     return float(o);
 }
 
+std::int32_t CpuSampleCollector::airRun(const PlannedRay& ray, std::int32_t begin, double step) const {
+    if (airCells_.empty()) return 0;
+    std::int32_t i = begin;
+    for (; i < ray.samples; ++i) {
+        const std::int64_t cell = cellOf(ray.samplePosition(i, step), volume_.size());
+        if (!((airCells_[std::size_t(cell >> 6)] >> (cell & 63)) & 1u)) break;
+    }
+    return i - begin;
+}
+
 void CpuSampleCollector::collect(const RayPlan& plan, std::span<const SampleSegment> segments, float* values,
                                  float* weights, glm::dvec3* points) {
     const int d = volume_.dims();

@@ -24,6 +24,10 @@ public:
     void collect(const RayPlan& plan, std::span<const SampleSegment> segments, float* values, float* weights,
                  glm::dvec3* points = nullptr) override;
 
+    // How many samples of `ray` from `begin` on lie in cells whose eight corners are all masked:
+    // air (weight 0) without being collected. 0 for a volume without a mask.
+    std::int32_t airRun(const PlannedRay& ray, std::int32_t begin, double step) const;
+
     // One sample at voxel-space position p (values: dims floats). Returns the weight o.
     static float sampleAt(const Volume& volume, const glm::dvec3& p, float* values, bool airValues = true);
 

@@ -186,13 +186,37 @@ bool FullDataPipeline::processBatch(std::size_t b) {
         }
     }
     const std::int32_t wave = std::max<std::int32_t>(1, batch.waveLength);
+    const bool skipAirRuns = params_.skipMasked;
     while (!live.empty()) {
         if (cancelRequested()) return false;
+        if (skipAirRuns) {
+            // Runs of samples in fully masked cells are air for certain: written as such without
+            // being collected or classified (most of a masked volume's box is such cells).
+            auto t0 = Clock::now();
+            airRun_.resize(live.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+            for (std::int64_t i = 0; i < std::int64_t(live.size()); ++i) {
+                const std::size_t r = live[std::size_t(i)];
+                airRun_[std::size_t(i)] = cpuCollector_->airRun(plan.rays[r], cache_.resolved(r), plan.view.step);
+            }
+            const std::int32_t longest = airRun_.empty() ? 0 : *std::max_element(airRun_.begin(), airRun_.end());
+            if (std::size_t(longest) > airFill_.size()) airFill_.resize(std::size_t(longest), glm::vec2(kAirPosition));
+            writes_.clear();
+            for (std::size_t i = 0; i < live.size(); ++i) {
+                const std::int32_t a = airRun_[i];
+                if (a == 0) continue;
+                writes_.push_back({live[i], cache_.resolved(live[i]), a, airFill_.data()});
+                stats_.counts.air += a;
+            }
+            cache_.write(writes_, threads);
+            stats_.collectSeconds += since(t0);
+        }
         segments_.clear();
         std::int64_t rows = 0;
         for (std::size_t r : live) {
             const std::int32_t begin = cache_.resolved(r);
             const std::int32_t count = std::min(plan.rays[r].samples - begin, wave);
+            if (count <= 0) continue; // all air to its end
             segments_.push_back({std::uint32_t(r), begin, count, rows});
             rows += count;
         }

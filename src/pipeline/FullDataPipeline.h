@@ -129,6 +129,8 @@ private:
     std::vector<glm::dvec3> points_;
     std::vector<glm::vec2> out_;
     std::vector<PositionCache::Write> writes_;
+    std::vector<std::int32_t> airRun_;
+    std::vector<glm::vec2> airFill_;
     std::unique_ptr<PositionResolver> resolver_;
 };
 
