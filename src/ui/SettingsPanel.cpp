@@ -1,6 +1,7 @@
 #include "ui/SettingsPanel.h"
 
 #include "core/Error.h"
+#include "ui/FullDataSettingsGroup.h"
 #include "ui/QtConvert.h"
 #include "ui/SceneDocument.h"
 
@@ -105,6 +106,8 @@ SettingsPanel::SettingsPanel(SceneDocument* doc, QWidget* parent) : QWidget(pare
     background_->setIconSize(QSize(28, 16));
     form->addRow(tr("Background"), background_);
     root->addLayout(form);
+    fullData_ = new FullDataSettingsGroup(this);
+    root->addWidget(fullData_);
     error_ = new QLabel(this);
     error_->setWordWrap(true);
     error_->setStyleSheet(QStringLiteral("color: #b00020"));
@@ -175,6 +178,13 @@ SettingsPanel::SettingsPanel(SceneDocument* doc, QWidget* parent) : QWidget(pare
         write(s);
     });
 
+    connect(fullData_, &FullDataSettingsGroup::edited, this, [this](const FullDataSettingsGroup::Edit& apply) {
+        if (updating_) return;
+        RenderSettings s = doc_->scene().settings;
+        apply(s.fullData);
+        write(s);
+    });
+
     connect(doc_, &SceneDocument::settingsChanged, this, &SettingsPanel::refresh);
     connect(doc_, &SceneDocument::dataChanged, this, &SettingsPanel::refreshDataset);
     refreshDataset();
@@ -231,6 +241,8 @@ void SettingsPanel::refresh() {
     shading_->setEnabled(material);
     clutter_->setEnabled(material);
     mipDim_->setEnabled(s.mode == RenderMode::MIP && mipDim_->count() > 0);
+    fullData_->setParams(s.fullData);
+    fullData_->setVisible(isFullDataMode(s.mode));
     shownBackground_ = s.background;
     const QColor bg = QColor::fromRgbF(float(s.background.r), float(s.background.g), float(s.background.b),
                                        float(s.background.a));
@@ -253,6 +265,7 @@ RenderSettings SettingsPanel::panelState() const {
     s.emptySpaceSkipping = ess_->isChecked();
     if (mipDim_->count() > 0) s.mipDimension = mipDim_->currentIndex();
     s.background = shownBackground_;
+    s.fullData = fullData_->state(s.fullData);
     return s;
 }
 

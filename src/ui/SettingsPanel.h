@@ -1,9 +1,10 @@
 #pragma once
 // The render settings (SPEC §B.8.1 and A.1): mode (every mode of kAllRenderModes), step size,
 // clip box, early-ray-termination threshold, shading, clutter removal, MIP dimension (the
-// volume's dimension names), empty-space skipping, background. The panel holds no state of its
-// own (A.2.11): it is built from the scene's RenderSettings, every change is written to the scene
-// at once, and it re-reads the scene whenever the settings change elsewhere.
+// volume's dimension names), empty-space skipping, background, and — shown in the full-data
+// modes — the full-data pipeline's parameters (FullDataSettingsGroup). The panel holds no state
+// of its own (A.2.11): it is built from the scene's RenderSettings, every change is written to
+// the scene at once, and it re-reads the scene whenever the settings change elsewhere.
 #include "core/RenderSettings.h"
 
 #include <QWidget>
@@ -16,6 +17,7 @@ class QToolButton;
 
 namespace mvr::ui {
 
+class FullDataSettingsGroup;
 class SceneDocument;
 
 class SettingsPanel : public QWidget {
@@ -39,6 +41,7 @@ public:
     QCheckBox* emptySpaceBox() const { return ess_; }
     QToolButton* backgroundButton() const { return background_; }
     QLabel* errorLabel() const { return error_; }
+    FullDataSettingsGroup* fullDataGroup() const { return fullData_; }
 
 private:
     void refresh(); // controls ← scene
@@ -57,6 +60,7 @@ private:
     QComboBox* mipDim_ = nullptr;
     QCheckBox* ess_ = nullptr;
     QToolButton* background_ = nullptr;
+    FullDataSettingsGroup* fullData_ = nullptr;
     QLabel* error_ = nullptr;
     glm::dvec4 shownBackground_{0.0, 0.0, 0.0, 1.0};
     bool updating_ = false;

@@ -13,6 +13,7 @@
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QSurfaceFormat>
+#include <QTimer>
 #include <QWheelEvent>
 
 #include <algorithm>
@@ -98,6 +99,9 @@ void VolumeViewWidget::initializeGL() {
         const gl::GlLimits limits = gl::GlLimits::query();
         glDescription_ = QString::fromStdString(limits.renderer + ", " + limits.version);
         gl_ = std::make_unique<Gl>(limits);
+        gl_->renderer.fullData().setProgress([this](double fraction, const std::string& stage) {
+            reportProgress(fraction, QString::fromStdString(stage));
+        });
     } catch (const std::exception& e) {
         gl_.reset();
         initError_ = tr("OpenGL 4.5 core is not available: %1").arg(QString::fromStdString(e.what()));
@@ -166,25 +170,16 @@ void VolumeViewWidget::paintGL() {
                 message = tr("No data loaded — File ▸ Open scene…, Open data… or New phantom…");
                 keyValid_ = frameValid_ = false;
                 error_.clear();
+                setRunning(false);
             } else {
                 const FrameKey key = currentKey(w, h);
-                if (!keyValid_ || !(key == lastKey_)) {
+                const bool changed = !keyValid_ || !(key == lastKey_);
+                if (changed) {
                     lastKey_ = key;
                     keyValid_ = true;
-                    frameValid_ = false;
-                    ++renderAttempts_;
-                    try {
-                        const Scene& s = doc_->scene();
-                        const FrameStats st = gl_->renderer.render(s, key.camera, w, h);
-                        frameValid_ = true;
-                        error_.clear();
-                        ++renderCount_;
-                        emit frameRendered(st.gpuMs);
-                    } catch (const std::exception& e) {
-                        // InputError (e.g. a mode this build does not render) or GlError: show it.
-                        error_ = QString::fromStdString(e.what());
-                    }
+                    cancelled_ = false;
                 }
+                if (changed || (running_ && !cancelled_)) renderFrame(key, w, h);
                 message = error_;
                 blit = frameValid_;
             }
@@ -215,7 +210,85 @@ void VolumeViewWidget::paintGL() {
         }
     }
     showOverlay(message);
-    if (progressPending()) update();
+    if (running_ && !cancelled_ && !stepQueued_) {
+        // Behind the input and timer events that arrived meanwhile (update() from here would
+        // be merged into the paint in progress).
+        stepQueued_ = true;
+        QTimer::singleShot(0, this, [this] {
+            stepQueued_ = false;
+            update();
+        });
+    }
+}
+
+void VolumeViewWidget::renderFrame(const FrameKey& key, int w, int h) {
+    const bool full = isFullDataMode(key.settings.mode);
+    if (full) {
+        const IndexKey index{key.volume, key.embedding, key.settings.fullData};
+        if (!stepDeferred_ && !(indexKeyValid_ && index == indexKey_)) {
+            // The next step may build the neighbour index inside one call (seconds, no events
+            // processed): first let the host paint the stage, then step.
+            stepDeferred_ = true;
+            frameValid_ = false;
+            setRunning(true);
+            reportProgress(0.0, QStringLiteral("index"));
+            return;
+        }
+        indexKey_ = index;
+        indexKeyValid_ = true;
+    }
+    stepDeferred_ = false;
+    ++renderAttempts_;
+    try {
+        const Scene& s = doc_->scene();
+        FrameStats st;
+        if (full) {
+            bool done = false;
+            st = gl_->renderer.renderStep(s, key.camera, w, h, &done);
+            ++stepCount_;
+            reportProgress(done ? 1.0 : gl_->renderer.fullData().pipeline().progress(), QStringLiteral("positions"));
+            setRunning(!done && !cancelled_); // a progress slot may have cancelled
+        } else {
+            frameValid_ = false;
+            st = gl_->renderer.render(s, key.camera, w, h);
+            setRunning(false);
+        }
+        frameValid_ = true;
+        error_.clear();
+        ++renderCount_;
+        emit frameRendered(st.gpuMs);
+    } catch (const std::exception& e) {
+        // InputError (e.g. a mode this build does not render) or GlError: show it.
+        error_ = QString::fromStdString(e.what());
+        frameValid_ = false;
+        setRunning(false);
+    }
+}
+
+void VolumeViewWidget::setRunning(bool on) {
+    if (running_ == on) return;
+    running_ = on;
+    emit runningChanged(on);
+}
+
+void VolumeViewWidget::reportProgress(double fraction, const QString& stage) {
+    if (fraction == progress_ && stage == stage_) return;
+    progress_ = fraction;
+    stage_ = stage;
+    emit progressChanged(fraction, stage);
+}
+
+void VolumeViewWidget::cancelRun() {
+    if (!running_) return;
+    // Between steps (this runs on the GUI thread, steps run in paintGL): simply take no more.
+    // The pipeline's own requestCancel() is for runs on other threads; prepare() clears it.
+    cancelled_ = true;
+    stepDeferred_ = false;
+    setRunning(false);
+}
+
+pipeline::PipelineStats VolumeViewWidget::fullDataStats() const {
+    return gl_ ? gl_->renderer.fullData().pipeline().stats() : pipeline::PipelineStats{};
 }
 
 void VolumeViewWidget::setCameraFromTrackball() {

@@ -5,11 +5,19 @@
 // rotates, right drag pans, the wheel zooms; every change is written to the scene's camera.
 // Errors (a mode this build cannot render, missing data, GL failures) are shown as overlay text.
 //
+// The full-data modes render progressively: one Renderer::renderStep (one batch of rays) per
+// paint, and the next paint is queued behind the events that arrived meanwhile, so the window
+// stays responsive. The run's state goes out through signals (runningChanged, progressChanged);
+// the host shows it (mvr-studio: FullDataProgressWidget in the status bar) and may cancelRun().
+// A cancelled run keeps its partial image; the next change of anything the frame depends on
+// starts a new run (camera, size, data, parameters) or resumes the cached one (TF, mode).
+//
 // Include this header after any glad/render header in one translation unit: Qt's qopengl.h must
 // not come before glad's gl.h.
 #include "core/Camera.h"
 #include "core/RenderSettings.h"
 #include "core/Revision.h"
+#include "pipeline/PipelineStats.h"
 
 #include <QOpenGLWidget>
 #include <QPointF>
@@ -46,12 +54,29 @@ public:
     QString glDescription() const { return glDescription_; }
     const TrackballCamera& trackball() const { return trackball_; }
 
+    // Progressive full-data runs: true while steps are left (not after done, cancel or an error).
+    bool isRunning() const { return running_; }
+    // Renderer steps taken in full-data modes (each is also counted by renderCount()).
+    int stepCount() const { return stepCount_; }
+    // The last reported fraction (0 … 1) and stage (see progressChanged).
+    double progress() const { return progress_; }
+    QString stage() const { return stage_; }
+    // What the current full-data run did (neighbour searches, batches, …); zero before one.
+    pipeline::PipelineStats fullDataStats() const;
+
 public slots:
     // Trackball reset (volume centre, distance 2·W), written to the scene.
     void resetCamera();
+    // Stops the progressive run after the step in progress; the partial image stays shown.
+    void cancelRun();
 
 signals:
     void frameRendered(double gpuMs);
+    void runningChanged(bool running);
+    // `stage` is the pipeline's: "index:<stage>" while the neighbour index is obtained (`fraction`
+    // of that stage; "index" before it starts), then "positions" (`fraction` of the run's planned
+    // samples done, non-decreasing within a run, 1 when the image is final).
+    void progressChanged(double fraction, const QString& stage);
 
 protected:
     void initializeGL() override;
@@ -72,15 +97,22 @@ private:
         int width = 0, height = 0;
         bool operator==(const FrameKey&) const = default;
     };
+    struct IndexKey { // what a new neighbour index (built inside one step, for seconds) depends on
+        Revision volume = 0, embedding = 0;
+        FullDataParams params;
+        bool operator==(const IndexKey&) const = default;
+    };
 
     void releaseGl(); // context about to go: drop every GL resource
     void ensureGlLoaded();
     FrameKey currentKey(int w, int h) const;
     void setCameraFromTrackball();
     void showOverlay(const QString& text);
-    // Hook for progressive modes (full-data pipeline): true while a run has batches left, so
-    // paintGL schedules the next frame. Nothing progressive renders yet.
-    bool progressPending() const { return false; }
+    // One frame of `key`: render(), or in full-data modes one step — deferred by one frame when
+    // the step may build a neighbour index, so the host can show that stage first.
+    void renderFrame(const FrameKey& key, int w, int h);
+    void setRunning(bool on);
+    void reportProgress(double fraction, const QString& stage);
 
     SceneDocument* doc_;
     std::unique_ptr<Gl> gl_;
@@ -98,6 +130,17 @@ private:
     int glInitCount_ = 0;
     QString error_;
     QLabel* overlay_ = nullptr;
+
+    // Progressive full-data state.
+    bool running_ = false;
+    bool cancelled_ = false;    // by the user, until the next change
+    bool stepQueued_ = false;   // the next paint is posted
+    bool stepDeferred_ = false; // the announced step that may build an index is next
+    IndexKey indexKey_;         // of the last step
+    bool indexKeyValid_ = false;
+    int stepCount_ = 0;
+    double progress_ = 0.0;
+    QString stage_;
 };
 
 } // namespace mvr::ui

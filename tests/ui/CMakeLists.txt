@@ -22,7 +22,8 @@ if(NOT TARGET mvr_studio_lib)
   return()
 endif()
 find_program(MVR_XVFB_RUN xvfb-run)
-add_executable(mvr_studio_gui_tests UiTestMain.cpp UiTestUtil.h StudioGuiTest.cpp)
+add_executable(mvr_studio_gui_tests UiTestMain.cpp UiTestUtil.h StudioTestUtil.h StudioGuiTest.cpp
+                                    ProgressiveViewTest.cpp)
 set_target_properties(mvr_studio_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(mvr_studio_gui_tests PRIVATE mvr_studio_lib Qt6::Test)
 target_compile_definitions(mvr_studio_gui_tests PRIVATE MVR_UI_GL_TESTS=1 MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -33,16 +34,20 @@ if(NOT MVR_XVFB_RUN)
   return()
 endif()
 set(MVR_STUDIO_TESTS
-    first-frame firstFrameMatchesHeadless
-    render-on-change rendersOnlyOnChange
-    every-mode everyModeRendersOrExplains
-    context-replacement contextReplacementRecreatesResources
-    save-reopen saveAndReopenThroughTheWindow
-    screenshot screenshotMatchesReference)
+    first-frame StudioGuiTest firstFrameMatchesHeadless
+    render-on-change StudioGuiTest rendersOnlyOnChange
+    every-mode StudioGuiTest everyModeRendersOrExplains
+    context-replacement StudioGuiTest contextReplacementRecreatesResources
+    save-reopen StudioGuiTest saveAndReopenThroughTheWindow
+    screenshot StudioGuiTest screenshotMatchesReference
+    progressive ProgressiveViewTest rendersProgressivelyToTheHeadlessImage
+    progressive-cancel ProgressiveViewTest cancelKeepsThePartialImageAndResumes
+    progressive-camera ProgressiveViewTest cameraMoveRestartsTheRun
+    progressive-tf-edit ProgressiveViewTest tfEditRecompositesWithoutSearch)
 while(MVR_STUDIO_TESTS)
-  list(POP_FRONT MVR_STUDIO_TESTS name fn)
+  list(POP_FRONT MVR_STUDIO_TESTS name cls fn)
   add_test(NAME ui.studio.${name}
-           COMMAND ${MVR_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:mvr_studio_gui_tests> StudioGuiTest ${fn})
+           COMMAND ${MVR_XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:mvr_studio_gui_tests> ${cls} ${fn})
   # xvfb-run -a picks a display number racily: one at a time.
   set_tests_properties(ui.studio.${name} PROPERTIES LABELS ui TIMEOUT 90 RESOURCE_LOCK xvfb)
   set_property(TEST ui.studio.${name} APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=xcb)

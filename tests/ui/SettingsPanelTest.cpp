@@ -1,7 +1,9 @@
 // A.2.11: the settings panel IS the scene's RenderSettings — from the first frame (built from the
-// scene, also when the scene arrives after the panel) and after every edit in either direction.
+// scene, also when the scene arrives after the panel) and after every edit in either direction,
+// the full-data parameters (A.2.7) included.
 #include "UiTestUtil.h"
 
+#include "ui/FullDataSettingsGroup.h"
 #include "ui/SceneDocument.h"
 #include "ui/SettingsPanel.h"
 
@@ -9,6 +11,9 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSpinBox>
 #include <QTest>
 
 #include <memory>
@@ -34,12 +39,49 @@ RenderSettings nonDefault() {
     s.background = {0.2, 0.4, 0.6, 1.0};
     return s;
 }
+
+// Every full-data field away from both presets and from FullDataParams{}.
+FullDataParams nonDefaultFullData() {
+    FullDataParams f;
+    f.backend = AnnBackend::FaissIvf;
+    f.k = 5;
+    f.M = 24;
+    f.efConstruction = 150;
+    f.ef = 40;
+    f.nlist = 64;
+    f.nprobe = 7;
+    f.flannTrees = 3;
+    f.flannChecks = 77;
+    f.aggregation = Aggregation::Median;
+    f.mstFilter = false;
+    f.mstSlack = 0.3;
+    f.indexCache = "/tmp/mvr-panel-test-cache";
+    f.memoryBudgetMB = 64;
+    f.threads = 3;
+    f.skipMasked = false;
+    f.waveErt = false;
+    f.skipTightCells = false;
+    f.tightCellDataEps = 2.5;
+    f.tightCellEmbeddingEps = 0.25;
+    f.seedFromCorner = true;
+    f.fieldFactor = 3;
+    return f;
+}
 } // namespace
 
 #define AGREE(panel, doc)                                                                                            \
     do {                                                                                                             \
         const std::string diff = uitest::settingsDifference((panel).panelState(), (doc).scene().settings, kShownTol); \
         QVERIFY2(diff.empty(), diff.c_str());                                                                        \
+    } while (0)
+
+// What the full-data controls show, read over a base that differs from the scene in every field:
+// a field without a control (or one the panel does not read) shows up.
+#define FULL_DATA_SHOWN(panel, doc)                                                                               \
+    do {                                                                                                          \
+        const std::string shown = uitest::fullDataDifference((panel).fullDataGroup()->state(FullDataParams{}),    \
+                                                             (doc).scene().settings.fullData, kShownTol);         \
+        QVERIFY2(shown.empty(), shown.c_str());                                                                   \
     } while (0)
 
 class SettingsPanelTest : public QObject {
@@ -121,6 +163,151 @@ private slots:
         AGREE(panel, doc);
         QCOMPARE(panel.stepBox()->value(), 0.25);
         QCOMPARE(panel.emptySpaceBox()->isChecked(), false);
+    }
+
+    void fullDataGroupShowsInFullModes() {
+        SceneDocument doc;
+        doc.setScene(uitest::phantomScene(10, 6));
+        SettingsPanel panel(&doc);
+        panel.show();
+        for (int i = 0; i < panel.modeBox()->count(); ++i) {
+            panel.modeBox()->setCurrentIndex(i);
+            QCOMPARE(panel.fullDataGroup()->isVisible(), isFullDataMode(doc.scene().settings.mode));
+        }
+        // Collapsing hides the controls, not the group.
+        panel.modeBox()->setCurrentIndex(panel.modeBox()->findData(int(RenderMode::Full)));
+        ui::FullDataSettingsGroup* g = panel.fullDataGroup();
+        QVERIFY(g->kBox()->isVisible());
+        g->setExpanded(false);
+        QVERIFY(g->isVisible());
+        QVERIFY(!g->kBox()->isVisible());
+        g->setExpanded(true);
+        QVERIFY(g->kBox()->isVisible());
+    }
+
+    void fullDataAgreesBothWays() {
+        // Scene → panel: a scene arriving with non-default parameters, then a change elsewhere.
+        SceneDocument doc;
+        SettingsPanel panel(&doc);
+        Scene sc = uitest::phantomScene(10, 6);
+        sc.settings.mode = RenderMode::MaterialFull;
+        sc.settings.fullData = nonDefaultFullData();
+        doc.setScene(std::move(sc));
+        AGREE(panel, doc);
+        FULL_DATA_SHOWN(panel, doc);
+        ui::FullDataSettingsGroup* g = panel.fullDataGroup();
+        QCOMPARE(g->nprobeBox()->value(), 7);
+        QCOMPARE(g->indexCacheEdit()->text(), QStringLiteral("/tmp/mvr-panel-test-cache"));
+        QVERIFY(g->nlistBox()->isEnabled()); // faiss-ivf
+        QVERIFY(!g->efBox()->isEnabled());
+        QVERIFY(!g->mstSlackBox()->isEnabled()); // MST filter off
+        RenderSettings s = doc.scene().settings;
+        s.fullData = FullDataParams::reference();
+        doc.setSettings(s);
+        AGREE(panel, doc);
+        QVERIFY(g->efBox()->isEnabled()); // hnsw
+        QVERIFY(!g->nlistBox()->isEnabled());
+
+        // Panel → scene: every control writes its own field.
+        panel.show();
+        const FullDataParams want = nonDefaultFullData();
+        auto choose = [](QComboBox* box, int data) { box->setCurrentIndex(box->findData(data)); };
+        choose(g->backendBox(), int(want.backend));
+        g->kBox()->setValue(want.k);
+        g->mBox()->setValue(want.M);
+        g->efConstructionBox()->setValue(want.efConstruction);
+        g->efBox()->setValue(want.ef);
+        g->nlistBox()->setValue(want.nlist);
+        g->nprobeBox()->setValue(want.nprobe);
+        g->flannTreesBox()->setValue(want.flannTrees);
+        g->flannChecksBox()->setValue(want.flannChecks);
+        choose(g->aggregationBox(), int(want.aggregation));
+        g->mstSlackBox()->setValue(want.mstSlack);
+        g->mstFilterBox()->setChecked(want.mstFilter);
+        g->memoryBudgetBox()->setValue(want.memoryBudgetMB);
+        g->threadsBox()->setValue(want.threads);
+        g->skipMaskedBox()->setChecked(want.skipMasked);
+        g->waveErtBox()->setChecked(want.waveErt);
+        g->skipTightCellsBox()->setChecked(want.skipTightCells);
+        g->tightDataEpsBox()->setValue(want.tightCellDataEps);
+        g->tightEmbeddingEpsBox()->setValue(want.tightCellEmbeddingEps);
+        g->seedFromCornerBox()->setChecked(want.seedFromCorner);
+        choose(g->fieldFactorBox(), want.fieldFactor);
+        g->indexCacheEdit()->setFocus();
+        g->indexCacheEdit()->selectAll();
+        QTest::keyClicks(g->indexCacheEdit(), QString::fromStdString(want.indexCache));
+        QTest::keyClick(g->indexCacheEdit(), Qt::Key_Return);
+        const std::string wrong = uitest::fullDataDifference(doc.scene().settings.fullData, want, 0.0);
+        QVERIFY2(wrong.empty(), wrong.c_str());
+        AGREE(panel, doc);
+        QVERIFY(panel.errorLabel()->isHidden());
+    }
+
+    void fullDataPresetsAndRanges() {
+        SceneDocument doc;
+        Scene sc = uitest::phantomScene(10, 6);
+        sc.settings.mode = RenderMode::Full;
+        sc.settings.fullData = nonDefaultFullData();
+        doc.setScene(std::move(sc));
+        SettingsPanel panel(&doc);
+        panel.show();
+        ui::FullDataSettingsGroup* g = panel.fullDataGroup();
+        // A preset sets the algorithm; where and with what it runs stays.
+        QTest::mouseClick(g->referenceButton(), Qt::LeftButton);
+        FullDataParams want = FullDataParams::reference();
+        want.indexCache = "/tmp/mvr-panel-test-cache";
+        want.memoryBudgetMB = 64;
+        want.threads = 3;
+        std::string wrong = uitest::fullDataDifference(doc.scene().settings.fullData, want, 0.0);
+        QVERIFY2(wrong.empty(), wrong.c_str());
+        AGREE(panel, doc);
+        QTest::mouseClick(g->defaultsButton(), Qt::LeftButton);
+        FullDataParams def = FullDataParams::defaults();
+        def.indexCache = want.indexCache;
+        def.memoryBudgetMB = want.memoryBudgetMB;
+        def.threads = want.threads;
+        wrong = uitest::fullDataDifference(doc.scene().settings.fullData, def, 0.0);
+        QVERIFY2(wrong.empty(), wrong.c_str());
+        AGREE(panel, doc);
+
+        // The controls clamp to RenderSettings::validate's ranges: typing past an end gives the
+        // end, and the scene accepts it.
+        struct Range {
+            QAbstractSpinBox* box;
+            double lo, hi;
+        };
+        const Range ranges[] = {{g->kBox(), 1, 256},
+                                {g->mBox(), 2, 128},
+                                {g->efConstructionBox(), 1, 4096},
+                                {g->efBox(), 1, 4096},
+                                {g->nlistBox(), 1, 1 << 20},
+                                {g->nprobeBox(), 1, 1 << 20},
+                                {g->flannTreesBox(), 1, 64},
+                                {g->flannChecksBox(), 1, 1 << 20},
+                                {g->mstSlackBox(), 0.0, 1.0},
+                                {g->memoryBudgetBox(), 1, 1 << 20},
+                                {g->threadsBox(), 0, 1024},
+                                {g->tightDataEpsBox(), 0.0, 1e6},
+                                {g->tightEmbeddingEpsBox(), 0.0, 1.0}};
+        for (const Range& r : ranges) {
+            if (auto* i = qobject_cast<QSpinBox*>(r.box)) {
+                QCOMPARE(double(i->minimum()), r.lo);
+                QCOMPARE(double(i->maximum()), r.hi);
+                i->setValue(int(r.hi) + 1000);
+                QCOMPARE(double(i->value()), r.hi);
+            } else {
+                auto* d = qobject_cast<QDoubleSpinBox*>(r.box);
+                QVERIFY(d);
+                QCOMPARE(d->minimum(), r.lo);
+                QCOMPARE(d->maximum(), r.hi);
+                d->setValue(r.hi * 2 + 1);
+                QCOMPARE(d->value(), r.hi);
+            }
+            AGREE(panel, doc);
+        }
+        QCOMPARE(g->fieldFactorBox()->count(), 4); // off, 2, 3, 4 (1 is invalid)
+        doc.scene().settings.validate("test", 6);
+        QVERIFY(panel.errorLabel()->isHidden());
     }
 };
 

@@ -3,13 +3,11 @@
 // every mode either renders or explains why not; a replaced context (undocking) re-creates the GL
 // resources; and a screenshot of the whole window matches tests/ui/refs/studio.png.
 // glad (through the render headers) must come before Qt's GL headers.
-#include "render/HeadlessContext.h"
-#include "render/Renderer.h"
+#include "StudioTestUtil.h"
 
 #include "MainWindow.h"
 #include "UiTestUtil.h"
 
-#include "core/io/Png.h"
 #include "ui/SceneDocument.h"
 #include "ui/SettingsPanel.h"
 #include "ui/TfCanvas.h"
@@ -17,7 +15,6 @@
 #include "ui/VolumeViewWidget.h"
 
 #include <QComboBox>
-#include <QDir>
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QFile>
@@ -28,10 +25,14 @@
 
 #include <memory>
 #include <set>
-#include <thread>
 
 using namespace mvr;
 using mvr::studio::MainWindow;
+using uitest::compare;
+using uitest::Diff;
+using uitest::headlessRender;
+using uitest::outDir;
+using uitest::toQImage;
 
 namespace {
 
@@ -46,60 +47,6 @@ std::unique_ptr<MainWindow> phantomWindow(int size = kPhantomSize) {
     p.size = size;
     if (!w->newPhantom(p)) qFatal("phantom: %s", qPrintable(w->lastError()));
     return w;
-}
-
-// The renderer on a headless context, in a thread of its own: a thread has one current context,
-// and the Qt (GLX) context stays current on the GUI thread.
-io::Image8 headlessRender(const Scene& scene, const Camera& camera, int w, int h, std::string& error) {
-    io::Image8 out;
-    std::thread t([&] {
-        try {
-            auto ctx = HeadlessContext::create();
-            Renderer r(ctx->limits());
-            r.render(scene, camera, w, h);
-            out = r.readImage();
-        } catch (const std::exception& e) {
-            error = e.what();
-        }
-    });
-    t.join();
-    return out;
-}
-
-struct Diff {
-    std::int64_t pixels = 0, over = 0;
-    int maxDiff = 0;
-};
-
-// Pixels whose largest RGB difference exceeds `tol` (alpha is 1 in both by construction).
-Diff compare(const QImage& a, const QImage& b, int tol) {
-    Diff d;
-    const QImage x = a.convertToFormat(QImage::Format_RGBA8888), y = b.convertToFormat(QImage::Format_RGBA8888);
-    for (int r = 0; r < x.height(); ++r) {
-        const uchar* p = x.constScanLine(r);
-        const uchar* q = y.constScanLine(r);
-        for (int c = 0; c < x.width(); ++c) {
-            int m = 0;
-            for (int k = 0; k < 3; ++k) m = std::max(m, std::abs(int(p[4 * c + k]) - int(q[4 * c + k])));
-            d.maxDiff = std::max(d.maxDiff, m);
-            if (m > tol) ++d.over;
-            ++d.pixels;
-        }
-    }
-    return d;
-}
-
-QImage toQImage(const io::Image8& img) {
-    QImage q(img.width, img.height, QImage::Format_RGBA8888);
-    for (int y = 0; y < img.height; ++y)
-        std::memcpy(q.scanLine(y), img.rgba.data() + std::size_t(y) * std::size_t(img.width) * 4, std::size_t(img.width) * 4);
-    return q;
-}
-
-QString outDir() {
-    const QString d = QStringLiteral(MVR_UI_TEST_OUT);
-    QDir().mkpath(d);
-    return d;
 }
 
 } // namespace

@@ -31,6 +31,40 @@ inline Scene phantomScene(int size, int dims = 4) {
 
 inline bool near(double a, double b, double tol = 1e-12) { return std::abs(a - b) <= tol; }
 
+// Field-by-field comparison of full-data parameters; doubles within `tol`. "" when equal, else
+// the first differing field.
+inline std::string fullDataDifference(const FullDataParams& a, const FullDataParams& b, double tol) {
+    if (a.backend != b.backend) return "full_data.backend";
+    if (a.k != b.k) return "full_data.k";
+    if (a.M != b.M) return "full_data.M";
+    if (a.efConstruction != b.efConstruction) return "full_data.ef_construction";
+    if (a.ef != b.ef) return "full_data.ef";
+    if (a.nlist != b.nlist) return "full_data.nlist";
+    if (a.nprobe != b.nprobe) return "full_data.nprobe";
+    if (a.flannTrees != b.flannTrees) return "full_data.flann_trees";
+    if (a.flannChecks != b.flannChecks) return "full_data.flann_checks";
+    if (a.aggregation != b.aggregation) return "full_data.aggregation";
+    if (a.mstFilter != b.mstFilter) return "full_data.mst_filter";
+    if (!near(a.mstSlack, b.mstSlack, tol)) return "full_data.mst_slack";
+    if (a.indexCache != b.indexCache) return "full_data.index_cache";
+    if (a.memoryBudgetMB != b.memoryBudgetMB) return "full_data.memory_budget_mb";
+    if (a.threads != b.threads) return "full_data.threads";
+    if (a.skipMasked != b.skipMasked) return "full_data.skip_masked";
+    if (a.waveErt != b.waveErt) return "full_data.wave_ert";
+    if (a.skipTightCells != b.skipTightCells) return "full_data.skip_tight_cells";
+    if (!near(a.tightCellDataEps, b.tightCellDataEps, tol)) return "full_data.tight_cell_data_eps";
+    if (!near(a.tightCellEmbeddingEps, b.tightCellEmbeddingEps, tol)) return "full_data.tight_cell_embedding_eps";
+    if (a.seedFromCorner != b.seedFromCorner) return "full_data.seed_from_corner";
+    if (a.fieldFactor != b.fieldFactor) return "full_data.field_factor";
+    // A field added later without a line above still counts.
+    FullDataParams x = a;
+    x.mstSlack = b.mstSlack;
+    x.tightCellDataEps = b.tightCellDataEps;
+    x.tightCellEmbeddingEps = b.tightCellEmbeddingEps;
+    if (!(x == b)) return "full_data (a field not compared above)";
+    return {};
+}
+
 // Field-by-field comparison; doubles within `tol` (the panel shows 4 decimals). Returns "" when
 // equal, else the first differing field.
 inline std::string settingsDifference(const RenderSettings& a, const RenderSettings& b, double tol) {
@@ -47,8 +81,7 @@ inline std::string settingsDifference(const RenderSettings& a, const RenderSetti
     if (a.emptySpaceSkipping != b.emptySpaceSkipping) return "empty_space_skipping";
     for (int i = 0; i < 4; ++i)
         if (!near(a.background[i], b.background[i], 1.0 / 65535.0 + 1e-9)) return "background";
-    if (!(a.fullData == b.fullData)) return "full_data";
-    return {};
+    return fullDataDifference(a.fullData, b.fullData, tol);
 }
 
 // Test classes register themselves here; UiTestMain runs one (by class name) or all.

@@ -1,5 +1,6 @@
 #include "MainWindow.h"
 
+#include "ui/FullDataProgressWidget.h"
 #include "ui/MaterialMatrixWidget.h"
 #include "ui/SceneDocument.h"
 #include "ui/SettingsPanel.h"
@@ -95,6 +96,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     connect(doc_, &ui::SceneDocument::filePathChanged, this, [this] { updateTitle(); });
     connect(doc_, &ui::SceneDocument::dataChanged, this, [this] { updateTitle(); });
     updateTitle();
+    progress_ = new ui::FullDataProgressWidget(view_);
+    // No taller than the status bar's text line: the bar keeps its height whether a run shows or not.
+    progress_->setMaximumHeight(statusBar()->fontMetrics().height());
+    statusBar()->addPermanentWidget(progress_);
     statusBar()->showMessage(tr("Open a scene (Ctrl+O), a volume + embedding (Ctrl+Shift+O) or a phantom (Ctrl+N)."));
 }
 

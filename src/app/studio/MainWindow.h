@@ -2,7 +2,8 @@
 // mvr-studio's main window: the volume view in the centre, docks for the TF editor, the material
 // matrix and the render settings, and the File menu that opens a scene JSON, a volume +
 // embedding pair or a generated phantom, and saves the user's work (TF, camera, settings) into
-// the scene JSON. Errors from bad files are shown with the full InputError text.
+// the scene JSON. Errors from bad files are shown with the full InputError text. The status bar
+// shows a full-data run's progress with a Cancel button.
 #include "core/Phantom.h"
 
 #include <QMainWindow>
@@ -11,6 +12,7 @@
 class QDockWidget;
 
 namespace mvr::ui {
+class FullDataProgressWidget;
 class MaterialMatrixWidget;
 class SceneDocument;
 class SettingsPanel;
@@ -32,6 +34,8 @@ public:
     ui::MaterialMatrixWidget* materialMatrix() const { return matrix_; }
     ui::SettingsPanel* settingsPanel() const { return settings_; }
     QDockWidget* tfDock() const { return tfDock_; }
+    // In the status bar while a full-data run is in progress: stage, progress, Cancel.
+    ui::FullDataProgressWidget* runProgress() const { return progress_; }
 
     // Each returns false after reporting the error (a message box, or only lastError() when
     // dialogs are off, as in tests).
@@ -62,6 +66,7 @@ private:
     ui::TfEditorWidget* tfEditor_ = nullptr;
     ui::MaterialMatrixWidget* matrix_ = nullptr;
     ui::SettingsPanel* settings_ = nullptr;
+    ui::FullDataProgressWidget* progress_ = nullptr;
     QDockWidget* tfDock_ = nullptr;
     QDockWidget* matrixDock_ = nullptr;
     QDockWidget* settingsDock_ = nullptr;
