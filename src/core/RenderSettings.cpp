@@ -65,27 +65,30 @@ FullDataParams FullDataParams::reference() {
 }
 
 FullDataParams FullDataParams::defaults() {
-    // Chosen with `mvr bench-full` on the 128³ × 8 phantom at 512² (src/pipeline/README.md): the
-    // fastest configuration on the time/error Pareto front whose TF-region error against exact
-    // search stays well under the reference preset's: hnswlib M 16 / efC 200, k = 2 (larger k
-    // costs time without lowering the error here: hnswlib's recall saturates at ≈ 0.95 on
-    // clustered data, and the MST filter turns the remaining misses into position jumps), ef 12
-    // (ef 8 is 10 % faster at 128³ but falls below 99 % agreement on 16³ volumes, where boundary
-    // samples dominate); every skipping strategy on, with the tight-cell / corner thresholds
-    // 0.4 · spread (data) and 0.1 (embedding).
+    // Chosen with `mvr bench-full` on the 128³ × 8 phantom at 512² (src/pipeline/README.md has the
+    // numbers and the command): on the time/error Pareto front, the fastest configuration whose
+    // TF-region error against exact search stays clearly below the reference preset's on freshly
+    // built indexes (0.64 % vs 0.79 %; against one common exact truth 0.64 % vs 1.44 %).
+    //  * hnswlib M 8 / efC 100: half the distance computations per expanded node of M 16, and
+    //    across index builds (threaded builds differ) its error varied less (0.77–0.81 % at ef 8)
+    //    than M 16 / efC 200's (0.60–1.13 %);
+    //  * k = 2, ef 12: larger k costs time without lowering the error (recall saturates on
+    //    clustered data; the MST filter turns the remaining misses into position jumps);
+    //  * every skipping strategy on; tight-cell / corner thresholds 0.3 · spread (data) and 0.1
+    //    (embedding): 0.4 is 8 % faster at 0.72–0.77 % error.
     FullDataParams p;
     p.backend = AnnBackend::Hnsw;
-    p.M = 16;
-    p.efConstruction = 200;
+    p.M = 8;
+    p.efConstruction = 100;
     p.ef = 12;
     p.k = 2;
     p.aggregation = Aggregation::WeightedMean;
     p.mstFilter = true;
-    p.mstSlack = 0.1;
+    p.mstSlack = 0.02;
     p.skipMasked = true;
     p.waveErt = true;
     p.skipTightCells = true;
-    p.tightCellDataEps = 0.4;
+    p.tightCellDataEps = 0.3;
     p.tightCellEmbeddingEps = 0.1;
     p.seedFromCorner = true;
     p.fieldFactor = 0;

@@ -86,6 +86,11 @@ void CpuSampleCollector::collect(const RayPlan& plan, std::span<const SampleSegm
                     weights[row] = 0.f;
                     continue;
                 }
+                if (tight_ && tight_->tightUnmasked(cell)) {
+                    weights[row] = 1.f;
+                    if (points) points[row] = p;
+                    continue;
+                }
                 if (tight_ && tight_->tight(cell)) {
                     const Footprint fp = footprint(p, volume_.size());
                     double o = 0.0;

@@ -37,6 +37,7 @@ TightCellMap::TightCellMap(const Volume& v, const Embedding& e, double dataEps, 
     const VolumeSize s = v.size();
     cells_ = cellCount(s);
     bits_.assign(std::size_t((cells_ + 63) / 64), 0);
+    full_.assign(bits_.size(), 0);
     const int d = v.dims();
     const double dataR2 = (dataEps * spread_) * (dataEps * spread_);
     const double embR2 = embeddingEps * embeddingEps;
@@ -46,7 +47,7 @@ TightCellMap::TightCellMap(const Volume& v, const Embedding& e, double dataEps, 
     // Words of 64 cells per iteration, so no two threads write the same word.
 #pragma omp parallel for num_threads(t) schedule(dynamic, 256) reduction(+ : count)
     for (std::int64_t w = 0; w < std::int64_t(bits_.size()); ++w) {
-        std::uint64_t word = 0;
+        std::uint64_t word = 0, fullWord = 0;
         std::vector<double> mean(std::size_t(d), 0.0);
         for (std::int64_t cell = w * 64; cell < std::min(cells_, (w + 1) * 64); ++cell) {
             std::int64_t c[8];
@@ -85,9 +86,11 @@ TightCellMap::TightCellMap(const Volume& v, const Embedding& e, double dataEps, 
             }
             if (!ok) continue;
             word |= std::uint64_t(1) << (cell & 63);
+            if (m == 8) fullWord |= std::uint64_t(1) << (cell & 63);
             ++count;
         }
         bits_[std::size_t(w)] = word;
+        full_[std::size_t(w)] = fullWord;
     }
     tightCount_ = count;
 }

@@ -31,6 +31,9 @@ public:
     TightCellMap(const Volume& v, const Embedding& e, double dataEps, double embeddingEps, int threads = 0);
 
     bool tight(std::int64_t cell) const { return (bits_[std::size_t(cell >> 6)] >> (cell & 63)) & 1u; }
+    // Tight and none of its eight corners masked: every sample in it has weight o = 1, so the
+    // collector and the resolver need no mask lookups there (most tight cells of any volume).
+    bool tightUnmasked(std::int64_t cell) const { return (full_[std::size_t(cell >> 6)] >> (cell & 63)) & 1u; }
     std::int64_t cells() const { return cells_; }
     std::int64_t tightCount() const { return tightCount_; }
     double spread() const { return spread_; } // data spread used for the threshold
@@ -41,7 +44,7 @@ public:
 
 private:
     Key key_;
-    std::vector<std::uint64_t> bits_;
+    std::vector<std::uint64_t> bits_, full_;
     std::int64_t cells_ = 0, tightCount_ = 0;
     double spread_ = 0;
 };

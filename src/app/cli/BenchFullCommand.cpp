@@ -238,7 +238,7 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         q.ef = ef;
         add("C k" + std::to_string(k) + " ef" + std::to_string(ef), "corner+", q);
     }
-    for (double de : {0.4, 0.5}) {
+    for (double de : {0.3, 0.4, 0.5}) {
         FullDataParams q = cb;
         q.k = 4;
         q.ef = 8;
@@ -249,6 +249,13 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         for (int ef : {12, 16, 32}) {
             q.ef = ef;
             add("C k2 ef" + std::to_string(ef) + " d" + fmt(de, "%g"), "corner+", q);
+        }
+        // A sparser graph: half the distance computations per expanded node.
+        q.M = 8;
+        q.efConstruction = 100;
+        for (int ef : {8, 12, 16}) {
+            q.ef = ef;
+            add("C k2 ef" + std::to_string(ef) + " d" + fmt(de, "%g") + " M8", "corner+", q);
         }
     }
     for (double slack : {0.05, 0.1, 0.2}) {
