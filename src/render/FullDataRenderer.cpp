@@ -194,16 +194,25 @@ bool FullDataRenderer::compositesOnCpu() const {
            r.find("swrast") != std::string::npos;
 }
 
-void FullDataRenderer::compositeBatchCpu(std::size_t b, const Scene& scene, int width, int height) {
+bool FullDataRenderer::compositeBatchCpu(std::size_t b, const Scene& scene, int width, int height) {
     const pipeline::PositionCache& cache = pipeline_.cache();
     const pipeline::RayBatch& batch = cache.batches()[b];
     const glm::dvec4 bg = scene.settings.background;
+    const bool useBasis = scene.settings.mode == RenderMode::Full && basis_.usable();
+    bool fresh = false;
+    if (useBasis && basisVersion_[b] != cache.batchVersion(b)) {
+        basis_.composite(cache, batch.rayBegin, batch.rayEnd, scene.settings.stepSize, scene.settings.ertThreshold);
+        basisVersion_[b] = cache.batchVersion(b);
+        fresh = true;
+    }
 #pragma omp parallel for schedule(dynamic, 64)
     for (std::int64_t i = std::int64_t(batch.rayBegin); i < std::int64_t(batch.rayEnd); ++i) {
         const std::size_t r = std::size_t(i);
         const pipeline::PlannedRay& ray = cache.plan().rays[r];
         glm::dvec4 acc(0.0);
-        if (scene.settings.mode == RenderMode::Full) {
+        if (useBasis) {
+            acc = basis_.pixel(r, scene.tf);
+        } else if (scene.settings.mode == RenderMode::Full) {
             // Colour compositing skips air, so only [first, last] non-air sample matter.
             pipeline::CompositeState st;
             st.next = cache.firstSolid(r);
@@ -220,6 +229,7 @@ void FullDataRenderer::compositeBatchCpu(std::size_t b, const Scene& scene, int 
         o[2] = float(acc.b + (1 - acc.a) * bg.b);
         o[3] = float(acc.a + (1 - acc.a) * bg.a);
     }
+    return fresh;
 }
 
 void FullDataRenderer::clearTarget(const Scene& scene, gl::Texture& target) {
@@ -321,6 +331,7 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
         batches_.clear();
         batches_.resize(cache.batches().size());
         shownVersion_.assign(cache.batches().size(), 0);
+        basisVersion_.assign(cache.batches().size(), 0);
         shownTarget_ = 0;
     }
     const CompositorRevisions rev = compositorRevision(scene, material);
@@ -330,6 +341,14 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
 
     const auto t1 = Clock::now();
     const bool cpu = compositesOnCpu();
+    if (cpu && !material && (basisTfRevision_ != scene.tf.colorRevision() || basisVersion_.size() != cache.batches().size())) {
+        // A new colour TF: the stored basis weights survive iff its basis rasters are unchanged
+        // (a colour-only edit), see pipeline/ColorBasis.h.
+        if (!basis_.update(scene.tf, colorTf_.image().size, cache.plan().rays.size()) ||
+            basisVersion_.size() != cache.batches().size())
+            basisVersion_.assign(cache.batches().size(), 0);
+        basisTfRevision_ = scene.tf.colorRevision();
+    }
     const std::uint64_t shownKey = rev.shown ^ (bitsOf(rs.background.r) * 3) ^ (bitsOf(rs.background.g) * 5) ^
                                    (bitsOf(rs.background.b) * 7) ^ (bitsOf(rs.background.a) * 11) ^ (cpu ? 13u : 0u);
     const bool all = shownTarget_ != target.id() || shownWidth_ != width || shownHeight_ != height ||
@@ -352,7 +371,7 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
     for (std::size_t b = 0; b < cache.batches().size(); ++b) {
         if (cache.batchVersion(b) == shownVersion_[b]) continue;
         if (cpu) {
-            compositeBatchCpu(b, scene, width, height);
+            info.basisBatches += compositeBatchCpu(b, scene, width, height) ? 1 : 0;
         } else {
             if (batches_[b].version != cache.batchVersion(b)) uploadBatch(b);
             compositeBatch(b, scene, material, width, height, target);
@@ -383,6 +402,7 @@ FullDataFrameInfo FullDataRenderer::render(const Scene& scene, const Camera& cam
         total.compositeMs += i.compositeMs;
         total.fieldBuildMs += i.fieldBuildMs;
         total.compositedBatches += i.compositedBatches;
+        total.basisBatches += i.basisBatches;
         total.done = i.done;
         total.progress = i.progress;
         total.stats = i.stats;

@@ -13,6 +13,7 @@
 // Needs the GL context current for every call.
 #include "core/Scene.h"
 #include "core/TfTextures.h"
+#include "pipeline/ColorBasis.h"
 #include "pipeline/ColorRayCompositor.h"
 #include "pipeline/FullDataPipeline.h"
 #include "pipeline/MaterialRayCompositor.h"
@@ -47,6 +48,9 @@ struct FullDataFrameInfo {
     double compositeMs = 0.0;   // GPU compositing (+ uploads) of this call
     double fieldBuildMs = 0.0;  // position field built in this call
     std::size_t compositedBatches = 0;
+    // CPU compositing of `full`: batches whose per-region colour weights were composited anew
+    // (0 for a colour-only TF edit: its image is a weighted sum per pixel).
+    std::size_t basisBatches = 0;
     double progress = 0.0;
     pipeline::PipelineStats stats; // of the current run
 };
@@ -91,7 +95,8 @@ private:
         std::uint64_t ert = 0, shown = 0;
     };
     CompositorRevisions compositorRevision(const Scene& scene, bool material);
-    void compositeBatchCpu(std::size_t b, const Scene& scene, int width, int height);
+    // Returns whether the batch's colour-basis weights were composited anew.
+    bool compositeBatchCpu(std::size_t b, const Scene& scene, int width, int height);
     void uploadBatch(std::size_t b);
     void compositeBatch(std::size_t b, const Scene& scene, bool material, int width, int height, gl::Texture& target);
     void bindCommon(const gl::Program& p, const Scene& scene, bool material, int width, int height,
@@ -120,6 +125,12 @@ private:
     std::uint64_t compositorRevision_ = 0, ertRevision_ = 0;
     FullDataCompositing compositing_ = FullDataCompositing::Auto;
     std::vector<float> image_; // CPU compositing: the image, GL row order
+    // CPU compositing of `full`: per-ray weights of each region's colour, so a colour-only TF
+    // edit costs M multiply-adds per pixel (pipeline/ColorBasis.h); valid per batch while the
+    // batch's positions have the version recorded here.
+    pipeline::ColorBasis basis_;
+    Revision basisTfRevision_ = 0;
+    std::vector<std::uint64_t> basisVersion_;
 
     // What the target currently shows.
     std::vector<BatchGpu> batches_;

@@ -374,6 +374,54 @@ TEST_P(FullDataGl, CpuAndGpuCompositingGiveTheSameImage) {
     }
 }
 
+// CPU compositing keeps per-region colour weights (pipeline/ColorBasis.h): a colour-only edit is
+// a weighted sum per pixel, and every image equals a fresh composite of the edited TF.
+TEST_P(FullDataGl, ColourOnlyEditsAreWeightedSumsAndEqualAFreshComposite) {
+    Scene s = phantomScene(16, 4);
+    ASSERT_GT(s.tf.regionCount(), 3); // more than one basis pass
+    const int w = 40, h = 36;
+    const Camera cam = orbitCamera(16, 0.7);
+    gl::Texture target = makeTarget(w, h);
+    auto r = gpuRenderer(context().limits());
+    r->setCompositing(FullDataCompositing::Cpu);
+    const FullDataFrameInfo first = r->render(s, cam, w, h, target);
+    ASSERT_TRUE(first.done);
+    EXPECT_GT(first.basisBatches, 0u);
+    const pipeline::PositionCache& cache = r->pipeline().cache();
+    auto expectFresh = [&](const char* what) {
+        SCOPED_TRACE(what);
+        const ColorTfImage tf = rasterizeColorTf(s.tf);
+        const pipeline::ColorRayCompositor comp(tf, s.settings.stepSize, s.settings.ertThreshold);
+        expectImageMatchesCache(target.download<float>(), w, h, comp, cache, s.settings.background, 1e-5);
+    };
+    expectFresh("first frame");
+    // Colours only (alphas kept): no weights recomposited.
+    for (int i = 0; i < s.tf.regionCount(); ++i) {
+        const Rgba c = s.tf.region(i).color;
+        s.tf.setRegionColor(i, {c.g, 1.f - c.r, 0.3f + 0.5f * c.b, c.a});
+        const FullDataFrameInfo e = r->render(s, cam, w, h, target);
+        EXPECT_FALSE(e.newRun);
+        EXPECT_GT(e.compositedBatches, 0u);
+        EXPECT_EQ(e.basisBatches, 0u) << "region " << i;
+        expectFresh("colour edit");
+    }
+    // The same alphas but another geometry: the basis changed, so the weights are composited anew.
+    TfRegion moved = s.tf.region(0);
+    moved.rectMin += glm::dvec2(0.03, -0.02);
+    moved.rectMax += glm::dvec2(0.03, -0.02);
+    for (glm::dvec2& p : moved.polygon) p += glm::dvec2(0.03, -0.02);
+    s.tf.setRegion(0, moved);
+    const FullDataFrameInfo g = r->render(s, cam, w, h, target);
+    EXPECT_GT(g.basisBatches, 0u);
+    expectFresh("geometry edit");
+    // An opacity edit: composited anew too.
+    Rgba c0 = s.tf.region(1).color;
+    c0.a *= 0.5f;
+    s.tf.setRegionColor(1, c0);
+    EXPECT_GT(r->render(s, cam, w, h, target).basisBatches, 0u);
+    expectFresh("opacity edit");
+}
+
 TEST_P(FullDataGl, RendererRunsBothFullModesHeadlessAndProgressively) {
     Scene s = phantomScene(12, 4);
     s.settings.fullData.memoryBudgetMB = 1;
