@@ -89,7 +89,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     matrixDock_->setWidget(matrix_);
     addDockWidget(Qt::RightDockWidgetArea, matrixDock_);
     resizeDocks({tfDock_}, {440}, Qt::Horizontal);
-    resizeDocks({settingsDock_}, {330}, Qt::Horizontal);
+    // Wide enough for the panel and its vertical scroll bar (the full-data group makes it tall).
+    resizeDocks({settingsDock_}, {350}, Qt::Horizontal);
 
     buildMenus();
     connect(doc_, &ui::SceneDocument::dirtyChanged, this, [this] { updateTitle(); });

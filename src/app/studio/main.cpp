@@ -1,8 +1,9 @@
 // mvr-studio: the standalone Qt application.
 //   mvr-studio [scene.json] [--phantom N[,D]] [--geometry WxH] [--mode M] [--select-region I]
-//              [--rotate DX,DY] [--screenshot out.png]
-// --screenshot renders the first frame, saves a picture of the whole window and exits (used for
-// docs/screenshots; exits 1 if the frame did not render).
+//              [--rotate DX,DY] [--screenshot out.png [--screenshot-at F]]
+// --screenshot renders the first frame (in the full-data modes: waits until the progressive run
+// has done the fraction F, default 1 = the final image), saves a picture of the whole window and
+// exits (used for docs/screenshots; exits 1 if the frame did not render).
 #include "MainWindow.h"
 
 #include "ui/SceneDocument.h"
@@ -42,7 +43,10 @@ int main(int argc, char** argv) {
                               QStringLiteral("DX,DY"));
     QCommandLineOption shot(QStringLiteral("screenshot"), QStringLiteral("save a picture of the window and exit"),
                             QStringLiteral("file.png"));
-    cli.addOptions({phantom, geometry, mode, select, rotate, shot});
+    QCommandLineOption shotAt(QStringLiteral("screenshot-at"),
+                              QStringLiteral("full-data modes: take the screenshot once this fraction of the run is done"),
+                              QStringLiteral("F"), QStringLiteral("1"));
+    cli.addOptions({phantom, geometry, mode, select, rotate, shot, shotAt});
     cli.process(app);
 
     mvr::studio::MainWindow w;
@@ -97,6 +101,11 @@ int main(int argc, char** argv) {
     while (!w.view()->hasFrame() && w.view()->errorText().isEmpty() && t.elapsed() < 30000) {
         QApplication::processEvents(QEventLoop::AllEvents, 50);
         QThread::msleep(10);
+    }
+    const double at = cli.value(shotAt).toDouble();
+    while (w.view()->isRunning() && w.view()->progress() < at && t.elapsed() < 600000) {
+        QApplication::processEvents(QEventLoop::AllEvents, 50);
+        QThread::msleep(1);
     }
     QApplication::processEvents();
     const bool ok = w.view()->hasFrame();
