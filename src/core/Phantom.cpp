@@ -154,6 +154,29 @@ Phantom makePhantom(const PhantomParams& p) {
     return ph;
 }
 
+namespace {
+std::string phantomName(const PhantomParams& p) {
+    return "phantom-" + std::to_string(p.size) + "-d" + std::to_string(p.dims) + "-s" + std::to_string(p.seed);
+}
+} // namespace
+
+Camera phantomCamera(int n) {
+    Camera cam;
+    cam.target = glm::dvec3(n / 2.0);
+    cam.eye = cam.target + glm::dvec3(0.8, 0.55, 1.2) * double(n);
+    return cam;
+}
+
+Scene makePhantomScene(Phantom ph) {
+    Scene s;
+    s.name = phantomName(ph.params);
+    s.tf = ph.tf;
+    s.camera = phantomCamera(ph.params.size);
+    s.volume = std::make_shared<Volume>(std::move(ph.volume));
+    s.embedding = std::make_shared<Embedding>(std::move(ph.embedding));
+    return s;
+}
+
 Scene writePhantom(const Phantom& ph, const std::filesystem::path& dir) {
     std::filesystem::create_directories(dir);
     io::writeVolume(ph.volume, dir / "volume.nrrd");
@@ -161,15 +184,10 @@ Scene writePhantom(const Phantom& ph, const std::filesystem::path& dir) {
     io::writeMaskNpy(ph.volume.mask(), ph.volume.size(), dir / "mask.npy");
     io::writeNpyUint8(dir / "labels.npy", ph.labels.data(), {std::int64_t(ph.labels.size())});
     Scene s;
-    s.name = "phantom-" + std::to_string(ph.params.size) + "-d" + std::to_string(ph.params.dims) + "-s" +
-             std::to_string(ph.params.seed);
+    s.name = phantomName(ph.params);
     s.files = {"volume.nrrd", "mask.npy", "embedding.npy"};
     s.tf = ph.tf;
-    const double n = ph.params.size;
-    Camera cam;
-    cam.target = glm::dvec3(n / 2.0);
-    cam.eye = cam.target + glm::dvec3(0.8, 0.55, 1.2) * n;
-    s.camera = cam;
+    s.camera = phantomCamera(ph.params.size);
     saveScene(s, dir / "scene.json");
     return loadScene(dir / "scene.json");
 }

@@ -41,6 +41,11 @@ struct Phantom {
 
 Phantom makePhantom(const PhantomParams& p);
 
+// The phantom as an in-memory scene: its name, TF, the camera below, volume and embedding.
+Scene makePhantomScene(Phantom ph);
+// The camera of a phantom scene: looking at the centre from (0.8, 0.55, 1.2)·N away.
+Camera phantomCamera(int n);
+
 // Writes DIR/volume.nrrd, DIR/embedding.npy, DIR/mask.npy, DIR/labels.npy and DIR/scene.json
 // (created folder if needed); returns the scene as loaded from those files.
 Scene writePhantom(const Phantom& ph, const std::filesystem::path& dir);

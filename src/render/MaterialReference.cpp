@@ -1,5 +1,7 @@
 #include "render/MaterialReference.h"
 
+#include "render/LinearSample.h"
+
 #include "core/Error.h"
 #include "core/MarchingCubesTables.h"
 #include "core/RayGeometry.h"
@@ -229,22 +231,7 @@ int MaterialReference::voxelMaterial(const glm::ivec3& v) const {
 
 int MaterialReference::materialAt(const glm::dvec3& p) const {
     // GL_LINEAR with CLAMP_TO_EDGE on (u·o, v·o, o): texel centres at i + ½.
-    int i0[3], i1[3];
-    double f[3];
-    for (int a = 0; a < 3; ++a) {
-        const double x = p[a] - 0.5;
-        const double fl = std::floor(x);
-        f[a] = x - fl;
-        i0[a] = std::clamp(int(fl), 0, size_[a] - 1);
-        i1[a] = std::clamp(int(fl) + 1, 0, size_[a] - 1);
-    }
-    glm::dvec3 e(0.0);
-    for (int c = 0; c < 8; ++c) {
-        const int x = (c & 1) ? i1[0] : i0[0], y = (c & 2) ? i1[1] : i0[1], z = (c & 4) ? i1[2] : i0[2];
-        const double w = ((c & 1) ? f[0] : 1 - f[0]) * ((c & 2) ? f[1] : 1 - f[1]) * ((c & 4) ? f[2] : 1 - f[2]);
-        const float* t = embedding_.data() + 4 * (x + std::int64_t(size_.x) * (y + std::int64_t(size_.y) * z));
-        e += w * glm::dvec3(t[0], t[1], t[2]);
-    }
+    const glm::dvec4 e = sampleLinear3D<4>(embedding_.data(), size_, p);
     if (e.z < 0.5) return 0;
     return ids_.at(texelIndex(e.x / e.z, ids_.size), texelIndex(e.y / e.z, ids_.size));
 }

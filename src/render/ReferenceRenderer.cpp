@@ -1,5 +1,7 @@
 #include "render/ReferenceRenderer.h"
 
+#include "render/LinearSample.h"
+
 #include "core/Error.h"
 #include "core/RayGeometry.h"
 #include "core/derived/VoxelTables.h"
@@ -76,23 +78,7 @@ ReferenceRenderer::ReferenceRenderer(const Scene& scene) : scene_(scene), mode_(
 
 template <int C>
 glm::dvec4 ReferenceRenderer::trilinear(const std::vector<float>& data, const glm::dvec3& p) const {
-    int i0[3], i1[3];
-    double f[3];
-    for (int a = 0; a < 3; ++a) {
-        const double x = p[a] - 0.5;
-        const double fl = std::floor(x);
-        f[a] = x - fl;
-        i0[a] = std::clamp(int(fl), 0, size_[a] - 1);
-        i1[a] = std::clamp(int(fl) + 1, 0, size_[a] - 1);
-    }
-    glm::dvec4 acc(0.0);
-    for (int c = 0; c < 8; ++c) {
-        const int x = (c & 1) ? i1[0] : i0[0], y = (c & 2) ? i1[1] : i0[1], z = (c & 4) ? i1[2] : i0[2];
-        const double w = ((c & 1) ? f[0] : 1 - f[0]) * ((c & 2) ? f[1] : 1 - f[1]) * ((c & 4) ? f[2] : 1 - f[2]);
-        const float* t = data.data() + C * (x + std::int64_t(size_.x) * (y + std::int64_t(size_.y) * z));
-        for (int k = 0; k < C; ++k) acc[k] += w * t[k];
-    }
-    return acc;
+    return sampleLinear3D<C>(data.data(), size_, p);
 }
 
 glm::dvec4 ReferenceRenderer::sampleColor(const glm::dvec3& p) const {

@@ -74,6 +74,19 @@ const gl::Program& Renderer::program(const std::string& fragment) {
     return programs_.emplace(fragment, std::move(p)).first->second;
 }
 
+void Renderer::validateFrame(const Scene& scene, const Camera& camera) const {
+    const Volume& vol = *scene.volume;
+    const Embedding& emb = *scene.embedding;
+    emb.requireSize(vol.voxelCount());
+    const std::int64_t maxExtent = std::max({vol.width(), vol.height(), vol.depth()});
+    if (maxExtent > limits_.max3DTextureSize)
+        throw InputError(vol.source(), "size",
+                         "extents ≤ GL_MAX_3D_TEXTURE_SIZE = " + std::to_string(limits_.max3DTextureSize),
+                         std::to_string(maxExtent));
+    scene.settings.validate(scene.name, vol.dims());
+    camera.validate();
+}
+
 void Renderer::prepareTarget(int width, int height) {
     if (width < 1 || height < 1 || width > limits_.maxTextureSize || height > limits_.maxTextureSize)
         throw InputError("<render>", "size",
@@ -146,16 +159,9 @@ FrameStats Renderer::render(const Scene& scene, const Camera& camera, int width,
         throw InputError(scene.name.empty() ? "<scene>" : scene.name, "settings.mode",
                          "a mode this build renders (nn, preclass, embedded, mip)",
                          std::string(renderModeName(rs.mode)));
+    validateFrame(scene, camera);
     const Volume& vol = *scene.volume;
     const Embedding& emb = *scene.embedding;
-    emb.requireSize(vol.voxelCount());
-    const std::int64_t maxExtent = std::max({vol.width(), vol.height(), vol.depth()});
-    if (maxExtent > limits_.max3DTextureSize)
-        throw InputError(vol.source(), "size",
-                         "extents ≤ GL_MAX_3D_TEXTURE_SIZE = " + std::to_string(limits_.max3DTextureSize),
-                         std::to_string(maxExtent));
-    rs.validate(scene.name, vol.dims());
-    camera.validate();
 
     const auto t0 = Clock::now();
     prepareTarget(width, height);

@@ -60,6 +60,8 @@ public:
 
 private:
     const gl::Program& program(const std::string& fragment);
+    // Data sizes against each other and the GL limits, settings, camera (InputError naming them).
+    void validateFrame(const Scene& scene, const Camera& camera) const;
     void prepareTarget(int width, int height);
     void setCommonUniforms(const gl::Program& p, const Scene& s, const Camera& c, int w, int h);
     FrameStats draw(const gl::Program& p);

@@ -32,16 +32,9 @@ FrameStats Renderer::renderMaterial(const Scene& scene, const Camera& camera, in
     if (!frag)
         throw InputError(name, "settings.mode", "material-nn, material-embedded or material-mc",
                          std::string(renderModeName(rs.mode)));
+    validateFrame(scene, camera);
     const Volume& vol = *scene.volume;
     const Embedding& emb = *scene.embedding;
-    emb.requireSize(vol.voxelCount());
-    const std::int64_t maxExtent = std::max({vol.width(), vol.height(), vol.depth()});
-    if (maxExtent > limits_.max3DTextureSize)
-        throw InputError(vol.source(), "size",
-                         "extents ≤ GL_MAX_3D_TEXTURE_SIZE = " + std::to_string(limits_.max3DTextureSize),
-                         std::to_string(maxExtent));
-    rs.validate(scene.name, vol.dims());
-    camera.validate();
 
     const auto t0 = std::chrono::steady_clock::now();
     prepareTarget(width, height);

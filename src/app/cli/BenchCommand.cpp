@@ -49,46 +49,11 @@ struct Row {
     int runs = 0;
 };
 
-std::vector<std::string> splitList(const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    for (std::string item; std::getline(ss, item, ',');)
-        if (!item.empty()) out.push_back(item);
-    return out;
-}
-
 std::string csvField(const std::string& s) {
     if (s.find_first_of(",\"\n") == std::string::npos) return s;
     std::string q = "\"";
     for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
     return q + "\"";
-}
-
-Scene phantomScene(const std::string& spec) {
-    const std::vector<std::string> parts = splitList(spec);
-    PhantomParams p;
-    try {
-        if (parts.empty() || parts.size() > 2) throw std::invalid_argument(spec);
-        p.size = std::stoi(parts[0]);
-        if (parts.size() == 2) p.dims = std::stoi(parts[1]);
-        if (p.size < 2 || p.size > 1024 || p.dims < 1 || p.dims > 4096) throw std::invalid_argument(spec);
-    } catch (const std::logic_error&) {
-        throw CLI::ValidationError("--phantom", "expected N or N,D (2 ≤ N ≤ 1024, 1 ≤ D ≤ 4096), got '" + spec + "'");
-    }
-    std::printf("generating the phantom %d³ × %d ...\n", p.size, p.dims);
-    std::fflush(stdout);
-    Phantom ph = makePhantom(p);
-    Scene s;
-    s.name = "phantom-" + std::to_string(p.size) + "-d" + std::to_string(p.dims);
-    s.tf = ph.tf;
-    // The camera `mvr phantom` writes, so the numbers match rendering the written scene.
-    Camera cam;
-    cam.target = glm::dvec3(p.size / 2.0);
-    cam.eye = cam.target + glm::dvec3(1.1, 0.8, 1.6) * double(p.size);
-    s.camera = cam;
-    s.volume = std::make_shared<Volume>(std::move(ph.volume));
-    s.embedding = std::make_shared<Embedding>(std::move(ph.embedding));
-    return s;
 }
 
 void writePlot(const std::filesystem::path& file, const std::vector<Row>& rows, const std::vector<std::string>& sizes,
@@ -154,10 +119,10 @@ Action addBenchCommand(CLI::App& app) {
         if (o->scene.empty() == o->phantom.empty())
             throw CLI::ValidationError("--scene/--phantom", "give exactly one of --scene S.json or --phantom N[,D]");
         std::vector<RenderMode> modes;
-        for (const std::string& m : splitList(o->modes)) modes.push_back(parseModeOption(m));
+        for (const std::string& m : splitCommas(o->modes)) modes.push_back(parseModeOption(m));
         std::vector<std::pair<int, int>> sizes;
         std::vector<std::string> sizeNames;
-        for (const std::string& s : splitList(o->sizes)) {
+        for (const std::string& s : splitCommas(o->sizes)) {
             sizes.push_back(parseSize(s));
             sizeNames.push_back(std::to_string(sizes.back().first) + "x" + std::to_string(sizes.back().second));
         }
@@ -165,7 +130,7 @@ Action addBenchCommand(CLI::App& app) {
         const std::vector<bool> essList =
             o->ess == "both" ? std::vector<bool>{true, false} : std::vector<bool>{o->ess == "on"};
 
-        Scene scene = o->scene.empty() ? phantomScene(o->phantom) : loadScene(o->scene);
+        Scene scene = o->scene.empty() ? phantomSceneOption(o->phantom) : loadScene(o->scene);
         auto ctx = HeadlessContext::create(o->gl.empty() ? defaultGlBackend() : parseGlBackend(o->gl));
         const std::string backend(glBackendName(ctx->backend()));
         const std::string rendererString = ctx->description();

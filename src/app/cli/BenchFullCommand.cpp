@@ -76,41 +76,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::vector<std::string> splitCommas(const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    for (std::string item; std::getline(ss, item, ',');)
-        if (!item.empty()) out.push_back(item);
-    return out;
-}
-
-Scene phantomScene(const std::string& spec) {
-    const std::vector<std::string> parts = splitCommas(spec);
-    PhantomParams p;
-    try {
-        if (parts.empty() || parts.size() > 2) throw std::invalid_argument(spec);
-        p.size = std::stoi(parts[0]);
-        if (parts.size() == 2) p.dims = std::stoi(parts[1]);
-        if (p.size < 2 || p.size > 1024 || p.dims < 1 || p.dims > 4096) throw std::invalid_argument(spec);
-    } catch (const std::logic_error&) {
-        throw CLI::ValidationError("--phantom", "expected N or N,D (2 ≤ N ≤ 1024, 1 ≤ D ≤ 4096), got '" + spec + "'");
-    }
-    std::printf("generating the phantom %d³ × %d ...\n", p.size, p.dims);
-    std::fflush(stdout);
-    Phantom ph = makePhantom(p);
-    Scene s;
-    s.name = "phantom-" + std::to_string(p.size) + "-d" + std::to_string(p.dims) + "-s" + std::to_string(p.seed);
-    s.tf = ph.tf;
-    // The camera `mvr phantom` writes into scene.json (core/Phantom.cpp writePhantom).
-    Camera cam;
-    cam.target = glm::dvec3(p.size / 2.0);
-    cam.eye = cam.target + glm::dvec3(0.8, 0.55, 1.2) * double(p.size);
-    s.camera = cam;
-    s.volume = std::make_shared<Volume>(std::move(ph.volume));
-    s.embedding = std::make_shared<Embedding>(std::move(ph.embedding));
-    return s;
-}
-
 std::string fmt(double v, const char* f = "%.4g");
 
 struct Config {
@@ -525,7 +490,7 @@ Action addBenchFullCommand(CLI::App& app) {
             throw CLI::ValidationError("--scene/--phantom", "give exactly one of --scene S.json or --phantom N[,D]");
         reexecWithRuntimeSettings();
         const auto [w, h] = parseSize(o->size);
-        Scene scene = o->scene.empty() ? phantomScene(o->phantom) : loadScene(o->scene);
+        Scene scene = o->scene.empty() ? phantomSceneOption(o->phantom) : loadScene(o->scene);
         const Camera cam = scene.effectiveCamera();
         std::filesystem::create_directories(o->out);
         const std::string cacheFolder = (std::filesystem::path(o->out) / "index-cache").string();

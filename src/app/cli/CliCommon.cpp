@@ -1,6 +1,11 @@
 #include "CliCommon.h"
 
+#include "core/Phantom.h"
+
 #include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <sstream>
 
 #include <algorithm>
 
@@ -30,6 +35,30 @@ double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     const std::size_t n = v.size();
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::vector<std::string> splitCommas(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream ss(s);
+    for (std::string item; std::getline(ss, item, ',');)
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+Scene phantomSceneOption(const std::string& spec) {
+    const std::vector<std::string> parts = splitCommas(spec);
+    PhantomParams p;
+    try {
+        if (parts.empty() || parts.size() > 2) throw std::invalid_argument(spec);
+        p.size = std::stoi(parts[0]);
+        if (parts.size() == 2) p.dims = std::stoi(parts[1]);
+        if (p.size < 2 || p.size > 1024 || p.dims < 1 || p.dims > 4096) throw std::invalid_argument(spec);
+    } catch (const std::logic_error&) {
+        throw CLI::ValidationError("--phantom", "expected N or N,D (2 ≤ N ≤ 1024, 1 ≤ D ≤ 4096), got '" + spec + "'");
+    }
+    std::printf("generating the phantom %d³ × %d ...\n", p.size, p.dims);
+    std::fflush(stdout);
+    return makePhantomScene(makePhantom(p));
 }
 
 } // namespace mvr::cli

@@ -1,6 +1,7 @@
 #pragma once
 // Small parsing helpers shared by the CLI commands.
 #include "core/RenderSettings.h"
+#include "core/Scene.h"
 
 #include <string>
 #include <utility>
@@ -12,5 +13,10 @@ namespace mvr::cli {
 std::pair<int, int> parseSize(const std::string& s);
 RenderMode parseModeOption(const std::string& s);
 double median(std::vector<double> v);
+// "a,b,,c" → {"a", "b", "c"}.
+std::vector<std::string> splitCommas(const std::string& s);
+// --phantom N[,D]: generates the phantom (core/Phantom) as an in-memory scene, with the camera
+// `mvr phantom` writes; throws CLI::ValidationError for a bad spec.
+Scene phantomSceneOption(const std::string& spec);
 
 } // namespace mvr::cli
