@@ -16,7 +16,10 @@
 #include <QTimer>
 #include <QWheelEvent>
 
+#include "pipeline/SearchResources.h"
+
 #include <algorithm>
+#include <chrono>
 #include <exception>
 
 namespace mvr::ui {
@@ -70,6 +73,8 @@ VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenG
 }
 
 VolumeViewWidget::~VolumeViewWidget() {
+    // An index job reports to this object: let it finish first (an index build cannot be cut short).
+    if (indexJob_.valid()) indexJob_.wait();
     // QOpenGLWidget's destructor destroys the context (emitting aboutToBeDestroyed) after this
     // part of the object is gone: release now and cut the connection.
     if (context()) {
@@ -214,7 +219,8 @@ void VolumeViewWidget::paintGL() {
         // Behind the input and timer events that arrived meanwhile (update() from here would
         // be merged into the paint in progress).
         stepQueued_ = true;
-        QTimer::singleShot(0, this, [this] {
+        // While the index job runs, look again every 30 ms rather than spin.
+        QTimer::singleShot(waitingForIndex_ ? 30 : 0, this, [this] {
             stepQueued_ = false;
             update();
         });
@@ -223,21 +229,30 @@ void VolumeViewWidget::paintGL() {
 
 void VolumeViewWidget::renderFrame(const FrameKey& key, int w, int h) {
     const bool full = isFullDataMode(key.settings.mode);
+    waitingForIndex_ = false;
     if (full) {
         const IndexKey index{key.volume, key.embedding, key.settings.fullData};
-        if (!stepDeferred_ && !(indexKeyValid_ && index == indexKey_)) {
-            // The next step may build the neighbour index inside one call (seconds, no events
-            // processed): first let the host paint the stage, then step.
-            stepDeferred_ = true;
-            frameValid_ = false;
-            setRunning(true);
-            reportProgress(0.0, QStringLiteral("index"));
-            return;
+        if (!(indexKeyValid_ && index == indexKey_)) {
+            bool ready = false;
+            try {
+                ready = indexReady(index);
+            } catch (const std::exception& e) {
+                error_ = QString::fromStdString(e.what());
+                frameValid_ = false;
+                waitingForIndex_ = false;
+                setRunning(false);
+                return;
+            }
+            waitingForIndex_ = !ready;
+            if (!ready) {
+                frameValid_ = false;
+                setRunning(true);
+                return;
+            }
+            indexKey_ = index;
+            indexKeyValid_ = true;
         }
-        indexKey_ = index;
-        indexKeyValid_ = true;
     }
-    stepDeferred_ = false;
     ++renderAttempts_;
     try {
         const Scene& s = doc_->scene();
@@ -265,6 +280,35 @@ void VolumeViewWidget::renderFrame(const FrameKey& key, int w, int h) {
     }
 }
 
+bool VolumeViewWidget::indexReady(const IndexKey& key) {
+    if (indexJob_.valid()) {
+        // One job at a time (the provider builds under its lock): a job for an older key first.
+        if (indexJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+        std::future<void> done = std::move(indexJob_);
+        if (indexJobKey_ == key) {
+            done.get(); // its error, if any, is this frame's
+            return true;
+        }
+    }
+    const Scene& s = doc_->scene();
+    std::shared_ptr<const Volume> volume = s.volume;
+    const FullDataParams params = s.settings.fullData;
+    // Called on the job's thread: queued to the GUI thread (the destructor waits for the job, so
+    // `this` outlives every call; events still queued for a destroyed widget are dropped).
+    ann::ProgressFn progress = [this](double f, const std::string& stage) {
+        const QString st = QStringLiteral("index:") + QString::fromStdString(stage);
+        QMetaObject::invokeMethod(this, [this, f, st] {
+            if (waitingForIndex_) reportProgress(f, st);
+        }, Qt::QueuedConnection);
+    };
+    reportProgress(0.0, QStringLiteral("index"));
+    indexJobKey_ = key;
+    indexJob_ = std::async(std::launch::async, [volume, params, progress] {
+        pipeline::IndexProvider::shared().get(*volume, params, progress);
+    });
+    return false;
+}
+
 void VolumeViewWidget::setRunning(bool on) {
     if (running_ == on) return;
     running_ = on;
@@ -283,7 +327,7 @@ void VolumeViewWidget::cancelRun() {
     // Between steps (this runs on the GUI thread, steps run in paintGL): simply take no more.
     // The pipeline's own requestCancel() is for runs on other threads; prepare() clears it.
     cancelled_ = true;
-    stepDeferred_ = false;
+    waitingForIndex_ = false; // a running index job finishes unseen; the next run uses its index
     setRunning(false);
 }
 

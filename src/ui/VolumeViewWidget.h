@@ -23,6 +23,7 @@
 #include <QPointF>
 #include <QString>
 
+#include <future>
 #include <memory>
 
 class QLabel;
@@ -56,6 +57,8 @@ public:
 
     // Progressive full-data runs: true while steps are left (not after done, cancel or an error).
     bool isRunning() const { return running_; }
+    // Whether a full-data run waits for its neighbour index (built or loaded on a worker thread).
+    bool isObtainingIndex() const { return waitingForIndex_; }
     // Renderer steps taken in full-data modes (each is also counted by renderCount()).
     int stepCount() const { return stepCount_; }
     // The last reported fraction (0 … 1) and stage (see progressChanged).
@@ -111,6 +114,8 @@ private:
     // One frame of `key`: render(), or in full-data modes one step — deferred by one frame when
     // the step may build a neighbour index, so the host can show that stage first.
     void renderFrame(const FrameKey& key, int w, int h);
+    // Starts the index job for `key` if needed; true once its index is there (rethrows its error).
+    bool indexReady(const IndexKey& key);
     void setRunning(bool on);
     void reportProgress(double fraction, const QString& stage);
 
@@ -135,9 +140,14 @@ private:
     bool running_ = false;
     bool cancelled_ = false;    // by the user, until the next change
     bool stepQueued_ = false;   // the next paint is posted
-    bool stepDeferred_ = false; // the announced step that may build an index is next
     IndexKey indexKey_;         // of the last step
     bool indexKeyValid_ = false;
+    // The neighbour index for a new key is obtained on a worker thread (pipeline::IndexProvider,
+    // which the renderer shares), so a build of seconds neither blocks the window nor freezes the
+    // progress bar; the run's first step then finds it in memory.
+    std::future<void> indexJob_;
+    IndexKey indexJobKey_;
+    bool waitingForIndex_ = false;
     int stepCount_ = 0;
     double progress_ = 0.0;
     QString stage_;

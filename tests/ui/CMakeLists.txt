@@ -43,7 +43,8 @@ set(MVR_STUDIO_TESTS
     progressive ProgressiveViewTest rendersProgressivelyToTheHeadlessImage
     progressive-cancel ProgressiveViewTest cancelKeepsThePartialImageAndResumes
     progressive-camera ProgressiveViewTest cameraMoveRestartsTheRun
-    progressive-tf-edit ProgressiveViewTest tfEditRecompositesWithoutSearch)
+    progressive-tf-edit ProgressiveViewTest tfEditRecompositesWithoutSearch
+    progressive-index ProgressiveViewTest indexIsBuiltOffTheGuiThread)
 while(MVR_STUDIO_TESTS)
   list(POP_FRONT MVR_STUDIO_TESTS name cls fn)
   add_test(NAME ui.studio.${name}

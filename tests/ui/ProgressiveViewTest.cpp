@@ -41,11 +41,12 @@ struct Progress {
 
 // A small window (docks hidden) that has shown its first frame at its final size; then `mode`
 // with a 1 MB batch budget and the index cache in `cacheDir`.
-std::unique_ptr<MainWindow> fullDataWindow(const QString& cacheDir, RenderMode mode = RenderMode::Full) {
+std::unique_ptr<MainWindow> fullDataWindow(const QString& cacheDir, RenderMode mode = RenderMode::Full,
+                                           int phantomSize = kPhantomSize) {
     auto w = std::make_unique<MainWindow>();
     w->setDialogsEnabled(false);
     PhantomParams p;
-    p.size = kPhantomSize;
+    p.size = phantomSize;
     if (!w->newPhantom(p)) qFatal("phantom: %s", qPrintable(w->lastError()));
     for (QDockWidget* d : w->findChildren<QDockWidget*>()) d->hide();
     w->resize(260, 280);
@@ -168,6 +169,40 @@ private slots:
         QVERIFY2(double(d.over) <= 0.001 * double(d.pixels), "the progressive image differs from the headless render");
         QVERIFY(drawnPixels(w->view()->grabFramebuffer()) > 1000);
         QCOMPARE(view->stepCount(), steps); // repaints of a finished run take no step
+    }
+
+    // The index is built on a worker thread: the GUI thread keeps handling events (a 2 ms timer
+    // ticks) and the index stages arrive with fractions inside (0, 1) while the view waits; then
+    // the run renders to the headless image.
+    void indexIsBuiltOffTheGuiThread() {
+        QTemporaryDir cache;
+        QVERIFY(cache.isValid());
+        auto w = fullDataWindow(cache.path(), RenderMode::Full, 28);
+        ui::VolumeViewWidget* view = w->view();
+        int ticksWhileObtaining = 0, inside = 0;
+        bool sawWaiting = false;
+        QTimer tick;
+        QObject::connect(&tick, &QTimer::timeout, view, [&] {
+            if (view->isObtainingIndex()) {
+                ++ticksWhileObtaining;
+                sawWaiting = true;
+            }
+        });
+        QObject::connect(view, &ui::VolumeViewWidget::progressChanged, view, [&](double f, const QString& st) {
+            if (st.startsWith(QLatin1String("index:")) && f > 0.0 && f < 1.0) ++inside;
+        });
+        tick.start(2);
+        QVERIFY(waitForRunEnd(view, 0));
+        tick.stop();
+        QVERIFY2(view->errorText().isEmpty(), qPrintable(view->errorText()));
+        QVERIFY(sawWaiting);
+        qInfo("timer ticks while the index was being obtained: %d; index reports inside (0, 1): %d",
+              ticksWhileObtaining, inside);
+        QVERIFY2(ticksWhileObtaining >= 2, "the GUI thread did not run while the index was built");
+        QVERIFY(inside >= 1);
+        QVERIFY(!view->isObtainingIndex());
+        const uitest::Diff d = againstHeadless(*w, QStringLiteral("progressive-index"));
+        QVERIFY2(double(d.over) <= 0.001 * double(d.pixels), "the image differs from the headless render");
     }
 
     void cancelKeepsThePartialImageAndResumes() {
