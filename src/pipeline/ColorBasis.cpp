@@ -28,6 +28,7 @@ bool ColorBasis::update(const TransferFunction& tf, int size, std::size_t rays) 
     if (m < 1 || m > kMaxRegions) {
         const bool same = regions_ == m && basis_.empty();
         regions_ = m;
+        rays_ = rays;
         passes_ = 0;
         basis_.clear();
         weights_.clear();
@@ -35,10 +36,11 @@ bool ColorBasis::update(const TransferFunction& tf, int size, std::size_t rays) 
         return same;
     }
     std::vector<ColorTfImage> b = rasterize(tf, size);
-    bool same = m == regions_ && alpha_.size() == rays && b.size() == basis_.size();
+    bool same = m == regions_ && rays_ == rays && b.size() == basis_.size();
     for (std::size_t q = 0; same && q < b.size(); ++q) same = b[q].size == basis_[q].size && b[q].texels == basis_[q].texels;
     if (same) return true;
     regions_ = m;
+    rays_ = rays;
     passes_ = int(b.size());
     basis_ = std::move(b);
     weights_.assign(rays * std::size_t(3 * passes_), 0.f);
@@ -54,17 +56,12 @@ void ColorBasis::composite(const PositionCache& cache, std::size_t begin, std::s
 #pragma omp parallel for schedule(dynamic, 64)
         for (std::int64_t i = std::int64_t(begin); i < std::int64_t(end); ++i) {
             const std::size_t r = std::size_t(i);
-            const PlannedRay& ray = cache.plan().rays[r];
-            // Colour compositing skips air, so only [first, last] non-air sample matter.
-            CompositeState st;
-            st.next = cache.firstSolid(r);
-            const std::int32_t stop = std::min(cache.resolved(r), cache.lastSolid(r) + 1);
-            if (st.next < stop) comp.advance(st, ray, cache.rayPositions(r), stop, stop >= ray.samples);
+            const glm::dvec4 acc = compositeSolidSpan(comp, cache, r);
             float* w = weights_.data() + r * std::size_t(stride) + std::size_t(3 * q);
-            w[0] = float(st.acc.r);
-            w[1] = float(st.acc.g);
-            w[2] = float(st.acc.b);
-            if (q == 0) alpha_[r] = float(st.acc.a); // the same in every pass (same alphas)
+            w[0] = float(acc.r);
+            w[1] = float(acc.g);
+            w[2] = float(acc.b);
+            if (q == 0) alpha_[r] = float(acc.a); // the same in every pass (same alphas)
         }
     }
 }

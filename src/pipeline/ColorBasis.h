@@ -35,6 +35,8 @@ public:
     // every stored weight is stale (also when the region count or the ray count changed).
     bool update(const TransferFunction& tf, int size, std::size_t rays);
     bool usable() const { return regions_ >= 1 && regions_ <= kMaxRegions; }
+    // The ray count of the last update (a new run may have another: update again).
+    std::size_t rays() const { return rays_; }
     int regions() const { return regions_; }
 
     // Composites rays [begin, end) of `cache` over every basis raster and stores their weights.
@@ -45,6 +47,7 @@ public:
 
 private:
     int regions_ = 0, passes_ = 0;
+    std::size_t rays_ = 0;
     std::vector<ColorTfImage> basis_;
     std::vector<float> weights_; // rays × 3·passes (channel j of pass q = region 3q+j)
     std::vector<float> alpha_;   // rays

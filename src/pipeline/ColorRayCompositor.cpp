@@ -57,4 +57,13 @@ void ColorRayCompositor::advance(CompositeState& s, const PlannedRay& ray, const
     }
 }
 
+glm::dvec4 compositeSolidSpan(const RayCompositor& comp, const PositionCache& cache, std::size_t r) {
+    const PlannedRay& ray = cache.plan().rays[r];
+    CompositeState st;
+    st.next = cache.firstSolid(r);
+    const std::int32_t end = std::min(cache.resolved(r), cache.lastSolid(r) + 1);
+    if (st.next < end) comp.advance(st, ray, cache.rayPositions(r), end, end >= ray.samples);
+    return st.acc;
+}
+
 } // namespace mvr::pipeline

@@ -2,6 +2,7 @@
 // `full` mode: colour = bilinear colour-TF lookup at the estimated position (the `embedded`
 // mode's lookup: texel centres at (x+½)/S, CLAMP_TO_EDGE), air samples are skipped.
 #include "core/TfTextures.h"
+#include "pipeline/PositionCache.h"
 #include "pipeline/RayCompositor.h"
 
 namespace mvr::pipeline {
@@ -17,5 +18,9 @@ public:
 private:
     const ColorTfImage& tf_;
 };
+
+// The `full` composite (premultiplied colour, alpha) of ray `r` of `cache` with `comp`: colour
+// compositing skips air, so only the span from its first to its last non-air sample is walked.
+glm::dvec4 compositeSolidSpan(const RayCompositor& comp, const PositionCache& cache, std::size_t r);
 
 } // namespace mvr::pipeline

@@ -213,12 +213,7 @@ bool FullDataRenderer::compositeBatchCpu(std::size_t b, const Scene& scene, int 
         if (useBasis) {
             acc = basis_.pixel(r, scene.tf);
         } else if (scene.settings.mode == RenderMode::Full) {
-            // Colour compositing skips air, so only [first, last] non-air sample matter.
-            pipeline::CompositeState st;
-            st.next = cache.firstSolid(r);
-            const std::int32_t end = std::min(cache.resolved(r), cache.lastSolid(r) + 1);
-            if (st.next < end) compositor_->advance(st, ray, cache.rayPositions(r), end, end >= ray.samples);
-            acc = st.acc;
+            acc = pipeline::compositeSolidSpan(*compositor_, cache, r);
         } else {
             acc = compositor_->composite(ray, cache.rayPositions(r), cache.resolved(r));
         }
@@ -341,9 +336,11 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
 
     const auto t1 = Clock::now();
     const bool cpu = compositesOnCpu();
-    if (cpu && !material && (basisTfRevision_ != scene.tf.colorRevision() || basisVersion_.size() != cache.batches().size())) {
-        // A new colour TF: the stored basis weights survive iff its basis rasters are unchanged
-        // (a colour-only edit), see pipeline/ColorBasis.h.
+    if (cpu && !material &&
+        (basisTfRevision_ != scene.tf.colorRevision() || basis_.rays() != cache.plan().rays.size() ||
+         basisVersion_.size() != cache.batches().size())) {
+        // A new colour TF or a new run: the stored basis weights survive iff the basis rasters and
+        // the rays are unchanged (a colour-only edit), see pipeline/ColorBasis.h.
         if (!basis_.update(scene.tf, colorTf_.image().size, cache.plan().rays.size()) ||
             basisVersion_.size() != cache.batches().size())
             basisVersion_.assign(cache.batches().size(), 0);

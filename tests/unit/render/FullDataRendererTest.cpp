@@ -420,6 +420,15 @@ TEST_P(FullDataGl, ColourOnlyEditsAreWeightedSumsAndEqualAFreshComposite) {
     s.tf.setRegionColor(1, c0);
     EXPECT_GT(r->render(s, cam, w, h, target).basisBatches, 0u);
     expectFresh("opacity edit");
+    // A new view with the same TF (more rays, as many batches): the weights are composited anew
+    // for the new rays, never read from the old run's.
+    const Camera closer = orbitCamera(16, 0.7, 1.2);
+    const FullDataFrameInfo v = r->render(s, closer, w, h, target);
+    EXPECT_TRUE(v.newRun);
+    EXPECT_GT(v.basisBatches, 0u);
+    const ColorTfImage tfNow = rasterizeColorTf(s.tf);
+    const pipeline::ColorRayCompositor compNow(tfNow, s.settings.stepSize, s.settings.ertThreshold);
+    expectImageMatchesCache(target.download<float>(), w, h, compNow, r->pipeline().cache(), s.settings.background, 1e-5);
 }
 
 TEST_P(FullDataGl, RendererRunsBothFullModesHeadlessAndProgressively) {
