@@ -75,7 +75,7 @@ FullDataParams FullDataParams::defaults() {
     //  * k = 2, ef 12: larger k costs time without lowering the error (recall saturates on
     //    clustered data; the MST filter turns the remaining misses into position jumps);
     //  * every skipping strategy on; tight-cell / corner thresholds 0.3 · spread (data) and 0.1
-    //    (embedding): 0.4 is 8 % faster at 0.72–0.77 % error.
+    //    (embedding): 0.4 is 5 % faster at 0.72 % error.
     FullDataParams p;
     p.backend = AnnBackend::Hnsw;
     p.M = 8;

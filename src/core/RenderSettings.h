@@ -34,7 +34,9 @@ std::string_view aggregationName(Aggregation a);
 std::optional<Aggregation> parseAggregation(std::string_view s);
 
 // Parameters of the full-data pipeline (A.2.7). `reference()` is the reference plugin's choice,
-// `defaults()` mvr's, picked from the run-time-vs-error benchmark.
+// `defaults()` mvr's, picked from the run-time-vs-error benchmark. The member initialisers are not
+// a preset (tests and the benchmark's base configuration start from them): a scene's settings
+// start from defaults().
 struct FullDataParams {
     AnnBackend backend = AnnBackend::Hnsw;
     int k = 8;

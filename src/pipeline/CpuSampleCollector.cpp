@@ -61,10 +61,7 @@ float CpuSampleCollector::sampleAt(const Volume& volume, const glm::dvec3& p, fl
 std::int32_t CpuSampleCollector::airRun(const PlannedRay& ray, std::int32_t begin, double step) const {
     if (airCells_.empty()) return 0;
     std::int32_t i = begin;
-    for (; i < ray.samples; ++i) {
-        const std::int64_t cell = cellOf(ray.samplePosition(i, step), volume_.size());
-        if (!((airCells_[std::size_t(cell >> 6)] >> (cell & 63)) & 1u)) break;
-    }
+    while (i < ray.samples && airCell(cellOf(ray.samplePosition(i, step), volume_.size()))) ++i;
     return i - begin;
 }
 
@@ -82,7 +79,7 @@ void CpuSampleCollector::collect(const RayPlan& plan, std::span<const SampleSegm
             const glm::dvec3 p = r.samplePosition(seg.begin + i, step);
             if ((!airValues_ && !airCells_.empty()) || tight_) {
                 const std::int64_t cell = cellOf(p, volume_.size());
-                if (!airValues_ && !airCells_.empty() && ((airCells_[std::size_t(cell >> 6)] >> (cell & 63)) & 1u)) {
+                if (!airValues_ && airCell(cell)) {
                     weights[row] = 0.f;
                     continue;
                 }

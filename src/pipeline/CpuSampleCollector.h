@@ -32,6 +32,10 @@ public:
     static float sampleAt(const Volume& volume, const glm::dvec3& p, float* values, bool airValues = true);
 
 private:
+    bool airCell(std::int64_t cell) const {
+        return !airCells_.empty() && ((airCells_[std::size_t(cell >> 6)] >> (cell & 63)) & 1u);
+    }
+
     const Volume& volume_;
     int threads_;
     bool airValues_ = true;

@@ -58,19 +58,12 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
             continue;
         }
         const Footprint fp = footprint(points[i], size);
-        if (tight && tight->tightUnmasked(fp.cell)) {
-            glm::dvec2 acc(0.0);
-            for (int c = 0; c < 8; ++c)
-                acc += fp.weight[c] * glm::dvec2(own[std::size_t(2 * fp.voxel[c])], own[std::size_t(2 * fp.voxel[c] + 1)]);
-            out[i] = glm::vec2(acc); // the weights sum to 1
-            cls_[std::size_t(i)] = kTight;
-            continue;
-        }
         if (tight && tight->tight(fp.cell)) {
+            const bool unmasked = tight->tightUnmasked(fp.cell); // no mask lookups needed
             glm::dvec2 acc(0.0);
             double o = 0.0;
             for (int c = 0; c < 8; ++c) {
-                if (volume_.masked(fp.voxel[c])) continue;
+                if (!unmasked && volume_.masked(fp.voxel[c])) continue;
                 o += fp.weight[c];
                 acc += fp.weight[c] * glm::dvec2(own[std::size_t(2 * fp.voxel[c])], own[std::size_t(2 * fp.voxel[c] + 1)]);
             }

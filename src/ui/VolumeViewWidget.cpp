@@ -292,7 +292,7 @@ bool VolumeViewWidget::indexReady(const IndexKey& key) {
     }
     const Scene& s = doc_->scene();
     std::shared_ptr<const Volume> volume = s.volume;
-    const FullDataParams params = s.settings.fullData;
+    const FullDataParams params = key.params; // what the job is for (the same as the scene's now)
     // Called on the job's thread: queued to the GUI thread (the destructor waits for the job, so
     // `this` outlives every call; events still queued for a destroyed widget are dropped).
     ann::ProgressFn progress = [this](double f, const std::string& stage) {
