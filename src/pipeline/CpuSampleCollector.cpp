@@ -29,6 +29,19 @@ CpuSampleCollector::CpuSampleCollector(const Volume& volume, int threads) : volu
         }
         airCells_[std::size_t(w)] = word;
     }
+    const int bx = (s.x + 1 + kAirBrick - 1) / kAirBrick, by = (s.y + 1 + kAirBrick - 1) / kAirBrick,
+              bz = (s.z + 1 + kAirBrick - 1) / kAirBrick;
+    airBricks_.assign(std::size_t(bx) * std::size_t(by) * std::size_t(bz), 1);
+    // One layer of bricks per iteration, so each brick is written by one thread.
+#pragma omp parallel for num_threads(t) schedule(dynamic, 1)
+    for (int k = 0; k < bz; ++k)
+        for (int z = k * kAirBrick; z <= std::min(s.z, k * kAirBrick + kAirBrick - 1); ++z)
+            for (int y = 0; y <= s.y; ++y)
+                for (int x = 0; x <= s.x; ++x) {
+                    const std::int64_t cell = x + std::int64_t(s.x + 1) * (y + std::int64_t(s.y + 1) * z);
+                    if (!airCell(cell))
+                        airBricks_[std::size_t(x / kAirBrick + bx * (y / kAirBrick + by * std::int64_t(k)))] = 0;
+                }
 }
 
 float CpuSampleCollector::sampleAt(const Volume& volume, const glm::dvec3& p, float* values, bool airValues) {
@@ -56,13 +69,6 @@ float CpuSampleCollector::sampleAt(const Volume& volume, const glm::dvec3& p, fl
         values[j] = float(a);
     }
     return float(o);
-}
-
-std::int32_t CpuSampleCollector::airRun(const PlannedRay& ray, std::int32_t begin, double step) const {
-    if (airCells_.empty()) return 0;
-    std::int32_t i = begin;
-    while (i < ray.samples && airCell(cellOf(ray.samplePosition(i, step), volume_.size()))) ++i;
-    return i - begin;
 }
 
 void CpuSampleCollector::collect(const RayPlan& plan, std::span<const SampleSegment> segments, float* values,

@@ -24,9 +24,14 @@ public:
     void collect(const RayPlan& plan, std::span<const SampleSegment> segments, float* values, float* weights,
                  glm::dvec3* points = nullptr) override;
 
-    // How many samples of `ray` from `begin` on lie in cells whose eight corners are all masked:
-    // air (weight 0) without being collected. 0 for a volume without a mask.
-    std::int32_t airRun(const PlannedRay& ray, std::int32_t begin, double step) const;
+    // One bit per dual cell whose eight corners are all masked (empty for a volume without a
+    // mask): DirectSpan writes such samples as air without collecting them.
+    const std::vector<std::uint64_t>& airCells() const { return airCells_; }
+    // One byte per brick of kAirBrick³ dual cells (brick (bx, by, bz) at bx + bricksX·(by +
+    // bricksY·bz)): 1 when every cell of the brick is an air cell, so a ray crosses it without
+    // looking at its samples one by one (empty without a mask).
+    static constexpr int kAirBrick = 8;
+    const std::vector<std::uint8_t>& airBricks() const { return airBricks_; }
 
     // One sample at voxel-space position p (values: dims floats). Returns the weight o.
     static float sampleAt(const Volume& volume, const glm::dvec3& p, float* values, bool airValues = true);
@@ -42,6 +47,7 @@ private:
     // One bit per dual cell whose eight corners are all masked: its samples are air for the
     // price of one lookup (most of a masked volume's bounding box is such cells).
     std::vector<std::uint64_t> airCells_;
+    std::vector<std::uint8_t> airBricks_;
     const TightCellMap* tight_ = nullptr;
 };
 

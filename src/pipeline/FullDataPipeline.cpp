@@ -2,6 +2,7 @@
 
 #include "ann/ThreadCount.h"
 #include "pipeline/CpuSampleCollector.h"
+#include "pipeline/DirectSpan.h"
 
 #include <algorithm>
 #include <chrono>
@@ -186,37 +187,43 @@ bool FullDataPipeline::processBatch(std::size_t b) {
         }
     }
     const std::int32_t wave = std::max<std::int32_t>(1, batch.waveLength);
-    const bool skipAirRuns = params_.skipMasked;
+    // Air cells (with skipMasked) and tight cells without a masked corner (with skipTightCells)
+    // are resolved in place, before the rest of the wave is collected.
+    static const std::vector<std::uint64_t> kNoAirCells;
+    const DirectSpan direct(volume_->size(), params_.skipMasked ? &cpuCollector_->airCells() : &kNoAirCells,
+                            &cpuCollector_->airBricks(), CpuSampleCollector::kAirBrick,
+                            params_.skipTightCells ? resources_.tightCells() : nullptr, resources_.ownPositions());
     while (!live.empty()) {
         if (cancelRequested()) return false;
-        if (skipAirRuns) {
-            // Runs of samples in fully masked cells are air for certain: written as such without
-            // being collected or classified (most of a masked volume's box is such cells).
+        direct_.assign(live.size(), DirectSpan::Run{});
+        if (direct.active()) {
             auto t0 = Clock::now();
-            airRun_.resize(live.size());
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
+            std::int64_t air = 0, tight = 0;
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 64) reduction(+ : air, tight)
             for (std::int64_t i = 0; i < std::int64_t(live.size()); ++i) {
                 const std::size_t r = live[std::size_t(i)];
-                airRun_[std::size_t(i)] = cpuCollector_->airRun(plan.rays[r], cache_.resolved(r), plan.view.step);
+                const DirectSpan::Run run = direct.resolve(plan.rays[r], cache_.resolved(r), plan.view.step, wave,
+                                                           cache_.unresolvedPositions(r));
+                direct_[std::size_t(i)] = run;
+                air += run.air;
+                tight += run.tight;
             }
-            const std::int32_t longest = airRun_.empty() ? 0 : *std::max_element(airRun_.begin(), airRun_.end());
-            if (std::size_t(longest) > airFill_.size()) airFill_.resize(std::size_t(longest), glm::vec2(kAirPosition));
             writes_.clear();
-            for (std::size_t i = 0; i < live.size(); ++i) {
-                const std::int32_t a = airRun_[i];
-                if (a == 0) continue;
-                writes_.push_back({live[i], cache_.resolved(live[i]), a, airFill_.data()});
-                stats_.counts.air += a;
-            }
+            for (std::size_t i = 0; i < live.size(); ++i)
+                if (direct_[i].count > 0) writes_.push_back({live[i], cache_.resolved(live[i]), direct_[i].count, nullptr});
             cache_.write(writes_, threads);
-            stats_.collectSeconds += since(t0);
+            stats_.counts.air += air;
+            stats_.counts.tight += tight;
+            stats_.directSeconds += since(t0);
         }
         segments_.clear();
         std::int64_t rows = 0;
-        for (std::size_t r : live) {
+        for (std::size_t i = 0; i < live.size(); ++i) {
+            const std::size_t r = live[i];
             const std::int32_t begin = cache_.resolved(r);
-            const std::int32_t count = std::min(plan.rays[r].samples - begin, wave);
-            if (count <= 0) continue; // all air to its end
+            // Tight samples resolved in place count against this wave's length.
+            const std::int32_t count = std::min(plan.rays[r].samples - begin, wave - direct_[i].tight);
+            if (count <= 0) continue; // all resolved to its end, or the wave is full
             segments_.push_back({std::uint32_t(r), begin, count, rows});
             rows += count;
         }

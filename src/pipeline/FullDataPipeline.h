@@ -31,6 +31,7 @@
 #include "pipeline/RayCompositor.h"
 #include "pipeline/RayPlanner.h"
 #include "pipeline/CpuSampleCollector.h"
+#include "pipeline/DirectSpan.h"
 #include "pipeline/SampleCollector.h"
 #include "pipeline/SearchResources.h"
 
@@ -129,8 +130,7 @@ private:
     std::vector<glm::dvec3> points_;
     std::vector<glm::vec2> out_;
     std::vector<PositionCache::Write> writes_;
-    std::vector<std::int32_t> airRun_;
-    std::vector<glm::vec2> airFill_;
+    std::vector<DirectSpan::Run> direct_;
     std::unique_ptr<PositionResolver> resolver_;
 };
 

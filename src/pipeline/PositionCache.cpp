@@ -74,7 +74,7 @@ void PositionCache::write(const std::vector<Write>& writes, int threads) {
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
     for (std::int64_t i = 0; i < std::int64_t(writes.size()); ++i) {
         const Write& w = writes[std::size_t(i)];
-        std::copy_n(w.pos, w.count, positions_.data() + plan_.rays[w.ray].firstSample + w.begin);
+        if (w.pos) std::copy_n(w.pos, w.count, positions_.data() + plan_.rays[w.ray].firstSample + w.begin);
         updateSolid(w.ray, w.begin, w.count); // rays are distinct: no two threads touch one entry
     }
     for (const Write& w : writes) {

@@ -54,12 +54,18 @@ public:
 
     // Mutation (FullDataPipeline only).
     void write(std::size_t ray, std::int32_t begin, std::int32_t count, const glm::vec2* pos);
-    // Many continuations at once (rays distinct): the copies run on `threads` threads.
+    // Many continuations at once (rays distinct): the copies run on `threads` threads. pos null:
+    // the positions were already written in place, through unresolvedPositions().
     struct Write {
         std::size_t ray;
         std::int32_t begin, count;
         const glm::vec2* pos;
     };
+    // The storage after a ray's resolved prefix, for writers that fill it in place (then
+    // committed by write() with pos null). Nothing reads it before that.
+    glm::vec2* unresolvedPositions(std::size_t ray) {
+        return positions_.data() + plan_.rays[ray].firstSample + resolved_[ray];
+    }
     void write(const std::vector<Write>& writes, int threads);
     void setRetired(std::size_t ray, bool retired);
     void touchBatch(std::size_t batch) { ++batchVersion_[batch]; }

@@ -1,6 +1,7 @@
 #include "pipeline/PositionResolver.h"
 
 #include "ann/ThreadCount.h"
+#include "pipeline/DirectSpan.h"
 #include "pipeline/Footprint.h"
 #include "pipeline/RayCompositor.h"
 
@@ -59,15 +60,8 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
         }
         const Footprint fp = footprint(points[i], size);
         if (tight && tight->tight(fp.cell)) {
-            const bool unmasked = tight->tightUnmasked(fp.cell); // no mask lookups needed
-            glm::dvec2 acc(0.0);
-            double o = 0.0;
-            for (int c = 0; c < 8; ++c) {
-                if (!unmasked && volume_.masked(fp.voxel[c])) continue;
-                o += fp.weight[c];
-                acc += fp.weight[c] * glm::dvec2(own[std::size_t(2 * fp.voxel[c])], own[std::size_t(2 * fp.voxel[c] + 1)]);
-            }
-            out[i] = glm::vec2(acc / o); // o ≥ ½: this is not an air sample
+            // o ≥ ½: this is not an air sample. Without a masked corner no mask lookups are needed.
+            out[i] = interpolateOwn(fp, own.data(), tight->tightUnmasked(fp.cell) ? nullptr : &volume_);
             cls_[std::size_t(i)] = kTight;
             continue;
         }

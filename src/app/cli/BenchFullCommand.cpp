@@ -223,6 +223,19 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
             add("C k2 ef" + std::to_string(ef) + " d" + fmt(de, "%g") + " M8", "corner+", q);
         }
     }
+    {
+        // Exact search (faiss Flat): on small indexes it can cost no more than a graph search.
+        FullDataParams q = cb;
+        q.k = 2;
+        q.backend = AnnBackend::FaissFlat;
+        add("C k2 faiss-flat d0.3", "corner+", q);
+        q = cb;
+        q.k = 2;
+        q.M = 8;
+        q.efConstruction = 100;
+        q.ef = 32;
+        add("C k2 ef32 d0.3 M8", "corner+", q);
+    }
     for (double slack : {0.05, 0.1, 0.2}) {
         FullDataParams q = cb;
         q.mstSlack = slack;
@@ -698,9 +711,9 @@ Action addBenchFullCommand(CLI::App& app) {
                 row.counts = pipe.stats().counts;
                 row.retired = pipe.stats().retiredRays;
                 const pipeline::PipelineStats& ps = pipe.stats();
-                std::printf("    collect %.3f s, classify %.3f s, search %.3f s (%.0f queries/s), estimate %.3f s, ert %.3f s, "
+                std::printf("    direct %.3f s, collect %.3f s, classify %.3f s, search %.3f s (%.0f queries/s), estimate %.3f s, ert %.3f s, "
                             "%lld batches, %lld waves\n",
-                            ps.collectSeconds, ps.timings.classifySeconds, ps.timings.searchSeconds,
+                            ps.directSeconds, ps.collectSeconds, ps.timings.classifySeconds, ps.timings.searchSeconds,
                             double(ps.counts.queries()) / std::max(ps.timings.searchSeconds, 1e-9),
                             ps.timings.estimateSeconds, ps.ertSeconds, (long long)ps.batches, (long long)ps.waves);
                 pos = pipe.cache().positions();
@@ -807,11 +820,11 @@ Action addBenchFullCommand(CLI::App& app) {
                 const double sec = secondsSince(t0);
                 const pipeline::PipelineStats& ps = pipe.stats();
                 std::printf("    %.2f s for %lld rays, %lld samples (%lld batches, %lld waves): searched %lld, tight %lld, "
-                            "corner %lld, air %lld; collect %.2f s, classify %.2f s, search %.2f s, estimate %.2f s, "
+                            "corner %lld, air %lld; direct %.2f s, collect %.2f s, classify %.2f s, search %.2f s, estimate %.2f s, "
                             "ert %.2f s\n",
                             sec, (long long)ps.rays, (long long)ps.plannedSamples, (long long)ps.batches,
                             (long long)ps.waves, (long long)ps.counts.searched, (long long)ps.counts.tight,
-                            (long long)ps.counts.corner, (long long)ps.counts.air, ps.collectSeconds,
+                            (long long)ps.counts.corner, (long long)ps.counts.air, ps.directSeconds, ps.collectSeconds,
                             ps.timings.classifySeconds, ps.timings.searchSeconds, ps.timings.estimateSeconds,
                             ps.ertSeconds);
                 std::fflush(stdout);

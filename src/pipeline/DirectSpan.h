@@ -1,0 +1,69 @@
+#pragma once
+// The samples that need neither their data nor a search, resolved straight into the position
+// cache: from a ray's resolved prefix on, the run of samples that lie either in an air cell (all
+// eight corners masked) or in a tight cell without a masked corner (TightCellMap). Their
+// positions are exactly what the collector + resolver path gives them (kAirPosition, and
+// interpolateOwn), but they skip that path's per-row buffers (points, weights, classes) and its
+// copies: on a masked volume most samples are one of the two kinds.
+#include "core/Volume.h"
+#include "pipeline/Footprint.h"
+#include "pipeline/RayPlan.h"
+
+#include <glm/vec2.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace mvr::pipeline {
+
+class TightCellMap;
+
+// The tight-cell position of a sample: the o-weighted trilinear interpolation of its unmasked
+// corners' own (normalised) embedding positions, o = Σ weights of those corners (the `embedded`
+// mode's rule). `mask` null: no corner is masked. The caller guarantees o > 0.
+inline glm::vec2 interpolateOwn(const Footprint& fp, const float* own, const Volume* mask) {
+    double ax = 0.0, ay = 0.0, o = 0.0;
+    for (int c = 0; c < 8; ++c) {
+        if (mask && mask->masked(fp.voxel[c])) continue;
+        const double w = fp.weight[c];
+        o += w;
+        ax += w * double(own[2 * fp.voxel[c]]);
+        ay += w * double(own[2 * fp.voxel[c] + 1]);
+    }
+    return glm::vec2(float(ax / o), float(ay / o));
+}
+
+class DirectSpan {
+public:
+    // airCells: one bit per dual cell whose corners are all masked (null: no air runs); tight:
+    // null for none; own: N×2 normalised positions per voxel. All must outlive this object.
+    // airBricks: one byte per brickSize³ block of dual cells, 1 = all air (CpuSampleCollector).
+    DirectSpan(VolumeSize size, const std::vector<std::uint64_t>* airCells, const std::vector<std::uint8_t>* airBricks,
+               int brickSize, const TightCellMap* tight, const std::vector<float>& own);
+
+    bool active() const { return air_ || tight_; }
+
+    struct Run {
+        std::int32_t count = 0, air = 0, tight = 0;
+    };
+    // Samples begin, begin+1, … of `ray` while each is air or tight-unmasked, positions into
+    // out[0 …]; stops at the first other sample, at the end of the ray, or once `maxTight` tight
+    // samples are written (air costs nothing to composite, tight samples count for the wave).
+    Run resolve(const PlannedRay& ray, std::int32_t begin, double step, std::int32_t maxTight, glm::vec2* out) const;
+
+private:
+    bool airCell(std::int64_t cell) const { return air_ && (((*air_)[std::size_t(cell >> 6)] >> (cell & 63)) & 1u); }
+    // After an air sample at ray parameter t in `cell`: the first sample index ≥ i + 1 that may lie
+    // outside the cell's brick when that brick is all air, else i + 1.
+    std::int32_t pastAirBrick(const PlannedRay& ray, std::int32_t i, double step, std::int64_t cell) const;
+
+    VolumeSize size_;
+    const std::vector<std::uint64_t>* air_;
+    const std::vector<std::uint8_t>* bricks_;
+    int brick_;
+    int bricksX_ = 0, bricksY_ = 0;
+    const TightCellMap* tight_;
+    const std::vector<float>& own_;
+};
+
+} // namespace mvr::pipeline
