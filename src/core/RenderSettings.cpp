@@ -61,6 +61,7 @@ FullDataParams FullDataParams::reference() {
     p.skipTightCells = false;
     p.seedFromCorner = false;
     p.fieldFactor = 0;
+    p.exactMaxPoints = 0; // the reference plugin always used hnswlib
     return p;
 }
 
@@ -76,6 +77,9 @@ FullDataParams FullDataParams::defaults() {
     //    clustered data; the MST filter turns the remaining misses into position jumps);
     //  * every skipping strategy on; tight-cell / corner thresholds 0.3 · spread (data) and 0.1
     //    (embedding): 0.4 is 5 % faster at 0.72 % error.
+    //  * exact search up to 2048 unmasked voxels: on the real scenes (600–1 800 voxels, D 40–102)
+    //    hnswlib's misses were most of the error (agreement 98.4–99.6 %); a faiss Flat scan there
+    //    costs 1.0–1.6× and gives 99.5–99.7 %.
     FullDataParams p;
     p.backend = AnnBackend::Hnsw;
     p.M = 8;
@@ -92,6 +96,7 @@ FullDataParams FullDataParams::defaults() {
     p.tightCellEmbeddingEps = 0.1;
     p.seedFromCorner = true;
     p.fieldFactor = 0;
+    p.exactMaxPoints = 2048;
     return p;
 }
 
@@ -135,6 +140,7 @@ void RenderSettings::validate(const std::string& source, int dims) const {
     range("tight_cell_data_eps", f.tightCellDataEps, 0.0, 1e6);
     range("tight_cell_embedding_eps", f.tightCellEmbeddingEps, 0.0, 1.0);
     if (f.fieldFactor != 0) range("field_factor", f.fieldFactor, 2, 4);
+    range("exact_max_points", f.exactMaxPoints, 0, 1 << 24);
 }
 
 } // namespace mvr

@@ -60,6 +60,10 @@ struct FullDataParams {
     double tightCellEmbeddingEps = 0.01; // normalised embedding units
     bool seedFromCorner = false;
     int fieldFactor = 0;                 // 0 = off, 2..4 = precomputed field at s× resolution
+    // A volume with at most this many unmasked voxels is searched exactly (faiss Flat) whatever
+    // `backend` says: on a few thousand points a scan costs about what a graph search costs, and
+    // it has no recall loss. 0 = never.
+    int exactMaxPoints = 0;
 
     static FullDataParams reference();
     static FullDataParams defaults();

@@ -222,6 +222,7 @@ FullDataParams fullDataFromJson(StrictObject o) {
     p.seedFromCorner = o.boolean("seed_from_corner", p.seedFromCorner);
     p.fieldFactor = o.integer("field_factor", 0, 4, p.fieldFactor);
     if (p.fieldFactor == 1) o.fail("field_factor", "0 (off) or a factor in [2, 4]", "1");
+    p.exactMaxPoints = o.integer("exact_max_points", 0, 1 << 24, p.exactMaxPoints);
     o.finish();
     return p;
 }
@@ -248,7 +249,8 @@ json fullDataToJson(const FullDataParams& p) {
                 {"tight_cell_data_eps", p.tightCellDataEps},
                 {"tight_cell_embedding_eps", p.tightCellEmbeddingEps},
                 {"seed_from_corner", p.seedFromCorner},
-                {"field_factor", p.fieldFactor}};
+                {"field_factor", p.fieldFactor},
+                {"exact_max_points", p.exactMaxPoints}};
 }
 
 RenderSettings settingsFromJson(StrictObject o) {

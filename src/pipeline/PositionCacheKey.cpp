@@ -42,6 +42,7 @@ FullDataParams PositionCacheKey::positionParams(const FullDataParams& p) {
     q.seedFromCorner = p.seedFromCorner;
     q.tightCellDataEps = (p.skipTightCells || p.seedFromCorner) ? p.tightCellDataEps : 0.0;
     q.tightCellEmbeddingEps = p.skipTightCells ? p.tightCellEmbeddingEps : 0.0;
+    q.exactMaxPoints = p.exactMaxPoints; // may replace the backend (IndexProvider::indexParams)
     return q;
 }
 

@@ -15,7 +15,17 @@ void IndexProvider::clear() {
     entries_.clear();
 }
 
-IndexHandle IndexProvider::get(const Volume& volume, const FullDataParams& params, const ann::ProgressFn& progress) {
+FullDataParams IndexProvider::indexParams(const FullDataParams& params, const Volume& volume) {
+    if (params.exactMaxPoints <= 0 || params.backend == AnnBackend::Exact || params.backend == AnnBackend::FaissFlat ||
+        volume.voxelCount() - volume.maskedCount() > params.exactMaxPoints)
+        return params;
+    FullDataParams p = params;
+    p.backend = AnnBackend::FaissFlat;
+    return p;
+}
+
+IndexHandle IndexProvider::get(const Volume& volume, const FullDataParams& requested, const ann::ProgressFn& progress) {
+    const FullDataParams params = indexParams(requested, volume);
     const std::string build = ann::makeNeighborIndex(params)->buildParams(); // validates too
     std::lock_guard lock(mutex_);
     for (auto it = entries_.begin(); it != entries_.end(); ++it) {

@@ -37,6 +37,9 @@ class IndexProvider {
 public:
     static IndexProvider& shared();
     // The index for these data and build parameters; `progress` sees the build/load stages.
+    // `params` after the exact-search rule: an approximate backend becomes FaissFlat for a volume
+    // with at most params.exactMaxPoints unmasked voxels; otherwise unchanged. get() applies it.
+    static FullDataParams indexParams(const FullDataParams& params, const Volume& volume);
     IndexHandle get(const Volume& volume, const FullDataParams& params, const ann::ProgressFn& progress = {});
     void clear();
     void setCapacity(std::size_t n) { capacity_ = n; }

@@ -101,6 +101,11 @@ FullDataSettingsGroup::FullDataSettingsGroup(QWidget* parent) : QWidget(parent) 
     form->addRow(tr("HNSW efC"), efC_);
     ef_ = intBox(1, 4096, &FullDataParams::ef);
     form->addRow(tr("HNSW ef"), ef_);
+    exactMax_ = intBox(0, 1 << 24, &FullDataParams::exactMaxPoints);
+    exactMax_->setSpecialValueText(tr("never"));
+    exactMax_->setSuffix(tr(" voxels"));
+    exactMax_->setToolTip(tr("Volumes with at most this many unmasked voxels are searched exactly, whatever the backend"));
+    form->addRow(tr("Exact search up to"), exactMax_);
     nlist_ = intBox(1, 1 << 20, &FullDataParams::nlist);
     form->addRow(tr("IVF nlist"), nlist_);
     nprobe_ = intBox(1, 1 << 20, &FullDataParams::nprobe);
@@ -214,6 +219,7 @@ void FullDataSettingsGroup::setParams(const FullDataParams& p) {
     M_->setValue(p.M);
     efC_->setValue(p.efConstruction);
     ef_->setValue(p.ef);
+    exactMax_->setValue(p.exactMaxPoints);
     nlist_->setValue(p.nlist);
     nprobe_->setValue(p.nprobe);
     flannTrees_->setValue(p.flannTrees);
@@ -242,6 +248,7 @@ FullDataParams FullDataSettingsGroup::state(FullDataParams p) const {
     p.M = M_->value();
     p.efConstruction = efC_->value();
     p.ef = ef_->value();
+    p.exactMaxPoints = exactMax_->value();
     p.nlist = nlist_->value();
     p.nprobe = nprobe_->value();
     p.flannTrees = flannTrees_->value();

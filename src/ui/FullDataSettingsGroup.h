@@ -42,6 +42,7 @@ public:
     QSpinBox* mBox() const { return M_; }
     QSpinBox* efConstructionBox() const { return efC_; }
     QSpinBox* efBox() const { return ef_; }
+    QSpinBox* exactMaxPointsBox() const { return exactMax_; }
     QSpinBox* nlistBox() const { return nlist_; }
     QSpinBox* nprobeBox() const { return nprobe_; }
     QSpinBox* flannTreesBox() const { return flannTrees_; }
@@ -74,7 +75,7 @@ private:
     QToolButton* header_ = nullptr;
     QWidget* body_ = nullptr;
     QComboBox* backend_ = nullptr;
-    QSpinBox *k_ = nullptr, *M_ = nullptr, *efC_ = nullptr, *ef_ = nullptr, *nlist_ = nullptr, *nprobe_ = nullptr;
+    QSpinBox *k_ = nullptr, *M_ = nullptr, *efC_ = nullptr, *ef_ = nullptr, *exactMax_ = nullptr, *nlist_ = nullptr, *nprobe_ = nullptr;
     QSpinBox *flannTrees_ = nullptr, *flannChecks_ = nullptr, *memory_ = nullptr, *threads_ = nullptr;
     QComboBox* aggregation_ = nullptr;
     QCheckBox *mst_ = nullptr, *skipMasked_ = nullptr, *waveErt_ = nullptr, *skipTight_ = nullptr, *seed_ = nullptr;

@@ -65,6 +65,7 @@ FullDataParams nonDefaultFullData() {
     f.tightCellEmbeddingEps = 0.25;
     f.seedFromCorner = true;
     f.fieldFactor = 3;
+    f.exactMaxPoints = 777;
     return f;
 }
 } // namespace
@@ -233,6 +234,7 @@ private slots:
         g->tightEmbeddingEpsBox()->setValue(want.tightCellEmbeddingEps);
         g->seedFromCornerBox()->setChecked(want.seedFromCorner);
         choose(g->fieldFactorBox(), want.fieldFactor);
+        g->exactMaxPointsBox()->setValue(want.exactMaxPoints);
         g->indexCacheEdit()->setFocus();
         g->indexCacheEdit()->selectAll();
         QTest::keyClicks(g->indexCacheEdit(), QString::fromStdString(want.indexCache));
@@ -280,6 +282,7 @@ private slots:
                                 {g->mBox(), 2, 128},
                                 {g->efConstructionBox(), 1, 4096},
                                 {g->efBox(), 1, 4096},
+                                {g->exactMaxPointsBox(), 0, 1 << 24},
                                 {g->nlistBox(), 1, 1 << 20},
                                 {g->nprobeBox(), 1, 1 << 20},
                                 {g->flannTreesBox(), 1, 64},

@@ -28,7 +28,7 @@ _FULL_DATA = {
     "mst_slack": ("num", 0.0, 1.0), "index_cache": ("str",), "memory_budget_mb": ("int", 1, 1 << 20),
     "threads": ("int", 0, 1024), "skip_masked": ("bool",), "wave_ert": ("bool",), "skip_tight_cells": ("bool",),
     "tight_cell_data_eps": ("num", 0.0, 1e6), "tight_cell_embedding_eps": ("num", 0.0, 1.0),
-    "seed_from_corner": ("bool",), "field_factor": ("int", 0, 4),
+    "seed_from_corner": ("bool",), "field_factor": ("int", 0, 4), "exact_max_points": ("int", 0, 1 << 24),
 }
 
 

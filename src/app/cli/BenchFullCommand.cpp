@@ -109,6 +109,8 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
     base.skipTightCells = false;
     base.seedFromCorner = false;
     base.fieldFactor = 0;
+    base.exactMaxPoints = 0; // every row searches with the backend it names
+
     add("base", "base", base);
     // Strategies, one at a time on top of skip-masked, then combined.
     FullDataParams sm = base;
@@ -768,7 +770,7 @@ Action addBenchFullCommand(CLI::App& app) {
         {
             std::ofstream f(csv);
             f << "config,group,backend,M,efC,ef,nlist,nprobe,k,mst,mst_slack,aggregation,skip_masked,wave_ert,tight_cells,"
-                 "corner_seed,field,rays_measured,rays_frame,samples_measured,samples_frame,searched,tight,corner,air,"
+                 "corner_seed,field,exact_max_points,rays_measured,rays_frame,samples_measured,samples_frame,searched,tight,corner,air,"
                  "air_searched,retired_rays,seconds_measured,seconds_per_frame,us_per_sample,speedup_vs_reference,"
                  "field_build_s,region_error,region_error_common,image_mean_abs,image_over_2_255,relevant_samples,"
                  "exact_queries,exact_seconds\n";
@@ -778,7 +780,7 @@ Action addBenchFullCommand(CLI::App& app) {
                   << p.efConstruction << ',' << p.ef << ',' << p.nlist << ',' << p.nprobe << ',' << p.k << ','
                   << p.mstFilter << ',' << p.mstSlack << ',' << aggregationName(p.aggregation) << ',' << p.skipMasked
                   << ',' << p.waveErt << ',' << p.skipTightCells << ',' << p.seedFromCorner << ',' << p.fieldFactor
-                  << ',' << sub.rays.size() << ',' << full.rays.size() << ',' << sub.totalSamples << ','
+                  << ',' << p.exactMaxPoints << ',' << sub.rays.size() << ',' << full.rays.size() << ',' << sub.totalSamples << ','
                   << full.totalSamples << ',' << r.counts.searched << ',' << r.counts.tight << ',' << r.counts.corner
                   << ',' << r.counts.air << ',' << r.counts.airSearched << ',' << r.retired << ',' << fmt(r.seconds, "%.6g")
                   << ',' << fmt(r.frameSeconds, "%.6g") << ',' << fmt(r.usPerSample, "%.6g") << ','

@@ -73,6 +73,7 @@ TEST(FullDataPipeline, DefaultPresetAgreesWithExactSearchOnTfRegions) {
     const SmallScene s = smallPhantom(16, 6);
     const ViewSpec v = viewOf(*s.volume, 32, 32);
     FullDataParams p = FullDataParams::defaults();
+    p.exactMaxPoints = 0; // the graph search, not the small-volume exact rule
     p.indexCache = tempCacheFolder();
     p.threads = 1; // deterministic hnswlib build
     p.fieldFactor = 0;
@@ -297,6 +298,45 @@ TEST(FullDataPipeline, CacheKeyHasEveryPositionInputAndNothingElse) {
     h2 = h;
     h2.nprobe = h.nprobe + 5; // an IVF parameter does not matter to hnswlib
     EXPECT_EQ(PositionCacheKey::positionParams(h), PositionCacheKey::positionParams(h2));
+}
+
+TEST(FullDataPipeline, SmallVolumesAreSearchedExactlyUpToExactMaxPoints) {
+    const SmallScene s = smallPhantom(12, 4);
+    const ViewSpec v = viewOf(*s.volume, 16, 14);
+    const std::int64_t unmasked = s.volume->voxelCount() - s.volume->maskedCount();
+    ASSERT_GT(unmasked, 10);
+    FullDataParams p = exactParams(2);
+    p.backend = AnnBackend::Hnsw;
+    p.M = 4;
+    p.efConstruction = 8;
+    p.ef = 2; // a poor graph search, so exact and approximate answers differ
+    p.exactMaxPoints = int(unmasked) - 1;
+    FullDataPipeline graph;
+    const auto approx = runToEnd(s, p, v, graph);
+    EXPECT_EQ(graph.resources().index().index->backend(), AnnBackend::Hnsw);
+    p.exactMaxPoints = int(unmasked);
+    FullDataPipeline small;
+    const auto exact = runToEnd(s, p, v, small);
+    EXPECT_EQ(small.resources().index().index->backend(), AnnBackend::FaissFlat);
+    // The same positions as asking for faiss Flat by name.
+    FullDataParams flat = p;
+    flat.backend = AnnBackend::FaissFlat;
+    flat.exactMaxPoints = 0;
+    FullDataPipeline named;
+    EXPECT_EQ(exact, runToEnd(s, flat, v, named));
+    // And the exact search's answer: within float rounding of the brute-force oracle everywhere.
+    const auto oracle = oraclePositions(*s.volume, *s.embedding, small.cache().plan(), p);
+    ASSERT_EQ(exact.size(), oracle.size());
+    std::int64_t differ = 0, approxDiffer = 0;
+    for (std::size_t i = 0; i < exact.size(); ++i) {
+        differ += glm::length(exact[i] - oracle[i]) > 1e-4f;
+        approxDiffer += glm::length(approx[i] - oracle[i]) > 1e-4f;
+    }
+    // faiss computes distances through BLAS: a near tie can come out the other way, rarely.
+    EXPECT_LE(differ, std::int64_t(exact.size()) / 200) << "of " << exact.size();
+    EXPECT_GT(approxDiffer, 5 * differ + 5) << "of " << exact.size(); // the rule changed something
+    // It is a position input: the cache does not survive a change of the rule.
+    EXPECT_NE(PositionCacheKey::positionParams(p), PositionCacheKey::positionParams(flat));
 }
 
 TEST(FullDataPipeline, TightCellsInterpolateLikeEmbeddedModeAndSkipSearches) {

@@ -72,6 +72,7 @@ inline FullDataParams exactParams(int k = 8) {
     p.seedFromCorner = false;
     p.waveErt = false;
     p.fieldFactor = 0;
+    p.exactMaxPoints = 0;
     p.threads = 2;
     p.indexCache = tempCacheFolder();
     return p;
