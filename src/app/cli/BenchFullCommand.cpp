@@ -1,5 +1,6 @@
 // `mvr bench-full --scene S.json | --phantom N[,D] [--size 512x512] [--rays 2000] [--seed 1]
-//                 [--configs all|name,…] [--gl egl|osmesa] [--tf-edit] [--out DIR]`
+//                 [--configs all|name,…] [--frame-configs name,… [--frame-repeat R]] [--gl egl|osmesa]
+//                 [--tf-edit] [--out DIR]`
 //
 // Run time against error for the full-data pipeline (SPEC A.3, DESIGN idea 5). On a seeded random
 // subset of the view's rays (every ray with --rays 0) each configuration of the grid — the
@@ -25,6 +26,10 @@
 // Field rows (s = 2, 3, 4): the field is built once (its build time is a column of its own); the
 // frame time is a GPU render of the whole view from the field, the error uses the field's
 // position at every sample of the measured rays.
+//
+// --frame-configs runs the named configurations on every ray of the view (time measured, not
+// extrapolated), in R interleaved rounds (--frame-repeat); DIR/bench_full_frames.csv has each
+// round and the median, and the speed-ups are ratios of medians against the first one named.
 //
 // --tf-edit additionally renders the whole view with the default preset through the renderer,
 // then edits the TF (colours only, then opacities) and reports the re-composite time against the
@@ -475,7 +480,7 @@ Action addBenchFullCommand(CLI::App& app) {
     auto* cmd = app.add_subcommand("bench-full", "Run time against error of the full-data pipeline configurations");
     struct Opts {
         std::string scene, phantom, size = "512x512", configs = "all", frameConfigs, gl, out = "bench-full";
-        int rays = 2000, threads = 0, repeat = 3;
+        int rays = 2000, threads = 0, repeat = 3, frameRepeat = 1;
         std::uint64_t seed = 1;
         bool tfEdit = false, fullFrameDefault = false;
     };
@@ -494,6 +499,10 @@ Action addBenchFullCommand(CLI::App& app) {
     cmd->add_option("--configs", o->configs, "'all' or comma-separated configuration names")->capture_default_str();
     cmd->add_option("--frame-configs", o->frameConfigs,
                     "comma-separated configurations also run on every ray of the view (measured, not extrapolated)");
+    cmd->add_option("--frame-repeat", o->frameRepeat,
+                    "whole-view rounds over the --frame-configs, interleaved (median per configuration)")
+        ->check(CLI::Range(1, 20))
+        ->capture_default_str();
     cmd->add_option("--threads", o->threads, "threads (0 = all cores)")->capture_default_str();
     cmd->add_option("--gl", o->gl, "GL backend osmesa|egl (default: $MVR_GL or egl)");
     cmd->add_flag("--tf-edit", o->tfEdit, "also time a full-view run of the default preset and TF-edit re-composites");
@@ -806,38 +815,57 @@ Action addBenchFullCommand(CLI::App& app) {
         // --- whole-view runs of chosen configurations (time measured, not extrapolated) ---
         if (!o->frameConfigs.empty()) {
             const std::vector<Config> all = makeGrid(def, cacheFolder);
-            std::vector<std::pair<std::string, double>> frames;
+            std::vector<const Config*> chosen;
             for (const std::string& n : splitCommas(o->frameConfigs)) {
                 auto it = std::find_if(all.begin(), all.end(), [&](const Config& c) { return c.name == n; });
                 if (it == all.end() || it->p.fieldFactor > 0)
                     throw CLI::ValidationError("--frame-configs", "unknown or field configuration '" + n + "'");
-                std::printf("whole view, %s ...\n", n.c_str());
-                std::fflush(stdout);
-                pipeline::FullDataPipeline pipe;
-                pipe.setProgress(progress);
-                pipe.prepare(scene.volume, scene.embedding, it->p, view);
-                pipe.setCompositor(&comp, 1);
-                const auto t0 = Clock::now();
-                pipe.run();
-                const double sec = secondsSince(t0);
-                const pipeline::PipelineStats& ps = pipe.stats();
-                std::printf("    %.2f s for %lld rays, %lld samples (%lld batches, %lld waves): searched %lld, tight %lld, "
-                            "corner %lld, air %lld; direct %.2f s, collect %.2f s, classify %.2f s, search %.2f s, estimate %.2f s, "
-                            "ert %.2f s\n",
-                            sec, (long long)ps.rays, (long long)ps.plannedSamples, (long long)ps.batches,
-                            (long long)ps.waves, (long long)ps.counts.searched, (long long)ps.counts.tight,
-                            (long long)ps.counts.corner, (long long)ps.counts.air, ps.directSeconds, ps.collectSeconds,
-                            ps.timings.classifySeconds, ps.timings.searchSeconds, ps.timings.estimateSeconds,
-                            ps.ertSeconds);
-                std::fflush(stdout);
-                frames.emplace_back(n, sec);
+                chosen.push_back(&*it);
             }
+            // Rounds interleave the configurations, so a slow spell of this shared machine hits all of
+            // them alike; each configuration's figure is its median.
+            std::vector<std::vector<double>> times(chosen.size());
+            for (int round = 0; round < o->frameRepeat; ++round) {
+                for (std::size_t ci = 0; ci < chosen.size(); ++ci) {
+                    const Config& c = *chosen[ci];
+                    std::printf("whole view, %s (round %d of %d) ...\n", c.name.c_str(), round + 1, o->frameRepeat);
+                    std::fflush(stdout);
+                    pipeline::FullDataPipeline pipe;
+                    pipe.setProgress(progress);
+                    pipe.prepare(scene.volume, scene.embedding, c.p, view);
+                    pipe.setCompositor(&comp, 1);
+                    const auto t0 = Clock::now();
+                    pipe.run();
+                    const double sec = secondsSince(t0);
+                    const pipeline::PipelineStats& ps = pipe.stats();
+                    std::printf("    %.2f s for %lld rays, %lld samples (%lld batches, %lld waves): searched %lld, tight %lld, "
+                                "corner %lld, air %lld; direct %.2f s, collect %.2f s, classify %.2f s, search %.2f s, "
+                                "estimate %.2f s, ert %.2f s\n",
+                                sec, (long long)ps.rays, (long long)ps.plannedSamples, (long long)ps.batches,
+                                (long long)ps.waves, (long long)ps.counts.searched, (long long)ps.counts.tight,
+                                (long long)ps.counts.corner, (long long)ps.counts.air, ps.directSeconds,
+                                ps.collectSeconds, ps.timings.classifySeconds, ps.timings.searchSeconds,
+                                ps.timings.estimateSeconds, ps.ertSeconds);
+                    std::fflush(stdout);
+                    times[ci].push_back(sec);
+                }
+            }
+            auto median = [](std::vector<double> v) {
+                std::sort(v.begin(), v.end());
+                const std::size_t n = v.size();
+                return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+            };
             std::ofstream f(std::filesystem::path(o->out) / "bench_full_frames.csv");
-            f << "config,seconds_whole_view,speedup_vs_first\n";
-            for (const auto& [n, sec] : frames) {
-                f << '"' << n << "\"," << fmt(sec, "%.6g") << ',' << fmt(frames.front().second / sec, "%.4g") << '\n';
-                std::printf("  %-28s %9.2f s  (%.1f× faster than %s)\n", n.c_str(), sec, frames.front().second / sec,
-                            frames.front().first.c_str());
+            f << "config,seconds_whole_view,speedup_vs_first,rounds,seconds_each\n";
+            const double first = median(times.front());
+            for (std::size_t ci = 0; ci < chosen.size(); ++ci) {
+                const double m = median(times[ci]);
+                std::string each;
+                for (double t : times[ci]) each += (each.empty() ? "" : " ") + fmt(t, "%.4g");
+                f << '"' << chosen[ci]->name << "\"," << fmt(m, "%.6g") << ',' << fmt(first / m, "%.4g") << ','
+                  << times[ci].size() << ",\"" << each << "\"\n";
+                std::printf("  %-28s %9.2f s median of %zu (%s)  (%.1f× faster than %s)\n", chosen[ci]->name.c_str(), m,
+                            times[ci].size(), each.c_str(), first / m, chosen.front()->name.c_str());
             }
         }
 
