@@ -78,8 +78,8 @@ FullDataParams FullDataParams::defaults() {
     //  * every skipping strategy on; tight-cell / corner thresholds 0.3 · spread (data) and 0.1
     //    (embedding): 0.4 is 5 % faster at 0.72 % error.
     //  * exact search up to 2048 unmasked voxels: on the real scenes (600–1 800 voxels, D 40–102)
-    //    hnswlib's misses were most of the error (agreement 98.4–99.6 %); a faiss Flat scan there
-    //    costs 1.0–1.6× and gives 99.5–99.7 %.
+    //    hnswlib's misses were most of the error (agreement 98.4–99.7 %); a faiss Flat scan there
+    //    costs 1.2–1.8× (about N/1000 × a graph search) and gives 99.5–99.7 %.
     FullDataParams p;
     p.backend = AnnBackend::Hnsw;
     p.M = 8;

@@ -9,6 +9,6 @@ set(out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
 add_test(NAME bench.smoke.modes
          COMMAND sh -c "rm -rf '${out}/modes' && '$<TARGET_FILE:mvr>' bench --phantom 16,4 --sizes 32x32 --runs 1 --warmup 0 --ess both --out '${out}/modes' && test -s '${out}/modes/bench.csv' && test -s '${out}/modes/bench.png' && grep -q '^32x32,embedded,on,' '${out}/modes/bench.csv'")
 add_test(NAME bench.smoke.full
-         COMMAND sh -c "rm -rf '${out}/full' && '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 40 --repeat 1 --configs reference,default --out '${out}/full' && test -s '${out}/full/bench_full.csv' && test -s '${out}/full/bench_full.png' && grep -q '^\"reference\",' '${out}/full/bench_full.csv'")
+         COMMAND sh -c "rm -rf '${out}/full' && '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 40 --repeat 1 --configs reference,default --frame-configs reference,default --frame-repeat 2 --out '${out}/full' && test -s '${out}/full/bench_full.csv' && test -s '${out}/full/bench_full.png' && grep -q '^\"reference\",' '${out}/full/bench_full.csv' && grep -q '^\"default\",[0-9.e-]*,[0-9.e+-]*,2,' '${out}/full/bench_full_frames.csv'")
 set_tests_properties(bench.smoke.modes bench.smoke.full PROPERTIES LABELS bench TIMEOUT 300)
 set_property(TEST bench.smoke.full APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)
