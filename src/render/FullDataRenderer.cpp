@@ -1,5 +1,7 @@
 #include "render/FullDataRenderer.h"
 
+#include "render/PreviewFill.h"
+
 #include "core/Error.h"
 #include "core/derived/VoxelTables.h"
 #include "pipeline/RayPlanner.h"
@@ -283,6 +285,30 @@ void FullDataRenderer::bindCommon(const gl::Program& p, const Scene& scene, bool
     }
 }
 
+void FullDataRenderer::fillPendingOnGpu(const std::vector<std::uint8_t>& pending, int width, int height,
+                                        gl::Texture& target) {
+    const std::vector<std::uint32_t> flags(pending.begin(), pending.end());
+    const std::size_t bytes = flags.size() * sizeof(std::uint32_t);
+    if (!pendingBuf_ || pendingBuf_.size() < bytes) pendingBuf_ = gl::Buffer(bytes);
+    pendingBuf_.upload(0, bytes, flags.data());
+    auto it = programs_.find("modes/full_preview_fill.comp");
+    if (it == programs_.end())
+        it = programs_
+                 .emplace("modes/full_preview_fill.comp",
+                          gl::Program::compute("modes/full_preview_fill.comp",
+                                               ShaderLibrary::embedded().stage(GL_COMPUTE_SHADER,
+                                                                               "modes/full_preview_fill.comp", "")))
+                 .first;
+    const gl::Program& p = it->second;
+    // The composites of this step must land before the corners are read.
+    glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+    p.use();
+    p.setUniform("uImageSize", glm::ivec2(width, height));
+    target.bindImage(0, GL_READ_WRITE);
+    pendingBuf_.bindBase(GL_SHADER_STORAGE_BUFFER, 0);
+    glDispatchCompute(GLuint((width + 7) / 8), GLuint((height + 7) / 8), 1);
+}
+
 void FullDataRenderer::compositeBatch(std::size_t b, const Scene& scene, bool material, int width, int height,
                                       gl::Texture& target) {
     const BatchGpu& g = batches_[b];
@@ -376,7 +402,21 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
         shownVersion_[b] = cache.batchVersion(b);
         ++info.compositedBatches;
     }
-    if (cpu && (all || info.compositedBatches > 0)) target.upload(GL_RGBA, GL_FLOAT, image_.data());
+    if (all || info.compositedBatches > 0) {
+        // Until every ray has a resolved sample, pixels still waiting show their block's corner
+        // (render/PreviewFill.h) instead of stripes of background.
+        const std::vector<std::uint8_t> pending = pendingPixels(cache, width, height);
+        info.previewFilled = !pending.empty();
+        if (cpu && pending.empty()) {
+            target.upload(GL_RGBA, GL_FLOAT, image_.data());
+        } else if (cpu) {
+            preview_ = image_;
+            fillPendingPixels(preview_.data(), width, height, pending);
+            target.upload(GL_RGBA, GL_FLOAT, preview_.data());
+        } else if (!pending.empty()) {
+            fillPendingOnGpu(pending, width, height, target);
+        }
+    }
     glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT);
     glFinish();
     info.compositeMs = msSince(t1);

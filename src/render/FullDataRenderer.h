@@ -44,6 +44,7 @@ struct FullDataFrameInfo {
     bool done = false;          // every ray complete (the image is final)
     bool recomposited = false;  // the whole image was re-composited (TF or mode edit, new target)
     bool field = false;         // rendered from the position field
+    bool previewFilled = false; // pixels still waiting show their block's corner (PreviewFill.h)
     double pipelineMs = 0.0;    // neighbour searches etc. of this call
     double compositeMs = 0.0;   // GPU compositing (+ uploads) of this call
     double fieldBuildMs = 0.0;  // position field built in this call
@@ -99,6 +100,7 @@ private:
     bool compositeBatchCpu(std::size_t b, const Scene& scene, int width, int height);
     void uploadBatch(std::size_t b);
     void compositeBatch(std::size_t b, const Scene& scene, bool material, int width, int height, gl::Texture& target);
+    void fillPendingOnGpu(const std::vector<std::uint8_t>& pending, int width, int height, gl::Texture& target);
     void bindCommon(const gl::Program& p, const Scene& scene, bool material, int width, int height,
                     gl::Texture& target);
     FullDataFrameInfo renderField(const Scene& scene, const Camera& camera, int width, int height,
@@ -125,6 +127,8 @@ private:
     std::uint64_t compositorRevision_ = 0, ertRevision_ = 0;
     FullDataCompositing compositing_ = FullDataCompositing::Auto;
     std::vector<float> image_; // CPU compositing: the image, GL row order
+    std::vector<float> preview_; // image_ with the pending pixels filled (PreviewFill.h)
+    gl::Buffer pendingBuf_;
     // CPU compositing of `full`: per-ray weights of each region's colour, so a colour-only TF
     // edit costs M multiply-adds per pixel (pipeline/ColorBasis.h); valid per batch while the
     // batch's positions have the version recorded here.

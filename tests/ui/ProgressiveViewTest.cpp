@@ -255,7 +255,10 @@ private slots:
         QVERIFY(!fractions.empty());
         QVERIFY2(fractions.front() >= cancelledAt, "the resumed run started over");
         QCOMPARE(view->progress(), 1.0);
-        QVERIFY(drawnPixels(view->grabFramebuffer()) > drawn);
+        // The partial image already shows waiting pixels filled from their block corners
+        // (render/PreviewFill.h), so "more pixels drawn" is no test of completion: the image changed,
+        // and it is the headless render.
+        QVERIFY(view->grabFramebuffer() != partial);
         const uitest::Diff d = againstHeadless(*w, QStringLiteral("progressive-cancel-resume"));
         QVERIFY2(double(d.over) <= 0.001 * double(d.pixels), "the resumed image differs from the headless render");
     }

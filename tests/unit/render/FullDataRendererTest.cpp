@@ -14,6 +14,7 @@
 #include "render/FullDataAtlas.h"
 #include "render/FullDataGpuCollector.h"
 #include "render/FullDataRenderer.h"
+#include "render/PreviewFill.h"
 #include "render/Renderer.h"
 
 #include <gtest/gtest.h>
@@ -455,6 +456,92 @@ TEST_P(FullDataGl, RendererRunsBothFullModesHeadlessAndProgressively) {
         for (std::size_t i = 0; i < want.size(); i += 4) lit += std::abs(want[i] - 0.1f) + std::abs(want[i + 2] - 0.3f);
         EXPECT_GT(lit, 0.5) << renderModeName(mode) << ": nothing but background";
     }
+}
+
+// An unfinished run: pixels whose rays have nothing resolved show their block corner's colour
+// (PreviewFill.h) on both paths; the CPU fill of the cache's composite is the oracle of both.
+TEST_P(FullDataGl, UnfinishedRunsShowTheBlockCornersOfPixelsStillWaiting) {
+    Scene s = phantomScene(14, 4);
+    s.settings.fullData.memoryBudgetMB = 1;
+    const Camera cam = orbitCamera(14, 0.7);
+    const int w = 40, h = 32;
+    auto gpu = gpuRenderer(context().limits()), cpu = gpuRenderer(context().limits());
+    cpu->setCompositing(FullDataCompositing::Cpu);
+    gpu->pipeline().setMaxPositionBytes(8 * 400);
+    cpu->pipeline().setMaxPositionBytes(8 * 400);
+    gl::Texture a = makeTarget(w, h), b = makeTarget(w, h);
+    const FullDataFrameInfo ia = gpu->renderStep(s, cam, w, h, a);
+    const FullDataFrameInfo ib = cpu->renderStep(s, cam, w, h, b);
+    ASSERT_FALSE(ia.done);
+    EXPECT_TRUE(ia.previewFilled);
+    EXPECT_TRUE(ib.previewFilled);
+
+    const pipeline::PositionCache& cache = gpu->pipeline().cache();
+    const glm::dvec4 bg = s.settings.background;
+    const ColorTfImage tf = rasterizeColorTf(s.tf);
+    const pipeline::ColorRayCompositor comp(tf, s.settings.stepSize, s.settings.ertThreshold);
+    std::vector<float> want(std::size_t(w) * std::size_t(h) * 4);
+    for (std::size_t i = 0; i < want.size(); i += 4)
+        for (int k = 0; k < 4; ++k) want[i + std::size_t(k)] = float(bg[k]);
+    for (std::size_t r = 0; r < cache.plan().rays.size(); ++r) {
+        const pipeline::PlannedRay& ray = cache.plan().rays[r];
+        const glm::dvec4 c = withBackground(comp.composite(ray, cache.rayPositions(r), cache.resolved(r)), bg);
+        float* o = want.data() + 4 * (std::size_t(h - 1 - ray.pixel / w) * std::size_t(w) + std::size_t(ray.pixel % w));
+        for (int k = 0; k < 4; ++k) o[k] = float(c[k]);
+    }
+    const std::vector<float> unfilled = want;
+    const std::vector<std::uint8_t> pending = pendingPixels(cache, w, h);
+    ASSERT_FALSE(pending.empty());
+    fillPendingPixels(want.data(), w, h, pending);
+    std::int64_t changed = 0;
+    for (std::size_t i = 0; i < want.size(); ++i) changed += want[i] != unfilled[i];
+    EXPECT_GT(changed, 0) << "the fill changed nothing";
+    for (const auto* img : {&a, &b}) {
+        const std::vector<float> got = img->download<float>();
+        double worst = 0;
+        for (std::size_t i = 0; i < got.size(); ++i) worst = std::max(worst, double(std::abs(got[i] - want[i])));
+        EXPECT_LT(worst, 2.0 / 255.0) << (img == &a ? "GPU path" : "CPU path");
+    }
+    // Finished, nothing is filled any more: the image equals a headless render.
+    auto ref = gpuRenderer(context().limits());
+    gl::Texture c = makeTarget(w, h);
+    ref->render(s, cam, w, h, c);
+    FullDataFrameInfo i = ia;
+    int steps = 0;
+    while (!i.done && ++steps < 10000) i = gpu->renderStep(s, cam, w, h, a);
+    EXPECT_FALSE(i.previewFilled);
+    EXPECT_EQ(a.download<float>(), c.download<float>());
+}
+
+TEST(PreviewFill, PendingPixelsTakeTheirNearestResolvedBlockCorner) {
+    const int w = 19, h = 13; // not multiples of 8: blocks cut by the border
+    std::vector<float> img(std::size_t(w) * std::size_t(h) * 4);
+    auto at = [&](int x, int y) { return img.data() + 4 * (std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x)); };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int k = 0; k < 4; ++k) at(x, y)[k] = float(1000 * y + 10 * x + k);
+    const std::vector<float> before = img;
+    auto was = [&](int x, int y, int k) { return before[4 * (std::size_t(h - 1 - y) * std::size_t(w) + std::size_t(x)) + std::size_t(k)]; };
+    // Resolved: the 4×4 corners (x, y multiples of 4) everywhere, and the 2×2 corners in the left half.
+    std::vector<std::uint8_t> pending(std::size_t(w) * std::size_t(h), 1);
+    auto resolved = [&](int x, int y) { return (x % 4 == 0 && y % 4 == 0) || (x < 8 && x % 2 == 0 && y % 2 == 0); };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            if (resolved(x, y)) pending[std::size_t(y * w + x)] = 0;
+    fillPendingPixels(img.data(), w, h, pending);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            int fx = x, fy = y; // expected source
+            if (!resolved(x, y)) {
+                if (resolved(x & ~1, y & ~1) && !((x & ~1) == x && (y & ~1) == y)) fx = x & ~1, fy = y & ~1;
+                else fx = x & ~3, fy = y & ~3;
+            }
+            for (int k = 0; k < 4; ++k) ASSERT_EQ(at(x, y)[k], was(fx, fy, k)) << x << "," << y;
+        }
+    // Nothing pending: nothing changes; an empty mask means none.
+    std::vector<float> copy = before;
+    fillPendingPixels(copy.data(), w, h, {});
+    EXPECT_EQ(copy, before);
 }
 
 MVR_INSTANTIATE_FOR_BACKENDS(FullDataGl);
