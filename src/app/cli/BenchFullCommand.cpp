@@ -242,6 +242,15 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         q.efConstruction = 100;
         q.ef = 32;
         add("C k2 ef32 d0.3 M8", "corner+", q);
+        // A sparser graph still: a quarter of M 16's distance computations per expanded node.
+        for (int ef : {12, 16, 24}) {
+            q = cb;
+            q.k = 2;
+            q.M = 4;
+            q.efConstruction = 100;
+            q.ef = ef;
+            add("C k2 ef" + std::to_string(ef) + " d0.3 M4", "corner+", q);
+        }
     }
     for (double slack : {0.05, 0.1, 0.2}) {
         FullDataParams q = cb;
