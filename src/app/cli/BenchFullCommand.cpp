@@ -1,6 +1,6 @@
 // `mvr bench-full --scene S.json | --phantom N[,D] [--size 512x512] [--rays 2000] [--seed 1]
-//                 [--configs all|name,…] [--frame-configs name,… [--frame-repeat R]] [--gl egl|osmesa]
-//                 [--tf-edit] [--out DIR]`
+//                 [--configs all|name,…] [--frame-configs name,… [--frame-repeat R]] [--serial-builds]
+//                 [--gl egl|osmesa] [--tf-edit] [--out DIR]`
 //
 // Run time against error for the full-data pipeline (SPEC A.3, DESIGN idea 5). On a seeded random
 // subset of the view's rays (every ray with --rays 0) each configuration of the grid — the
@@ -30,6 +30,9 @@
 // --frame-configs runs the named configurations on every ray of the view (time measured, not
 // extrapolated), in R interleaved rounds (--frame-repeat); DIR/bench_full_frames.csv has each
 // round and the median, and the speed-ups are ratios of medians against the first one named.
+//
+// --serial-builds builds every graph index on one thread: threaded hnswlib builds differ from one
+// build to the next (and so do the errors measured on them), a serial build does not.
 //
 // --tf-edit additionally renders the whole view with the default preset through the renderer,
 // then edits the TF (colours only, then opacities) and reports the re-composite time against the
@@ -491,7 +494,7 @@ Action addBenchFullCommand(CLI::App& app) {
         std::string scene, phantom, size = "512x512", configs = "all", frameConfigs, gl, out = "bench-full";
         int rays = 2000, threads = 0, repeat = 3, frameRepeat = 1;
         std::uint64_t seed = 1;
-        bool tfEdit = false, fullFrameDefault = false;
+        bool tfEdit = false, fullFrameDefault = false, serialBuilds = false;
     };
     auto o = std::make_shared<Opts>();
     auto* sceneOpt = cmd->add_option("--scene", o->scene, "scene JSON");
@@ -514,6 +517,9 @@ Action addBenchFullCommand(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--threads", o->threads, "threads (0 = all cores)")->capture_default_str();
     cmd->add_option("--gl", o->gl, "GL backend osmesa|egl (default: $MVR_GL or egl)");
+    cmd->add_flag("--serial-builds", o->serialBuilds,
+                  "build every graph index on one thread (deterministic: errors reproduce from run to run; "
+                  "cached apart in DIR/index-cache-serial); searches still use --threads");
     cmd->add_flag("--tf-edit", o->tfEdit, "also time a full-view run of the default preset and TF-edit re-composites");
     cmd->add_flag("--full-frame-default", o->fullFrameDefault,
                   "with --tf-edit: report the full-view run's time next to the extrapolated one");
@@ -526,7 +532,11 @@ Action addBenchFullCommand(CLI::App& app) {
         Scene scene = o->scene.empty() ? phantomSceneOption(o->phantom) : loadScene(o->scene);
         const Camera cam = scene.effectiveCamera();
         std::filesystem::create_directories(o->out);
-        const std::string cacheFolder = (std::filesystem::path(o->out) / "index-cache").string();
+        // Threaded hnswlib builds differ from one build to the next, and so do the errors measured
+        // on them; a serial build is deterministic. The cache key does not hold the thread count,
+        // so serial builds get a folder of their own.
+        const std::string cacheFolder =
+            (std::filesystem::path(o->out) / (o->serialBuilds ? "index-cache-serial" : "index-cache")).string();
         FullDataParams def = FullDataParams::defaults();
         def.threads = o->threads;
         std::vector<Config> grid = makeGrid(def, cacheFolder);
@@ -580,6 +590,13 @@ Action addBenchFullCommand(CLI::App& app) {
             std::fprintf(stderr, "\r  %-22s %3d %%   ", stage.c_str(), pct);
             if (f >= 1.0) std::fprintf(stderr, "\n");
             std::fflush(stderr);
+        };
+        auto ensureIndex = [&](const FullDataParams& p) {
+            if (!o->serialBuilds) return;
+            FullDataParams q = p;
+            q.threads = 1; // the build thread count (NeighborIndexFactory)
+            q.indexCache = cacheFolder;
+            pipeline::IndexProvider::shared().get(*scene.volume, q, progress);
         };
 
         // --- exact neighbours of every non-air sample of the measured rays ---
@@ -683,6 +700,7 @@ Action addBenchFullCommand(CLI::App& app) {
         for (const Config& c : grid) {
             std::printf("[%zu/%zu] %s ...\n", rows.size() + 1, grid.size(), c.name.c_str());
             std::fflush(stdout);
+            ensureIndex(c.p);
             Row row;
             row.c = c;
             std::vector<glm::vec2> pos;
@@ -839,6 +857,7 @@ Action addBenchFullCommand(CLI::App& app) {
                     const Config& c = *chosen[ci];
                     std::printf("whole view, %s (round %d of %d) ...\n", c.name.c_str(), round + 1, o->frameRepeat);
                     std::fflush(stdout);
+                    ensureIndex(c.p);
                     pipeline::FullDataPipeline pipe;
                     pipe.setProgress(progress);
                     pipe.prepare(scene.volume, scene.embedding, c.p, view);
@@ -888,6 +907,7 @@ Action addBenchFullCommand(CLI::App& app) {
             FullDataRenderer r(ctx->limits());
             r.setProgress(progress);
             // Obtain the index first so the run's time is the frame's, not the build's.
+            ensureIndex(s.settings.fullData);
             pipeline::IndexProvider::shared().get(*s.volume, s.settings.fullData, progress);
             const auto t0 = Clock::now();
             const FullDataFrameInfo run = r.render(s, cam, w, h, *target);
