@@ -245,6 +245,16 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         q.efConstruction = 100;
         q.ef = 32;
         add("C k2 ef32 d0.3 M8", "corner+", q);
+        // The reference's k = 1 (the nearest neighbour's position) with the skipping strategies.
+        for (int ef : {8, 12}) {
+            q = cb;
+            q.k = 1;
+            q.ef = ef;
+            add("C k1 ef" + std::to_string(ef) + " d0.3", "corner+", q);
+            q.M = 8;
+            q.efConstruction = 100;
+            add("C k1 ef" + std::to_string(ef) + " d0.3 M8", "corner+", q);
+        }
         // A sparser graph still: a quarter of M 16's distance computations per expanded node.
         for (int ef : {12, 16, 24}) {
             q = cb;
