@@ -80,15 +80,14 @@ void Volume::setMask(std::vector<std::uint8_t> mask, const std::string& source) 
     if (!mask.empty() && std::int64_t(mask.size()) != voxelCount())
         throw InputError(source, "mask", std::to_string(voxelCount()) + " mask entries (one per voxel)",
                          std::to_string(mask.size()));
-    for (auto& m : mask) m = m ? 1 : 0;
-    mask_ = std::move(mask);
-    revision_ = nextRevision();
-}
-
-std::int64_t Volume::maskedCount() const {
     std::int64_t n = 0;
-    for (auto m : mask_) n += m;
-    return n;
+    for (auto& m : mask) {
+        m = m ? 1 : 0;
+        n += m;
+    }
+    mask_ = std::move(mask);
+    maskedCount_ = n;
+    revision_ = nextRevision();
 }
 
 } // namespace mvr

@@ -66,7 +66,7 @@ public:
     bool hasMask() const { return !mask_.empty(); }
     bool masked(std::int64_t v) const { return !mask_.empty() && mask_[std::size_t(v)] != 0; }
     void setMask(std::vector<std::uint8_t> mask, const std::string& source = "<memory>");
-    std::int64_t maskedCount() const;
+    std::int64_t maskedCount() const { return maskedCount_; } // counted once, by setMask
 
     const std::string& source() const { return source_; }
     Revision revision() const { return revision_; }
@@ -79,6 +79,7 @@ private:
     glm::dvec3 spacing_{1.0}, origin_{0.0};
     std::vector<std::string> names_;
     std::vector<std::uint8_t> mask_;
+    std::int64_t maskedCount_ = 0;
     std::string source_;
     Revision revision_ = nextRevision();
 };

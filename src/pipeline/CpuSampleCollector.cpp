@@ -29,18 +29,20 @@ CpuSampleCollector::CpuSampleCollector(const Volume& volume, int threads) : volu
         }
         airCells_[std::size_t(w)] = word;
     }
-    const int bx = (s.x + 1 + kAirBrick - 1) / kAirBrick, by = (s.y + 1 + kAirBrick - 1) / kAirBrick,
-              bz = (s.z + 1 + kAirBrick - 1) / kAirBrick;
-    airBricks_.assign(std::size_t(bx) * std::size_t(by) * std::size_t(bz), 1);
+    constexpr int B = AirBricks::kSize;
+    AirBricks& ab = airBricks_;
+    ab.nx = (s.x + B) / B; // dual cells per axis: extent + 1
+    ab.ny = (s.y + B) / B;
+    ab.nz = (s.z + B) / B;
+    ab.allAir.assign(std::size_t(ab.nx) * std::size_t(ab.ny) * std::size_t(ab.nz), 1);
     // One layer of bricks per iteration, so each brick is written by one thread.
 #pragma omp parallel for num_threads(t) schedule(dynamic, 1)
-    for (int k = 0; k < bz; ++k)
-        for (int z = k * kAirBrick; z <= std::min(s.z, k * kAirBrick + kAirBrick - 1); ++z)
+    for (int k = 0; k < ab.nz; ++k)
+        for (int z = k * B; z <= std::min(s.z, k * B + B - 1); ++z)
             for (int y = 0; y <= s.y; ++y)
                 for (int x = 0; x <= s.x; ++x) {
                     const std::int64_t cell = x + std::int64_t(s.x + 1) * (y + std::int64_t(s.y + 1) * z);
-                    if (!airCell(cell))
-                        airBricks_[std::size_t(x / kAirBrick + bx * (y / kAirBrick + by * std::int64_t(k)))] = 0;
+                    if (!airCell(cell)) ab.allAir[ab.index(x / B, y / B, k)] = 0;
                 }
 }
 

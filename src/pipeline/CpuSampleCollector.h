@@ -27,11 +27,18 @@ public:
     // One bit per dual cell whose eight corners are all masked (empty for a volume without a
     // mask): DirectSpan writes such samples as air without collecting them.
     const std::vector<std::uint64_t>& airCells() const { return airCells_; }
-    // One byte per brick of kAirBrick³ dual cells (brick (bx, by, bz) at bx + bricksX·(by +
-    // bricksY·bz)): 1 when every cell of the brick is an air cell, so a ray crosses it without
-    // looking at its samples one by one (empty without a mask).
-    static constexpr int kAirBrick = 8;
-    const std::vector<std::uint8_t>& airBricks() const { return airBricks_; }
+    // Blocks of kSize³ dual cells that are all air cells, so a ray crosses them without looking
+    // at their samples one by one (empty without a mask).
+    struct AirBricks {
+        static constexpr int kSize = 8;
+        int nx = 0, ny = 0, nz = 0;
+        std::vector<std::uint8_t> allAir; // one byte per brick, bx + nx·(by + ny·bz)
+        bool empty() const { return allAir.empty(); }
+        std::size_t index(int bx, int by, int bz) const {
+            return std::size_t(bx + std::int64_t(nx) * (by + std::int64_t(ny) * bz));
+        }
+    };
+    const AirBricks& airBricks() const { return airBricks_; }
 
     // One sample at voxel-space position p (values: dims floats). Returns the weight o.
     static float sampleAt(const Volume& volume, const glm::dvec3& p, float* values, bool airValues = true);
@@ -47,7 +54,7 @@ private:
     // One bit per dual cell whose eight corners are all masked: its samples are air for the
     // price of one lookup (most of a masked volume's bounding box is such cells).
     std::vector<std::uint64_t> airCells_;
-    std::vector<std::uint8_t> airBricks_;
+    AirBricks airBricks_;
     const TightCellMap* tight_ = nullptr;
 };
 

@@ -9,21 +9,18 @@
 namespace mvr::pipeline {
 
 DirectSpan::DirectSpan(VolumeSize size, const std::vector<std::uint64_t>* airCells,
-                       const std::vector<std::uint8_t>* airBricks, int brickSize, const TightCellMap* tight,
+                       const CpuSampleCollector::AirBricks* airBricks, const TightCellMap* tight,
                        const std::vector<float>& own)
     : size_(size), air_(airCells && !airCells->empty() ? airCells : nullptr),
-      bricks_(air_ && airBricks && !airBricks->empty() ? airBricks : nullptr), brick_(brickSize), tight_(tight),
-      own_(own) {
-    bricksX_ = (size.x + 1 + brick_ - 1) / brick_;
-    bricksY_ = (size.y + 1 + brick_ - 1) / brick_;
-}
+      bricks_(air_ && airBricks && !airBricks->empty() ? airBricks : nullptr), tight_(tight), own_(own) {}
 
 std::int32_t DirectSpan::pastAirBrick(const PlannedRay& ray, std::int32_t i, double step, std::int64_t cell) const {
     if (!bricks_) return i + 1;
-    const std::int64_t cx = cell % (size_.x + 1), cy = (cell / (size_.x + 1)) % (size_.y + 1),
-                       cz = cell / (std::int64_t(size_.x + 1) * (size_.y + 1));
-    const std::int64_t b[3] = {cx / brick_, cy / brick_, cz / brick_};
-    if (!(*bricks_)[std::size_t(b[0] + bricksX_ * (b[1] + std::int64_t(bricksY_) * b[2]))]) return i + 1;
+    int c[3];
+    cellCoords(cell, size_, c);
+    constexpr int B = CpuSampleCollector::AirBricks::kSize;
+    const std::int64_t b[3] = {c[0] / B, c[1] / B, c[2] / B};
+    if (!bricks_->allAir[bricks_->index(int(b[0]), int(b[1]), int(b[2]))]) return i + 1;
     // The brick's dual cells [b·B, b·B + B) cover positions [b·B − ½, b·B + B − ½) (cellOf), the
     // first brick of an axis everything below and the last everything above (clamped cells).
     const int extent[3] = {size_.x, size_.y, size_.z};
@@ -31,12 +28,12 @@ std::int32_t DirectSpan::pastAirBrick(const PlannedRay& ray, std::int32_t i, dou
     for (int a = 0; a < 3; ++a) {
         const double d = ray.dir[a];
         if (d > 0.0) {
-            const std::int64_t hiCell = b[a] * brick_ + brick_; // first cell past the brick
+            const std::int64_t hiCell = b[a] * B + B; // first cell past the brick
             if (hiCell > extent[a]) continue;                   // the last brick: unbounded
             tExit = std::min(tExit, (double(hiCell) - 0.5 - ray.origin[a]) / d);
         } else if (d < 0.0) {
             if (b[a] == 0) continue; // the first brick: unbounded
-            tExit = std::min(tExit, (double(b[a] * brick_) - 0.5 - ray.origin[a]) / d);
+            tExit = std::min(tExit, (double(b[a] * B) - 0.5 - ray.origin[a]) / d);
         }
     }
     // Samples strictly before tExit (with a margin far above the rounding of their positions) lie in

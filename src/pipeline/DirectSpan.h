@@ -6,6 +6,7 @@
 // interpolateOwn), but they skip that path's per-row buffers (points, weights, classes) and its
 // copies: on a masked volume most samples are one of the two kinds.
 #include "core/Volume.h"
+#include "pipeline/CpuSampleCollector.h"
 #include "pipeline/Footprint.h"
 #include "pipeline/RayPlan.h"
 
@@ -37,9 +38,9 @@ class DirectSpan {
 public:
     // airCells: one bit per dual cell whose corners are all masked (null: no air runs); tight:
     // null for none; own: N×2 normalised positions per voxel. All must outlive this object.
-    // airBricks: one byte per brickSize³ block of dual cells, 1 = all air (CpuSampleCollector).
-    DirectSpan(VolumeSize size, const std::vector<std::uint64_t>* airCells, const std::vector<std::uint8_t>* airBricks,
-               int brickSize, const TightCellMap* tight, const std::vector<float>& own);
+    // airBricks: null or empty for none (then air runs go sample by sample).
+    DirectSpan(VolumeSize size, const std::vector<std::uint64_t>* airCells,
+               const CpuSampleCollector::AirBricks* airBricks, const TightCellMap* tight, const std::vector<float>& own);
 
     bool active() const { return air_ || tight_; }
 
@@ -59,9 +60,7 @@ private:
 
     VolumeSize size_;
     const std::vector<std::uint64_t>* air_;
-    const std::vector<std::uint8_t>* bricks_;
-    int brick_;
-    int bricksX_ = 0, bricksY_ = 0;
+    const CpuSampleCollector::AirBricks* bricks_;
     const TightCellMap* tight_;
     const std::vector<float>& own_;
 };

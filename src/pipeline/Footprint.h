@@ -59,12 +59,18 @@ inline std::int64_t cellOf(const glm::dvec3& p, const VolumeSize& s) {
     return c[0] + std::int64_t(s.x + 1) * (c[1] + std::int64_t(s.y + 1) * c[2]);
 }
 
+// The (x, y, z) of a dual cell, each in [0, extent].
+inline void cellCoords(std::int64_t cell, const VolumeSize& s, int c[3]) {
+    c[0] = int(cell % (s.x + 1));
+    c[1] = int((cell / (s.x + 1)) % (s.y + 1));
+    c[2] = int(cell / (std::int64_t(s.x + 1) * (s.y + 1)));
+}
+
 // The corner voxels of a dual cell (same clamping as footprint()).
 inline void cellCorners(std::int64_t cell, const VolumeSize& s, std::int64_t out[8]) {
-    const int cx = int(cell % (s.x + 1));
-    const int cy = int((cell / (s.x + 1)) % (s.y + 1));
-    const int cz = int(cell / (std::int64_t(s.x + 1) * (s.y + 1)));
-    const int c[3] = {cx, cy, cz}, size[3] = {s.x, s.y, s.z};
+    int c[3];
+    cellCoords(cell, s, c);
+    const int size[3] = {s.x, s.y, s.z};
     int i0[3], i1[3];
     for (int a = 0; a < 3; ++a) {
         i0[a] = std::clamp(c[a] - 1, 0, size[a] - 1);

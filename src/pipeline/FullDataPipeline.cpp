@@ -189,9 +189,8 @@ bool FullDataPipeline::processBatch(std::size_t b) {
     const std::int32_t wave = std::max<std::int32_t>(1, batch.waveLength);
     // Air cells (with skipMasked) and tight cells without a masked corner (with skipTightCells)
     // are resolved in place, before the rest of the wave is collected.
-    static const std::vector<std::uint64_t> kNoAirCells;
-    const DirectSpan direct(volume_->size(), params_.skipMasked ? &cpuCollector_->airCells() : &kNoAirCells,
-                            &cpuCollector_->airBricks(), CpuSampleCollector::kAirBrick,
+    const DirectSpan direct(volume_->size(), params_.skipMasked ? &cpuCollector_->airCells() : nullptr,
+                            &cpuCollector_->airBricks(),
                             params_.skipTightCells ? resources_.tightCells() : nullptr, resources_.ownPositions());
     while (!live.empty()) {
         if (cancelRequested()) return false;

@@ -85,6 +85,7 @@ void FullDataRenderer::releaseGl() {
     fieldRays_.clear();
     fieldRayCounts_.clear();
     fieldView_ = {};
+    pendingBuf_ = gl::Buffer();
 }
 
 pipeline::ViewSpec FullDataRenderer::viewOf(const Scene& scene, const Camera& camera, int width, int height) {
@@ -364,13 +365,15 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
     const bool cpu = compositesOnCpu();
     if (cpu && !material &&
         (basisTfRevision_ != scene.tf.colorRevision() || basis_.rays() != cache.plan().rays.size() ||
-         basisVersion_.size() != cache.batches().size())) {
+         basisVersion_.size() != cache.batches().size() || basisErt_ != rs.ertThreshold)) {
         // A new colour TF or a new run: the stored basis weights survive iff the basis rasters and
-        // the rays are unchanged (a colour-only edit), see pipeline/ColorBasis.h.
+        // the rays are unchanged (a colour-only edit), see pipeline/ColorBasis.h. The weights
+        // include early ray termination, so a new ERT threshold recomposites them.
         if (!basis_.update(scene.tf, colorTf_.image().size, cache.plan().rays.size()) ||
-            basisVersion_.size() != cache.batches().size())
+            basisVersion_.size() != cache.batches().size() || basisErt_ != rs.ertThreshold)
             basisVersion_.assign(cache.batches().size(), 0);
         basisTfRevision_ = scene.tf.colorRevision();
+        basisErt_ = rs.ertThreshold;
     }
     const std::uint64_t shownKey = rev.shown ^ (bitsOf(rs.background.r) * 3) ^ (bitsOf(rs.background.g) * 5) ^
                                    (bitsOf(rs.background.b) * 7) ^ (bitsOf(rs.background.a) * 11) ^ (cpu ? 13u : 0u);
@@ -407,12 +410,11 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
         // (render/PreviewFill.h) instead of stripes of background.
         const std::vector<std::uint8_t> pending = pendingPixels(cache, width, height);
         info.previewFilled = !pending.empty();
-        if (cpu && pending.empty()) {
+        // In place: a pending pixel is rewritten by its own ray's composite once that ray has a
+        // resolved sample (its batch's version changes), and the fill is redone every step.
+        if (cpu) {
+            fillPendingPixels(image_.data(), width, height, pending);
             target.upload(GL_RGBA, GL_FLOAT, image_.data());
-        } else if (cpu) {
-            preview_ = image_;
-            fillPendingPixels(preview_.data(), width, height, pending);
-            target.upload(GL_RGBA, GL_FLOAT, preview_.data());
         } else if (!pending.empty()) {
             fillPendingOnGpu(pending, width, height, target);
         }

@@ -127,13 +127,13 @@ private:
     std::uint64_t compositorRevision_ = 0, ertRevision_ = 0;
     FullDataCompositing compositing_ = FullDataCompositing::Auto;
     std::vector<float> image_; // CPU compositing: the image, GL row order
-    std::vector<float> preview_; // image_ with the pending pixels filled (PreviewFill.h)
     gl::Buffer pendingBuf_;
     // CPU compositing of `full`: per-ray weights of each region's colour, so a colour-only TF
     // edit costs M multiply-adds per pixel (pipeline/ColorBasis.h); valid per batch while the
     // batch's positions have the version recorded here.
     pipeline::ColorBasis basis_;
     Revision basisTfRevision_ = 0;
+    double basisErt_ = -1.0; // the ERT threshold the basis weights were composited with
     std::vector<std::uint64_t> basisVersion_;
 
     // What the target currently shows.

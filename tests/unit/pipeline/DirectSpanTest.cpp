@@ -45,13 +45,12 @@ TEST(DirectSpan, ResolvesAirAndTightSamplesExactlyAsOneByOne) {
     CpuSampleCollector collector(vol, 2);
     ASSERT_FALSE(collector.airCells().empty());
     std::int64_t airBricks = 0;
-    for (std::uint8_t b : collector.airBricks()) airBricks += b;
+    for (std::uint8_t b : collector.airBricks().allAir) airBricks += b;
     ASSERT_GT(airBricks, 0);
     const TightCellMap tight(vol, *s.embedding, 0.6, 0.2, 2);
     const std::vector<float> own = s.embedding->normalizedAll();
-    const DirectSpan withBricks(size, &collector.airCells(), &collector.airBricks(), CpuSampleCollector::kAirBrick,
-                                &tight, own);
-    const DirectSpan perSample(size, &collector.airCells(), nullptr, CpuSampleCollector::kAirBrick, &tight, own);
+    const DirectSpan withBricks(size, &collector.airCells(), &collector.airBricks(), &tight, own);
+    const DirectSpan perSample(size, &collector.airCells(), nullptr, &tight, own);
 
     auto airCell = [&](std::int64_t cell) {
         std::int64_t c[8];

@@ -421,6 +421,10 @@ TEST_P(FullDataGl, ColourOnlyEditsAreWeightedSumsAndEqualAFreshComposite) {
     s.tf.setRegionColor(1, c0);
     EXPECT_GT(r->render(s, cam, w, h, target).basisBatches, 0u);
     expectFresh("opacity edit");
+    // A new ERT threshold: the weights hold early termination, so they are composited anew.
+    s.settings.ertThreshold = 0.5;
+    EXPECT_GT(r->render(s, cam, w, h, target).basisBatches, 0u);
+    expectFresh("ERT threshold edit");
     // A new view with the same TF (more rays, as many batches): the weights are composited anew
     // for the new rays, never read from the old run's.
     const Camera closer = orbitCamera(16, 0.7, 1.2);
