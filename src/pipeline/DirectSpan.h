@@ -19,21 +19,6 @@ namespace mvr::pipeline {
 
 class TightCellMap;
 
-// The tight-cell position of a sample: the o-weighted trilinear interpolation of its unmasked
-// corners' own (normalised) embedding positions, o = Σ weights of those corners (the `embedded`
-// mode's rule). `mask` null: no corner is masked. The caller guarantees o > 0.
-inline glm::vec2 interpolateOwn(const Footprint& fp, const float* own, const Volume* mask) {
-    double ax = 0.0, ay = 0.0, o = 0.0;
-    for (int c = 0; c < 8; ++c) {
-        if (mask && mask->masked(fp.voxel[c])) continue;
-        const double w = fp.weight[c];
-        o += w;
-        ax += w * double(own[2 * fp.voxel[c]]);
-        ay += w * double(own[2 * fp.voxel[c] + 1]);
-    }
-    return glm::vec2(float(ax / o), float(ay / o));
-}
-
 class DirectSpan {
 public:
     // airCells: one bit per dual cell whose corners are all masked (null: no air runs); tight:

@@ -6,6 +6,7 @@
 // so every position maps to exactly one cell and every cell to one corner set.
 #include "core/Volume.h"
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include <algorithm>
@@ -80,6 +81,21 @@ inline void cellCorners(std::int64_t cell, const VolumeSize& s, std::int64_t out
         const int x = (k & 1) ? i1[0] : i0[0], y = (k & 2) ? i1[1] : i0[1], z = (k & 4) ? i1[2] : i0[2];
         out[k] = x + std::int64_t(s.x) * y + std::int64_t(s.x) * s.y * z;
     }
+}
+
+// The tight-cell position of a sample: the o-weighted trilinear interpolation of its unmasked
+// corners' own (normalised) embedding positions, o = Σ weights of those corners (the `embedded`
+// mode's rule). `mask` null: no corner is masked. The caller guarantees o > 0.
+inline glm::vec2 interpolateOwn(const Footprint& fp, const float* own, const Volume* mask) {
+    double ax = 0.0, ay = 0.0, o = 0.0;
+    for (int c = 0; c < 8; ++c) {
+        if (mask && mask->masked(fp.voxel[c])) continue;
+        const double w = fp.weight[c];
+        o += w;
+        ax += w * double(own[2 * fp.voxel[c]]);
+        ay += w * double(own[2 * fp.voxel[c] + 1]);
+    }
+    return glm::vec2(float(ax / o), float(ay / o));
 }
 
 } // namespace mvr::pipeline

@@ -1,7 +1,6 @@
 #include "pipeline/PositionResolver.h"
 
 #include "ann/ThreadCount.h"
-#include "pipeline/DirectSpan.h"
 #include "pipeline/Footprint.h"
 #include "pipeline/RayCompositor.h"
 

@@ -10,10 +10,11 @@ add_test(NAME bench.smoke.modes
          COMMAND sh -c "rm -rf '${out}/modes' && '$<TARGET_FILE:mvr>' bench --phantom 16,4 --sizes 32x32 --runs 1 --warmup 0 --ess both --out '${out}/modes' && test -s '${out}/modes/bench.csv' && test -s '${out}/modes/bench.png' && grep -q '^32x32,embedded,on,' '${out}/modes/bench.csv'")
 add_test(NAME bench.smoke.full
          COMMAND sh -c "rm -rf '${out}/full' && '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 40 --repeat 1 --configs reference,default --frame-configs reference,default --frame-repeat 2 --out '${out}/full' && test -s '${out}/full/bench_full.csv' && test -s '${out}/full/bench_full.png' && grep -q '^\"reference\",' '${out}/full/bench_full.csv' && grep -q '^\"default\",[0-9.e-]*,[0-9.e+-]*,2,' '${out}/full/bench_full_frames.csv'")
-# --serial-builds: two runs on freshly built graph indexes measure the same errors.
+# --serial-builds: two runs build byte-identical graph indexes and measure the same errors (at this
+# size two threaded builds already differ, so the test fails if the option builds threaded).
 set(errcol "awk -F, 'NR==1{for(i=1;i<=NF;i++) if($i==\"region_error\") c=i} NR==2{print $c}'")
 add_test(NAME bench.smoke.full-serial
-         COMMAND sh -c "rm -rf '${out}/serial-a' '${out}/serial-b' && for d in serial-a serial-b; do '$<TARGET_FILE:mvr>' bench-full --phantom 16,4 --size 24x24 --rays 60 --repeat 1 --configs 'S ef8' --serial-builds --out '${out}/'$d || exit 1; done && test -d '${out}/serial-a/index-cache-serial' && a=$(${errcol} '${out}/serial-a/bench_full.csv') && b=$(${errcol} '${out}/serial-b/bench_full.csv') && echo \"region error $a / $b\" && test -n \"$a\" && test \"$a\" = \"$b\"")
+         COMMAND sh -c "rm -rf '${out}/serial-a' '${out}/serial-b' && for d in serial-a serial-b; do '$<TARGET_FILE:mvr>' bench-full --phantom 24,4 --size 24x24 --rays 60 --repeat 1 --configs 'S ef8' --serial-builds --out '${out}/'$d || exit 1; done && for f in '${out}'/serial-a/index-cache-serial/hnsw-*.mvrann; do cmp \"$f\" '${out}'/serial-b/index-cache-serial/$(basename \"$f\") || exit 1; done && a=$(${errcol} '${out}/serial-a/bench_full.csv') && b=$(${errcol} '${out}/serial-b/bench_full.csv') && echo \"region error $a / $b\" && test -n \"$a\" && test \"$a\" = \"$b\"")
 set_tests_properties(bench.smoke.modes bench.smoke.full bench.smoke.full-serial PROPERTIES LABELS bench TIMEOUT 300)
 set_property(TEST bench.smoke.full APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)
 set_property(TEST bench.smoke.full-serial APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)

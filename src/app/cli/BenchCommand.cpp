@@ -12,7 +12,6 @@
 #include "Commands.h"
 #include "PlotPng.h"
 
-#include "core/Phantom.h"
 #include "core/Scene.h"
 #include "render/HeadlessContext.h"
 #include "render/Renderer.h"
@@ -25,7 +24,6 @@
 #include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 

@@ -46,7 +46,6 @@
 #include "ann/ExactIndex.h"
 #include "ann/NeighborIndex.h"
 #include "ann/VoxelIndexSource.h"
-#include "core/Phantom.h"
 #include "core/Random.h"
 #include "core/Scene.h"
 #include "core/TfTextures.h"
@@ -72,7 +71,6 @@
 #include <memory>
 #include <numeric>
 #include <set>
-#include <sstream>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -888,11 +886,6 @@ Action addBenchFullCommand(CLI::App& app) {
                     times[ci].push_back(sec);
                 }
             }
-            auto median = [](std::vector<double> v) {
-                std::sort(v.begin(), v.end());
-                const std::size_t n = v.size();
-                return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-            };
             std::ofstream f(std::filesystem::path(o->out) / "bench_full_frames.csv");
             f << "config,seconds_whole_view,speedup_vs_first,rounds,seconds_each\n";
             const double first = median(times.front());
