@@ -1,5 +1,7 @@
 #include "pipeline/PositionCacheKey.h"
 
+#include "pipeline/SearchResources.h"
+
 namespace mvr::pipeline {
 
 FullDataParams PositionCacheKey::positionParams(const FullDataParams& p) {
@@ -42,7 +44,6 @@ FullDataParams PositionCacheKey::positionParams(const FullDataParams& p) {
     q.seedFromCorner = p.seedFromCorner;
     q.tightCellDataEps = (p.skipTightCells || p.seedFromCorner) ? p.tightCellDataEps : 0.0;
     q.tightCellEmbeddingEps = p.skipTightCells ? p.tightCellEmbeddingEps : 0.0;
-    q.exactMaxPoints = p.exactMaxPoints; // may replace the backend (IndexProvider::indexParams)
     return q;
 }
 
@@ -53,7 +54,8 @@ PositionCacheKey PositionCacheKey::make(const ViewSpec& view, const Volume& v, c
     k.volume = v.revision();
     k.embedding = e.revision();
     k.indexGeneration = indexGeneration;
-    k.search = positionParams(p);
+    // The search that really runs: the small-volume exact rule may have replaced the backend.
+    k.search = positionParams(IndexProvider::indexParams(p, v));
     return k;
 }
 

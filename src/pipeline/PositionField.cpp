@@ -14,7 +14,8 @@ namespace mvr::pipeline {
 
 PositionField::Key PositionField::keyFor(const Volume& v, const Embedding& e, const FullDataParams& p, int factor,
                                          std::uint64_t indexGeneration) {
-    return {v.revision(), e.revision(), indexGeneration, PositionCacheKey::positionParams(p), factor};
+    return {v.revision(), e.revision(), indexGeneration,
+            PositionCacheKey::positionParams(IndexProvider::indexParams(p, v)), factor};
 }
 
 bool PositionField::build(const Volume& volume, const Embedding& embedding, const FullDataParams& params, int factor,

@@ -335,8 +335,14 @@ TEST(FullDataPipeline, SmallVolumesAreSearchedExactlyUpToExactMaxPoints) {
     // faiss computes distances through BLAS: a near tie can come out the other way, rarely.
     EXPECT_LE(differ, std::int64_t(exact.size()) / 200) << "of " << exact.size();
     EXPECT_GT(approxDiffer, 5 * differ + 5) << "of " << exact.size(); // the rule changed something
-    // It is a position input: the cache does not survive a change of the rule.
-    EXPECT_NE(PositionCacheKey::positionParams(p), PositionCacheKey::positionParams(flat));
+    // The cache key holds the search that runs: a change of the rule that changes the backend is
+    // a new key, asking for faiss Flat by name is the same one.
+    FullDataParams below = p;
+    below.exactMaxPoints = int(unmasked) - 1;
+    EXPECT_NE(PositionCacheKey::make(v, *s.volume, *s.embedding, p, 1).search,
+              PositionCacheKey::make(v, *s.volume, *s.embedding, below, 1).search);
+    EXPECT_EQ(PositionCacheKey::make(v, *s.volume, *s.embedding, p, 1).search,
+              PositionCacheKey::make(v, *s.volume, *s.embedding, flat, 1).search);
 }
 
 TEST(FullDataPipeline, TightCellsInterpolateLikeEmbeddedModeAndSkipSearches) {
