@@ -62,6 +62,7 @@ FullDataParams FullDataParams::reference() {
     p.seedFromCorner = false;
     p.fieldFactor = 0;
     p.exactMaxPoints = 0; // the reference plugin always used hnswlib
+    p.mixtureSearch = false;
     return p;
 }
 
@@ -97,6 +98,7 @@ FullDataParams FullDataParams::defaults() {
     p.seedFromCorner = true;
     p.fieldFactor = 0;
     p.exactMaxPoints = 2048;
+    p.mixtureSearch = true;
     return p;
 }
 

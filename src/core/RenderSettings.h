@@ -64,6 +64,10 @@ struct FullDataParams {
     // `backend` says: on a few thousand points a scan costs about what a graph search costs, and
     // it has no recall loss. 0 = never.
     int exactMaxPoints = 0;
+    // Exact searches (faiss Flat) of the samples of one cell share the dot products of its corner
+    // voxels with every point (ann::MixtureSearch): the same neighbours, a fraction of the work,
+    // where a cell holds many samples. Only the faiss Flat backend uses it.
+    bool mixtureSearch = true;
 
     static FullDataParams reference();
     static FullDataParams defaults();

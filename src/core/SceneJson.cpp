@@ -223,6 +223,7 @@ FullDataParams fullDataFromJson(StrictObject o) {
     p.fieldFactor = o.integer("field_factor", 0, 4, p.fieldFactor);
     if (p.fieldFactor == 1) o.fail("field_factor", "0 (off) or a factor in [2, 4]", "1");
     p.exactMaxPoints = o.integer("exact_max_points", 0, 1 << 24, p.exactMaxPoints);
+    p.mixtureSearch = o.boolean("mixture_search", p.mixtureSearch);
     o.finish();
     return p;
 }
@@ -250,7 +251,8 @@ json fullDataToJson(const FullDataParams& p) {
                 {"tight_cell_embedding_eps", p.tightCellEmbeddingEps},
                 {"seed_from_corner", p.seedFromCorner},
                 {"field_factor", p.fieldFactor},
-                {"exact_max_points", p.exactMaxPoints}};
+                {"exact_max_points", p.exactMaxPoints},
+                {"mixture_search", p.mixtureSearch}};
 }
 
 RenderSettings settingsFromJson(StrictObject o) {

@@ -44,6 +44,8 @@ FullDataParams PositionCacheKey::positionParams(const FullDataParams& p) {
     q.seedFromCorner = p.seedFromCorner;
     q.tightCellDataEps = (p.skipTightCells || p.seedFromCorner) ? p.tightCellDataEps : 0.0;
     q.tightCellEmbeddingEps = p.skipTightCells ? p.tightCellEmbeddingEps : 0.0;
+    // Only faiss Flat searches use it (near-ties may resolve differently).
+    q.mixtureSearch = p.backend == AnnBackend::FaissFlat && p.mixtureSearch;
     return q;
 }
 

@@ -23,6 +23,72 @@ enum RowKind : std::uint8_t { kAir = 0, kTight = 1, kCorner = 2, kSearch = 3, kA
 PositionResolver::PositionResolver(const Volume& volume, const SearchResources& resources, const FullDataParams& params)
     : volume_(volume), res_(resources), params_(params), estimator_(EstimatorParams::from(params)) {}
 
+std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* points) {
+    const ann::MixtureSearch& mix = *res_.mixture();
+    const int threads = ann::resolveThreads(params_.threads);
+    const int d = volume_.dims();
+    const int k = params_.k;
+    const VolumeSize size = volume_.size();
+    byCell_.assign(std::size_t(nq), 0);
+    // Only real searches: air rows searched for the reference's cost (skipMasked off) have no point.
+    cellRows_.clear();
+    for (std::int64_t q = 0; q < nq; ++q) {
+        const std::int64_t i = queryRow_[std::size_t(q)];
+        if (cls_[std::size_t(i)] == kSearch) cellRows_.push_back({cellOf(points[i], size), q});
+    }
+    std::sort(cellRows_.begin(), cellRows_.end());
+    groups_.clear();
+    for (std::size_t a = 0; a < cellRows_.size();) {
+        std::size_t b = a + 1;
+        while (b < cellRows_.size() && cellRows_[b].first == cellRows_[a].first) ++b;
+        // At most 8 corners: a cell with fewer rows than pays() asks of 8 is left to the index.
+        if (ann::MixtureSearch::pays(ann::MixtureSearch::kMaxAnchors, d, std::int64_t(b - a))) groups_.push_back({a, b});
+        a = b;
+    }
+    std::int64_t done = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : done)
+    {
+        ann::MixtureSearch::Scratch scratch;
+        std::vector<float> anchors(std::size_t(ann::MixtureSearch::kMaxAnchors) * std::size_t(d));
+#pragma omp for schedule(dynamic, 1)
+        for (std::int64_t g = 0; g < std::int64_t(groups_.size()); ++g) {
+            const auto [a, b] = groups_[std::size_t(g)];
+            // The cell's distinct unmasked corner voxels are the anchors (clamped faces repeat one).
+            std::int64_t corners[8], anchor[8];
+            cellCorners(cellRows_[a].first, size, corners);
+            int m = 0;
+            for (const std::int64_t v : corners) {
+                if (volume_.masked(v) || std::find(anchor, anchor + m, v) != anchor + m) continue;
+                std::copy_n(volume_.voxel(v), d, anchors.data() + std::size_t(m) * std::size_t(d));
+                anchor[m++] = v;
+            }
+            if (m == 0 || !ann::MixtureSearch::pays(m, d, std::int64_t(b - a))) continue;
+            mix.setAnchors(anchors.data(), m, scratch);
+            for (std::size_t r = a; r < b; ++r) {
+                const std::int64_t q = cellRows_[r].second;
+                // The collector's weights: trilinear, masked corners 0, normalised by their sum o.
+                const Footprint fp = footprint(points[queryRow_[std::size_t(q)]], size);
+                float w[8] = {};
+                double o = 0.0;
+                for (int c = 0; c < 8; ++c)
+                    if (!volume_.masked(fp.voxel[c])) o += fp.weight[c];
+                bool inCell = true;
+                for (int c = 0; c < 8 && inCell; ++c) {
+                    if (volume_.masked(fp.voxel[c])) continue;
+                    const int j = int(std::find(anchor, anchor + m, fp.voxel[c]) - anchor);
+                    inCell = j < m; // footprint() and cellCorners() agree; never trust it blindly
+                    if (inCell) w[j] += float(fp.weight[c] / o);
+                }
+                if (!inCell) continue;
+                mix.search(w, queries_.data() + q * d, k, labels_.data() + q * k, dist_.data() + q * k, scratch);
+                byCell_[std::size_t(q)] = 1;
+                ++done;
+            }
+        }
+    }
+    return nq - done;
+}
+
 bool PositionResolver::estimateFromRow(const PositionEstimator& est, const LabelPositions& positions,
                                        const std::int64_t* labels, const float* sqDist, int k, glm::dvec2& out) {
     std::array<Candidate, PositionEstimator::kMaxCandidates> c;
@@ -138,10 +204,33 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
     t0 = Clock::now();
     labels_.resize(std::size_t(nq) * std::size_t(k));
     dist_.resize(labels_.size());
-    if (nq > 0) {
+    const std::int64_t rest = res_.mixture() ? searchByCell(nq, points) : nq;
+    counts.byCell += nq - rest;
+    if (rest > 0) {
         // One batched call, outside any OpenMP region of ours (PLATFORM.md: nested pools are slow).
+        const bool all = rest == nq;
+        if (!all) {
+            // The rows searchByCell left (flag 0), compacted; their results are scattered back.
+            restQueries_.resize(std::size_t(rest) * std::size_t(d));
+            restLabels_.resize(std::size_t(rest) * std::size_t(k));
+            restDist_.resize(restLabels_.size());
+            std::int64_t j = 0;
+            for (std::int64_t q = 0; q < nq; ++q)
+                if (!byCell_[std::size_t(q)]) std::copy_n(queries_.data() + q * d, d, restQueries_.data() + (j++) * d);
+        }
         res_.index().index->setSearchParams(ann::SearchParams::from(params_));
-        res_.index().index->search(queries_.data(), nq, k, labels_.data(), dist_.data(), params_.threads);
+        res_.index().index->search(all ? queries_.data() : restQueries_.data(), rest, k,
+                                   all ? labels_.data() : restLabels_.data(), all ? dist_.data() : restDist_.data(),
+                                   params_.threads);
+        if (!all) {
+            std::int64_t j = 0;
+            for (std::int64_t q = 0; q < nq; ++q) {
+                if (byCell_[std::size_t(q)]) continue;
+                std::copy_n(restLabels_.data() + j * k, k, labels_.data() + q * k);
+                std::copy_n(restDist_.data() + j * k, k, dist_.data() + q * k);
+                ++j;
+            }
+        }
     }
     timings.searchSeconds += since(t0);
 

@@ -33,6 +33,7 @@
 #include <glm/vec3.hpp>
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace mvr::pipeline {
@@ -66,6 +67,10 @@ public:
                                 const std::int64_t* labels, const float* sqDist, int k, glm::dvec2& out);
 
 private:
+    // Exact searches of the query rows by cell (SearchResources::mixture): rows of cells with
+    // enough of them get their neighbours here (byCell_ = 1); returns how many rows are left.
+    std::int64_t searchByCell(std::int64_t nq, const glm::dvec3* points);
+
     const Volume& volume_;
     const SearchResources& res_;
     FullDataParams params_;
@@ -75,6 +80,11 @@ private:
     std::vector<float> queries_;
     std::vector<std::int64_t> labels_;
     std::vector<float> dist_;
+    std::vector<std::pair<std::int64_t, std::int64_t>> cellRows_; // (cell, query row), sorted
+    std::vector<std::pair<std::size_t, std::size_t>> groups_;     // [begin, end) in cellRows_
+    std::vector<std::uint8_t> byCell_;
+    std::vector<float> restQueries_, restDist_;
+    std::vector<std::int64_t> restLabels_;
 };
 
 } // namespace mvr::pipeline

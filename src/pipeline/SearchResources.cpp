@@ -67,6 +67,17 @@ void SearchResources::update(const Volume& volume, const Embedding& embedding, c
         spread_ = TightCellMap::dataSpread(volume);
         spreadVolume_ = volume.revision();
     }
+    const bool mixture = params.mixtureSearch && index_.index->backend() == AnnBackend::FaissFlat &&
+                         index_.source->uniqueCount() <= ann::MixtureSearch::kMaxPoints;
+    if (!mixture) {
+        mixture_.reset();
+    } else if (!mixture_ || mixtureGeneration_ != index_.generation || mixtureVolume_ != volume.revision()) {
+        const std::vector<float> unique = index_.source->gatherUnique(volume, params.threads);
+        mixture_ = std::make_shared<const ann::MixtureSearch>(unique.data(), index_.source->uniqueCount(),
+                                                              volume.dims(), index_.source->representatives());
+        mixtureGeneration_ = index_.generation;
+        mixtureVolume_ = volume.revision();
+    }
     if (params.skipTightCells) {
         const TightCellMap::Key want{volume.revision(), embedding.revision(), params.tightCellDataEps,
                                      params.tightCellEmbeddingEps};

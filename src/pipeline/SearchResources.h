@@ -10,6 +10,7 @@
 // Not for concurrent use with different search parameters on one index (the search parameters of
 // the caller are applied right before each search).
 #include "ann/IndexCache.h"
+#include "ann/MixtureSearch.h"
 #include "ann/NeighborIndex.h"
 #include "ann/VoxelIndexSource.h"
 #include "core/Embedding.h"
@@ -68,6 +69,9 @@ public:
     const std::vector<float>& ownPositions() const { return own_; } // N×2 normalised, per voxel
     const TightCellMap* tightCells() const { return tight_.cells() ? &tight_ : nullptr; }
     double dataSpread() const { return spread_; }
+    // The exact per-cell search over the index's points (ann::MixtureSearch), when the index is
+    // faiss Flat over at most MixtureSearch::kMaxPoints points and params.mixtureSearch; else null.
+    const ann::MixtureSearch* mixture() const { return mixture_.get(); }
     std::uint64_t generation() const { return index_.generation; }
 
 private:
@@ -78,6 +82,9 @@ private:
     Revision ownEmbedding_ = 0;
     std::vector<float> own_;
     TightCellMap tight_;
+    std::shared_ptr<const ann::MixtureSearch> mixture_;
+    std::uint64_t mixtureGeneration_ = 0;
+    Revision mixtureVolume_ = 0;
     Revision spreadVolume_ = 0;
     double spread_ = 0;
 };

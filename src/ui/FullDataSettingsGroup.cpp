@@ -136,6 +136,9 @@ FullDataSettingsGroup::FullDataSettingsGroup(QWidget* parent) : QWidget(parent) 
     form->addRow(tr("Tight embedding ε"), tightEmb_);
     seed_ = checkBox(tr("Seed from the nearest corner"), &FullDataParams::seedFromCorner);
     form->addRow(seed_);
+    mixture_ = checkBox(tr("Share corner products in exact searches"), &FullDataParams::mixtureSearch);
+    mixture_->setToolTip(tr("Exact (faiss Flat) searches of one cell's samples reuse its corners' dot products"));
+    form->addRow(mixture_);
     field_ = new QComboBox(body_);
     for (int f : kFieldFactors) field_->addItem(f == 0 ? tr("off") : tr("%1× voxels").arg(f), f);
     field_->setToolTip(tr("Precompute a camera-independent position field instead of searching per frame"));
@@ -234,6 +237,7 @@ void FullDataSettingsGroup::setParams(const FullDataParams& p) {
     tightData_->setValue(p.tightCellDataEps);
     tightEmb_->setValue(p.tightCellEmbeddingEps);
     seed_->setChecked(p.seedFromCorner);
+    mixture_->setChecked(p.mixtureSearch);
     field_->setCurrentIndex(field_->findData(p.fieldFactor));
     memory_->setValue(p.memoryBudgetMB);
     threads_->setValue(p.threads);
@@ -262,6 +266,7 @@ FullDataParams FullDataSettingsGroup::state(FullDataParams p) const {
     p.tightCellDataEps = tightData_->value();
     p.tightCellEmbeddingEps = tightEmb_->value();
     p.seedFromCorner = seed_->isChecked();
+    p.mixtureSearch = mixture_->isChecked();
     p.fieldFactor = field_->currentData().toInt();
     p.memoryBudgetMB = memory_->value();
     p.threads = threads_->value();

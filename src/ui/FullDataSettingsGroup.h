@@ -56,6 +56,7 @@ public:
     QDoubleSpinBox* tightDataEpsBox() const { return tightData_; }
     QDoubleSpinBox* tightEmbeddingEpsBox() const { return tightEmb_; }
     QCheckBox* seedFromCornerBox() const { return seed_; }
+    QCheckBox* mixtureSearchBox() const { return mixture_; }
     QComboBox* fieldFactorBox() const { return field_; }
     QSpinBox* memoryBudgetBox() const { return memory_; }
     QSpinBox* threadsBox() const { return threads_; }
@@ -78,7 +79,8 @@ private:
     QSpinBox *k_ = nullptr, *M_ = nullptr, *efC_ = nullptr, *ef_ = nullptr, *exactMax_ = nullptr, *nlist_ = nullptr, *nprobe_ = nullptr;
     QSpinBox *flannTrees_ = nullptr, *flannChecks_ = nullptr, *memory_ = nullptr, *threads_ = nullptr;
     QComboBox* aggregation_ = nullptr;
-    QCheckBox *mst_ = nullptr, *skipMasked_ = nullptr, *waveErt_ = nullptr, *skipTight_ = nullptr, *seed_ = nullptr;
+    QCheckBox *mst_ = nullptr, *skipMasked_ = nullptr, *waveErt_ = nullptr, *skipTight_ = nullptr, *seed_ = nullptr,
+              *mixture_ = nullptr;
     QDoubleSpinBox *mstSlack_ = nullptr, *tightData_ = nullptr, *tightEmb_ = nullptr;
     QComboBox* field_ = nullptr;
     QLineEdit* indexCache_ = nullptr;

@@ -66,6 +66,7 @@ FullDataParams nonDefaultFullData() {
     f.seedFromCorner = true;
     f.fieldFactor = 3;
     f.exactMaxPoints = 777;
+    f.mixtureSearch = false;
     return f;
 }
 } // namespace
@@ -235,6 +236,7 @@ private slots:
         g->seedFromCornerBox()->setChecked(want.seedFromCorner);
         choose(g->fieldFactorBox(), want.fieldFactor);
         g->exactMaxPointsBox()->setValue(want.exactMaxPoints);
+        g->mixtureSearchBox()->setChecked(want.mixtureSearch);
         g->indexCacheEdit()->setFocus();
         g->indexCacheEdit()->selectAll();
         QTest::keyClicks(g->indexCacheEdit(), QString::fromStdString(want.indexCache));

@@ -57,6 +57,7 @@ inline std::string fullDataDifference(const FullDataParams& a, const FullDataPar
     if (a.seedFromCorner != b.seedFromCorner) return "full_data.seed_from_corner";
     if (a.fieldFactor != b.fieldFactor) return "full_data.field_factor";
     if (a.exactMaxPoints != b.exactMaxPoints) return "full_data.exact_max_points";
+    if (a.mixtureSearch != b.mixtureSearch) return "full_data.mixture_search";
     // A field added later without a line above still counts.
     FullDataParams x = a;
     x.mstSlack = b.mstSlack;

@@ -278,6 +278,11 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         add("S field s" + std::to_string(f), "field", q);
     }
     add("default", "preset", def);
+    // The default with every exact search made point by point (ann::MixtureSearch off): only
+    // differs where the exact rule (or a faiss Flat backend) applies, e.g. the small real scenes.
+    FullDataParams noMix = def;
+    noMix.mixtureSearch = false;
+    add("default no-mixture", "preset", noMix);
     return g;
 }
 
@@ -814,7 +819,7 @@ Action addBenchFullCommand(CLI::App& app) {
         {
             std::ofstream f(csv);
             f << "config,group,backend,M,efC,ef,nlist,nprobe,k,mst,mst_slack,aggregation,skip_masked,wave_ert,tight_cells,"
-                 "corner_seed,field,exact_max_points,rays_measured,rays_frame,samples_measured,samples_frame,searched,tight,corner,air,"
+                 "corner_seed,field,exact_max_points,mixture_search,rays_measured,rays_frame,samples_measured,samples_frame,searched,searched_by_cell,tight,corner,air,"
                  "air_searched,retired_rays,seconds_measured,seconds_per_frame,us_per_sample,speedup_vs_reference,"
                  "field_build_s,region_error,region_error_common,image_mean_abs,image_over_2_255,relevant_samples,"
                  "exact_queries,exact_seconds\n";
@@ -824,8 +829,8 @@ Action addBenchFullCommand(CLI::App& app) {
                   << p.efConstruction << ',' << p.ef << ',' << p.nlist << ',' << p.nprobe << ',' << p.k << ','
                   << p.mstFilter << ',' << p.mstSlack << ',' << aggregationName(p.aggregation) << ',' << p.skipMasked
                   << ',' << p.waveErt << ',' << p.skipTightCells << ',' << p.seedFromCorner << ',' << p.fieldFactor
-                  << ',' << p.exactMaxPoints << ',' << sub.rays.size() << ',' << full.rays.size() << ',' << sub.totalSamples << ','
-                  << full.totalSamples << ',' << r.counts.searched << ',' << r.counts.tight << ',' << r.counts.corner
+                  << ',' << p.exactMaxPoints << ',' << p.mixtureSearch << ',' << sub.rays.size() << ',' << full.rays.size() << ',' << sub.totalSamples << ','
+                  << full.totalSamples << ',' << r.counts.searched << ',' << r.counts.byCell << ',' << r.counts.tight << ',' << r.counts.corner
                   << ',' << r.counts.air << ',' << r.counts.airSearched << ',' << r.retired << ',' << fmt(r.seconds, "%.6g")
                   << ',' << fmt(r.frameSeconds, "%.6g") << ',' << fmt(r.usPerSample, "%.6g") << ','
                   << (reference ? fmt(reference->frameSeconds / std::max(r.frameSeconds, 1e-12), "%.4g") : "")
@@ -874,11 +879,12 @@ Action addBenchFullCommand(CLI::App& app) {
                     pipe.run();
                     const double sec = secondsSince(t0);
                     const pipeline::PipelineStats& ps = pipe.stats();
-                    std::printf("    %.2f s for %lld rays, %lld samples (%lld batches, %lld waves): searched %lld, tight %lld, "
-                                "corner %lld, air %lld; direct %.2f s, collect %.2f s, classify %.2f s, search %.2f s, "
+                    std::printf("    %.2f s for %lld rays, %lld samples (%lld batches, %lld waves): searched %lld (%lld by cell), "
+                                "tight %lld, corner %lld, air %lld; direct %.2f s, collect %.2f s, classify %.2f s, search %.2f s, "
                                 "estimate %.2f s, ert %.2f s\n",
                                 sec, (long long)ps.rays, (long long)ps.plannedSamples, (long long)ps.batches,
-                                (long long)ps.waves, (long long)ps.counts.searched, (long long)ps.counts.tight,
+                                (long long)ps.waves, (long long)ps.counts.searched, (long long)ps.counts.byCell,
+                                (long long)ps.counts.tight,
                                 (long long)ps.counts.corner, (long long)ps.counts.air, ps.directSeconds,
                                 ps.collectSeconds, ps.timings.classifySeconds, ps.timings.searchSeconds,
                                 ps.timings.estimateSeconds, ps.ertSeconds);

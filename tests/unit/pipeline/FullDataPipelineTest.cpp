@@ -345,6 +345,51 @@ TEST(FullDataPipeline, SmallVolumesAreSearchedExactlyUpToExactMaxPoints) {
               PositionCacheKey::make(v, *s.volume, *s.embedding, flat, 1).search);
 }
 
+TEST(FullDataPipeline, ExactSearchesSharedPerCellGiveTheBruteForceNeighbours) {
+    // D 24 over ≤ 8 corners: ann::MixtureSearch pays from 25 samples per cell, which a 64 × 56
+    // view of an 8³ volume has in most searched cells; the phantom's mask gives masked corners.
+    const SmallScene s = smallPhantom(8, 24);
+    ASSERT_GT(s.volume->maskedCount(), 0);
+    const ViewSpec v = viewOf(*s.volume, 64, 56);
+    FullDataParams p = exactParams(2);
+    p.backend = AnnBackend::FaissFlat;
+    p.mixtureSearch = false;
+    FullDataPipeline plain;
+    const auto a = runToEnd(s, p, v, plain);
+    EXPECT_EQ(plain.stats().counts.byCell, 0);
+    EXPECT_EQ(plain.resources().mixture(), nullptr);
+    p.mixtureSearch = true;
+    FullDataPipeline shared;
+    const auto b = runToEnd(s, p, v, shared);
+    ASSERT_NE(shared.resources().mixture(), nullptr);
+    EXPECT_GT(shared.stats().counts.byCell, shared.stats().counts.searched / 2) << shared.stats().counts.searched;
+
+    const auto oracle = oraclePositions(*s.volume, *s.embedding, shared.cache().plan(), p);
+    ASSERT_EQ(b.size(), oracle.size());
+    std::int64_t differ = 0, differPlain = 0, onlyShared = 0, searched = 0;
+    for (std::size_t i = 0; i < b.size(); ++i) {
+        const bool bad = glm::length(b[i] - oracle[i]) > 1e-4f, badPlain = glm::length(a[i] - oracle[i]) > 1e-4f;
+        differ += bad;
+        differPlain += badPlain;
+        onlyShared += bad && !badPlain;
+        searched += oracle[i] != glm::vec2(kAirPosition);
+    }
+    ASSERT_GT(searched, 1000);
+    // faiss Flat's BLAS distances can turn a near (or exact) tie the other way; the rows shared per
+    // cell re-measure with the oracle's formula, so they add no difference of their own.
+    EXPECT_LE(differPlain, searched / 200) << "of " << searched;
+    EXPECT_LE(differ, differPlain) << "of " << searched;
+    EXPECT_LE(onlyShared, 1) << "of " << searched;
+    // On faiss Flat it is part of the position cache key; where it cannot run it is not.
+    FullDataParams off = p;
+    off.mixtureSearch = false;
+    EXPECT_NE(PositionCacheKey::make(v, *s.volume, *s.embedding, p, 1).search,
+              PositionCacheKey::make(v, *s.volume, *s.embedding, off, 1).search);
+    p.backend = off.backend = AnnBackend::Hnsw;
+    EXPECT_EQ(PositionCacheKey::make(v, *s.volume, *s.embedding, p, 1).search,
+              PositionCacheKey::make(v, *s.volume, *s.embedding, off, 1).search);
+}
+
 TEST(FullDataPipeline, TightCellsInterpolateLikeEmbeddedModeAndSkipSearches) {
     const SmallScene s = smallPhantom(16, 4);
     const ViewSpec v = viewOf(*s.volume, 24, 24);

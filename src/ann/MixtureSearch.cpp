@@ -1,0 +1,135 @@
+#include "ann/MixtureSearch.h"
+
+#include "ann/ExactIndex.h"
+
+#include <algorithm>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+#include <array>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+// The axpys run twice as wide with AVX2 (checked at load time; the default clone is SSE2).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define MVR_WIDE_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define MVR_WIDE_CLONES
+#endif
+
+namespace mvr::ann {
+
+MixtureSearch::MixtureSearch(const float* data, std::int64_t n, int d, std::vector<std::int64_t> labels)
+    : n_(n), d_(d), data_(data, data + std::size_t(n) * std::size_t(d)),
+      labels_(std::move(labels)), columns_(data_.size()) {
+    if (n < 0 || d < 1 || std::int64_t(labels_.size()) != n)
+        throw std::invalid_argument("MixtureSearch: need n ≥ 0 points of d ≥ 1 values and one label each");
+    for (std::int64_t p = 0; p < n; ++p)
+        for (int j = 0; j < d; ++j)
+            columns_[std::size_t(j) * std::size_t(n) + std::size_t(p)] = data_[std::size_t(p) * std::size_t(d) + std::size_t(j)];
+}
+
+MVR_WIDE_CLONES void MixtureSearch::setAnchors(const float* anchors, int m, Scratch& s) const {
+    if (m < 1 || m > kMaxAnchors) throw std::invalid_argument("MixtureSearch: 1 to 8 anchors");
+    s.m = m;
+    const std::size_t n = std::size_t(n_);
+    // Anchor 0 is the origin: near the cell the candidates' norms are small, so the expansion
+    // keeps its relative accuracy where the neighbours are decided (no ‖p‖² of a data offset).
+    s.dots.assign(std::size_t(std::max(m - 1, 1)) * n, 0.f);
+    s.norms.assign(n, 0.f);
+    s.acc.resize(std::min<std::size_t>(n, kBlock));
+    const float* a0 = anchors;
+    float f[kMaxAnchors];
+    for (int j = 0; j < d_; ++j) {
+        for (int c = 1; c < m; ++c) f[c] = anchors[std::size_t(c) * std::size_t(d_) + std::size_t(j)] - a0[j];
+        const float o = a0[j];
+        const float* __restrict col = columns_.data() + std::size_t(j) * n;
+        float* __restrict nrm = s.norms.data();
+        for (std::size_t p = 0; p < n; ++p) {
+            const float t = col[p] - o;
+            nrm[p] += t * t;
+        }
+        for (int c = 1; c < m; ++c) {
+            const float fc = f[c];
+            float* __restrict dc = s.dots.data() + std::size_t(c - 1) * n;
+            for (std::size_t p = 0; p < n; ++p) dc[p] += fc * (col[p] - o);
+        }
+    }
+}
+
+namespace {
+
+using Best = std::array<std::pair<float, std::int64_t>, 64 + MixtureSearch::kSlack>;
+
+// Inserts (v, p) into the ascending list best[0, have) of at most `want` entries.
+inline void insert(Best& best, int& have, int want, float v, std::int64_t p) {
+    int a = have < want ? have++ : want - 1;
+    while (a > 0 && best[std::size_t(a - 1)].first > v) {
+        best[std::size_t(a)] = best[std::size_t(a - 1)];
+        --a;
+    }
+    best[std::size_t(a)] = {v, p};
+}
+
+} // namespace
+
+MVR_WIDE_CLONES void MixtureSearch::search(const float* w, const float* x, int k, std::int64_t* outLabels, float* outSqDist,
+                           Scratch& s) const {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    if (k < 1 || k > 64) throw std::invalid_argument("MixtureSearch: k must be in 1…64");
+    const std::size_t n = std::size_t(n_);
+    const int want = std::min<int>(k + kSlack, int(n));
+    Best best;
+    int have = 0;
+    float worst = kInf;
+    float f[kMaxAnchors];
+    for (int c = 0; c < s.m; ++c) f[c] = -2.f * w[c];
+    float* __restrict acc = s.acc.data();
+    for (std::size_t b0 = 0; b0 < n; b0 += kBlock) {
+        const std::size_t len = std::min(kBlock, n - b0);
+        // With y = · − a_0: acc = ‖p_y‖² − 2 x_y·p_y and x_y = Σ_{c≥1} w_c (a_c − a_0) (Σ w = 1);
+        // ‖x_y‖² is the same for every p.
+        const float* __restrict nb = s.norms.data() + b0;
+        for (std::size_t p = 0; p < len; ++p) acc[p] = nb[p];
+        for (int c = 1; c < s.m; ++c) {
+            const float fc = f[c];
+            const float* __restrict dc = s.dots.data() + std::size_t(c - 1) * n + b0;
+            for (std::size_t p = 0; p < len; ++p) acc[p] += fc * dc[p];
+        }
+        // The best k + kSlack by the expanded distance; four at a time past the first `want`.
+        std::size_t p = 0;
+        for (; p < len && have < want; ++p) insert(best, have, want, acc[p], std::int64_t(b0 + p));
+        if (have == want) worst = best[std::size_t(want - 1)].first;
+#if defined(__SSE2__)
+        for (; p + 4 <= len; p += 4) {
+            const int mask = _mm_movemask_ps(_mm_cmplt_ps(_mm_loadu_ps(acc + p), _mm_set1_ps(worst)));
+            if (!mask) continue;
+            for (int j = 0; j < 4; ++j) {
+                const float v = acc[p + std::size_t(j)];
+                if (!(mask & (1 << j)) || !(v < worst)) continue;
+                insert(best, have, want, v, std::int64_t(b0 + p + std::size_t(j)));
+                worst = best[std::size_t(want - 1)].first;
+            }
+        }
+#endif
+        for (; p < len; ++p) {
+            if (!(acc[p] < worst)) continue;
+            insert(best, have, want, acc[p], std::int64_t(b0 + p));
+            worst = best[std::size_t(want - 1)].first;
+        }
+    }
+    // Re-measured with the oracle's formula, then (distance, label) order.
+    for (int j = 0; j < have; ++j) {
+        const std::int64_t q = best[std::size_t(j)].second;
+        best[std::size_t(j)] = {ExactIndex::squaredDistance(x, data_.data() + std::size_t(q) * std::size_t(d_), d_),
+                                labels_[std::size_t(q)]};
+    }
+    std::sort(best.begin(), best.begin() + have);
+    for (int j = 0; j < k; ++j) {
+        outLabels[j] = j < have ? best[std::size_t(j)].second : -1;
+        outSqDist[j] = j < have ? best[std::size_t(j)].first : kInf;
+    }
+}
+
+} // namespace mvr::ann
