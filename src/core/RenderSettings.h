@@ -66,7 +66,8 @@ struct FullDataParams {
     int exactMaxPoints = 0;
     // Exact searches (faiss Flat) of the samples of one cell share the dot products of its corner
     // voxels with every point (ann::MixtureSearch): the same neighbours, a fraction of the work,
-    // where a cell holds many samples. Only the faiss Flat backend uses it.
+    // where a cell holds many samples. Only the faiss Flat backend uses it; with it the corner
+    // seed is not used (the exact answer costs about what the corner test costs).
     bool mixtureSearch = true;
 
     static FullDataParams reference();

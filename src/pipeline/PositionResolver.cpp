@@ -108,7 +108,9 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
     const int k = params_.k;
     const VolumeSize size = volume_.size();
     const TightCellMap* tight = params_.skipTightCells ? res_.tightCells() : nullptr;
-    const bool seed = params_.seedFromCorner;
+    // Where searches are exact and shared per cell (SearchResources::mixture) a search costs about
+    // what the corner test costs, so samples get the exact answer instead of the corners'.
+    const bool seed = params_.seedFromCorner && !res_.mixture();
     const double tau2 = std::pow(params_.tightCellDataEps * res_.dataSpread(), 2.0);
     const double embR2 = params_.tightCellEmbeddingEps * params_.tightCellEmbeddingEps;
     const std::vector<float>& own = res_.ownPositions();

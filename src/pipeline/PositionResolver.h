@@ -22,7 +22,11 @@
 //    ≈ 0.5 s per 512² frame; dropped.) (A truly seeded variant — the k nearest among the
 //    pooled neighbourhoods of the corner voxels, one index search per voxel — was measured on the
 //    128³ phantom: no faster per frame and 3× the region error of searching, because the exact
-//    neighbours of a mixture often belong to a third cluster; it was removed.)
+//    neighbours of a mixture often belong to a third cluster; it was removed.) Not used where the
+//    searches are exact and shared per cell (below): there it saved 3–19 % of the time on the
+//    real scenes and cost 0.4–0.5 % of the TF regions.
+//  * mixtureSearch: with a faiss Flat index (SearchResources::mixture), the searched rows of a cell
+//    with enough of them get exact neighbours from ann::MixtureSearch over the cell's corners.
 #include "core/RenderSettings.h"
 #include "core/Volume.h"
 #include "pipeline/PositionEstimator.h"
