@@ -20,6 +20,9 @@
 //   position, i.e. its material id) differs from the truth; relevant = the non-air truth samples
 //   up to where the truth's composite terminates (ERT), a sample the configuration did not resolve
 //   there counts as differing.
+//   region_error_in_tight = the part of the region error from samples in tight cells (they are
+//   interpolated, never searched; the rest comes from corner seeds and searches), with
+//   relevant_tight the relevant samples there; empty for rows without tight cells.
 //   image error = per measured pixel, mean |Δ| over RGB and the fraction of pixels with a channel
 //   off by more than 2/255 (CPU compositing of both position sets, same TF and background).
 //
@@ -226,7 +229,7 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         // A sparser graph: half the distance computations per expanded node.
         q.M = 8;
         q.efConstruction = 100;
-        for (int ef : {8, 12, 16}) {
+        for (int ef : {8, 12, 16, 24}) {
             q.ef = ef;
             add("C k2 ef" + std::to_string(ef) + " d" + fmt(de, "%g") + " M8", "corner+", q);
         }
@@ -243,6 +246,12 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         q.efConstruction = 100;
         q.ef = 32;
         add("C k2 ef32 d0.3 M8", "corner+", q);
+        // The same sparse graph built with a wider construction beam (build time only).
+        q.efConstruction = 400;
+        for (int ef : {12, 16}) {
+            q.ef = ef;
+            add("C k2 ef" + std::to_string(ef) + " d0.3 M8 efC400", "corner+", q);
+        }
         // The reference's k = 1 (the nearest neighbour's position) with the skipping strategies.
         for (int ef : {8, 12}) {
             q = cb;
@@ -318,6 +327,7 @@ struct Row {
     std::int64_t retired = 0;
     double regionOwn = 0, regionCommon = 0, imageMeanAbs = 0, imageOver = 0;
     std::int64_t relevant = 0;
+    std::int64_t relevantTight = -1, differTight = 0; // own truth, samples in tight cells (−1: no map)
 };
 
 int regionOf(const MaterialIdImage& ids, const glm::vec2& p) {
@@ -332,13 +342,17 @@ glm::dvec4 finish(const glm::dvec4& acc, const glm::dvec4& bg) {
 
 struct ErrorStats {
     double region = 0, meanAbs = 0, over = 0;
-    std::int64_t relevant = 0;
+    std::int64_t relevant = 0, differ = 0;
+    // The part of `region` in tight cells (interpolated, never searched), when a map is given.
+    std::int64_t relevantTight = 0, differTight = 0;
 };
 
 // Positions `pos` with resolved prefixes `known` against truth positions `truth` (all resolved).
+// With `tight`, the region errors of samples in its tight cells are counted apart as well.
 ErrorStats compare(const pipeline::RayPlan& plan, const std::vector<glm::vec2>& pos, const std::vector<std::int32_t>& known,
                    const std::vector<glm::vec2>& truth, const pipeline::ColorRayCompositor& comp,
-                   const MaterialIdImage& ids, const glm::dvec4& bg) {
+                   const MaterialIdImage& ids, const glm::dvec4& bg, const pipeline::TightCellMap* tight = nullptr,
+                   VolumeSize size = {}) {
     ErrorStats e;
     std::int64_t differ = 0, relevant = 0, over = 0;
     double absSum = 0;
@@ -352,7 +366,12 @@ ErrorStats compare(const pipeline::RayPlan& plan, const std::vector<glm::vec2>& 
         for (std::int32_t i = 0; i < last; ++i) {
             if (pipeline::isAir(t[i])) continue;
             ++relevant;
-            if (i >= known[r] || regionOf(ids, p[i]) != regionOf(ids, t[i])) ++differ;
+            const bool wrong = i >= known[r] || regionOf(ids, p[i]) != regionOf(ids, t[i]);
+            differ += wrong;
+            if (tight && tight->tight(pipeline::cellOf(ray.samplePosition(i, plan.view.step), size))) {
+                ++e.relevantTight;
+                e.differTight += wrong;
+            }
         }
         const glm::dvec4 a = finish(st.acc, bg), b = finish(comp.composite(ray, p, known[r]), bg);
         double m = 0;
@@ -363,6 +382,7 @@ ErrorStats compare(const pipeline::RayPlan& plan, const std::vector<glm::vec2>& 
         over += m > 2.0 / 255.0;
     }
     e.relevant = relevant;
+    e.differ = differ;
     e.region = relevant ? double(differ) / double(relevant) : 0.0;
     e.meanAbs = plan.rays.empty() ? 0.0 : absSum / (3.0 * double(plan.rays.size()));
     e.over = plan.rays.empty() ? 0.0 : double(over) / double(plan.rays.size());
@@ -772,7 +792,19 @@ Action addBenchFullCommand(CLI::App& app) {
                 row.frameSeconds = row.seconds * scale;
                 row.usPerSample = row.seconds * 1e6 / double(std::max<std::int64_t>(sub.totalSamples, 1));
             }
-            const ErrorStats own = compare(sub, pos, known, truthFor(c.p), comp, ids, rs.background);
+            const pipeline::TightCellMap* tightMap = nullptr;
+            std::unique_ptr<pipeline::SearchResources> tightRes;
+            if (c.p.skipTightCells && c.p.fieldFactor == 0) {
+                tightRes = std::make_unique<pipeline::SearchResources>();
+                tightRes->update(*scene.volume, *scene.embedding, c.p);
+                tightMap = tightRes->tightCells();
+            }
+            const ErrorStats own =
+                compare(sub, pos, known, truthFor(c.p), comp, ids, rs.background, tightMap, scene.volume->size());
+            if (tightMap) {
+                row.relevantTight = own.relevantTight;
+                row.differTight = own.differTight;
+            }
             const ErrorStats com = compare(sub, pos, known, common, comp, ids, rs.background);
             row.regionOwn = own.region;
             row.regionCommon = com.region;
@@ -785,6 +817,11 @@ Action addBenchFullCommand(CLI::App& app) {
                         (long long)row.counts.tight, (long long)row.counts.corner, (long long)row.counts.air,
                         (long long)row.counts.airSearched, row.regionOwn, row.regionCommon, row.imageMeanAbs,
                         row.imageOver);
+            if (row.relevantTight >= 0)
+                std::printf("    of the region error: %lld of %lld relevant samples wrong in tight cells, %lld of %lld elsewhere\n",
+                            (long long)row.differTight, (long long)row.relevantTight,
+                            (long long)(own.differ - row.differTight),
+                            (long long)(row.relevant - row.relevantTight));
             std::fflush(stdout);
             row.times.push_back(row.seconds);
             rows.push_back(row);
@@ -821,7 +858,7 @@ Action addBenchFullCommand(CLI::App& app) {
             f << "config,group,backend,M,efC,ef,nlist,nprobe,k,mst,mst_slack,aggregation,skip_masked,wave_ert,tight_cells,"
                  "corner_seed,field,exact_max_points,mixture_search,rays_measured,rays_frame,samples_measured,samples_frame,searched,searched_by_cell,tight,corner,air,"
                  "air_searched,retired_rays,seconds_measured,seconds_per_frame,us_per_sample,speedup_vs_reference,"
-                 "field_build_s,region_error,region_error_common,image_mean_abs,image_over_2_255,relevant_samples,"
+                 "field_build_s,region_error,region_error_common,image_mean_abs,image_over_2_255,relevant_samples,relevant_tight,region_error_in_tight,"
                  "exact_queries,exact_seconds\n";
             for (const Row& r : rows) {
                 const FullDataParams& p = r.c.p;
@@ -836,7 +873,9 @@ Action addBenchFullCommand(CLI::App& app) {
                   << (reference ? fmt(reference->frameSeconds / std::max(r.frameSeconds, 1e-12), "%.4g") : "")
                   << ',' << fmt(r.buildSeconds, "%.4g") << ',' << fmt(r.regionOwn, "%.6g") << ','
                   << fmt(r.regionCommon, "%.6g") << ',' << fmt(r.imageMeanAbs, "%.6g") << ',' << fmt(r.imageOver, "%.6g")
-                  << ',' << r.relevant << ',' << truth.queries << ',' << fmt(truth.seconds, "%.4g") << '\n';
+                  << ',' << r.relevant << ',' << (r.relevantTight >= 0 ? std::to_string(r.relevantTight) : std::string())
+                  << ',' << (r.relevantTight >= 0 ? fmt(double(r.differTight) / double(std::max<std::int64_t>(r.relevant, 1)), "%.6g") : std::string())
+                  << ',' << truth.queries << ',' << fmt(truth.seconds, "%.4g") << '\n';
             }
         }
         // --- table ---
