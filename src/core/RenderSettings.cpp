@@ -68,14 +68,16 @@ FullDataParams FullDataParams::reference() {
 
 FullDataParams FullDataParams::defaults() {
     // Chosen with `mvr bench-full` on the 128³ × 8 phantom at 512² (src/pipeline/README.md has the
-    // numbers and the command): on the time/error Pareto front, the fastest configuration whose
-    // TF-region error against exact search stays clearly below the reference preset's on freshly
-    // built indexes (0.64 % vs 0.79 %; against one common exact truth 0.64 % vs 1.44 %).
-    //  * hnswlib M 8 / efC 100: half the distance computations per expanded node of M 16, and
-    //    across index builds (threaded builds differ) its error varied less (0.77–0.81 % at ef 8)
-    //    than M 16 / efC 200's (0.60–1.13 %);
-    //  * k = 2, ef 12: larger k costs time without lowering the error (recall saturates on
-    //    clustered data; the MST filter turns the remaining misses into position jumps);
+    // numbers and the commands): on the time/error Pareto front, the fastest configuration whose
+    // TF-region error against exact search is at or below the reference preset's on every index
+    // build measured (two threaded builds and a deterministic one, 2000 rays each):
+    //  * hnswlib M 8 / efC 100: half the distance computations per expanded node of M 16; a wider
+    //    construction beam (efC 400) did not lower the error of the deterministic build;
+    //  * k = 2, ef 24: at ef 12 the error was 0.68 / 1.27 / 1.20 % on the three builds against the
+    //    reference's 1.05 / 0.69 / 0.70 % (ef 16: 0.65 / 1.21 / 1.07 %); ef 24 gives 0.58 / 0.73 /
+    //    0.62 % at 1.37× ef 12's whole-view time (ef 32: 0.50 / 0.62 / 0.53 % at 1.6×). Larger k
+    //    costs time without lowering the error (recall saturates on clustered data; the MST
+    //    filter turns the remaining misses into position jumps);
     //  * every skipping strategy on; tight-cell / corner thresholds 0.3 · spread (data) and 0.1
     //    (embedding): 0.4 is 5 % faster at 0.72 % error.
     //  * exact search up to 2048 unmasked voxels: on the real scenes (600–1 800 voxels, D 40–102)
@@ -85,7 +87,7 @@ FullDataParams FullDataParams::defaults() {
     p.backend = AnnBackend::Hnsw;
     p.M = 8;
     p.efConstruction = 100;
-    p.ef = 12;
+    p.ef = 24;
     p.k = 2;
     p.aggregation = Aggregation::WeightedMean;
     p.mstFilter = true;

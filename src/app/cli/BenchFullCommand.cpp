@@ -20,9 +20,10 @@
 //   position, i.e. its material id) differs from the truth; relevant = the non-air truth samples
 //   up to where the truth's composite terminates (ERT), a sample the configuration did not resolve
 //   there counts as differing.
-//   region_error_in_tight = the part of the region error from samples in tight cells (they are
-//   interpolated, never searched; the rest comes from corner seeds and searches), with
-//   relevant_tight the relevant samples there; empty for rows without tight cells.
+//   region_error_in_tight = the part of the region error from resolved samples in tight cells
+//   (interpolated, never searched; the rest comes from corner seeds, searches and samples past
+//   an early termination), with relevant_tight the relevant samples there; empty for rows
+//   without tight cells.
 //   image error = per measured pixel, mean |Δ| over RGB and the fraction of pixels with a channel
 //   off by more than 2/255 (CPU compositing of both position sets, same TF and background).
 //
@@ -344,7 +345,8 @@ struct ErrorStats {
     double region = 0, meanAbs = 0, over = 0;
     std::int64_t relevant = 0, differ = 0;
     // The part of `region` in tight cells (interpolated, never searched), when a map is given.
-    std::int64_t relevantTight = 0, differTight = 0;
+    std::int64_t relevantTight = 0, differTight = 0; // resolved and wrong
+    std::int64_t unresolved = 0; // relevant samples after the configuration's ray terminated
 };
 
 // Positions `pos` with resolved prefixes `known` against truth positions `truth` (all resolved).
@@ -366,11 +368,13 @@ ErrorStats compare(const pipeline::RayPlan& plan, const std::vector<glm::vec2>& 
         for (std::int32_t i = 0; i < last; ++i) {
             if (pipeline::isAir(t[i])) continue;
             ++relevant;
-            const bool wrong = i >= known[r] || regionOf(ids, p[i]) != regionOf(ids, t[i]);
+            const bool unresolved = i >= known[r];
+            const bool wrong = unresolved || regionOf(ids, p[i]) != regionOf(ids, t[i]);
             differ += wrong;
+            e.unresolved += unresolved;
             if (tight && tight->tight(pipeline::cellOf(ray.samplePosition(i, plan.view.step), size))) {
                 ++e.relevantTight;
-                e.differTight += wrong;
+                e.differTight += wrong && !unresolved;
             }
         }
         const glm::dvec4 a = finish(st.acc, bg), b = finish(comp.composite(ray, p, known[r]), bg);
@@ -818,9 +822,10 @@ Action addBenchFullCommand(CLI::App& app) {
                         (long long)row.counts.airSearched, row.regionOwn, row.regionCommon, row.imageMeanAbs,
                         row.imageOver);
             if (row.relevantTight >= 0)
-                std::printf("    of the region error: %lld of %lld relevant samples wrong in tight cells, %lld of %lld elsewhere\n",
-                            (long long)row.differTight, (long long)row.relevantTight,
-                            (long long)(own.differ - row.differTight),
+                std::printf("    of the region error: %lld relevant samples unresolved (the ray terminated before the "
+                            "truth's), %lld of %lld wrong in tight cells, %lld of %lld elsewhere\n",
+                            (long long)own.unresolved, (long long)row.differTight, (long long)row.relevantTight,
+                            (long long)(own.differ - own.unresolved - row.differTight),
                             (long long)(row.relevant - row.relevantTight));
             std::fflush(stdout);
             row.times.push_back(row.seconds);
