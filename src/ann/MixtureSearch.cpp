@@ -20,11 +20,12 @@
 
 namespace mvr::ann {
 
-MixtureSearch::MixtureSearch(const float* data, std::int64_t n, int d, std::vector<std::int64_t> labels)
-    : n_(n), d_(d), data_(data, data + std::size_t(n) * std::size_t(d)),
-      labels_(std::move(labels)), columns_(data_.size()) {
-    if (n < 0 || d < 1 || std::int64_t(labels_.size()) != n)
-        throw std::invalid_argument("MixtureSearch: need n ≥ 0 points of d ≥ 1 values and one label each");
+MixtureSearch::MixtureSearch(std::vector<float> data, int d, std::vector<std::int64_t> labels)
+    : n_(d >= 1 ? std::int64_t(data.size()) / d : 0), d_(d), data_(std::move(data)), labels_(std::move(labels)),
+      columns_(data_.size()) {
+    const std::int64_t n = n_;
+    if (d < 1 || data_.size() != std::size_t(n) * std::size_t(d) || std::int64_t(labels_.size()) != n)
+        throw std::invalid_argument("MixtureSearch: need whole points of d ≥ 1 values and one label each");
     for (std::int64_t p = 0; p < n; ++p)
         for (int j = 0; j < d; ++j)
             columns_[std::size_t(j) * std::size_t(n) + std::size_t(p)] = data_[std::size_t(p) * std::size_t(d) + std::size_t(j)];

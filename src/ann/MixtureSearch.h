@@ -26,11 +26,8 @@ public:
     static constexpr std::int64_t kMaxPoints = 1 << 16;
     static constexpr std::size_t kBlock = 512; // points per block of a search (stays in L1)
 
-    // n points of dimension d (row-major, copied) with their labels.
-    MixtureSearch(const float* data, std::int64_t n, int d, std::vector<std::int64_t> labels);
-
-    std::int64_t size() const { return n_; }
-    int dims() const { return d_; }
+    // n = data.size() / d points of dimension d (row-major) with their labels.
+    MixtureSearch(std::vector<float> data, int d, std::vector<std::int64_t> labels);
 
     // Whether `queries` queries over m anchors are cheaper this way than by scanning every point.
     static bool pays(int m, int d, std::int64_t queries) {

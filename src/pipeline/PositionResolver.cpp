@@ -41,8 +41,7 @@ std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* p
     for (std::size_t a = 0; a < cellRows_.size();) {
         std::size_t b = a + 1;
         while (b < cellRows_.size() && cellRows_[b].first == cellRows_[a].first) ++b;
-        // At most 8 corners: a cell with fewer rows than pays() asks of 8 is left to the index.
-        if (ann::MixtureSearch::pays(ann::MixtureSearch::kMaxAnchors, d, std::int64_t(b - a))) groups_.push_back({a, b});
+        groups_.push_back({a, b});
         a = b;
     }
     std::int64_t done = 0;
@@ -68,18 +67,18 @@ std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* p
                 const std::int64_t q = cellRows_[r].second;
                 // The collector's weights: trilinear, masked corners 0, normalised by their sum o.
                 const Footprint fp = footprint(points[queryRow_[std::size_t(q)]], size);
-                float w[8] = {};
-                double o = 0.0;
-                for (int c = 0; c < 8; ++c)
-                    if (!volume_.masked(fp.voxel[c])) o += fp.weight[c];
+                double wd[8] = {}, o = 0.0;
                 bool inCell = true;
                 for (int c = 0; c < 8 && inCell; ++c) {
                     if (volume_.masked(fp.voxel[c])) continue;
                     const int j = int(std::find(anchor, anchor + m, fp.voxel[c]) - anchor);
                     inCell = j < m; // footprint() and cellCorners() agree; never trust it blindly
-                    if (inCell) w[j] += float(fp.weight[c] / o);
+                    if (inCell) wd[j] += fp.weight[c];
+                    o += fp.weight[c];
                 }
                 if (!inCell) continue;
+                float w[8];
+                for (int j = 0; j < m; ++j) w[j] = float(wd[j] / o);
                 mix.search(w, queries_.data() + q * d, k, labels_.data() + q * k, dist_.data() + q * k, scratch);
                 byCell_[std::size_t(q)] = 1;
                 ++done;

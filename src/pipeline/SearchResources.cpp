@@ -71,12 +71,11 @@ void SearchResources::update(const Volume& volume, const Embedding& embedding, c
                          index_.source->uniqueCount() <= ann::MixtureSearch::kMaxPoints;
     if (!mixture) {
         mixture_.reset();
-    } else if (!mixture_ || mixtureGeneration_ != index_.generation || mixtureVolume_ != volume.revision()) {
-        const std::vector<float> unique = index_.source->gatherUnique(volume, params.threads);
-        mixture_ = std::make_shared<const ann::MixtureSearch>(unique.data(), index_.source->uniqueCount(),
+    } else if (!mixture_ || mixtureGeneration_ != index_.generation) {
+        // A new volume revision is a new index (IndexProvider keys by it), so the generation says it all.
+        mixture_ = std::make_shared<const ann::MixtureSearch>(index_.source->gatherUnique(volume, params.threads),
                                                               volume.dims(), index_.source->representatives());
         mixtureGeneration_ = index_.generation;
-        mixtureVolume_ = volume.revision();
     }
     if (params.skipTightCells) {
         const TightCellMap::Key want{volume.revision(), embedding.revision(), params.tightCellDataEps,

@@ -84,7 +84,6 @@ private:
     TightCellMap tight_;
     std::shared_ptr<const ann::MixtureSearch> mixture_;
     std::uint64_t mixtureGeneration_ = 0;
-    Revision mixtureVolume_ = 0;
     Revision spreadVolume_ = 0;
     double spread_ = 0;
 };

@@ -742,6 +742,7 @@ Action addBenchFullCommand(CLI::App& app) {
             row.c = c;
             std::vector<glm::vec2> pos;
             std::vector<std::int32_t> known(sub.rays.size());
+            pipeline::FullDataPipeline pipe; // outlives the error split below (its tight-cell map)
             if (c.p.fieldFactor > 0) {
                 const std::int64_t bytes = std::int64_t(vs.x) * vs.y * vs.z * c.p.fieldFactor * c.p.fieldFactor *
                                            c.p.fieldFactor * 16;
@@ -773,7 +774,6 @@ Action addBenchFullCommand(CLI::App& app) {
                 row.usPerSample = row.frameSeconds * 1e6 / double(std::max<std::int64_t>(full.totalSamples, 1));
                 fieldRenderer.reset();
             } else {
-                pipeline::FullDataPipeline pipe;
                 pipe.setProgress(progress);
                 pipe.preparePlan(scene.volume, scene.embedding, c.p, sub, 1);
                 row.indexSeconds = pipe.stats().indexSeconds;
@@ -796,13 +796,8 @@ Action addBenchFullCommand(CLI::App& app) {
                 row.frameSeconds = row.seconds * scale;
                 row.usPerSample = row.seconds * 1e6 / double(std::max<std::int64_t>(sub.totalSamples, 1));
             }
-            const pipeline::TightCellMap* tightMap = nullptr;
-            std::unique_ptr<pipeline::SearchResources> tightRes;
-            if (c.p.skipTightCells && c.p.fieldFactor == 0) {
-                tightRes = std::make_unique<pipeline::SearchResources>();
-                tightRes->update(*scene.volume, *scene.embedding, c.p);
-                tightMap = tightRes->tightCells();
-            }
+            // The tight cells the run used (null for field rows and rows without them).
+            const pipeline::TightCellMap* tightMap = c.p.fieldFactor == 0 ? pipe.resources().tightCells() : nullptr;
             const ErrorStats own =
                 compare(sub, pos, known, truthFor(c.p), comp, ids, rs.background, tightMap, scene.volume->size());
             if (tightMap) {

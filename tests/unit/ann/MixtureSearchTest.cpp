@@ -48,7 +48,7 @@ TEST(MixtureSearch, SameNeighboursAsBruteForceExceptNearTies) {
         const auto x = test::clusteredPoints(n, d, 6, 7 + std::uint64_t(d), 0.3);
         std::vector<std::int64_t> labels(static_cast<std::size_t>(n));
         for (std::int64_t i = 0; i < n; ++i) labels[std::size_t(i)] = 10 * i + 3; // not positions
-        const MixtureSearch mix(x.data(), n, d, labels);
+        const MixtureSearch mix(x, d, labels);
         for (const int m : {1, 3, 8}) {
             const int k = 4;
             const Mixtures q = mixtures(x, d, m, 300, 11 + std::uint64_t(m));
@@ -81,7 +81,7 @@ TEST(MixtureSearch, DuplicateAnchorsAndAPointThatIsTheQuery) {
     const auto x = test::clusteredPoints(n, d, 3, 5);
     std::vector<std::int64_t> labels(static_cast<std::size_t>(n));
     std::iota(labels.begin(), labels.end(), 0);
-    const MixtureSearch mix(x.data(), n, d, labels);
+    const MixtureSearch mix(x, d, labels);
     // Anchor 0 twice (a clamped face repeats a corner): weight on both, the query is point 17.
     std::vector<float> anchors(x.begin() + 17 * d, x.begin() + 18 * d);
     anchors.insert(anchors.end(), anchors.begin(), anchors.end());
@@ -100,7 +100,7 @@ TEST(MixtureSearch, DuplicateAnchorsAndAPointThatIsTheQuery) {
 TEST(MixtureSearch, MoreNeighboursThanPointsArePaddedAndBadArgumentsThrow) {
     const int d = 10;
     const auto x = test::clusteredPoints(3, d, 1, 9);
-    const MixtureSearch mix(x.data(), 3, d, {5, 6, 7});
+    const MixtureSearch mix(x, d, {5, 6, 7});
     MixtureSearch::Scratch s;
     mix.setAnchors(x.data(), 1, s);
     const float w[1] = {1.f};
@@ -115,7 +115,8 @@ TEST(MixtureSearch, MoreNeighboursThanPointsArePaddedAndBadArgumentsThrow) {
     EXPECT_THROW(mix.setAnchors(x.data(), 0, s), std::invalid_argument);
     EXPECT_THROW(mix.setAnchors(x.data(), 9, s), std::invalid_argument);
     EXPECT_THROW(mix.search(w, x.data(), 0, l, dist, s), std::invalid_argument);
-    EXPECT_THROW(MixtureSearch(x.data(), 3, d, {1, 2}), std::invalid_argument);
+    EXPECT_THROW(MixtureSearch(x, d, {1, 2}), std::invalid_argument);
+    EXPECT_THROW(MixtureSearch(std::vector<float>(x.begin(), x.end() - 1), d, {5, 6, 7}), std::invalid_argument);
 }
 
 TEST(MixtureSearch, PaysOnceACellHasMoreThanTwiceTheBreakEvenQueries) {
