@@ -18,7 +18,7 @@ mvr_warnings(mvr_ann)
 # Its inner loops are axpys over the points: let GCC vectorise them (-O2 uses the very-cheap model).
 # Its AVX2 clone must not fuse multiply-adds (GCC contracts by default in C++): the re-measured
 # distances are the oracle's formula bit for bit, and results must not depend on the CPU.
-set_source_files_properties(MixtureSearch.cpp PROPERTIES COMPILE_OPTIONS "-O3;-ffp-contract=off")
+set_source_files_properties(MixtureSearch.cpp KdTreeIndex.cpp PROPERTIES COMPILE_OPTIONS "-O3;-ffp-contract=off")
 
 # hnswlib 0.6.2 prefetches one link past the end of a full neighbour list (searchBaseLayer,
 # `*(datal + j + 1)`): a 4-byte read past a malloc'd block, harmless in practice (it only forms a

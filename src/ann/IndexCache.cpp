@@ -56,7 +56,9 @@ std::filesystem::path IndexCache::folderFor(const FullDataParams& params) {
     return params.indexCache.empty() ? defaultFolder() : std::filesystem::path(params.indexCache);
 }
 
-bool IndexCache::isCached(AnnBackend backend) { return backend != AnnBackend::Exact && backend != AnnBackend::FaissFlat; }
+bool IndexCache::isCached(AnnBackend backend) {
+    return backend != AnnBackend::Exact && backend != AnnBackend::FaissFlat && backend != AnnBackend::KdTree;
+}
 
 std::string IndexCache::fileName(AnnBackend backend, std::uint64_t key) {
     return std::string(annBackendName(backend)) + "-" + hex16(key) + ".mvrann";

@@ -16,7 +16,7 @@ namespace {
 constexpr char kMagic[8] = {'M', 'V', 'R', 'A', 'N', 'N', '\0', '\n'};
 constexpr std::uint32_t kByteOrderTag = 0x01020304u;
 constexpr std::uint32_t kMaxParamBytes = 4096;
-constexpr int kBackendCount = 6;
+constexpr int kBackendCount = 7;
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& why) {
     throw std::runtime_error("index file " + path.string() + ": " + why);

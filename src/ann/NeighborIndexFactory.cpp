@@ -6,6 +6,7 @@
 #include "ann/FaissIvfIndex.h"
 #include "ann/FlannIndex.h"
 #include "ann/HnswIndex.h"
+#include "ann/KdTreeIndex.h"
 #include "core/Error.h"
 
 #include <string>
@@ -48,6 +49,9 @@ std::unique_ptr<NeighborIndex> makeNeighborIndex(const FullDataParams& p) {
         break;
     case AnnBackend::Exact:
         index = std::make_unique<ExactIndex>();
+        break;
+    case AnnBackend::KdTree:
+        index = std::make_unique<KdTreeIndex>();
         break;
     }
     if (!index)

@@ -10,8 +10,8 @@ namespace {
 constexpr std::array<std::string_view, 9> kModeNames = {"nn",          "preclass",    "embedded",
                                                         "full",        "material-nn", "material-mc",
                                                         "material-embedded", "material-full", "mip"};
-constexpr std::array<std::string_view, 6> kBackendNames = {"hnsw", "faiss-ivf", "faiss-hnsw",
-                                                           "faiss-flat", "flann", "exact"};
+constexpr std::array<std::string_view, 7> kBackendNames = {"hnsw",  "faiss-ivf", "faiss-hnsw", "faiss-flat",
+                                                           "flann", "exact",     "kdtree"};
 constexpr std::array<std::string_view, 3> kAggregationNames = {"weighted-mean", "median", "nearest"};
 
 template <typename E, std::size_t N>

@@ -25,7 +25,7 @@ std::string renderModeChoices();                       // "nn|preclass|…" for 
 bool isMaterialMode(RenderMode m);
 bool isFullDataMode(RenderMode m);
 
-enum class AnnBackend { Hnsw, FaissIvf, FaissHnsw, FaissFlat, Flann, Exact };
+enum class AnnBackend { Hnsw, FaissIvf, FaissHnsw, FaissFlat, Flann, Exact, KdTree };
 std::string_view annBackendName(AnnBackend b);
 std::optional<AnnBackend> parseAnnBackend(std::string_view s);
 

@@ -198,7 +198,7 @@ FullDataParams fullDataFromJson(StrictObject o) {
     else
         o.fail("preset", "\"default\" or \"reference\"", "\"" + preset + "\"");
     p.backend = enumValue<AnnBackend>(o, "backend", &parseAnnBackend, p.backend,
-                                      "hnsw|faiss-ivf|faiss-hnsw|faiss-flat|flann|exact");
+                                      "hnsw|faiss-ivf|faiss-hnsw|faiss-flat|flann|kdtree|exact");
     p.k = o.integer("k", 1, 256, p.k);
     p.M = o.integer("M", 2, 128, p.M);
     p.efConstruction = o.integer("ef_construction", 1, 4096, p.efConstruction);

@@ -33,6 +33,7 @@ FullDataParams PositionCacheKey::positionParams(const FullDataParams& p) {
         q.flannChecks = p.flannChecks;
         break;
     case AnnBackend::FaissFlat:
+    case AnnBackend::KdTree:
     case AnnBackend::Exact: break;
     }
     q.aggregation = p.aggregation;

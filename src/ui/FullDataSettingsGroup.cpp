@@ -17,8 +17,8 @@
 namespace mvr::ui {
 
 namespace {
-constexpr AnnBackend kBackends[] = {AnnBackend::Hnsw,      AnnBackend::FaissIvf, AnnBackend::FaissHnsw,
-                                    AnnBackend::FaissFlat, AnnBackend::Flann,    AnnBackend::Exact};
+constexpr AnnBackend kBackends[] = {AnnBackend::Hnsw,  AnnBackend::FaissIvf, AnnBackend::FaissHnsw, AnnBackend::FaissFlat,
+                                    AnnBackend::Flann, AnnBackend::KdTree,   AnnBackend::Exact};
 constexpr Aggregation kAggregations[] = {Aggregation::WeightedMean, Aggregation::Median, Aggregation::Nearest};
 constexpr int kFieldFactors[] = {0, 2, 3, 4};
 constexpr int kDecimals = 4; // as the settings panel

@@ -16,7 +16,7 @@ from .errors import DatasetError
 
 MODES = ("nn", "preclass", "embedded", "full", "material-nn", "material-mc", "material-embedded",
          "material-full", "mip")
-BACKENDS = ("hnsw", "faiss-ivf", "faiss-hnsw", "faiss-flat", "flann", "exact")
+BACKENDS = ("hnsw", "faiss-ivf", "faiss-hnsw", "faiss-flat", "flann", "exact", "kdtree")
 AGGREGATIONS = ("weighted-mean", "median", "nearest")
 MAX_REGIONS = 255
 

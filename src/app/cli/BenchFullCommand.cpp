@@ -10,8 +10,9 @@
 // count (time per frame ≈ time × rays in the view / rays measured; time per sample = time / planned
 // samples). The error is measured on the same rays against exact search:
 //
-//   ground truth = exact k-NN (faiss IndexFlatL2, exact up to float rounding) over every unmasked
-//   voxel, for every non-air sample, with the configuration's own estimator (k, MST, slack,
+//   ground truth = exact k-NN (BenchFullExact: ann::KdTreeIndex up to D 16, a pivot search above;
+//   both bit-identical to ann::ExactIndex, cross-checked against it on a seeded sample) over every
+//   unmasked voxel, for every non-air sample, with the configuration's own estimator (k, MST, slack,
 //   aggregation) — "what this estimator gives without approximate search and without skipping";
 //   a second column compares with one common truth for all rows: exact search with the
 //   default preset's estimator.
@@ -241,6 +242,13 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         q.k = 2;
         q.backend = AnnBackend::FaissFlat;
         add("C k2 faiss-flat d0.3", "corner+", q);
+        // Exact search (a k-d tree) with tight cells but no corner seeds: the error of the tight
+        // cells alone, the floor of every approximate row with the same thresholds.
+        q = s;
+        q.k = 2;
+        q.backend = AnnBackend::KdTree;
+        add("S k2 kdtree d0.3", "backend", q);
+        q = cb;
         q = cb;
         q.k = 2;
         q.M = 8;
@@ -663,8 +671,8 @@ Action addBenchFullCommand(CLI::App& app) {
             const std::vector<float> uniq = src.gatherUnique(*scene.volume, o->threads);
             auto t0 = Clock::now();
             const BenchFullExact exact(uniq.data(), src.uniqueCount(), d, src.representatives(), o->threads);
-            std::printf("  %lld groups over %lld points in %.1f s\n", (long long)exact.groups(),
-                        (long long)src.uniqueCount(), secondsSince(t0));
+            std::printf("  %s over %lld points in %.1f s\n", exact.method().c_str(), (long long)src.uniqueCount(),
+                        secondsSince(t0));
             truth.labels.resize(std::size_t(truth.queries) * std::size_t(kMax));
             truth.dist.resize(truth.labels.size());
             t0 = Clock::now();

@@ -35,6 +35,11 @@ template <class F> void parallelFor(std::int64_t n, int threads, F f) {
 
 BenchFullExact::BenchFullExact(const float* points, std::int64_t n, int d, std::vector<std::int64_t> labels, int threads)
     : d_(d), threads_(threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()))) {
+    if (d <= kKdTreeMaxDims) {
+        tree_ = std::make_unique<ann::KdTreeIndex>();
+        tree_->build(points, n, d, labels);
+        return;
+    }
     const std::int64_t c = std::max<std::int64_t>(1, std::min<std::int64_t>(n, std::int64_t(2.0 * std::sqrt(double(n)))));
     // Seeded pivots: a partial Fisher–Yates over the point indices.
     std::vector<std::int64_t> idx(static_cast<std::size_t>(n));
@@ -74,8 +79,17 @@ BenchFullExact::BenchFullExact(const float* points, std::int64_t n, int d, std::
     }
 }
 
+std::string BenchFullExact::method() const {
+    if (tree_) return "k-d tree, " + std::to_string(tree_->leafCount()) + " leaves";
+    return std::to_string(pivots_.size()) + " pivot groups";
+}
+
 void BenchFullExact::search(const float* queries, std::int64_t nq, int k, std::int64_t* outLabels,
                             float* outSqDist) const {
+    if (tree_) {
+        tree_->search(queries, nq, k, outLabels, outSqDist, threads_);
+        return;
+    }
     const std::int64_t c = std::int64_t(pivots_.size());
     const int d = d_;
     parallelFor(nq, threads_, [&](std::int64_t q) {

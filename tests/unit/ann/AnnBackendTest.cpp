@@ -117,7 +117,7 @@ TEST_P(AnnBackendContract, LoadRejectsOtherBackendsAndOtherBuildParameters) {
     const auto file = dir.path() / "i.mvrann";
     a->save(file);
     for (AnnBackend other : {AnnBackend::Hnsw, AnnBackend::FaissIvf, AnnBackend::FaissHnsw, AnnBackend::FaissFlat,
-                             AnnBackend::Flann, AnnBackend::Exact}) {
+                             AnnBackend::Flann, AnnBackend::Exact, AnnBackend::KdTree}) {
         if (other == GetParam()) continue;
         auto b = makeNeighborIndex(paramsFor(other));
         EXPECT_THROW(b->load(file), std::runtime_error) << annBackendName(other);
@@ -210,14 +210,15 @@ TEST_P(AnnBackendContract, BuildReportsProgressToOne) {
     // Backends that add point by point (all but FLANN, whose library has no hook) report each percent.
     if (GetParam() != AnnBackend::Flann) {
         std::size_t adds = 0;
-        for (const auto& c : calls) adds += c.second == "add" || c.second == "copy";
+        for (const auto& c : calls) adds += c.second == "add" || c.second == "copy" || c.second == "tree";
         EXPECT_GE(adds, 50u);
     }
 }
 
 INSTANTIATE_TEST_SUITE_P(Ann, AnnBackendContract,
                          ::testing::Values(AnnBackend::Hnsw, AnnBackend::FaissIvf, AnnBackend::FaissHnsw,
-                                           AnnBackend::FaissFlat, AnnBackend::Flann, AnnBackend::Exact),
+                                           AnnBackend::FaissFlat, AnnBackend::Flann, AnnBackend::Exact,
+                                           AnnBackend::KdTree),
                          backendParamName);
 
 TEST(AnnFactory, RejectsOutOfRangeParameters) {
