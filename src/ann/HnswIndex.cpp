@@ -291,4 +291,26 @@ std::size_t HnswIndex::implMemoryBytes() const {
            std::size_t(resolveThreads(0)) * n * sizeof(std::uint32_t); // search scratch per thread
 }
 
+std::int64_t HnswIndex::unreachableFromEntry() const {
+    if (!impl_ || !impl_->alg) return 0;
+    const Hnsw& a = *impl_->alg;
+    const std::size_t n = a.cur_element_count;
+    if (n == 0) return 0;
+    std::vector<std::uint8_t> seen(n, 0);
+    std::vector<hnswlib::tableint> queue{a.enterpoint_node_};
+    seen[a.enterpoint_node_] = 1;
+    for (std::size_t h = 0; h < queue.size(); ++h) {
+        // hnswlib's accessors are not const-correct; nothing is written.
+        auto* list = const_cast<Hnsw&>(a).get_linklist0(queue[h]);
+        const std::size_t cnt = const_cast<Hnsw&>(a).getListCount(list);
+        const auto* links = reinterpret_cast<const hnswlib::tableint*>(list + 1);
+        for (std::size_t j = 0; j < cnt; ++j)
+            if (!seen[links[j]]) {
+                seen[links[j]] = 1;
+                queue.push_back(links[j]);
+            }
+    }
+    return std::int64_t(n - queue.size());
+}
+
 } // namespace mvr::ann

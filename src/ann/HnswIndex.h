@@ -35,6 +35,11 @@ public:
     // as the oracle the faster path is tested against.
     void setLibrarySearch(bool on) { librarySearch_ = on; }
     bool librarySearch() const { return librarySearch_; }
+    // Points no layer-0 path (directed links) from the top-level entry point reaches. hnswlib's
+    // neighbour heuristic drops most links between tight clusters, so layer 0 can split into
+    // components that only the upper layers connect: a search whose descent lands in the wrong
+    // one never leaves it, whatever its ef. A diagnostic (bench-full prints it).
+    std::int64_t unreachableFromEntry() const;
 
 protected:
     void buildImpl(const float* data, std::int64_t n, int d, const ProgressFn& progress) override;

@@ -68,26 +68,28 @@ FullDataParams FullDataParams::reference() {
 
 FullDataParams FullDataParams::defaults() {
     // Chosen with `mvr bench-full` on the 128³ × 8 phantom at 512² (src/pipeline/README.md has the
-    // numbers and the commands): on the time/error Pareto front, the fastest configuration whose
-    // TF-region error against exact search is at or below the reference preset's on every index
-    // build measured (two threaded builds and a deterministic one, 2000 rays each):
-    //  * hnswlib M 8 / efC 100: half the distance computations per expanded node of M 16; a wider
-    //    construction beam (efC 400) did not lower the error of the deterministic build;
-    //  * k = 2, ef 24: at ef 12 the error was 0.68 / 1.27 / 1.20 % on the three builds against the
-    //    reference's 1.05 / 0.69 / 0.70 % (ef 16: 0.65 / 1.21 / 1.07 %); ef 24 gives 0.58 / 0.73 /
-    //    0.62 % at 1.37× ef 12's whole-view time (ef 32: 0.50 / 0.62 / 0.53 % at 1.6×). Larger k
+    // numbers and the commands), errors on 20 000 seeded rays (930 k relevant samples) against
+    // exact search on three index builds (two threaded, one deterministic):
+    //  * hnswlib M 16 / efC 200, ef 16, k = 2: region error 0.66 / 0.84 / 0.95 % (mean 0.82 %)
+    //    against the reference preset's 1.11 / 0.71 / 0.79 % (mean 0.87 %), whole view 29.5×
+    //    faster than the reference. No configuration measured is below the reference on all three
+    //    builds (the closest, ef 24 without corner seeds: 0.53 / 0.70 / 0.81 % at 9×): the
+    //    reference's own error moves by 0.4 % from build to build. M 8 / efC 100
+    //    at ef 24 (the previous default, chosen on 2 000 rays) was 0.80 / 0.97 / 0.82 % at 23×;
+    //    M 16 at ef 8 0.70 / 0.89 / 1.02 % at 40×, ef 24 0.61 / 0.78 / 0.89 % at 23×. Larger k
     //    costs time without lowering the error (recall saturates on clustered data; the MST
     //    filter turns the remaining misses into position jumps);
     //  * every skipping strategy on; tight-cell / corner thresholds 0.3 · spread (data) and 0.1
-    //    (embedding): 0.4 is 5 % faster at 0.72 % error.
+    //    (embedding): 0.4 / 0.5 are faster at a higher error; an embedding threshold of 0.05
+    //    removes three quarters of the tight-cell error at 11× the time.
     //  * exact search up to 2048 unmasked voxels: on the real scenes (600–1 800 voxels, D 40–102)
     //    hnswlib's misses were most of the error (agreement 98.4–99.7 %); a faiss Flat scan there
     //    costs 1.2–1.8× (about N/1000 × a graph search) and gives 99.5–99.7 %.
     FullDataParams p;
     p.backend = AnnBackend::Hnsw;
-    p.M = 8;
-    p.efConstruction = 100;
-    p.ef = 24;
+    p.M = 16;
+    p.efConstruction = 200;
+    p.ef = 16;
     p.k = 2;
     p.aggregation = Aggregation::WeightedMean;
     p.mstFilter = true;

@@ -49,6 +49,7 @@
 #include "PlotPng.h"
 
 #include "ann/ExactIndex.h"
+#include "ann/HnswIndex.h"
 #include "ann/NeighborIndex.h"
 #include "ann/VoxelIndexSource.h"
 #include "core/Random.h"
@@ -224,7 +225,7 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         add("C k4 ef8 d" + fmt(de, "%g"), "corner+", q);
         q.k = 2;
         add("C k2 ef8 d" + fmt(de, "%g"), "corner+", q);
-        for (int ef : {12, 16, 32}) {
+        for (int ef : {12, 16, 24, 32}) {
             q.ef = ef;
             add("C k2 ef" + std::to_string(ef) + " d" + fmt(de, "%g"), "corner+", q);
         }
@@ -248,7 +249,9 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         q.k = 2;
         q.backend = AnnBackend::KdTree;
         add("S k2 kdtree d0.3", "backend", q);
-        q = cb;
+        // The same with corner seeds: the error of the seeds, that of the searches aside.
+        q.seedFromCorner = true;
+        add("C k2 kdtree d0.3", "backend", q);
         q = cb;
         q.k = 2;
         q.M = 8;
@@ -785,6 +788,9 @@ Action addBenchFullCommand(CLI::App& app) {
                 pipe.setProgress(progress);
                 pipe.preparePlan(scene.volume, scene.embedding, c.p, sub, 1);
                 row.indexSeconds = pipe.stats().indexSeconds;
+                if (auto* hi = dynamic_cast<const ann::HnswIndex*>(pipe.resources().index().index.get()))
+                    std::printf("    hnsw layer 0: %lld of %lld points unreachable from the entry point\n",
+                                (long long)hi->unreachableFromEntry(), (long long)hi->size());
                 // The index is ready now; time the run itself (planning excluded: it is the same
                 // for every configuration and costs milliseconds).
                 pipe.setCompositor(&comp, 1);

@@ -22,6 +22,23 @@ TEST(HnswIndex, SingleThreadedBuildsAreDeterministic) {
     EXPECT_EQ(ra.dist, rb.dist);
 }
 
+TEST(HnswIndex, UnreachableCountsLayerZeroComponentsTheEntryPointCannotReach) {
+    // One spread-out cloud: layer 0 is connected.
+    const auto uniform = clusteredPoints(3000, 4, 1, 81, 1.0);
+    HnswIndex a(8, 64, 16, 1);
+    a.build(uniform.data(), 3000, 4, {});
+    EXPECT_EQ(a.unreachableFromEntry(), 0);
+    // Tight clusters far apart: the neighbour heuristic keeps almost no links between them, so
+    // layer 0 splits (deterministic: a serial build).
+    const auto tight = clusteredPoints(3000, 4, 6, 82, 0.001);
+    HnswIndex b(4, 32, 16, 1);
+    b.build(tight.data(), 3000, 4, {});
+    EXPECT_GT(b.unreachableFromEntry(), 0);
+    EXPECT_LT(b.unreachableFromEntry(), 3000);
+    HnswIndex empty;
+    EXPECT_EQ(empty.unreachableFromEntry(), 0);
+}
+
 TEST(HnswIndex, EfIsNotStoredInTheFileAndIsReappliedAfterLoad) {
     TempDir dir;
     const auto x = clusteredPoints(3000, 8, 8, 73);
