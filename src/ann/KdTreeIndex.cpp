@@ -2,6 +2,7 @@
 
 #include "ann/IndexFile.h"
 #include "ann/ThreadCount.h"
+#include "ann/WideClones.h"
 
 #include <algorithm>
 #include <array>
@@ -9,11 +10,6 @@
 #include <stdexcept>
 
 // The leaf scan runs eight lanes wide with AVX2 (checked at load time; the default clone is SSE2).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define MVR_WIDE_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define MVR_WIDE_CLONES
-#endif
 
 namespace mvr::ann {
 

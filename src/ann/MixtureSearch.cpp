@@ -1,6 +1,7 @@
 #include "ann/MixtureSearch.h"
 
 #include "ann/ExactIndex.h"
+#include "ann/WideClones.h"
 
 #include <algorithm>
 #if defined(__SSE2__)
@@ -12,11 +13,6 @@
 #include <utility>
 
 // The axpys run twice as wide with AVX2 (checked at load time; the default clone is SSE2).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define MVR_WIDE_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define MVR_WIDE_CLONES
-#endif
 
 namespace mvr::ann {
 

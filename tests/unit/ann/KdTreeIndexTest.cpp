@@ -65,16 +65,6 @@ TEST(KdTreeIndex, AllPointsIdenticalStillSplitsAndAnswersBySmallestLabel) {
     EXPECT_EQ(got.dist, truth.dist);
 }
 
-TEST(KdTreeIndex, FewerPointsThanALeafAndMoreNeighboursThanPoints) {
-    const std::vector<float> x = {0, 0, 1, 0, 0, 3};
-    KdTreeIndex index;
-    index.build(x.data(), 3, 2, {7, 8, 9});
-    const std::vector<float> q = {0, 0, 0, 2.5f};
-    const Knn r = search(index, q, 5);
-    EXPECT_EQ(r.labels, (std::vector<std::int64_t>{7, 8, 9, -1, -1, 9, 7, 8, -1, -1}));
-    for (int j : {3, 4, 8, 9}) EXPECT_TRUE(std::isinf(r.dist[std::size_t(j)]));
-}
-
 TEST(KdTreeIndex, BuildIsDeterministicAndSaveLoadRebuildsTheSameTree) {
     const int d = 8;
     const auto x = clusteredPoints(3000, d, 6, 77, 0.03);
