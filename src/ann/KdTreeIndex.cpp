@@ -30,16 +30,15 @@ inline bool better(float da, std::int64_t la, const Best& b) { return da < b.dis
 // Squared distances of one query to the kLeaf (padded) points of a leaf, each summed in float in
 // dimension order: ExactIndex::squaredDistance lane by lane.
 MVR_WIDE_CLONES void leafDistances(const float* q, const float* block, int d, float* out) {
-    float s[kLeaf] = {};
+    std::fill_n(out, kLeaf, 0.f);
     for (int j = 0; j < d; ++j) {
         const float qj = q[j];
         const float* col = block + std::size_t(j) * kLeaf;
         for (int p = 0; p < kLeaf; ++p) {
             const float t = qj - col[p];
-            s[p] += t * t;
+            out[p] += t * t;
         }
     }
-    std::copy_n(s, kLeaf, out);
 }
 
 struct Searcher {
@@ -65,37 +64,33 @@ struct Searcher {
         best[at] = {dist, label, id};
     }
 
-    // Visits the subtree whose cell is at least `mind` from q; o = per-dimension squared offsets.
+    // Visits the subtree whose cell is at least `mind` from q; o = per-dimension squared offsets,
+    // restored on return (so they are all 0 again after the root's visit).
     void visit(std::int32_t node, double mind, double* o) {
-        {
-            const KdTreeIndex::Node& nd = nodes[std::size_t(node)];
-            if (nd.dim < 0) {
-                float dist[kLeaf];
-                leafDistances(q, leafData + std::size_t(nd.low) * std::size_t(d) * kLeaf, d, dist);
-                const double w = worst();
-                for (std::int64_t s = nd.begin; s < nd.end; ++s) {
-                    const float ds = dist[s - nd.begin];
-                    if (double(ds) <= w) offer(ds, slotId[s]);
-                }
-                return;
+        const KdTreeIndex::Node& nd = nodes[std::size_t(node)];
+        if (nd.dim < 0) {
+            float dist[kLeaf];
+            leafDistances(q, leafData + std::size_t(nd.low) * std::size_t(d) * kLeaf, d, dist);
+            const double w = worst();
+            for (std::int64_t s = nd.begin; s < nd.end; ++s) {
+                const float ds = dist[s - nd.begin];
+                if (double(ds) <= w) offer(ds, slotId[s]);
             }
-            const double v = q[nd.dim];
-            const double toLow = v - double(nd.lowMax);   // > 0: q is above the low side
-            const double toHigh = double(nd.highMin) - v; // > 0: q is below the high side
-            const bool lowFirst = toLow < toHigh;
-            const std::int32_t nearChild = lowFirst ? nd.low : nd.high;
-            const std::int32_t farChild = lowFirst ? nd.high : nd.low;
-            const double cut = lowFirst ? (toHigh > 0 ? toHigh * toHigh : 0.0) : (toLow > 0 ? toLow * toLow : 0.0);
-            visit(nearChild, mind, o);
-            const double old = o[nd.dim];
-            const double farMind = mind - old + std::max(cut, old);
-            if (farMind > worst() * (1.0 + kSlack)) return;
-            // The far child with its tighter bound, then the offset restored.
-            o[nd.dim] = std::max(cut, old);
-            visit(farChild, farMind, o);
-            o[nd.dim] = old;
             return;
         }
+        const double v = q[nd.dim];
+        const double toLow = v - double(nd.lowMax);   // > 0: q is above the low side
+        const double toHigh = double(nd.highMin) - v; // > 0: q is below the high side
+        const bool lowFirst = toLow < toHigh;
+        const double cut = lowFirst ? (toHigh > 0 ? toHigh * toHigh : 0.0) : (toLow > 0 ? toLow * toLow : 0.0);
+        visit(lowFirst ? nd.low : nd.high, mind, o);
+        // The far child with its tighter bound, then the offset restored.
+        const double old = o[nd.dim], tighter = std::max(cut, old);
+        const double farMind = mind - old + tighter;
+        if (farMind > worst() * (1.0 + kSlack)) return;
+        o[nd.dim] = tighter;
+        visit(lowFirst ? nd.high : nd.low, farMind, o);
+        o[nd.dim] = old;
     }
 };
 
@@ -198,8 +193,7 @@ void KdTreeIndex::searchImpl(const float* queries, std::int64_t nq, int k, std::
         for (std::int64_t q = 0; q < nq; ++q) {
             s.q = queries + std::size_t(q) * std::size_t(d);
             s.count = 0;
-            std::fill(offsets.begin(), offsets.end(), 0.0);
-            s.visit(0, 0.0, offsets.data());
+            s.visit(0, 0.0, offsets.data()); // leaves `offsets` all 0 again
             for (int j = 0; j < k; ++j) {
                 const std::size_t o = std::size_t(q) * std::size_t(k) + std::size_t(j);
                 ids[o] = j < s.count ? best[std::size_t(j)].id : -1;

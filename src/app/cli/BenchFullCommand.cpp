@@ -745,6 +745,7 @@ Action addBenchFullCommand(CLI::App& app) {
         };
 
         std::vector<Row> rows;
+        std::map<std::uint64_t, std::int64_t> unreachable; // hnsw layer-0 diagnostic per index generation
         for (const Config& c : grid) {
             std::printf("[%zu/%zu] %s ...\n", rows.size() + 1, grid.size(), c.name.c_str());
             std::fflush(stdout);
@@ -788,9 +789,14 @@ Action addBenchFullCommand(CLI::App& app) {
                 pipe.setProgress(progress);
                 pipe.preparePlan(scene.volume, scene.embedding, c.p, sub, 1);
                 row.indexSeconds = pipe.stats().indexSeconds;
-                if (auto* hi = dynamic_cast<const ann::HnswIndex*>(pipe.resources().index().index.get()))
+                // Counted once per index (many rows share one).
+                const pipeline::IndexHandle& ih = pipe.resources().index();
+                if (auto* hi = dynamic_cast<const ann::HnswIndex*>(ih.index.get())) {
+                    auto [it, fresh] = unreachable.try_emplace(ih.generation, 0);
+                    if (fresh) it->second = hi->unreachableFromEntry();
                     std::printf("    hnsw layer 0: %lld of %lld points unreachable from the entry point\n",
-                                (long long)hi->unreachableFromEntry(), (long long)hi->size());
+                                (long long)it->second, (long long)hi->size());
+                }
                 // The index is ready now; time the run itself (planning excluded: it is the same
                 // for every configuration and costs milliseconds).
                 pipe.setCompositor(&comp, 1);
