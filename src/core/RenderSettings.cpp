@@ -96,6 +96,7 @@ FullDataParams FullDataParams::defaults() {
     p.mstSlack = 0.02;
     p.skipMasked = true;
     p.waveErt = true;
+    p.retireFactor = 0.2;
     p.skipTightCells = true;
     p.tightCellDataEps = 0.3;
     p.tightCellEmbeddingEps = 0.1;
@@ -141,6 +142,7 @@ void RenderSettings::validate(const std::string& source, int dims) const {
     range("flann_trees", f.flannTrees, 1, 64);
     range("flann_checks", f.flannChecks, 1, 1 << 20);
     range("mst_slack", f.mstSlack, 0.0, 1.0);
+    range("retire_factor", f.retireFactor, 0.0, 1.0);
     range("memory_budget_mb", f.memoryBudgetMB, 1, 1 << 20);
     range("threads", f.threads, 0, 1024);
     range("tight_cell_data_eps", f.tightCellDataEps, 0.0, 1e6);

@@ -55,6 +55,13 @@ struct FullDataParams {
     int threads = 0;             // 0 = all cores
     bool skipMasked = true;
     bool waveErt = true;
+    // With waveErt: a ray is retired (no more of its samples resolved) once the light its resolved
+    // prefix lets through is at most retireFactor × (1 − ertThreshold), i.e. at accumulated
+    // α ≥ 1 − retireFactor·(1 − ertThreshold). 1 retires it where the compositor stops; below 1
+    // its positions are resolved a little further, so a position that came out slightly more
+    // opaque than the exact one cannot cut the ray short of samples the exact answer still sees
+    // (and an opacity edit resumes fewer rays). Compositing always stops at ertThreshold. [0, 1].
+    double retireFactor = 1.0;
     bool skipTightCells = true;
     double tightCellDataEps = 0.05;      // relative to the data's RMS spread
     double tightCellEmbeddingEps = 0.01; // normalised embedding units

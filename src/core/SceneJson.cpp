@@ -216,6 +216,7 @@ FullDataParams fullDataFromJson(StrictObject o) {
     p.threads = o.integer("threads", 0, 1024, p.threads);
     p.skipMasked = o.boolean("skip_masked", p.skipMasked);
     p.waveErt = o.boolean("wave_ert", p.waveErt);
+    p.retireFactor = o.number("retire_factor", 0.0, 1.0, p.retireFactor);
     p.skipTightCells = o.boolean("skip_tight_cells", p.skipTightCells);
     p.tightCellDataEps = o.number("tight_cell_data_eps", 0.0, 1e6, p.tightCellDataEps);
     p.tightCellEmbeddingEps = o.number("tight_cell_embedding_eps", 0.0, 1.0, p.tightCellEmbeddingEps);
@@ -246,6 +247,7 @@ json fullDataToJson(const FullDataParams& p) {
                 {"threads", p.threads},
                 {"skip_masked", p.skipMasked},
                 {"wave_ert", p.waveErt},
+                {"retire_factor", p.retireFactor},
                 {"skip_tight_cells", p.skipTightCells},
                 {"tight_cell_data_eps", p.tightCellDataEps},
                 {"tight_cell_embedding_eps", p.tightCellEmbeddingEps},

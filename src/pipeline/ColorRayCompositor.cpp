@@ -7,8 +7,8 @@ namespace mvr::pipeline {
 
 RayCompositor::~RayCompositor() = default;
 
-void ColorRayCompositor::advance(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos, std::int32_t known,
-                                 bool) const {
+void ColorRayCompositor::advanceTo(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos,
+                                   std::int32_t known, bool, double ert) const {
     const std::int32_t n = std::min(known, ray.samples);
     const int size = tf_.size;
     const float scale = float(size);
@@ -53,7 +53,7 @@ void ColorRayCompositor::advance(CompositeState& s, const PlannedRay& ray, const
                            w00 * t00.b + w10 * t10.b + w01 * t01.b + w11 * t11.b);
         const double w = (1.0 - s.acc.a) * a;
         s.acc += glm::dvec4(w * c, w);
-        if (s.acc.a >= ert_) s.terminated = true;
+        if (s.acc.a >= ert) s.terminated = true;
     }
 }
 

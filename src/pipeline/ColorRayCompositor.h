@@ -12,8 +12,8 @@ public:
     // `tf` must outlive the compositor.
     ColorRayCompositor(const ColorTfImage& tf, double step, double ertThreshold)
         : RayCompositor(step, ertThreshold), tf_(tf) {}
-    void advance(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos, std::int32_t known,
-                 bool complete) const override;
+    void advanceTo(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos, std::int32_t known,
+                   bool complete, double ert) const override;
 
 private:
     const ColorTfImage& tf_;

@@ -98,10 +98,20 @@ bool FullDataPipeline::prepareImpl(std::shared_ptr<const Volume> volume, std::sh
 
 void FullDataPipeline::setCompositor(const RayCompositor* compositor, std::uint64_t revision) {
     compositor_ = compositor;
-    if (!compositor || revision == compositorRevision_) return;
+    if (!compositor) return;
+    const bool newRevision = revision != compositorRevision_;
     compositorRevision_ = revision;
+    recheckRetired(newRevision);
+}
+
+void FullDataPipeline::recheckRetired(bool force) {
+    if (!compositor_) return;
+    const double alpha = 1.0 - std::clamp(params_.retireFactor, 0.0, 1.0) * (1.0 - compositor_->ertThreshold());
+    if (!force && alpha == retireAlpha_) return;
+    retireAlpha_ = alpha;
+    ++stateEpoch_; // every ray's state is rebuilt from its prefix before it is advanced again
     if (!cache_.valid()) return;
-    // Retired rays were opaque under the previous TF; keep those that still are.
+    // Retired rays were opaque under the previous TF / retirement threshold; keep those that still are.
     std::vector<std::size_t> retired;
     for (std::size_t r = 0; r < cache_.plan().rays.size(); ++r)
         if (cache_.retired(r)) retired.push_back(r);
@@ -111,9 +121,10 @@ void FullDataPipeline::setCompositor(const RayCompositor* compositor, std::uint6
         const std::size_t r = retired[std::size_t(i)];
         CompositeState s;
         const PlannedRay& ray = cache_.plan().rays[r];
-        compositor->advance(s, ray, cache_.rayPositions(r), cache_.resolved(r), cache_.resolved(r) >= ray.samples);
+        compositor_->advanceTo(s, ray, cache_.rayPositions(r), cache_.resolved(r), cache_.resolved(r) >= ray.samples,
+                               retireAlpha_);
         states_[r] = s;
-        stateRevision_[r] = revision;
+        stateRevision_[r] = stateEpoch_;
     }
     for (std::size_t r : retired) {
         if (states_[r].terminated) continue;
@@ -127,6 +138,8 @@ StepReport FullDataPipeline::step() {
     touched_.clear();
     if (!cache_.valid()) throw std::logic_error("FullDataPipeline::step before prepare");
     StepReport rep;
+    // A retireFactor changed by prepare() (the cache kept) takes effect before `complete` is asked.
+    if (params_.waveErt) recheckRetired(false);
     if (cache_.complete()) {
         rep.done = true;
         return rep;
@@ -179,11 +192,11 @@ bool FullDataPipeline::processBatch(std::size_t b) {
     if (ert) {
         // States of rays resumed after a cancel or a TF edit are rebuilt from their prefix.
         for (std::size_t r : live) {
-            if (stateRevision_[r] == compositorRevision_) continue;
+            if (stateRevision_[r] == stateEpoch_) continue;
             CompositeState s;
-            compositor_->advance(s, plan.rays[r], cache_.rayPositions(r), cache_.resolved(r), false);
+            compositor_->advanceTo(s, plan.rays[r], cache_.rayPositions(r), cache_.resolved(r), false, retireAlpha_);
             states_[r] = s;
-            stateRevision_[r] = compositorRevision_;
+            stateRevision_[r] = stateEpoch_;
         }
     }
     const std::int32_t wave = std::max<std::int32_t>(1, batch.waveLength);
@@ -249,8 +262,8 @@ bool FullDataPipeline::processBatch(std::size_t b) {
             for (std::int64_t i = 0; i < std::int64_t(live.size()); ++i) {
                 const std::size_t r = live[std::size_t(i)];
                 const PlannedRay& ray = plan.rays[r];
-                compositor_->advance(states_[r], ray, cache_.rayPositions(r), cache_.resolved(r),
-                                     cache_.resolved(r) >= ray.samples);
+                compositor_->advanceTo(states_[r], ray, cache_.rayPositions(r), cache_.resolved(r),
+                                       cache_.resolved(r) >= ray.samples, retireAlpha_);
             }
             for (std::size_t r : live) {
                 if (states_[r].terminated && !cache_.rayComplete(r)) {

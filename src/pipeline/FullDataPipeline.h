@@ -9,8 +9,9 @@
 //
 // Wave ERT (FullDataParams::waveErt): every live ray of a batch is advanced by one wave (a slice of
 // at most RayBatch::waveLength samples) per round; after each round the rays are composited
-// incrementally with the current TF (RayCompositor) and rays whose α reached the ERT threshold are
-// retired — their remaining samples are never collected or searched. Positions do not depend on
+// incrementally with the current TF (RayCompositor) and rays whose α reached the retirement
+// threshold (FullDataParams::retireFactor: at or a little past the ERT threshold) are retired —
+// their remaining samples are never collected or searched. Positions do not depend on
 // the TF, so the cache stores what was searched and stays keyed without the TF; after a TF edit,
 // retired rays that are no longer opaque resume where they stopped (the first re-composite shows
 // them with what is cached, the run then fills them in).
@@ -76,6 +77,8 @@ public:
                      const FullDataParams& params, RayPlan plan, std::uint64_t planId);
     // The compositor that decides early ray termination (null: none). A new `revision` re-checks
     // the retired rays against it. The compositor must stay alive while the pipeline uses it.
+    // Rays retire at α ≥ 1 − retireFactor·(1 − its ertThreshold()) (FullDataParams::retireFactor);
+    // a changed threshold re-checks the retired rays too.
     void setCompositor(const RayCompositor* compositor, std::uint64_t revision);
 
     StepReport step();
@@ -100,6 +103,9 @@ private:
                      const FullDataParams& params, const ViewSpec& view, const RayPlan* plan, std::uint64_t planId);
     // Returns false when cancelled part-way (the cache is consistent either way).
     bool processBatch(std::size_t b);
+    // Retired rays no longer opaque under the compositor at the current retirement threshold resume;
+    // with `force` (a new compositor revision) even when the threshold did not change.
+    void recheckRetired(bool force);
     void report(const std::string& stage) const;
 
     std::shared_ptr<const Volume> volume_;
@@ -121,8 +127,10 @@ private:
 
     const RayCompositor* compositor_ = nullptr;
     std::uint64_t compositorRevision_ = 0;
+    double retireAlpha_ = -1.0;     // accumulated α at which rays retire (set with the compositor)
+    std::uint64_t stateEpoch_ = 0;  // bumped with every compositor revision or threshold change
     std::vector<CompositeState> states_;
-    std::vector<std::uint64_t> stateRevision_;
+    std::vector<std::uint64_t> stateRevision_; // the epoch each ray's state was composited in
 
     // Scratch of one wave.
     std::vector<SampleSegment> segments_;

@@ -18,8 +18,8 @@ int MaterialRayCompositor::voxelMaterialAt(const glm::dvec3& p) const {
     return voxelMaterials_[std::size_t(x + std::int64_t(size_.x) * (y + std::int64_t(size_.y) * z))];
 }
 
-void MaterialRayCompositor::advance(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos, std::int32_t known,
-                                    bool complete) const {
+void MaterialRayCompositor::advanceTo(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos,
+                                      std::int32_t known, bool complete, double ert) const {
     const std::int32_t n = ray.samples;
     known = std::min(known, n);
     auto idAt = [&](std::int32_t j) { return materialAt(pos[std::min(j, n - 1)]); };
@@ -50,7 +50,7 @@ void MaterialRayCompositor::advance(CompositeState& s, const PlannedRay& ray, co
         const double len = ray.segmentLength(c, step_);
         if (len > 0.0 && in.a > 0.f)
             composite(in, in.a >= 1.f ? 1.0 : 1.0 - std::pow(1.0 - std::clamp(double(in.a), 0.0, 1.0), len));
-        if (s.acc.a >= ert_) s.terminated = true;
+        if (s.acc.a >= ert) s.terminated = true;
         s.prev2 = s.prev1;
         s.prev1 = m;
         ++s.next;

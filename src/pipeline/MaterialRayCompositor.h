@@ -34,8 +34,8 @@ public:
                           double step, double ertThreshold)
         : RayCompositor(step, ertThreshold), ids_(ids), transitions_(transitions), voxelMaterials_(voxelMaterials),
           size_(size), clutter_(clutterRemoval) {}
-    void advance(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos, std::int32_t known,
-                 bool complete) const override;
+    void advanceTo(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos, std::int32_t known,
+                   bool complete, double ert) const override;
     int materialAt(const glm::vec2& p) const;
 
 private:

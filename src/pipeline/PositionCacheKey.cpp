@@ -13,6 +13,7 @@ FullDataParams PositionCacheKey::positionParams(const FullDataParams& p) {
     q.threads = 0;
     q.skipMasked = false;
     q.waveErt = false;
+    q.retireFactor = 1.0;
     q.fieldFactor = 0;
     q.backend = p.backend;
     q.k = p.k;

@@ -8,7 +8,8 @@
 // Deliberately not in the key: the transfer function and the mode (positions do not depend on
 // them; a TF edit or full ↔ material-full re-composites), threads and memory budget (results do
 // not depend on them), skipMasked (air is air either way; it only decides whether air samples are
-// searched and discarded), waveErt (it only decides how far rays are resolved — see PositionCache)
+// searched and discarded), waveErt and retireFactor (they only decide how far rays are resolved —
+// see PositionCache)
 // and fieldFactor (the field is a separate, camera-independent resource).
 #include "core/Embedding.h"
 #include "core/RenderSettings.h"

@@ -36,8 +36,14 @@ public:
     virtual ~RayCompositor();
     // Composites what `known` samples (positions pos[0 … known−1] of `ray`) determine; `complete`
     // says the ray has no more samples (known == ray.samples).
-    virtual void advance(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos, std::int32_t known,
-                         bool complete) const = 0;
+    void advance(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos, std::int32_t known,
+                 bool complete) const {
+        advanceTo(s, ray, pos, known, complete, ert_);
+    }
+    // The same, terminating at accumulated α ≥ `ert` instead of ertThreshold() (the pipeline's
+    // retirement, FullDataParams::retireFactor). One state must always see the same `ert`.
+    virtual void advanceTo(CompositeState& s, const PlannedRay& ray, const glm::vec2* pos, std::int32_t known,
+                           bool complete, double ert) const = 0;
     double step() const { return step_; }
     double ertThreshold() const { return ert_; }
 

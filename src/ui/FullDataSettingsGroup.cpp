@@ -126,6 +126,10 @@ FullDataSettingsGroup::FullDataSettingsGroup(QWidget* parent) : QWidget(parent) 
     form->addRow(skipMasked_);
     waveErt_ = checkBox(tr("Early ray termination per wave"), &FullDataParams::waveErt);
     form->addRow(waveErt_);
+    retire_ = doubleBox(0.0, 1.0, 0.05, &FullDataParams::retireFactor);
+    retire_->setToolTip(tr("A ray stops being resolved once it lets through at most this fraction of the light "
+                           "at which compositing stops (1 − ERT threshold): below 1, a little past that point"));
+    form->addRow(tr("Retire at light ×"), retire_);
     skipTight_ = checkBox(tr("Skip tight cells"), &FullDataParams::skipTightCells);
     form->addRow(skipTight_);
     tightData_ = doubleBox(0.0, 1e6, 0.05, &FullDataParams::tightCellDataEps);
@@ -233,6 +237,8 @@ void FullDataSettingsGroup::setParams(const FullDataParams& p) {
     mstSlack_->setEnabled(p.mstFilter);
     skipMasked_->setChecked(p.skipMasked);
     waveErt_->setChecked(p.waveErt);
+    retire_->setValue(p.retireFactor);
+    retire_->setEnabled(p.waveErt);
     skipTight_->setChecked(p.skipTightCells);
     tightData_->setValue(p.tightCellDataEps);
     tightEmb_->setValue(p.tightCellEmbeddingEps);
@@ -262,6 +268,7 @@ FullDataParams FullDataSettingsGroup::state(FullDataParams p) const {
     p.mstSlack = mstSlack_->value();
     p.skipMasked = skipMasked_->isChecked();
     p.waveErt = waveErt_->isChecked();
+    p.retireFactor = retire_->value();
     p.skipTightCells = skipTight_->isChecked();
     p.tightCellDataEps = tightData_->value();
     p.tightCellEmbeddingEps = tightEmb_->value();

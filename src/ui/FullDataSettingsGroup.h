@@ -50,6 +50,7 @@ public:
     QComboBox* aggregationBox() const { return aggregation_; }
     QCheckBox* mstFilterBox() const { return mst_; }
     QDoubleSpinBox* mstSlackBox() const { return mstSlack_; }
+    QDoubleSpinBox* retireFactorBox() const { return retire_; }
     QCheckBox* skipMaskedBox() const { return skipMasked_; }
     QCheckBox* waveErtBox() const { return waveErt_; }
     QCheckBox* skipTightCellsBox() const { return skipTight_; }
@@ -81,7 +82,7 @@ private:
     QComboBox* aggregation_ = nullptr;
     QCheckBox *mst_ = nullptr, *skipMasked_ = nullptr, *waveErt_ = nullptr, *skipTight_ = nullptr, *seed_ = nullptr,
               *mixture_ = nullptr;
-    QDoubleSpinBox *mstSlack_ = nullptr, *tightData_ = nullptr, *tightEmb_ = nullptr;
+    QDoubleSpinBox *mstSlack_ = nullptr, *retire_ = nullptr, *tightData_ = nullptr, *tightEmb_ = nullptr;
     QComboBox* field_ = nullptr;
     QLineEdit* indexCache_ = nullptr;
     QPushButton *reference_ = nullptr, *defaults_ = nullptr;

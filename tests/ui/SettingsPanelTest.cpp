@@ -60,6 +60,7 @@ FullDataParams nonDefaultFullData() {
     f.threads = 3;
     f.skipMasked = false;
     f.waveErt = false;
+    f.retireFactor = 0.45;
     f.skipTightCells = false;
     f.tightCellDataEps = 2.5;
     f.tightCellEmbeddingEps = 0.25;
@@ -203,6 +204,7 @@ private slots:
         QVERIFY(g->nlistBox()->isEnabled()); // faiss-ivf
         QVERIFY(!g->efBox()->isEnabled());
         QVERIFY(!g->mstSlackBox()->isEnabled()); // MST filter off
+        QVERIFY(!g->retireFactorBox()->isEnabled()); // wave ERT off
         RenderSettings s = doc.scene().settings;
         s.fullData = FullDataParams::reference();
         doc.setSettings(s);
@@ -230,6 +232,7 @@ private slots:
         g->threadsBox()->setValue(want.threads);
         g->skipMaskedBox()->setChecked(want.skipMasked);
         g->waveErtBox()->setChecked(want.waveErt);
+        g->retireFactorBox()->setValue(want.retireFactor);
         g->skipTightCellsBox()->setChecked(want.skipTightCells);
         g->tightDataEpsBox()->setValue(want.tightCellDataEps);
         g->tightEmbeddingEpsBox()->setValue(want.tightCellEmbeddingEps);
@@ -290,6 +293,7 @@ private slots:
                                 {g->flannTreesBox(), 1, 64},
                                 {g->flannChecksBox(), 1, 1 << 20},
                                 {g->mstSlackBox(), 0.0, 1.0},
+                                {g->retireFactorBox(), 0.0, 1.0},
                                 {g->memoryBudgetBox(), 1, 1 << 20},
                                 {g->threadsBox(), 0, 1024},
                                 {g->tightDataEpsBox(), 0.0, 1e6},

@@ -51,6 +51,7 @@ inline std::string fullDataDifference(const FullDataParams& a, const FullDataPar
     if (a.threads != b.threads) return "full_data.threads";
     if (a.skipMasked != b.skipMasked) return "full_data.skip_masked";
     if (a.waveErt != b.waveErt) return "full_data.wave_ert";
+    if (!near(a.retireFactor, b.retireFactor, tol)) return "full_data.retire_factor";
     if (a.skipTightCells != b.skipTightCells) return "full_data.skip_tight_cells";
     if (!near(a.tightCellDataEps, b.tightCellDataEps, tol)) return "full_data.tight_cell_data_eps";
     if (!near(a.tightCellEmbeddingEps, b.tightCellEmbeddingEps, tol)) return "full_data.tight_cell_embedding_eps";
@@ -61,6 +62,7 @@ inline std::string fullDataDifference(const FullDataParams& a, const FullDataPar
     // A field added later without a line above still counts.
     FullDataParams x = a;
     x.mstSlack = b.mstSlack;
+    x.retireFactor = b.retireFactor;
     x.tightCellDataEps = b.tightCellDataEps;
     x.tightCellEmbeddingEps = b.tightCellEmbeddingEps;
     if (!(x == b)) return "full_data (a field not compared above)";

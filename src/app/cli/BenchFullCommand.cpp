@@ -299,6 +299,13 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         add("S field s" + std::to_string(f), "field", q);
     }
     add("default", "preset", def);
+    // How far past the ERT threshold rays are resolved (FullDataParams::retireFactor; 1 = the
+    // defaults of earlier sessions, which retired rays where the compositor stops).
+    for (double f : {1.0, 0.5, 0.1}) {
+        FullDataParams q = def;
+        q.retireFactor = f;
+        add("default r" + fmt(f, "%g"), "skip", q);
+    }
     // The default with every exact search made point by point (ann::MixtureSearch off): only
     // differs where the exact rule (or a faiss Flat backend) applies, e.g. the small real scenes.
     FullDataParams noMix = def;
@@ -875,7 +882,7 @@ Action addBenchFullCommand(CLI::App& app) {
         const std::filesystem::path csv = std::filesystem::path(o->out) / "bench_full.csv";
         {
             std::ofstream f(csv);
-            f << "config,group,backend,M,efC,ef,nlist,nprobe,k,mst,mst_slack,aggregation,skip_masked,wave_ert,tight_cells,"
+            f << "config,group,backend,M,efC,ef,nlist,nprobe,k,mst,mst_slack,aggregation,skip_masked,wave_ert,retire_factor,tight_cells,"
                  "corner_seed,field,exact_max_points,mixture_search,rays_measured,rays_frame,samples_measured,samples_frame,searched,searched_by_cell,tight,corner,air,"
                  "air_searched,retired_rays,seconds_measured,seconds_per_frame,us_per_sample,speedup_vs_reference,"
                  "field_build_s,region_error,region_error_common,image_mean_abs,image_over_2_255,relevant_samples,relevant_tight,region_error_in_tight,"
@@ -885,7 +892,7 @@ Action addBenchFullCommand(CLI::App& app) {
                 f << '"' << r.c.name << "\"," << r.c.group << ',' << annBackendName(p.backend) << ',' << p.M << ','
                   << p.efConstruction << ',' << p.ef << ',' << p.nlist << ',' << p.nprobe << ',' << p.k << ','
                   << p.mstFilter << ',' << p.mstSlack << ',' << aggregationName(p.aggregation) << ',' << p.skipMasked
-                  << ',' << p.waveErt << ',' << p.skipTightCells << ',' << p.seedFromCorner << ',' << p.fieldFactor
+                  << ',' << p.waveErt << ',' << p.retireFactor << ',' << p.skipTightCells << ',' << p.seedFromCorner << ',' << p.fieldFactor
                   << ',' << p.exactMaxPoints << ',' << p.mixtureSearch << ',' << sub.rays.size() << ',' << full.rays.size() << ',' << sub.totalSamples << ','
                   << full.totalSamples << ',' << r.counts.searched << ',' << r.counts.byCell << ',' << r.counts.tight << ',' << r.counts.corner
                   << ',' << r.counts.air << ',' << r.counts.airSearched << ',' << r.retired << ',' << fmt(r.seconds, "%.6g")

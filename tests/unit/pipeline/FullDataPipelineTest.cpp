@@ -151,6 +151,103 @@ TEST(FullDataPipeline, TfEditAfterWaveErtResumesRaysThatAreNoLongerOpaque) {
     EXPECT_LE(maxColorDiff(compositeCache(cb, pipe.cache()), compositeCache(cb, fresh.cache())), 1e-12);
 }
 
+namespace {
+
+// Every retired ray's resolved prefix reaches α ≥ `alpha`; the unretired ones are complete.
+void expectRetiredAt(const PositionCache& c, const RayCompositor& comp, double alpha) {
+    for (std::size_t r = 0; r < c.plan().rays.size(); ++r) {
+        const PlannedRay& ray = c.plan().rays[r];
+        if (!c.retired(r)) {
+            EXPECT_EQ(c.resolved(r), ray.samples) << "ray " << r;
+            continue;
+        }
+        CompositeState st;
+        comp.advanceTo(st, ray, c.rayPositions(r), c.resolved(r), false, alpha);
+        EXPECT_TRUE(st.terminated) << "ray " << r << " retired at α " << st.acc.a;
+    }
+}
+
+} // namespace
+
+TEST(FullDataPipeline, RetireFactorResolvesPastTheErtThresholdAndKeepsTheImage) {
+    const SmallScene s = smallPhantom(16, 4);
+    const ViewSpec v = viewOf(*s.volume, 24, 24, 0.5);
+    TransferFunction tf = s.tf;
+    for (int i = 0; i < tf.regionCount(); ++i) {
+        Rgba c = tf.region(i).color;
+        c.a = 0.6f; // rays take a few samples from α 0.99 to 0.999
+        tf.setRegionColor(i, c);
+    }
+    const ColorTfImage img = rasterizeColorTf(tf);
+    const ColorRayCompositor comp(img, v.step, 0.99);
+    FullDataParams p = exactParams(4);
+    FullDataPipeline plain;
+    runToEnd(s, p, v, plain, &comp);
+    p.waveErt = true;
+    p.retireFactor = 1.0;
+    FullDataPipeline atErt, past;
+    atErt.setWaveLength(2);
+    runToEnd(s, p, v, atErt, &comp);
+    p.retireFactor = 0.1;
+    past.setWaveLength(2);
+    runToEnd(s, p, v, past, &comp);
+    ASSERT_GT(atErt.stats().retiredRays, 0);
+    ASSERT_GT(past.stats().retiredRays, 0);
+    expectRetiredAt(atErt.cache(), comp, 0.99);
+    expectRetiredAt(past.cache(), comp, 1.0 - 0.1 * 0.01);
+    // Further along every ray, strictly further on some, the same positions where both resolved.
+    std::int64_t extra = 0;
+    const PositionCache &a = atErt.cache(), &b = past.cache();
+    for (std::size_t r = 0; r < a.plan().rays.size(); ++r) {
+        ASSERT_GE(b.resolved(r), a.resolved(r)) << "ray " << r;
+        extra += b.resolved(r) - a.resolved(r);
+        for (std::int32_t i = 0; i < a.resolved(r); ++i) ASSERT_EQ(a.rayPositions(r)[i], b.rayPositions(r)[i]);
+    }
+    EXPECT_GT(extra, 0);
+    EXPECT_GT(past.stats().counts.searched + past.stats().counts.tight, atErt.stats().counts.searched + atErt.stats().counts.tight);
+    // Compositing still stops at the ERT threshold: the image is the one without retirement.
+    EXPECT_LE(maxColorDiff(compositeCache(comp, plain.cache()), compositeCache(comp, b)), 1e-12);
+    EXPECT_LE(maxColorDiff(compositeCache(comp, a), compositeCache(comp, b)), 1e-12);
+}
+
+TEST(FullDataPipeline, ALowerRetireFactorKeepsTheCacheAndResumesRetiredRays) {
+    const SmallScene s = smallPhantom(16, 4);
+    const ViewSpec v = viewOf(*s.volume, 20, 20, 0.5);
+    TransferFunction tf = s.tf;
+    for (int i = 0; i < tf.regionCount(); ++i) {
+        Rgba c = tf.region(i).color;
+        c.a = 0.6f;
+        tf.setRegionColor(i, c);
+    }
+    const ColorTfImage img = rasterizeColorTf(tf);
+    const ColorRayCompositor comp(img, v.step, 0.99);
+    FullDataParams p = exactParams(4);
+    p.waveErt = true;
+    FullDataPipeline pipe;
+    pipe.setWaveLength(2);
+    runToEnd(s, p, v, pipe, &comp);
+    ASSERT_GT(pipe.stats().retiredRays, 0);
+    const std::vector<glm::dvec4> before = compositeCache(comp, pipe.cache());
+    // The retirement threshold is not a position input: the cache is kept, the same compositor
+    // revision re-checks the retired rays against the new threshold.
+    p.retireFactor = 0.05;
+    EXPECT_FALSE(pipe.prepare(s.volume, s.embedding, p, v));
+    pipe.setCompositor(&comp, 1);
+    EXPECT_GT(pipe.stats().resumedRays, 0);
+    EXPECT_FALSE(pipe.done());
+    EXPECT_TRUE(pipe.run());
+    expectRetiredAt(pipe.cache(), comp, 1.0 - 0.05 * 0.01);
+    EXPECT_LE(maxColorDiff(before, compositeCache(comp, pipe.cache())), 1e-12);
+    // Without a setCompositor call the next step applies a changed factor as well.
+    p.retireFactor = 0.01;
+    EXPECT_FALSE(pipe.prepare(s.volume, s.embedding, p, v));
+    const std::int64_t resumed = pipe.stats().resumedRays;
+    pipe.step();
+    EXPECT_GT(pipe.stats().resumedRays, resumed);
+    EXPECT_TRUE(pipe.run());
+    expectRetiredAt(pipe.cache(), comp, 1.0 - 0.01 * 0.01);
+}
+
 TEST(FullDataPipeline, CancelledRunStaysConsistentAndResumesToTheSameResult) {
     const SmallScene s = smallPhantom(14, 4);
     const ViewSpec v = viewOf(*s.volume, 24, 20);
@@ -255,6 +352,7 @@ TEST(FullDataPipeline, CacheKeyHasEveryPositionInputAndNothingElse) {
     q.memoryBudgetMB = 7;
     q.skipMasked = !p.skipMasked;
     q.nprobe = 3; // not a parameter of the exact backend
+    q.retireFactor = 0.3; // how far rays are resolved, not what is resolved
     q.fieldFactor = 0;
     EXPECT_FALSE(pipe.prepare(s.volume, s.embedding, q, v));
     EXPECT_TRUE(pipe.done());
