@@ -69,16 +69,20 @@ FullDataParams FullDataParams::reference() {
 FullDataParams FullDataParams::defaults() {
     // Chosen with `mvr bench-full` on the 128³ × 8 phantom at 512² (src/pipeline/README.md has the
     // numbers and the commands), errors on 20 000 seeded rays (930 k relevant samples) against
-    // exact search on three index builds (two threaded, one deterministic):
-    //  * hnswlib M 16 / efC 200, ef 16, k = 2: region error 0.66 / 0.84 / 0.95 % (mean 0.82 %)
-    //    against the reference preset's 1.11 / 0.71 / 0.79 % (mean 0.87 %), whole view 29.5×
-    //    faster than the reference. No configuration measured is below the reference on all three
-    //    builds (the closest, ef 24 without corner seeds: 0.53 / 0.70 / 0.81 % at 9×): the
-    //    reference's own error moves by 0.4 % from build to build. M 8 / efC 100
-    //    at ef 24 (the previous default, chosen on 2 000 rays) was 0.80 / 0.97 / 0.82 % at 23×;
-    //    M 16 at ef 8 0.70 / 0.89 / 1.02 % at 40×, ef 24 0.61 / 0.78 / 0.89 % at 23×. Larger k
-    //    costs time without lowering the error (recall saturates on clustered data; the MST
-    //    filter turns the remaining misses into position jumps);
+    // exact search on four index builds (three threaded, one deterministic):
+    //  * rays retired at α ≥ 0.998 (retireFactor 0.2), not at the ERT threshold: rays cut short
+    //    by one slightly too opaque position were a quarter of the error (0.84 → 0.62 % on build
+    //    B at ef 16) for 10 % more searches; the image does not change;
+    //  * hnswlib M 16 / efC 200, ef 12, k = 2: region error 0.58 / 0.66 / 0.74 / 0.67 % (mean
+    //    0.66 %) against the reference preset's 1.11 / 0.71 / 0.79 / 0.56 % (mean 0.79 %), whole
+    //    view 27.5× faster than the reference. The reference's error moves by 0.55 % from build
+    //    to build (it is a pure search error on a graph built with efC 32); on its best build
+    //    (0.56 %) no configuration with tight cells is below it: their floor is ≈ 0.35 %. ef 8 is
+    //    32× at a mean of 0.68 %, but on a 16³ phantom (FullDataPipelineTest) only 98.6 % of its
+    //    samples agree with exact search (ef 10 / 12 / 16: 99.06 / 99.23 / 99.41 %); ef 16 / 24
+    //    lower the mean to 0.63 / ≈ 0.57 % at 1.2 / 1.5× the time. Larger k costs time without
+    //    lowering the error (recall saturates on clustered data; the MST filter turns the
+    //    remaining misses into position jumps);
     //  * every skipping strategy on; tight-cell / corner thresholds 0.3 · spread (data) and 0.1
     //    (embedding): 0.4 / 0.5 are faster at a higher error; an embedding threshold of 0.05
     //    removes three quarters of the tight-cell error at 11× the time.
@@ -89,7 +93,7 @@ FullDataParams FullDataParams::defaults() {
     p.backend = AnnBackend::Hnsw;
     p.M = 16;
     p.efConstruction = 200;
-    p.ef = 16;
+    p.ef = 12;
     p.k = 2;
     p.aggregation = Aggregation::WeightedMean;
     p.mstFilter = true;
