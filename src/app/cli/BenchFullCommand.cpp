@@ -106,6 +106,10 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
     };
     const FullDataParams ref = FullDataParams::reference();
     add("reference", "preset", ref);
+    // The reference plugin with "Use Shader" on (SPEC §B.5): k = 9 with the MST filter.
+    FullDataParams ref9 = ref;
+    ref9.k = 9;
+    add("reference k9", "preset", ref9);
     // Base: hnswlib M16 efC200 ef32, k 8, MST, weighted mean, nothing skipped.
     FullDataParams base = FullDataParams::defaults();
     base.backend = AnnBackend::Hnsw;
