@@ -29,6 +29,16 @@ int regionOf(const MaterialIdImage& ids, const glm::vec2& p) {
     return ids.at(texelIndex(p.x, ids.size), texelIndex(p.y, ids.size));
 }
 
+// The TF with every region's alpha set to `a`.
+TransferFunction withAlpha(TransferFunction tf, float a) {
+    for (int i = 0; i < tf.regionCount(); ++i) {
+        Rgba c = tf.region(i).color;
+        c.a = a;
+        tf.setRegionColor(i, c);
+    }
+    return tf;
+}
+
 } // namespace
 
 TEST(FullDataPipeline, ExactBackendReproducesTheOracle) {
@@ -100,12 +110,7 @@ TEST(FullDataPipeline, DefaultPresetAgreesWithExactSearchOnTfRegions) {
 TEST(FullDataPipeline, WaveErtGivesTheSameImageWithFewerSearches) {
     const SmallScene s = smallPhantom(16, 4);
     const ViewSpec v = viewOf(*s.volume, 24, 24, 0.5);
-    TransferFunction tf = s.tf;
-    for (int i = 0; i < tf.regionCount(); ++i) {
-        Rgba c = tf.region(i).color;
-        c.a = 0.9f; // opaque enough that rays terminate
-        tf.setRegionColor(i, c);
-    }
+    const TransferFunction tf = withAlpha(s.tf, 0.9f); // opaque enough that rays terminate
     const ColorTfImage img = rasterizeColorTf(tf);
     const ColorRayCompositor comp(img, v.step, 0.99);
     FullDataParams p = exactParams(4);
@@ -122,14 +127,7 @@ TEST(FullDataPipeline, WaveErtGivesTheSameImageWithFewerSearches) {
 TEST(FullDataPipeline, TfEditAfterWaveErtResumesRaysThatAreNoLongerOpaque) {
     const SmallScene s = smallPhantom(16, 4);
     const ViewSpec v = viewOf(*s.volume, 20, 20, 0.5);
-    TransferFunction opaque = s.tf, clear = s.tf;
-    for (int i = 0; i < opaque.regionCount(); ++i) {
-        Rgba c = opaque.region(i).color;
-        c.a = 0.95f;
-        opaque.setRegionColor(i, c);
-        c.a = 0.02f;
-        clear.setRegionColor(i, c);
-    }
+    const TransferFunction opaque = withAlpha(s.tf, 0.95f), clear = withAlpha(s.tf, 0.02f);
     const ColorTfImage a = rasterizeColorTf(opaque), b = rasterizeColorTf(clear);
     const ColorRayCompositor ca(a, v.step, 0.99), cb(b, v.step, 0.99);
     FullDataParams p = exactParams(4);
@@ -172,12 +170,7 @@ void expectRetiredAt(const PositionCache& c, const RayCompositor& comp, double a
 TEST(FullDataPipeline, RetireFactorResolvesPastTheErtThresholdAndKeepsTheImage) {
     const SmallScene s = smallPhantom(16, 4);
     const ViewSpec v = viewOf(*s.volume, 24, 24, 0.5);
-    TransferFunction tf = s.tf;
-    for (int i = 0; i < tf.regionCount(); ++i) {
-        Rgba c = tf.region(i).color;
-        c.a = 0.6f; // rays take a few samples from α 0.99 to 0.999
-        tf.setRegionColor(i, c);
-    }
+    const TransferFunction tf = withAlpha(s.tf, 0.6f); // rays take a few samples from α 0.99 to 0.999
     const ColorTfImage img = rasterizeColorTf(tf);
     const ColorRayCompositor comp(img, v.step, 0.99);
     FullDataParams p = exactParams(4);
@@ -213,12 +206,7 @@ TEST(FullDataPipeline, RetireFactorResolvesPastTheErtThresholdAndKeepsTheImage) 
 TEST(FullDataPipeline, ALowerRetireFactorKeepsTheCacheAndResumesRetiredRays) {
     const SmallScene s = smallPhantom(16, 4);
     const ViewSpec v = viewOf(*s.volume, 20, 20, 0.5);
-    TransferFunction tf = s.tf;
-    for (int i = 0; i < tf.regionCount(); ++i) {
-        Rgba c = tf.region(i).color;
-        c.a = 0.6f;
-        tf.setRegionColor(i, c);
-    }
+    const TransferFunction tf = withAlpha(s.tf, 0.6f);
     const ColorTfImage img = rasterizeColorTf(tf);
     const ColorRayCompositor comp(img, v.step, 0.99);
     FullDataParams p = exactParams(4);
