@@ -24,6 +24,11 @@ FullDataParams IndexProvider::indexParams(const FullDataParams& params, const Vo
     return p;
 }
 
+std::string IndexProvider::identity(const FullDataParams& requested, const Volume& volume) {
+    const FullDataParams params = indexParams(requested, volume);
+    return std::string(annBackendName(params.backend)) + " " + ann::makeNeighborIndex(params)->buildParams();
+}
+
 IndexHandle IndexProvider::get(const Volume& volume, const FullDataParams& requested, const ann::ProgressFn& progress) {
     const FullDataParams params = indexParams(requested, volume);
     const std::string build = ann::makeNeighborIndex(params)->buildParams(); // validates too

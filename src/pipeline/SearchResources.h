@@ -41,6 +41,10 @@ public:
     // `params` after the exact-search rule: an approximate backend becomes FaissFlat for a volume
     // with at most params.exactMaxPoints unmasked voxels; otherwise unchanged. get() applies it.
     static FullDataParams indexParams(const FullDataParams& params, const Volume& volume);
+    // What tells get()'s indexes of one volume apart: the backend after the exact-search rule and
+    // its build parameters (search-only ones such as ef or nprobe are not in it). Throws for
+    // parameters no index can be made of.
+    static std::string identity(const FullDataParams& params, const Volume& volume);
     IndexHandle get(const Volume& volume, const FullDataParams& params, const ann::ProgressFn& progress = {});
     void clear();
     void setCapacity(std::size_t n) { capacity_ = n; }

@@ -230,9 +230,21 @@ void VolumeViewWidget::paintGL() {
 void VolumeViewWidget::renderFrame(const FrameKey& key, int w, int h) {
     const bool full = isFullDataMode(key.settings.mode);
     waitingForIndex_ = false;
-    if (full) {
-        const IndexKey index{key.volume, key.embedding, key.settings.fullData};
-        if (!(indexKeyValid_ && index == indexKey_)) {
+    if (full && doc_->scene().volume) { // without a volume the render below reports it
+        IndexKey index;
+        bool known = false;
+        try {
+            // A search-only edit (ef, nprobe, …) keeps the index: no index stage for it.
+            index = {key.volume, pipeline::IndexProvider::identity(key.settings.fullData, *doc_->scene().volume),
+                     key.settings.fullData};
+            known = indexKeyValid_ && index == indexKey_;
+        } catch (const std::exception& e) {
+            error_ = QString::fromStdString(e.what());
+            frameValid_ = false;
+            setRunning(false);
+            return;
+        }
+        if (!known) {
             bool ready = false;
             try {
                 ready = indexReady(index);

@@ -101,9 +101,10 @@ private:
         bool operator==(const FrameKey&) const = default;
     };
     struct IndexKey { // what a new neighbour index (built inside one step, for seconds) depends on
-        Revision volume = 0, embedding = 0;
-        FullDataParams params;
-        bool operator==(const IndexKey&) const = default;
+        Revision volume = 0;
+        std::string index;     // pipeline::IndexProvider::identity: backend and build parameters
+        FullDataParams params; // what a job for it is started with (search-only fields do not count)
+        bool operator==(const IndexKey& o) const { return volume == o.volume && index == o.index; }
     };
 
     void releaseGl(); // context about to go: drop every GL resource

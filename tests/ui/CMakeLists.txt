@@ -44,6 +44,7 @@ set(MVR_STUDIO_TESTS
     progressive-cancel ProgressiveViewTest cancelKeepsThePartialImageAndResumes
     progressive-camera ProgressiveViewTest cameraMoveRestartsTheRun
     progressive-tf-edit ProgressiveViewTest tfEditRecompositesWithoutSearch
+    progressive-search-edit ProgressiveViewTest searchOnlyEditKeepsTheIndex
     progressive-index ProgressiveViewTest indexIsBuiltOffTheGuiThread)
 while(MVR_STUDIO_TESTS)
   list(POP_FRONT MVR_STUDIO_TESTS name cls fn)

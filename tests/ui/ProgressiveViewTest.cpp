@@ -14,6 +14,7 @@
 #include "ui/SceneDocument.h"
 #include "ui/VolumeViewWidget.h"
 
+#include <algorithm>
 #include <QDockWidget>
 #include <QProgressBar>
 #include <QPushButton>
@@ -297,6 +298,43 @@ private slots:
         QCOMPARE(view->progress(), 1.0);
         const uitest::Diff d = againstHeadless(*w, QStringLiteral("progressive-camera"));
         QVERIFY2(double(d.over) <= 0.001 * double(d.pixels), "the image after the move differs from the headless one");
+    }
+
+    // ef only changes how the index is searched: a new run, but no index stage (no job, no
+    // deferred frame); efConstruction changes the index: the stage is announced again.
+    void searchOnlyEditKeepsTheIndex() {
+        QTemporaryDir cache;
+        QVERIFY(cache.isValid());
+        auto w = fullDataWindow(cache.path());
+        ui::VolumeViewWidget* view = w->view();
+        RenderSettings s = w->document()->scene().settings;
+        s.fullData.backend = AnnBackend::Hnsw;
+        s.fullData.exactMaxPoints = 0;
+        s.fullData.efConstruction = 40; // quick to build
+        w->document()->setSettings(s);
+        QVERIFY(waitForRunEnd(view, 0));
+        QVERIFY2(view->errorText().isEmpty(), qPrintable(view->errorText()));
+        std::vector<QString> stages;
+        connect(view, &ui::VolumeViewWidget::progressChanged, w.get(),
+                [&](double, const QString& stage) { stages.push_back(stage); });
+        auto runWith = [&](auto edit) {
+            stages.clear();
+            const int steps = view->stepCount();
+            RenderSettings t = w->document()->scene().settings;
+            edit(t.fullData);
+            w->document()->setSettings(t);
+            return QTest::qWaitFor([&] { return view->stepCount() > steps && !view->isRunning(); }, 60000);
+        };
+        auto announcesIndex = [&] {
+            return std::any_of(stages.begin(), stages.end(),
+                               [](const QString& st) { return st.startsWith(QLatin1String("index")); });
+        };
+        QVERIFY(runWith([](FullDataParams& p) { p.ef += 7; }));
+        QVERIFY2(view->errorText().isEmpty(), qPrintable(view->errorText()));
+        QVERIFY(!stages.empty()); // a new run (ef is a position input) …
+        QVERIFY2(!announcesIndex(), qPrintable(stages.front())); // … on the same index
+        QVERIFY(runWith([](FullDataParams& p) { p.efConstruction += 8; }));
+        QVERIFY(announcesIndex());
     }
 
     void tfEditRecompositesWithoutSearch() {

@@ -599,3 +599,26 @@ TEST(MaterialRayCompositor, ClutterRemovalReplacesOneSampleSpikesAndTheLastSampl
     for (std::int32_t k = 1; k <= 7; ++k) on.advance(st, ray, pos.data(), k, k == 7);
     EXPECT_NEAR(st.acc.a, with.a, 1e-12);
 }
+
+TEST(IndexProvider, IdentityHasTheBuildParametersOnly) {
+    const SmallScene s = smallPhantom(10, 3);
+    FullDataParams p = FullDataParams::defaults();
+    p.exactMaxPoints = 0;
+    const std::string a = IndexProvider::identity(p, *s.volume);
+    FullDataParams q = p;
+    q.ef += 3;
+    q.nprobe += 1;
+    q.k = 5;
+    q.retireFactor = 1.0;
+    EXPECT_EQ(IndexProvider::identity(q, *s.volume), a); // how it is searched, not what it is
+    q = p;
+    q.efConstruction += 1;
+    EXPECT_NE(IndexProvider::identity(q, *s.volume), a);
+    q = p;
+    q.M = 8;
+    EXPECT_NE(IndexProvider::identity(q, *s.volume), a);
+    q = p;
+    q.exactMaxPoints = 1 << 20; // the exact-search rule turns it into faiss Flat
+    EXPECT_NE(IndexProvider::identity(q, *s.volume), a);
+    EXPECT_EQ(IndexProvider::identity(q, *s.volume).rfind("faiss-flat", 0), 0u) << IndexProvider::identity(q, *s.volume);
+}
