@@ -147,6 +147,8 @@ void RenderSettings::validate(const std::string& source, int dims) const {
     range("flann_checks", f.flannChecks, 1, 1 << 20);
     range("mst_slack", f.mstSlack, 0.0, 1.0);
     range("retire_factor", f.retireFactor, 0.0, 1.0);
+    range("refine_spread", f.refineSpread, 0.0, 1.0);
+    range("refine_ef", f.refineEf, 1, 4096);
     range("memory_budget_mb", f.memoryBudgetMB, 1, 1 << 20);
     range("threads", f.threads, 0, 1024);
     range("tight_cell_data_eps", f.tightCellDataEps, 0.0, 1e6);

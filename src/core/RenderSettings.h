@@ -62,6 +62,13 @@ struct FullDataParams {
     // opaque than the exact one cannot cut the ray short of samples the exact answer still sees
     // (and an opacity edit resumes fewer rays). Compositing always stops at ertThreshold. [0, 1].
     double retireFactor = 1.0;
+    // A second, wider search for samples between clusters: a searched sample whose k ≥ 2
+    // neighbours' positions spread more than refineSpread (normalised embedding units: the
+    // farthest from the nearest neighbour's) is searched again with ef = refineEf, where a missed
+    // neighbour moves the position most. Only the ef backends (hnsw, faiss-hnsw) and only when
+    // refineEf > ef. 0 = off. [0, 1] and [1, 4096].
+    double refineSpread = 0.0;
+    int refineEf = 32;
     bool skipTightCells = true;
     double tightCellDataEps = 0.05;      // relative to the data's RMS spread
     double tightCellEmbeddingEps = 0.01; // normalised embedding units

@@ -217,6 +217,8 @@ FullDataParams fullDataFromJson(StrictObject o) {
     p.skipMasked = o.boolean("skip_masked", p.skipMasked);
     p.waveErt = o.boolean("wave_ert", p.waveErt);
     p.retireFactor = o.number("retire_factor", 0.0, 1.0, p.retireFactor);
+    p.refineSpread = o.number("refine_spread", 0.0, 1.0, p.refineSpread);
+    p.refineEf = o.integer("refine_ef", 1, 4096, p.refineEf);
     p.skipTightCells = o.boolean("skip_tight_cells", p.skipTightCells);
     p.tightCellDataEps = o.number("tight_cell_data_eps", 0.0, 1e6, p.tightCellDataEps);
     p.tightCellEmbeddingEps = o.number("tight_cell_embedding_eps", 0.0, 1.0, p.tightCellEmbeddingEps);
@@ -248,6 +250,8 @@ json fullDataToJson(const FullDataParams& p) {
                 {"skip_masked", p.skipMasked},
                 {"wave_ert", p.waveErt},
                 {"retire_factor", p.retireFactor},
+                {"refine_spread", p.refineSpread},
+                {"refine_ef", p.refineEf},
                 {"skip_tight_cells", p.skipTightCells},
                 {"tight_cell_data_eps", p.tightCellDataEps},
                 {"tight_cell_embedding_eps", p.tightCellEmbeddingEps},

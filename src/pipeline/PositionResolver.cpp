@@ -88,6 +88,49 @@ std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* p
     return nq - done;
 }
 
+std::int64_t PositionResolver::refine(std::int64_t nq, int k, int d, const LabelPositions& positions) {
+    const bool efBackend = params_.backend == AnnBackend::Hnsw || params_.backend == AnnBackend::FaissHnsw;
+    if (!(params_.refineSpread > 0.0) || k < 2 || params_.refineEf <= params_.ef || !efBackend || res_.mixture())
+        return 0;
+    // The backend actually searching (the exact-search rule may have replaced it).
+    const AnnBackend used = res_.index().index->backend();
+    if (used != AnnBackend::Hnsw && used != AnnBackend::FaissHnsw) return 0;
+    const double t2 = params_.refineSpread * params_.refineSpread;
+    redo_.clear();
+    for (std::int64_t q = 0; q < nq; ++q) {
+        if (cls_[std::size_t(queryRow_[std::size_t(q)])] != kSearch) continue;
+        const std::int64_t* lab = labels_.data() + q * k;
+        if (lab[0] < 0 || lab[0] >= positions.size()) continue;
+        const glm::dvec2 p0 = positions.at(lab[0]);
+        double spread = 0.0;
+        for (int j = 1; j < k; ++j) {
+            if (lab[j] < 0 || lab[j] >= positions.size()) continue;
+            const glm::dvec2 dp = positions.at(lab[j]) - p0;
+            spread = std::max(spread, dp.x * dp.x + dp.y * dp.y);
+        }
+        if (spread > t2) redo_.push_back(q);
+    }
+    const std::int64_t n = std::int64_t(redo_.size());
+    if (n == 0) return 0;
+    restQueries_.resize(std::size_t(n) * std::size_t(d));
+    restLabels_.resize(std::size_t(n) * std::size_t(k));
+    restDist_.resize(restLabels_.size());
+    for (std::int64_t j = 0; j < n; ++j)
+        std::copy_n(queries_.data() + redo_[std::size_t(j)] * d, d, restQueries_.data() + j * d);
+    ann::SearchParams wide = ann::SearchParams::from(params_);
+    wide.ef = params_.refineEf;
+    ann::NeighborIndex& index = *res_.index().index;
+    index.setSearchParams(wide);
+    index.search(restQueries_.data(), n, k, restLabels_.data(), restDist_.data(), params_.threads);
+    index.setSearchParams(ann::SearchParams::from(params_));
+    for (std::int64_t j = 0; j < n; ++j) {
+        const std::int64_t q = redo_[std::size_t(j)];
+        std::copy_n(restLabels_.data() + j * k, k, labels_.data() + q * k);
+        std::copy_n(restDist_.data() + j * k, k, dist_.data() + q * k);
+    }
+    return n;
+}
+
 bool PositionResolver::estimateFromRow(const PositionEstimator& est, const LabelPositions& positions,
                                        const std::int64_t* labels, const float* sqDist, int k, glm::dvec2& out) {
     std::array<Candidate, PositionEstimator::kMaxCandidates> c;
@@ -233,6 +276,7 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
             }
         }
     }
+    counts.refined += refine(nq, k, d, labelPos);
     timings.searchSeconds += since(t0);
 
     t0 = Clock::now();

@@ -74,6 +74,9 @@ private:
     // Exact searches of the query rows by cell (SearchResources::mixture): rows of cells with
     // enough of them get their neighbours here (byCell_ = 1); returns how many rows are left.
     std::int64_t searchByCell(std::int64_t nq, const glm::dvec3* points);
+    // FullDataParams::refineSpread: the searched rows whose neighbours spread wider are searched
+    // again at ef refineEf (their labels_ / dist_ replaced); returns how many.
+    std::int64_t refine(std::int64_t nq, int k, int d, const LabelPositions& positions);
 
     const Volume& volume_;
     const SearchResources& res_;
@@ -88,7 +91,7 @@ private:
     std::vector<std::pair<std::size_t, std::size_t>> groups_;     // [begin, end) in cellRows_
     std::vector<std::uint8_t> byCell_;
     std::vector<float> restQueries_, restDist_;
-    std::vector<std::int64_t> restLabels_;
+    std::vector<std::int64_t> restLabels_, redo_;
 };
 
 } // namespace mvr::pipeline

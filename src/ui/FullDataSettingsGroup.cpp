@@ -101,6 +101,13 @@ FullDataSettingsGroup::FullDataSettingsGroup(QWidget* parent) : QWidget(parent) 
     form->addRow(tr("HNSW efC"), efC_);
     ef_ = intBox(1, 4096, &FullDataParams::ef);
     form->addRow(tr("HNSW ef"), ef_);
+    refineSpread_ = doubleBox(0.0, 1.0, 0.01, &FullDataParams::refineSpread);
+    refineSpread_->setSpecialValueText(tr("off"));
+    refineSpread_->setToolTip(tr("Search a sample again (with the ef below) when its neighbours lie farther apart "
+                                 "than this in the embedding (normalised units)"));
+    form->addRow(tr("Search again above"), refineSpread_);
+    refineEf_ = intBox(1, 4096, &FullDataParams::refineEf);
+    form->addRow(tr("  with ef"), refineEf_);
     exactMax_ = intBox(0, 1 << 24, &FullDataParams::exactMaxPoints);
     exactMax_->setSpecialValueText(tr("never"));
     exactMax_->setSuffix(tr(" voxels"));
@@ -213,6 +220,8 @@ void FullDataSettingsGroup::enableForBackend(AnnBackend b) {
     M_->setEnabled(hnsw);
     efC_->setEnabled(hnsw);
     ef_->setEnabled(hnsw);
+    refineSpread_->setEnabled(hnsw);
+    refineEf_->setEnabled(hnsw);
     nlist_->setEnabled(b == AnnBackend::FaissIvf);
     nprobe_->setEnabled(b == AnnBackend::FaissIvf);
     flannTrees_->setEnabled(b == AnnBackend::Flann);
@@ -238,6 +247,8 @@ void FullDataSettingsGroup::setParams(const FullDataParams& p) {
     skipMasked_->setChecked(p.skipMasked);
     waveErt_->setChecked(p.waveErt);
     retire_->setValue(p.retireFactor);
+    refineSpread_->setValue(p.refineSpread);
+    refineEf_->setValue(p.refineEf);
     retire_->setEnabled(p.waveErt);
     skipTight_->setChecked(p.skipTightCells);
     tightData_->setValue(p.tightCellDataEps);
@@ -269,6 +280,8 @@ FullDataParams FullDataSettingsGroup::state(FullDataParams p) const {
     p.skipMasked = skipMasked_->isChecked();
     p.waveErt = waveErt_->isChecked();
     p.retireFactor = retire_->value();
+    p.refineSpread = refineSpread_->value();
+    p.refineEf = refineEf_->value();
     p.skipTightCells = skipTight_->isChecked();
     p.tightCellDataEps = tightData_->value();
     p.tightCellEmbeddingEps = tightEmb_->value();

@@ -51,6 +51,8 @@ public:
     QCheckBox* mstFilterBox() const { return mst_; }
     QDoubleSpinBox* mstSlackBox() const { return mstSlack_; }
     QDoubleSpinBox* retireFactorBox() const { return retire_; }
+    QDoubleSpinBox* refineSpreadBox() const { return refineSpread_; }
+    QSpinBox* refineEfBox() const { return refineEf_; }
     QCheckBox* skipMaskedBox() const { return skipMasked_; }
     QCheckBox* waveErtBox() const { return waveErt_; }
     QCheckBox* skipTightCellsBox() const { return skipTight_; }
@@ -78,11 +80,11 @@ private:
     QWidget* body_ = nullptr;
     QComboBox* backend_ = nullptr;
     QSpinBox *k_ = nullptr, *M_ = nullptr, *efC_ = nullptr, *ef_ = nullptr, *exactMax_ = nullptr, *nlist_ = nullptr, *nprobe_ = nullptr;
-    QSpinBox *flannTrees_ = nullptr, *flannChecks_ = nullptr, *memory_ = nullptr, *threads_ = nullptr;
+    QSpinBox *flannTrees_ = nullptr, *flannChecks_ = nullptr, *memory_ = nullptr, *threads_ = nullptr, *refineEf_ = nullptr;
     QComboBox* aggregation_ = nullptr;
     QCheckBox *mst_ = nullptr, *skipMasked_ = nullptr, *waveErt_ = nullptr, *skipTight_ = nullptr, *seed_ = nullptr,
               *mixture_ = nullptr;
-    QDoubleSpinBox *mstSlack_ = nullptr, *retire_ = nullptr, *tightData_ = nullptr, *tightEmb_ = nullptr;
+    QDoubleSpinBox *mstSlack_ = nullptr, *retire_ = nullptr, *refineSpread_ = nullptr, *tightData_ = nullptr, *tightEmb_ = nullptr;
     QComboBox* field_ = nullptr;
     QLineEdit* indexCache_ = nullptr;
     QPushButton *reference_ = nullptr, *defaults_ = nullptr;

@@ -61,6 +61,8 @@ FullDataParams nonDefaultFullData() {
     f.skipMasked = false;
     f.waveErt = false;
     f.retireFactor = 0.45;
+    f.refineSpread = 0.15;
+    f.refineEf = 48;
     f.skipTightCells = false;
     f.tightCellDataEps = 2.5;
     f.tightCellEmbeddingEps = 0.25;
@@ -233,6 +235,8 @@ private slots:
         g->skipMaskedBox()->setChecked(want.skipMasked);
         g->waveErtBox()->setChecked(want.waveErt);
         g->retireFactorBox()->setValue(want.retireFactor);
+        g->refineSpreadBox()->setValue(want.refineSpread);
+        g->refineEfBox()->setValue(want.refineEf);
         g->skipTightCellsBox()->setChecked(want.skipTightCells);
         g->tightDataEpsBox()->setValue(want.tightCellDataEps);
         g->tightEmbeddingEpsBox()->setValue(want.tightCellEmbeddingEps);
@@ -294,6 +298,8 @@ private slots:
                                 {g->flannChecksBox(), 1, 1 << 20},
                                 {g->mstSlackBox(), 0.0, 1.0},
                                 {g->retireFactorBox(), 0.0, 1.0},
+                                {g->refineSpreadBox(), 0.0, 1.0},
+                                {g->refineEfBox(), 1, 4096},
                                 {g->memoryBudgetBox(), 1, 1 << 20},
                                 {g->threadsBox(), 0, 1024},
                                 {g->tightDataEpsBox(), 0.0, 1e6},

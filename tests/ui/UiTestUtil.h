@@ -52,6 +52,8 @@ inline std::string fullDataDifference(const FullDataParams& a, const FullDataPar
     if (a.skipMasked != b.skipMasked) return "full_data.skip_masked";
     if (a.waveErt != b.waveErt) return "full_data.wave_ert";
     if (!near(a.retireFactor, b.retireFactor, tol)) return "full_data.retire_factor";
+    if (!near(a.refineSpread, b.refineSpread, tol)) return "full_data.refine_spread";
+    if (a.refineEf != b.refineEf) return "full_data.refine_ef";
     if (a.skipTightCells != b.skipTightCells) return "full_data.skip_tight_cells";
     if (!near(a.tightCellDataEps, b.tightCellDataEps, tol)) return "full_data.tight_cell_data_eps";
     if (!near(a.tightCellEmbeddingEps, b.tightCellEmbeddingEps, tol)) return "full_data.tight_cell_embedding_eps";
@@ -63,6 +65,7 @@ inline std::string fullDataDifference(const FullDataParams& a, const FullDataPar
     FullDataParams x = a;
     x.mstSlack = b.mstSlack;
     x.retireFactor = b.retireFactor;
+    x.refineSpread = b.refineSpread;
     x.tightCellDataEps = b.tightCellDataEps;
     x.tightCellEmbeddingEps = b.tightCellEmbeddingEps;
     if (!(x == b)) return "full_data (a field not compared above)";

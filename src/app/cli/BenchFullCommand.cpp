@@ -310,6 +310,15 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         q.retireFactor = f;
         add("default r" + fmt(f, "%g"), "skip", q);
     }
+    // A second search at ef 32 for the samples whose neighbours spread wider than T
+    // (FullDataParams::refineSpread), on the default and at ef 8.
+    for (int ef : {0, 8}) {
+        FullDataParams q = def;
+        if (ef > 0) q.ef = ef;
+        q.refineSpread = 0.1;
+        q.refineEf = 32;
+        add(std::string(ef > 0 ? "default ef8" : "default") + " refine0.1", "hnsw", q);
+    }
     // The default with every exact search made point by point (ann::MixtureSearch off): only
     // differs where the exact rule (or a faiss Flat backend) applies, e.g. the small real scenes.
     FullDataParams noMix = def;
@@ -841,9 +850,9 @@ Action addBenchFullCommand(CLI::App& app) {
             row.imageMeanAbs = own.meanAbs;
             row.imageOver = own.over;
             row.relevant = own.relevant;
-            std::printf("    %.3f s on the subset → %.2f s per frame, %.3f µs/sample; searched %lld, tight %lld, corner %lld, "
+            std::printf("    %.3f s on the subset → %.2f s per frame, %.3f µs/sample; searched %lld (%lld twice), tight %lld, corner %lld, "
                         "air %lld (searched %lld); region error %.5f (common %.5f), image mean |Δ| %.5f, over 2/255 %.4f\n",
-                        row.seconds, row.frameSeconds, row.usPerSample, (long long)row.counts.searched,
+                        row.seconds, row.frameSeconds, row.usPerSample, (long long)row.counts.searched, (long long)row.counts.refined,
                         (long long)row.counts.tight, (long long)row.counts.corner, (long long)row.counts.air,
                         (long long)row.counts.airSearched, row.regionOwn, row.regionCommon, row.imageMeanAbs,
                         row.imageOver);
@@ -886,7 +895,7 @@ Action addBenchFullCommand(CLI::App& app) {
         const std::filesystem::path csv = std::filesystem::path(o->out) / "bench_full.csv";
         {
             std::ofstream f(csv);
-            f << "config,group,backend,M,efC,ef,nlist,nprobe,k,mst,mst_slack,aggregation,skip_masked,wave_ert,retire_factor,tight_cells,"
+            f << "config,group,backend,M,efC,ef,nlist,nprobe,k,mst,mst_slack,aggregation,skip_masked,wave_ert,retire_factor,refine_spread,refine_ef,tight_cells,"
                  "corner_seed,field,exact_max_points,mixture_search,rays_measured,rays_frame,samples_measured,samples_frame,searched,searched_by_cell,tight,corner,air,"
                  "air_searched,retired_rays,seconds_measured,seconds_per_frame,us_per_sample,speedup_vs_reference,"
                  "field_build_s,region_error,region_error_common,image_mean_abs,image_over_2_255,relevant_samples,relevant_tight,region_error_in_tight,"
@@ -896,7 +905,7 @@ Action addBenchFullCommand(CLI::App& app) {
                 f << '"' << r.c.name << "\"," << r.c.group << ',' << annBackendName(p.backend) << ',' << p.M << ','
                   << p.efConstruction << ',' << p.ef << ',' << p.nlist << ',' << p.nprobe << ',' << p.k << ','
                   << p.mstFilter << ',' << p.mstSlack << ',' << aggregationName(p.aggregation) << ',' << p.skipMasked
-                  << ',' << p.waveErt << ',' << p.retireFactor << ',' << p.skipTightCells << ',' << p.seedFromCorner << ',' << p.fieldFactor
+                  << ',' << p.waveErt << ',' << p.retireFactor << ',' << p.refineSpread << ',' << p.refineEf << ',' << p.skipTightCells << ',' << p.seedFromCorner << ',' << p.fieldFactor
                   << ',' << p.exactMaxPoints << ',' << p.mixtureSearch << ',' << sub.rays.size() << ',' << full.rays.size() << ',' << sub.totalSamples << ','
                   << full.totalSamples << ',' << r.counts.searched << ',' << r.counts.byCell << ',' << r.counts.tight << ',' << r.counts.corner
                   << ',' << r.counts.air << ',' << r.counts.airSearched << ',' << r.retired << ',' << fmt(r.seconds, "%.6g")

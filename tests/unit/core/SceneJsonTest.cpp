@@ -128,6 +128,8 @@ TEST(SceneJson, WrongTypesAndRangesNameTheKey) {
     EXPECT_EQ(errorOf(j).rfind("settings.full_data.k", 0), 0u);
     j["settings"] = {{"full_data", {{"retire_factor", 1.5}}}};
     EXPECT_EQ(errorOf(j).rfind("settings.full_data.retire_factor", 0), 0u) << errorOf(j);
+    j["settings"] = {{"full_data", {{"refine_ef", 0}}}};
+    EXPECT_EQ(errorOf(j).rfind("settings.full_data.refine_ef", 0), 0u) << errorOf(j);
     j = minimal();
     j["mvr_scene"] = 2;
     EXPECT_EQ(errorOf(j).rfind("mvr_scene", 0), 0u);

@@ -236,6 +236,50 @@ TEST(FullDataPipeline, ALowerRetireFactorKeepsTheCacheAndResumesRetiredRays) {
     expectRetiredAt(pipe.cache(), comp, 1.0 - 0.01 * 0.01);
 }
 
+TEST(FullDataPipeline, RefineSearchesWideSpreadSamplesAgainAndMovesTowardsExactSearch) {
+    const SmallScene s = smallPhantom(16, 6);
+    const ViewSpec v = viewOf(*s.volume, 32, 32);
+    FullDataParams p = FullDataParams::defaults();
+    p.exactMaxPoints = 0; // hnswlib, not the small-volume exact rule
+    p.indexCache = tempCacheFolder();
+    p.threads = 1;
+    p.ef = 4;  // a weak search, so that a second one has something to find
+    p.waveErt = false;
+    const MaterialIdImage ids = rasterizeMaterialIds(s.tf);
+    auto agreement = [&](const FullDataParams& q, FullDataPipeline& pipe) {
+        const auto pos = runToEnd(s, q, v, pipe);
+        const auto oracle = oraclePositions(*s.volume, *s.embedding, pipe.cache().plan(), q);
+        std::int64_t same = 0, n = 0;
+        for (std::size_t i = 0; i < pos.size(); ++i) {
+            if (isAir(oracle[i])) continue;
+            ++n;
+            same += regionOf(ids, pos[i]) == regionOf(ids, oracle[i]);
+        }
+        return double(same) / double(std::max<std::int64_t>(n, 1));
+    };
+    FullDataPipeline off, wide, never;
+    const double a0 = agreement(p, off);
+    EXPECT_EQ(off.stats().counts.refined, 0);
+    FullDataParams q = p;
+    q.refineSpread = 0.02;
+    q.refineEf = 256; // far above what 4 096 points need
+    const double a1 = agreement(q, wide);
+    EXPECT_GT(wide.stats().counts.refined, 0);
+    EXPECT_LE(wide.stats().counts.refined, wide.stats().counts.searched);
+    EXPECT_GT(a1, a0 + 0.02) << a0 << " → " << a1 << ", " << wide.stats().counts.refined << " searched twice";
+    // A spread no pair of neighbours reaches, or a second ef no wider than the first: nothing
+    // is searched twice, the positions are the ones without it.
+    q.refineSpread = 1.0;
+    const auto same = runToEnd(s, q, v, never);
+    EXPECT_EQ(never.stats().counts.refined, 0);
+    EXPECT_EQ(same, off.cache().positions());
+    FullDataPipeline narrow;
+    q.refineSpread = 0.02;
+    q.refineEf = p.ef;
+    EXPECT_EQ(runToEnd(s, q, v, narrow), off.cache().positions());
+    EXPECT_EQ(narrow.stats().counts.refined, 0);
+}
+
 TEST(FullDataPipeline, CancelledRunStaysConsistentAndResumesToTheSameResult) {
     const SmallScene s = smallPhantom(14, 4);
     const ViewSpec v = viewOf(*s.volume, 24, 20);
@@ -381,6 +425,13 @@ TEST(FullDataPipeline, CacheKeyHasEveryPositionInputAndNothingElse) {
     h.backend = h2.backend = AnnBackend::Hnsw;
     h2.ef = h.ef + 1;
     EXPECT_NE(PositionCacheKey::positionParams(h), PositionCacheKey::positionParams(h2));
+    h2 = h;
+    h2.k = h.k = 2;
+    h2.refineSpread = 0.1;
+    h2.refineEf = h.ef + 8;
+    EXPECT_NE(PositionCacheKey::positionParams(h), PositionCacheKey::positionParams(h2));
+    h2.refineEf = h.ef; // no wider than ef: it does nothing
+    EXPECT_EQ(PositionCacheKey::positionParams(h), PositionCacheKey::positionParams(h2));
     h2 = h;
     h2.nprobe = h.nprobe + 5; // an IVF parameter does not matter to hnswlib
     EXPECT_EQ(PositionCacheKey::positionParams(h), PositionCacheKey::positionParams(h2));
