@@ -73,16 +73,18 @@ FullDataParams FullDataParams::defaults() {
     //  * rays retired at α ≥ 0.998 (retireFactor 0.2), not at the ERT threshold: rays cut short
     //    by one slightly too opaque position were a quarter of the error (0.84 → 0.62 % on build
     //    B at ef 16) for 10 % more searches; the image does not change;
-    //  * hnswlib M 16 / efC 200, ef 12, k = 2: region error 0.58 / 0.66 / 0.74 / 0.67 % (mean
-    //    0.66 %) against the reference preset's 1.11 / 0.71 / 0.79 / 0.56 % (mean 0.79 %), whole
-    //    view 27.5× faster than the reference. The reference's error moves by 0.55 % from build
-    //    to build (it is a pure search error on a graph built with efC 32); on its best build
-    //    (0.56 %) no configuration with tight cells is below it: their floor is ≈ 0.35 %. ef 8 is
-    //    32× at a mean of 0.68 %, but on a 16³ phantom (FullDataPipelineTest) only 98.6 % of its
-    //    samples agree with exact search (ef 10 / 12 / 16: 99.06 / 99.23 / 99.41 %); ef 16 / 24
-    //    lower the mean to 0.63 / ≈ 0.57 % at 1.2 / 1.5× the time. Larger k costs time without
-    //    lowering the error (recall saturates on clustered data; the MST filter turns the
-    //    remaining misses into position jumps);
+    //  * hnswlib M 16 / efC 200, ef 10, k = 2, and a second search at ef 32 for the searched
+    //    samples whose two neighbours lie more than 0.1 apart in the embedding (≈ 7 % of them):
+    //    region error 0.56 / 0.58 / 0.66 / 0.59 % (mean 0.60 %) against the reference preset's
+    //    1.11 / 0.71 / 0.79 / 0.56 % (mean 0.79 %), whole view ≈ 27× faster than the reference.
+    //    The reference's error moves by 0.55 % from build to build (it is a pure search error on
+    //    a graph built with efC 32); on its best build (0.56 %) no configuration with tight cells
+    //    is below it: their floor is ≈ 0.35 %. Without the second search ef 12 took the same time
+    //    at a mean of 0.66 %; ef 8 with it is 10 % faster at 0.61 %, but on a 16³ phantom
+    //    (FullDataPipelineTest) only 98.9 % of its samples agree with exact search (ef 10 with it
+    //    99.33 %, ef 12 alone 99.23 %). Larger k costs time without lowering the error (recall
+    //    saturates on clustered data; the MST filter turns the remaining misses into position
+    //    jumps);
     //  * every skipping strategy on; tight-cell / corner thresholds 0.3 · spread (data) and 0.1
     //    (embedding): 0.4 / 0.5 are faster at a higher error; an embedding threshold of 0.05
     //    removes three quarters of the tight-cell error at 11× the time.
@@ -93,7 +95,9 @@ FullDataParams FullDataParams::defaults() {
     p.backend = AnnBackend::Hnsw;
     p.M = 16;
     p.efConstruction = 200;
-    p.ef = 12;
+    p.ef = 10;
+    p.refineSpread = 0.1;
+    p.refineEf = 32;
     p.k = 2;
     p.aggregation = Aggregation::WeightedMean;
     p.mstFilter = true;

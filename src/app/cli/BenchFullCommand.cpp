@@ -310,14 +310,14 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
         q.retireFactor = f;
         add("default r" + fmt(f, "%g"), "skip", q);
     }
-    // A second search at ef 32 for the samples whose neighbours spread wider than T
-    // (FullDataParams::refineSpread), on the default and at ef 8.
-    for (int ef : {0, 8}) {
+    // The second search at ef 32 for the samples whose neighbours spread wider than 0.1
+    // (FullDataParams::refineSpread) on and off around the default's ef.
+    for (auto [ef, spread] : {std::pair{10, 0.0}, std::pair{8, 0.1}, std::pair{8, 0.0}, std::pair{12, 0.1},
+                              std::pair{12, 0.0}}) {
         FullDataParams q = def;
-        if (ef > 0) q.ef = ef;
-        q.refineSpread = 0.1;
-        q.refineEf = 32;
-        add(std::string(ef > 0 ? "default ef8" : "default") + " refine0.1", "hnsw", q);
+        q.ef = ef;
+        q.refineSpread = spread;
+        add("default ef" + std::to_string(ef) + (spread > 0 ? " refine0.1" : " no-refine"), "hnsw", q);
     }
     // The default with every exact search made point by point (ann::MixtureSearch off): only
     // differs where the exact rule (or a faiss Flat backend) applies, e.g. the small real scenes.

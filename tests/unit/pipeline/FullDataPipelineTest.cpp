@@ -244,6 +244,7 @@ TEST(FullDataPipeline, RefineSearchesWideSpreadSamplesAgainAndMovesTowardsExactS
     p.indexCache = tempCacheFolder();
     p.threads = 1;
     p.ef = 4;  // a weak search, so that a second one has something to find
+    p.refineSpread = 0.0;
     p.waveErt = false;
     const MaterialIdImage ids = rasterizeMaterialIds(s.tf);
     auto agreement = [&](const FullDataParams& q, FullDataPipeline& pipe) {
@@ -425,6 +426,7 @@ TEST(FullDataPipeline, CacheKeyHasEveryPositionInputAndNothingElse) {
     h.backend = h2.backend = AnnBackend::Hnsw;
     h2.ef = h.ef + 1;
     EXPECT_NE(PositionCacheKey::positionParams(h), PositionCacheKey::positionParams(h2));
+    h.refineSpread = 0.0; // off
     h2 = h;
     h2.k = h.k = 2;
     h2.refineSpread = 0.1;
