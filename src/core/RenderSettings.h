@@ -69,6 +69,11 @@ struct FullDataParams {
     // refineEf > ef. 0 = off. [0, 1] and [1, 4096].
     double refineSpread = 0.0;
     int refineEf = 32;
+    // Whether the second search acts at all (the resolver and the position cache key ask this).
+    bool refines() const {
+        return refineSpread > 0.0 && k >= 2 && refineEf > ef &&
+               (backend == AnnBackend::Hnsw || backend == AnnBackend::FaissHnsw);
+    }
     bool skipTightCells = true;
     double tightCellDataEps = 0.05;      // relative to the data's RMS spread
     double tightCellEmbeddingEps = 0.01; // normalised embedding units

@@ -24,7 +24,7 @@ FullDataParams PositionCacheKey::positionParams(const FullDataParams& p) {
         q.M = p.M;
         q.efConstruction = p.efConstruction;
         q.ef = p.ef;
-        if (p.k >= 2 && p.refineSpread > 0.0 && p.refineEf > p.ef) { // else it does nothing
+        if (p.refines()) { // else it does nothing
             q.refineSpread = p.refineSpread;
             q.refineEf = p.refineEf;
         }

@@ -89,9 +89,7 @@ std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* p
 }
 
 std::int64_t PositionResolver::refine(std::int64_t nq, int k, int d, const LabelPositions& positions) {
-    const bool efBackend = params_.backend == AnnBackend::Hnsw || params_.backend == AnnBackend::FaissHnsw;
-    if (!(params_.refineSpread > 0.0) || k < 2 || params_.refineEf <= params_.ef || !efBackend || res_.mixture())
-        return 0;
+    if (!params_.refines() || res_.mixture()) return 0;
     // The backend actually searching (the exact-search rule may have replaced it).
     const AnnBackend used = res_.index().index->backend();
     if (used != AnnBackend::Hnsw && used != AnnBackend::FaissHnsw) return 0;

@@ -126,6 +126,7 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
     base.seedFromCorner = false;
     base.fieldFactor = 0;
     base.exactMaxPoints = 0; // every row searches with the backend it names
+    base.refineSpread = 0.0; // the second search only in the rows that name it
 
     add("base", "base", base);
     // Strategies, one at a time on top of skip-masked, then combined.
@@ -304,11 +305,17 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
     }
     add("default", "preset", def);
     // How far past the ERT threshold rays are resolved (FullDataParams::retireFactor; 1 = the
-    // defaults of earlier sessions, which retired rays where the compositor stops).
-    for (double f : {1.0, 0.5, 0.1}) {
+    // defaults of earlier sessions, which retired rays where the compositor stops): the default,
+    // and ef 16 / ef 8 without the second search, as measured when retirement came in.
+    FullDataParams r1 = def;
+    r1.retireFactor = 1.0;
+    add("default r1", "skip", r1);
+    for (auto [ef, f] : {std::pair{16, 1.0}, std::pair{16, 0.5}, std::pair{16, 0.1}, std::pair{8, 1.0}}) {
         FullDataParams q = def;
+        q.ef = ef;
+        q.refineSpread = 0.0;
         q.retireFactor = f;
-        add("default r" + fmt(f, "%g"), "skip", q);
+        add("ef" + std::to_string(ef) + " r" + fmt(f, "%g"), "skip", q);
     }
     // The second search at ef 32 for the samples whose neighbours spread wider than 0.1
     // (FullDataParams::refineSpread) on and off around the default's ef.
