@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine, builds mvr, generates the default phantom scene and runs the
 # main job on it: describe it, render it headless in every mode this build has into out/demo/,
-# and print a table of mode, size and ms per frame (median of 3).
+# and print a table of mode, size and ms per frame (median of 3; the full-data modes: the first frame).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash cmake/setup-debian.sh
@@ -18,6 +18,7 @@ printf '\n%-20s %-9s %12s   %s\n' mode size "ms/frame" image
 for mode in nn preclass embedded mip material-nn material-embedded material-mc full material-full; do
   line=$("$MVR" render --scene "$OUT/phantom/scene.json" --mode "$mode" --size "$SIZE" --repeat 3 \
          --out "$OUT/$mode.png" 2>/dev/null) || continue
-  ms=$(echo "$line" | sed -n 's/.*: \([0-9.]*\) ms per frame.*/\1/p')
+  # Full-data modes report their first frame (the positions) apart from the cached repeats.
+  ms=$(echo "$line" | sed -n -e 's/.*: \([0-9.]*\) ms per frame.*/\1/p' -e 's/.*: first frame \([0-9.]*\) ms.*/\1 (first)/p')
   printf '%-20s %-9s %12s   %s\n' "$mode" "$SIZE" "$ms" "$OUT/$mode.png"
 done

@@ -5,6 +5,7 @@
 #include "ann/ThreadCount.h"
 
 #include <omp.h>
+#include <sys/stat.h>
 
 #include <atomic>
 #include <cerrno>
@@ -212,44 +213,33 @@ void HnswIndex::searchImpl(const float* queries, std::int64_t nq, int k, std::in
 
 void HnswIndex::writePayload(std::FILE* f, const std::filesystem::path& scratchDir) const {
     const Hnsw& alg = *impl_->alg;
-    const std::filesystem::path tmp = IndexFile::temporarySibling(scratchDir / "hnsw-payload");
-    struct Remove {
-        std::filesystem::path p;
-        ~Remove() {
-            std::error_code ec;
-            std::filesystem::remove(p, ec);
-        }
-    } cleanup{tmp};
+    // hnswlib only saves to a named file: an unnamed one (IndexFile::Scratch), so a crash leaves no copy.
+    const IndexFile::Scratch tmp(scratchDir);
     // saveIndex is not const in hnswlib 0.6.2 although it only reads.
-    const_cast<Hnsw&>(alg).saveIndex(tmp.string());
+    const_cast<Hnsw&>(alg).saveIndex(tmp.path());
     const std::uint64_t expected = expectedSaveSize(alg);
-    std::error_code ec;
-    const std::uint64_t written = std::filesystem::file_size(tmp, ec);
-    if (ec || written != expected)
-        throw std::runtime_error("hnswlib saveIndex to " + tmp.string() + " failed: wrote " +
-                                 (ec ? std::string("nothing (") + ec.message() + ")" : std::to_string(written) + " bytes") +
-                                 ", expected " + std::to_string(expected));
-    std::unique_ptr<std::FILE, FileCloser> in(std::fopen(tmp.c_str(), "rb"));
-    if (!in) throw std::runtime_error("cannot reopen " + tmp.string() + ": " + std::strerror(errno));
-    IndexFile::copyRange(in.get(), f, expected, tmp);
+    struct stat st{};
+    if (::fstat(tmp.fd(), &st) != 0 || std::uint64_t(st.st_size) != expected)
+        throw std::runtime_error("hnswlib saveIndex to a scratch file in " + scratchDir.string() + " failed: wrote " +
+                                 std::to_string(std::uint64_t(st.st_size)) + " bytes, expected " + std::to_string(expected));
+    std::unique_ptr<std::FILE, FileCloser> in(std::fopen(tmp.path().c_str(), "rb"));
+    if (!in) throw std::runtime_error("cannot reopen the scratch file: " + std::string(std::strerror(errno)));
+    IndexFile::copyRange(in.get(), f, expected, scratchDir / "(scratch)");
 }
 
 void HnswIndex::readPayload(std::FILE* f, std::uint64_t bytes, std::int64_t n, int d) {
-    // hnswlib only loads from a named file: copy the (already verified) payload out.
-    const std::filesystem::path tmp = IndexFile::temporarySibling(std::filesystem::temp_directory_path() / "mvr-hnsw-load");
-    struct Remove {
-        std::filesystem::path p;
-        ~Remove() {
-            std::error_code ec;
-            std::filesystem::remove(p, ec);
-        }
-    } cleanup{tmp};
+    // hnswlib only loads from a named file: copy the (already verified) payload into an unnamed
+    // scratch file (IndexFile::Scratch: the temp folder, else memory), which nobody else can open.
+    std::error_code tec;
+    std::filesystem::path scratchDir = std::filesystem::temp_directory_path(tec);
+    if (tec) scratchDir = "/nonexistent"; // memfd
+    const IndexFile::Scratch tmp(scratchDir);
     {
-        std::unique_ptr<std::FILE, FileCloser> out(std::fopen(tmp.c_str(), "wb"));
-        if (!out) throw std::runtime_error("cannot create " + tmp.string() + ": " + std::strerror(errno));
-        IndexFile::copyRange(f, out.get(), bytes, tmp);
+        std::unique_ptr<std::FILE, FileCloser> out(std::fopen(tmp.path().c_str(), "wb"));
+        if (!out) throw std::runtime_error("cannot open the scratch file: " + std::string(std::strerror(errno)));
+        IndexFile::copyRange(f, out.get(), bytes, scratchDir / "(scratch)");
         std::FILE* raw = out.release();
-        if (std::fclose(raw) != 0) throw std::runtime_error("cannot write " + tmp.string());
+        if (std::fclose(raw) != 0) throw std::runtime_error("cannot write the scratch file (disk full?)");
     }
     auto space = std::make_unique<hnswlib::L2Space>(std::size_t(d));
     // The space-only constructor leaves every member uninitialised; give the ones loadIndex reads
@@ -261,7 +251,7 @@ void HnswIndex::readPayload(std::FILE* f, std::uint64_t bytes, std::int64_t n, i
     alg->linkLists_ = nullptr;
     alg->visited_list_pool_ = nullptr;
     try {
-        alg->loadIndex(tmp.string(), space.get());
+        alg->loadIndex(tmp.path(), space.get());
     } catch (...) {
         // A half-loaded graph cannot be destroyed safely (its destructor walks arrays that may be
         // partly allocated); leaking it is the lesser evil. Unreachable for verified payloads

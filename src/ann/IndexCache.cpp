@@ -4,6 +4,10 @@
 #include "ann/IndexFile.h"
 #include "ann/NeighborIndexFactory.h"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +26,26 @@ std::string hex16(std::uint64_t v) {
     char buf[17];
     std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(v));
     return buf;
+}
+
+// Temporaries that a killed process left in the cache folder ("<name>.tmp-<pid>-<n>", from
+// NeighborIndex::save before its rename, or from earlier versions' hnsw staging copies): removed
+// once their process is gone and they are an hour old (the age spares a process of another
+// machine sharing the folder, whose pid means nothing here). Returns how many were removed.
+int sweepStaleTemporaries(const std::filesystem::path& folder) {
+    int removed = 0;
+    std::error_code ec;
+    const auto now = std::filesystem::file_time_type::clock::now();
+    for (std::filesystem::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        long pid = 0;
+        if (!it->is_regular_file(ec) || !IndexFile::parseTemporary(it->path().filename().string(), pid)) continue;
+        if (pid <= 0 || pid == long(::getpid())) continue;
+        if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue; // alive (or not ours to ask)
+        const auto t = std::filesystem::last_write_time(it->path(), ec);
+        if (ec || now - t < std::chrono::hours(1)) continue;
+        removed += std::filesystem::remove(it->path(), ec) ? 1 : 0;
+    }
+    return removed;
 }
 
 } // namespace
@@ -128,6 +152,8 @@ IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& 
         } else {
             folderOk = true;
             r.file = folder / fileName(params.backend, r.key);
+            if (const int n = sweepStaleTemporaries(folder); n > 0)
+                r.note = "removed " + std::to_string(n) + " temporary file(s) of killed processes";
         }
     } else {
         r.note = "not cached: " + std::string(annBackendName(params.backend)) + " builds by copying the data";

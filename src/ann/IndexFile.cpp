@@ -2,10 +2,13 @@
 
 #include "ann/ContentHash.h"
 
+#include <fcntl.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <array>
 #include <atomic>
+#include <cerrno>
 #include <cstring>
 #include <stdexcept>
 #include <vector>
@@ -104,7 +107,8 @@ IndexFileHeader IndexFile::readHeader(std::FILE* f, const std::filesystem::path&
     // The hash guards against damage, these guard against a file crafted or written by a bug.
     if (backend >= std::uint32_t(kBackendCount)) fail(path, "unknown backend " + std::to_string(backend));
     if (d < 1 || d > 4096 || h.n < 0) fail(path, "implausible size n=" + std::to_string(h.n) + " d=" + std::to_string(d));
-    if (h.payloadBytes < std::uint64_t(h.n) * sizeof(std::int64_t)) fail(path, "payload shorter than its labels");
+    // (Divided, not multiplied: n · 8 wraps for a crafted n ≥ 2⁶¹.)
+    if (std::uint64_t(h.n) > h.payloadBytes / sizeof(std::int64_t)) fail(path, "payload shorter than its labels");
     return h;
 }
 
@@ -149,5 +153,35 @@ std::filesystem::path IndexFile::temporarySibling(const std::filesystem::path& p
     tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
     return tmp;
 }
+
+bool IndexFile::parseTemporary(const std::string& name, long& pid) {
+    const std::size_t at = name.rfind(".tmp-");
+    if (at == std::string::npos) return false;
+    const std::string rest = name.substr(at + 5); // "<pid>-<n>"
+    const std::size_t dash = rest.find('-');
+    if (dash == std::string::npos || dash == 0 || dash + 1 == rest.size()) return false;
+    for (std::size_t i = 0; i < rest.size(); ++i)
+        if (i != dash && (rest[i] < '0' || rest[i] > '9')) return false;
+    if (dash > 9) return false;
+    pid = std::stol(rest.substr(0, dash));
+    return true;
+}
+
+IndexFile::Scratch::Scratch(const std::filesystem::path& dir) {
+    fd_ = ::open(dir.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+    if (fd_ < 0) {
+        const int tmpErr = errno;
+        fd_ = ::memfd_create("mvr-index-scratch", MFD_CLOEXEC);
+        if (fd_ < 0)
+            throw std::runtime_error("no scratch file: O_TMPFILE in " + dir.string() + ": " + std::strerror(tmpErr) +
+                                     "; memfd: " + std::strerror(errno));
+    }
+}
+
+IndexFile::Scratch::~Scratch() {
+    if (fd_ >= 0) ::close(fd_);
+}
+
+std::string IndexFile::Scratch::path() const { return "/proc/self/fd/" + std::to_string(fd_); }
 
 } // namespace mvr::ann

@@ -52,6 +52,25 @@ public:
     static void readAll(std::FILE* f, void* data, std::size_t bytes, const std::filesystem::path& path);
     // A fresh, unused name next to `path` for a temporary file ("<name>.tmp-<pid>-<n>").
     static std::filesystem::path temporarySibling(const std::filesystem::path& path);
+    // Whether `name` is such a temporary (of any process) and its pid.
+    static bool parseTemporary(const std::string& name, long& pid);
+
+    // An unnamed scratch file for libraries that only read or write named files (hnswlib): an
+    // O_TMPFILE in `dir`, else a memfd. It never has a name others can see or pre-create, and it is
+    // gone when closed or when the process dies, so a crash leaves nothing behind. Read and write
+    // it through path().
+    class Scratch {
+    public:
+        explicit Scratch(const std::filesystem::path& dir);
+        ~Scratch();
+        Scratch(const Scratch&) = delete;
+        Scratch& operator=(const Scratch&) = delete;
+        std::string path() const; // /proc/self/fd/N
+        int fd() const { return fd_; }
+
+    private:
+        int fd_ = -1;
+    };
 };
 
 } // namespace mvr::ann

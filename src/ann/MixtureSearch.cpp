@@ -10,6 +10,7 @@
 #include <array>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 // The axpys run twice as wide with AVX2 (checked at load time; the default clone is SSE2).
@@ -57,7 +58,7 @@ MVR_WIDE_CLONES void MixtureSearch::setAnchors(const float* anchors, int m, Scra
 
 namespace {
 
-using Best = std::array<std::pair<float, std::int64_t>, 64 + MixtureSearch::kSlack>;
+using Best = std::array<std::pair<float, std::int64_t>, MixtureSearch::kMaxK + MixtureSearch::kSlack>;
 
 // Inserts (v, p) into the ascending list best[0, have) of at most `want` entries.
 inline void insert(Best& best, int& have, int want, float v, std::int64_t p) {
@@ -74,7 +75,7 @@ inline void insert(Best& best, int& have, int want, float v, std::int64_t p) {
 MVR_WIDE_CLONES void MixtureSearch::search(const float* w, const float* x, int k, std::int64_t* outLabels, float* outSqDist,
                            Scratch& s) const {
     constexpr float kInf = std::numeric_limits<float>::infinity();
-    if (k < 1 || k > 64) throw std::invalid_argument("MixtureSearch: k must be in 1…64");
+    if (k < 1 || k > kMaxK) throw std::invalid_argument("MixtureSearch: k must be in 1…" + std::to_string(kMaxK));
     const std::size_t n = std::size_t(n_);
     const int want = std::min<int>(k + kSlack, int(n));
     Best best;

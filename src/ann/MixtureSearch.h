@@ -22,6 +22,7 @@ namespace mvr::ann {
 class MixtureSearch {
 public:
     static constexpr int kMaxAnchors = 8;
+    static constexpr int kMaxK = 64; // search()'s k; larger k searches per sample instead (SearchResources)
     static constexpr int kSlack = 4;
     static constexpr std::int64_t kMaxPoints = 1 << 16;
     static constexpr std::size_t kBlock = 512; // points per block of a search (stays in L1)
@@ -44,7 +45,7 @@ public:
     void setAnchors(const float* anchors, int m, Scratch& s) const;
     // The k nearest points of the query with anchor weights w (m values summing to 1) and values x (d floats,
     // its actual vector, used for the final distances): labels and squared distances ascending,
-    // missing results as (−1, +inf). 1 ≤ k ≤ 64.
+    // missing results as (−1, +inf). 1 ≤ k ≤ kMaxK.
     void search(const float* w, const float* x, int k, std::int64_t* outLabels, float* outSqDist, Scratch& s) const;
 
 private:

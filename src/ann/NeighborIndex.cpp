@@ -4,6 +4,7 @@
 #include "ann/ThreadCount.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cerrno>
 #include <cstring>
 #include <limits>
@@ -56,6 +57,13 @@ void NeighborIndex::build(const float* data, std::int64_t n, int d, const std::v
     if (!labels.empty() && std::int64_t(labels.size()) != n)
         throw std::invalid_argument("NeighborIndex::build: " + std::to_string(labels.size()) + " labels for " +
                                     std::to_string(n) + " points");
+    // NaN breaks every backend's ordering (an exact scan's heap rejects all points after one NaN,
+    // the k-d tree's nth_element is undefined); Volume rejects it, direct callers are told here.
+    for (std::int64_t i = 0; i < n; ++i)
+        for (int j = 0; j < d; ++j)
+            if (!std::isfinite(data[std::size_t(i) * std::size_t(d) + std::size_t(j)]))
+                throw std::invalid_argument("NeighborIndex::build: point " + std::to_string(i) + ", value " +
+                                            std::to_string(j) + " is not finite");
     std::vector<std::int64_t> newLabels = labels;
     if (newLabels.empty()) {
         newLabels.resize(std::size_t(n));

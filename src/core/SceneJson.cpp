@@ -365,11 +365,15 @@ Scene loadScene(const std::filesystem::path& file, bool loadData) {
     json j;
     try {
         j = json::parse(in);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) { // parse_error, and out_of_range for a number no double holds (1e400)
         throw InputError(file.string(), "<syntax>", "valid JSON", e.what());
     }
     Scene s = sceneFromJson(j, file.string());
     s.baseDir = file.has_parent_path() ? file.parent_path() : std::filesystem::path(".");
+    // Like the data files, a relative index cache folder is the scene folder's (not the working
+    // directory's); it is kept resolved, so a saved copy elsewhere still points at the same folder.
+    std::string& cache = s.settings.fullData.indexCache;
+    if (!cache.empty() && std::filesystem::path(cache).is_relative()) cache = s.resolve(cache).lexically_normal().string();
     if (loadData) loadSceneData(s);
     return s;
 }

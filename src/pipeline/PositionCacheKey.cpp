@@ -1,5 +1,6 @@
 #include "pipeline/PositionCacheKey.h"
 
+#include "ann/MixtureSearch.h"
 #include "pipeline/SearchResources.h"
 
 namespace mvr::pipeline {
@@ -51,7 +52,7 @@ FullDataParams PositionCacheKey::positionParams(const FullDataParams& p) {
     q.tightCellDataEps = (p.skipTightCells || p.seedFromCorner) ? p.tightCellDataEps : 0.0;
     q.tightCellEmbeddingEps = p.skipTightCells ? p.tightCellEmbeddingEps : 0.0;
     // Only faiss Flat searches use it (near-ties may resolve differently).
-    q.mixtureSearch = p.backend == AnnBackend::FaissFlat && p.mixtureSearch;
+    q.mixtureSearch = p.backend == AnnBackend::FaissFlat && p.mixtureSearch && p.k <= ann::MixtureSearch::kMaxK;
     return q;
 }
 

@@ -72,8 +72,10 @@ void SearchResources::update(const Volume& volume, const Embedding& embedding, c
         spread_ = TightCellMap::dataSpread(volume);
         spreadVolume_ = volume.revision();
     }
+    // k above the shared search's limit (settings allow 256): every sample is searched on its own.
     const bool mixture = params.mixtureSearch && index_.index->backend() == AnnBackend::FaissFlat &&
-                         index_.source->uniqueCount() <= ann::MixtureSearch::kMaxPoints;
+                         index_.source->uniqueCount() <= ann::MixtureSearch::kMaxPoints &&
+                         params.k <= ann::MixtureSearch::kMaxK;
     if (!mixture) {
         mixture_.reset();
     } else if (!mixture_ || mixtureGeneration_ != index_.generation) {

@@ -53,6 +53,7 @@
 #include "ann/NeighborIndex.h"
 #include "ann/VoxelIndexSource.h"
 #include "core/Random.h"
+#include "core/io/AtomicFile.h"
 #include "core/Scene.h"
 #include "core/TfTextures.h"
 #include "pipeline/ColorRayCompositor.h"
@@ -579,7 +580,9 @@ Action addBenchFullCommand(CLI::App& app) {
     cmd->add_option("--rays", o->rays, "rays measured per configuration (seeded random subset; 0 = all)")
         ->check(CLI::Range(0, 1 << 30))
         ->capture_default_str();
-    cmd->add_option("--seed", o->seed, "seed of the ray subset")->capture_default_str();
+    cmd->add_option("--seed", o->seed, "seed of the ray subset")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     cmd->add_option("--repeat", o->repeat, "timing rounds per configuration (median)")
         ->check(CLI::Range(1, 100))
         ->capture_default_str();
@@ -590,7 +593,9 @@ Action addBenchFullCommand(CLI::App& app) {
                     "whole-view rounds over the --frame-configs, interleaved (median per configuration)")
         ->check(CLI::Range(1, 20))
         ->capture_default_str();
-    cmd->add_option("--threads", o->threads, "threads (0 = all cores)")->capture_default_str();
+    cmd->add_option("--threads", o->threads, "threads (0 = all cores)")
+        ->check(CLI::Range(0, 1024))
+        ->capture_default_str();
     cmd->add_option("--gl", o->gl, "GL backend osmesa|egl (default: $MVR_GL or egl)");
     cmd->add_flag("--serial-builds", o->serialBuilds,
                   "build every graph index on one thread (deterministic: errors reproduce from run to run; "
@@ -628,6 +633,19 @@ Action addBenchFullCommand(CLI::App& app) {
             }
             grid = pick;
         }
+        // The whole-view configurations are checked before anything runs, not after the subset.
+        const std::vector<Config> all = makeGrid(def, cacheFolder);
+        std::vector<const Config*> chosen;
+        if (!o->frameConfigs.empty()) {
+            for (const std::string& n : splitCommas(o->frameConfigs)) {
+                auto it = std::find_if(all.begin(), all.end(), [&](const Config& c) { return c.name == n; });
+                if (it == all.end() || it->p.fieldFactor > 0)
+                    throw CLI::ValidationError("--frame-configs", "unknown or field configuration '" + n + "'");
+                chosen.push_back(&*it);
+            }
+            if (chosen.empty())
+                throw CLI::ValidationError("--frame-configs", "no configuration named in '" + o->frameConfigs + "'");
+        }
         const RenderSettings& rs = scene.settings;
         const pipeline::ViewSpec view = FullDataRenderer::viewOf(scene, cam, w, h);
         const pipeline::RayPlan full = pipeline::RayPlanner::plan(view);
@@ -640,6 +658,9 @@ Action addBenchFullCommand(CLI::App& app) {
             pick.resize(std::size_t(o->rays));
             std::sort(pick.begin(), pick.end());
         }
+        if (full.rays.empty())
+            throw CLI::ValidationError("--scene/--size", "no ray of the " + o->size +
+                                                             " view hits the volume (camera, clip box): nothing to measure");
         const pipeline::RayPlan sub = pipeline::RayPlanner::subset(full, pick);
         const double scale = sub.rays.empty() ? 0.0 : double(full.rays.size()) / double(sub.rays.size());
         const VolumeSize vs = scene.volume->size();
@@ -901,7 +922,8 @@ Action addBenchFullCommand(CLI::App& app) {
             if (r.c.name == "reference") reference = &r;
         const std::filesystem::path csv = std::filesystem::path(o->out) / "bench_full.csv";
         {
-            std::ofstream f(csv);
+            io::AtomicFile file(csv);
+            std::ofstream& f = file.stream();
             f << "config,group,backend,M,efC,ef,nlist,nprobe,k,mst,mst_slack,aggregation,skip_masked,wave_ert,retire_factor,refine_spread,refine_ef,tight_cells,"
                  "corner_seed,field,exact_max_points,mixture_search,rays_measured,rays_frame,samples_measured,samples_frame,searched,searched_by_cell,tight,corner,air,"
                  "air_searched,retired_rays,seconds_measured,seconds_per_frame,us_per_sample,speedup_vs_reference,"
@@ -924,6 +946,7 @@ Action addBenchFullCommand(CLI::App& app) {
                   << ',' << (r.relevantTight >= 0 ? fmt(double(r.differTight) / double(std::max<std::int64_t>(r.relevant, 1)), "%.6g") : std::string())
                   << ',' << truth.queries << ',' << fmt(truth.seconds, "%.4g") << '\n';
             }
+            file.commit();
         }
         // --- table ---
         std::printf("\n%-28s %10s %9s %9s %8s %10s %10s %9s %9s\n", "config", "s/frame", "µs/samp", "speedup",
@@ -939,15 +962,7 @@ Action addBenchFullCommand(CLI::App& app) {
         std::printf("\nwrote %s and %s\n", csv.c_str(), png.c_str());
 
         // --- whole-view runs of chosen configurations (time measured, not extrapolated) ---
-        if (!o->frameConfigs.empty()) {
-            const std::vector<Config> all = makeGrid(def, cacheFolder);
-            std::vector<const Config*> chosen;
-            for (const std::string& n : splitCommas(o->frameConfigs)) {
-                auto it = std::find_if(all.begin(), all.end(), [&](const Config& c) { return c.name == n; });
-                if (it == all.end() || it->p.fieldFactor > 0)
-                    throw CLI::ValidationError("--frame-configs", "unknown or field configuration '" + n + "'");
-                chosen.push_back(&*it);
-            }
+        if (!chosen.empty()) {
             // Rounds interleave the configurations, so a slow spell of this shared machine hits all of
             // them alike; each configuration's figure is its median.
             std::vector<std::vector<double>> times(chosen.size());
@@ -978,7 +993,9 @@ Action addBenchFullCommand(CLI::App& app) {
                     times[ci].push_back(sec);
                 }
             }
-            std::ofstream f(std::filesystem::path(o->out) / "bench_full_frames.csv");
+            const std::filesystem::path framesCsv = std::filesystem::path(o->out) / "bench_full_frames.csv";
+            io::AtomicFile file(framesCsv);
+            std::ofstream& f = file.stream();
             f << "config,seconds_whole_view,speedup_vs_first,rounds,seconds_each\n";
             const double first = median(times.front());
             for (std::size_t ci = 0; ci < chosen.size(); ++ci) {
@@ -990,6 +1007,8 @@ Action addBenchFullCommand(CLI::App& app) {
                 std::printf("  %-28s %9.2f s median of %zu (%s)  (%.1f× faster than %s)\n", chosen[ci]->name.c_str(), m,
                             times[ci].size(), each.c_str(), first / m, chosen.front()->name.c_str());
             }
+            file.commit();
+            std::printf("wrote %s\n", framesCsv.c_str());
         }
 
         // --- TF edit against a full run, on the whole view ---
@@ -1033,7 +1052,7 @@ Action addBenchFullCommand(CLI::App& app) {
             std::printf("  opacity ×½ (ERT rays resume)     %9.4f s → %.0f× faster; rays resumed %lld\n", alphaSeconds,
                         runSeconds / std::max(alphaSeconds, 1e-9), (long long)alpha.stats.resumedRays);
             for (const Row& row : rows)
-                if (row.c.name == "default")
+                if (o->fullFrameDefault && row.c.name == "default")
                     std::printf("  extrapolated default frame from the subset: %.3f s (measured full view %.3f s)\n",
                                 row.frameSeconds, runSeconds);
         }

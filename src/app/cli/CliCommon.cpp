@@ -50,8 +50,15 @@ Scene phantomSceneOption(const std::string& spec) {
     PhantomParams p;
     try {
         if (parts.empty() || parts.size() > 2) throw std::invalid_argument(spec);
-        p.size = std::stoi(parts[0]);
-        if (parts.size() == 2) p.dims = std::stoi(parts[1]);
+        // The whole text must be the number ("16abc" is not 16).
+        auto whole = [](const std::string& t) {
+            std::size_t used = 0;
+            const int v = std::stoi(t, &used);
+            if (used != t.size()) throw std::invalid_argument(t);
+            return v;
+        };
+        p.size = whole(parts[0]);
+        if (parts.size() == 2) p.dims = whole(parts[1]);
         if (p.size < 2 || p.size > 1024 || p.dims < 1 || p.dims > 4096) throw std::invalid_argument(spec);
     } catch (const std::logic_error&) {
         throw CLI::ValidationError("--phantom", "expected N or N,D (2 ≤ N ≤ 1024, 1 ≤ D ≤ 4096), got '" + spec + "'");

@@ -20,7 +20,7 @@ Action addPhantomCommand(CLI::App& app) {
         ->required();
     cmd->add_option("--size", o->p.size, "volume extent N (N³ voxels)")->check(CLI::Range(1, 1024));
     cmd->add_option("--dims", o->p.dims, "values per voxel D")->check(CLI::Range(1, 4096));
-    cmd->add_option("--seed", o->p.seed, "random seed");
+    cmd->add_option("--seed", o->p.seed, "random seed")->check(CLI::NonNegativeNumber);
     return [o]() {
         const auto t0 = std::chrono::steady_clock::now();
         const Phantom ph = makePhantom(o->p);

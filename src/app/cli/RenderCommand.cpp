@@ -33,12 +33,29 @@ Action addRenderCommand(CLI::App& app) {
         Renderer renderer(ctx->limits());
         const Camera cam = scene.effectiveCamera();
         std::vector<double> times;
-        FrameStats st;
+        FrameStats st, first;
         for (int i = 0; i < o->repeat; ++i) {
             st = renderer.render(scene, cam, w, h);
+            if (i == 0) first = st;
             times.push_back(st.gpuMs);
         }
         io::writePng(o->out, renderer.readImage());
+        if (isFullDataMode(scene.settings.mode)) {
+            // The first frame computes the positions; a repeat of the same view re-composites the
+            // cached ones (what a TF edit costs), so the two are reported apart.
+            std::printf("%s %dx%d %s: first frame %.1f ms (positions %.1f ms, composite %.2f ms)",
+                        std::string(renderModeName(scene.settings.mode)).c_str(), w, h,
+                        std::string(glBackendName(ctx->backend())).c_str(), first.cpuPrepareMs + first.gpuMs,
+                        first.cpuPrepareMs, first.gpuMs);
+            if (o->repeat > 1) {
+                std::vector<double> again;
+                for (std::size_t i = 1; i < times.size(); ++i) again.push_back(times[i]);
+                std::printf("; %d repeats re-composite from the cached positions: %.2f ms (median)", o->repeat - 1,
+                            median(again));
+            }
+            std::printf(" -> %s\n", o->out.c_str());
+            return 0;
+        }
         std::printf("%s %dx%d %s: %.2f ms per frame (median of %d; prepare %.1f ms; bricks %lld/%lld occupied) -> %s\n",
                     std::string(renderModeName(scene.settings.mode)).c_str(), w, h,
                     std::string(glBackendName(ctx->backend())).c_str(), median(times), o->repeat, st.cpuPrepareMs,

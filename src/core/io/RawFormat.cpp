@@ -73,7 +73,7 @@ Volume readRawVolume(const std::filesystem::path& p) {
     json j;
     try {
         j = json::parse(text);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
         throw InputError(sidecar, "json", "valid JSON", e.what());
     }
     if (!j.is_object()) throw InputError(sidecar, "json", "a JSON object", typeOf(j));

@@ -183,6 +183,44 @@ TEST_P(AnnBackendContract, SaveToAnImpossiblePathThrows) {
     EXPECT_THROW(a->save(dir.path() / "plain-file" / "i.mvrann"), std::runtime_error);
 }
 
+TEST_P(AnnBackendContract, NonFiniteBuildDataIsRejectedNamingThePoint) {
+    // NaN used to slip through: the exact scan then rejected every later point (k = 1 answered −1).
+    for (const float bad : {std::nanf(""), INFINITY, -INFINITY}) {
+        auto x = clusteredPoints(200, 4, 4, 52);
+        x[std::size_t(37) * 4 + 2] = bad;
+        auto a = makeNeighborIndex(paramsFor(GetParam()));
+        try {
+            a->build(x.data(), 200, 4, {});
+            ADD_FAILURE() << "accepted " << bad;
+        } catch (const std::invalid_argument& e) {
+            EXPECT_NE(std::string(e.what()).find("point 37, value 2"), std::string::npos) << e.what();
+        }
+    }
+}
+
+TEST(IndexFileHeader, APointCountWhoseLabelsWrapAroundIsRejected) {
+    // n · 8 bytes of labels wraps to 0 for n = 2⁶¹: a crafted header must not pass the size check.
+    TempDir dir;
+    const auto file = dir.path() / "crafted.mvrann";
+    IndexFileHeader h;
+    h.backend = AnnBackend::Exact;
+    h.d = 4;
+    h.n = std::int64_t(1) << 61;
+    h.payloadBytes = 16;
+    {
+        std::FILE* f = std::fopen(file.c_str(), "wb");
+        ASSERT_NE(f, nullptr);
+        IndexFile::writeHeader(f, h, file);
+        std::fclose(f);
+    }
+    try {
+        IndexFile::peek(file);
+        FAIL() << "accepted n = 2^61 with a 16-byte payload";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("payload shorter than its labels"), std::string::npos) << e.what();
+    }
+}
+
 TEST_P(AnnBackendContract, EmptyIndexSavesLoadsAndAnswersMissing) {
     TempDir dir;
     auto a = makeNeighborIndex(paramsFor(GetParam()));

@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <optional>
@@ -264,6 +268,68 @@ private:
     const char* name_;
     std::optional<std::string> old_;
 };
+
+TEST(IndexCache, AnUnusableTempFolderStillLoadsTheCachedHnswFile) {
+    // hnswlib only loads from a named file; the verified payload used to be copied into $TMPDIR,
+    // and a missing temp folder threw the good cache file away (rebuilt and rewritten every run).
+    TempDir dir;
+    const Volume vol = makeVolume(13);
+    const FullDataParams p = cacheParams(dir);
+    const IndexCacheResult built = IndexCache().lookup(vol, p);
+    ASSERT_TRUE(built.saved) << built.note;
+    const auto written = std::filesystem::last_write_time(built.file);
+    EnvGuard guard("TMPDIR");
+    ::setenv("TMPDIR", (dir.path() / "no-such-folder").c_str(), 1);
+    const IndexCacheResult loaded = IndexCache().lookup(vol, p);
+    EXPECT_TRUE(loaded.loaded) << loaded.note;
+    EXPECT_EQ(std::filesystem::last_write_time(built.file), written);
+    const auto q = voxelQueries(vol, 100, 3);
+    EXPECT_EQ(search(*loaded.index, q, 4).labels, search(*built.index, q, 4).labels);
+    // Saving stages nothing under a name either: the folder holds the index file only.
+    int files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir.path())) {
+        ++files;
+        EXPECT_EQ(e.path(), built.file);
+    }
+    EXPECT_EQ(files, 1);
+}
+
+TEST(IndexCache, TemporariesOfKilledProcessesAreSweptOthersKept) {
+    TempDir dir;
+    const Volume vol = makeVolume(14);
+    const FullDataParams p = cacheParams(dir);
+    // A pid that is certainly gone: a child that has exited and been reaped.
+    const pid_t child = ::fork();
+    if (child == 0) ::_exit(0);
+    ASSERT_GT(child, 0);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    const std::string dead = std::to_string(child);
+    const auto old = std::filesystem::file_time_type::clock::now() - std::chrono::hours(2);
+    auto make = [&](const std::string& name, bool aged) {
+        std::ofstream(dir.path() / name) << "partial";
+        if (aged) std::filesystem::last_write_time(dir.path() / name, old);
+        return dir.path() / name;
+    };
+    const auto stale = make("hnsw-0123456789abcdef.mvrann.tmp-" + dead + "-0", true);
+    const auto staleCopy = make("hnsw-payload.tmp-" + dead + "-1", true);
+    const auto recent = make("hnsw-0123456789abcdef.mvrann.tmp-" + dead + "-2", false); // maybe another machine's
+    const auto alive = make("hnsw-0123456789abcdef.mvrann.tmp-" + std::to_string(::getppid()) + "-3", true);
+    const auto user = make("notes.txt", true);
+    const IndexCacheResult r = IndexCache().lookup(vol, p);
+    EXPECT_FALSE(std::filesystem::exists(stale));
+    EXPECT_FALSE(std::filesystem::exists(staleCopy));
+    EXPECT_TRUE(std::filesystem::exists(recent));
+    EXPECT_TRUE(std::filesystem::exists(alive));
+    EXPECT_TRUE(std::filesystem::exists(user));
+    EXPECT_TRUE(r.saved) << r.note;
+    long pid = 0;
+    EXPECT_TRUE(IndexFile::parseTemporary("x.mvrann.tmp-42-7", pid));
+    EXPECT_EQ(pid, 42);
+    EXPECT_FALSE(IndexFile::parseTemporary("x.mvrann.tmp-42", pid));
+    EXPECT_FALSE(IndexFile::parseTemporary("x.mvrann.tmp-4a-7", pid));
+    EXPECT_FALSE(IndexFile::parseTemporary("x.mvrann", pid));
+}
 
 TEST(IndexCache, DefaultFolderFollowsXdgThenHome) {
     EnvGuard xdg("XDG_CACHE_HOME"), home("HOME");

@@ -174,6 +174,33 @@ TEST(SceneJson, MalformedFileNamesTheFile) {
     } catch (const InputError& e) {
         EXPECT_EQ(e.file(), p.string());
     }
+    // A number no double holds is a syntax error of the file too (nlohmann: out_of_range, not parse_error).
+    {
+        std::ofstream(p) << R"({"mvr_scene": 1, "volume": {"file": "v.nrrd"}, "embedding": {"file": "e.npy"},
+                               "settings": {"step_size": 1e400}})";
+    }
+    try {
+        loadScene(p, false);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.file(), p.string());
+    }
     std::filesystem::remove(p);
     EXPECT_THROW(loadScene("/nonexistent/x.json", false), InputError);
+}
+
+TEST(SceneJson, RelativeIndexCacheIsTheSceneFoldersLikeTheDataFiles) {
+    const auto dir = std::filesystem::temp_directory_path() / "mvr_scene_cache_test";
+    std::filesystem::create_directories(dir);
+    Scene s = richScene();
+    s.settings.fullData.indexCache = "cache/ann";
+    saveScene(s, dir / "s.json");
+    EXPECT_EQ(loadScene(dir / "s.json", false).settings.fullData.indexCache, (dir / "cache" / "ann").string());
+    s.settings.fullData.indexCache = "/abs/cache";
+    saveScene(s, dir / "s.json");
+    EXPECT_EQ(loadScene(dir / "s.json", false).settings.fullData.indexCache, "/abs/cache");
+    s.settings.fullData.indexCache.clear(); // empty: the user's cache directory
+    saveScene(s, dir / "s.json");
+    EXPECT_EQ(loadScene(dir / "s.json", false).settings.fullData.indexCache, "");
+    std::filesystem::remove_all(dir);
 }

@@ -1,5 +1,6 @@
 // The pipeline end to end on small phantoms against the exact CPU oracle: batches, waves,
 // cancellation, the cache key and the reference bugs §B.9.1 #12, #14, #15, #17.
+#include "ann/MixtureSearch.h"
 #include "PipelineTestUtil.h"
 
 #include "core/derived/VoxelTables.h"
@@ -527,6 +528,28 @@ TEST(FullDataPipeline, ExactSearchesSharedPerCellGiveTheBruteForceNeighbours) {
     p.backend = off.backend = AnnBackend::Hnsw;
     EXPECT_EQ(PositionCacheKey::make(v, *s.volume, *s.embedding, p, 1).search,
               PositionCacheKey::make(v, *s.volume, *s.embedding, off, 1).search);
+}
+
+TEST(FullDataPipeline, KAboveTheSharedSearchsLimitSearchesEachSampleInstead) {
+    // Settings allow k up to 256, MixtureSearch up to kMaxK; above it every sample is searched on
+    // its own (before: an exception inside an OpenMP region, std::terminate).
+    const SmallScene s = smallPhantom(8, 24);
+    const ViewSpec v = viewOf(*s.volume, 24, 20);
+    FullDataParams p = exactParams(ann::MixtureSearch::kMaxK + 1);
+    p.backend = AnnBackend::FaissFlat;
+    p.mixtureSearch = true;
+    FullDataPipeline shared;
+    const auto a = runToEnd(s, p, v, shared);
+    EXPECT_EQ(shared.resources().mixture(), nullptr);
+    EXPECT_EQ(shared.stats().counts.byCell, 0);
+    EXPECT_GT(shared.stats().counts.searched, 0);
+    p.mixtureSearch = false;
+    FullDataPipeline plain;
+    EXPECT_EQ(runToEnd(s, p, v, plain), a);
+    FullDataParams on = p;
+    on.mixtureSearch = true;
+    EXPECT_EQ(PositionCacheKey::make(v, *s.volume, *s.embedding, p, 1).search,
+              PositionCacheKey::make(v, *s.volume, *s.embedding, on, 1).search);
 }
 
 TEST(FullDataPipeline, TightCellsInterpolateLikeEmbeddedModeAndSkipSearches) {
