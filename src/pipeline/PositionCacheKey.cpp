@@ -50,7 +50,7 @@ FullDataParams PositionCacheKey::positionParams(const FullDataParams& p) {
     q.skipTightCells = p.skipTightCells;
     q.seedFromCorner = p.seedFromCorner;
     q.tightCellDataEps = (p.skipTightCells || p.seedFromCorner) ? p.tightCellDataEps : 0.0;
-    q.tightCellEmbeddingEps = p.skipTightCells ? p.tightCellEmbeddingEps : 0.0;
+    q.tightCellEmbeddingEps = (p.skipTightCells || p.seedFromCorner) ? p.tightCellEmbeddingEps : 0.0; // both test coherence
     // Only faiss Flat searches use it (near-ties may resolve differently).
     q.mixtureSearch = p.backend == AnnBackend::FaissFlat && p.mixtureSearch && p.k <= ann::MixtureSearch::kMaxK;
     return q;

@@ -349,7 +349,8 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
     }
     info.newRun = pipeline_.prepare(scene.volume, scene.embedding, params, viewOf(scene, camera, width, height));
     const pipeline::PositionCache& cache = pipeline_.cache();
-    if (info.newRun) {
+    // A kept cache after releaseGl() (its GL-side tables emptied) needs them again too.
+    if (info.newRun || batches_.size() != cache.batches().size() || shownVersion_.size() != cache.batches().size()) {
         batches_.clear();
         batches_.resize(cache.batches().size());
         shownVersion_.assign(cache.batches().size(), 0);

@@ -435,6 +435,15 @@ TEST(FullDataPipeline, CacheKeyHasEveryPositionInputAndNothingElse) {
     EXPECT_NE(PositionCacheKey::positionParams(h), PositionCacheKey::positionParams(h2));
     h2.refineEf = h.ef; // no wider than ef: it does nothing
     EXPECT_EQ(PositionCacheKey::positionParams(h), PositionCacheKey::positionParams(h2));
+    // The corner seeds' coherence test uses the embedding threshold too, tight cells on or off.
+    h2 = h;
+    h2.skipTightCells = false;
+    h2.seedFromCorner = true;
+    FullDataParams h3 = h2;
+    h3.tightCellEmbeddingEps = h2.tightCellEmbeddingEps + 0.05;
+    EXPECT_NE(PositionCacheKey::positionParams(h2), PositionCacheKey::positionParams(h3));
+    h2.seedFromCorner = h3.seedFromCorner = false; // neither strategy: it is not an input
+    EXPECT_EQ(PositionCacheKey::positionParams(h2), PositionCacheKey::positionParams(h3));
     h2 = h;
     h2.nprobe = h.nprobe + 5; // an IVF parameter does not matter to hnswlib
     EXPECT_EQ(PositionCacheKey::positionParams(h), PositionCacheKey::positionParams(h2));

@@ -462,6 +462,26 @@ TEST_P(FullDataGl, RendererRunsBothFullModesHeadlessAndProgressively) {
     }
 }
 
+// releaseGl() keeps the position cache; rendering the same view again re-creates the GL side
+// (before: the per-batch tables stayed empty and were indexed out of bounds).
+TEST_P(FullDataGl, ReleaseGlThenTheSameViewRendersTheSameImageFromTheCache) {
+    Scene s = phantomScene(12, 4);
+    const Camera cam = orbitCamera(12, 0.5);
+    for (RenderMode mode : {RenderMode::Full, RenderMode::MaterialFull}) {
+        for (bool gpuCollect : {false, true}) {
+            s.settings.mode = mode;
+            Renderer r(context().limits());
+            r.fullData().setProgress({});
+            if (gpuCollect) r.fullData().setCollector(FullDataCollector::Gpu);
+            r.render(s, cam, 24, 20);
+            const std::vector<float> first = r.readFloat();
+            r.releaseGl();
+            r.render(s, cam, 24, 20);
+            EXPECT_EQ(r.readFloat(), first) << renderModeName(mode) << (gpuCollect ? " gpu" : " cpu");
+        }
+    }
+}
+
 // An unfinished run: pixels whose rays have nothing resolved show their block corner's colour
 // (PreviewFill.h) on both paths; the CPU fill of the cache's composite is the oracle of both.
 TEST_P(FullDataGl, UnfinishedRunsShowTheBlockCornersOfPixelsStillWaiting) {
