@@ -41,8 +41,8 @@ Action addRenderCommand(CLI::App& app) {
         }
         io::writePng(o->out, renderer.readImage());
         if (isFullDataMode(scene.settings.mode)) {
-            // The first frame computes the positions; a repeat of the same view re-composites the
-            // cached ones (what a TF edit costs), so the two are reported apart.
+            // The first frame computes the positions; a repeat of the same view finds them (and the
+            // image) cached, so the two are reported apart.
             std::printf("%s %dx%d %s: first frame %.1f ms (positions %.1f ms, composite %.2f ms)",
                         std::string(renderModeName(scene.settings.mode)).c_str(), w, h,
                         std::string(glBackendName(ctx->backend())).c_str(), first.cpuPrepareMs + first.gpuMs,
@@ -50,7 +50,7 @@ Action addRenderCommand(CLI::App& app) {
             if (o->repeat > 1) {
                 std::vector<double> again;
                 for (std::size_t i = 1; i < times.size(); ++i) again.push_back(times[i]);
-                std::printf("; %d repeats re-composite from the cached positions: %.2f ms (median)", o->repeat - 1,
+                std::printf("; %d repeats of the same view reuse the cache: %.2f ms (median)", o->repeat - 1,
                             median(again));
             }
             std::printf(" -> %s\n", o->out.c_str());
