@@ -11,6 +11,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string_view>
 
@@ -119,7 +120,12 @@ Embedding readCsvEmbedding(const std::filesystem::path& p, std::int64_t expected
         const std::string where = "line " + std::to_string(lineNo);
         double v[2] = {0, 0};
         const bool numeric = cells.size() == 2 && parseNumber(cells[0], v[0]) && parseNumber(cells[1], v[1]);
-        if (!numeric && !seenData && !seenHeader) { // the first non-empty line may be a header
+        // The first non-empty line may be a header: names, none of them starting like a number
+        // (a first data row with a bad number, such as 1e400, is an error like on any other line).
+        const bool names = std::none_of(cells.begin(), cells.end(), [](std::string_view c) {
+            return c.empty() || std::strchr("0123456789+-.", c.front()) != nullptr;
+        });
+        if (!numeric && names && !seenData && !seenHeader) {
             seenHeader = true;
             continue;
         }

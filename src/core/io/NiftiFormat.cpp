@@ -145,6 +145,15 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
     // The data is read here rather than by nifti_image_load, which silently replaces NaN/Inf
     // floats by 0 — they must be reported, not hidden. znzlib handles .gz transparently.
     if (!nim->iname || nim->iname_offset < 0) throw InputError(file, "vox_offset", "a data offset", "none");
+    // A single-file NIfTI has its data after the header and the 4 extension-flag bytes. nifticlib
+    // turns an impossible vox_offset (0, negative, NaN, below the header) into 348 / 540, which
+    // would read the flag bytes as the first voxel and shift every other one: reject it.
+    if (nim->nifti_type == NIFTI_FTYPE_NIFTI1_1 || nim->nifti_type == NIFTI_FTYPE_NIFTI2_1) {
+        const std::int64_t minOffset = nim->nifti_type == NIFTI_FTYPE_NIFTI1_1 ? 352 : 544;
+        if (nim->iname_offset < minOffset)
+            throw InputError(file, "vox_offset", "at least " + std::to_string(minOffset) + " (the header and its extension flags)",
+                             "an offset nifticlib read as " + std::to_string(std::int64_t(nim->iname_offset)));
+    }
     const bool gz = nifti_is_gzfile(nim->iname);
     if (!gz) {
         const std::uint64_t have = regularFileSize(nim->iname);

@@ -11,11 +11,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace mvr::io {
 
@@ -114,6 +117,56 @@ Layout layoutOf(const Nrrd* n, const std::string& file) {
     return l;
 }
 
+// Deflate's output is at least 1/1032 of its input (RFC 1951: a 258-byte match in 2 bits, ≈ 1032:1).
+constexpr std::uint64_t kMaxDeflateRatio = 1032;
+
+// The files the data is read from, resolved like Teem does (header-relative unless absolute): the
+// header's own file for attached data; the "data file:" single name, LIST or "%d" format range.
+std::vector<std::filesystem::path> dataFiles(const NrrdIoState* nio, const std::filesystem::path& header) {
+    const std::filesystem::path dir = nio->path && *nio->path ? std::filesystem::path(nio->path) : header.parent_path();
+    auto resolved = [&](const std::string& name) {
+        const std::filesystem::path f(name);
+        return name == "-" || f.is_absolute() ? f : dir / f;
+    };
+    std::vector<std::filesystem::path> out;
+    if (nio->dataFNFormat) {
+        const int step = nio->dataFNStep;
+        if (step == 0 || (step > 0) != (nio->dataFNMax >= nio->dataFNMin))
+            throw InputError(header.string(), "data file", "a min max step range that ends", std::to_string(nio->dataFNMin) + " " +
+                                                                                                   std::to_string(nio->dataFNMax) + " " + std::to_string(step));
+        const long long count = (static_cast<long long>(nio->dataFNMax) - nio->dataFNMin) / step + 1;
+        if (count > (1 << 20)) throw InputError(header.string(), "data file", "at most 2^20 data files", std::to_string(count));
+        // The format is the file's text: only one integer conversion (%d, %03d, …) may reach snprintf.
+        int conversions = 0;
+        for (const char* c = nio->dataFNFormat; *c; ++c) {
+            if (*c != '%') continue;
+            if (c[1] == '%') {
+                ++c;
+                continue;
+            }
+            const char* q = c + 1;
+            while (*q == '0' || *q == '-' || *q == '+' || *q == ' ') ++q;
+            while (*q >= '0' && *q <= '9') ++q;
+            if (*q != 'd' && *q != 'i' && *q != 'u') conversions = 99;
+            ++conversions;
+            c = q;
+        }
+        if (conversions != 1)
+            throw InputError(header.string(), "data file", "a file name format with one integer conversion (%d)",
+                             nio->dataFNFormat);
+        std::vector<char> buf(std::strlen(nio->dataFNFormat) + 32);
+        for (long long i = 0; i < count; ++i) {
+            std::snprintf(buf.data(), buf.size(), nio->dataFNFormat, int(nio->dataFNMin + i * step));
+            out.push_back(resolved(buf.data()));
+        }
+    } else if (nio->dataFNArr && nio->dataFNArr->len > 0) {
+        for (unsigned i = 0; i < nio->dataFNArr->len; ++i) out.push_back(resolved(nio->dataFN[i]));
+    } else {
+        out.push_back(header); // attached
+    }
+    return out;
+}
+
 double usableSpacing(double s) {
     s = std::fabs(s);
     return std::isfinite(s) && s > 0.0 ? s : 1.0;
@@ -133,17 +186,33 @@ Volume readNrrdVolume(const std::filesystem::path& p) {
         io.nio->skipData = AIR_TRUE;
         if (nrrdLoad(h.n, file.c_str(), io.nio)) throw InputError(file, "header", "a valid NRRD header", biffMessage());
         layout = layoutOf(h.n, file);
-        // Teem allocates before it reads. For raw data in the header's own file, the file must
-        // at least hold the data, so a tiny file claiming gigabytes fails here without allocating.
-        const bool attached = !io.nio->dataFNArr || io.nio->dataFNArr->len == 0;
+        // Teem allocates the whole data before it reads, so a tiny file claiming gigabytes must
+        // fail here: the data files (the header's own, or the detached ones it names) must be
+        // regular files that can hold the data in this encoding.
         const std::uint64_t bytes = std::uint64_t(layout.size.voxels() * layout.dims) * std::uint64_t(scalarTypeOf(layout.type)->size);
-        if (attached && io.nio->encoding == nrrdEncodingRaw) {
-            const std::uint64_t have = regularFileSize(p);
-            if (have < bytes)
-                throw InputError(file, "file length", "at least " + std::to_string(bytes) + " bytes of raw data (W·H·Z·D·" +
-                                                          std::to_string(scalarTypeOf(layout.type)->size) + ")",
-                                 std::to_string(have) + " bytes in the whole file");
+        const std::uint64_t values = std::uint64_t(layout.size.voxels() * layout.dims);
+        std::uint64_t have = 0;
+        for (const std::filesystem::path& f : dataFiles(io.nio, p)) {
+            if (f == "-") throw InputError(file, "data file", "a file (not standard input, '-')", "-");
+            std::error_code ec;
+            if (!std::filesystem::is_regular_file(f, ec))
+                throw InputError(file, "data file", "a regular file", f.string() + (std::filesystem::exists(f, ec) ? " (not a regular file)" : " (no such file)"));
+            have += regularFileSize(f);
         }
+        const NrrdEncoding* enc = io.nio->encoding;
+        std::string need; // what the data needs at the least, in this encoding
+        if (enc == nrrdEncodingRaw && have < bytes)
+            need = std::to_string(bytes) + " bytes of raw data (W·H·Z·D·" + std::to_string(scalarTypeOf(layout.type)->size) + ")";
+        else if (enc == nrrdEncodingGzip && have < bytes / kMaxDeflateRatio)
+            need = std::to_string(bytes / kMaxDeflateRatio) + " bytes of gzip data (deflate compresses at most " +
+                   std::to_string(kMaxDeflateRatio) + ":1; the data is " + std::to_string(bytes) + " bytes)";
+        else if (enc == nrrdEncodingAscii && have < values)
+            need = std::to_string(values) + " bytes of text (one value per voxel and dimension at the least)";
+        else if (enc == nrrdEncodingHex && have < 2 * bytes)
+            need = std::to_string(2 * bytes) + " hex digits (two per data byte)";
+        // (bzip2 and the zero run-length encoding have no useful ratio bound: left to Teem.)
+        if (!need.empty())
+            throw InputError(file, "file length", "at least " + need, std::to_string(have) + " bytes in the data file(s)");
     }
     auto h = std::make_unique<NrrdHandle>();
     if (nrrdLoad(h->n, file.c_str(), nullptr)) throw InputError(file, "data", "a complete NRRD data section", biffMessage());

@@ -103,7 +103,9 @@ Volume readRawVolume(const std::filesystem::path& p) {
     if (j.contains("endian")) {
         const json& je = j["endian"];
         if (!je.is_string() || (je.get<std::string>() != "little" && je.get<std::string>() != "big"))
-            throw InputError(sidecar, "endian", "\"little\" or \"big\"", je.dump());
+            // Not je.dump(): it recurses per nesting level (a crafted sidecar overflowed the stack).
+            throw InputError(sidecar, "endian", "\"little\" or \"big\"",
+                             je.is_string() ? "'" + je.get<std::string>().substr(0, 40) + "'" : typeOf(je));
         bigEndian = je.get<std::string>() == "big";
     }
     const glm::dvec3 spacing = j.contains("spacing") ? jsonVec3(j["spacing"], sidecar, "spacing", true) : glm::dvec3(1.0);

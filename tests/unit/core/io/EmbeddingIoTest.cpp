@@ -98,6 +98,15 @@ TEST_F(EmbeddingIo, CsvNonNumericCellNamesTheLine) {
     EXPECT_TRUE(contains(e->what(), "abc")) << e->what();
 }
 
+TEST_F(EmbeddingIo, CsvBadFirstRowIsAnErrorNotAHeader) {
+    // Only a line of names is a header; a first data row with a bad number was silently dropped.
+    const fs::path p = path("first.csv");
+    writeFile(p, "1e400,2\n3,4\n5,6\n");
+    expectInputError([&] { readEmbedding(p, 2); }, p, "line 1, column 1");
+    writeFile(p, "x,y\n3,4\n5,6\n");
+    EXPECT_EQ(readEmbedding(p, 2).size(), 2);
+}
+
 TEST_F(EmbeddingIo, CsvWrongColumnCountNamesTheLine) {
     writeFile(path("cols.csv"), "1,2\n3,4,5\n");
     expectInputError([&] { readEmbedding(path("cols.csv")); }, path("cols.csv"), "line 2");

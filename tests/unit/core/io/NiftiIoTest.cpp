@@ -14,6 +14,7 @@ namespace {
 // against bytes the library writer did not produce: other datatypes, scaling, byte order, 5-D.
 struct Nifti1Header {
     std::int16_t dim[8] = {3, 1, 1, 1, 1, 1, 1, 1};
+    float voxOffset = 352.f;
     std::int16_t datatype = 16, bitpix = 32;
     float pixdim[8] = {1, 1, 1, 1, 1, 1, 1, 1};
     float sclSlope = 0, sclInter = 0;
@@ -29,7 +30,7 @@ struct Nifti1Header {
         put<std::int16_t>(h, 70, datatype, be);
         put<std::int16_t>(h, 72, bitpix, be);
         for (int i = 0; i < 8; ++i) put<float>(h, std::size_t(76 + 4 * i), pixdim[i], be);
-        put<float>(h, 108, 352.f, be); // vox_offset
+        put<float>(h, 108, voxOffset, be);
         put<float>(h, 112, sclSlope, be);
         put<float>(h, 116, sclInter, be);
         put<std::int16_t>(h, 252, qformCode, be);
@@ -187,6 +188,26 @@ TEST_F(NiftiIo, TinyFilesClaimingGigabytesFailOnLength) {
     ASSERT_EQ(gzwrite(g, bytes.data(), unsigned(bytes.size())), int(bytes.size()));
     gzclose(g);
     expectInputError([&] { readVolume(gz); }, gz, "file length");
+}
+
+TEST_F(NiftiIo, AVoxOffsetInsideTheHeaderIsRejectedNotReadOneVoxelOff) {
+    // nifticlib turns 0, negative, NaN or 348 into 348 and would read the 4 extension-flag bytes
+    // as voxel 0, shifting every value by one voxel.
+    std::vector<float> values(8);
+    for (int i = 0; i < 8; ++i) values[std::size_t(i)] = float(i + 1);
+    for (const float off : {0.f, -5.f, std::numeric_limits<float>::quiet_NaN(), 348.f}) {
+        Nifti1Header h;
+        h.dim[0] = 3, h.dim[1] = 2, h.dim[2] = 2, h.dim[3] = 2;
+        h.voxOffset = off;
+        const fs::path p = path("off.nii");
+        writeFile(p, h.bytes() + bytesOf(values));
+        expectInputError([&] { readVolume(p); }, p, "vox_offset");
+    }
+    Nifti1Header ok;
+    ok.dim[0] = 3, ok.dim[1] = 2, ok.dim[2] = 2, ok.dim[3] = 2;
+    const fs::path p = path("ok.nii");
+    writeFile(p, ok.bytes() + bytesOf(values));
+    EXPECT_EQ(readVolume(p).values(), values);
 }
 
 TEST_F(NiftiIo, HugeDimsAreRejectedBeforeAllocating) {

@@ -103,6 +103,49 @@ TEST_F(NrrdIo, TinyFileClaimingGigabytesFailsBeforeTeemAllocates) {
     EXPECT_TRUE(contains(e->what(), std::to_string(1024ull * 1024 * 256 * 4))) << e->what();
 }
 
+TEST_F(NrrdIo, EveryEncodingAndDetachedDataMustHoldTheClaimedSizeBeforeTeemAllocates) {
+    // 1 GiB claimed; Teem would allocate (and for gzip, fill) it before finding the data short.
+    const std::string head = "NRRD0004\ntype: float\ndimension: 3\nsizes: 1024 1024 256\nendian: little\n";
+    const fs::path gz = path("gz.nrrd");
+    writeFile(gz, head + "encoding: gzip\n\n" + std::string(64, '\x1f'));
+    auto e = expectInputError([&] { readVolume(gz); }, gz, "file length");
+    ASSERT_TRUE(e);
+    EXPECT_TRUE(contains(e->what(), "gzip")) << e->what();
+    const fs::path ascii = path("ascii.nrrd");
+    writeFile(ascii, head + "encoding: ascii\n\n1 2 3\n");
+    expectInputError([&] { readVolume(ascii); }, ascii, "file length");
+    writeFile(path("small.raw"), std::string(64, '\0'));
+    const fs::path det = path("det.nhdr");
+    writeFile(det, head + "encoding: raw\ndata file: small.raw\n");
+    e = expectInputError([&] { readVolume(det); }, det, "file length");
+    ASSERT_TRUE(e);
+    EXPECT_TRUE(contains(e->what(), std::to_string(1024ull * 1024 * 256 * 4))) << e->what();
+    // A data file that is not a regular file (endless, or a device) is not read at all.
+    const fs::path dev = path("dev.nhdr");
+    writeFile(dev, "NRRD0004\ntype: float\ndimension: 3\nsizes: 8 8 8\nendian: little\nencoding: raw\ndata file: /dev/zero\n");
+    expectInputError([&] { readVolume(dev); }, dev, "data file");
+}
+
+TEST_F(NrrdIo, NumberedDataFilesAreReadAndTheirFormatIsChecked) {
+    // "data file: slice%d.raw 0 3 1 2": four 2-D slices of an 8×8×4 volume (more data than the
+    // header file holds: its length was checked instead of the slices').
+    std::vector<float> all;
+    for (int z = 0; z < 4; ++z) {
+        std::vector<float> slice(64);
+        for (int i = 0; i < 64; ++i) slice[std::size_t(i)] = float(z) + 0.01f * float(i);
+        writeFile(path("slice" + std::to_string(z) + ".raw"), bytesOf(slice));
+        all.insert(all.end(), slice.begin(), slice.end());
+    }
+    const std::string head = "NRRD0004\ntype: float\ndimension: 3\nsizes: 8 8 4\nendian: little\nencoding: raw\n";
+    const fs::path p = path("multi.nhdr");
+    writeFile(p, head + "data file: slice%d.raw 0 3 1 2\n");
+    EXPECT_EQ(readVolume(p).values(), all);
+    // Only one integer conversion reaches snprintf (the format is the file's text).
+    const fs::path bad = path("fmt.nhdr");
+    writeFile(bad, head + "data file: slice%d%s.raw 0 3 1 2\n");
+    EXPECT_THROW(readVolume(bad), InputError);
+}
+
 TEST_F(NrrdIo, WrongDimensionIsRejected) {
     const fs::path p = path("2d.nrrd");
     writeFile(p, "NRRD0004\ntype: float\ndimension: 2\nsizes: 2 2\nendian: little\nencoding: raw\n\n" + std::string(16, '\0'));

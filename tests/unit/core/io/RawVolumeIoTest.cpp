@@ -148,6 +148,16 @@ TEST_F(RawVolumeIo, MalformedSidecarFieldsAreNamed) {
     }
 }
 
+TEST_F(RawVolumeIo, ADeeplyNestedSidecarValueIsAnErrorNotAStackOverflow) {
+    // The error message used to dump() the value, which recurses once per level.
+    const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+    const fs::path p = writeRaw("v.raw", std::string(8 * 8 * 8 * 4, '\0'),
+                                R"({"size": [8, 8, 8], "dtype": "float32", "endian": )" + deep + "}");
+    const auto e = expectInputError([&] { readVolume(p); }, fs::path(p.string() + ".json"), "endian");
+    ASSERT_TRUE(e);
+    EXPECT_LT(std::string(e->what()).size(), 400u) << "the message repeats the value";
+}
+
 TEST_F(RawVolumeIo, AbsurdExtentIsRejectedBeforeAllocating) {
     // W = 10^9 with a tiny data file: must be a header error, not a 4 GB allocation.
     const fs::path p = writeRaw("a.raw", std::string(4, '\0'), R"({"size":[1000000000,1,1],"dtype":"float32"})");
