@@ -37,6 +37,7 @@ bool isMaterialMode(RenderMode m) {
            m == RenderMode::MaterialFull;
 }
 bool isFullDataMode(RenderMode m) { return m == RenderMode::Full || m == RenderMode::MaterialFull; }
+bool modeUsesShading(RenderMode m) { return isMaterialMode(m) && m != RenderMode::MaterialFull; }
 
 std::string_view annBackendName(AnnBackend b) { return kBackendNames[std::size_t(b)]; }
 std::optional<AnnBackend> parseAnnBackend(std::string_view s) { return parseName<AnnBackend>(kBackendNames, s); }
@@ -128,8 +129,8 @@ void RenderSettings::validate(const std::string& source, int dims) const {
             bad("clip_max", "values in [0, 1]", clipMax[i]);
         if (clipMin[i] > clipMax[i]) bad("clip_min", "clip_min ≤ clip_max on every axis", clipMin[i]);
     }
-    if (!(std::isfinite(ertThreshold) && ertThreshold > 0.0 && ertThreshold <= 1.0))
-        bad("ert_threshold", "a threshold in (0, 1]", ertThreshold);
+    if (!(std::isfinite(ertThreshold) && ertThreshold >= kMinErt && ertThreshold <= kMaxErt))
+        bad("ert_threshold", "a threshold in [0.01, 1]", ertThreshold);
     if (mipDimension < 0 || (dims > 0 && mipDimension >= dims))
         bad("mip_dimension", "a dimension in [0, " + std::to_string(dims) + ")", mipDimension);
     for (int i = 0; i < 4; ++i)

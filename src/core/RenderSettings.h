@@ -23,6 +23,9 @@ std::string_view renderModeName(RenderMode m);         // "nn", "preclass", …,
 std::optional<RenderMode> parseRenderMode(std::string_view s);
 std::string renderModeChoices();                       // "nn|preclass|…" for messages
 bool isMaterialMode(RenderMode m);
+// The material modes that shade surfaces (material-full composites the cached positions unshaded,
+// as the reference plugin did).
+bool modeUsesShading(RenderMode m);
 bool isFullDataMode(RenderMode m);
 
 enum class AnnBackend { Hnsw, FaissIvf, FaissHnsw, FaissFlat, Flann, Exact, KdTree };
@@ -96,6 +99,8 @@ struct FullDataParams {
 
 struct RenderSettings {
     static constexpr double kMinStep = 0.01, kMaxStep = 5.0;
+    // Early ray termination threshold range (the settings panel shows every value of it).
+    static constexpr double kMinErt = 0.01, kMaxErt = 1.0;
 
     RenderMode mode = RenderMode::Embedded;
     double stepSize = 0.5;                      // voxels

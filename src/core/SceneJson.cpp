@@ -267,7 +267,7 @@ RenderSettings settingsFromJson(StrictObject o) {
     s.stepSize = o.number("step_size", RenderSettings::kMinStep, RenderSettings::kMaxStep, s.stepSize);
     s.clipMin = o.vec3("clip_min", 0.0, 1.0, s.clipMin);
     s.clipMax = o.vec3("clip_max", 0.0, 1.0, s.clipMax);
-    s.ertThreshold = o.number("ert_threshold", 1e-6, 1.0, s.ertThreshold);
+    s.ertThreshold = o.number("ert_threshold", RenderSettings::kMinErt, RenderSettings::kMaxErt, s.ertThreshold);
     s.shading = o.boolean("shading", s.shading);
     s.clutterRemoval = o.boolean("clutter_removal", s.clutterRemoval);
     s.mipDimension = o.integer("mip_dimension", 0, 1 << 20, s.mipDimension);

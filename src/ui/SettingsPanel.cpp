@@ -87,7 +87,7 @@ SettingsPanel::SettingsPanel(SceneDocument* doc, QWidget* parent) : QWidget(pare
         row->addWidget(clipMax_[a]);
         form->addRow(tr("%1 clip range").arg(QLatin1String(axes[a])), row);
     }
-    ert_ = spin(this, 0.01, 1.0, 0.01);
+    ert_ = spin(this, RenderSettings::kMinErt, RenderSettings::kMaxErt, 0.01);
     ert_->setToolTip(tr("Early ray termination at this accumulated opacity"));
     form->addRow(tr("ERT threshold"), ert_);
     shading_ = new QCheckBox(tr("Surface shading (material modes)"), this);
@@ -238,7 +238,7 @@ void SettingsPanel::refresh() {
     ess_->setChecked(s.emptySpaceSkipping);
     if (s.mipDimension < mipDim_->count()) mipDim_->setCurrentIndex(s.mipDimension);
     const bool material = isMaterialMode(s.mode);
-    shading_->setEnabled(material);
+    shading_->setEnabled(modeUsesShading(s.mode)); // material-full does not shade
     clutter_->setEnabled(material);
     mipDim_->setEnabled(s.mode == RenderMode::MIP && mipDim_->count() > 0);
     fullData_->setParams(s.fullData);

@@ -3,6 +3,7 @@
 // the full-data parameters (A.2.7) included.
 #include "UiTestUtil.h"
 
+#include "core/Error.h"
 #include "ui/FullDataSettingsGroup.h"
 #include "ui/SceneDocument.h"
 #include "ui/SettingsPanel.h"
@@ -121,6 +122,17 @@ private slots:
         doc.setSettings(odd);
         AGREE(panel, doc);
         QCOMPARE(doc.scene().settings.stepSize, 0.123456789);
+        // Every value validation accepts can be shown: the boxes span exactly its ranges (an ERT
+        // of 0.005 used to be valid and shown as 0.01).
+        QCOMPARE(panel.stepBox()->minimum(), RenderSettings::kMinStep);
+        QCOMPARE(panel.stepBox()->maximum(), RenderSettings::kMaxStep);
+        QCOMPARE(panel.ertBox()->minimum(), RenderSettings::kMinErt);
+        QCOMPARE(panel.ertBox()->maximum(), RenderSettings::kMaxErt);
+        odd.ertThreshold = RenderSettings::kMinErt;
+        doc.setSettings(odd);
+        AGREE(panel, doc);
+        odd.ertThreshold = RenderSettings::kMinErt / 2;
+        QVERIFY_THROWS_EXCEPTION(mvr::InputError, odd.validate("test", 6));
     }
 
     void everyEditWritesTheScene() {
@@ -131,7 +143,9 @@ private slots:
         for (int i = 0; i < panel.modeBox()->count(); ++i) {
             panel.modeBox()->setCurrentIndex(i);
             QCOMPARE(doc.scene().settings.mode, kAllRenderModes[std::size_t(i)]);
-            QCOMPARE(panel.shadingBox()->isEnabled(), isMaterialMode(kAllRenderModes[std::size_t(i)]));
+            const RenderMode m = kAllRenderModes[std::size_t(i)];
+            QCOMPARE(panel.shadingBox()->isEnabled(), isMaterialMode(m) && m != RenderMode::MaterialFull);
+            QCOMPARE(panel.clutterBox()->isEnabled(), isMaterialMode(m)); // clutter removal works in material-full
             AGREE(panel, doc);
         }
         panel.stepBox()->setValue(0.75);

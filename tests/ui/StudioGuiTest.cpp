@@ -15,6 +15,7 @@
 #include "ui/VolumeViewWidget.h"
 
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QFile>
@@ -238,6 +239,28 @@ private slots:
         QVERIFY(*a.camera == *b.camera);
         QCOMPARE(again.settingsPanel()->modeBox()->currentIndex(), 0);
         QCOMPARE(a.volume->values(), b.volume->values());
+
+        // A value typed into a box but not committed (no Enter, focus still there) is saved, and
+        // it makes the document dirty, so quitting asks.
+        w->show();
+        w->activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(w.get()));
+        QDoubleSpinBox* step = w->settingsPanel()->stepBox();
+        const double before = w->document()->scene().settings.stepSize;
+        QVERIFY(before != 0.75);
+        step->setFocus();
+        QTRY_VERIFY(step->hasFocus());
+        step->selectAll();
+        QTest::keyClicks(step, QStringLiteral("0.75"));
+        QCOMPARE(w->document()->scene().settings.stepSize, before); // not committed yet
+        QVERIFY(!w->document()->isDirty());
+        const QString typed = dir.filePath(QStringLiteral("typed.json"));
+        QVERIFY2(w->saveTo(typed), qPrintable(w->lastError()));
+        QCOMPARE(w->document()->scene().settings.stepSize, 0.75);
+        MainWindow third;
+        third.setDialogsEnabled(false);
+        QVERIFY2(third.openScene(typed), qPrintable(third.lastError()));
+        QCOMPARE(third.document()->scene().settings.stepSize, 0.75);
 
         // A bad file: the window keeps its scene and reports the whole InputError text.
         const QString bad = dir.filePath(QStringLiteral("bad.json"));

@@ -185,7 +185,7 @@ def validate_scene(scene: dict, file=None) -> None:
         if "clip_min" in s and "clip_max" in s and any(a > b for a, b in zip(s["clip_min"], s["clip_max"])):
             c.fail("settings.clip_min", "clip_min <= clip_max on every axis", s["clip_min"])
         if "ert_threshold" in s:
-            c.num(s["ert_threshold"], "settings.ert_threshold", 0.0, 1.0, lo_open=True)
+            c.num(s["ert_threshold"], "settings.ert_threshold", 0.01, 1.0)
         for k in ("shading", "clutter_removal", "empty_space_skipping"):
             if k in s:
                 c.boolean(s[k], f"settings.{k}")

@@ -8,6 +8,7 @@
 #include "ui/VolumeViewWidget.h"
 
 #include <QAction>
+#include <QAbstractSpinBox>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDialog>
@@ -195,6 +196,7 @@ bool MainWindow::newPhantom(const PhantomParams& p) {
 }
 
 bool MainWindow::saveTo(const QString& path) {
+    commitPendingEdit();
     try {
         doc_->save(path);
     } catch (const std::exception& e) {
@@ -206,13 +208,24 @@ bool MainWindow::saveTo(const QString& path) {
     return true;
 }
 
+void MainWindow::commitPendingEdit() {
+    // Spin boxes and line edits commit on Enter or focus-out (no keyboard tracking): a value typed
+    // but not committed must reach the scene before it is saved or the changes are weighed.
+    if (QWidget* w = QApplication::focusWidget()) {
+        if (auto* spin = qobject_cast<QAbstractSpinBox*>(w)) spin->interpretText();
+        w->clearFocus();
+    }
+}
+
 bool MainWindow::save() {
+    commitPendingEdit(); // before the hasData / file checks too: it may make the document dirty
     if (!doc_->hasData()) return false;
     if (doc_->filePath().isEmpty()) return saveAs();
     return saveTo(doc_->filePath());
 }
 
 bool MainWindow::saveAs() {
+    commitPendingEdit();
     if (!doc_->hasData()) return false;
     QString start = doc_->filePath();
     if (start.isEmpty()) start = QString::fromStdString(doc_->scene().name) + QStringLiteral(".json");
@@ -222,7 +235,9 @@ bool MainWindow::saveAs() {
 }
 
 bool MainWindow::confirmDiscard() {
-    if (!doc_->isDirty() || !dialogs_) return true;
+    commitPendingEdit();
+    // Without data there is nothing a file could hold (save() refuses): nothing to lose.
+    if (!doc_->isDirty() || !dialogs_ || !doc_->hasData()) return true;
     const auto answer = QMessageBox::question(this, tr("Unsaved changes"),
                                               tr("The scene has unsaved changes. Save them first?"),
                                               QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);

@@ -60,6 +60,7 @@ private:
     void openDataDialog();
     void newPhantomDialog();
     bool confirmDiscard();
+    void commitPendingEdit(); // the focused field's typed value, before a save or a discard prompt
 
     ui::SceneDocument* doc_ = nullptr;
     ui::VolumeViewWidget* view_ = nullptr;
