@@ -13,6 +13,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <cstdlib>
 #include <memory>
 #include <optional>
@@ -117,6 +119,88 @@ Layout layoutOf(const Nrrd* n, const std::string& file) {
     return l;
 }
 
+// A "data file:" format is the file's text: only one integer conversion (%d, %03d, …) may reach
+// sprintf — Teem's and ours.
+void checkNumberFormat(const std::string& format, const std::filesystem::path& header) {
+    int conversions = 0;
+    for (std::size_t i = 0; i < format.size(); ++i) {
+        if (format[i] != '%') continue;
+        if (i + 1 < format.size() && format[i + 1] == '%') {
+            ++i;
+            continue;
+        }
+        std::size_t q = i + 1;
+        while (q < format.size() && (format[q] == '0' || format[q] == '-' || format[q] == '+' || format[q] == ' ')) ++q;
+        while (q < format.size() && format[q] >= '0' && format[q] <= '9') ++q;
+        if (q >= format.size() || (format[q] != 'd' && format[q] != 'i' && format[q] != 'u')) conversions = 99;
+        ++conversions;
+        i = q;
+    }
+    if (conversions != 1)
+        throw InputError(header.string(), "data file", "a file name format with one integer conversion (%d)", format);
+}
+
+// Before Teem reads the header: it sprintf's a "data file:" format from the file and opens the
+// data files even when told to skip the data (a FIFO blocks it for good). So the field is looked
+// at here first: a format must be safe, and a named data file that exists must be a regular file.
+void precheckDataFileField(const std::filesystem::path& header) {
+    std::ifstream in(header, std::ios::binary);
+    if (!in) return; // Teem reports it
+    std::string line;
+    std::size_t read = 0;
+    bool first = true, list = false;
+    std::vector<std::string> names;
+    while (std::getline(in, line) && read < (std::size_t(1) << 20)) {
+        read += line.size() + 1;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (first) { // the magic "NRRD000x"
+            first = false;
+            continue;
+        }
+        if (list) {
+            if (line.empty()) break;
+            names.push_back(line);
+            continue;
+        }
+        if (line.empty()) break; // end of the header: attached data follows
+        if (line[0] == '#') continue;
+        const std::size_t colon = line.find(':');
+        if (colon == std::string::npos) continue;
+        std::string key = line.substr(0, colon);
+        key.erase(std::remove(key.begin(), key.end(), ' '), key.end());
+        if (key != "datafile") continue;
+        std::string value = line.substr(colon + 1);
+        const std::size_t b = value.find_first_not_of(" \t");
+        value = b == std::string::npos ? std::string() : value.substr(b);
+        std::istringstream tokens(value);
+        std::string first_;
+        tokens >> first_;
+        if (first_ == "LIST") {
+            list = true;
+        } else if (value.find('%') != std::string::npos) {
+            checkNumberFormat(first_, header);
+            long long lo = 0, hi = 0, step = 0;
+            if (tokens >> lo >> hi >> step && step != 0 && (step > 0) == (hi >= lo) && (hi - lo) / step < (1 << 20)) {
+                std::vector<char> buf(first_.size() + 32);
+                for (long long i = lo; step > 0 ? i <= hi : i >= hi; i += step) {
+                    std::snprintf(buf.data(), buf.size(), first_.c_str(), int(i));
+                    names.push_back(buf.data());
+                }
+            }
+        } else {
+            names.push_back(value);
+        }
+    }
+    const std::filesystem::path dir = header.parent_path();
+    for (const std::string& name : names) {
+        if (name == "-") throw InputError(header.string(), "data file", "a file (not standard input, '-')", "-");
+        const std::filesystem::path f = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : dir / name;
+        std::error_code ec;
+        if (std::filesystem::exists(f, ec) && !std::filesystem::is_regular_file(f, ec))
+            throw InputError(header.string(), "data file", "a regular file", f.string() + " (not a regular file)");
+    }
+}
+
 // Deflate's output is at least 1/1032 of its input (RFC 1951: a 258-byte match in 2 bits, ≈ 1032:1).
 constexpr std::uint64_t kMaxDeflateRatio = 1032;
 
@@ -136,24 +220,7 @@ std::vector<std::filesystem::path> dataFiles(const NrrdIoState* nio, const std::
                                                                                                    std::to_string(nio->dataFNMax) + " " + std::to_string(step));
         const long long count = (static_cast<long long>(nio->dataFNMax) - nio->dataFNMin) / step + 1;
         if (count > (1 << 20)) throw InputError(header.string(), "data file", "at most 2^20 data files", std::to_string(count));
-        // The format is the file's text: only one integer conversion (%d, %03d, …) may reach snprintf.
-        int conversions = 0;
-        for (const char* c = nio->dataFNFormat; *c; ++c) {
-            if (*c != '%') continue;
-            if (c[1] == '%') {
-                ++c;
-                continue;
-            }
-            const char* q = c + 1;
-            while (*q == '0' || *q == '-' || *q == '+' || *q == ' ') ++q;
-            while (*q >= '0' && *q <= '9') ++q;
-            if (*q != 'd' && *q != 'i' && *q != 'u') conversions = 99;
-            ++conversions;
-            c = q;
-        }
-        if (conversions != 1)
-            throw InputError(header.string(), "data file", "a file name format with one integer conversion (%d)",
-                             nio->dataFNFormat);
+        checkNumberFormat(nio->dataFNFormat, header); // (done before Teem already; kept next to its use)
         std::vector<char> buf(std::strlen(nio->dataFNFormat) + 32);
         for (long long i = 0; i < count; ++i) {
             std::snprintf(buf.data(), buf.size(), nio->dataFNFormat, int(nio->dataFNMin + i * step));
@@ -177,6 +244,7 @@ double usableSpacing(double s) {
 Volume readNrrdVolume(const std::filesystem::path& p) {
     const std::string file = p.string();
     regularFileSize(p);
+    precheckDataFileField(p);
 
     // Pass 1: header only, so absurd sizes are rejected before Teem allocates the data.
     Layout layout;

@@ -1,5 +1,7 @@
 #include "IoTestUtil.h"
 
+#include <sys/stat.h>
+
 #include "core/io/VolumeIO.h"
 
 #include <cmath>
@@ -124,6 +126,15 @@ TEST_F(NrrdIo, EveryEncodingAndDetachedDataMustHoldTheClaimedSizeBeforeTeemAlloc
     const fs::path dev = path("dev.nhdr");
     writeFile(dev, "NRRD0004\ntype: float\ndimension: 3\nsizes: 8 8 8\nendian: little\nencoding: raw\ndata file: /dev/zero\n");
     expectInputError([&] { readVolume(dev); }, dev, "data file");
+    // A FIFO is refused before Teem opens it (opening one blocks until a writer comes).
+    const fs::path fifo = path("pipe.raw");
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const fs::path viaFifo = path("fifo.nhdr");
+    writeFile(viaFifo, "NRRD0004\ntype: float\ndimension: 3\nsizes: 8 8 8\nendian: little\nencoding: raw\ndata file: pipe.raw\n");
+    expectInputError([&] { readVolume(viaFifo); }, viaFifo, "data file");
+    const fs::path viaList = path("list.nhdr");
+    writeFile(viaList, "NRRD0004\ntype: float\ndimension: 3\nsizes: 8 8 8\nendian: little\nencoding: raw\ndata file: LIST\npipe.raw\n");
+    expectInputError([&] { readVolume(viaList); }, viaList, "data file");
 }
 
 TEST_F(NrrdIo, NumberedDataFilesAreReadAndTheirFormatIsChecked) {
