@@ -120,19 +120,23 @@ void HnswIndex::buildImpl(const float* data, std::int64_t n, int d, const Progre
         }
     } else {
         std::atomic<std::int64_t> done{1};
+        std::atomic<bool> failed{false};
         std::exception_ptr error;
         std::mutex errorMutex;
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 64)
         for (std::int64_t i = 1; i < n; ++i) {
+            if (failed.load(std::memory_order_relaxed)) continue; // an error or a Cancelled: stop adding
             try {
                 alg->addPoint(data + std::size_t(i) * std::size_t(d), std::size_t(i));
+                const std::int64_t c = done.fetch_add(1, std::memory_order_relaxed) + 1;
+                // One thread talks to the callback, so a ProgressFn need not be thread-safe (it may
+                // throw ann::Cancelled: caught here, never let out of the OpenMP region).
+                if (omp_get_thread_num() == 0) report.update(c);
             } catch (...) {
                 std::lock_guard lock(errorMutex);
                 if (!error) error = std::current_exception();
+                failed = true;
             }
-            const std::int64_t c = done.fetch_add(1, std::memory_order_relaxed) + 1;
-            // One thread talks to the callback, so a ProgressFn need not be thread-safe.
-            if (omp_get_thread_num() == 0) report.update(c);
         }
         if (error) std::rethrow_exception(error);
     }

@@ -174,6 +174,8 @@ IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& 
             if (progress) progress(1.0, "load");
             r.loadSeconds = secondsSince(t0);
             r.loaded = true;
+        } catch (const Cancelled&) {
+            throw;
         } catch (const std::exception& e) {
             r.note = "rejected cache file (" + std::string(e.what()) + "), rebuilding";
             log(r.note);
@@ -196,6 +198,8 @@ IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& 
                 fresh->save(r.file, r.key);
                 if (progress) progress(1.0, "save");
                 r.saved = true;
+            } catch (const Cancelled&) {
+                throw;
             } catch (const std::exception& e) {
                 const std::string why = "could not save the index (" + std::string(e.what()) + ")";
                 r.note = r.note.empty() ? why : r.note + "; " + why;

@@ -3,12 +3,20 @@
 // ("dedup", "hash", "train", "add", "load", "save", …); a stage always ends with fraction 1.
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
 namespace mvr::ann {
 
 using ProgressFn = std::function<void(double fraction, const std::string& stage)>;
+
+// A ProgressFn may throw this to abort the operation it reports on (a closing window's index
+// build): builds stop at their next report, IndexCache passes it on (it is no reason to rebuild),
+// and nothing is cached. Other exceptions from a ProgressFn are errors of the operation.
+struct Cancelled : std::runtime_error {
+    Cancelled() : std::runtime_error("cancelled") {}
+};
 
 // Throttles per-item updates to one callback per 1 % (callbacks may reach a UI thread queue; one
 // per item would flood it), and never calls an empty ProgressFn.

@@ -3,6 +3,8 @@
 #include "ann/NeighborIndexFactory.h"
 #include "ann/SearchParams.h"
 
+#include <algorithm>
+
 namespace mvr::pipeline {
 
 IndexProvider& IndexProvider::shared() {
@@ -32,21 +34,42 @@ std::string IndexProvider::identity(const FullDataParams& requested, const Volum
 IndexHandle IndexProvider::get(const Volume& volume, const FullDataParams& requested, const ann::ProgressFn& progress) {
     const FullDataParams params = indexParams(requested, volume);
     const std::string build = ann::makeNeighborIndex(params)->buildParams(); // validates too
-    std::lock_guard lock(mutex_);
-    for (auto it = entries_.begin(); it != entries_.end(); ++it) {
-        if (it->volume == volume.revision() && it->backend == params.backend && it->buildParams == build) {
-            entries_.splice(entries_.begin(), entries_, it);
-            return entries_.front().handle;
+    const Building key{volume.revision(), params.backend, build};
+    std::unique_lock lock(mutex_);
+    for (;;) {
+        for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+            if (it->volume == key.volume && it->backend == key.backend && it->buildParams == key.buildParams) {
+                entries_.splice(entries_.begin(), entries_, it);
+                return entries_.front().handle;
+            }
         }
+        // The same index being built by another thread: wait for it rather than build it twice.
+        if (std::find(building_.begin(), building_.end(), key) == building_.end()) break;
+        built_.wait(lock);
     }
-    ann::IndexCache cache;
+    // Built outside the lock: an index that is already here is handed out meanwhile (the GUI
+    // thread must never wait for another index's build), and a build may be cancelled
+    // (ann::Cancelled from `progress`) without leaving anything behind.
+    building_.push_back(key);
+    lock.unlock();
     IndexHandle h;
-    h.info = cache.lookup(volume, params, progress);
+    try {
+        ann::IndexCache cache;
+        h.info = cache.lookup(volume, params, progress);
+    } catch (...) {
+        lock.lock();
+        building_.erase(std::find(building_.begin(), building_.end(), key));
+        built_.notify_all();
+        throw;
+    }
     h.index = h.info.index;
     h.source = h.info.source;
+    lock.lock();
+    building_.erase(std::find(building_.begin(), building_.end(), key));
     h.generation = nextGeneration_++;
-    entries_.push_front({volume.revision(), params.backend, build, h});
+    entries_.push_front({key.volume, key.backend, key.buildParams, h});
     while (entries_.size() > capacity_) entries_.pop_back();
+    built_.notify_all();
     return h;
 }
 

@@ -18,6 +18,7 @@
 #include "pipeline/LabelPositions.h"
 #include "pipeline/TightCellMap.h"
 
+#include <condition_variable>
 #include <cstdint>
 #include <list>
 #include <memory>
@@ -37,7 +38,9 @@ struct IndexHandle {
 class IndexProvider {
 public:
     static IndexProvider& shared();
-    // The index for these data and build parameters; `progress` sees the build/load stages.
+    // The index for these data and build parameters; `progress` sees the build/load stages (and
+    // may throw ann::Cancelled to abort a build). Thread-safe: indexes are built outside the lock,
+    // so one that is ready is handed out while another builds; the same one is built once.
     // `params` after the exact-search rule: an approximate backend becomes FaissFlat for a volume
     // with at most params.exactMaxPoints unmasked voxels; otherwise unchanged. get() applies it.
     static FullDataParams indexParams(const FullDataParams& params, const Volume& volume);
@@ -56,8 +59,16 @@ private:
         std::string buildParams;
         IndexHandle handle;
     };
+    struct Building {
+        Revision volume;
+        AnnBackend backend;
+        std::string buildParams;
+        bool operator==(const Building&) const = default;
+    };
     std::mutex mutex_;
-    std::list<Entry> entries_; // most recent first
+    std::condition_variable built_;
+    std::vector<Building> building_; // indexes being built (outside the lock)
+    std::list<Entry> entries_;       // most recent first
     std::size_t capacity_ = 4;
     std::uint64_t nextGeneration_ = 1;
 };

@@ -16,6 +16,7 @@
 #include <QTimer>
 #include <QWheelEvent>
 
+#include "ann/ProgressReporter.h"
 #include "pipeline/SearchResources.h"
 
 #include <algorithm>
@@ -73,7 +74,10 @@ VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenG
 }
 
 VolumeViewWidget::~VolumeViewWidget() {
-    // An index job reports to this object: let it finish first (an index build cannot be cut short).
+    // An index job reports to this object: stop it (at its next progress report, ann::Cancelled;
+    // nothing half-built is kept) and wait for that, so closing the window does not leave a
+    // build running for minutes.
+    if (indexJobCancel_) *indexJobCancel_ = true;
     if (indexJob_.valid()) indexJob_.wait();
     // QOpenGLWidget's destructor destroys the context (emitting aboutToBeDestroyed) after this
     // part of the object is gone: release now and cut the connection.
@@ -238,6 +242,8 @@ void VolumeViewWidget::renderFrame(const FrameKey& key, int w, int h) {
             index = {key.volume, pipeline::IndexProvider::identity(key.settings.fullData, *doc_->scene().volume),
                      key.settings.fullData};
             known = indexKeyValid_ && index == indexKey_;
+            // Back to the index in use while a job builds another: that one is not wanted now.
+            if (known && indexJob_.valid() && !(indexJobKey_ == index) && indexJobCancel_) *indexJobCancel_ = true;
         } catch (const std::exception& e) {
             error_ = QString::fromStdString(e.what());
             frameValid_ = false;
@@ -294,12 +300,18 @@ void VolumeViewWidget::renderFrame(const FrameKey& key, int w, int h) {
 
 bool VolumeViewWidget::indexReady(const IndexKey& key) {
     if (indexJob_.valid()) {
-        // One job at a time (the provider builds under its lock): a job for an older key first.
+        // One job at a time: a job for an older key is cancelled, and its end awaited.
+        if (!(indexJobKey_ == key) && indexJobCancel_) *indexJobCancel_ = true;
         if (indexJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
         std::future<void> done = std::move(indexJob_);
         if (indexJobKey_ == key) {
             done.get(); // its error, if any, is this frame's
             return true;
+        }
+        try {
+            done.get();
+        } catch (const std::exception&) {
+            // A cancelled (or failed) job for an index no longer wanted: nothing to report.
         }
     }
     const Scene& s = doc_->scene();
@@ -307,7 +319,10 @@ bool VolumeViewWidget::indexReady(const IndexKey& key) {
     const FullDataParams params = key.params; // what the job is for (the same as the scene's now)
     // Called on the job's thread: queued to the GUI thread (the destructor waits for the job, so
     // `this` outlives every call; events still queued for a destroyed widget are dropped).
-    ann::ProgressFn progress = [this](double f, const std::string& stage) {
+    auto cancel = std::make_shared<std::atomic<bool>>(false);
+    indexJobCancel_ = cancel;
+    ann::ProgressFn progress = [this, cancel](double f, const std::string& stage) {
+        if (cancel->load()) throw ann::Cancelled(); // before touching `this`: it may be closing
         const QString st = QStringLiteral("index:") + QString::fromStdString(stage);
         QMetaObject::invokeMethod(this, [this, f, st] {
             if (waitingForIndex_) reportProgress(f, st);

@@ -23,6 +23,7 @@
 #include <QPointF>
 #include <QString>
 
+#include <atomic>
 #include <future>
 #include <memory>
 
@@ -148,6 +149,9 @@ private:
     // progress bar; the run's first step then finds it in memory.
     std::future<void> indexJob_;
     IndexKey indexJobKey_;
+    // Set to stop the job at its next progress report (ann::Cancelled): when the view closes, or
+    // when it no longer needs that index.
+    std::shared_ptr<std::atomic<bool>> indexJobCancel_;
     bool waitingForIndex_ = false;
     int stepCount_ = 0;
     double progress_ = 0.0;

@@ -15,7 +15,10 @@
 #include "ui/VolumeViewWidget.h"
 
 #include <algorithm>
+#include <QDir>
 #include <QDockWidget>
+#include <QElapsedTimer>
+#include <QFileInfo>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QTemporaryDir>
@@ -204,6 +207,29 @@ private slots:
         QVERIFY(!view->isObtainingIndex());
         const uitest::Diff d = againstHeadless(*w, QStringLiteral("progressive-index"));
         QVERIFY2(double(d.over) <= 0.001 * double(d.pixels), "the image differs from the headless render");
+    }
+
+    void closingStopsTheIndexBuild() {
+        // Quitting while the index is built used to wait for the whole build (minutes on large
+        // data, with the window already gone); now the build stops at its next report and
+        // nothing half-built is saved.
+        QTemporaryDir cache;
+        QVERIFY(cache.isValid());
+        auto w = fullDataWindow(cache.path(), RenderMode::Full, 56);
+        ui::VolumeViewWidget* view = w->view();
+        double added = 0.0;
+        QObject::connect(view, &ui::VolumeViewWidget::progressChanged, view, [&](double f, const QString& st) {
+            if (st == QLatin1String("index:add")) added = f;
+        });
+        QVERIFY(QTest::qWaitFor([&] { return added > 0.02; }, 60000));
+        QVERIFY(view->isObtainingIndex());
+        QElapsedTimer t;
+        t.start();
+        w.reset();
+        qInfo("the window closed %.2f s after the build reported %.0f %% added", double(t.elapsed()) / 1000.0,
+              100.0 * added);
+        for (const QFileInfo& f : QDir(cache.path()).entryInfoList(QDir::Files | QDir::NoDotAndDotDot))
+            QFAIL(qPrintable(QStringLiteral("left in the cache: ") + f.fileName()));
     }
 
     void cancelKeepsThePartialImageAndResumes() {

@@ -1,8 +1,8 @@
 // The pipeline end to end on small phantoms against the exact CPU oracle: batches, waves,
 // cancellation, the cache key and the reference bugs §B.9.1 #12, #14, #15, #17.
-#include "ann/MixtureSearch.h"
 #include "PipelineTestUtil.h"
 
+#include "ann/MixtureSearch.h"
 #include "core/derived/VoxelTables.h"
 #include "pipeline/MaterialRayCompositor.h"
 #include "pipeline/Footprint.h"
@@ -10,6 +10,8 @@
 #include "pipeline/PositionField.h"
 
 #include <atomic>
+#include <filesystem>
+#include <future>
 
 using namespace mvr;
 using namespace mvr::pipeline;
@@ -683,6 +685,74 @@ TEST(MaterialRayCompositor, ClutterRemovalReplacesOneSampleSpikesAndTheLastSampl
     CompositeState st;
     for (std::int32_t k = 1; k <= 7; ++k) on.advance(st, ray, pos.data(), k, k == 7);
     EXPECT_NEAR(st.acc.a, with.a, 1e-12);
+}
+
+// The studio's GUI thread asks for the index it already has while a job builds another: it must
+// get it at once (the provider used to hold its lock for the whole build).
+TEST(IndexProvider, AReadyIndexIsHandedOutWhileAnotherOneBuilds) {
+    const SmallScene s = smallPhantom(12, 3);
+    FullDataParams a = FullDataParams::defaults();
+    a.exactMaxPoints = 0;
+    a.indexCache = tempCacheFolder() + "/provider-ready";
+    a.threads = 1;
+    FullDataParams b = a;
+    b.efConstruction = a.efConstruction + 7; // another index
+    IndexProvider provider;
+    const IndexHandle ready = provider.get(*s.volume, a);
+    std::promise<void> inBuild, release;
+    std::shared_future<void> go = release.get_future().share();
+    bool signalled = false;
+    auto job = std::async(std::launch::async, [&] {
+        return provider.get(*s.volume, b, [&](double, const std::string& stage) {
+            if (stage == "add" && !signalled) {
+                signalled = true;
+                inBuild.set_value();
+                go.wait(); // the build stands still here until the main thread has its answer
+            }
+        });
+    });
+    inBuild.get_future().wait();
+    auto other = std::async(std::launch::async, [&] { return provider.get(*s.volume, a); });
+    const bool prompt = other.wait_for(std::chrono::seconds(20)) == std::future_status::ready;
+    release.set_value();
+    EXPECT_TRUE(prompt) << "get() of a ready index waited for another index's build";
+    EXPECT_EQ(other.get().generation, ready.generation);
+    EXPECT_NE(job.get().generation, ready.generation);
+}
+
+// A build aborted by its progress callback (ann::Cancelled: a closing window) leaves nothing in
+// the provider or the cache folder, and the next request builds it completely.
+TEST(IndexProvider, ACancelledBuildLeavesNothingBehind) {
+    const SmallScene s = smallPhantom(12, 3);
+    FullDataParams p = FullDataParams::defaults();
+    p.exactMaxPoints = 0;
+    p.indexCache = tempCacheFolder() + "/provider-cancel";
+    std::filesystem::remove_all(p.indexCache);
+    for (int threads : {1, 2}) {
+        p.threads = threads;
+        p.efConstruction = 40 + threads; // a fresh index each round
+        IndexProvider provider;
+        int reportsAfter = 0;
+        bool thrown = false;
+        EXPECT_THROW(provider.get(*s.volume, p,
+                                  [&](double f, const std::string& stage) {
+                                      if (thrown) ++reportsAfter;
+                                      if (stage == "add" && f > 0.05 && !thrown) {
+                                          thrown = true;
+                                          throw ann::Cancelled();
+                                      }
+                                  }),
+                     ann::Cancelled);
+        EXPECT_TRUE(thrown);
+        EXPECT_EQ(reportsAfter, 0) << "the build went on reporting after it was cancelled";
+        for (const auto& e : std::filesystem::directory_iterator(p.indexCache))
+            ADD_FAILURE() << "left behind: " << e.path();
+        const IndexHandle h = provider.get(*s.volume, p);
+        EXPECT_FALSE(h.info.loaded);
+        EXPECT_TRUE(h.info.saved) << h.info.note;
+        EXPECT_EQ(h.index->size(), h.source->uniqueCount());
+        std::filesystem::remove_all(p.indexCache);
+    }
 }
 
 TEST(IndexProvider, IdentityHasTheBuildParametersOnly) {
