@@ -80,10 +80,12 @@ bool TfCanvas::pointsAvailable() const {
 }
 
 void TfCanvas::setDisplay(Display d) {
+    if (d == Display::Points && !pointsAvailable()) d = Display::Density;
     if (d == display_) return;
     display_ = d;
     embeddingImageValid_ = false;
     update();
+    emit displayChanged(display_, pointsAvailable());
 }
 
 void TfCanvas::setColorMap(ColorMap m) {
@@ -124,6 +126,7 @@ void TfCanvas::onDataChanged() {
     emit selectionChanged(-1);
     if (!pointsAvailable()) display_ = Display::Density;
     update();
+    emit displayChanged(display_, pointsAvailable());
 }
 
 void TfCanvas::resizeEvent(QResizeEvent* e) {

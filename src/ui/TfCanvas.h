@@ -63,6 +63,8 @@ signals:
     void selectionChanged(int region);
     void toolChanged(Tool tool);
     void hoverTextChanged(const QString& text);
+    // What the canvas shows and whether points can be shown (new data may fall back to density).
+    void displayChanged(TfCanvas::Display shown, bool pointsAvailable);
 
 protected:
     bool event(QEvent* e) override;

@@ -8,6 +8,8 @@
 #include <QButtonGroup>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QSignalBlocker>
+#include <QStandardItemModel>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QGridLayout>
@@ -193,6 +195,16 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     connect(displayBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
         canvas_->setDisplay(i == 1 ? TfCanvas::Display::Points : TfCanvas::Display::Density);
     });
+    // The box shows what the canvas shows: large embeddings fall back to density, and "Points"
+    // is offered only where it can be drawn.
+    auto showDisplay = [this](TfCanvas::Display shown, bool points) {
+        const QSignalBlocker block(displayBox_);
+        displayBox_->setCurrentIndex(shown == TfCanvas::Display::Points ? 1 : 0);
+        if (auto* m = qobject_cast<QStandardItemModel*>(displayBox_->model()))
+            if (QStandardItem* item = m->item(1)) item->setEnabled(points);
+    };
+    connect(canvas_, &TfCanvas::displayChanged, this, showDisplay);
+    showDisplay(canvas_->display(), canvas_->pointsAvailable());
     connect(colorMapBox_, &QComboBox::currentIndexChanged, this,
             [this](int i) { canvas_->setColorMap(i == 1 ? ColorMap::Magma : ColorMap::Viridis); });
     connect(undo, &QToolButton::clicked, doc_->undoStack(), &QUndoStack::undo);

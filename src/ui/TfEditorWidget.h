@@ -42,6 +42,7 @@ public:
     QLabel* hoverLabel() const { return hoverLabel_; }
     QToolButton* rectangleTool() const { return rectTool_; }
     QToolButton* lassoTool() const { return lassoTool_; }
+    QComboBox* displayBox() const { return displayBox_; }
 
 private:
     void refreshSelection();  // the controls show the selected region

@@ -13,6 +13,7 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QStandardItemModel>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QMouseEvent>
@@ -361,6 +362,30 @@ private slots:
         // middle; the top-left corner of the plot is empty (white).
         const QRectF r = canvas->plotRect();
         QCOMPARE(density.pixelColor(QPoint(int(r.left()) + 2, int(r.top()) + 2)), QColor(Qt::white));
+    }
+
+    void displayBoxShowsWhatTheCanvasShows() {
+        // Points on a small embedding, then one too large for points (the canvas falls back to
+        // density), then the small one again: the box follows, offers Points only where it can
+        // be drawn, and picking Points works again (it used to stay on "Points" over a density).
+        auto pointsItem = [&] {
+            return qobject_cast<QStandardItemModel*>(editor->displayBox()->model())->item(1);
+        };
+        editor->displayBox()->setCurrentIndex(1);
+        QCOMPARE(canvas->display(), TfCanvas::Display::Points);
+        QVERIFY(pointsItem()->isEnabled());
+        Scene big = uitest::phantomScene(28); // 21 952 points > kMaxPointsDisplay
+        QVERIFY(big.embedding->size() > ui::kMaxPointsDisplay);
+        Scene small = doc->scene();
+        doc->setScene(std::move(big));
+        QCOMPARE(canvas->display(), TfCanvas::Display::Density);
+        QCOMPARE(editor->displayBox()->currentIndex(), 0);
+        QVERIFY(!pointsItem()->isEnabled());
+        doc->setScene(std::move(small));
+        QVERIFY(pointsItem()->isEnabled());
+        QCOMPARE(editor->displayBox()->currentIndex(), 0);
+        editor->displayBox()->setCurrentIndex(1);
+        QCOMPARE(canvas->display(), TfCanvas::Display::Points);
     }
 };
 
