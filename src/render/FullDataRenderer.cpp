@@ -452,16 +452,22 @@ FullDataFrameInfo FullDataRenderer::render(const Scene& scene, const Camera& cam
     return total;
 }
 
+pipeline::PositionField::Key FullDataRenderer::fieldKey(const Scene& scene, const ann::ProgressFn& indexProgress) {
+    const FullDataParams& params = scene.settings.fullData;
+    const std::uint64_t generation = pipeline::IndexProvider::shared().get(*scene.volume, params, indexProgress).generation;
+    return pipeline::PositionField::keyFor(*scene.volume, *scene.embedding, params, params.fieldFactor, generation);
+}
+
 FullDataFrameInfo FullDataRenderer::renderField(const Scene& scene, const Camera& camera, int width, int height,
                                                 gl::Texture& target, bool material) {
     FullDataFrameInfo info;
     info.field = true;
     const FullDataParams& params = scene.settings.fullData;
     const auto t0 = Clock::now();
-    fieldResources_.update(*scene.volume, *scene.embedding, params, progress_);
-    const auto key = pipeline::PositionField::keyFor(*scene.volume, *scene.embedding, params, params.fieldFactor,
-                                                     fieldResources_.generation());
+    const auto key = fieldKey(scene, progress_);
     if (!field_.valid() || !(field_.key() == key)) {
+        // (Not when a host adopted the field: then the resources for building it are not needed.)
+        fieldResources_.update(*scene.volume, *scene.embedding, params, progress_);
         std::atomic<bool> never{false};
         field_.build(*scene.volume, *scene.embedding, params, params.fieldFactor, fieldResources_, progress_, &never);
         info.fieldBuildMs = msSince(t0);

@@ -78,6 +78,13 @@ public:
     void requestCancel() { pipeline_.requestCancel(); }
     pipeline::FullDataPipeline& pipeline() { return pipeline_; }
     const pipeline::PositionField& field() const { return field_; }
+    // The key of the position field the scene's settings ask for (its index must be obtainable:
+    // this asks pipeline::IndexProvider::shared() for it), and whether that field is in place.
+    // A host that builds the field elsewhere (the studio, on a worker thread) hands it over with
+    // adoptField; render() then uses it instead of building it inside the frame.
+    static pipeline::PositionField::Key fieldKey(const Scene& scene, const ann::ProgressFn& indexProgress = {});
+    bool fieldReady(const Scene& scene) const { return field_.valid() && field_.key() == fieldKey(scene); }
+    void adoptField(pipeline::PositionField field) { field_ = std::move(field); }
     void releaseGl();
 
     static pipeline::ViewSpec viewOf(const Scene& scene, const Camera& camera, int width, int height);

@@ -1,4 +1,5 @@
 // glad first: Qt's qopengl.h (pulled in by QOpenGLWidget) must not precede it.
+#include "render/FullDataRenderer.h"
 #include "render/Renderer.h"
 #include "render/gl/Framebuffer.h"
 #include "render/gl/GlError.h"
@@ -78,7 +79,9 @@ VolumeViewWidget::~VolumeViewWidget() {
     // nothing half-built is kept) and wait for that, so closing the window does not leave a
     // build running for minutes.
     if (indexJobCancel_) *indexJobCancel_ = true;
+    if (fieldJobCancel_) *fieldJobCancel_ = true;
     if (indexJob_.valid()) indexJob_.wait();
+    if (fieldJob_.valid()) fieldJob_.wait();
     // QOpenGLWidget's destructor destroys the context (emitting aboutToBeDestroyed) after this
     // part of the object is gone: release now and cut the connection.
     if (context()) {
@@ -224,7 +227,7 @@ void VolumeViewWidget::paintGL() {
         // be merged into the paint in progress).
         stepQueued_ = true;
         // While the index job runs, look again every 30 ms rather than spin.
-        QTimer::singleShot(waitingForIndex_ ? 30 : 0, this, [this] {
+        QTimer::singleShot(waitingForIndex_ || waitingForField_ ? 30 : 0, this, [this] {
             stepQueued_ = false;
             update();
         });
@@ -233,7 +236,7 @@ void VolumeViewWidget::paintGL() {
 
 void VolumeViewWidget::renderFrame(const FrameKey& key, int w, int h) {
     const bool full = isFullDataMode(key.settings.mode);
-    waitingForIndex_ = false;
+    waitingForIndex_ = waitingForField_ = false;
     if (full && doc_->scene().volume) { // without a volume the render below reports it
         IndexKey index;
         bool known = false;
@@ -270,6 +273,24 @@ void VolumeViewWidget::renderFrame(const FrameKey& key, int w, int h) {
             indexKey_ = index;
             indexKeyValid_ = true;
         }
+        // The field, or a run that searches: never both at once on the shared index.
+        try {
+            const bool field = key.settings.fullData.fieldFactor > 0;
+            waitingForField_ = field ? !fieldReady() : !fieldJobStopped();
+        } catch (const std::exception& e) {
+            error_ = QString::fromStdString(e.what());
+            frameValid_ = false;
+            waitingForField_ = false;
+            setRunning(false);
+            return;
+        }
+        if (waitingForField_) {
+            frameValid_ = false;
+            setRunning(true);
+            return;
+        }
+    } else if (fieldJob_.valid()) {
+        *fieldJobCancel_ = true; // other modes search nothing: it may end on its own time
     }
     ++renderAttempts_;
     try {
@@ -336,6 +357,70 @@ bool VolumeViewWidget::indexReady(const IndexKey& key) {
     return false;
 }
 
+bool VolumeViewWidget::fieldJobStopped() {
+    if (!fieldJob_.valid()) return true;
+    *fieldJobCancel_ = true; // it stops at its next slab
+    if (fieldJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+    try {
+        fieldJob_.get();
+    } catch (const std::exception&) {
+        // A field no longer wanted: its error is nobody's.
+    }
+    return true;
+}
+
+bool VolumeViewWidget::fieldReady() {
+    const Scene& s = doc_->scene();
+    FullDataRenderer& r = gl_->renderer.fullData();
+    const pipeline::PositionField::Key want = FullDataRenderer::fieldKey(s); // its index is ready
+    if (r.fieldReady(s)) {
+        // Rendering from a field searches nothing: a job for another field may end meanwhile.
+        if (fieldJob_.valid()) *fieldJobCancel_ = true;
+        return true;
+    }
+    if (fieldJob_.valid()) {
+        if (!(fieldJobKey_ == want)) *fieldJobCancel_ = true;
+        if (fieldJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
+        auto done = std::move(fieldJob_);
+        if (fieldJobKey_ == want) {
+            std::shared_ptr<pipeline::PositionField> f = done.get(); // its error, if any, is this frame's
+            if (f) {
+                r.adoptField(std::move(*f));
+                return true;
+            }
+        } else {
+            try {
+                done.get();
+            } catch (const std::exception&) {
+            }
+        }
+    }
+    std::shared_ptr<const Volume> volume = s.volume;
+    std::shared_ptr<const Embedding> embedding = s.embedding;
+    const FullDataParams params = s.settings.fullData;
+    auto cancel = std::make_shared<std::atomic<bool>>(false);
+    // As the index job's: queued to the GUI thread, nothing once cancelled (the view may be closing).
+    ann::ProgressFn progress = [this, cancel](double f, const std::string& stage) {
+        if (cancel->load()) return;
+        const QString st = QString::fromStdString(stage);
+        QMetaObject::invokeMethod(this, [this, f, st] {
+            if (waitingForField_) reportProgress(f, st);
+        }, Qt::QueuedConnection);
+    };
+    reportProgress(0.0, QStringLiteral("field"));
+    fieldJobKey_ = want;
+    fieldJobCancel_ = cancel;
+    fieldJob_ = std::async(std::launch::async, [volume, embedding, params, progress, cancel] {
+        pipeline::SearchResources resources;
+        resources.update(*volume, *embedding, params, progress);
+        auto field = std::make_shared<pipeline::PositionField>();
+        if (!field->build(*volume, *embedding, params, params.fieldFactor, resources, progress, cancel.get()))
+            return std::shared_ptr<pipeline::PositionField>();
+        return field;
+    });
+    return false;
+}
+
 void VolumeViewWidget::setRunning(bool on) {
     if (running_ == on) return;
     running_ = on;
@@ -355,6 +440,8 @@ void VolumeViewWidget::cancelRun() {
     // The pipeline's own requestCancel() is for runs on other threads; prepare() clears it.
     cancelled_ = true;
     waitingForIndex_ = false; // a running index job finishes unseen; the next run uses its index
+    if (fieldJobCancel_) *fieldJobCancel_ = true; // a field build stops at its next slab
+    waitingForField_ = false;
     setRunning(false);
 }
 

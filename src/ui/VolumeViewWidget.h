@@ -18,6 +18,7 @@
 #include "core/RenderSettings.h"
 #include "core/Revision.h"
 #include "pipeline/PipelineStats.h"
+#include "pipeline/PositionField.h"
 
 #include <QOpenGLWidget>
 #include <QPointF>
@@ -60,6 +61,8 @@ public:
     bool isRunning() const { return running_; }
     // Whether a full-data run waits for its neighbour index (built or loaded on a worker thread).
     bool isObtainingIndex() const { return waitingForIndex_; }
+    // Whether the view waits for its position field (field_factor > 0; built on a worker thread).
+    bool isBuildingField() const { return waitingForField_; }
     // Renderer steps taken in full-data modes (each is also counted by renderCount()).
     int stepCount() const { return stepCount_; }
     // The last reported fraction (0 … 1) and stage (see progressChanged).
@@ -118,6 +121,12 @@ private:
     void renderFrame(const FrameKey& key, int w, int h);
     // Starts the index job for `key` if needed; true once its index is there (rethrows its error).
     bool indexReady(const IndexKey& key);
+    // The same for the position field of the scene's settings (after its index is ready): starts
+    // the field job if needed; true once the renderer has the field.
+    bool fieldReady();
+    // Stops a field job no frame needs any more; true once none runs (its searches must not
+    // overlap the renderer's own on the shared index).
+    bool fieldJobStopped();
     void setRunning(bool on);
     void reportProgress(double fraction, const QString& stage);
 
@@ -153,6 +162,12 @@ private:
     // when it no longer needs that index.
     std::shared_ptr<std::atomic<bool>> indexJobCancel_;
     bool waitingForIndex_ = false;
+    // The position field (FullDataParams::fieldFactor) is built on a worker thread too (16 M
+    // samples at s = 4 on a 64³ volume: a minute), cancellable, then adopted by the renderer.
+    std::future<std::shared_ptr<pipeline::PositionField>> fieldJob_;
+    pipeline::PositionField::Key fieldJobKey_;
+    std::shared_ptr<std::atomic<bool>> fieldJobCancel_;
+    bool waitingForField_ = false;
     int stepCount_ = 0;
     double progress_ = 0.0;
     QString stage_;

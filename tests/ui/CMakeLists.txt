@@ -46,7 +46,8 @@ set(MVR_STUDIO_TESTS
     progressive-tf-edit ProgressiveViewTest tfEditRecompositesWithoutSearch
     progressive-search-edit ProgressiveViewTest searchOnlyEditKeepsTheIndex
     progressive-index ProgressiveViewTest indexIsBuiltOffTheGuiThread
-    progressive-close ProgressiveViewTest closingStopsTheIndexBuild)
+    progressive-close ProgressiveViewTest closingStopsTheIndexBuild
+    progressive-field ProgressiveViewTest fieldIsBuiltOffTheGuiThread)
 while(MVR_STUDIO_TESTS)
   list(POP_FRONT MVR_STUDIO_TESTS name cls fn)
   add_test(NAME ui.studio.${name}

@@ -209,6 +209,40 @@ private slots:
         QVERIFY2(double(d.over) <= 0.001 * double(d.pixels), "the image differs from the headless render");
     }
 
+    void fieldIsBuiltOffTheGuiThread() {
+        // field_factor 2: the position field (8× the voxels) used to be built inside paintGL,
+        // freezing the window with a dead Cancel button. Now a worker builds it; the GUI thread
+        // keeps running, "field" progress arrives, and the image is the headless one.
+        QTemporaryDir cache;
+        QVERIFY(cache.isValid());
+        auto w = fullDataWindow(cache.path(), RenderMode::Full, 24);
+        ui::VolumeViewWidget* view = w->view();
+        QVERIFY(waitForRunEnd(view, 0)); // the index and a first run, without the field
+        int ticksWhileBuilding = 0, fieldReports = 0;
+        QTimer tick;
+        QObject::connect(&tick, &QTimer::timeout, view, [&] { ticksWhileBuilding += view->isBuildingField(); });
+        QObject::connect(view, &ui::VolumeViewWidget::progressChanged, view, [&](double f, const QString& st) {
+            if (st == QLatin1String("field") && f > 0.0 && f < 1.0) ++fieldReports;
+        });
+        tick.start(2);
+        RenderSettings s = w->document()->scene().settings;
+        s.fullData.fieldFactor = 2;
+        const int steps = view->stepCount();
+        w->document()->setSettings(s);
+        QVERIFY(QTest::qWaitFor([&] { return view->isBuildingField() || !view->errorText().isEmpty(); }, 20000));
+        QVERIFY(waitForRunEnd(view, steps));
+        tick.stop();
+        QVERIFY2(view->errorText().isEmpty(), qPrintable(view->errorText()));
+        qInfo("timer ticks while the field was built: %d; field reports inside (0, 1): %d", ticksWhileBuilding,
+              fieldReports);
+        QVERIFY2(ticksWhileBuilding >= 2, "the GUI thread did not run while the field was built");
+        QVERIFY(fieldReports >= 1);
+        QVERIFY(!view->isBuildingField());
+        QVERIFY(w->view()->hasFrame());
+        const uitest::Diff d = againstHeadless(*w, QStringLiteral("progressive-field"));
+        QVERIFY2(double(d.over) <= 0.001 * double(d.pixels), "the image differs from the headless render");
+    }
+
     void closingStopsTheIndexBuild() {
         // Quitting while the index is built used to wait for the whole build (minutes on large
         // data, with the window already gone); now the build stops at its next report and
