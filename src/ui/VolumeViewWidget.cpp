@@ -248,9 +248,7 @@ void VolumeViewWidget::renderFrame(const FrameKey& key, int w, int h) {
             // Back to the index in use while a job builds another: that one is not wanted now.
             if (known && indexJob_.valid() && !(indexJobKey_ == index) && indexJobCancel_) *indexJobCancel_ = true;
         } catch (const std::exception& e) {
-            error_ = QString::fromStdString(e.what());
-            frameValid_ = false;
-            setRunning(false);
+            failFrame(e);
             return;
         }
         if (!known) {
@@ -258,10 +256,7 @@ void VolumeViewWidget::renderFrame(const FrameKey& key, int w, int h) {
             try {
                 ready = indexReady(index);
             } catch (const std::exception& e) {
-                error_ = QString::fromStdString(e.what());
-                frameValid_ = false;
-                waitingForIndex_ = false;
-                setRunning(false);
+                failFrame(e);
                 return;
             }
             waitingForIndex_ = !ready;
@@ -278,10 +273,7 @@ void VolumeViewWidget::renderFrame(const FrameKey& key, int w, int h) {
             const bool field = key.settings.fullData.fieldFactor > 0;
             waitingForField_ = field ? !fieldReady() : !fieldJobStopped();
         } catch (const std::exception& e) {
-            error_ = QString::fromStdString(e.what());
-            frameValid_ = false;
-            waitingForField_ = false;
-            setRunning(false);
+            failFrame(e);
             return;
         }
         if (waitingForField_) {
@@ -355,6 +347,13 @@ bool VolumeViewWidget::indexReady(const IndexKey& key) {
         pipeline::IndexProvider::shared().get(*volume, params, progress);
     });
     return false;
+}
+
+void VolumeViewWidget::failFrame(const std::exception& e) {
+    error_ = QString::fromStdString(e.what());
+    frameValid_ = false;
+    waitingForIndex_ = waitingForField_ = false;
+    setRunning(false);
 }
 
 bool VolumeViewWidget::fieldJobStopped() {

@@ -25,6 +25,7 @@
 #include <QString>
 
 #include <atomic>
+#include <exception>
 #include <future>
 #include <memory>
 
@@ -128,6 +129,7 @@ private:
     // overlap the renderer's own on the shared index).
     bool fieldJobStopped();
     void setRunning(bool on);
+    void failFrame(const std::exception& e); // shows the error, stops the run and any waiting
     void reportProgress(double fraction, const QString& stage);
 
     SceneDocument* doc_;
