@@ -75,6 +75,37 @@ def test_embed_embedding_only(tmp_path, blob_volume):
     assert embed_main(["-q", str(tmp_path / "v.nii")]) == 2  # no output given
 
 
+def test_bad_outputs_and_options_exit_2_before_any_work(tmp_path, blob_volume, capsys):
+    from mvr_datasets.volume import write_nifti
+
+    vol, _ = blob_volume
+    v = tmp_path / "v.nii"
+    write_nifti(vol, v)
+    # An output not named .npy (np.save appended .npy to the temporary name: a traceback and a
+    # stray file); options the embedding libraries would reject with a traceback.
+    cases = [(["--embedding", str(tmp_path / "e.f32"), "--no-scene"], "--embedding"),
+             (["--out-dir", str(tmp_path / "o"), "--perplexity", "0"], "--perplexity"),
+             (["--out-dir", str(tmp_path / "o"), "--perplexity", "nan"], "--perplexity"),
+             (["--out-dir", str(tmp_path / "o"), "--knn-k", "0"], "--knn-k"),
+             (["--out-dir", str(tmp_path / "o"), "--seed", "-1"], "--seed"),
+             (["--out-dir", str(tmp_path / "o"), "--iterations", "-5"], "--iterations")]
+    for args, opt in cases:
+        assert embed_main(["-q", str(v)] + args) == 2, args
+        err = capsys.readouterr().err
+        assert err.startswith("mvr-embed: error: ") and opt in err and "Traceback" not in err, err
+    assert prepare_main(["-q", str(v), str(tmp_path / "p.nii"), "--mask-out", str(tmp_path / "bg")]) == 2
+    assert "--mask-out" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["v.nii"]
+
+
+def test_quiet_after_the_subcommand(tmp_path, capsys):
+    assert datasets_main(["list", "-q"]) == 0
+    src = tmp_path / "a.nii"
+    nib.save(nib.Nifti1Image(np.arange(24, dtype=np.float32).reshape(2, 3, 4), np.eye(4)), src)
+    assert convert_main(["nifti", str(src), str(tmp_path / "b.nii"), "-q"]) == 0
+    assert capsys.readouterr().err == ""
+
+
 def test_module_dispatch(capsys):
     assert main([]) == 2
     assert main(["datasets", "list"]) == 0

@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from mvr_datasets.default_tf import TfOptions, default_tf, palette
 
@@ -73,6 +74,13 @@ def test_mask_excluded_and_degenerate(rng):
     assert len(one.regions) == 1
     r = one.regions[0]
     assert r.min[0] < r.max[0] and r.min[1] < r.max[1]
+
+
+@pytest.mark.parametrize("n", [3, 5, 6])
+def test_as_many_points_as_clusters_is_not_a_silhouette_error(n, rng):
+    # kmax could reach the point count, and sklearn's silhouette refuses n labels for n samples.
+    tf = default_tf(rng.normal(size=(n, 2)).astype(np.float32) * 10)
+    assert 1 <= len(tf.regions) <= max(1, n - 1)
 
 
 def test_palette_distinct():

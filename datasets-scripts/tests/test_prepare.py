@@ -100,3 +100,7 @@ def test_read_mask_shapes(tmp_path):
     (tmp_path / "junk.npy").write_bytes(b"nope")
     with pytest.raises(DatasetError, match="junk.npy: header"):
         read_mask(tmp_path / "junk.npy", (2, 3, 4))
+    # Fortran order: numpy reads it, mvr (MaskIO.cpp) refuses the file the scene would name.
+    np.save(tmp_path / "f.npy", np.asfortranarray(m))
+    with pytest.raises(DatasetError, match="f.npy: fortran_order"):
+        read_mask(tmp_path / "f.npy", (2, 3, 4))

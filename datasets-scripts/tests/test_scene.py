@@ -51,6 +51,23 @@ def test_documented_example_is_valid():
     (lambda s: s["settings"]["full_data"].update(field_factor=1), "settings.full_data.field_factor"),
     (lambda s: s["settings"]["full_data"].update(bogus=1), "settings.full_data.bogus"),
     (lambda s: s["settings"].update(shading=1), "settings.shading"),
+    # What the C++ loader (SceneJson.cpp, Camera::validate, polygonHasArea) rejects too.
+    (lambda s: s["transfer_function"]["regions"][1].update(points=[[0, 0], [0.5, 0.5], [1, 1]]),
+     "transfer_function.regions[1].points"),
+    (lambda s: s["transfer_function"]["regions"][1].update(points=[[0, 0], [1, 0], [1, 1], [0, 1], [1, 1], [1, 0]]),
+     "transfer_function.regions[1].points"),
+    (lambda s: s["transfer_function"]["regions"][0].update(max=[0.3, 2e6]), "transfer_function.regions[0].max"),
+    (lambda s: s["camera"].pop("eye"), "camera.eye"),
+    (lambda s: s["camera"].pop("target"), "camera.target"),
+    (lambda s: s["camera"].update(target=[32, 32, 160]), "camera.target"),
+    (lambda s: s["camera"].update(up=[0, 0, 1]), "camera.up"),
+    (lambda s: s["camera"].update(up=[0, 0, 0]), "camera.up"),
+    (lambda s: s["camera"].update(near=10.0, far=5.0), "camera.far"),
+    (lambda s: s["camera"].update(fov_y_deg=179.5), "camera.fov_y_deg"),
+    (lambda s: s["camera"].update(near=1e-7), "camera.near"),
+    (lambda s: s["camera"].update(eye=[2e9, 0, 0]), "camera.eye"),
+    (lambda s: s["settings"].update(mip_dimension=1 << 21), "settings.mip_dimension"),
+    (lambda s: s["settings"].update(ert_threshold=0.005), "settings.ert_threshold"),
 ])
 def test_strict_rejections_name_the_key(mutate, path):
     s = copy.deepcopy(EXAMPLE)
@@ -60,6 +77,18 @@ def test_strict_rejections_name_the_key(mutate, path):
     if path:
         assert e.value.field == path, str(e.value)
     assert str(e.value).startswith("scene.json: ")
+
+
+def test_accepts_what_the_cpp_loader_accepts():
+    # Region coordinates may leave [0, 1] (mvr's phantom writes a rectangle up to 1.05); a
+    # self-intersecting lasso with area, an up vector not normalised, far at its limit.
+    s = copy.deepcopy(EXAMPLE)
+    s["transfer_function"]["regions"][0].update(min=[-0.5, 0.2], max=[0.3, 1.05])
+    s["transfer_function"]["regions"][1].update(points=[[0, 0], [1, 1], [1, 0], [0, 1]])
+    s["camera"].update(up=[0, 5, 0.1], far=1e9)
+    validate_scene(s)
+    del s["camera"]["up"], s["camera"]["near"], s["camera"]["far"], s["camera"]["fov_y_deg"]
+    validate_scene(s)
 
 
 def _tf():

@@ -58,6 +58,13 @@ def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress output")
 
 
+def _add_sub(sub, name: str, **kw) -> argparse.ArgumentParser:
+    """A subcommand that takes -q after its name too (SUPPRESS: absent, it keeps the top level's)."""
+    sp = sub.add_parser(name, **kw)
+    sp.add_argument("-q", "--quiet", action="store_true", default=argparse.SUPPRESS, help="no progress output")
+    return sp
+
+
 # ------------------------------------------------------------------------------------- convert
 
 @_cli("mvr-convert")
@@ -67,12 +74,12 @@ def convert_main(argv=None) -> int:
     _common(p)
     sub = p.add_subparsers(dest="fmt", required=True, metavar="FORMAT")
 
-    n = sub.add_parser("nifti", help="NIfTI 3-D/4-D/5-D → float32 NIfTI (dtype/endianness normalised)")
+    n = _add_sub(sub, "nifti", help="NIfTI 3-D/4-D/5-D → float32 NIfTI (dtype/endianness normalised)")
     n.add_argument("input")
     n.add_argument("output", help=".nii or .nii.gz")
     n.add_argument("--channels", help="comma-separated channel names or indices (default: all)")
 
-    t = sub.add_parser("tiff", help="multichannel TIFF / OME-TIFF / ImageJ z-stack")
+    t = _add_sub(sub, "tiff", help="multichannel TIFF / OME-TIFF / ImageJ z-stack")
     t.add_argument("input")
     t.add_argument("output")
     t.add_argument("--series", type=int, default=0, help="image series (default 0)")
@@ -83,7 +90,7 @@ def convert_main(argv=None) -> int:
     t.add_argument("--index", action="append", metavar="AXIS=I", help="pick one entry of an extra axis (T=0)")
     t.add_argument("--lenient", action="store_true", help="accept damaged files (read what tifffile can)")
 
-    c = sub.add_parser("netcdf", help="NetCDF variables on one 3-D grid, one variable per value dimension")
+    c = _add_sub(sub, "netcdf", help="NetCDF variables on one 3-D grid, one variable per value dimension")
     c.add_argument("input")
     c.add_argument("output")
     c.add_argument("--variables", help="comma-separated variable names (default: all data variables on one grid)")
@@ -91,7 +98,7 @@ def convert_main(argv=None) -> int:
     c.add_argument("--index", action="append", metavar="DIM=I", help="pick one entry of another dimension (time=0)")
     c.add_argument("--fill-missing", type=float, help="replace missing (_FillValue) values by this number")
 
-    q = sub.add_parser("points", help="point cloud (CSV or AnnData .h5ad) voxelised by per-voxel mean")
+    q = _add_sub(sub, "points", help="point cloud (CSV or AnnData .h5ad) voxelised by per-voxel mean")
     q.add_argument("input")
     q.add_argument("output")
     q.add_argument("--grid", required=True, help="W,H,Z voxels (W,H for a 2-D grid)")
@@ -158,10 +165,10 @@ def prepare_main(argv=None) -> int:
     from .atomic import AtomicGroup
     from .convert_nifti import read_nifti
     from .prepare import prepare
-    from .volume import mask_array, read_mask, write_nifti
+    from .volume import mask_array, read_mask, require_npy, save_npy, write_nifti
 
-    import numpy as np
-
+    if a.mask_out:
+        require_npy(a.mask_out, "--mask-out")
     vol = read_nifti(a.input)
     for note in vol.meta.get("notes", []):
         log(f"mvr-prepare: {a.input}: {note}", quiet=a.quiet)
@@ -173,7 +180,7 @@ def prepare_main(argv=None) -> int:
     with AtomicGroup() as g:
         write_nifti(out, g.path(a.output))
         if a.mask_out:
-            np.save(g.path(a.mask_out), mask_array(bg), allow_pickle=False)
+            save_npy(g.path(a.mask_out), mask_array(bg))
         g.commit()
     log(f"mvr-prepare: wrote {a.output}: {out.describe()}; {rep.text()}", quiet=a.quiet)
     return 0
@@ -230,8 +237,19 @@ def embed_main(argv=None) -> int:
     from .default_tf import TfOptions, default_tf
     from .embed import embed_features
     from .scene import build_scene, dumps
-    from .volume import embedding_array, read_mask
+    from .volume import embedding_array, read_mask, require_npy, save_npy
 
+    import math
+
+    # Options are checked here, with a message, not deep inside openTSNE / UMAP / sklearn.
+    if not (math.isfinite(a.perplexity) and a.perplexity > 0):
+        raise DatasetError(None, "--perplexity", "a finite number > 0", str(a.perplexity))
+    for name, v, lo in (("--knn-k", a.knn_k, 1), ("--seed", a.seed, 0), ("--iterations", a.iterations, 1),
+                        ("--umap-neighbors", a.umap_neighbors, 2), ("--threads", a.threads, 1)):
+        if v is not None and v < lo:
+            raise DatasetError(None, name, f"an integer >= {lo}", str(v))
+    if not (math.isfinite(a.umap_min_dist) and a.umap_min_dist >= 0):
+        raise DatasetError(None, "--umap-min-dist", "a finite number >= 0", str(a.umap_min_dist))
     for name, v in (("--region-alpha", a.region_alpha), ("--interior-alpha", a.interior_alpha),
                     ("--air-interface-alpha", a.air_interface_alpha), ("--interface-alpha", a.interface_alpha)):
         if not 0.0 <= v <= 1.0:
@@ -243,6 +261,7 @@ def embed_main(argv=None) -> int:
     scene_p = None if a.no_scene else (Path(a.scene) if a.scene else (out_dir / "scene.json" if out_dir else None))
     if emb_p is None or (scene_p is None and not a.no_scene):
         raise DatasetError(None, "--out-dir", "an output folder (or --embedding and --scene)", "none")
+    require_npy(emb_p, "--embedding")
     vol = read_nifti(a.volume)
     mask = read_mask(a.mask, vol.size) if a.mask else None
     opts = EmbedOptions(method=a.method, seed=a.seed, threads=a.threads, max_points=a.max_points,
@@ -251,7 +270,7 @@ def embed_main(argv=None) -> int:
                         umap_min_dist=a.umap_min_dist, quiet=a.quiet)
     res = embed_features(vol.features(), mask, opts, source=a.volume)
     with AtomicGroup() as grp:
-        np.save(grp.path(emb_p), embedding_array(res.embedding, vol.n_voxels), allow_pickle=False)
+        save_npy(grp.path(emb_p), embedding_array(res.embedding, vol.n_voxels))
         if scene_p is not None:
             tf = default_tf(res.embedding, mask, TfOptions(max_regions=a.max_regions, seed=a.seed,
                                                            region_alpha=a.region_alpha,
@@ -301,8 +320,8 @@ def datasets_main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="mvr-datasets", description="Bundled real data sets as mvr scenes.")
     _common(p)
     sub = p.add_subparsers(dest="cmd", required=True, metavar="COMMAND")
-    sub.add_parser("list", help="list the real data sets and where they come from")
-    r = sub.add_parser("realdata", help="convert + embed + write scenes for all real data sets")
+    _add_sub(sub, "list", help="list the real data sets and where they come from")
+    r = _add_sub(sub, "realdata", help="convert + embed + write scenes for all real data sets")
     r.add_argument("--out", required=True, help="output folder (one sub-folder per data set)")
     r.add_argument("--only", help="comma-separated data set names")
     r.add_argument("--method", choices=("tsne", "umap"), default="tsne")

@@ -99,7 +99,8 @@ def _cluster(u: np.ndarray, opts: TfOptions) -> tuple[np.ndarray, int, float, di
     for k in range(max(2, kmin), kmax + 1):
         km = KMeans(n_clusters=k, n_init=10, random_state=opts.seed).fit(fit)
         labels = km.predict(u) if fit is not u else km.labels_
-        if np.unique(labels[sub]).size < 2:
+        # The silhouette needs 2 ≤ labels ≤ samples − 1 (a few points: as many clusters as points).
+        if not 2 <= np.unique(labels[sub]).size <= sub.size - 1:
             continue
         s = float(silhouette_score(u[sub], labels[sub]))
         scores[k] = s

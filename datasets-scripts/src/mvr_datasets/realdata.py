@@ -30,7 +30,7 @@ from .embed import EmbedOptions, embed_features
 from .errors import DatasetError, log
 from .prepare import prepare
 from .scene import build_scene, dumps
-from .volume import embedding_array, mask_array, write_nifti
+from .volume import embedding_array, mask_array, save_npy, write_nifti
 
 
 @dataclass(frozen=True)
@@ -84,17 +84,18 @@ def build_dataset(ds: RealDataset, out_dir: Path, *, method: str = "tsne", seed:
     vol_p, emb_p, mask_p, scene_p = d / "volume.nii", d / "embedding.npy", d / "mask.npy", d / "scene.json"
     with AtomicGroup() as g:
         write_nifti(prep, g.path(vol_p))
-        np.save(g.path(emb_p), embedding_array(res.embedding, prep.n_voxels), allow_pickle=False)
+        save_npy(g.path(emb_p), embedding_array(res.embedding, prep.n_voxels))
         have_mask = bool(bg.any())
         if have_mask:
-            np.save(g.path(mask_p), mask_array(bg), allow_pickle=False)
-        elif mask_p.exists():
-            mask_p.unlink()
+            save_npy(g.path(mask_p), mask_array(bg))
         scene = build_scene(scene_p, volume=vol_p, embedding=emb_p, mask=mask_p if have_mask else None,
                             name=f"{ds.name}: {ds.description}", tf=tf, mode=mode)
         with open(g.path(scene_p), "w", encoding="utf-8") as f:
             f.write(dumps(scene))
         g.commit()
+    # A mask of an earlier run goes only once the new scene (which no longer names it) is in place.
+    if not have_mask and mask_p.exists():
+        mask_p.unlink()
     w, h, z = vol.size
     info = {
         "name": ds.name, "source": f"{ds.package} {metadata.version(ds.package)}: {ds.relpath}",

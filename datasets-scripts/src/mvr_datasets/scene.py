@@ -86,6 +86,55 @@ class _Checker:
             self.fail(path, f"an array of {n} numbers" + (f" in [{lo}, {hi}]" if math.isfinite(lo) else ""), v)
 
 
+COORD_LIMIT = 1e6  # SceneJson.cpp kCoordLimit: region coordinates may leave [0, 1], not absurdly
+DEFAULT_NEAR, DEFAULT_FAR = 0.1, 20000.0  # core/Camera.h
+
+
+def polygon_has_area(poly) -> bool:
+    """Whether the even-odd interior of the outline has area: a port of PolygonMath.cpp's
+    polygonHasArea (slabs between vertex heights, split at edge crossings, one midpoint each)."""
+    if len(poly) < 3:
+        return False
+    edges = []
+    xs_all = [float(p[0]) for p in poly]
+    ys = sorted({float(p[1]) for p in poly})
+    n = len(poly)
+    for i in range(n):
+        a, b = poly[i - 1], poly[i]
+        if a[1] < b[1]:
+            edges.append(((float(a[0]), float(a[1])), (float(b[0]), float(b[1]))))
+        elif b[1] < a[1]:
+            edges.append(((float(b[0]), float(b[1])), (float(a[0]), float(a[1]))))
+    tol = 1e-12 * (max(xs_all) - min(xs_all))
+
+    def x_at(e, y):
+        (lx, ly), (hx, hy) = e
+        return lx + (y - ly) * (hx - lx) / (hy - ly)
+
+    for k in range(len(ys) - 1):
+        ya, yb = ys[k], ys[k + 1]
+        active = [e for e in edges if e[0][1] <= ya and e[1][1] >= yb]
+        if len(active) < 2:
+            continue
+        cuts = [ya, yb]
+        for i in range(len(active)):
+            for j in range(i + 1, len(active)):
+                da = x_at(active[i], ya) - x_at(active[j], ya)
+                db = x_at(active[i], yb) - x_at(active[j], yb)
+                if (da < 0 < db) or (da > 0 > db):
+                    cuts.append(ya + (yb - ya) * da / (da - db))
+        cuts.sort()
+        for c0, c1 in zip(cuts, cuts[1:]):
+            if not c1 > c0:
+                continue
+            ym = 0.5 * (c0 + c1)
+            xs = sorted(x_at(e, ym) for e in active)
+            width = sum(xs[i + 1] - xs[i] for i in range(0, len(xs) - 1, 2))
+            if width > tol:
+                return True
+    return False
+
+
 def validate_scene(scene: dict, file=None) -> None:
     c = _Checker(file)
     c.obj(scene, "", {"mvr_scene", "name", "volume", "embedding", "transfer_function", "camera", "settings"},
@@ -118,7 +167,7 @@ def validate_scene(scene: dict, file=None) -> None:
                 for k in ("min", "max"):
                     if k not in r:
                         c.fail(f"{p}.{k}", "this required key")
-                    c.vec(r[k], f"{p}.{k}", 2, 0.0, 1.0)
+                    c.vec(r[k], f"{p}.{k}", 2, -COORD_LIMIT, COORD_LIMIT)
                 if not (r["min"][0] < r["max"][0] and r["min"][1] < r["max"][1]):
                     c.fail(p + ".max", "max > min on both axes (a non-degenerate rectangle)", r["max"])
             else:
@@ -128,7 +177,9 @@ def validate_scene(scene: dict, file=None) -> None:
                 if not isinstance(pts, list) or len(pts) < 3:
                     c.fail(p + ".points", "at least 3 points", pts)
                 for j, q in enumerate(pts):
-                    c.vec(q, f"{p}.points[{j}]", 2, 0.0, 1.0)
+                    c.vec(q, f"{p}.points[{j}]", 2, -COORD_LIMIT, COORD_LIMIT)
+                if not polygon_has_area(pts):
+                    c.fail(p + ".points", "a polygon that encloses an area (not collinear or self-cancelling)", pts)
             if "color" in r:
                 c.vec(r["color"], p + ".color", 4, 0.0, 1.0)
             if "gradient" in r:
@@ -162,15 +213,34 @@ def validate_scene(scene: dict, file=None) -> None:
                 for j, cell in enumerate(row):
                     c.vec(cell, f"transfer_function.transitions[{i}][{j}]", 4, 0.0, 1.0)
     if "camera" in scene:
-        cam = c.obj(scene["camera"], "camera", {"eye", "target", "up", "fov_y_deg", "near", "far"})
+        # As SceneJson.cpp's cameraFromJson and Camera::validate.
+        cam = c.obj(scene["camera"], "camera", {"eye", "target", "up", "fov_y_deg", "near", "far"}, {"eye", "target"})
+        lim = 1e9
         for k in ("eye", "target", "up"):
             if k in cam:
-                c.vec(cam[k], f"camera.{k}", 3)
+                c.vec(cam[k], f"camera.{k}", 3, -lim, lim)
         if "fov_y_deg" in cam:
-            c.num(cam["fov_y_deg"], "camera.fov_y_deg", 0.0, 180.0, lo_open=True)
+            c.num(cam["fov_y_deg"], "camera.fov_y_deg", 1e-3, 179.0)
         for k in ("near", "far"):
             if k in cam:
-                c.num(cam[k], f"camera.{k}", 0.0, 1e12, lo_open=True)
+                c.num(cam[k], f"camera.{k}", 1e-6, lim)
+        eye, target, up = cam["eye"], cam["target"], cam.get("up", [0.0, 1.0, 0.0])
+        f = [t - e for t, e in zip(target, eye)]
+        if sum(x * x for x in f) < 1e-18:
+            c.fail("camera.target", "a target different from the eye", target)
+        fn = math.sqrt(sum(x * x for x in f))
+        un2 = sum(x * x for x in up)
+        if un2 < 1e-18:
+            c.fail("camera.up", "an up vector not parallel to the view direction", up)
+        un = math.sqrt(un2)
+        a = [x / fn for x in f]
+        b = [x / un for x in up]
+        cross = (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+        if sum(x * x for x in cross) < 1e-12:
+            c.fail("camera.up", "an up vector not parallel to the view direction", up)
+        near, far = cam.get("near", DEFAULT_NEAR), cam.get("far", DEFAULT_FAR)
+        if not far > near:
+            c.fail("camera.far", "a far distance greater than near", far)
     if "settings" in scene:
         s = c.obj(scene["settings"], "settings", {"mode", "step_size", "clip_min", "clip_max", "ert_threshold",
                                                  "shading", "clutter_removal", "mip_dimension",
@@ -190,7 +260,7 @@ def validate_scene(scene: dict, file=None) -> None:
             if k in s:
                 c.boolean(s[k], f"settings.{k}")
         if "mip_dimension" in s:
-            c.integer(s["mip_dimension"], "settings.mip_dimension", 0, 1 << 30)
+            c.integer(s["mip_dimension"], "settings.mip_dimension", 0, 1 << 20)
         if "background" in s:
             c.vec(s["background"], "settings.background", 4, 0.0, 1.0)
         if "full_data" in s:

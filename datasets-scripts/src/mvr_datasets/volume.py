@@ -183,9 +183,25 @@ def channel_names_from_nifti(img) -> list[str] | None:
     return None
 
 
+def require_npy(path: str | os.PathLike, option: str) -> None:
+    """mvr reads an embedding or mask format from its extension: outputs are written as .npy and
+    must be named so (checked before any work is done)."""
+    if Path(path).suffix.lower() != ".npy":
+        raise DatasetError(path, option, "a file name ending in .npy (mvr reads the format from it)",
+                           Path(path).suffix or "no extension")
+
+
+def save_npy(path: str | os.PathLike, arr: np.ndarray) -> None:
+    """np.save through an open file: given a name, np.save appends '.npy' where it is missing, so
+    a temporary name of an atomic write would not be the file that is renamed."""
+    require_npy(path, "file name")
+    with open(path, "wb") as f:
+        np.save(f, arr, allow_pickle=False)
+
+
 def write_npy(arr: np.ndarray, path: str | os.PathLike) -> Path:
     with atomic_path(path) as tmp:
-        np.save(tmp, arr, allow_pickle=False)
+        save_npy(tmp, arr)
     return Path(path)
 
 
@@ -224,6 +240,9 @@ def read_mask(path: str | os.PathLike, size: tuple[int, int, int]) -> np.ndarray
         raise DatasetError(path, "header", "a .npy array", str(e)) from None
     if m.dtype.kind not in "biuf":
         raise DatasetError(path, "dtype", "bool, integer or float", str(m.dtype))
+    # The scene names this file and mvr reads it as stored: C order only (as MaskIO.cpp).
+    if m.ndim > 1 and m.flags.f_contiguous and not m.flags.c_contiguous:
+        raise DatasetError(path, "fortran_order", "False (C order, x fastest; save np.ascontiguousarray(mask))", "True")
     if m.shape == (n,):
         flat = m
     elif m.shape == (z, h, w):

@@ -364,8 +364,10 @@ def read_points(path, **kw) -> PointCloud:
 
 def convert_points(src, out, grid, *, bounds=None, empty_mask=None, quiet=False, **kw):
     from .atomic import AtomicGroup
-    from .volume import mask_array, write_nifti
+    from .volume import mask_array, require_npy, save_npy, write_nifti
 
+    if empty_mask is not None:
+        require_npy(empty_mask, "--empty-mask")
     cloud = read_points(src, **kw)
     vol, empty, rep = voxelize(cloud, grid, bounds)
     log(f"voxelize: {Path(src).name}: {rep.text()}", quiet=quiet)
@@ -374,6 +376,6 @@ def convert_points(src, out, grid, *, bounds=None, empty_mask=None, quiet=False,
         tmp = g.path(out)
         write_nifti(vol, tmp)
         if empty_mask is not None:
-            np.save(g.path(empty_mask), mask_array(empty), allow_pickle=False)
+            save_npy(g.path(empty_mask), mask_array(empty))
         g.commit()
     return vol, empty, rep
