@@ -1,7 +1,14 @@
 // Colour TF lookup at a normalised embedding position (u, v) ∈ [0,1]², y up. The texture holds
 // texel centres at ((x+½)/S, (r+½)/S), so (u, v) is used directly as the texture coordinate.
+// It is premultiplied (render/VolumeTables.cpp): the filtered colour is divided by the filtered
+// alpha, so a region's edge towards an empty texel keeps its colour and only fades (SPEC §B.9.2).
+// Mirrored by core/TfTextures.cpp sampleColorTfBilinear.
 uniform sampler2D uColorTf;
 
+vec4 unpremultiply(vec4 c) {
+    return c.a > 0.0 ? vec4(c.rgb / c.a, c.a) : vec4(0.0);
+}
+
 vec4 lookupColorTf(vec2 uv) {
-    return texture(uColorTf, uv);
+    return unpremultiply(texture(uColorTf, uv));
 }

@@ -110,6 +110,7 @@ void main() {
         vec2 p = positionOf(r, i);
         if (p.x < 0.0) continue;
         vec4 c = texture(uColorTf, p);
+        c = c.a > 0.0 ? vec4(c.rgb / c.a, c.a) : vec4(0.0); // premultiplied texture (VolumeTables.cpp)
         if (c.a <= 0.0) continue;
         compositeSample(acc, c.rgb, correctOpacity(c.a, min(uStep, span - float(i) * uStep)));
         if (acc.a >= uErtThreshold) {

@@ -130,11 +130,14 @@ glm::dvec4 sampleColorTfBilinear(const ColorTfImage& tf, double u, double v) {
     const double ax = x - fx, ay = y - fy;
     const int x0 = std::clamp(int(fx), 0, n - 1), x1 = std::clamp(int(fx) + 1, 0, n - 1);
     const int y0 = std::clamp(int(fy), 0, n - 1), y1 = std::clamp(int(fy) + 1, 0, n - 1);
+    // Premultiplied, then divided by the filtered alpha (as the shaders' lookupColorTf).
     auto t = [&](int xx, int yy) {
         const Rgba& c = tf.at(xx, yy);
-        return glm::dvec4(c.r, c.g, c.b, c.a);
+        return glm::dvec4(double(c.r) * c.a, double(c.g) * c.a, double(c.b) * c.a, c.a);
     };
-    return (1 - ay) * ((1 - ax) * t(x0, y0) + ax * t(x1, y0)) + ay * ((1 - ax) * t(x0, y1) + ax * t(x1, y1));
+    const glm::dvec4 p =
+        (1 - ay) * ((1 - ax) * t(x0, y0) + ax * t(x1, y0)) + ay * ((1 - ax) * t(x0, y1) + ax * t(x1, y1));
+    return p.a > 0.0 ? glm::dvec4(p.r / p.a, p.g / p.a, p.b / p.a, p.a) : glm::dvec4(0.0);
 }
 
 } // namespace mvr

@@ -43,8 +43,9 @@ ColorTfImage rasterizeColorTf(const TransferFunction& tf, int size = kColorTfSiz
 MaterialIdImage rasterizeMaterialIds(const TransferFunction& tf, int size = kMaterialIdSize);
 TransitionImage rasterizeTransitions(const TransferFunction& tf);
 
-// GL_LINEAR + CLAMP_TO_EDGE lookup of the colour TF at normalised (u, v), in double: the CPU twin of
-// the shaders' texture(uColorTf, uv), used by the oracle and the full-data CPU compositor.
+// GL_LINEAR + CLAMP_TO_EDGE lookup of the colour TF at normalised (u, v), in double, filtered
+// premultiplied and divided by the filtered alpha (a region's edge fades without darkening): the
+// CPU twin of the shaders' lookupColorTf, used by the oracle and the full-data CPU compositor.
 glm::dvec4 sampleColorTfBilinear(const ColorTfImage& tf, double u, double v);
 
 // Nearest lookup of a normalised position (clamped to [0,1]²): texel floor(u·S), clamped to S−1.

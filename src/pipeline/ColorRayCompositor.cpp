@@ -48,9 +48,12 @@ void ColorRayCompositor::advanceTo(CompositeState& s, const PlannedRay& ray, con
         } else {
             a = 1.0 - std::pow(1.0 - std::clamp(ca, 0.0, 1.0), len);
         }
-        const glm::dvec3 c(w00 * t00.r + w10 * t10.r + w01 * t01.r + w11 * t11.r,
-                           w00 * t00.g + w10 * t10.g + w01 * t01.g + w11 * t11.g,
-                           w00 * t00.b + w10 * t10.b + w01 * t01.b + w11 * t11.b);
+        // Premultiplied filtering, divided by the filtered alpha (sampleColorTfBilinear).
+        const double p00 = w00 * t00.a, p10 = w10 * t10.a, p01 = w01 * t01.a, p11 = w11 * t11.a;
+        const glm::dvec3 c = glm::dvec3(p00 * t00.r + p10 * t10.r + p01 * t01.r + p11 * t11.r,
+                                        p00 * t00.g + p10 * t10.g + p01 * t01.g + p11 * t11.g,
+                                        p00 * t00.b + p10 * t10.b + p01 * t01.b + p11 * t11.b) /
+                             ca;
         const double w = (1.0 - s.acc.a) * a;
         s.acc += glm::dvec4(w * c, w);
         if (s.acc.a >= ert) s.terminated = true;

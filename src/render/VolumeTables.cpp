@@ -23,7 +23,11 @@ void ColorTfTable::update(const TransferFunction& tf) {
         texture_.setFilter(GL_LINEAR, GL_LINEAR);
         texture_.setWrap(GL_CLAMP_TO_EDGE);
     }
-    texture_.upload(GL_RGBA, GL_FLOAT, image_.texels.data());
+    // Premultiplied on the GPU: bilinear filtering of straight colour would darken the edge of a
+    // region towards an empty (black, α 0) texel (SPEC §B.9.2); lookupColorTf divides again.
+    std::vector<Rgba> premultiplied(image_.texels);
+    for (Rgba& c : premultiplied) c = {c.r * c.a, c.g * c.a, c.b * c.a, c.a};
+    texture_.upload(GL_RGBA, GL_FLOAT, premultiplied.data());
 }
 
 bool ColorVolumeTable::update(const Volume& v, const Embedding& e, const ColorTfTable& tf) {

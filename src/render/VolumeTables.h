@@ -9,7 +9,8 @@
 
 namespace mvr {
 
-// 512² RGBA32F colour TF (LINEAR). Keeps the CPU image for the tables derived from it.
+// 512² RGBA32F colour TF (LINEAR), uploaded premultiplied (shaders: lookupColorTf). Keeps the
+// CPU image (straight colour) for the tables derived from it.
 class ColorTfTable : public GpuTable {
 public:
     ColorTfTable() : GpuTable("color-tf") {}

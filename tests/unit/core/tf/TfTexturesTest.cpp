@@ -46,6 +46,33 @@ TEST(TfTextures, BottomLeftRegionCoversRowZero) {
     EXPECT_EQ(col.at(1, 6), Rgba{});
 }
 
+// §B.9.2: bilinear filtering of straight colour towards an empty (black, α 0) texel halved the
+// colour at a region's edge (dark fringes in `embedded` and `full`); filtered premultiplied, the
+// edge keeps its colour and only its alpha fades.
+TEST(TfTextures, BilinearLookupFadesARegionEdgeWithoutDarkeningIt) {
+    TransferFunction tf;
+    tf.addRegion(rect({0.0, 0.0}, {0.5, 1.0}, Rgba{1.f, 0.5f, 0.f, 0.3f}));
+    const ColorTfImage col = rasterizeColorTf(tf, 8); // texels 0…3 inside, 4…7 empty
+    ASSERT_EQ(col.at(3, 2).a, 0.3f);
+    ASSERT_EQ(col.at(4, 2), Rgba{});
+    for (const double f : {0.25, 0.5, 0.75}) {
+        const double u = (3.5 + f) / 8.0; // between the centres of texels 3 and 4
+        const glm::dvec4 c = sampleColorTfBilinear(col, u, 0.5);
+        EXPECT_NEAR(c.r, 1.0, 1e-6) << f;
+        EXPECT_NEAR(c.g, 0.5, 1e-6) << f;
+        EXPECT_NEAR(c.b, 0.0, 1e-6) << f;
+        EXPECT_NEAR(c.a, 0.3 * (1.0 - f), 1e-6) << f;
+    }
+    EXPECT_EQ(sampleColorTfBilinear(col, 7.0 / 8.0, 0.5), glm::dvec4(0.0)); // all empty: nothing
+    // Two colours meet: the mix is weighted by their alphas.
+    tf.addRegion(rect({0.5, 0.0}, {1.0, 1.0}, Rgba{0.f, 0.f, 1.f, 0.1f}));
+    const ColorTfImage two = rasterizeColorTf(tf, 8);
+    const glm::dvec4 m = sampleColorTfBilinear(two, 4.0 / 8.0, 0.5);
+    EXPECT_NEAR(m.a, 0.2, 1e-6);
+    EXPECT_NEAR(m.r, 0.75, 1e-6); // 0.3 / (0.3 + 0.1)
+    EXPECT_NEAR(m.b, 0.25, 1e-6);
+}
+
 // §B.9.1 #6: the reference uploaded 512×511, losing the top row.
 TEST(TfTextures, TopRowIsPresent) {
     TransferFunction tf;
