@@ -29,7 +29,8 @@ public:
     const std::vector<float>& raw() const { return xy_; }
     const EmbeddingBounds& bounds() const { return bounds_; }
 
-    // Normalised position in [0,1]² (computed in double, so it is exact at the bounds).
+    // Normalised position in [0,1]², computed in double as (p − min) · (1 / (max − min)): the
+    // minimum maps to 0 exactly, the maximum to 1 or one ulp below it (never above; as float it is 1).
     glm::dvec2 normalized(std::int64_t i) const;
     // All normalised positions, interleaved, as float.
     std::vector<float> normalizedAll() const;
