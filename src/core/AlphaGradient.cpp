@@ -50,10 +50,12 @@ GradientEval::GradientEval(const AlphaGradient& g) : g_(g) {
 
 double GradientEval::operator()(double s, double t) const {
     if (!g_.enabled) return 1.0;
-    // Rotating the sample point by −θ about the centre is rotating the gradient image by +θ.
+    // The reference's gradient image has its rows downward (Qt): region-local t up becomes image
+    // row 1 − t, and QTransform::rotate(θ) on that y-down image turns it clockwise on screen.
+    // Sampling the rotated image = rotating the sample point back, in the image's frame.
     const double ds = s - 0.5, dt = t - 0.5;
-    const double rs = 0.5 + cos_ * ds + sin_ * dt;
-    const double rt = 0.5 - sin_ * ds + cos_ * dt;
+    const double rs = 0.5 + cos_ * ds - sin_ * dt;
+    const double rt = 0.5 - sin_ * ds - cos_ * dt;
     const double x = g_.xOffset + (1.0 - g_.width) / 2.0 + rs * g_.width;
     const double y = g_.yOffset + (1.0 - g_.height) / 2.0 + rt * g_.height;
     if (!(x >= 0.0 && x <= 1.0 && y >= 0.0 && y <= 1.0)) return 0.0; // also catches NaN

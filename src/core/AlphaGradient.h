@@ -1,9 +1,14 @@
 #pragma once
 // Optional alpha ramp of a TF region (SPEC §B.6.5), evaluated analytically instead of by
 // cropping a 2000² image. With region-local coordinates (s, t) ∈ [0,1]² (s along x, t along y,
-// t = 0 at the region's bottom), the point is rotated by −rotation about the region centre,
-// then mapped into the reference gradient image: X = xOffset + (1 − width)/2 + s·width,
-// Y = yOffset + (1 − height)/2 + t·height. Outside [0,1]² the gradient is 0.
+// t = 0 at the region's bottom), the reference crops its gradient image (rows downward, Qt) and
+// draws the crop's first row at the region's top, so without rotation
+//   X = xOffset + (1 − width)/2 + s·width,   Y = yOffset + (1 − height)/2 + (1 − t)·height
+// (a positive y offset moves the peak up, as in the reference); a rotation turns the gradient
+// clockwise as seen in the plot (QTransform::rotate on the y-down image). mvr rotates about the
+// region centre and keeps the gradient's scale — the reference stretched the rotated image's
+// bounding box over the region, shrinking the gradient by up to √2 at 45° (not reproduced).
+// Outside [0,1]² of the image the gradient is 0.
 //   Band:   g = exp(−(X − ½)² / (2σ²)), σ = 0.117   (varies along X only)
 //   Radial: g = exp(−((X − ½)² + (Y − ½)²) / (2σ²)), σ = 0.166
 // The region's alpha is multiplied by g.

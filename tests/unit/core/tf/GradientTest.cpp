@@ -91,10 +91,11 @@ TEST(GradientFactor, WidthStretchesTheCropWindow) {
 TEST(GradientFactor, HeightAndYOffsetCropTheBandVertically) {
     AlphaGradient g = band();
     g.height = 0.5;
-    g.yOffset = 0.6; // Y = 0.6 + 0.25 + 0.5t
-    EXPECT_NEAR(g.factor(0.5, 0.2), 1.0, kTol);           // Y = 0.95
-    EXPECT_NEAR(g.factor(0.75, 0.2), kBandQuarter, kTol); // band value unchanged by Y
-    EXPECT_EQ(g.factor(0.5, 0.4), 0.0);                   // Y = 1.05
+    g.yOffset = 0.6; // Y = 0.6 + 0.25 + 0.5(1 − t): image rows run downward, t upward
+    EXPECT_NEAR(g.factor(0.5, 0.8), 1.0, kTol);           // Y = 0.95
+    EXPECT_NEAR(g.factor(0.75, 0.8), kBandQuarter, kTol); // band value unchanged by Y
+    EXPECT_EQ(g.factor(0.5, 0.6), 0.0);                   // Y = 1.05: a positive offset keeps the top
+    EXPECT_EQ(g.factor(0.5, 0.2), 0.0);                   // Y = 1.25 (was the visible end, mirrored)
 }
 
 TEST(GradientFactor, Rotation90SwapsTheBandAxis) {
@@ -106,13 +107,17 @@ TEST(GradientFactor, Rotation90SwapsTheBandAxis) {
     EXPECT_NEAR(g.factor(0.3, 0.6), kBandTenth, kTol);
 }
 
-TEST(GradientFactor, Rotation45TurnsTheBandCounterClockwise) {
+TEST(GradientFactor, Rotation45TurnsTheBandClockwise) {
+    // Qt's rotate(θ) on the reference's y-down image turns it clockwise on screen: the vertical
+    // band at 45° runs from top left to bottom right.
     AlphaGradient g = band();
     g.rotationDeg = 45.0;
     const double d = 0.25 / std::sqrt(2.0);
-    // The band now varies along (1, 1)/√2 and is constant along (−1, 1)/√2.
-    EXPECT_NEAR(g.factor(0.5 + d, 0.5 + d), kBandQuarter, 1e-9);
-    EXPECT_NEAR(g.factor(0.5 - d, 0.5 + d), 1.0, 1e-9);
+    // The band now varies along (−1, 1)/√2 and is constant along (1, 1)/√2.
+    EXPECT_NEAR(g.factor(0.5 + d, 0.5 + d), 1.0, 1e-9);
+    EXPECT_NEAR(g.factor(0.5 - d, 0.5 - d), 1.0, 1e-9);
+    EXPECT_NEAR(g.factor(0.5 - d, 0.5 + d), kBandQuarter, 1e-9);
+    EXPECT_NEAR(g.factor(0.5 + d, 0.5 - d), kBandQuarter, 1e-9);
 }
 
 TEST(GradientFactor, RadialFallsOffInBothAxes) {
@@ -126,7 +131,7 @@ TEST(GradientFactor, RadialFallsOffInBothAxes) {
 
 TEST(GradientFactor, RadialHeightSqueezesY) {
     AlphaGradient g = radial();
-    g.height = 0.5; // Y = 0.25 + 0.5t: t = 0.7 gives Y = 0.6
+    g.height = 0.5; // Y = 0.25 + 0.5(1 − t): t = 0.7 gives Y = 0.4
     EXPECT_NEAR(g.factor(0.5, 0.7), kRadialTenth, kTol);
     EXPECT_NEAR(g.factor(0.5, 1.0), std::exp(-0.0625 / (2 * 0.166 * 0.166)), kTol);
 }
