@@ -70,6 +70,7 @@ void FullDataRenderer::setProgress(ann::ProgressFn progress) {
 void FullDataRenderer::releaseGl() {
     programs_.clear();
     atlas_.release();
+    pipeline_.setCollector(nullptr); // its program belongs to the context going away
     gpuCollector_.reset();
     colorTf_.release();
     materialIdsTex_ = gl::Texture();

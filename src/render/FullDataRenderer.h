@@ -85,6 +85,9 @@ public:
     static pipeline::PositionField::Key fieldKey(const Scene& scene, const ann::ProgressFn& indexProgress = {});
     bool fieldReady(const Scene& scene) const { return field_.valid() && field_.key() == fieldKey(scene); }
     void adoptField(pipeline::PositionField field) { field_ = std::move(field); }
+    // Something else drew into the target (the Renderer's other modes share it): the next frame
+    // clears and composites every batch again.
+    void targetOverwritten() { shownTarget_ = 0; }
     void releaseGl();
 
     static pipeline::ViewSpec viewOf(const Scene& scene, const Camera& camera, int width, int height);

@@ -27,9 +27,12 @@ public:
     }
 
 protected:
-    // True when the table must be rebuilt for `key` (and records the key).
+    // True when the table must be rebuilt for `key` (and records the key). The old texture goes
+    // first: a build that throws (out of memory, a volume too large for GL) leaves no texture, so
+    // the next frame builds again instead of sampling the previous inputs' table under the new key.
     bool needsBuild(const InputKey& key) {
         if (key_ && *key_ == key && texture_) return false;
+        texture_ = gl::Texture();
         key_ = key;
         ++builds_;
         return true;

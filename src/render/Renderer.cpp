@@ -137,6 +137,9 @@ void Renderer::setCommonUniforms(const gl::Program& p, const Scene& s, const Cam
 FrameStats Renderer::draw(const gl::Program& p) {
     (void)p;
     FrameStats st;
+    // Another mode draws into the target the full-data modes composite into: their next frame
+    // must composite everything again, not only what changed (it showed this mode's image).
+    if (fullData_) fullData_->targetOverwritten();
     fbo_->bind();
     glViewport(0, 0, width_, height_);
     glDisable(GL_DEPTH_TEST);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace mvr {
 
@@ -34,6 +36,9 @@ void forEachBrickFootprint(VolumeSize s, int b, F&& f) {
 } // namespace
 
 BrickGrid occupancyFromColorVolume(VolumeSize s, const std::vector<float>& rgba, int b) {
+    if (rgba.size() != std::size_t(s.voxels()) * 4)
+        throw std::invalid_argument("occupancyFromColorVolume: " + std::to_string(rgba.size()) + " floats for " +
+                                    std::to_string(s.voxels()) + " voxels (4 each)");
     BrickGrid g;
     g.brickSize = b;
     g.bricks = brickCount(s, b);

@@ -462,6 +462,29 @@ TEST_P(FullDataGl, RendererRunsBothFullModesHeadlessAndProgressively) {
     }
 }
 
+// One Renderer serves every mode (the studio's): after another mode drew into the shared target, a
+// full-data frame of the cached view must show its own image again (it showed the other mode's).
+TEST_P(FullDataGl, AnotherModeInBetweenDoesNotLeaveItsImage) {
+    Scene s = phantomScene(12, 4);
+    const Camera cam = orbitCamera(12, 0.5);
+    for (RenderMode mode : {RenderMode::Full, RenderMode::MaterialFull}) {
+        for (FullDataCompositing path : {FullDataCompositing::Gpu, FullDataCompositing::Cpu}) {
+            Renderer r(context().limits());
+            r.fullData().setProgress({});
+            r.fullData().setCompositing(path);
+            s.settings.mode = mode;
+            r.render(s, cam, 24, 20);
+            const std::vector<float> full = r.readFloat();
+            Scene other = s;
+            other.settings.mode = RenderMode::NN;
+            r.render(other, cam, 24, 20);
+            ASSERT_NE(r.readFloat(), full);
+            r.render(s, cam, 24, 20);
+            EXPECT_EQ(r.readFloat(), full) << renderModeName(mode) << (path == FullDataCompositing::Cpu ? " cpu" : " gpu");
+        }
+    }
+}
+
 // releaseGl() keeps the position cache; rendering the same view again re-creates the GL side
 // (before: the per-batch tables stayed empty and were indexed out of bounds).
 TEST_P(FullDataGl, ReleaseGlThenTheSameViewRendersTheSameImageFromTheCache) {

@@ -4,11 +4,13 @@
 #include "GlTestContext.h"
 
 #include "core/Phantom.h"
+#include "render/GpuTable.h"
 #include "render/Renderer.h"
 
 #include <cstring>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -108,6 +110,32 @@ TEST_P(RendererResourcesTest, SwitchingModesBackAndForthRebuildsNothing) {
 }
 
 class EssBitExactTest : public ::testing::TestWithParam<std::tuple<GlBackend, RenderMode>> {};
+
+// A table whose build fails part-way (after needsBuild recorded the new key: out of memory, a
+// texture too large) must not keep serving the previous inputs' texture under the new key.
+class FlakyTable : public GpuTable {
+public:
+    FlakyTable() : GpuTable("flaky") {}
+    void update(std::uint64_t input, bool fail) {
+        if (!needsBuild({input, 0, 0, 0})) return;
+        if (fail) throw std::runtime_error("build failed");
+        texture_ = gl::Texture::create2D(GL_RGBA32F, 2, 2);
+    }
+};
+
+TEST_P(RendererResourcesTest, AFailedTableBuildIsRetriedNotTakenForBuilt) {
+    FlakyTable t;
+    t.update(1, false);
+    ASSERT_TRUE(t.valid());
+    EXPECT_THROW(t.update(2, true), std::runtime_error);
+    EXPECT_FALSE(t.valid()) << "the texture of input 1 is still there under the key of input 2";
+    const int builds = t.builds();
+    t.update(2, false); // the next frame builds it
+    EXPECT_TRUE(t.valid());
+    EXPECT_EQ(t.builds(), builds + 1);
+    t.update(2, false); // and then keeps it
+    EXPECT_EQ(t.builds(), builds + 1);
+}
 
 TEST_P(EssBitExactTest, SkippingOnAndOffGiveIdenticalFloatImages) {
     const auto [backend, mode] = GetParam();
