@@ -3,6 +3,7 @@
 #include "render/gl/GlError.h"
 #include "render/gl/Texture.h"
 
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -84,6 +85,11 @@ void Framebuffer::readPixels(GLuint index, int x, int y, int width, int height, 
                              std::size_t bytes) const {
     if (index >= kMaxTracked || ((colorMask_ >> index) & 1u) == 0)
         throw GlError("Framebuffer::readPixels: no colour attachment " + std::to_string(index));
+    // glReadnPixels takes the buffer size as a GLsizei: above 2 GiB it would wrap negative and GL
+    // would read nothing (a black image, no error).
+    if (bytes > std::size_t(std::numeric_limits<GLsizei>::max()))
+        throw GlError("Framebuffer::readPixels: " + std::to_string(width) + "x" + std::to_string(height) +
+                      " needs " + std::to_string(bytes) + " bytes, more than one read-back can hold (2 GiB)");
     GLint previous = 0;
     glGetIntegerv(GL_READ_FRAMEBUFFER_BINDING, &previous);
     GLint alignment = 4;

@@ -3,6 +3,7 @@
 #include "render/gl/GlError.h"
 
 #include <algorithm>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -179,8 +180,10 @@ void Texture::uploadRegion(int x, int y, int z, int w, int h, int d, GLenum form
 void Texture::download(GLenum format, GLenum type, void* data, std::size_t bytes, int level) const {
     if (id_ == 0) throw GlError("Texture::download on an empty texture");
     if (level < 0 || level >= levels_) throw GlError("Texture::download: no level " + std::to_string(level));
+    if (bytes > std::size_t(std::numeric_limits<GLsizei>::max())) // glGetTextureImage's size is a GLsizei
+        throw GlError("Texture::download: " + std::to_string(bytes) + " bytes, more than one read-back can hold (2 GiB)");
     ScopedAlignment align(GL_PACK_ALIGNMENT);
-    glGetTextureImage(id_, level, format, type, static_cast<GLsizei>(std::min<std::size_t>(bytes, 0x7fffffff)), data);
+    glGetTextureImage(id_, level, format, type, static_cast<GLsizei>(bytes), data);
 }
 
 void Texture::checkComponentCount(std::size_t count, int level) const {

@@ -123,6 +123,20 @@ void main() { result = colour; }
     EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
 }
 
+TEST_P(GlDrawTest, ReadBacksAboveTwoGibibytesAreRefusedNotReadAsNothing) {
+    // GL's read-back sizes are GLsizei: 3 GiB wrapped negative and gave a black image with only
+    // a GL error nobody checked. (The size is what the caller says it will read; nothing is read.)
+    auto target = gl::Texture::create2D(GL_RGBA32F, 4, 4);
+    gl::Framebuffer fb;
+    fb.attachColor(0, target);
+    float dummy[64] = {};
+    const std::size_t huge = std::size_t(3) << 30;
+    EXPECT_THROW(fb.readPixels(0, 0, 0, 4, 4, GL_RGBA, GL_FLOAT, dummy, huge), gl::GlError);
+    EXPECT_THROW(target.download(GL_RGBA, GL_FLOAT, dummy, huge), gl::GlError);
+    EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+    gl::Framebuffer::bindDefault();
+}
+
 TEST_P(GlDrawTest, IncompleteFramebufferThrows) {
     gl::Framebuffer empty;
     EXPECT_THROW(empty.checkComplete("empty"), gl::GlError);
