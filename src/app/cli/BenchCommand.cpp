@@ -6,13 +6,16 @@
 // baseline and each mode × ESS setting) is warmed up, then rendered round-robin `runs` times, so
 // slow drifts of the machine (thermal, other load) hit all of them alike; the ratio is
 // median(mode) / median(baseline) of the same rounds. Writes DIR/bench.csv, DIR/ess_speedup.csv
-// and DIR/bench.png (ratios and ESS speed-ups, drawn by PlotPng).
+// and DIR/bench.png (ratios and ESS speed-ups, drawn by PlotPng). A full-data mode's figure is a
+// new view's whole frame (neighbour positions + composite; `mvr bench-full` measures those in
+// depth), not the near-free re-composite of a view already computed.
 #ifdef MVR_HAVE_RENDER
 #include "CliCommon.h"
 #include "Commands.h"
 #include "PlotPng.h"
 
 #include "core/Scene.h"
+#include "render/FullDataRenderer.h"
 #include "render/HeadlessContext.h"
 #include "render/Renderer.h"
 
@@ -155,6 +158,15 @@ Action addBenchCommand(CLI::App& app) {
                 if (!c.mode) return baseRenderer.renderBaseline(scene, cam, w, h, BaselinePass::Composite1D).gpuMs;
                 scene.settings.mode = *c.mode;
                 scene.settings.emptySpaceSkipping = c.ess;
+                if (isFullDataMode(*c.mode)) {
+                    // A repeat of the same view would only find its positions cached: every run is
+                    // a new view's frame (the index stays in memory), positions and composite.
+                    Renderer fresh(ctx->limits());
+                    fresh.fullData().setProgress({});
+                    const FrameStats st = fresh.render(scene, cam, w, h);
+                    c.bricks = st.bricks;
+                    return st.cpuPrepareMs + st.gpuMs;
+                }
                 const FrameStats st = modeRenderer.render(scene, cam, w, h);
                 c.bricks = st.bricks;
                 return st.gpuMs;
