@@ -15,9 +15,10 @@ add_test(NAME bench.smoke.full
 set(errcol "awk -F, 'NR==1{for(i=1;i<=NF;i++) if($i==\"region_error\") c=i} NR==2{print $c}'")
 add_test(NAME bench.smoke.full-serial
          COMMAND sh -c "rm -rf '${out}/serial-a' '${out}/serial-b' && for d in serial-a serial-b; do '$<TARGET_FILE:mvr>' bench-full --phantom 24,4 --size 24x24 --rays 60 --repeat 1 --configs 'S ef8' --serial-builds --out '${out}/'$d || exit 1; done && for f in '${out}'/serial-a/index-cache-serial/hnsw-*.mvrann; do cmp \"$f\" '${out}'/serial-b/index-cache-serial/$(basename \"$f\") || exit 1; done && a=$(${errcol} '${out}/serial-a/bench_full.csv') && b=$(${errcol} '${out}/serial-b/bench_full.csv') && echo \"region error $a / $b\" && test -n \"$a\" && test \"$a\" = \"$b\"")
-# A full-data mode's runs are new views' frames: never the 0 ms of a cached re-composite.
+# A full-data mode's runs are new views' frames, never a cached view's re-composite (0.001 ms on
+# the old code; a new 12³ view's positions take milliseconds): its fastest run is above 0.1 ms.
 add_test(NAME bench.smoke.modes-full
-         COMMAND sh -c "rm -rf '${out}/modes-full' && '$<TARGET_FILE:mvr>' bench --phantom 12,4 --modes full,nn --sizes 32x32 --runs 3 --warmup 0 --ess on --out '${out}/modes-full' && awk -F, '$2==\"full\" { if ($5 + 0 <= 0) { print \"full min_ms \" $5; bad = 1 } n++ } END { exit bad || n != 1 }' '${out}/modes-full/bench.csv'")
+         COMMAND sh -c "rm -rf '${out}/modes-full' && '$<TARGET_FILE:mvr>' bench --phantom 12,4 --modes full,nn --sizes 32x32 --runs 3 --warmup 0 --ess on --out '${out}/modes-full' && awk -F, '$2==\"full\" { if ($5 + 0 < 0.1) { print \"full min_ms \" $5; bad = 1 } n++ } END { exit bad || n != 1 }' '${out}/modes-full/bench.csv'")
 # Bad options fail before anything is measured, with a message naming the option, and leave no CSV.
 add_test(NAME bench.smoke.full-bad-frame-configs
          COMMAND sh -c "rm -rf '${out}/badfc' && for fc in , bogus; do if '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 10 --repeat 1 --configs default --frame-configs $fc --out '${out}/badfc' > '${out}/badfc.log' 2>&1; then echo \"--frame-configs $fc was accepted\"; exit 1; fi; grep -q -- '--frame-configs' '${out}/badfc.log' || exit 1; if grep -q 'exact 2-NN' '${out}/badfc.log'; then echo \"--frame-configs $fc was checked after the measurement\"; exit 1; fi; test ! -e '${out}/badfc/bench_full.csv' || exit 1; done")
