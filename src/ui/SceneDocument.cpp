@@ -139,6 +139,10 @@ void SceneDocument::save(const QString& sceneJson) {
         out.files.mask = rebase(scene_.files.mask, scene_.baseDir, dir);
         out.files.embedding = rebase(scene_.files.embedding, scene_.baseDir, dir);
     }
+    // In memory the index cache folder is as used (absolute once loaded, or as typed: relative to
+    // the working directory); in the file it is relative to the scene's folder like the data files,
+    // so a copied project folder keeps its cache.
+    out.settings.fullData.indexCache = rebase(scene_.settings.fullData.indexCache, fs::current_path(), dir);
     if (out.name.empty()) out.name = file.stem().string();
     saveScene(out, file);
     scene_.files = out.files;

@@ -9,6 +9,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUndoStack>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -164,6 +165,21 @@ private slots:
         again.loadFile(QString::fromStdString((b / "copy.json").string()));
         QCOMPARE(again.scene().volume->values(), doc.scene().volume->values());
         QVERIFY(again.scene().tf == doc.scene().tf);
+        // The index cache folder is written relative to the scene like the data files (loading
+        // made it absolute; writing that back pinned a copied project to the old folder).
+        RenderSettings s = again.scene().settings;
+        s.fullData.indexCache = (b / "ann-cache").string();
+        again.setSettings(s);
+        const auto d = std::filesystem::path(dir.filePath("d").toStdString());
+        std::filesystem::create_directories(d);
+        again.save(QString::fromStdString((d / "moved.json").string()));
+        std::ifstream in(d / "moved.json");
+        const nlohmann::json j = nlohmann::json::parse(in);
+        QCOMPARE(j["settings"]["full_data"]["index_cache"].get<std::string>(), std::string("../b/c/ann-cache"));
+        SceneDocument third;
+        third.loadFile(QString::fromStdString((d / "moved.json").string()));
+        QCOMPARE(std::filesystem::weakly_canonical(third.scene().settings.fullData.indexCache),
+                 std::filesystem::weakly_canonical(b / "ann-cache"));
     }
 
     void openDataPairAndSaveIt() {

@@ -62,7 +62,7 @@ void printScene(const Scene& s) {
 Action addInfoCommand(CLI::App& app) {
     auto* cmd = app.add_subcommand("info", "Print sizes and value ranges of a scene, volume or embedding and validate it");
     auto path = std::make_shared<std::string>();
-    cmd->add_option("file", *path, "scene .json, volume (.nii/.nii.gz/.nrrd/.nhdr/.raw) or embedding (.npy/.csv/.f32)")
+    cmd->add_option("file", *path, "scene .json, volume (.nii/.nii.gz/.nrrd/.nhdr/.raw/.bin) or embedding (.npy/.csv/.f32)")
         ->required();
     return [path]() {
         const std::filesystem::path p(*path);

@@ -18,9 +18,9 @@ Action addPhantomCommand(CLI::App& app) {
     auto o = std::make_shared<Opts>();
     cmd->add_option("--out", o->out, "output folder (scene.json, volume.nrrd, embedding.npy, mask.npy, labels.npy)")
         ->required();
-    cmd->add_option("--size", o->p.size, "volume extent N (N³ voxels)")->check(CLI::Range(1, 1024));
-    cmd->add_option("--dims", o->p.dims, "values per voxel D")->check(CLI::Range(1, 4096));
-    cmd->add_option("--seed", o->p.seed, "random seed")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--size", o->p.size, "volume extent N (N³ voxels)")->check(CLI::Range(1, 1024))->capture_default_str();
+    cmd->add_option("--dims", o->p.dims, "values per voxel D")->check(CLI::Range(1, 4096))->capture_default_str();
+    cmd->add_option("--seed", o->p.seed, "random seed")->check(CLI::NonNegativeNumber)->capture_default_str();
     return [o]() {
         const auto t0 = std::chrono::steady_clock::now();
         const Phantom ph = makePhantom(o->p);
