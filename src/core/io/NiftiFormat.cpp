@@ -8,6 +8,7 @@
 #include "core/io/ScalarDecode.h"
 
 #include <nifti2_io.h>
+#include <nlohmann/json.hpp>
 #include <zlib.h>
 
 #include <algorithm>
@@ -17,6 +18,8 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <vector>
+#include <string>
 
 namespace mvr::io {
 
@@ -101,6 +104,28 @@ bool endsWithGz(const std::filesystem::path& p) {
     std::string ext = p.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     return ext == ".gz";
+}
+
+// The channel names mvr's Python tools store in a comment extension (datasets-scripts volume.py:
+// JSON {"mvr_datasets": 1, "channels": [...]}); empty when there is none, or it does not fit D.
+std::vector<std::string> channelNames(const nifti_image& nim, std::int64_t dims) {
+    for (int e = 0; e < nim.num_ext; ++e) {
+        const nifti1_extension& x = nim.ext_list[e];
+        if (x.ecode != NIFTI_ECODE_COMMENT || !x.edata || x.esize <= 8) continue;
+        std::string text(x.edata, std::size_t(x.esize - 8));
+        while (!text.empty() && (text.back() == '\0' || text.back() == ' ')) text.pop_back();
+        const nlohmann::json j = nlohmann::json::parse(text, nullptr, false); // not ours: no exception
+        if (!j.is_object() || j.value("mvr_datasets", 0) != 1 || !j.contains("channels")) continue;
+        const nlohmann::json& c = j["channels"];
+        if (!c.is_array() || std::int64_t(c.size()) != dims) continue;
+        std::vector<std::string> names;
+        for (const auto& n : c) {
+            if (!n.is_string()) return {};
+            names.push_back(n.get<std::string>());
+        }
+        return names;
+    }
+    return {};
 }
 
 } // namespace
@@ -210,6 +235,7 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
             }
         }
     }
+    const std::vector<std::string> names = channelNames(*nim, dims);
     glm::dvec3 spacing(usableSpacing(nim->dx), usableSpacing(nim->dy), usableSpacing(nim->dz));
     glm::dvec3 origin(0.0);
     if (nim->qform_code > 0) origin = {finiteOr0(nim->qoffset_x), finiteOr0(nim->qoffset_y), finiteOr0(nim->qoffset_z)};
@@ -221,6 +247,7 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
     Volume vol(size, int(dims), std::move(values), file);
     vol.setSpacing(spacing);
     vol.setOrigin(origin);
+    if (!names.empty()) vol.setDimensionNames(names);
     return vol;
 }
 

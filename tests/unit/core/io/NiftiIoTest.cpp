@@ -210,6 +210,36 @@ TEST_F(NiftiIo, AVoxOffsetInsideTheHeaderIsRejectedNotReadOneVoxelOff) {
     EXPECT_EQ(readVolume(p).values(), values);
 }
 
+// datasets-scripts stores channel names in a comment extension (volume.py write_nifti); they are
+// the volume's dimension names (the MIP list, mvr info) — not dim0, dim1, ….
+TEST_F(NiftiIo, ChannelNamesOfTheMvrExtensionAreRead) {
+    auto file = [&](const std::string& json) {
+        std::string ext = json;
+        while ((ext.size() + 8) % 16) ext += ' ';
+        Nifti1Header h;
+        h.dim[0] = 4, h.dim[1] = 2, h.dim[2] = 1, h.dim[3] = 1, h.dim[4] = 3;
+        h.voxOffset = float(352 + 8 + ext.size());
+        std::string bytes = h.bytes();
+        bytes[348] = 1; // an extension follows
+        std::string e(8, '\0');
+        put<std::int32_t>(e, 0, std::int32_t(8 + ext.size()));
+        put<std::int32_t>(e, 4, 6); // NIFTI_ECODE_COMMENT
+        std::vector<float> values(6, 1.f);
+        return bytes + e + ext + bytesOf(values);
+    };
+    const fs::path p = path("named.nii");
+    writeFile(p, file(R"({"mvr_datasets": 1, "channels": ["CD3", "CD8", "CD20"]})"));
+    EXPECT_EQ(readVolume(p).dimensionNames(), (std::vector<std::string>{"CD3", "CD8", "CD20"}));
+    // Another tool's comment, a wrong count or no JSON at all: the default names, no error.
+    for (const std::string& other : std::vector<std::string>{R"({"channels": ["a", "b", "c"]})",
+                                                            R"({"mvr_datasets": 1, "channels": ["a"]})", "just a comment"}) {
+        writeFile(p, file(other));
+        const Volume v = readVolume(p);
+        EXPECT_NE(v.dimensionNames(), (std::vector<std::string>{"a", "b", "c"})) << other;
+        EXPECT_EQ(v.dims(), 3);
+    }
+}
+
 TEST_F(NiftiIo, HugeDimsAreRejectedBeforeAllocating) {
     // 32767³ voxels × 4096 values: every field is legal NIfTI-1, the product is absurd.
     Nifti1Header h;
