@@ -12,12 +12,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -140,6 +139,24 @@ void checkNumberFormat(const std::string& format, const std::filesystem::path& h
         throw InputError(header.string(), "data file", "a file name format with one integer conversion (%d)", format);
 }
 
+// The names of a numbered "data file: <format> <min> <max> <step>" (the format checked first).
+std::vector<std::string> numberedNames(const std::string& format, long long lo, long long hi, long long step,
+                                       const std::filesystem::path& header) {
+    checkNumberFormat(format, header);
+    if (step == 0 || (step > 0) != (hi >= lo))
+        throw InputError(header.string(), "data file", "a min max step range that ends",
+                         std::to_string(lo) + " " + std::to_string(hi) + " " + std::to_string(step));
+    const long long count = (hi - lo) / step + 1;
+    if (count > (1 << 20)) throw InputError(header.string(), "data file", "at most 2^20 data files", std::to_string(count));
+    std::vector<std::string> out;
+    std::vector<char> buf(format.size() + 32);
+    for (long long i = 0; i < count; ++i) {
+        std::snprintf(buf.data(), buf.size(), format.c_str(), int(lo + i * step));
+        out.emplace_back(buf.data());
+    }
+    return out;
+}
+
 // Before Teem reads the header: it sprintf's a "data file:" format from the file and opens the
 // data files even when told to skip the data (a FIFO blocks it for good). So the field is looked
 // at here first: a format must be safe, and a named data file that exists must be a regular file.
@@ -178,14 +195,12 @@ void precheckDataFileField(const std::filesystem::path& header) {
         if (first_ == "LIST") {
             list = true;
         } else if (value.find('%') != std::string::npos) {
-            checkNumberFormat(first_, header);
             long long lo = 0, hi = 0, step = 0;
-            if (tokens >> lo >> hi >> step && step != 0 && (step > 0) == (hi >= lo) && (hi - lo) / step < (1 << 20)) {
-                std::vector<char> buf(first_.size() + 32);
-                for (long long i = lo; step > 0 ? i <= hi : i >= hi; i += step) {
-                    std::snprintf(buf.data(), buf.size(), first_.c_str(), int(i));
-                    names.push_back(buf.data());
-                }
+            if (tokens >> lo >> hi >> step) {
+                const std::vector<std::string> numbered = numberedNames(first_, lo, hi, step, header);
+                names.insert(names.end(), numbered.begin(), numbered.end());
+            } else {
+                checkNumberFormat(first_, header); // Teem refuses the line, but it formats first
             }
         } else {
             names.push_back(value);
@@ -214,18 +229,9 @@ std::vector<std::filesystem::path> dataFiles(const NrrdIoState* nio, const std::
     };
     std::vector<std::filesystem::path> out;
     if (nio->dataFNFormat) {
-        const int step = nio->dataFNStep;
-        if (step == 0 || (step > 0) != (nio->dataFNMax >= nio->dataFNMin))
-            throw InputError(header.string(), "data file", "a min max step range that ends", std::to_string(nio->dataFNMin) + " " +
-                                                                                                   std::to_string(nio->dataFNMax) + " " + std::to_string(step));
-        const long long count = (static_cast<long long>(nio->dataFNMax) - nio->dataFNMin) / step + 1;
-        if (count > (1 << 20)) throw InputError(header.string(), "data file", "at most 2^20 data files", std::to_string(count));
-        checkNumberFormat(nio->dataFNFormat, header); // (done before Teem already; kept next to its use)
-        std::vector<char> buf(std::strlen(nio->dataFNFormat) + 32);
-        for (long long i = 0; i < count; ++i) {
-            std::snprintf(buf.data(), buf.size(), nio->dataFNFormat, int(nio->dataFNMin + i * step));
-            out.push_back(resolved(buf.data()));
-        }
+        for (const std::string& name :
+             numberedNames(nio->dataFNFormat, nio->dataFNMin, nio->dataFNMax, nio->dataFNStep, header))
+            out.push_back(resolved(name));
     } else if (nio->dataFNArr && nio->dataFNArr->len > 0) {
         for (unsigned i = 0; i < nio->dataFNArr->len; ++i) out.push_back(resolved(nio->dataFN[i]));
     } else {
@@ -260,13 +266,8 @@ Volume readNrrdVolume(const std::filesystem::path& p) {
         const std::uint64_t bytes = std::uint64_t(layout.size.voxels() * layout.dims) * std::uint64_t(scalarTypeOf(layout.type)->size);
         const std::uint64_t values = std::uint64_t(layout.size.voxels() * layout.dims);
         std::uint64_t have = 0;
-        for (const std::filesystem::path& f : dataFiles(io.nio, p)) {
-            if (f == "-") throw InputError(file, "data file", "a file (not standard input, '-')", "-");
-            std::error_code ec;
-            if (!std::filesystem::is_regular_file(f, ec))
-                throw InputError(file, "data file", "a regular file", f.string() + (std::filesystem::exists(f, ec) ? " (not a regular file)" : " (no such file)"));
-            have += regularFileSize(f);
-        }
+        // ('-' and non-regular files were refused before Teem; a missing one is named here.)
+        for (const std::filesystem::path& f : dataFiles(io.nio, p)) have += regularFileSize(f);
         const NrrdEncoding* enc = io.nio->encoding;
         std::string need; // what the data needs at the least, in this encoding
         if (enc == nrrdEncodingRaw && have < bytes)
