@@ -79,11 +79,10 @@ public:
     pipeline::FullDataPipeline& pipeline() { return pipeline_; }
     const pipeline::PositionField& field() const { return field_; }
     // The key of the position field the scene's settings ask for (its index must be obtainable:
-    // this asks pipeline::IndexProvider::shared() for it), and whether that field is in place.
-    // A host that builds the field elsewhere (the studio, on a worker thread) hands it over with
-    // adoptField; render() then uses it instead of building it inside the frame.
+    // this asks pipeline::IndexProvider::shared() for it). A host that builds the field elsewhere
+    // (the studio, on a worker thread) hands it over with adoptField; render() then uses it
+    // instead of building it inside the frame when field().key() is this key.
     static pipeline::PositionField::Key fieldKey(const Scene& scene, const ann::ProgressFn& indexProgress = {});
-    bool fieldReady(const Scene& scene) const { return field_.valid() && field_.key() == fieldKey(scene); }
     void adoptField(pipeline::PositionField field) { field_ = std::move(field); }
     // Something else drew into the target (the Renderer's other modes share it): the next frame
     // clears and composites every batch again.

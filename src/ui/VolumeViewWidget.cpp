@@ -51,6 +51,16 @@ gl::GlProc qtProc(void* user, const char* name) {
 
 void VolumeViewWidget::setDefaultSurfaceFormat() { QSurfaceFormat::setDefaultFormat(coreFormat()); }
 
+namespace {
+// A finished job whose result nobody wants any more: collect it, errors (a cancel) included.
+template <class T> void discard(std::future<T>& job) {
+    try {
+        job.get();
+    } catch (const std::exception&) {
+    }
+}
+} // namespace
+
 VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenGLWidget(parent), doc_(doc) {
     setFormat(coreFormat());
     setMinimumSize(200, 200);
@@ -321,11 +331,7 @@ bool VolumeViewWidget::indexReady(const IndexKey& key) {
             done.get(); // its error, if any, is this frame's
             return true;
         }
-        try {
-            done.get();
-        } catch (const std::exception&) {
-            // A cancelled (or failed) job for an index no longer wanted: nothing to report.
-        }
+        discard(done); // a cancelled (or failed) job for an index no longer wanted
     }
     const Scene& s = doc_->scene();
     std::shared_ptr<const Volume> volume = s.volume;
@@ -334,13 +340,7 @@ bool VolumeViewWidget::indexReady(const IndexKey& key) {
     // `this` outlives every call; events still queued for a destroyed widget are dropped).
     auto cancel = std::make_shared<std::atomic<bool>>(false);
     indexJobCancel_ = cancel;
-    ann::ProgressFn progress = [this, cancel](double f, const std::string& stage) {
-        if (cancel->load()) throw ann::Cancelled(); // before touching `this`: it may be closing
-        const QString st = QStringLiteral("index:") + QString::fromStdString(stage);
-        QMetaObject::invokeMethod(this, [this, f, st] {
-            if (waitingForIndex_) reportProgress(f, st);
-        }, Qt::QueuedConnection);
-    };
+    const ann::ProgressFn progress = jobProgress(cancel, QStringLiteral("index:"), &VolumeViewWidget::waitingForIndex_);
     reportProgress(0.0, QStringLiteral("index"));
     indexJobKey_ = key;
     indexJob_ = std::async(std::launch::async, [volume, params, progress] {
@@ -358,64 +358,64 @@ void VolumeViewWidget::failFrame(const std::exception& e) {
 
 bool VolumeViewWidget::fieldJobStopped() {
     if (!fieldJob_.valid()) return true;
-    *fieldJobCancel_ = true; // it stops at its next slab
+    *fieldJobCancel_ = true; // it stops at its next progress report
     if (fieldJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
-    try {
-        fieldJob_.get();
-    } catch (const std::exception&) {
-        // A field no longer wanted: its error is nobody's.
-    }
+    discard(fieldJob_);
     return true;
+}
+
+ann::ProgressFn VolumeViewWidget::jobProgress(std::shared_ptr<std::atomic<bool>> cancel, QString prefix,
+                                              bool VolumeViewWidget::*waiting) {
+    // Called on the job's thread: queued to the GUI thread (the destructor cancels and waits for
+    // the job, so `this` outlives every call; events still queued for a destroyed widget are
+    // dropped). Once cancelled it throws ann::Cancelled before touching `this`.
+    return [this, cancel = std::move(cancel), prefix = std::move(prefix), waiting](double f, const std::string& stage) {
+        if (cancel->load()) throw ann::Cancelled();
+        const QString st = prefix + QString::fromStdString(stage);
+        QMetaObject::invokeMethod(this, [this, f, st, waiting] {
+            if (this->*waiting) reportProgress(f, st);
+        }, Qt::QueuedConnection);
+    };
 }
 
 bool VolumeViewWidget::fieldReady() {
     const Scene& s = doc_->scene();
     FullDataRenderer& r = gl_->renderer.fullData();
     const pipeline::PositionField::Key want = FullDataRenderer::fieldKey(s); // its index is ready
-    if (r.fieldReady(s)) {
+    if (r.field().valid() && r.field().key() == want) {
         // Rendering from a field searches nothing: a job for another field may end meanwhile.
         if (fieldJob_.valid()) *fieldJobCancel_ = true;
         return true;
     }
-    if (fieldJob_.valid()) {
-        if (!(fieldJobKey_ == want)) *fieldJobCancel_ = true;
+    if (fieldJob_.valid() && fieldJobKey_ == want) {
         if (fieldJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
         auto done = std::move(fieldJob_);
-        if (fieldJobKey_ == want) {
-            std::shared_ptr<pipeline::PositionField> f = done.get(); // its error, if any, is this frame's
-            if (f) {
-                r.adoptField(std::move(*f));
-                return true;
-            }
-        } else {
-            try {
-                done.get();
-            } catch (const std::exception&) {
-            }
+        // Its error, if any, is this frame's; a cancelled build (null) is started again below.
+        if (std::shared_ptr<pipeline::PositionField> f = done.get()) {
+            r.adoptField(std::move(*f));
+            return true;
         }
+    } else if (!fieldJobStopped()) {
+        return false; // a job for another field: cancelled, its end awaited
     }
     std::shared_ptr<const Volume> volume = s.volume;
     std::shared_ptr<const Embedding> embedding = s.embedding;
     const FullDataParams params = s.settings.fullData;
     auto cancel = std::make_shared<std::atomic<bool>>(false);
-    // As the index job's: queued to the GUI thread, nothing once cancelled (the view may be closing).
-    ann::ProgressFn progress = [this, cancel](double f, const std::string& stage) {
-        if (cancel->load()) return;
-        const QString st = QString::fromStdString(stage);
-        QMetaObject::invokeMethod(this, [this, f, st] {
-            if (waitingForField_) reportProgress(f, st);
-        }, Qt::QueuedConnection);
-    };
+    const ann::ProgressFn progress = jobProgress(cancel, QString(), &VolumeViewWidget::waitingForField_);
     reportProgress(0.0, QStringLiteral("field"));
     fieldJobKey_ = want;
     fieldJobCancel_ = cancel;
     fieldJob_ = std::async(std::launch::async, [volume, embedding, params, progress, cancel] {
-        pipeline::SearchResources resources;
-        resources.update(*volume, *embedding, params, progress);
         auto field = std::make_shared<pipeline::PositionField>();
-        if (!field->build(*volume, *embedding, params, params.fieldFactor, resources, progress, cancel.get()))
-            return std::shared_ptr<pipeline::PositionField>();
-        return field;
+        try {
+            pipeline::SearchResources resources;
+            resources.update(*volume, *embedding, params, progress);
+            if (field->build(*volume, *embedding, params, params.fieldFactor, resources, progress, cancel.get()))
+                return field;
+        } catch (const ann::Cancelled&) {
+        }
+        return std::shared_ptr<pipeline::PositionField>(); // cancelled
     });
     return false;
 }

@@ -14,6 +14,7 @@
 //
 // Include this header after any glad/render header in one translation unit: Qt's qopengl.h must
 // not come before glad's gl.h.
+#include "ann/ProgressReporter.h"
 #include "core/Camera.h"
 #include "core/RenderSettings.h"
 #include "core/Revision.h"
@@ -128,6 +129,9 @@ private:
     // Stops a field job no frame needs any more; true once none runs (its searches must not
     // overlap the renderer's own on the shared index).
     bool fieldJobStopped();
+    // The progress callback of a worker job: reported (with `prefix`) while `*waiting`; throws
+    // ann::Cancelled once `cancel` is set.
+    ann::ProgressFn jobProgress(std::shared_ptr<std::atomic<bool>> cancel, QString prefix, bool VolumeViewWidget::*waiting);
     void setRunning(bool on);
     void failFrame(const std::exception& e); // shows the error, stops the run and any waiting
     void reportProgress(double fraction, const QString& stage);
