@@ -91,6 +91,7 @@ std::string HnswIndex::buildParams() const {
 SearchParams HnswIndex::searchParams() const {
     SearchParams p;
     p.ef = ef_;
+    p.librarySearch = librarySearch_;
     return p;
 }
 

@@ -22,7 +22,10 @@ public:
     AnnBackend backend() const override { return AnnBackend::Hnsw; }
     std::string buildParams() const override;
 
-    void setSearchParams(const SearchParams& p) override { setEf(p.ef); }
+    void setSearchParams(const SearchParams& p) override {
+        setEf(p.ef);
+        librarySearch_ = p.librarySearch;
+    }
     SearchParams searchParams() const override;
     void setEf(int ef);
     int ef() const { return ef_; }

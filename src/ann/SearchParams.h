@@ -9,8 +9,11 @@ struct SearchParams {
     int ef = 32;      // hnsw, faiss-hnsw: candidate list size (at least k is used)
     int nprobe = 32;  // faiss-ivf: inverted lists visited per query (clamped to nlist)
     int checks = 128; // flann: leaves visited per query
+    bool librarySearch = false; // hnsw: hnswlib's own searchKnn (same results, slower)
 
-    static SearchParams from(const FullDataParams& p) { return SearchParams{p.ef, p.nprobe, p.flannChecks}; }
+    static SearchParams from(const FullDataParams& p) {
+        return SearchParams{p.ef, p.nprobe, p.flannChecks, p.librarySearch};
+    }
     bool operator==(const SearchParams&) const = default;
 };
 

@@ -64,6 +64,7 @@ FullDataParams FullDataParams::reference() {
     p.fieldFactor = 0;
     p.exactMaxPoints = 0; // the reference plugin always used hnswlib
     p.mixtureSearch = false;
+    p.librarySearch = true; // its batchSearch: searchKnn per query under `omp parallel for`
     return p;
 }
 

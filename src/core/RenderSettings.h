@@ -91,6 +91,12 @@ struct FullDataParams {
     // where a cell holds many samples. Only the faiss Flat backend uses it; with it the corner
     // seed is not used (the exact answer costs about what the corner test costs).
     bool mixtureSearch = true;
+    // hnsw backend: search with hnswlib's own searchKnn, as the reference plugin calls it (one
+    // call per query in an OpenMP loop), instead of mvr's scratch-buffer search (ann/HnswSearch.h).
+    // The same neighbours; slower — searchKnn bumps two shared atomic counters per hop, locks a
+    // mutex for its visited list and allocates per query. The `reference` preset sets it, so the
+    // benchmark's reference is the reference plugin's search; positions do not depend on it.
+    bool librarySearch = false;
 
     static FullDataParams reference();
     static FullDataParams defaults();

@@ -227,6 +227,7 @@ FullDataParams fullDataFromJson(StrictObject o) {
     if (p.fieldFactor == 1) o.fail("field_factor", "0 (off) or a factor in [2, 4]", "1");
     p.exactMaxPoints = o.integer("exact_max_points", 0, 1 << 24, p.exactMaxPoints);
     p.mixtureSearch = o.boolean("mixture_search", p.mixtureSearch);
+    p.librarySearch = o.boolean("library_search", p.librarySearch);
     o.finish();
     return p;
 }
@@ -258,7 +259,8 @@ json fullDataToJson(const FullDataParams& p) {
                 {"seed_from_corner", p.seedFromCorner},
                 {"field_factor", p.fieldFactor},
                 {"exact_max_points", p.exactMaxPoints},
-                {"mixture_search", p.mixtureSearch}};
+                {"mixture_search", p.mixtureSearch},
+                {"library_search", p.librarySearch}};
 }
 
 RenderSettings settingsFromJson(StrictObject o) {

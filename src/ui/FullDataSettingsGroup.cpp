@@ -150,6 +150,10 @@ FullDataSettingsGroup::FullDataSettingsGroup(QWidget* parent) : QWidget(parent) 
     mixture_ = checkBox(tr("Share corner products in exact searches"), &FullDataParams::mixtureSearch);
     mixture_->setToolTip(tr("Exact (faiss Flat) searches of one cell's samples reuse its corners' dot products"));
     form->addRow(mixture_);
+    librarySearch_ = checkBox(tr("hnswlib's own search (the reference plugin's)"), &FullDataParams::librarySearch);
+    librarySearch_->setToolTip(tr("hnsw: search with hnswlib's searchKnn instead of mvr's faster search; the same "
+                                  "neighbours, slower"));
+    form->addRow(librarySearch_);
     field_ = new QComboBox(body_);
     for (int f : kFieldFactors) field_->addItem(f == 0 ? tr("off") : tr("%1× voxels").arg(f), f);
     field_->setToolTip(tr("Precompute a camera-independent position field instead of searching per frame"));
@@ -222,6 +226,7 @@ void FullDataSettingsGroup::enableForBackend(AnnBackend b) {
     ef_->setEnabled(hnsw);
     refineSpread_->setEnabled(hnsw);
     refineEf_->setEnabled(hnsw);
+    librarySearch_->setEnabled(b == AnnBackend::Hnsw);
     nlist_->setEnabled(b == AnnBackend::FaissIvf);
     nprobe_->setEnabled(b == AnnBackend::FaissIvf);
     flannTrees_->setEnabled(b == AnnBackend::Flann);
@@ -255,6 +260,7 @@ void FullDataSettingsGroup::setParams(const FullDataParams& p) {
     tightEmb_->setValue(p.tightCellEmbeddingEps);
     seed_->setChecked(p.seedFromCorner);
     mixture_->setChecked(p.mixtureSearch);
+    librarySearch_->setChecked(p.librarySearch);
     field_->setCurrentIndex(field_->findData(p.fieldFactor));
     memory_->setValue(p.memoryBudgetMB);
     threads_->setValue(p.threads);
@@ -287,6 +293,7 @@ FullDataParams FullDataSettingsGroup::state(FullDataParams p) const {
     p.tightCellEmbeddingEps = tightEmb_->value();
     p.seedFromCorner = seed_->isChecked();
     p.mixtureSearch = mixture_->isChecked();
+    p.librarySearch = librarySearch_->isChecked();
     p.fieldFactor = field_->currentData().toInt();
     p.memoryBudgetMB = memory_->value();
     p.threads = threads_->value();

@@ -60,6 +60,7 @@ public:
     QDoubleSpinBox* tightEmbeddingEpsBox() const { return tightEmb_; }
     QCheckBox* seedFromCornerBox() const { return seed_; }
     QCheckBox* mixtureSearchBox() const { return mixture_; }
+    QCheckBox* librarySearchBox() const { return librarySearch_; }
     QComboBox* fieldFactorBox() const { return field_; }
     QSpinBox* memoryBudgetBox() const { return memory_; }
     QSpinBox* threadsBox() const { return threads_; }
@@ -83,7 +84,7 @@ private:
     QSpinBox *flannTrees_ = nullptr, *flannChecks_ = nullptr, *memory_ = nullptr, *threads_ = nullptr, *refineEf_ = nullptr;
     QComboBox* aggregation_ = nullptr;
     QCheckBox *mst_ = nullptr, *skipMasked_ = nullptr, *waveErt_ = nullptr, *skipTight_ = nullptr, *seed_ = nullptr,
-              *mixture_ = nullptr;
+              *mixture_ = nullptr, *librarySearch_ = nullptr;
     QDoubleSpinBox *mstSlack_ = nullptr, *retire_ = nullptr, *refineSpread_ = nullptr, *tightData_ = nullptr, *tightEmb_ = nullptr;
     QComboBox* field_ = nullptr;
     QLineEdit* indexCache_ = nullptr;

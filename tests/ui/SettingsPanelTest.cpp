@@ -71,6 +71,7 @@ FullDataParams nonDefaultFullData() {
     f.fieldFactor = 3;
     f.exactMaxPoints = 777;
     f.mixtureSearch = false;
+    f.librarySearch = true;
     return f;
 }
 } // namespace
@@ -258,6 +259,7 @@ private slots:
         choose(g->fieldFactorBox(), want.fieldFactor);
         g->exactMaxPointsBox()->setValue(want.exactMaxPoints);
         g->mixtureSearchBox()->setChecked(want.mixtureSearch);
+        g->librarySearchBox()->setChecked(want.librarySearch);
         g->indexCacheEdit()->setFocus();
         g->indexCacheEdit()->selectAll();
         QTest::keyClicks(g->indexCacheEdit(), QString::fromStdString(want.indexCache));

@@ -61,6 +61,7 @@ inline std::string fullDataDifference(const FullDataParams& a, const FullDataPar
     if (a.fieldFactor != b.fieldFactor) return "full_data.field_factor";
     if (a.exactMaxPoints != b.exactMaxPoints) return "full_data.exact_max_points";
     if (a.mixtureSearch != b.mixtureSearch) return "full_data.mixture_search";
+    if (a.librarySearch != b.librarySearch) return "full_data.library_search";
     // A field added later without a line above still counts.
     FullDataParams x = a;
     x.mstSlack = b.mstSlack;

@@ -31,7 +31,7 @@ _FULL_DATA = {
     "skip_tight_cells": ("bool",),
     "tight_cell_data_eps": ("num", 0.0, 1e6), "tight_cell_embedding_eps": ("num", 0.0, 1.0),
     "seed_from_corner": ("bool",), "field_factor": ("int", 0, 4), "exact_max_points": ("int", 0, 1 << 24),
-    "mixture_search": ("bool",),
+    "mixture_search": ("bool",), "library_search": ("bool",),
 }
 
 

@@ -107,6 +107,12 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
     };
     const FullDataParams ref = FullDataParams::reference();
     add("reference", "preset", ref);
+    // The reference's parameters on mvr's own hnsw search (ann/HnswSearch.h) instead of hnswlib's
+    // searchKnn: the same neighbours, so this row separates what mvr's search code gains from what
+    // the skipping strategies gain.
+    FullDataParams refOwn = ref;
+    refOwn.librarySearch = false;
+    add("reference mvr-search", "preset", refOwn);
     // The reference plugin with "Use Shader" on (SPEC §B.5): k = 9 with the MST filter.
     FullDataParams ref9 = ref;
     ref9.k = 9;
@@ -925,7 +931,7 @@ Action addBenchFullCommand(CLI::App& app) {
             io::AtomicFile file(csv);
             std::ofstream& f = file.stream();
             f << "config,group,backend,M,efC,ef,nlist,nprobe,k,mst,mst_slack,aggregation,skip_masked,wave_ert,retire_factor,refine_spread,refine_ef,tight_cells,"
-                 "corner_seed,field,exact_max_points,mixture_search,rays_measured,rays_frame,samples_measured,samples_frame,searched,searched_by_cell,tight,corner,air,"
+                 "corner_seed,field,exact_max_points,mixture_search,library_search,rays_measured,rays_frame,samples_measured,samples_frame,searched,searched_by_cell,tight,corner,air,"
                  "air_searched,retired_rays,seconds_measured,seconds_per_frame,us_per_sample,speedup_vs_reference,"
                  "field_build_s,region_error,region_error_common,image_mean_abs,image_over_2_255,relevant_samples,relevant_tight,region_error_in_tight,"
                  "exact_queries,exact_seconds\n";
@@ -935,7 +941,7 @@ Action addBenchFullCommand(CLI::App& app) {
                   << p.efConstruction << ',' << p.ef << ',' << p.nlist << ',' << p.nprobe << ',' << p.k << ','
                   << p.mstFilter << ',' << p.mstSlack << ',' << aggregationName(p.aggregation) << ',' << p.skipMasked
                   << ',' << p.waveErt << ',' << p.retireFactor << ',' << p.refineSpread << ',' << p.refineEf << ',' << p.skipTightCells << ',' << p.seedFromCorner << ',' << p.fieldFactor
-                  << ',' << p.exactMaxPoints << ',' << p.mixtureSearch << ',' << sub.rays.size() << ',' << full.rays.size() << ',' << sub.totalSamples << ','
+                  << ',' << p.exactMaxPoints << ',' << p.mixtureSearch << ',' << p.librarySearch << ',' << sub.rays.size() << ',' << full.rays.size() << ',' << sub.totalSamples << ','
                   << full.totalSamples << ',' << r.counts.searched << ',' << r.counts.byCell << ',' << r.counts.tight << ',' << r.counts.corner
                   << ',' << r.counts.air << ',' << r.counts.airSearched << ',' << r.retired << ',' << fmt(r.seconds, "%.6g")
                   << ',' << fmt(r.frameSeconds, "%.6g") << ',' << fmt(r.usPerSample, "%.6g") << ','

@@ -1,6 +1,7 @@
 // HnswIndex searches with its own scratch-buffer layer search (ann/HnswSearch.h); it must return
 // exactly what hnswlib's searchKnn returns on the same graph (the library path is the oracle).
 #include "ann/HnswIndex.h"
+#include "ann/SearchParams.h"
 
 #include <gtest/gtest.h>
 
@@ -55,6 +56,19 @@ TEST(HnswSearch, RepeatedCallsReuseScratchWithoutChangingResults) {
     int self = 0; // every stored point finds itself (distinct random points)
     for (int i = 0; i < n; ++i) self += first[std::size_t(i)] == i;
     EXPECT_GE(self, n * 99 / 100);
+}
+
+// The reference preset's `librarySearch` reaches the index through SearchParams (the pipeline sets
+// search params per search), and the default's switches it back.
+TEST(HnswSearch, SearchParamsSelectTheLibrarySearch) {
+    HnswIndex index(8, 40, 16, 1);
+    index.setSearchParams(SearchParams::from(FullDataParams::reference()));
+    EXPECT_TRUE(index.librarySearch());
+    EXPECT_TRUE(index.searchParams().librarySearch);
+    EXPECT_EQ(index.searchParams().ef, 8);
+    index.setSearchParams(SearchParams::from(FullDataParams::defaults()));
+    EXPECT_FALSE(index.librarySearch());
+    EXPECT_FALSE(index.searchParams().librarySearch);
 }
 
 } // namespace

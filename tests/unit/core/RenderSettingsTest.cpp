@@ -20,6 +20,8 @@ TEST(RenderSettings, ReferencePresetMatchesTheReferencePlugin) {
     EXPECT_EQ(r.efConstruction, 32);
     EXPECT_EQ(r.ef, 8);
     EXPECT_EQ(r.k, 1);
+    EXPECT_TRUE(r.librarySearch); // the reference plugin's searchKnn, not mvr's search
+    EXPECT_FALSE(FullDataParams::defaults().librarySearch);
     EXPECT_NE(FullDataParams::defaults(), r);
 }
 
