@@ -36,6 +36,10 @@
 // extrapolated), in R interleaved rounds (--frame-repeat); DIR/bench_full_frames.csv has each
 // round and the median, and the speed-ups are ratios of medians against the first one named.
 //
+// The `reference` row searches with hnswlib's searchKnn, as the reference plugin does
+// (FullDataParams::librarySearch); `reference mvr-search` has its parameters on mvr's own search
+// (the same neighbours), so the two split what the search code gains from what skipping gains.
+//
 // --serial-builds builds every graph index on one thread: threaded hnswlib builds differ from one
 // build to the next (and so do the errors measured on them), a serial build does not.
 //
