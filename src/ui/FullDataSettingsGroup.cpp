@@ -82,7 +82,8 @@ FullDataSettingsGroup::FullDataSettingsGroup(QWidget* parent) : QWidget(parent) 
 
     auto* presets = new QHBoxLayout;
     reference_ = new QPushButton(tr("reference"), body_);
-    reference_->setToolTip(tr("The reference plugin's parameters (hnswlib M 16, efC 32, ef 8, k 1, no skipping)"));
+    reference_->setToolTip(tr("The reference plugin's parameters and search (hnswlib M 16, efC 32, ef 8, k 1, "
+                                  "no skipping, hnswlib's own searchKnn)"));
     defaults_ = new QPushButton(tr("default"), body_);
     defaults_->setToolTip(tr("mvr's defaults, chosen by the run-time-vs-error benchmark"));
     presets->addWidget(reference_);

@@ -4,11 +4,11 @@
 #include "core/io/AtomicFile.h"
 #include "core/io/BinaryFile.h"
 #include "core/io/ByteOrder.h"
+#include "core/io/ChannelNames.h"
 #include "core/io/Extent.h"
 #include "core/io/ScalarDecode.h"
 
 #include <nifti2_io.h>
-#include <nlohmann/json.hpp>
 #include <zlib.h>
 
 #include <algorithm>
@@ -114,16 +114,8 @@ std::vector<std::string> channelNames(const nifti_image& nim, std::int64_t dims)
         if (x.ecode != NIFTI_ECODE_COMMENT || !x.edata || x.esize <= 8) continue;
         std::string text(x.edata, std::size_t(x.esize - 8));
         while (!text.empty() && (text.back() == '\0' || text.back() == ' ')) text.pop_back();
-        const nlohmann::json j = nlohmann::json::parse(text, nullptr, false); // not ours: no exception
-        if (!j.is_object() || j.value("mvr_datasets", 0) != 1 || !j.contains("channels")) continue;
-        const nlohmann::json& c = j["channels"];
-        if (!c.is_array() || std::int64_t(c.size()) != dims) continue;
-        std::vector<std::string> names;
-        for (const auto& n : c) {
-            if (!n.is_string()) return {};
-            names.push_back(n.get<std::string>());
-        }
-        return names;
+        std::vector<std::string> names = parseChannelNames(text, dims);
+        if (!names.empty()) return names;
     }
     return {};
 }

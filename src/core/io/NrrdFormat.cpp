@@ -4,6 +4,7 @@
 #include "core/io/AtomicFile.h"
 #include "core/io/BinaryFile.h"
 #include "core/io/ByteOrder.h"
+#include "core/io/ChannelNames.h"
 #include "core/io/Extent.h"
 #include "core/io/ScalarDecode.h"
 
@@ -314,11 +315,17 @@ Volume readNrrdVolume(const std::filesystem::path& p) {
     double o[NRRD_SPACE_DIM_MAX];
     const unsigned sdim = nrrdSpaceOriginGet(h->n, o);
     if (sdim >= 3 && std::isfinite(o[0]) && std::isfinite(o[1]) && std::isfinite(o[2])) origin = {o[0], o[1], o[2]};
+    std::vector<std::string> names;
+    if (char* kv = nrrdKeyValueGet(h->n, kChannelNamesKey)) { // a copy (Teem's default)
+        names = parseChannelNames(kv, D);
+        std::free(kv);
+    }
     h.reset(); // free Teem's copy of the data before the Volume validates ours
 
     Volume vol(layout.size, int(D), std::move(values), file);
     vol.setSpacing(spacing);
     vol.setOrigin(origin);
+    if (!names.empty()) vol.setDimensionNames(std::move(names));
     return vol;
 }
 
@@ -351,6 +358,10 @@ void writeNrrdVolume(const Volume& v, const std::filesystem::path& p) {
         throw std::runtime_error(p.string() + ": cannot describe the NRRD: " + biffMessage());
     nrrdAxisInfoSet_nva(h.n, nrrdAxisInfoKind, kinds);
     nrrdAxisInfoSet_nva(h.n, nrrdAxisInfoSpaceDirection, dirs);
+    // The dimension names, as `mvr_datasets:={"mvr_datasets": 1, "channels": [...]}` (ChannelNames.h).
+    const std::string names = channelNamesJson(v);
+    if (!names.empty() && nrrdKeyValueAdd(h.n, kChannelNamesKey, names.c_str()))
+        throw std::runtime_error(p.string() + ": cannot store the dimension names: " + biffMessage());
 
     // Teem writes the header to a string; the data goes through AtomicFile like every writer.
     IoHandle io;

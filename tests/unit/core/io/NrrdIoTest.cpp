@@ -37,6 +37,34 @@ TEST_F(NrrdIo, MultivariateRoundTripPutsComponentsFirst) {
     EXPECT_EQ(r.at(2, 3, 1, 3), v.at(2, 3, 1, 3));
 }
 
+// The dimension names survive a save (the studio saves generated data as NRRD): a key/value pair
+// with the same JSON as the NIfTI comment extension; a volume without names of its own writes none.
+TEST_F(NrrdIo, DimensionNamesRoundTripAndOtherKeysAreIgnored) {
+    Volume v = sampleVolume({3, 2, 2}, 3);
+    v.setDimensionNames({"CD3", "CD8 \"naive\"", "Ki-67\nline"});
+    const fs::path p = path("named.nrrd");
+    writeVolume(v, p);
+    EXPECT_TRUE(contains(readFile(p), "mvr_datasets:=")) << readFile(p).substr(0, 400);
+    EXPECT_EQ(readVolume(p).dimensionNames(), v.dimensionNames());
+    const Volume plain = sampleVolume({3, 2, 2}, 3);
+    writeVolume(plain, p);
+    EXPECT_FALSE(contains(readFile(p), "mvr_datasets"));
+    EXPECT_TRUE(readVolume(p).dimensionNames().empty());
+    // Another tool's value under the key, or a wrong count: the defaults, no error.
+    for (const std::string& other : {std::string("not json"), std::string(R"({"mvr_datasets": 1, "channels": ["a"]})")}) {
+        writeVolume(v, p);
+        std::string text = readFile(p);
+        const std::string key = "mvr_datasets:=";
+        const std::size_t at = text.find(key), end = text.find('\n', at);
+        ASSERT_NE(at, std::string::npos);
+        text.replace(at + key.size(), end - at - key.size(), other);
+        writeFile(p, text);
+        const Volume r = readVolume(p);
+        EXPECT_TRUE(r.dimensionNames().empty()) << other;
+        EXPECT_EQ(r.dims(), 3);
+    }
+}
+
 TEST_F(NrrdIo, NhdrExtensionRoundTrips) {
     const Volume v = sampleVolume({2, 3, 4}, 2);
     writeVolume(v, path("v.nhdr"));
