@@ -88,12 +88,26 @@ MVR_WIDE_CLONES void MixtureSearch::search(const float* w, const float* x, int k
         const std::size_t len = std::min(kBlock, n - b0);
         // With y = · − a_0: acc = ‖p_y‖² − 2 x_y·p_y and x_y = Σ_{c≥1} w_c (a_c − a_0) (Σ w = 1);
         // ‖x_y‖² is the same for every p.
+        // Eight points at a time in registers, every anchor's term added in order (the same
+        // operations per point as one pass per anchor, so the same values; one store per point).
         const float* __restrict nb = s.norms.data() + b0;
-        for (std::size_t p = 0; p < len; ++p) acc[p] = nb[p];
-        for (int c = 1; c < s.m; ++c) {
-            const float fc = f[c];
-            const float* __restrict dc = s.dots.data() + std::size_t(c - 1) * n + b0;
-            for (std::size_t p = 0; p < len; ++p) acc[p] += fc * dc[p];
+        const float* __restrict dots = s.dots.data() + b0;
+        const int m = s.m;
+        std::size_t p8 = 0;
+        for (; p8 + 8 <= len; p8 += 8) {
+            float v[8];
+            for (int l = 0; l < 8; ++l) v[l] = nb[p8 + std::size_t(l)];
+            for (int c = 1; c < m; ++c) {
+                const float fc = f[c];
+                const float* __restrict dc = dots + std::size_t(c - 1) * n + p8;
+                for (int l = 0; l < 8; ++l) v[l] += fc * dc[l];
+            }
+            for (int l = 0; l < 8; ++l) acc[p8 + std::size_t(l)] = v[l];
+        }
+        for (; p8 < len; ++p8) {
+            float v = nb[p8];
+            for (int c = 1; c < m; ++c) v += f[c] * dots[std::size_t(c - 1) * n + p8];
+            acc[p8] = v;
         }
         // The best k + kSlack by the expanded distance; four at a time past the first `want`.
         std::size_t p = 0;
