@@ -1,7 +1,8 @@
 #pragma once
 // Channel (dimension) names stored inside a volume file, as mvr's Python tools write them
 // (datasets-scripts volume.py): the JSON {"mvr_datasets": 1, "channels": [...]} in a NIfTI
-// comment extension, or in the NRRD key/value pair `mvr_datasets:=` that mvr's NRRD writer adds.
+// comment extension (mvr's NIfTI writer adds one too), or in the NRRD key/value pair
+// `mvr_datasets:=` that mvr's NRRD writer adds.
 #include "core/Volume.h"
 
 #include <cstdint>

@@ -248,6 +248,17 @@ void writeNiftiVolume(const Volume& v, const std::filesystem::path& p) {
     const std::int64_t dimArg[8] = {D > 1 ? 4 : 3, v.width(), v.height(), v.depth(), D > 1 ? D : 1, 1, 1, 1};
     const bool nifti1 = std::max({v.width(), v.height(), v.depth(), D}) <= 32767; // NIfTI-1 dims are int16
 
+    // The extension flags, and the dimension names as a comment extension (ChannelNames.h): an
+    // int32 size (a multiple of 16, its 8 header bytes included), int32 code, the text, NULs.
+    std::string ext(4, '\0');
+    if (const std::string names = channelNamesJson(v); !names.empty()) {
+        const std::int32_t esize = std::int32_t((8 + names.size() + 1 + 15) / 16 * 16), ecode = NIFTI_ECODE_COMMENT;
+        ext[0] = 1;
+        ext.append(reinterpret_cast<const char*>(&esize), 4);
+        ext.append(reinterpret_cast<const char*>(&ecode), 4);
+        ext += names;
+        ext.resize(4 + std::size_t(esize), '\0');
+    }
     std::string header;
     if (nifti1) {
         std::unique_ptr<nifti_1_header, FreeDeleter> h(nifti_make_new_n1_header(dimArg, DT_FLOAT32));
@@ -262,10 +273,10 @@ void writeNiftiVolume(const Volume& v, const std::filesystem::path& p) {
         h->qoffset_z = float(v.origin().z);
         h->scl_slope = 1.f;
         h->scl_inter = 0.f;
-        h->vox_offset = 352.f;
+        h->vox_offset = float(sizeof(nifti_1_header) + ext.size()); // 352 without names
         std::memcpy(h->magic, "n+1", 4);
         header.assign(reinterpret_cast<const char*>(h.get()), sizeof(nifti_1_header));
-        header.append(4, '\0'); // no extensions
+        header += ext;
     } else {
         std::unique_ptr<nifti_2_header, FreeDeleter> h(nifti_make_new_n2_header(dimArg, DT_FLOAT32));
         if (!h) throw std::runtime_error(p.string() + ": cannot build a NIfTI-2 header");
@@ -279,10 +290,10 @@ void writeNiftiVolume(const Volume& v, const std::filesystem::path& p) {
         h->qoffset_z = v.origin().z;
         h->scl_slope = 1.0;
         h->scl_inter = 0.0;
-        h->vox_offset = 544;
+        h->vox_offset = std::int64_t(sizeof(nifti_2_header) + ext.size()); // 544 without names
         std::memcpy(h->magic, "n+2\0\r\n\032\n", 8);
         header.assign(reinterpret_cast<const char*>(h.get()), sizeof(nifti_2_header));
-        header.append(4, '\0');
+        header += ext;
     }
 
     AtomicFile f(p);

@@ -67,6 +67,23 @@ TEST_F(NiftiIo, ScalarRoundTripIsExact) {
     EXPECT_EQ(fs::file_size(p), 352u + 5 * 4 * 3 * 4); // NIfTI-1, float32
 }
 
+// Saved names come back (a comment extension like datasets-scripts writes; the data moves behind
+// it, on a 16-byte boundary), also through gzip.
+TEST_F(NiftiIo, DimensionNamesRoundTripInACommentExtension) {
+    Volume v = sampleVolume({4, 3, 2}, 3);
+    v.setDimensionNames({"CD3", "CD8 \"naive\"", "Ki-67"});
+    for (const char* name : {"named.nii", "named.nii.gz"}) {
+        const fs::path p = path(name);
+        writeVolume(v, p);
+        const Volume r = readVolume(p);
+        expectSameVolume(v, r);
+        EXPECT_EQ(r.dimensionNames(), v.dimensionNames()) << name;
+    }
+    const std::uintmax_t size = fs::file_size(path("named.nii"));
+    EXPECT_GT(size, 352u + 4 * 3 * 2 * 3 * 4);
+    EXPECT_EQ((size - 4 * 3 * 2 * 3 * 4) % 16, 0u);
+}
+
 TEST_F(NiftiIo, MultivariateRoundTripIsExact) {
     Volume v = sampleVolume({4, 3, 2}, 5);
     v.setSpacing({0.75, 0.75, 3.0});
