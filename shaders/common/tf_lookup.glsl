@@ -3,11 +3,8 @@
 // It is premultiplied (render/VolumeTables.cpp): the filtered colour is divided by the filtered
 // alpha, so a region's edge towards an empty texel keeps its colour and only fades (SPEC §B.9.2).
 // Mirrored by core/TfTextures.cpp sampleColorTfBilinear.
+#include "common/premultiplied.glsl"
 uniform sampler2D uColorTf;
-
-vec4 unpremultiply(vec4 c) {
-    return c.a > 0.0 ? vec4(c.rgb / c.a, c.a) : vec4(0.0);
-}
 
 vec4 lookupColorTf(vec2 uv) {
     return unpremultiply(texture(uColorTf, uv));

@@ -39,7 +39,7 @@ uniform sampler3D uField;
 uniform usampler2D uMaterialIds;
 uniform int uMaterialIdSize;
 #else
-uniform sampler2D uColorTf;
+#include "common/tf_lookup.glsl" // uColorTf, lookupColorTf (premultiplied texture)
 #endif
 
 vec2 positionOf(FullRay r, int i) {
@@ -109,8 +109,7 @@ void main() {
     for (int i = 0; i < known; ++i) {
         vec2 p = positionOf(r, i);
         if (p.x < 0.0) continue;
-        vec4 c = texture(uColorTf, p);
-        c = c.a > 0.0 ? vec4(c.rgb / c.a, c.a) : vec4(0.0); // premultiplied texture (VolumeTables.cpp)
+        vec4 c = lookupColorTf(p);
         if (c.a <= 0.0) continue;
         compositeSample(acc, c.rgb, correctOpacity(c.a, min(uStep, span - float(i) * uStep)));
         if (acc.a >= uErtThreshold) {
