@@ -34,11 +34,11 @@ std::string IndexProvider::identity(const FullDataParams& requested, const Volum
 IndexHandle IndexProvider::get(const Volume& volume, const FullDataParams& requested, const ann::ProgressFn& progress) {
     const FullDataParams params = indexParams(requested, volume);
     const std::string build = ann::makeNeighborIndex(params)->buildParams(); // validates too
-    const Building key{volume.revision(), params.backend, build};
+    const Key key{volume.revision(), params.backend, build};
     std::unique_lock lock(mutex_);
     for (;;) {
         for (auto it = entries_.begin(); it != entries_.end(); ++it) {
-            if (it->volume == key.volume && it->backend == key.backend && it->buildParams == key.buildParams) {
+            if (it->key == key) {
                 entries_.splice(entries_.begin(), entries_, it);
                 return entries_.front().handle;
             }
@@ -52,25 +52,26 @@ IndexHandle IndexProvider::get(const Volume& volume, const FullDataParams& reque
     // (ann::Cancelled from `progress`) without leaving anything behind.
     building_.push_back(key);
     lock.unlock();
+    auto finished = [&] { // relocks; waiting threads look again, for the entry or to build it
+        lock.lock();
+        building_.erase(std::find(building_.begin(), building_.end(), key));
+        built_.notify_all();
+    };
     IndexHandle h;
     try {
         ann::IndexCache cache;
         h.info = cache.lookup(volume, params, progress);
     } catch (...) {
-        lock.lock();
-        building_.erase(std::find(building_.begin(), building_.end(), key));
-        built_.notify_all();
+        finished();
         throw;
     }
     h.index = h.info.index;
     h.source = h.info.source;
-    lock.lock();
-    building_.erase(std::find(building_.begin(), building_.end(), key));
+    finished();
     h.generation = nextGeneration_++;
-    entries_.push_front({key.volume, key.backend, key.buildParams, h});
+    entries_.push_front({key, h});
     while (entries_.size() > capacity_) entries_.pop_back();
-    built_.notify_all();
-    return h;
+    return h; // the lock is released after the entry is in: a woken waiter finds it
 }
 
 void SearchResources::update(const Volume& volume, const Embedding& embedding, const FullDataParams& params,

@@ -53,21 +53,19 @@ public:
     void setCapacity(std::size_t n) { capacity_ = n; }
 
 private:
-    struct Entry {
+    struct Key { // which index: the volume, the backend after the exact-search rule, its build
         Revision volume;
         AnnBackend backend;
         std::string buildParams;
-        IndexHandle handle;
+        bool operator==(const Key&) const = default;
     };
-    struct Building {
-        Revision volume;
-        AnnBackend backend;
-        std::string buildParams;
-        bool operator==(const Building&) const = default;
+    struct Entry {
+        Key key;
+        IndexHandle handle;
     };
     std::mutex mutex_;
     std::condition_variable built_;
-    std::vector<Building> building_; // indexes being built (outside the lock)
+    std::vector<Key> building_;      // indexes being built (outside the lock)
     std::list<Entry> entries_;       // most recent first
     std::size_t capacity_ = 4;
     std::uint64_t nextGeneration_ = 1;

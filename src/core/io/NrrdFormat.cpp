@@ -264,8 +264,8 @@ Volume readNrrdVolume(const std::filesystem::path& p) {
         // Teem allocates the whole data before it reads, so a tiny file claiming gigabytes must
         // fail here: the data files (the header's own, or the detached ones it names) must be
         // regular files that can hold the data in this encoding.
-        const std::uint64_t bytes = std::uint64_t(layout.size.voxels() * layout.dims) * std::uint64_t(scalarTypeOf(layout.type)->size);
         const std::uint64_t values = std::uint64_t(layout.size.voxels() * layout.dims);
+        const std::uint64_t bytes = values * std::uint64_t(scalarTypeOf(layout.type)->size);
         std::uint64_t have = 0;
         // ('-' and non-regular files were refused before Teem; a missing one is named here.)
         for (const std::filesystem::path& f : dataFiles(io.nio, p)) have += regularFileSize(f);
