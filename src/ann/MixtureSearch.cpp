@@ -1,6 +1,5 @@
 #include "ann/MixtureSearch.h"
 
-#include "ann/ExactIndex.h"
 #include "ann/WideClones.h"
 
 #include <algorithm>
@@ -70,6 +69,24 @@ inline void insert(Best& best, int& have, int want, float v, std::int64_t p) {
     best[std::size_t(a)] = {v, p};
 }
 
+constexpr int kLanes = 8;
+
+// ExactIndex::squaredDistance(x, rows[l], d) for eight rows at once: each lane sums its terms in
+// dimension order exactly like the oracle (no FMA: -ffp-contract=off), so the values are the
+// same bit for bit; the eight independent sums hide the latency of the oracle's one serial chain
+// (d dependent additions), which was most of a shared row's cost at d ≈ 100.
+inline void squaredDistances(const float* x, const float* const* rows, int d, float* out) {
+    float s[kLanes] = {};
+    for (int j = 0; j < d; ++j) {
+        const float xj = x[j];
+        for (int l = 0; l < kLanes; ++l) {
+            const float t = xj - rows[l][j];
+            s[l] += t * t;
+        }
+    }
+    for (int l = 0; l < kLanes; ++l) out[l] = s[l];
+}
+
 } // namespace
 
 MVR_WIDE_CLONES void MixtureSearch::search(const float* w, const float* x, int k, std::int64_t* outLabels, float* outSqDist,
@@ -132,10 +149,17 @@ MVR_WIDE_CLONES void MixtureSearch::search(const float* w, const float* x, int k
         }
     }
     // Re-measured with the oracle's formula, then (distance, label) order.
-    for (int j = 0; j < have; ++j) {
-        const std::int64_t q = best[std::size_t(j)].second;
-        best[std::size_t(j)] = {ExactIndex::squaredDistance(x, data_.data() + std::size_t(q) * std::size_t(d_), d_),
-                                labels_[std::size_t(q)]};
+    for (int j0 = 0; j0 < have; j0 += kLanes) {
+        const float* rows[kLanes];
+        float sq[kLanes];
+        const int len = std::min(kLanes, have - j0);
+        for (int l = 0; l < kLanes; ++l)
+            rows[l] = l < len ? data_.data() + std::size_t(best[std::size_t(j0 + l)].second) * std::size_t(d_) : x;
+        squaredDistances(x, rows, d_, sq);
+        for (int l = 0; l < len; ++l) {
+            auto& b = best[std::size_t(j0 + l)];
+            b = {sq[l], labels_[std::size_t(b.second)]};
+        }
     }
     std::sort(best.begin(), best.begin() + have);
     for (int j = 0; j < k; ++j) {

@@ -23,7 +23,7 @@ enum RowKind : std::uint8_t { kAir = 0, kTight = 1, kCorner = 2, kSearch = 3, kA
 PositionResolver::PositionResolver(const Volume& volume, const SearchResources& resources, const FullDataParams& params)
     : volume_(volume), res_(resources), params_(params), estimator_(EstimatorParams::from(params)) {}
 
-std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* points) {
+std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* points, const float* values) {
     const ann::MixtureSearch& mix = *res_.mixture();
     const int threads = ann::resolveThreads(params_.threads);
     const int d = volume_.dims();
@@ -79,7 +79,13 @@ std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* p
                 if (!inCell) continue;
                 float w[8];
                 for (int j = 0; j < m; ++j) w[j] = float(wd[j] / o);
-                mix.search(w, queries_.data() + q * d, k, labels_.data() + q * k, dist_.data() + q * k, scratch);
+                if (r + 1 < b) { // the next row's data: a cold line of the collector's output by now
+                    const char* next = reinterpret_cast<const char*>(
+                        values + queryRow_[std::size_t(cellRows_[r + 1].second)] * d);
+                    for (std::size_t at = 0; at < std::size_t(d) * sizeof(float); at += 64) __builtin_prefetch(next + at);
+                }
+                mix.search(w, values + queryRow_[std::size_t(q)] * d, k, labels_.data() + q * k, dist_.data() + q * k,
+                           scratch);
                 byCell_[std::size_t(q)] = 1;
                 ++done;
             }
@@ -237,45 +243,49 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
         if (cls_[std::size_t(i)] >= kSearch) queryRow_.push_back(i);
 
     const std::int64_t nq = std::int64_t(queryRow_.size());
-    queries_.resize(std::size_t(nq) * std::size_t(d));
-#pragma omp parallel for num_threads(threads) schedule(dynamic, 1024)
-    for (std::int64_t q = 0; q < nq; ++q)
-        std::copy_n(values + queryRow_[std::size_t(q)] * d, d, queries_.data() + q * d);
     timings.classifySeconds += since(t0);
 
     t0 = Clock::now();
     labels_.resize(std::size_t(nq) * std::size_t(k));
     dist_.resize(labels_.size());
-    const std::int64_t rest = res_.mixture() ? searchByCell(nq, points) : nq;
+    // The rows shared per cell read their data where the collector wrote it; only the rows left
+    // for the index are gathered into one contiguous block (every row when there is no mixture).
+    const std::int64_t rest = res_.mixture() ? searchByCell(nq, points, values) : nq;
     counts.byCell += nq - rest;
+    const double cellSeconds = since(t0);
     if (rest > 0) {
-        // One batched call, outside any OpenMP region of ours (PLATFORM.md: nested pools are slow).
         const bool all = rest == nq;
+        auto g0 = Clock::now();
+        restRow_.clear();
+        for (std::int64_t q = 0; q < nq; ++q)
+            if (all || !byCell_[std::size_t(q)]) restRow_.push_back(q);
+        queries_.resize(std::size_t(rest) * std::size_t(d));
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1024)
+        for (std::int64_t j = 0; j < rest; ++j)
+            std::copy_n(values + queryRow_[std::size_t(restRow_[std::size_t(j)])] * d, d, queries_.data() + j * d);
+        timings.classifySeconds += since(g0);
+        g0 = Clock::now();
         if (!all) {
-            // The rows searchByCell left (flag 0), compacted; their results are scattered back.
-            restQueries_.resize(std::size_t(rest) * std::size_t(d));
             restLabels_.resize(std::size_t(rest) * std::size_t(k));
             restDist_.resize(restLabels_.size());
-            std::int64_t j = 0;
-            for (std::int64_t q = 0; q < nq; ++q)
-                if (!byCell_[std::size_t(q)]) std::copy_n(queries_.data() + q * d, d, restQueries_.data() + (j++) * d);
         }
+        // One batched call, outside any OpenMP region of ours (PLATFORM.md: nested pools are slow).
         res_.index().index->setSearchParams(ann::SearchParams::from(params_));
-        res_.index().index->search(all ? queries_.data() : restQueries_.data(), rest, k,
-                                   all ? labels_.data() : restLabels_.data(), all ? dist_.data() : restDist_.data(),
-                                   params_.threads);
+        res_.index().index->search(queries_.data(), rest, k, all ? labels_.data() : restLabels_.data(),
+                                   all ? dist_.data() : restDist_.data(), params_.threads);
         if (!all) {
-            std::int64_t j = 0;
-            for (std::int64_t q = 0; q < nq; ++q) {
-                if (byCell_[std::size_t(q)]) continue;
+            // Scattered back to the rows searchByCell left.
+            for (std::int64_t j = 0; j < rest; ++j) {
+                const std::int64_t q = restRow_[std::size_t(j)];
                 std::copy_n(restLabels_.data() + j * k, k, labels_.data() + q * k);
                 std::copy_n(restDist_.data() + j * k, k, dist_.data() + q * k);
-                ++j;
             }
         }
+        timings.searchSeconds += since(g0);
     }
+    t0 = Clock::now();
     counts.refined += refine(nq, k, d, labelPos);
-    timings.searchSeconds += since(t0);
+    timings.searchSeconds += cellSeconds + since(t0);
 
     t0 = Clock::now();
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 256)

@@ -71,9 +71,10 @@ public:
                                 const std::int64_t* labels, const float* sqDist, int k, glm::dvec2& out);
 
 private:
-    // Exact searches of the query rows by cell (SearchResources::mixture): rows of cells with
-    // enough of them get their neighbours here (byCell_ = 1); returns how many rows are left.
-    std::int64_t searchByCell(std::int64_t nq, const glm::dvec3* points);
+    // Exact searches of the query rows by cell (SearchResources::mixture), reading each row's data
+    // from `values`: rows of cells with enough of them get their neighbours here (byCell_ = 1);
+    // returns how many rows are left.
+    std::int64_t searchByCell(std::int64_t nq, const glm::dvec3* points, const float* values);
     // FullDataParams::refineSpread: the searched rows whose neighbours spread wider are searched
     // again at ef refineEf (their labels_ / dist_ replaced); returns how many.
     std::int64_t refine(std::int64_t nq, int k, int d, const LabelPositions& positions);
@@ -84,13 +85,14 @@ private:
     PositionEstimator estimator_;
     std::vector<std::uint8_t> cls_;
     std::vector<std::int64_t> queryRow_;
-    std::vector<float> queries_;
+    std::vector<float> queries_; // the rows the index searches, contiguous (restRow_ order)
+    std::vector<std::int64_t> restRow_; // query row of each of them
     std::vector<std::int64_t> labels_;
     std::vector<float> dist_;
     std::vector<std::pair<std::int64_t, std::int64_t>> cellRows_; // (cell, query row), sorted
     std::vector<std::pair<std::size_t, std::size_t>> groups_;     // [begin, end) in cellRows_
     std::vector<std::uint8_t> byCell_;
-    std::vector<float> restQueries_, restDist_;
+    std::vector<float> restQueries_, restDist_; // refine()'s rows; the rows searchByCell left
     std::vector<std::int64_t> restLabels_, redo_;
 };
 
