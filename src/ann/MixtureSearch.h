@@ -35,10 +35,22 @@ public:
         return m >= 1 && m < d && double(queries) * double(d - m) > 2.0 * double(m) * double(d);
     }
 
+    static constexpr int kMaxVertices = 8;
+
     struct Scratch {
         std::vector<float> dots;  // (m − 1) × n: (a_c − a_0) · (p − a_0), c ≥ 1
         std::vector<float> norms; // n: ‖p − a_0‖²
         std::vector<float> acc;   // kBlock
+        std::vector<float> lo, hi;        // restrict()
+        std::vector<std::uint32_t> keep; // restrict()
+        float anchorSq[kMaxAnchors] = {}; // ‖a_c − a_0‖²
+        int m = 0;
+    };
+    // The points restrict() kept, with their rows of the scratch's norms and dots (copied).
+    struct Subset {
+        std::vector<std::int64_t> ids; // point indices, ascending
+        std::vector<float> norms;      // ids.size()
+        std::vector<float> dots;       // (m − 1) × ids.size()
         int m = 0;
     };
     // Sets the anchors (m ≤ kMaxAnchors rows of d floats) of the following queries.
@@ -46,7 +58,20 @@ public:
     // The k nearest points of the query with anchor weights w (m values summing to 1) and values x (d floats,
     // its actual vector, used for the final distances): labels and squared distances ascending,
     // missing results as (−1, +inf). 1 ≤ k ≤ kMaxK.
-    void search(const float* w, const float* x, int k, std::int64_t* outLabels, float* outSqDist, Scratch& s) const;
+    // With `subset` (from restrict() for these anchors), only its points are scanned: the same
+    // result for every query whose weights lie in the hull restrict() was given.
+    void search(const float* w, const float* x, int k, std::int64_t* outLabels, float* outSqDist, Scratch& s,
+                const Subset* subset = nullptr) const;
+
+    // The points that can be among the k nearest of a query whose weights are a convex combination
+    // of the nv ≤ kMaxVertices weight rows `vertices` (m weights each, each row summing to 1; e.g.
+    // the trilinear weights of a sub-box's 8 corners). Every point ranks by Σ_c w_c ‖a_c − p‖²
+    // exactly as by its distance to the query, and that is affine in the weights, so over the hull
+    // it lies between its smallest and largest vertex value; the k smallest largest values bound
+    // the k-th nearest everywhere in the hull, and a point whose smallest value exceeds that bound
+    // (plus a rounding margin of 1e-5 of the largest value) is never among the k nearest. Scans
+    // the points of `from` (a subset for a hull containing this one; null: all points) nv times.
+    void restrict(const float* vertices, int nv, int k, Scratch& s, const Subset* from, Subset& out) const;
 
 private:
     std::int64_t n_ = 0;

@@ -19,6 +19,7 @@ struct Footprint {
     std::int64_t voxel[8];
     double weight[8];
     std::int64_t cell = 0;
+    double frac[3]; // the fractional position in the cell (the weights' x, y, z), each in [0, 1]
 };
 
 inline std::int64_t cellCount(const VolumeSize& s) { return std::int64_t(s.x + 1) * (s.y + 1) * (s.z + 1); }
@@ -46,6 +47,7 @@ inline Footprint footprint(const glm::dvec3& p, const VolumeSize& s) {
         fp.weight[k] = ((k & 1) ? f[0] : 1 - f[0]) * ((k & 2) ? f[1] : 1 - f[1]) * ((k & 4) ? f[2] : 1 - f[2]);
     }
     fp.cell = c[0] + std::int64_t(s.x + 1) * (c[1] + std::int64_t(s.y + 1) * c[2]);
+    for (int a = 0; a < 3; ++a) fp.frac[a] = f[a];
     return fp;
 }
 

@@ -18,6 +18,13 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 enum RowKind : std::uint8_t { kAir = 0, kTight = 1, kCorner = 2, kSearch = 3, kAirSearch = 4 };
 
+// searchByCell's boxes: a box (the cell, then its halves per axis, …) of at least kBoxRows rows
+// is restricted (MixtureSearch::restrict), one of at least kSplitRows is split again, down to
+// boxes of 2^-kBoxDepth of the cell per axis.
+constexpr int kBoxRows = 16;
+constexpr int kSplitRows = 48;
+constexpr int kBoxDepth = 4;
+
 } // namespace
 
 PositionResolver::PositionResolver(const Volume& volume, const SearchResources& resources, const FullDataParams& params)
@@ -44,25 +51,44 @@ std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* p
         groups_.push_back({a, b});
         a = b;
     }
-    std::int64_t done = 0;
-#pragma omp parallel num_threads(threads) reduction(+ : done)
+    std::int64_t done = 0, inSubBox = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : done, inSubBox)
     {
         ann::MixtureSearch::Scratch scratch;
+        std::vector<ann::MixtureSearch::Subset> subsets(std::size_t(kBoxDepth) + 1); // one per box level
         std::vector<float> anchors(std::size_t(ann::MixtureSearch::kMaxAnchors) * std::size_t(d));
+        struct Item {
+            float frac[3]; // the row's position in the cell (Footprint::frac)
+            float w[8];    // its anchor weights, as the collector weighs the corners
+            std::int64_t q;
+        };
+        std::vector<Item> items;
+        std::vector<std::pair<int, Item>> sorted;
 #pragma omp for schedule(dynamic, 1)
         for (std::int64_t g = 0; g < std::int64_t(groups_.size()); ++g) {
             const auto [a, b] = groups_[std::size_t(g)];
             // The cell's distinct unmasked corner voxels are the anchors (clamped faces repeat one).
             std::int64_t corners[8], anchor[8];
             cellCorners(cellRows_[a].first, size, corners);
-            int m = 0;
-            for (const std::int64_t v : corners) {
-                if (volume_.masked(v) || std::find(anchor, anchor + m, v) != anchor + m) continue;
-                std::copy_n(volume_.voxel(v), d, anchors.data() + std::size_t(m) * std::size_t(d));
-                anchor[m++] = v;
+            int m = 0, slot[8];
+            bool masked = false;
+            for (int c = 0; c < 8; ++c) {
+                const std::int64_t v = corners[c];
+                slot[c] = -1;
+                if (volume_.masked(v)) {
+                    masked = true;
+                    continue;
+                }
+                const int j = int(std::find(anchor, anchor + m, v) - anchor);
+                if (j == m) {
+                    std::copy_n(volume_.voxel(v), d, anchors.data() + std::size_t(m) * std::size_t(d));
+                    anchor[m++] = v;
+                }
+                slot[c] = j;
             }
             if (m == 0 || !ann::MixtureSearch::pays(m, d, std::int64_t(b - a))) continue;
             mix.setAnchors(anchors.data(), m, scratch);
+            items.clear();
             for (std::size_t r = a; r < b; ++r) {
                 const std::int64_t q = cellRows_[r].second;
                 // The collector's weights: trilinear, masked corners 0, normalised by their sum o.
@@ -77,20 +103,86 @@ std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* p
                     o += fp.weight[c];
                 }
                 if (!inCell) continue;
-                float w[8];
-                for (int j = 0; j < m; ++j) w[j] = float(wd[j] / o);
-                if (r + 1 < b) { // the next row's data: a cold line of the collector's output by now
-                    const char* next = reinterpret_cast<const char*>(
-                        values + queryRow_[std::size_t(cellRows_[r + 1].second)] * d);
-                    for (std::size_t at = 0; at < std::size_t(d) * sizeof(float); at += 64) __builtin_prefetch(next + at);
-                }
-                mix.search(w, values + queryRow_[std::size_t(q)] * d, k, labels_.data() + q * k, dist_.data() + q * k,
-                           scratch);
-                byCell_[std::size_t(q)] = 1;
-                ++done;
+                Item it{{float(fp.frac[0]), float(fp.frac[1]), float(fp.frac[2])}, {}, q};
+                for (int j = 0; j < m; ++j) it.w[j] = float(wd[j] / o);
+                items.push_back(it);
             }
+            const auto searchRows = [&](std::size_t i0, std::size_t i1, const ann::MixtureSearch::Subset* sub,
+                                        int depth) {
+                if (depth > 0) inSubBox += std::int64_t(i1 - i0);
+                for (std::size_t i = i0; i < i1; ++i) {
+                    const std::int64_t q = items[i].q;
+                    if (i + 1 < i1) { // the next row's data: a cold line of the collector's output by now
+                        const char* next = reinterpret_cast<const char*>(values + queryRow_[std::size_t(items[i + 1].q)] * d);
+                        for (std::size_t at = 0; at < std::size_t(d) * sizeof(float); at += 64) __builtin_prefetch(next + at);
+                    }
+                    mix.search(items[i].w, values + queryRow_[std::size_t(q)] * d, k, labels_.data() + q * k,
+                               dist_.data() + q * k, scratch, sub);
+                    byCell_[std::size_t(q)] = 1;
+                    ++done;
+                }
+            };
+            if (masked) { // the weights are not multilinear in the position: no boxes
+                searchRows(0, items.size(), nullptr, 0);
+                continue;
+            }
+            // Boxes: without a masked corner a row's weights are trilinear in its position in the
+            // cell, so the rows of a box of the cell are convex combinations of the box corners'
+            // weights, and only the points MixtureSearch::restrict keeps for the box can be their
+            // neighbours (the same result as scanning all). Octree-like: a box of enough rows is
+            // restricted from its parent's points and split while it has many; a clamped axis
+            // (a face's half cell repeats its corners) is never split.
+            int axes[3], na = 0;
+            for (int ax = 0; ax < 3; ++ax)
+                if (corners[0] != corners[1 << ax]) axes[na++] = ax;
+            const auto boxes = [&](auto& self, std::size_t i0, std::size_t i1, const float* origin, float h,
+                                   const ann::MixtureSearch::Subset* from, int depth) -> void {
+                if (i1 - i0 < std::size_t(kBoxRows)) return searchRows(i0, i1, from, depth - 1);
+                float vw[8 * 8];
+                const int nv = 1 << na;
+                for (int v = 0; v < nv; ++v) {
+                    double f[3] = {0.0, 0.0, 0.0};
+                    for (int j = 0; j < na; ++j) f[axes[j]] = double(origin[axes[j]]) + (((v >> j) & 1) ? double(h) : 0.0);
+                    double wd[8] = {};
+                    for (int c = 0; c < 8; ++c)
+                        wd[slot[c]] += ((c & 1) ? f[0] : 1 - f[0]) * ((c & 2) ? f[1] : 1 - f[1]) * ((c & 4) ? f[2] : 1 - f[2]);
+                    for (int j = 0; j < m; ++j) vw[v * m + j] = float(wd[j]);
+                }
+                ann::MixtureSearch::Subset& mine = subsets[std::size_t(depth)];
+                mix.restrict(vw, nv, k, scratch, from, mine);
+                if (depth == kBoxDepth || i1 - i0 < std::size_t(kSplitRows) || na == 0)
+                    return searchRows(i0, i1, &mine, depth);
+                const float half = 0.5f * h;
+                sorted.clear();
+                for (std::size_t i = i0; i < i1; ++i) {
+                    int child = 0;
+                    for (int j = 0; j < na; ++j)
+                        child |= (items[i].frac[axes[j]] >= origin[axes[j]] + half ? 1 : 0) << j;
+                    sorted.push_back({child, items[i]});
+                }
+                std::stable_sort(sorted.begin(), sorted.end(),
+                                 [](const auto& x, const auto& y) { return x.first < y.first; });
+                std::size_t starts[9] = {}, at = 0;
+                for (int child = 0; child < nv; ++child) {
+                    starts[child] = i0 + at;
+                    while (at < sorted.size() && sorted[at].first == child) {
+                        items[i0 + at] = sorted[at].second;
+                        ++at;
+                    }
+                }
+                starts[nv] = i1;
+                for (int child = 0; child < nv; ++child) {
+                    float o[3] = {origin[0], origin[1], origin[2]};
+                    for (int j = 0; j < na; ++j)
+                        if ((child >> j) & 1) o[axes[j]] += half;
+                    self(self, starts[child], starts[child + 1], o, half, &mine, depth + 1);
+                }
+            };
+            const float zero[3] = {0.f, 0.f, 0.f};
+            boxes(boxes, 0, items.size(), zero, 1.f, nullptr, 0);
         }
     }
+    lastInSubBox_ = inSubBox;
     return nq - done;
 }
 
@@ -252,6 +344,7 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
     // for the index are gathered into one contiguous block (every row when there is no mixture).
     const std::int64_t rest = res_.mixture() ? searchByCell(nq, points, values) : nq;
     counts.byCell += nq - rest;
+    if (res_.mixture()) counts.inSubBox += lastInSubBox_;
     const double cellSeconds = since(t0);
     if (rest > 0) {
         const bool all = rest == nq;

@@ -92,6 +92,7 @@ private:
     std::vector<std::pair<std::int64_t, std::int64_t>> cellRows_; // (cell, query row), sorted
     std::vector<std::pair<std::size_t, std::size_t>> groups_;     // [begin, end) in cellRows_
     std::vector<std::uint8_t> byCell_;
+    std::int64_t lastInSubBox_ = 0; // searchByCell's rows that scanned a sub-box's points
     std::vector<float> restQueries_, restDist_; // refine()'s rows; the rows searchByCell left
     std::vector<std::int64_t> restLabels_, redo_;
 };

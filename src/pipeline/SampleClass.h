@@ -15,6 +15,7 @@ enum class SampleClass : std::uint8_t {
 struct ResolveCounts {
     std::int64_t air = 0, airSearched = 0, tight = 0, corner = 0, searched = 0;
     std::int64_t byCell = 0; // of `searched`: exact searches shared per cell (ann::MixtureSearch)
+    std::int64_t inSubBox = 0; // of `byCell`: scanning only the points restricted to a box smaller than the cell
     std::int64_t refined = 0; // of `searched`: searched a second time (FullDataParams::refineSpread)
     std::int64_t total() const { return air + tight + corner + searched; }
     std::int64_t queries() const { return searched + airSearched; }
@@ -25,6 +26,7 @@ struct ResolveCounts {
         corner += o.corner;
         searched += o.searched;
         byCell += o.byCell;
+        inSubBox += o.inSubBox;
         refined += o.refined;
         return *this;
     }

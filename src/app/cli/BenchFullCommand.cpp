@@ -990,12 +990,12 @@ Action addBenchFullCommand(CLI::App& app) {
                     pipe.run();
                     const double sec = secondsSince(t0);
                     const pipeline::PipelineStats& ps = pipe.stats();
-                    std::printf("    %.2f s for %lld rays, %lld samples (%lld batches, %lld waves): searched %lld (%lld by cell), "
-                                "tight %lld, corner %lld, air %lld; direct %.2f s, collect %.2f s, classify %.2f s, search %.2f s, "
+                    std::printf("    %.2f s for %lld rays, %lld samples (%lld batches, %lld waves): searched %lld (%lld by cell, %lld of "
+                                "them in sub-boxes), tight %lld, corner %lld, air %lld; direct %.2f s, collect %.2f s, classify %.2f s, search %.2f s, "
                                 "estimate %.2f s, ert %.2f s\n",
                                 sec, (long long)ps.rays, (long long)ps.plannedSamples, (long long)ps.batches,
                                 (long long)ps.waves, (long long)ps.counts.searched, (long long)ps.counts.byCell,
-                                (long long)ps.counts.tight,
+                                (long long)ps.counts.inSubBox, (long long)ps.counts.tight,
                                 (long long)ps.counts.corner, (long long)ps.counts.air, ps.directSeconds,
                                 ps.collectSeconds, ps.timings.classifySeconds, ps.timings.searchSeconds,
                                 ps.timings.estimateSeconds, ps.ertSeconds);

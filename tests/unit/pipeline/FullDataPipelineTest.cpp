@@ -541,6 +541,30 @@ TEST(FullDataPipeline, ExactSearchesSharedPerCellGiveTheBruteForceNeighbours) {
               PositionCacheKey::make(v, *s.volume, *s.embedding, off, 1).search);
 }
 
+TEST(FullDataPipeline, SubBoxesOfCellsGiveTheSameNeighboursAsScanningTheWholeCell) {
+    // Hundreds of rows per cell (a 200² view of a 6³ volume): MixtureSearch::restrict narrows the
+    // points box by box (the cell, its eighths, …) in the unmasked cells, and every row gets the
+    // brute-force neighbours as the rows scanning all points do.
+    const SmallScene s = smallPhantom(6, 24);
+    const ViewSpec v = viewOf(*s.volume, 200, 200);
+    FullDataParams p = exactParams(2);
+    p.backend = AnnBackend::FaissFlat;
+    p.mixtureSearch = true;
+    FullDataPipeline shared;
+    const auto b = runToEnd(s, p, v, shared);
+    const ResolveCounts& c = shared.stats().counts;
+    EXPECT_GT(c.inSubBox, c.byCell / 4) << "of " << c.byCell << " rows shared per cell";
+    const auto oracle = oraclePositions(*s.volume, *s.embedding, shared.cache().plan(), p);
+    ASSERT_EQ(b.size(), oracle.size());
+    std::int64_t differ = 0, searched = 0;
+    for (std::size_t i = 0; i < b.size(); ++i) {
+        differ += glm::length(b[i] - oracle[i]) > 1e-4f;
+        searched += oracle[i] != glm::vec2(kAirPosition);
+    }
+    ASSERT_GT(searched, 20000);
+    EXPECT_LE(differ, searched / 2000) << "of " << searched; // only exact ties may go the other way
+}
+
 TEST(FullDataPipeline, KAboveTheSharedSearchsLimitSearchesEachSampleInstead) {
     // Settings allow k up to 256, MixtureSearch up to kMaxK; above it every sample is searched on
     // its own (before: an exception inside an OpenMP region, std::terminate).
