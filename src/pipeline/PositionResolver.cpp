@@ -229,13 +229,23 @@ std::int64_t PositionResolver::refine(std::int64_t nq, int k, int d, const Label
 
 bool PositionResolver::estimateFromRow(const PositionEstimator& est, const LabelPositions& positions,
                                        const std::int64_t* labels, const float* sqDist, int k, glm::dvec2& out) {
-    std::array<Candidate, PositionEstimator::kMaxCandidates> c;
-    int m = 0;
-    for (int j = 0; j < k && m < PositionEstimator::kMaxCandidates; ++j) {
-        if (labels[j] < 0 || labels[j] >= positions.size()) continue;
-        c[std::size_t(m++)] = {labels[j], std::sqrt(double(std::max(sqDist[j], 0.f))), positions.at(labels[j])};
+    // Candidate has default member initialisers: an array of kMaxCandidates (8 KiB) would be
+    // initialised on every row, the most this costs for the few neighbours a row has.
+    const auto run = [&](Candidate* c) {
+        int m = 0;
+        for (int j = 0; j < k && m < PositionEstimator::kMaxCandidates; ++j) {
+            if (labels[j] < 0 || labels[j] >= positions.size()) continue;
+            c[m++] = {labels[j], std::sqrt(double(std::max(sqDist[j], 0.f))), positions.at(labels[j])};
+        }
+        return est.estimate(std::span<const Candidate>(c, std::size_t(m)), out);
+    };
+    constexpr int kFew = 16;
+    if (k <= kFew) {
+        std::array<Candidate, kFew> c;
+        return run(c.data());
     }
-    return est.estimate(std::span<const Candidate>(c.data(), std::size_t(m)), out);
+    std::vector<Candidate> c(std::size_t(std::min(k, PositionEstimator::kMaxCandidates)));
+    return run(c.data());
 }
 
 void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const float* values, const float* weights,
