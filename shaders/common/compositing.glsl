@@ -13,6 +13,12 @@ void compositeSample(inout vec4 acc, vec3 rgb, float a) {
     acc.a += w;
 }
 
+// acc (premultiplied) over the straight background, returned straight: the colour is divided by
+// the combined alpha (a no-op with an opaque background); no alpha at all gives the background's
+// colour at alpha 0, as a cleared target. core/Color.h's overBackground is the same formula.
 vec4 finishPixel(vec4 acc) {
-    return vec4(acc.rgb + (1.0 - acc.a) * uBackground.rgb, acc.a + (1.0 - acc.a) * uBackground.a);
+    float t = 1.0 - acc.a;
+    float a = acc.a + t * uBackground.a;
+    if (!(a > 0.0)) return vec4(uBackground.rgb, 0.0);
+    return vec4((acc.rgb + t * uBackground.a * uBackground.rgb) / a, a);
 }

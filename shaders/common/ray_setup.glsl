@@ -23,6 +23,15 @@ struct RayInfo {
     int samples;
 };
 
+// The voxel that holds p, never one that the clip box removes entirely: the first sample sits
+// exactly on a clip face, and on a face at a voxel boundary floor(p) would take the clipped-away
+// voxel beyond it (by rounding either way). core/RayGeometry's voxelInClip mirrors this.
+ivec3 voxelInClip(vec3 p, ivec3 size) {
+    ivec3 lo = max(ivec3(floor(uBoxLo)), ivec3(0));
+    ivec3 hi = min(ivec3(ceil(uBoxHi)) - 1, size - 1);
+    return clamp(ivec3(floor(p)), lo, max(lo, hi));
+}
+
 // Slab test against [lo, hi]; returns false for a miss. t is clamped to ≥ 0 (the near plane).
 bool intersectBox(vec3 o, vec3 d, vec3 lo, vec3 hi, out float t0, out float t1) {
     t0 = 0.0;

@@ -5,9 +5,7 @@
 uniform sampler3D uColorVolume;
 
 vec4 sampleColor(vec3 p) {
-    ivec3 size = textureSize(uColorVolume, 0);
-    ivec3 v = clamp(ivec3(floor(p)), ivec3(0), size - 1);
-    return unpremultiply(texelFetch(uColorVolume, v, 0));
+    return unpremultiply(texelFetch(uColorVolume, voxelInClip(p, textureSize(uColorVolume, 0)), 0));
 }
 
 #include "common/raymarch.glsl"

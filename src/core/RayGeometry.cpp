@@ -32,4 +32,14 @@ ClipBox clipBoxVoxels(const glm::dvec3& size, const glm::dvec3& clipMin, const g
     return {clipMin * size, clipMax * size};
 }
 
+glm::ivec3 voxelInClip(const glm::vec3& p, const glm::vec3& lo, const glm::vec3& hi, const glm::ivec3& size) {
+    glm::ivec3 v;
+    for (int a = 0; a < 3; ++a) {
+        const int l = std::max(int(std::floor(lo[a])), 0);
+        const int h = std::max(l, std::min(int(std::ceil(hi[a])) - 1, size[a] - 1));
+        v[a] = std::clamp(int(std::floor(p[a])), l, h);
+    }
+    return v;
+}
+
 } // namespace mvr

@@ -35,4 +35,9 @@ struct ClipBox {
 };
 ClipBox clipBoxVoxels(const glm::dvec3& size, const glm::dvec3& clipMin, const glm::dvec3& clipMax);
 
+// The voxel holding p among those the clip box [lo, hi] (the float values the shaders get)
+// overlaps, clamped to the volume: a sample on a clip face at a voxel boundary never takes the
+// clipped-away voxel beyond it (ray_setup.glsl's voxelInClip, the same float arithmetic).
+glm::ivec3 voxelInClip(const glm::vec3& p, const glm::vec3& lo, const glm::vec3& hi, const glm::ivec3& size);
+
 } // namespace mvr

@@ -2,6 +2,7 @@
 
 #include "render/PreviewFill.h"
 
+#include "core/Color.h"
 #include "core/Error.h"
 #include "core/derived/VoxelTables.h"
 #include "pipeline/RayPlanner.h"
@@ -223,10 +224,8 @@ bool FullDataRenderer::compositeBatchCpu(std::size_t b, const Scene& scene, int 
         }
         const int x = ray.pixel % width, y = ray.pixel / width;
         float* o = image_.data() + 4 * (std::size_t(height - 1 - y) * std::size_t(width) + std::size_t(x));
-        o[0] = float(acc.r + (1 - acc.a) * bg.r);
-        o[1] = float(acc.g + (1 - acc.a) * bg.g);
-        o[2] = float(acc.b + (1 - acc.a) * bg.b);
-        o[3] = float(acc.a + (1 - acc.a) * bg.a);
+        const glm::dvec4 c = overBackground(acc, bg);
+        for (int k = 0; k < 4; ++k) o[k] = float(c[k]);
     }
     return fresh;
 }

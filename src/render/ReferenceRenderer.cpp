@@ -3,6 +3,7 @@
 #include "render/LinearSample.h"
 
 #include "core/Error.h"
+#include "core/Color.h"
 #include "core/RayGeometry.h"
 #include "core/derived/VoxelTables.h"
 #include "render/MaterialReference.h"
@@ -51,6 +52,9 @@ ReferenceRenderer::ReferenceRenderer(const Scene& scene) : scene_(scene), mode_(
     if (!scene.volume || !scene.embedding) throw InputError("<scene>", "volume/embedding", "loaded scene data");
     const Volume& v = *scene.volume;
     size_ = {v.width(), v.height(), v.depth()};
+    const ClipBox box = clipBoxVoxels(glm::dvec3(size_), scene.settings.clipMin, scene.settings.clipMax);
+    clipLo_ = glm::vec3(box.lo); // the shaders' uniforms
+    clipHi_ = glm::vec3(box.hi);
     if (isTwoStepMaterialMode(mode_)) {
         material_ = std::make_shared<const MaterialReference>(scene);
         return;
@@ -84,10 +88,8 @@ glm::dvec4 ReferenceRenderer::trilinear(const std::vector<float>& data, const gl
 glm::dvec4 ReferenceRenderer::sampleColor(const glm::dvec3& p) const {
     switch (mode_) {
     case RenderMode::NN: {
-        const int x = std::clamp(int(std::floor(p.x)), 0, size_.x - 1);
-        const int y = std::clamp(int(std::floor(p.y)), 0, size_.y - 1);
-        const int z = std::clamp(int(std::floor(p.z)), 0, size_.z - 1);
-        const float* c = colors_.data() + 4 * (x + std::int64_t(size_.x) * (y + std::int64_t(size_.y) * z));
+        const glm::ivec3 v = voxelInClip(glm::vec3(p), clipLo_, clipHi_, size_);
+        const float* c = colors_.data() + 4 * (v.x + std::int64_t(size_.x) * (v.y + std::int64_t(size_.y) * v.z));
         if (c[3] <= 0.f) return glm::dvec4(0.0);
         return {double(c[0]) / c[3], double(c[1]) / c[3], double(c[2]) / c[3], c[3]};
     }
@@ -143,9 +145,7 @@ glm::dvec4 ReferenceRenderer::accumulate(const Camera& camera, int px, int py, i
 
 glm::dvec4 ReferenceRenderer::pixel(const Camera& camera, int px, int py, int width, int height) const {
     const glm::dvec4 acc = accumulate(camera, px, py, width, height);
-    const glm::dvec4 bg = scene_.settings.background;
-    return {acc.r + (1 - acc.a) * bg.r, acc.g + (1 - acc.a) * bg.g, acc.b + (1 - acc.a) * bg.b,
-            acc.a + (1 - acc.a) * bg.a};
+    return overBackground(acc, scene_.settings.background);
 }
 
 std::vector<float> ReferenceRenderer::render(const Camera& camera, int width, int height) const {

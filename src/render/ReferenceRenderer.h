@@ -47,6 +47,7 @@ private:
     const Scene& scene_;
     RenderMode mode_;
     glm::ivec3 size_;
+    glm::vec3 clipLo_{0.f}, clipHi_{0.f}; // the clip box in voxels, as the shaders get it (float)
     ColorTfImage tf_;
     std::vector<float> colors_;    // premultiplied per voxel
     std::vector<float> embedding_; // (u·o, v·o, o, 0)

@@ -56,6 +56,7 @@
 #include "ann/HnswIndex.h"
 #include "ann/NeighborIndex.h"
 #include "ann/VoxelIndexSource.h"
+#include "core/Color.h"
 #include "core/Random.h"
 #include "core/io/AtomicFile.h"
 #include "core/Scene.h"
@@ -385,10 +386,6 @@ int regionOf(const MaterialIdImage& ids, const glm::vec2& p) {
     return ids.at(texelIndex(p.x, ids.size), texelIndex(p.y, ids.size));
 }
 
-glm::dvec4 finish(const glm::dvec4& acc, const glm::dvec4& bg) {
-    return {acc.r + (1 - acc.a) * bg.r, acc.g + (1 - acc.a) * bg.g, acc.b + (1 - acc.a) * bg.b,
-            acc.a + (1 - acc.a) * bg.a};
-}
 
 struct ErrorStats {
     double region = 0, meanAbs = 0, over = 0;
@@ -426,7 +423,7 @@ ErrorStats compare(const pipeline::RayPlan& plan, const std::vector<glm::vec2>& 
                 e.differTight += wrong && !unresolved;
             }
         }
-        const glm::dvec4 a = finish(st.acc, bg), b = finish(comp.composite(ray, p, known[r]), bg);
+        const glm::dvec4 a = overBackground(st.acc, bg), b = overBackground(comp.composite(ray, p, known[r]), bg);
         double m = 0;
         for (int k = 0; k < 3; ++k) {
             absSum += std::abs(a[k] - b[k]);

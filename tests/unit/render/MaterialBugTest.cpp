@@ -46,6 +46,12 @@ struct Frame {
         return {p[0], p[1], p[2], p[3]};
     }
     glm::dvec4 centre() const { return at(w / 2, h / 2); }
+    // The ray's accumulated (premultiplied) colour: images are straight, rgb·a undoes that over
+    // the transparent background of prepared().
+    glm::dvec4 centreAccumulated() const {
+        const glm::dvec4 c = centre();
+        return {c.r * c.a, c.g * c.a, c.b * c.a, c.a};
+    }
     std::size_t nonFinite() const {
         std::size_t n = 0;
         for (float v : rgba) n += std::isfinite(v) ? 0 : 1;
@@ -65,7 +71,7 @@ Frame renderOracle(const Scene& s, const Camera& cam, int w, int h) {
 
 Scene prepared(Scene s, RenderMode mode) {
     s.settings.mode = mode;
-    s.settings.background = glm::dvec4(0.0); // the pixel alpha is the ray's own
+    s.settings.background = glm::dvec4(0.0); // the pixel alpha is the ray's own (Frame::centreAccumulated)
     return s;
 }
 
@@ -90,8 +96,8 @@ TEST_P(MaterialBugTest, SlabOpacityIsExactForTheSlabThickness) {
         SCOPED_TRACE(std::string(renderModeName(m)));
         const Frame f = renderGl(context(), prepared(s, m), downZ(vs, 40), 33, 33);
         EXPECT_NEAR(f.centre().a, expected, 2e-4);
-        EXPECT_NEAR(f.centre().g, expected, 2e-4);
-        EXPECT_NEAR(f.centre().r, 0.0, 1e-6);
+        EXPECT_NEAR(f.centreAccumulated().g, expected, 2e-4);
+        EXPECT_NEAR(f.centreAccumulated().r, 0.0, 1e-6);
     }
     // material-embedded walks the Δ lattice: the slab covers L/Δ samples of Δ each.
     Scene e = prepared(s, RenderMode::MaterialEmbedded);
@@ -114,11 +120,11 @@ TEST_P(MaterialBugTest, LastVoxelsAndLastPartialCellAreComposited) {
         SCOPED_TRACE(std::string(renderModeName(m)));
         const Frame f = renderGl(context(), prepared(s, m), downZ(vs, 30), 33, 33);
         if (m == RenderMode::MaterialEmbedded) {
-            EXPECT_GT(f.centre().r, 0.4); // the last samples reach the window centre
-            EXPECT_GT(f.centre().b, 0.05);
+            EXPECT_GT(f.centreAccumulated().r, 0.4); // the last samples reach the window centre
+            EXPECT_GT(f.centreAccumulated().b, 0.05);
         } else {
             EXPECT_NEAR(f.centre().a, expected, 2e-4);
-            EXPECT_NEAR(f.centre().b, 0.5 * double(0.3f), 2e-4);
+            EXPECT_NEAR(f.centreAccumulated().b, 0.5 * double(0.3f), 2e-4);
         }
     }
 }
@@ -135,7 +141,7 @@ TEST_P(MaterialBugTest, McCompositesInteriorsBeforeTransparentInterfaces) {
     s.tf.setTransition(2, 2, {0, 0, 1, 0.25f});
     const double a1 = 1.0 - std::pow(1.0 - double(0.25f), 4);
     const Frame f = renderGl(context(), prepared(s, RenderMode::MaterialMC), downZ(vs, 40), 33, 33);
-    EXPECT_NEAR(f.centre().g, a1, 2e-4);
+    EXPECT_NEAR(f.centreAccumulated().g, a1, 2e-4);
     EXPECT_NEAR(f.centre().a, 1.0 - std::pow(1.0 - double(0.25f), 8), 2e-4);
 }
 

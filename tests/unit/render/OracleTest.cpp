@@ -2,6 +2,7 @@
 // cameras outside, inside, axis-aligned and grazing, several step sizes and clip boxes, on both
 // headless backends.
 #include "core/Phantom.h"
+#include "core/TransferFunction.h"
 #include "render/HeadlessContext.h"
 #include "render/ReferenceRenderer.h"
 #include "render/Renderer.h"
@@ -104,6 +105,107 @@ TEST_P(Oracle, GlMatchesCpuReference) {
     double sum = 0;
     for (std::size_t i = 0; i < gl.size(); i += 4) sum += gl[i] + gl[i + 1] + gl[i + 2];
     EXPECT_GT(sum, 1.0);
+}
+
+// A clip face on a voxel boundary: the voxels beyond it are clipped away and must not show. The
+// first sample of every ray sits on the face, where floor(p) rounds either way (before the fix
+// ≈ 70 % of the pixels showed the clipped-away red layer, on the GPU and in the oracle alike).
+TEST(OracleClip, NnNeverShowsAVoxelBeyondAClipFaceOnAVoxelBoundary) {
+    const int n = 16;
+    std::vector<float> values(std::size_t(n) * n * n), xy;
+    for (int z = 0; z < n; ++z)
+        for (int i = 0; i < n * n; ++i) {
+            const float v = z >= n / 2 ? 1.f : 0.f; // z ≥ 8 red, z < 8 green
+            values[std::size_t(z) * n * n + std::size_t(i)] = v;
+            xy.push_back(v);
+            xy.push_back(v);
+        }
+    Scene s;
+    s.volume = std::make_shared<Volume>(VolumeSize{n, n, n}, 1, values);
+    s.embedding = std::make_shared<Embedding>(xy);
+    TfRegion green, red;
+    green.rectMin = {0.0, 0.0};
+    green.rectMax = {0.3, 0.3};
+    green.color = {0.f, 1.f, 0.f, 1.f};
+    red.rectMin = {0.7, 0.7};
+    red.rectMax = {1.0, 1.0};
+    red.color = {1.f, 0.f, 0.f, 1.f};
+    s.tf.addRegion(green);
+    s.tf.addRegion(red);
+    s.settings.mode = RenderMode::NN;
+    s.settings.stepSize = 0.5;
+    for (const bool fromAbove : {true, false}) {
+        // Keep z < 8 and look at the face from +z, or keep z ≥ 8 and look from −z: either way the
+        // kept side faces the camera across the clip plane z = 8.
+        s.settings.clipMin = {0.0, 0.0, fromAbove ? 0.0 : 0.5};
+        s.settings.clipMax = {1.0, 1.0, fromAbove ? 0.5 : 1.0};
+        Camera cam;
+        cam.target = glm::dvec3(n / 2.0);
+        cam.eye = cam.target + glm::dvec3(0.3, 0.2, fromAbove ? 2.5 * n : -2.5 * n);
+        const std::vector<float> cpu = ReferenceRenderer(s).render(cam, 48, 48);
+        auto ctx = HeadlessContext::create(GlBackend::OsMesa);
+        Renderer renderer(ctx->limits());
+        renderer.render(s, cam, 48, 48);
+        const std::vector<float> gl = renderer.readFloat();
+        for (const auto* img : {&cpu, &gl}) {
+            int hit = 0, wrong = 0;
+            for (std::size_t i = 0; i < img->size(); i += 4) {
+                const float r = (*img)[i], g = (*img)[i + 1];
+                if (r + g < 0.5f) continue; // background
+                ++hit;
+                wrong += fromAbove ? r > g : g > r; // the clipped-away side's colour dominates
+            }
+            EXPECT_GT(hit, 500) << (img == &cpu ? "oracle" : "gl");
+            EXPECT_EQ(wrong, 0) << (img == &cpu ? "oracle" : "gl") << (fromAbove ? " from above" : " from below")
+                                << ", of " << hit << " pixels";
+        }
+        EXPECT_LE(compare(gl, cpu, 48, 2.0 / 255.0).fractionOver, 0.001);
+    }
+}
+
+// A translucent background: images leave mvr straight (PNG), so a pixel's colour is the colour
+// composited over the background divided by the combined alpha — a green-only scene over a
+// transparent background stays pure green at partial alpha (before: premultiplied, g ≈ alpha).
+TEST(OracleBackground, ATranslucentBackgroundGivesStraightColours) {
+    auto ph = phantom(16, 4);
+    Scene s = sceneOf(*ph);
+    s.tf = TransferFunction();
+    TfRegion all;
+    all.rectMin = {0.0, 0.0};
+    all.rectMax = {1.0, 1.0};
+    all.color = {0.f, 1.f, 0.f, 0.02f};
+    s.tf.addRegion(all);
+    s.settings.mode = RenderMode::Preclass;
+    const Camera cam = orbit(16, 30, 20, 2.0);
+    auto ctx = HeadlessContext::create(GlBackend::OsMesa);
+    Renderer renderer(ctx->limits());
+    for (const glm::dvec4 bg : {glm::dvec4(0, 0, 0, 0), glm::dvec4(1, 0, 1, 0.5), glm::dvec4(0.2, 0.4, 0.6, 1.0)}) {
+        s.settings.background = bg;
+        renderer.render(s, cam, 40, 32);
+        const std::vector<float> gl = renderer.readFloat();
+        const std::vector<float> cpu = ReferenceRenderer(s).render(cam, 40, 32);
+        EXPECT_LE(compare(gl, cpu, 40, 2.0 / 255.0).fractionOver, 0.001) << "background a " << bg.a;
+        int partial = 0;
+        for (std::size_t i = 0; i < gl.size(); i += 4) {
+            const float a = gl[i + 3];
+            if (bg.a == 0.0) {
+                if (a <= 0.f) continue;
+                EXPECT_NEAR(gl[i + 1], 1.0, 1e-3) << "pixel " << i / 4 << " alpha " << a; // pure green
+                EXPECT_NEAR(gl[i], 0.0, 1e-3);
+                partial += a < 0.9f;
+            } else if (bg.a == 0.5 && a > 0.5f + 1e-3f) {
+                // Over magenta at ½: green mixes in, red and blue equal, every channel ≤ 1.
+                EXPECT_NEAR(gl[i], gl[i + 2], 1e-4);
+                EXPECT_LE(gl[i + 1], 1.0f + 1e-5f);
+                ++partial;
+            } else if (bg.a == 1.0) {
+                EXPECT_EQ(a, 1.0f);
+            }
+        }
+        if (bg.a < 1.0) {
+            EXPECT_GT(partial, 50) << "background a " << bg.a;
+        }
+    }
 }
 
 const OracleCase kCases[] = {
