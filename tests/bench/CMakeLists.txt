@@ -21,12 +21,29 @@ add_test(NAME bench.smoke.modes-full
          COMMAND sh -c "rm -rf '${out}/modes-full' && '$<TARGET_FILE:mvr>' bench --phantom 12,4 --modes full,nn --sizes 32x32 --runs 3 --warmup 0 --ess on --out '${out}/modes-full' && awk -F, '$2==\"full\" { if ($5 + 0 < 0.1) { print \"full min_ms \" $5; bad = 1 } n++ } END { exit bad || n != 1 }' '${out}/modes-full/bench.csv'")
 # Bad options fail before anything is measured, with a message naming the option, and leave no CSV.
 add_test(NAME bench.smoke.full-bad-frame-configs
-         COMMAND sh -c "rm -rf '${out}/badfc' && for fc in , bogus; do if '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 10 --repeat 1 --configs default --frame-configs $fc --out '${out}/badfc' > '${out}/badfc.log' 2>&1; then echo \"--frame-configs $fc was accepted\"; exit 1; fi; grep -q -- '--frame-configs' '${out}/badfc.log' || exit 1; if grep -q 'exact 2-NN' '${out}/badfc.log'; then echo \"--frame-configs $fc was checked after the measurement\"; exit 1; fi; test ! -e '${out}/badfc/bench_full.csv' || exit 1; done")
+         COMMAND sh -c "rm -rf '${out}/badfc' && mkdir -p '${out}' && for fc in , bogus; do if '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 10 --repeat 1 --configs default --frame-configs $fc --out '${out}/badfc' > '${out}/badfc.log' 2>&1; then echo \"--frame-configs $fc was accepted\"; exit 1; fi; grep -q -- '--frame-configs' '${out}/badfc.log' || exit 1; if grep -q 'exact 2-NN' '${out}/badfc.log'; then echo \"--frame-configs $fc was checked after the measurement\"; exit 1; fi; test ! -e '${out}/badfc/bench_full.csv' || exit 1; done")
 # A CSV that cannot be written is an error, not a 'wrote' line (the target is a folder here).
 add_test(NAME bench.smoke.full-unwritable-csv
          COMMAND sh -c "rm -rf '${out}/nocsv' && mkdir -p '${out}/nocsv/bench_full.csv' && if '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 10 --repeat 1 --configs default --out '${out}/nocsv'; then exit 1; fi")
+# Modes without empty-space skipping (mip, full) are measured once with --ess both: one row with
+# ess n/a each (not an "on" and an "off" row of the same pass), and speed-up n/a.
+add_test(NAME bench.smoke.ess-na
+         COMMAND sh -c "rm -rf '${out}/essna' && '$<TARGET_FILE:mvr>' bench --phantom 12,4 --modes nn,mip,full --sizes 16x16 --runs 1 --warmup 0 --ess both --out '${out}/essna' > /dev/null && cat '${out}/essna/bench.csv' '${out}/essna/ess_speedup.csv' && awk -F, '$2==\"mip\" || $2==\"full\" { if ($3 != \"n/a\") bad = 1; n++ } $2==\"nn\" { nn[$3]++ } END { exit bad || n != 2 || nn[\"on\"] != 1 || nn[\"off\"] != 1 }' '${out}/essna/bench.csv' && grep -q '^16x16,mip,n/a$' '${out}/essna/ess_speedup.csv' && grep -q '^16x16,full,n/a$' '${out}/essna/ess_speedup.csv'")
+# ess_speedup.csv that cannot be written is an error (the target is a folder here), not a 'wrote'
+# line with exit 0; no temporary file is left behind.
+add_test(NAME bench.smoke.unwritable-ess-csv
+         COMMAND sh -c "rm -rf '${out}/noess' && mkdir -p '${out}/noess/ess_speedup.csv' && if '$<TARGET_FILE:mvr>' bench --phantom 12,4 --modes nn --sizes 16x16 --runs 1 --warmup 0 --ess both --out '${out}/noess'; then exit 1; fi; ls '${out}/noess'; test -z \"$(ls '${out}/noess' | grep tmp)\"")
+# Without --ess both, an earlier run's ess_speedup.csv is removed (it would pass for this run's).
+add_test(NAME bench.smoke.stale-ess-csv
+         COMMAND sh -c "rm -rf '${out}/stale' && mkdir -p '${out}/stale' && echo 'size,mode,speedup' > '${out}/stale/ess_speedup.csv' && '$<TARGET_FILE:mvr>' bench --phantom 12,4 --modes nn --sizes 16x16 --runs 1 --warmup 0 --ess on --out '${out}/stale' > /dev/null && test -s '${out}/stale/bench.csv' && test ! -e '${out}/stale/ess_speedup.csv'")
+# A full-data mode reports its progress (index build, positions) on stderr, also into a log.
+add_test(NAME bench.smoke.full-progress
+         COMMAND sh -c "rm -rf '${out}/progress' && mkdir -p '${out}/progress' && '$<TARGET_FILE:mvr>' bench --phantom 12,4 --modes full --sizes 16x16 --runs 1 --warmup 0 --ess on --out '${out}/progress/b' > /dev/null 2> '${out}/progress/err.log'; rc=$?; cat '${out}/progress/err.log'; test $rc -eq 0 && grep -q '^\\[16x16 full\\] positions *100 %' '${out}/progress/err.log'")
 set_tests_properties(bench.smoke.modes bench.smoke.modes-full bench.smoke.full bench.smoke.full-serial bench.smoke.full-bad-frame-configs
-                     bench.smoke.full-unwritable-csv PROPERTIES LABELS bench TIMEOUT 300)
+                     bench.smoke.full-unwritable-csv bench.smoke.ess-na bench.smoke.unwritable-ess-csv bench.smoke.stale-ess-csv
+                     bench.smoke.full-progress PROPERTIES LABELS bench TIMEOUT 300)
+set_property(TEST bench.smoke.ess-na APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)
+set_property(TEST bench.smoke.full-progress APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache-progress)
 set_property(TEST bench.smoke.full APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)
 set_property(TEST bench.smoke.modes-full APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)
 set_property(TEST bench.smoke.full-serial APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)

@@ -14,7 +14,39 @@ add_test(NAME cli.scene.number-overflow
          COMMAND sh -c "mkdir -p '${out}' && printf '{\"mvr_scene\": 1, \"volume\": {\"file\": \"v.nrrd\"}, \"embedding\": {\"file\": \"e.npy\"}, \"settings\": {\"step_size\": 1e400}}' > '${out}/big.json' && '${mvr}' info '${out}/big.json' > '${out}/big.log' 2>&1; rc=$?; cat '${out}/big.log'; test $rc -eq 2 && grep -q 'big.json' '${out}/big.log'")
 # --phantom N[,D] takes whole numbers only.
 add_test(NAME cli.phantom.whole-numbers
-         COMMAND sh -c "if '${mvr}' bench-full --phantom 16abc,4 --size 8x8 --rays 1 --configs default --out '${out}/ph' > '${out}/ph.log' 2>&1; then exit 1; fi; cat '${out}/ph.log'; grep -q -- '--phantom' '${out}/ph.log'")
-set_tests_properties(cli.render.full-first-frame cli.scene.number-overflow cli.phantom.whole-numbers PROPERTIES
-                     LABELS cli TIMEOUT 120)
+         COMMAND sh -c "mkdir -p '${out}' && if '${mvr}' bench-full --phantom 16abc,4 --size 8x8 --rays 1 --configs default --out '${out}/ph' > '${out}/ph.log' 2>&1; then exit 1; fi; cat '${out}/ph.log'; grep -q -- '--phantom' '${out}/ph.log'")
+# Basic modes: the first (cold) frame is reported apart, time and prepare; "ms per frame" is the
+# median of frames 2..N (the old line gave the median of all N and the last frame's prepare).
+add_test(NAME cli.render.repeat-first-frame
+         COMMAND sh -c "rm -rf '${out}/rep' && mkdir -p '${out}/rep' && '${mvr}' phantom --out '${out}/rep' --size 16 --dims 4 >/dev/null && '${mvr}' render --scene '${out}/rep/scene.json' --mode nn --size 16x16 --repeat 3 --gl osmesa --out '${out}/rep/a.png' > '${out}/rep/3.log' && '${mvr}' render --scene '${out}/rep/scene.json' --mode nn --size 16x16 --gl osmesa --out '${out}/rep/b.png' > '${out}/rep/1.log' && cat '${out}/rep/3.log' '${out}/rep/1.log' && grep -q ': [0-9.]* ms per frame (median of frames 2..3; prepare [0-9.]* ms); first frame [0-9.]* ms (prepare [0-9.]* ms)' '${out}/rep/3.log' && grep -q ': [0-9.]* ms per frame (the first frame; prepare [0-9.]* ms)' '${out}/rep/1.log'")
+# Options are checked before the scene is loaded or the phantom generated: the error names the
+# option (here the scene file does not even exist), and --sizes is called --sizes.
+add_test(NAME cli.options.checked-first
+         COMMAND sh -c "mkdir -p '${out}/opt' && cd '${out}/opt' && \
+           if '${mvr}' render --scene missing.json --gl bogus --out a.png > gl.log 2>&1; then exit 1; fi; cat gl.log; grep -q -- '--gl' gl.log || exit 1; \
+           if '${mvr}' render --scene missing.json --size 0x16 --out a.png > size.log 2>&1; then exit 1; fi; cat size.log; grep -q -- '--size' size.log || exit 1; \
+           if '${mvr}' bench --phantom 16,4 --gl bogus --out b > bgl.log 2>&1; then exit 1; fi; cat bgl.log; grep -q -- '--gl' bgl.log && ! grep -q 'generating the phantom' bgl.log || exit 1; \
+           if '${mvr}' bench --phantom 16,4 --sizes 16x16,0x16 --out b > bsz.log 2>&1; then exit 1; fi; cat bsz.log; grep -q -- '--sizes' bsz.log && ! grep -q 'generating the phantom' bsz.log || exit 1; \
+           test ! -e b")
+# Duplicate --sizes / --modes entries are errors (they were measured and written twice).
+add_test(NAME cli.bench.duplicates
+         COMMAND sh -c "mkdir -p '${out}/dup' && cd '${out}/dup' && \
+           if '${mvr}' bench --phantom 16,4 --sizes 16x16,16x16 --runs 1 --warmup 0 --out b > s.log 2>&1; then exit 1; fi; cat s.log; grep -q -- '--sizes.*twice' s.log || exit 1; \
+           if '${mvr}' bench --phantom 16,4 --modes nn,mip,nn --sizes 16x16 --runs 1 --warmup 0 --out b > m.log 2>&1; then exit 1; fi; cat m.log; grep -q -- '--modes.*twice' m.log || exit 1; \
+           test ! -e b/bench.csv")
+# A phantom too large to hold fails up front naming the options and the byte count (1024³·64·4
+# bytes), not with a bare std::bad_alloc; also through `bench --phantom`.
+add_test(NAME cli.phantom.too-large
+         COMMAND sh -c "mkdir -p '${out}/big' && cd '${out}/big' && \
+           if '${mvr}' phantom --out p --size 1024 --dims 64 > p.log 2>&1; then exit 1; fi; cat p.log; grep -q -- '--size/--dims.*274877906944 bytes' p.log && ! grep -q bad_alloc p.log || exit 1; \
+           if '${mvr}' bench --phantom 1024,64 --out b > b.log 2>&1; then exit 1; fi; cat b.log; grep -q -- '--phantom.*274877906944 bytes' b.log && ! grep -q bad_alloc b.log || exit 1; \
+           test ! -e p/scene.json")
+# --seed past 2^64 - 1 is an error, not clamped to 18446744073709551615; the largest value is fine.
+add_test(NAME cli.phantom.seed-range
+         COMMAND sh -c "rm -rf '${out}/seed' && mkdir -p '${out}/seed' && cd '${out}/seed' && \
+           if '${mvr}' phantom --out p --size 8 --dims 2 --seed 99999999999999999999 > bad.log 2>&1; then exit 1; fi; cat bad.log; grep -q -- '--seed' bad.log && test ! -e p/scene.json || exit 1; \
+           '${mvr}' phantom --out q --size 8 --dims 2 --seed 18446744073709551615 > ok.log && grep -q 's18446744073709551615' ok.log")
+set_tests_properties(cli.render.full-first-frame cli.scene.number-overflow cli.phantom.whole-numbers
+                     cli.render.repeat-first-frame cli.options.checked-first cli.bench.duplicates cli.phantom.too-large
+                     cli.phantom.seed-range PROPERTIES LABELS cli TIMEOUT 120)
 set_property(TEST cli.render.full-first-frame APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)

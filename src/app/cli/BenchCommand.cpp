@@ -8,13 +8,24 @@
 // median(mode) / median(baseline) of the same rounds. Writes DIR/bench.csv, DIR/ess_speedup.csv
 // and DIR/bench.png (ratios and ESS speed-ups, drawn by PlotPng). A full-data mode's figure is a
 // new view's whole frame (neighbour positions + composite; `mvr bench-full` measures those in
-// depth), not the near-free re-composite of a view already computed.
+// depth), not the near-free re-composite of a view already computed; their progress (index builds
+// can take minutes) goes to stderr.
+//
+// Empty-space skipping exists only in the modes that bind an occupancy grid (nn, preclass,
+// embedded: Renderer::render). Every other mode (mip, the full-data and material modes) renders
+// the same pass whatever --ess says, so it is measured once and its bench.csv rows have ess `n/a`
+// (the header stays size,mode,ess,…); with --ess both its ess_speedup.csv speed-up is `n/a` too.
+// The options (--modes, --sizes without duplicates, --gl) are checked before the scene is loaded or
+// the phantom generated. The CSVs are written atomically (io::AtomicFile: a failed write is an
+// error and leaves no half file); without --ess both, a stale DIR/ess_speedup.csv of an earlier run
+// is removed.
 #ifdef MVR_HAVE_RENDER
 #include "CliCommon.h"
 #include "Commands.h"
 #include "PlotPng.h"
 
 #include "core/Scene.h"
+#include "core/io/AtomicFile.h"
 #include "render/FullDataRenderer.h"
 #include "render/HeadlessContext.h"
 #include "render/Renderer.h"
@@ -27,20 +38,30 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace mvr::cli {
 
 namespace {
 
+// The modes whose pass skips empty space (Renderer::render binds an occupancy grid for these
+// only); the others render the same pass with ESS on or off.
+bool modeHasEss(RenderMode m) {
+    return m == RenderMode::NN || m == RenderMode::Preclass || m == RenderMode::Embedded;
+}
+
 struct Config {
     std::optional<RenderMode> mode; // empty = the baseline
     bool ess = true;
     std::vector<double> times;
     std::int64_t bricks = 0; // 0 = the pass uses no occupancy grid, so ESS cannot change it
+    std::string essName() const { return !mode ? "-" : !modeHasEss(*mode) ? "n/a" : ess ? "on" : "off"; }
     std::string label() const {
-        return mode ? std::string(renderModeName(*mode)) + "/ess-" + (ess ? "on" : "off") : "baseline";
+        if (!mode) return "baseline";
+        return std::string(renderModeName(*mode)) + (modeHasEss(*mode) ? "/ess-" + essName() : "");
     }
 };
 
@@ -72,7 +93,8 @@ void writePlot(const std::filesystem::path& file, const std::vector<Row>& rows, 
             for (RenderMode m : modes) {
                 double r = NAN;
                 for (const Row& row : rows)
-                    if (row.size == size && row.mode == renderModeName(m) && row.ess == (ess ? "on" : "off"))
+                    if (row.size == size && row.mode == renderModeName(m) &&
+                        (row.ess == (ess ? "on" : "off") || row.ess == "n/a")) // n/a: the same pass either way
                         r = row.ratio;
                 v.push_back(r);
             }
@@ -111,7 +133,8 @@ Action addBenchCommand(CLI::App& app) {
     cmd->add_option("--sizes", o->sizes, "comma-separated image sizes WxH")->capture_default_str();
     cmd->add_option("--runs", o->runs, "timed renders per configuration")->check(CLI::Range(1, 1000))->capture_default_str();
     cmd->add_option("--warmup", o->warmup, "untimed renders first")->check(CLI::Range(0, 100))->capture_default_str();
-    cmd->add_option("--gl", o->gl, "GL backend osmesa|egl (default: $MVR_GL or egl)");
+    cmd->add_option("--gl", o->gl, "GL backend osmesa|egl (default: $MVR_GL or egl)")
+        ->check(CLI::IsMember({"osmesa", "egl"}, CLI::ignore_case));
     cmd->add_option("--ess", o->ess, "empty-space skipping on|off|both")
         ->check(CLI::IsMember({"on", "off", "both"}))
         ->capture_default_str();
@@ -119,20 +142,32 @@ Action addBenchCommand(CLI::App& app) {
     return [o]() {
         if (o->scene.empty() == o->phantom.empty())
             throw CLI::ValidationError("--scene/--phantom", "give exactly one of --scene S.json or --phantom N[,D]");
+        // Every option is checked before the scene is loaded or the phantom generated.
         std::vector<RenderMode> modes;
-        for (const std::string& m : splitCommas(o->modes)) modes.push_back(parseModeOption(m));
+        for (const std::string& m : splitCommas(o->modes)) {
+            const RenderMode mode = parseModeOption(m);
+            if (std::find(modes.begin(), modes.end(), mode) != modes.end())
+                throw CLI::ValidationError("--modes", "the mode '" + std::string(renderModeName(mode)) +
+                                                          "' is given twice in '" + o->modes + "'");
+            modes.push_back(mode);
+        }
         std::vector<std::pair<int, int>> sizes;
         std::vector<std::string> sizeNames;
         for (const std::string& s : splitCommas(o->sizes)) {
-            sizes.push_back(parseSize(s));
-            sizeNames.push_back(std::to_string(sizes.back().first) + "x" + std::to_string(sizes.back().second));
+            const std::pair<int, int> size = parseSize(s, "--sizes");
+            const std::string name = std::to_string(size.first) + "x" + std::to_string(size.second);
+            if (std::find(sizes.begin(), sizes.end(), size) != sizes.end())
+                throw CLI::ValidationError("--sizes", "the size " + name + " is given twice in '" + o->sizes + "'");
+            sizes.push_back(size);
+            sizeNames.push_back(name);
         }
         if (modes.empty() || sizes.empty()) throw CLI::ValidationError("--modes/--sizes", "at least one entry each");
         const std::vector<bool> essList =
             o->ess == "both" ? std::vector<bool>{true, false} : std::vector<bool>{o->ess == "on"};
+        const GlBackend glBackend = o->gl.empty() ? defaultGlBackend() : parseGlBackend(o->gl);
 
         Scene scene = o->scene.empty() ? phantomSceneOption(o->phantom) : loadScene(o->scene);
-        auto ctx = HeadlessContext::create(o->gl.empty() ? defaultGlBackend() : parseGlBackend(o->gl));
+        auto ctx = HeadlessContext::create(glBackend);
         const std::string backend(glBackendName(ctx->backend()));
         const std::string rendererString = ctx->description();
         // Two renderers: the baseline and mip both use the one-channel table, so sharing one
@@ -152,8 +187,13 @@ Action addBenchCommand(CLI::App& app) {
         for (std::size_t si = 0; si < sizes.size(); ++si) {
             const auto [w, h] = sizes[si];
             std::vector<Config> configs{Config{}};
-            for (RenderMode m : modes)
+            for (RenderMode m : modes) {
+                if (!modeHasEss(m)) {
+                    configs.push_back(Config{m, essList.front(), {}}); // the same pass either way: once
+                    continue;
+                }
                 for (bool ess : essList) configs.push_back(Config{m, ess, {}});
+            }
             auto renderOnce = [&](Config& c) {
                 if (!c.mode) return baseRenderer.renderBaseline(scene, cam, w, h, BaselinePass::Composite1D).gpuMs;
                 scene.settings.mode = *c.mode;
@@ -162,7 +202,7 @@ Action addBenchCommand(CLI::App& app) {
                     // A repeat of the same view would only find its positions cached: every run is
                     // a new view's frame (the index stays in memory), positions and composite.
                     Renderer fresh(ctx->limits());
-                    fresh.fullData().setProgress({});
+                    fresh.fullData().setProgress(stderrProgress("[" + sizeNames[si] + " " + c.label() + "]"));
                     const FrameStats st = fresh.render(scene, cam, w, h);
                     c.bricks = st.bricks;
                     return st.cpuPrepareMs + st.gpuMs;
@@ -191,7 +231,7 @@ Action addBenchCommand(CLI::App& app) {
                 Row r;
                 r.size = sizeNames[si];
                 r.mode = c.mode ? std::string(renderModeName(*c.mode)) : "baseline";
-                r.ess = c.mode ? (c.ess ? "on" : "off") : "-";
+                r.ess = c.essName();
                 r.median = median(c.times);
                 r.min = *std::min_element(c.times.begin(), c.times.end());
                 r.max = *std::max_element(c.times.begin(), c.times.end());
@@ -201,11 +241,14 @@ Action addBenchCommand(CLI::App& app) {
             }
             if (essList.size() == 2)
                 for (std::size_t mi = 0; mi < modes.size(); ++mi) {
-                    const Config &cOn = configs[1 + 2 * mi], &cOff = configs[2 + 2 * mi];
-                    const double on = median(cOn.times), off = median(cOff.times);
-                    // A mode without an occupancy grid (mip) renders the same pass either way:
-                    // its "speed-up" would be noise, so it is reported as n/a.
-                    speedups[si][mi] = cOn.bricks > 0 && on > 0 ? off / on : NAN;
+                    // A mode without an occupancy grid (mip, full-data, material) renders the same
+                    // pass either way and was measured once: its speed-up is n/a (NaN).
+                    const Config *cOn = nullptr, *cOff = nullptr;
+                    for (const Config& c : configs)
+                        if (c.mode == modes[mi] && modeHasEss(modes[mi])) (c.ess ? cOn : cOff) = &c;
+                    if (!cOn || !cOff) continue;
+                    const double on = median(cOn->times), off = median(cOff->times);
+                    speedups[si][mi] = cOn->bricks > 0 && on > 0 ? off / on : NAN;
                 }
         }
 
@@ -230,7 +273,8 @@ Action addBenchCommand(CLI::App& app) {
         const std::filesystem::path dir(o->out);
         std::filesystem::create_directories(dir);
         {
-            std::ofstream csv(dir / "bench.csv");
+            io::AtomicFile file(dir / "bench.csv");
+            std::ofstream& csv = file.stream();
             csv << "size,mode,ess,median_ms,min_ms,max_ms,ratio_to_baseline,runs,backend,renderer_string\n";
             char buf[160];
             for (const Row& r : rows) {
@@ -238,19 +282,28 @@ Action addBenchCommand(CLI::App& app) {
                 csv << r.size << ',' << r.mode << ',' << r.ess << ',' << buf << ',' << backend << ','
                     << csvField(rendererString) << '\n';
             }
-            if (!csv) throw std::runtime_error("cannot write " + (dir / "bench.csv").string());
+            file.commit();
         }
+        const std::filesystem::path essCsv = dir / "ess_speedup.csv";
         if (essList.size() == 2) {
-            std::ofstream csv(dir / "ess_speedup.csv");
+            io::AtomicFile file(essCsv);
+            std::ofstream& csv = file.stream();
             csv << "size,mode,speedup\n";
             for (std::size_t si = 0; si < sizes.size(); ++si)
                 for (std::size_t mi = 0; mi < modes.size(); ++mi)
                     csv << sizeNames[si] << ',' << renderModeName(modes[mi]) << ','
                         << (std::isfinite(speedups[si][mi]) ? std::to_string(speedups[si][mi]) : "n/a") << '\n';
+            file.commit();
+        } else {
+            // An earlier --ess both run's speed-ups would sit beside this run's bench.csv as if measured with it.
+            std::error_code ec;
+            std::filesystem::remove(essCsv, ec);
+            if (ec) throw std::runtime_error(essCsv.string() + ": cannot remove the stale file: " + ec.message());
         }
         writePlot(dir / "bench.png", rows, sizeNames, modes, essList, speedups,
                   "mvr bench: " + what + ", " + backend + ", " + std::to_string(o->runs) + " runs");
-        std::printf("\nwrote %s, %s\n", (dir / "bench.csv").string().c_str(), (dir / "bench.png").string().c_str());
+        std::printf("\nwrote %s%s, %s\n", (dir / "bench.csv").string().c_str(),
+                    essList.size() == 2 ? (", " + essCsv.string()).c_str() : "", (dir / "bench.png").string().c_str());
         return 0;
     };
 }

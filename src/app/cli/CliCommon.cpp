@@ -1,17 +1,21 @@
 #include "CliCommon.h"
 
 #include "core/Phantom.h"
+#include "core/Volume.h"
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <memory>
+#include <mutex>
 #include <sstream>
 
-#include <algorithm>
+#include <unistd.h>
 
 namespace mvr::cli {
 
-std::pair<int, int> parseSize(const std::string& s) {
+std::pair<int, int> parseSize(const std::string& s, const std::string& option) {
     const auto x = s.find('x');
     try {
         if (x == std::string::npos) throw std::invalid_argument(s);
@@ -20,7 +24,7 @@ std::pair<int, int> parseSize(const std::string& s) {
         if (a != x || b != s.size() - x - 1 || w < 1 || h < 1 || w > 16384 || h > 16384) throw std::invalid_argument(s);
         return {w, h};
     } catch (const std::logic_error&) {
-        throw CLI::ValidationError("--size", "expected WxH with 1 ≤ W, H ≤ 16384, got '" + s + "'");
+        throw CLI::ValidationError(option, "expected WxH with 1 ≤ W, H ≤ 16384, got '" + s + "'");
     }
 }
 
@@ -63,9 +67,65 @@ Scene phantomSceneOption(const std::string& spec) {
     } catch (const std::logic_error&) {
         throw CLI::ValidationError("--phantom", "expected N or N,D (2 ≤ N ≤ 1024, 1 ≤ D ≤ 4096), got '" + spec + "'");
     }
+    checkPhantomBytes(p.size, p.dims, "--phantom");
     std::printf("generating the phantom %d³ × %d ...\n", p.size, p.dims);
     std::fflush(stdout);
     return makePhantomScene(makePhantom(p));
+}
+
+std::int64_t phantomByteLimit() {
+    std::int64_t limit = Volume::kMaxValues * std::int64_t(sizeof(float));
+    const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
+    if (pages > 0 && pageSize > 0) limit = std::min(limit, std::int64_t(pages) * std::int64_t(pageSize));
+    return limit;
+}
+
+void checkPhantomBytes(int size, int dims, const std::string& options) {
+    // size ≤ 1024 and dims ≤ 4096 (checked before): the product is < 2^44 and fits in int64.
+    const std::int64_t bytes = std::int64_t(size) * size * size * dims * std::int64_t(sizeof(float));
+    const std::int64_t limit = phantomByteLimit();
+    if (bytes <= limit) return;
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "the phantom %d³ × %d needs N³·D·4 = %lld bytes (%.1f GiB) of voxel values, more than the %lld "
+                  "bytes (%.1f GiB) allowed (the smaller of the volume cap, %lld values = 64 GiB of float, and this "
+                  "machine's memory); choose a smaller size or fewer dims",
+                  size, dims, static_cast<long long>(bytes), double(bytes) / double(1ll << 30),
+                  static_cast<long long>(limit), double(limit) / double(1ll << 30),
+                  static_cast<long long>(Volume::kMaxValues));
+    throw CLI::ValidationError(options, buf);
+}
+
+std::function<void(double, const std::string&)> stderrProgress(std::string prefix) {
+    struct State {
+        std::mutex m;
+        std::string stage;
+        int step = -1;
+        bool open = false;    // a terminal line without its newline yet
+        bool started = false; // anything printed yet
+    };
+    auto st = std::make_shared<State>();
+    const bool tty = ::isatty(2) != 0;
+    return [st, tty, prefix = std::move(prefix)](double f, const std::string& stage) {
+        const int pct = std::clamp(int(f * 100.0), 0, 100);
+        // A terminal gets every percent; a log every 10 % of a stage, its start and its end.
+        const int step = tty ? pct : (f >= 1.0 ? 10 : pct / 10);
+        std::lock_guard<std::mutex> lock(st->m);
+        if (stage == st->stage && step == st->step) return;
+        // On a terminal the caller's stdout line may be unfinished (bench's "run k/N:" line): the
+        // first report starts a line of its own instead of overwriting it with \r.
+        if (tty && (!st->started || (st->open && stage != st->stage))) std::fputc('\n', stderr);
+        st->started = true;
+        st->stage = stage;
+        st->step = step;
+        if (tty) {
+            std::fprintf(stderr, "\r%s %-20s %3d %%%s", prefix.c_str(), stage.c_str(), pct, f >= 1.0 ? "\n" : "");
+            st->open = f < 1.0;
+        } else {
+            std::fprintf(stderr, "%s %-20s %3d %%\n", prefix.c_str(), stage.c_str(), pct);
+        }
+        std::fflush(stderr);
+    };
 }
 
 } // namespace mvr::cli

@@ -3,14 +3,16 @@
 #include "core/RenderSettings.h"
 #include "core/Scene.h"
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace mvr::cli {
 
-// "WxH" → (W, H); throws CLI::ValidationError with the expected form.
-std::pair<int, int> parseSize(const std::string& s);
+// "WxH" → (W, H); throws CLI::ValidationError naming `option` with the expected form.
+std::pair<int, int> parseSize(const std::string& s, const std::string& option = "--size");
 RenderMode parseModeOption(const std::string& s);
 double median(std::vector<double> v);
 // "a,b,,c" → {"a", "b", "c"}.
@@ -18,5 +20,17 @@ std::vector<std::string> splitCommas(const std::string& s);
 // --phantom N[,D]: generates the phantom (core/Phantom) as an in-memory scene, with the camera
 // `mvr phantom` writes; throws CLI::ValidationError for a bad spec.
 Scene phantomSceneOption(const std::string& spec);
+// The phantom N³ × D holds N³·D·4 bytes of voxel values (the embedding, mask and labels add 10
+// bytes per voxel). Throws CLI::ValidationError naming `options` and the byte count when the values
+// exceed phantomByteLimit(), instead of failing later with a bare std::bad_alloc.
+void checkPhantomBytes(int size, int dims, const std::string& options);
+// min(Volume::kMaxValues floats (64 GiB), this machine's physical memory).
+std::int64_t phantomByteLimit();
+// Progress of long full-data work (index builds, position runs) on stderr: on a terminal one
+// line rewritten in place per percent (the first one starts on a new line, as the caller's stdout
+// line may be unfinished), otherwise a line per stage start, every 10 % and its end.
+// `prefix` leads each line (e.g. "[full-data]").
+// The same type as ann::ProgressFn (CliCommon builds without the ann library too).
+std::function<void(double fraction, const std::string& stage)> stderrProgress(std::string prefix);
 
 } // namespace mvr::cli

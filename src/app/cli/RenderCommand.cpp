@@ -1,4 +1,9 @@
-// `mvr render --scene S.json [--mode M] [--size WxH] [--gl osmesa|egl] --out out.png`
+// `mvr render --scene S.json [--mode M] [--size WxH] [--gl osmesa|egl] [--repeat N] --out out.png`
+//
+// The options (--mode, --size, --gl) are checked before the scene is loaded. The first frame builds
+// the mode's derived resources (colour volume, occupancy, …), so it is reported apart (its GPU time
+// and CPU prepare time); "ms per frame" is the median GPU time of frames 2..N (for N = 1, the one
+// frame). A full-data mode's first frame computes the positions; its repeats find them cached.
 #include "Commands.h"
 #include "CliCommon.h"
 
@@ -9,6 +14,8 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <vector>
 
 namespace mvr::cli {
 
@@ -22,22 +29,33 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option("--scene", o->scene, "scene JSON")->required();
     cmd->add_option("--mode", o->mode, "render mode, overrides the scene's: " + renderModeChoices());
     cmd->add_option("--size", o->size, "image size WxH")->capture_default_str();
-    cmd->add_option("--gl", o->gl, "GL backend osmesa|egl (default: $MVR_GL or egl)");
+    cmd->add_option("--gl", o->gl, "GL backend osmesa|egl (default: $MVR_GL or egl)")
+        ->check(CLI::IsMember({"osmesa", "egl"}, CLI::ignore_case));
     cmd->add_option("--out", o->out, "output PNG")->required();
-    cmd->add_option("--repeat", o->repeat, "render this many times and report the median")->check(CLI::Range(1, 1000));
+    cmd->add_option("--repeat", o->repeat,
+                    "render this many times; report the first frame and the median of the others")
+        ->check(CLI::Range(1, 1000));
     return [o]() {
-        Scene scene = loadScene(o->scene);
-        if (!o->mode.empty()) scene.settings.mode = parseModeOption(o->mode);
+        // Options first: a typo must not wait for (or be hidden by) loading the scene.
+        const std::optional<RenderMode> mode =
+            o->mode.empty() ? std::nullopt : std::optional<RenderMode>(parseModeOption(o->mode));
         const auto [w, h] = parseSize(o->size);
-        auto ctx = HeadlessContext::create(o->gl.empty() ? defaultGlBackend() : parseGlBackend(o->gl));
+        const GlBackend backend = o->gl.empty() ? defaultGlBackend() : parseGlBackend(o->gl);
+        Scene scene = loadScene(o->scene);
+        if (mode) scene.settings.mode = *mode;
+        auto ctx = HeadlessContext::create(backend);
         Renderer renderer(ctx->limits());
         const Camera cam = scene.effectiveCamera();
-        std::vector<double> times;
+        std::vector<double> times, prepares; // frames 2..N
         FrameStats st, first;
         for (int i = 0; i < o->repeat; ++i) {
             st = renderer.render(scene, cam, w, h);
-            if (i == 0) first = st;
-            times.push_back(st.gpuMs);
+            if (i == 0) {
+                first = st;
+            } else {
+                times.push_back(st.gpuMs);
+                prepares.push_back(st.cpuPrepareMs);
+            }
         }
         io::writePng(o->out, renderer.readImage());
         if (isFullDataMode(scene.settings.mode)) {
@@ -47,19 +65,23 @@ Action addRenderCommand(CLI::App& app) {
                         std::string(renderModeName(scene.settings.mode)).c_str(), w, h,
                         std::string(glBackendName(ctx->backend())).c_str(), first.cpuPrepareMs + first.gpuMs,
                         first.cpuPrepareMs, first.gpuMs);
-            if (o->repeat > 1) {
-                std::vector<double> again;
-                for (std::size_t i = 1; i < times.size(); ++i) again.push_back(times[i]);
+            if (o->repeat > 1)
                 std::printf("; %d repeats of the same view reuse the cache: %.2f ms (median)", o->repeat - 1,
-                            median(again));
-            }
+                            median(times));
             std::printf(" -> %s\n", o->out.c_str());
             return 0;
         }
-        std::printf("%s %dx%d %s: %.2f ms per frame (median of %d; prepare %.1f ms; bricks %lld/%lld occupied) -> %s\n",
-                    std::string(renderModeName(scene.settings.mode)).c_str(), w, h,
-                    std::string(glBackendName(ctx->backend())).c_str(), median(times), o->repeat, st.cpuPrepareMs,
-                    static_cast<long long>(st.occupiedBricks), static_cast<long long>(st.bricks), o->out.c_str());
+        // "<mode> WxH <gl>: X ms per frame (…)" stays the line's start (scripts/demo.sh reads X).
+        std::printf("%s %dx%d %s: ", std::string(renderModeName(scene.settings.mode)).c_str(), w, h,
+                    std::string(glBackendName(ctx->backend())).c_str());
+        if (o->repeat == 1)
+            std::printf("%.2f ms per frame (the first frame; prepare %.1f ms)", first.gpuMs, first.cpuPrepareMs);
+        else
+            std::printf("%.2f ms per frame (median of frames 2..%d; prepare %.1f ms); first frame %.2f ms "
+                        "(prepare %.1f ms)",
+                        median(times), o->repeat, median(prepares), first.gpuMs, first.cpuPrepareMs);
+        std::printf("; bricks %lld/%lld occupied -> %s\n", static_cast<long long>(st.occupiedBricks),
+                    static_cast<long long>(st.bricks), o->out.c_str());
         return 0;
     };
 }
