@@ -1,5 +1,5 @@
 # Shader embedding: every GLSL file of a folder becomes a string in the binary, so hosts (CLI,
-# Qt app, ManiVault plugin) never look for shader files at run time.
+# Qt app; the planned ManiVault plugin) never look for shader files at run time.
 #
 #   mvr_embed_shaders(<target> <dir>)
 #

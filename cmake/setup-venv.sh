@@ -8,6 +8,9 @@
 #   bash cmake/setup-venv.sh --force    # rebuild unconditionally
 # Needs the Debian packages python3, python3-venv and python3-pip (cmake/setup-debian.sh).
 set -euo pipefail
+# Importing the editable mvr_datasets (the checks below) must not write __pycache__ into the
+# source tree (datasets-scripts/src); the CTest runs set the same (datasets-scripts/CMakeLists.txt).
+export PYTHONDONTWRITEBYTECODE=1
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 ds="$root/datasets-scripts"

@@ -12,12 +12,17 @@ OUT=out/demo
 mkdir -p "$OUT"
 "$MVR" phantom --out "$OUT/phantom" --size 64 --dims 8 --seed 1
 "$MVR" info "$OUT/phantom/scene.json"
-# Every mode, each to a PNG, with a timing table; modes this build does not render yet are skipped.
+# Every mode, each to a PNG, with a timing table. A mode that fails to render stops the demo with a
+# non-zero exit (mvr's error stays on stderr): the CLI has no distinct exit code for "mode not
+# available" (a mode this build cannot render is an InputError, exit 2, like any bad input).
 SIZE=512x512
 printf '\n%-20s %-9s %12s   %s\n' mode size "ms/frame" image
 for mode in nn preclass embedded mip material-nn material-embedded material-mc full material-full; do
-  line=$("$MVR" render --scene "$OUT/phantom/scene.json" --mode "$mode" --size "$SIZE" --repeat 3 \
-         --out "$OUT/$mode.png" 2>/dev/null) || continue
+  if ! line=$("$MVR" render --scene "$OUT/phantom/scene.json" --mode "$mode" --size "$SIZE" --repeat 3 \
+              --out "$OUT/$mode.png"); then
+    echo "demo: rendering mode '$mode' failed (mvr's error is above)" >&2
+    exit 1
+  fi
   # Full-data modes report their first frame (the positions) apart from the cached repeats.
   ms=$(echo "$line" | sed -n -e 's/.*: \([0-9.]*\) ms per frame.*/\1/p' -e 's/.*: first frame \([0-9.]*\) ms.*/\1 (first)/p')
   printf '%-20s %-9s %12s   %s\n' "$mode" "$SIZE" "$ms" "$OUT/$mode.png"

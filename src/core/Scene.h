@@ -48,8 +48,14 @@ nlohmann::json sceneToJson(const Scene& s);
 // Reads the scene file; with loadData also reads volume, mask and embedding and cross-checks them
 // (N = W·H·Z, mip_dimension < D). Throws InputError.
 Scene loadScene(const std::filesystem::path& file, bool loadData = true);
-// Loads volume, mask and embedding of an already parsed scene.
+// Loads volume, mask and embedding of an already parsed scene and cross-checks them
+// (checkSceneData). Throws InputError.
 void loadSceneData(Scene& s);
+// The loaders' cross-check of data and description, for every scene however it was built (a file,
+// the phantom, a host's own data): one embedding point per voxel (N = W·H·Z) and settings valid
+// for the volume's D (mip_dimension < D). Checks what is loaded (the settings alone without a
+// volume). Throws InputError naming `source`.
+void checkSceneData(const Scene& s, const std::string& source);
 // Writes the scene JSON atomically (data files are not touched).
 void saveScene(const Scene& s, const std::filesystem::path& file);
 

@@ -355,10 +355,16 @@ void loadSceneData(Scene& s) {
         const auto maskPath = s.resolve(s.files.mask);
         volume->setMask(io::readMask(maskPath, volume->size()), maskPath.string());
     }
+    // readEmbedding refuses a wrong N from the file's header already, before reading the points.
     auto embedding = std::make_shared<Embedding>(io::readEmbedding(s.resolve(s.files.embedding), volume->voxelCount()));
-    s.settings.validate(s.resolve(s.files.volume).string(), volume->dims());
     s.volume = std::move(volume);
     s.embedding = std::move(embedding);
+    checkSceneData(s, s.resolve(s.files.volume).string());
+}
+
+void checkSceneData(const Scene& s, const std::string& source) {
+    if (s.volume && s.embedding) s.embedding->requireSize(s.volume->voxelCount());
+    s.settings.validate(source, s.volume ? s.volume->dims() : 0);
 }
 
 Scene loadScene(const std::filesystem::path& file, bool loadData) {

@@ -28,6 +28,6 @@ target_link_libraries(mvr_render PUBLIC mvr::core mvr::pipeline mvr_glad
                                  PRIVATE ${MVR_EGL_LINK} PkgConfig::OSMESA OpenMP::OpenMP_CXX)
 mvr_warnings(mvr_render)
 
-# Every GLSL file under shaders/ is compiled into the library (the plugin is self-contained).
+# Every GLSL file under shaders/ is compiled into the library (no host looks for shader files).
 include(EmbedShaders)
 mvr_embed_shaders(mvr_render ${PROJECT_SOURCE_DIR}/shaders)

@@ -1,4 +1,4 @@
-# mvr::ui — the Qt widgets every host embeds (mvr-studio now, the ManiVault plugin next):
+# mvr::ui — the Qt widgets the Qt hosts embed (mvr-studio; later the planned ManiVault plugin):
 # SceneDocument (the Scene + undo stack), TF editor, material matrix, volume view, settings panel.
 # They edit the Scene; the renderer reads it. Nothing here knows about ManiVault.
 if(NOT MVR_BUILD_UI)

@@ -65,6 +65,7 @@ SceneDocument::~SceneDocument() {
 }
 
 void SceneDocument::setScene(Scene s, const QString& filePath) {
+    checkSceneData(s, s.name.empty() ? "<scene>" : s.name); // before anything changes
     if (s.volume && !s.camera) {
         TrackballCamera tb;
         tb.reset(s.volume->size());

@@ -30,6 +30,8 @@ public:
     // Replaces the whole scene (new data): clears the undo stack, marks the document clean and
     // emits every signal. A scene with data but no camera gets the trackball's reset camera
     // (SPEC §B.8.2: centre = volume centre, distance 2·W), so what is shown is what is saved.
+    // Like the loaders, it refuses data that does not fit (checkSceneData: N = W·H·Z,
+    // mip_dimension < D) with InputError and changes nothing.
     void setScene(Scene s, const QString& filePath = {});
     // Each loader either replaces the scene or throws InputError and changes nothing.
     void loadFile(const QString& sceneJson);

@@ -30,8 +30,10 @@ target_compile_definitions(mvr_studio_gui_tests PRIVATE MVR_UI_GL_TESTS=1 MVR_SO
                                                        MVR_UI_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
 mvr_warnings(mvr_studio_gui_tests)
 if(NOT MVR_XVFB_RUN)
-  message(STATUS "xvfb-run not found: the mvr-studio GUI tests (ui.studio.*) are not registered")
-  return()
+  # Not a silent skip: without xvfb-run the ui.studio.* tests would simply be missing from ctest.
+  message(FATAL_ERROR "xvfb-run not found: the mvr-studio GUI tests (ui.studio.*) need it. Install the "
+                      "Debian package xvfb (cmake/setup-debian.sh), or configure with -DMVR_BUILD_TESTS=OFF "
+                      "or -DMVR_BUILD_UI=OFF.")
 endif()
 set(MVR_STUDIO_TESTS
     first-frame StudioGuiTest firstFrameMatchesHeadless

@@ -221,6 +221,37 @@ private slots:
         QCOMPARE(doc.scene().embedding->size(), std::int64_t(1000));
     }
 
+    // setScene is the in-memory entry (a plugin's own data): it cross-checks like the loaders.
+    void inMemorySceneIsCheckedLikeAFile() {
+        SceneDocument doc;
+        doc.setScene(uitest::phantomScene(12));
+        const TransferFunction before = doc.tf();
+        QSignalSpy data(&doc, &SceneDocument::dataChanged);
+        auto refused = [&](Scene s, const std::string& field, const std::string& text) {
+            try {
+                doc.setScene(std::move(s));
+            } catch (const InputError& e) {
+                QVERIFY2(e.field() == field, e.what());
+                QVERIFY2(std::string(e.what()).find(text) != std::string::npos, e.what());
+                return;
+            }
+            QFAIL(("accepted a scene with a bad " + field).c_str());
+        };
+        Scene wrongN = uitest::phantomScene(12);
+        wrongN.embedding = uitest::phantomScene(8).embedding; // 512 points for 12³ = 1728 voxels
+        refused(std::move(wrongN), "N", "1728");
+        Scene wrongMip = uitest::phantomScene(12, 4);
+        wrongMip.settings.mipDimension = 4; // D = 4
+        refused(std::move(wrongMip), "settings.mip_dimension", "[0, 4)");
+        QCOMPARE(data.count(), 0);
+        QCOMPARE(doc.scene().embedding->size(), std::int64_t(1728));
+        QVERIFY(doc.tf() == before);
+        Scene lastDim = uitest::phantomScene(12, 4);
+        lastDim.settings.mipDimension = 3;
+        doc.setScene(std::move(lastDim));
+        QCOMPARE(doc.scene().settings.mipDimension, 3);
+    }
+
     void badFileThrowsAndChangesNothing() {
         QTemporaryDir dir;
         SceneDocument doc;
