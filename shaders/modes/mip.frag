@@ -1,5 +1,8 @@
 // Mode `mip`: maximum of one chosen dimension along the ray (trilinear), shown as grey
-// (max − min)/(max − min of the dimension). Masked voxels hold the dimension's minimum.
+// (max − min)/(max − min of the dimension over the unmasked voxels, Volume::unmaskedRange: the
+// range of what shows; a masked outlier does not dim the image). Masked voxels hold that minimum.
+// (The reference plugin showed max / the volume's maximum with 0 as the start, SPEC §B.2.4; mvr
+// maps the visible range to black…white, so data with a positive minimum is not washed out.)
 #include "common/ray_setup.glsl"
 #include "common/compositing.glsl"
 uniform sampler3D uChannelVolume;

@@ -47,6 +47,7 @@ Volume::Volume(VolumeSize size, int dims, std::vector<float> values, std::string
             ranges_[std::size_t(k)].max = std::max(ranges_[std::size_t(k)].max, x);
         }
     }
+    unmaskedRanges_ = ranges_;
 }
 
 void Volume::setSpacing(const glm::dvec3& s) {
@@ -87,6 +88,20 @@ void Volume::setMask(std::vector<std::uint8_t> mask, const std::string& source) 
     }
     mask_ = std::move(mask);
     maskedCount_ = n;
+    unmaskedRanges_ = ranges_;
+    if (n > 0 && n < voxelCount()) {
+        unmaskedRanges_.assign(std::size_t(dims_),
+                               ValueRange{std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest()});
+        const std::int64_t voxels = voxelCount();
+        for (std::int64_t v = 0; v < voxels; ++v) {
+            if (mask_[std::size_t(v)]) continue;
+            const float* p = voxel(v);
+            for (int k = 0; k < dims_; ++k) {
+                unmaskedRanges_[std::size_t(k)].min = std::min(unmaskedRanges_[std::size_t(k)].min, p[k]);
+                unmaskedRanges_[std::size_t(k)].max = std::max(unmaskedRanges_[std::size_t(k)].max, p[k]);
+            }
+        }
+    }
     revision_ = nextRevision();
 }
 

@@ -49,6 +49,9 @@ public:
     std::int64_t index(int x, int y, int z) const { return x + std::int64_t(size_.x) * (y + std::int64_t(size_.y) * z); }
     float at(int x, int y, int z, int k) const { return values_[std::size_t(index(x, y, z) * dims_ + k)]; }
     ValueRange range(int k) const { return ranges_.at(std::size_t(k)); }
+    // The range over the unmasked voxels only (what is rendered; MIP normalises by it): equal to
+    // range(k) without a mask, and range(k) too when every voxel is masked. Updated by setMask.
+    ValueRange unmaskedRange(int k) const { return unmaskedRanges_.at(std::size_t(k)); }
 
     // Physical voxel spacing and origin (metadata; rendering works in voxel units).
     const glm::dvec3& spacing() const { return spacing_; }
@@ -75,7 +78,7 @@ private:
     VolumeSize size_;
     int dims_ = 0;
     std::vector<float> values_;
-    std::vector<ValueRange> ranges_;
+    std::vector<ValueRange> ranges_, unmaskedRanges_;
     glm::dvec3 spacing_{1.0}, origin_{0.0};
     std::vector<std::string> names_;
     std::vector<std::uint8_t> mask_;

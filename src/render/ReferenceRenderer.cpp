@@ -71,8 +71,8 @@ ReferenceRenderer::ReferenceRenderer(const Scene& scene) : scene_(scene), mode_(
         break;
     case RenderMode::MIP:
         channel_ = channelVolume(v, scene.settings.mipDimension);
-        channelMin_ = v.range(scene.settings.mipDimension).min;
-        channelMax_ = v.range(scene.settings.mipDimension).max;
+        channelMin_ = v.unmaskedRange(scene.settings.mipDimension).min;
+        channelMax_ = v.unmaskedRange(scene.settings.mipDimension).max;
         break;
     default:
         throw InputError("<scene>", "settings.mode", "a mode the oracle implements (nn, preclass, embedded, mip)",

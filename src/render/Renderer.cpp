@@ -195,7 +195,7 @@ FrameStats Renderer::render(const Scene& scene, const Camera& camera, int width,
         channelVolume_.update(vol, rs.mipDimension);
         channelVolume_.texture().bind(0);
         p.setUniform("uChannelVolume", 0);
-        const ValueRange r = vol.range(rs.mipDimension);
+        const ValueRange r = vol.unmaskedRange(rs.mipDimension); // what shows; masked voxels are air
         p.setUniform("uChannelRange", glm::vec2(r.min, r.max));
         break;
     }
@@ -232,7 +232,7 @@ FrameStats Renderer::renderBaseline(const Scene& scene, const Camera& camera, in
     ramp_.texture().bind(1);
     p.setUniform("uChannelVolume", 0);
     p.setUniform("uRamp", 1);
-    const ValueRange r = scene.volume->range(0);
+    const ValueRange r = scene.volume->unmaskedRange(0);
     p.setUniform("uChannelRange", glm::vec2(r.min, r.max));
     p.setUniform("uSkipEmpty", false);
     emptyOccupancy_.bind(7);

@@ -37,7 +37,7 @@ std::vector<float> embeddingVolume(const Volume& v, const Embedding& e) {
 std::vector<float> channelVolume(const Volume& v, int channel) {
     const std::int64_t n = v.voxelCount();
     std::vector<float> out(static_cast<std::size_t>(n));
-    const float lo = v.range(channel).min;
+    const float lo = v.unmaskedRange(channel).min;
     for (std::int64_t i = 0; i < n; ++i) out[std::size_t(i)] = v.masked(i) ? lo : v.voxel(i)[channel];
     return out;
 }

@@ -17,7 +17,7 @@ std::vector<float> premultipliedColorVolume(const Volume& v, const Embedding& e,
 // (u·o, v·o, o, 0) per voxel with o = 0 for masked voxels, 1 otherwise (4 floats per voxel).
 std::vector<float> embeddingVolume(const Volume& v, const Embedding& e);
 
-// One channel per voxel; masked voxels take the channel's minimum (so MIP ignores them).
+// One channel per voxel; masked voxels take the unmasked voxels' minimum (so MIP ignores them).
 std::vector<float> channelVolume(const Volume& v, int channel);
 
 // Material ID per voxel (uint8): the material-ID texel at the voxel's embedding position; masked → 0.

@@ -82,3 +82,20 @@ TEST(Volume, MetadataValidation) {
     EXPECT_EQ(vol.dimensionName(0), "a");
     EXPECT_EQ(vol.dimensionName(1), "dim1");
 }
+
+TEST(Volume, UnmaskedRangeLeavesOutMaskedVoxels) {
+    // 4 voxels × 2 values; voxel 3 masked holds the extremes of both channels.
+    Volume v({4, 1, 1}, 2, {1.f, -1.f, 2.f, -2.f, 3.f, -3.f, 100.f, -100.f});
+    EXPECT_EQ(v.unmaskedRange(0).max, 100.f); // no mask: the whole range
+    v.setMask({0, 0, 0, 1});
+    EXPECT_EQ(v.range(0).max, 100.f);
+    EXPECT_EQ(v.unmaskedRange(0).min, 1.f);
+    EXPECT_EQ(v.unmaskedRange(0).max, 3.f);
+    EXPECT_EQ(v.unmaskedRange(1).min, -3.f);
+    EXPECT_EQ(v.unmaskedRange(1).max, -1.f);
+    v.setMask({1, 1, 1, 1}); // nothing shows: the whole range, never an empty one
+    EXPECT_EQ(v.unmaskedRange(0).min, 1.f);
+    EXPECT_EQ(v.unmaskedRange(0).max, 100.f);
+    v.setMask({});
+    EXPECT_EQ(v.unmaskedRange(1).min, -100.f);
+}

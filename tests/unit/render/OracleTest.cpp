@@ -208,6 +208,39 @@ TEST(OracleBackground, ATranslucentBackgroundGivesStraightColours) {
     }
 }
 
+// MIP normalises by the range of what shows: masked voxels are air, so their values (here 10×
+// the unmasked maximum) change nothing (before, the range included them: the image went dark).
+TEST(OracleMip, MaskedVoxelsDoNotChangeTheNormalisation) {
+    auto ph = phantom(16, 4);
+    Scene s = sceneOf(*ph);
+    ASSERT_GT(s.volume->maskedCount(), 0);
+    s.settings.mode = RenderMode::MIP;
+    s.settings.mipDimension = 0;
+    const Camera cam = orbit(16, 30, 20, 2.0);
+    std::vector<float> values = s.volume->values();
+    const int d = s.volume->dims();
+    const float top = s.volume->unmaskedRange(0).max;
+    for (std::int64_t v = 0; v < s.volume->voxelCount(); ++v)
+        if (s.volume->masked(v)) values[std::size_t(v * d)] = 10.f * std::abs(top) + 10.f;
+    Scene loud = s;
+    auto vol = std::make_shared<Volume>(s.volume->size(), d, values);
+    vol->setMask(s.volume->mask());
+    EXPECT_EQ(vol->unmaskedRange(0).max, top);
+    EXPECT_GT(vol->range(0).max, top);
+    loud.volume = vol;
+    auto ctx = HeadlessContext::create(GlBackend::OsMesa);
+    Renderer renderer(ctx->limits());
+    renderer.render(s, cam, 40, 32);
+    const std::vector<float> quiet = renderer.readFloat();
+    renderer.render(loud, cam, 40, 32);
+    const std::vector<float> gl = renderer.readFloat();
+    double sum = 0;
+    for (std::size_t i = 0; i < quiet.size(); i += 4) sum += quiet[i];
+    EXPECT_GT(sum, 10.0);
+    EXPECT_LE(compare(gl, quiet, 40, 2.0 / 255.0).fractionOver, 0.001);
+    EXPECT_LE(compare(ReferenceRenderer(loud).render(cam, 40, 32), quiet, 40, 2.0 / 255.0).fractionOver, 0.001);
+}
+
 const OracleCase kCases[] = {
     {"embedded_oblique", RenderMode::Embedded, 35, 25, 2.0, 0.5},
     {"embedded_axis", RenderMode::Embedded, 0, 0, 2.0, 0.5},
