@@ -496,15 +496,21 @@ TEST(FullDataPipeline, SmallVolumesAreSearchedExactlyUpToExactMaxPoints) {
               PositionCacheKey::make(v, *s.volume, *s.embedding, flat, 1).search);
 }
 
+// Exact search on faiss Flat with k 2, shared per cell (ann::MixtureSearch) or per sample.
+FullDataParams flatParams(bool mixture) {
+    FullDataParams p = exactParams(2);
+    p.backend = AnnBackend::FaissFlat;
+    p.mixtureSearch = mixture;
+    return p;
+}
+
 TEST(FullDataPipeline, ExactSearchesSharedPerCellGiveTheBruteForceNeighbours) {
     // D 24 over ≤ 8 corners: ann::MixtureSearch pays from 25 samples per cell, which a 64 × 56
     // view of an 8³ volume has in most searched cells; the phantom's mask gives masked corners.
     const SmallScene s = smallPhantom(8, 24);
     ASSERT_GT(s.volume->maskedCount(), 0);
     const ViewSpec v = viewOf(*s.volume, 64, 56);
-    FullDataParams p = exactParams(2);
-    p.backend = AnnBackend::FaissFlat;
-    p.mixtureSearch = false;
+    FullDataParams p = flatParams(false);
     FullDataPipeline plain;
     const auto a = runToEnd(s, p, v, plain);
     EXPECT_EQ(plain.stats().counts.byCell, 0);
@@ -547,9 +553,7 @@ TEST(FullDataPipeline, SubBoxesOfCellsGiveTheSameNeighboursAsScanningTheWholeCel
     // brute-force neighbours as the rows scanning all points do.
     const SmallScene s = smallPhantom(6, 24);
     const ViewSpec v = viewOf(*s.volume, 200, 200);
-    FullDataParams p = exactParams(2);
-    p.backend = AnnBackend::FaissFlat;
-    p.mixtureSearch = true;
+    const FullDataParams p = flatParams(true);
     FullDataPipeline shared;
     const auto b = runToEnd(s, p, v, shared);
     const ResolveCounts& c = shared.stats().counts;
