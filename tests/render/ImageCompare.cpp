@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace mvr::test {
 
@@ -13,12 +14,33 @@ LevelImage levels(const io::Image8& img) {
 
 namespace {
 float clamp01(float v) { return std::isfinite(v) ? std::clamp(v, 0.f, 1.f) : 0.f; }
+// |a − b|, or +Inf when either side is NaN/±Inf (NaN would compare false with every threshold).
+double channelDiff(double a, double b) {
+    return std::isfinite(a) && std::isfinite(b) ? std::abs(a - b) : std::numeric_limits<double>::infinity();
+}
 } // namespace
 
 LevelImage levels(const std::vector<float>& rgba, int width, int height) {
     LevelImage l{width, height, std::vector<double>(rgba.size())};
-    for (std::size_t i = 0; i < rgba.size(); ++i) l.rgba[i] = double(clamp01(rgba[i])) * 255.0;
+    for (std::size_t i = 0; i < rgba.size(); ++i) l.rgba[i] = double(rgba[i]) * 255.0;
     return l;
+}
+
+ValueCounts countInvalid(const std::vector<float>& rgba) {
+    ValueCounts c;
+    for (std::size_t i = 0; i < rgba.size(); ++i) {
+        const float v = rgba[i];
+        const bool nonFinite = !std::isfinite(v), outOfRange = !nonFinite && (v < 0.f || v > 1.f);
+        c.nonFinite += nonFinite ? 1 : 0;
+        c.outOfRange += outOfRange ? 1 : 0;
+        if ((nonFinite || outOfRange) && c.first < 0) c.first = std::int64_t(i);
+    }
+    return c;
+}
+
+void addInvalid(CompareStats& s, const ValueCounts& c) {
+    s.nonFinite += c.nonFinite;
+    s.outOfRange += c.outOfRange;
 }
 
 io::Image8 toImage8(const std::vector<float>& rgba, int width, int height) {
@@ -36,11 +58,17 @@ CompareStats compare(const LevelImage& a, const LevelImage& b, double threshold)
         s.ssim = 0.0;
         return s;
     }
+    for (double v : a.rgba) {
+        if (!std::isfinite(v))
+            ++s.nonFinite;
+        else if (v < 0.0 || v > 255.0)
+            ++s.outOfRange;
+    }
     const std::size_t pixels = std::size_t(a.width) * std::size_t(a.height);
     for (std::size_t p = 0; p < pixels; ++p) {
         bool over = false;
         for (int c = 0; c < 4; ++c) {
-            const double d = std::abs(a.rgba[4 * p + std::size_t(c)] - b.rgba[4 * p + std::size_t(c)]);
+            const double d = channelDiff(a.rgba[4 * p + std::size_t(c)], b.rgba[4 * p + std::size_t(c)]);
             s.maxDiffPerChannel[std::size_t(c)] = std::max(s.maxDiffPerChannel[std::size_t(c)], d);
             if (d > s.maxDiff) {
                 s.maxDiff = d;
@@ -105,26 +133,33 @@ io::Image8 diffImage(const LevelImage& a, const LevelImage& b, double gain) {
         for (std::size_t p = 0; p < out.rgba.size(); p += 4) out.rgba[p + 1] = 0; // magenta
         return out;
     }
-    for (std::size_t p = 0; p < out.rgba.size(); p += 4)
-        for (std::size_t c = 0; c < 3; ++c) {
-            // ceil: a sub-level float difference still shows as one amplified level.
-            const double d = std::ceil(std::abs(a.rgba[p + c] - b.rgba[p + c]) - 1e-9);
-            out.rgba[p + c] = std::uint8_t(std::clamp(d * gain, 0.0, 255.0));
-        }
+    // ceil: a sub-level float difference still shows as one amplified level; non-finite → 255.
+    auto shown = [gain](double d) {
+        return std::isfinite(d) ? std::clamp(std::ceil(d - 1e-9) * gain, 0.0, 255.0) : 255.0;
+    };
+    for (std::size_t p = 0; p < out.rgba.size(); p += 4) {
+        const double alpha = shown(channelDiff(a.rgba[p + 3], b.rgba[p + 3]));
+        for (std::size_t c = 0; c < 3; ++c)
+            out.rgba[p + c] = std::uint8_t(std::max(shown(channelDiff(a.rgba[p + c], b.rgba[p + c])), alpha));
+    }
     return out;
 }
 
 std::string describe(const CompareStats& s, double threshold) {
     if (s.sizeMismatch) return "image sizes differ";
+    std::string invalid;
+    if (s.nonFinite || s.outOfRange)
+        invalid = std::to_string(s.nonFinite) + " non-finite and " + std::to_string(s.outOfRange) +
+                  " out-of-[0,1] values in the rendered float image; ";
     char buf[256];
-    if (s.maxDiff == 0.0) return "identical";
+    if (s.maxDiff == 0.0) return invalid + "identical";
     std::snprintf(buf, sizeof buf,
                   "%.4f%% of pixels over %g/255 (%lld px), max diff %.3g/255 at (%d, %d) [R %.3g G %.3g B %.3g A %.3g], "
                   "SSIM %.5f",
                   100.0 * s.fractionOver, threshold, static_cast<long long>(s.pixelsOver), s.maxDiff, s.worstX,
                   s.worstY, s.maxDiffPerChannel[0], s.maxDiffPerChannel[1], s.maxDiffPerChannel[2],
                   s.maxDiffPerChannel[3], s.ssim);
-    return buf;
+    return invalid + buf;
 }
 
 } // namespace mvr::test

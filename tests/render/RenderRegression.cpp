@@ -5,7 +5,10 @@
 // <out>/<name>[.variantK].{rendered,reference,diff}.png (and .oracle/.oracle-diff.png), prints the
 // statistics and exits 1. --update rewrites the reference from the first variant; the other
 // variants are still compared with it, so an update cannot paper over a variant that differs.
-// Exit codes: 0 pass, 1 image mismatch or missing reference, 2 invalid case/usage, 3 GL failure.
+// Every variant's float image must be finite and in [0, 1] (else the variant fails, whatever the
+// images compare like). An unreadable (corrupt, truncated) reference is a mismatch like a missing
+// one, and --update replaces it. Failure images of an earlier run are removed first.
+// Exit codes: 0 pass, 1 image mismatch or missing/unreadable reference, 2 invalid case/usage, 3 GL failure.
 #include "ImageCompare.h"
 #include "RegressionCase.h"
 #include "Tolerance.h"
@@ -22,6 +25,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -39,10 +45,29 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 struct Options {
     std::string casePath, backend, out, refs, tolerances;
     bool update = false;
+    std::string corruptFloat; // self-test only: nan|inf|range written into the float image (hidden)
 };
 
+// The command that (re)creates the reference: the same options as this run, plus --update.
 std::string updateCommand(const Options& o) {
-    return "mvr_render_regress --case " + o.casePath + " --backend " + o.backend + " --out " + o.out + " --update";
+    std::string cmd = "mvr_render_regress --case " + o.casePath + " --backend " + o.backend + " --out " + o.out;
+    if (!o.refs.empty()) cmd += " --refs " + o.refs;
+    if (!o.tolerances.empty()) cmd += " --tolerances " + o.tolerances;
+    return cmd + " --update";
+}
+
+// Failure images a variant may write; all are removed before the variant runs, so what <out>
+// holds for a tag is from the latest run only.
+constexpr const char* kFailureSuffixes[] = {"rendered", "reference", "diff", "oracle", "oracle-diff"};
+
+// The self-test hook (--selftest-corrupt-float): the harness must catch what a broken shader
+// could produce. Written into the first value (red of the top-left pixel).
+void corrupt(std::vector<float>& f, const std::string& kind) {
+    if (kind.empty() || f.empty()) return;
+    f[0] = kind == "nan" ? std::numeric_limits<float>::quiet_NaN()
+         : kind == "inf" ? std::numeric_limits<float>::infinity()
+                         : -0.25f; // "range"
+    std::printf("  self-test: float image value 0 set to %g\n", double(f[0]));
 }
 
 bool sameImage(const io::Image8& a, const io::Image8& b) {
@@ -61,16 +86,28 @@ public:
             const std::string tag = c_.name + (v.label.empty() ? "" : "." + v.label);
             const std::string what = v.overrides.empty() ? "" : " " + v.overrides.dump();
             const auto t0 = std::chrono::steady_clock::now();
+            removeStaleFailures(tag);
             const FrameStats st = renderer.render(v.scene, v.camera, c_.width, c_.height);
             const io::Image8 image = renderer.readImage();
-            const std::vector<float> floats = renderer.readFloat();
-            std::printf("%s%s: %s %dx%d, %.1f ms GPU, %.1f ms total, bricks %lld/%lld occupied\n", tag.c_str(),
-                        what.c_str(), std::string(renderModeName(v.scene.settings.mode)).c_str(), c_.width, c_.height,
-                        st.gpuMs, msSince(t0), static_cast<long long>(st.occupiedBricks),
-                        static_cast<long long>(st.bricks));
+            std::vector<float> floats = renderer.readFloat();
+            corrupt(floats, o_.corruptFloat);
+            const ValueCounts invalid = countInvalid(floats);
+            std::printf("%s%s: %s %dx%d, %.1f ms GPU, %.1f ms total, bricks %lld/%lld occupied, float image: %lld "
+                        "non-finite, %lld out-of-[0,1] values\n",
+                        tag.c_str(), what.c_str(), std::string(renderModeName(v.scene.settings.mode)).c_str(),
+                        c_.width, c_.height, st.gpuMs, msSince(t0), static_cast<long long>(st.occupiedBricks),
+                        static_cast<long long>(st.bricks), static_cast<long long>(invalid.nonFinite),
+                        static_cast<long long>(invalid.outOfRange));
+            if (invalid.first >= 0) {
+                const std::size_t i = std::size_t(invalid.first), p = i / 4;
+                std::printf("FAIL %s: the rendered float image holds invalid values; first at pixel (%d, %d) channel "
+                            "%c = %g\n",
+                            tag.c_str(), int(p % std::size_t(c_.width)), int(p / std::size_t(c_.width)), "RGBA"[i % 4],
+                            double(floats[i]));
+            }
 
             if (o_.update && k == 0) updateReference(refPath, image);
-            ok = compareWithReference(tag, refPath, image) && ok;
+            ok = compareWithReference(tag, refPath, image, invalid) && ok;
             if (c_.oracle) ok = compareWithOracle(tag, v, floats) && ok;
         }
         return ok;
@@ -81,15 +118,41 @@ private:
         return o_.refs.empty() ? fs::absolute(c_.file).parent_path().parent_path() / "refs" : fs::path(o_.refs);
     }
 
+    // The reference, or nullopt (with the reason) when it is missing or not a readable PNG.
+    static std::optional<io::Image8> readReference(const fs::path& refPath, std::string& why) {
+        if (!fs::exists(refPath)) {
+            why = "no reference image " + refPath.string();
+            return std::nullopt;
+        }
+        try {
+            return io::readPng(refPath);
+        } catch (const std::exception& e) {
+            why = "cannot read reference image " + refPath.string() + ": " + e.what();
+            return std::nullopt;
+        }
+    }
+
     void updateReference(const fs::path& refPath, const io::Image8& image) {
-        if (fs::exists(refPath) && sameImage(io::readPng(refPath), image)) {
+        std::string why;
+        const std::optional<io::Image8> old = readReference(refPath, why);
+        if (old && sameImage(*old, image)) {
             std::printf("  reference %s unchanged\n", refPath.string().c_str());
             return;
         }
+        if (!old && fs::exists(refPath)) std::printf("  replacing it: %s\n", why.c_str());
         fs::create_directories(refPath.parent_path());
         io::writePng(refPath, image);
         std::printf("  reference %s written — review it (git diff / an image viewer) before committing\n",
                     refPath.string().c_str());
+    }
+
+    void removeStaleFailures(const std::string& tag) const {
+        for (const char* suffix : kFailureSuffixes) {
+            const fs::path p = fs::path(o_.out) / (tag + "." + suffix + ".png");
+            std::error_code ec;
+            if (fs::remove(p, ec)) std::printf("  removed stale %s\n", p.string().c_str());
+            if (ec) throw std::runtime_error("cannot remove stale " + p.string() + ": " + ec.message());
+        }
     }
 
     void writeFailure(const std::string& tag, const std::string& suffix, const io::Image8& img) const {
@@ -99,22 +162,29 @@ private:
         std::printf("  wrote %s\n", p.string().c_str());
     }
 
-    bool compareWithReference(const std::string& tag, const fs::path& refPath, const io::Image8& image) {
-        if (!fs::exists(refPath)) {
-            std::printf("FAIL %s: no reference image %s\n  create it with: %s\n", tag.c_str(),
-                        refPath.string().c_str(), updateCommand(o_).c_str());
+    bool compareWithReference(const std::string& tag, const fs::path& refPath, const io::Image8& image,
+                              const ValueCounts& invalid) {
+        std::string why;
+        const std::optional<io::Image8> maybeRef = readReference(refPath, why);
+        if (!maybeRef) {
+            std::printf("FAIL %s: %s\n  create it with: %s\n", tag.c_str(), why.c_str(), updateCommand(o_).c_str());
             writeFailure(tag, "rendered", image);
             return false;
         }
-        const io::Image8 ref = io::readPng(refPath);
+        const io::Image8& ref = *maybeRef;
         const LevelImage a = levels(image), b = levels(ref);
-        const CompareStats s = compare(a, b, c_.tolerance.threshold);
+        CompareStats s = compare(a, b, c_.tolerance.threshold);
+        addInvalid(s, invalid); // the 8-bit readback clamped them away
         if (passes(s, c_.tolerance)) {
             std::printf("  reference: ok, %s; tolerance %s\n", describe(s, c_.tolerance.threshold).c_str(),
                         describe(c_.tolerance).c_str());
             return true;
         }
-        std::printf("FAIL %s: differs from %s: %s%s; tolerance %s\n", tag.c_str(), refPath.string().c_str(),
+        CompareStats pixelsOnly = s;
+        pixelsOnly.nonFinite = pixelsOnly.outOfRange = 0;
+        const char* verdict = passes(pixelsOnly, c_.tolerance) ? "invalid float image, although its 8-bit image matches"
+                                                                : "differs from";
+        std::printf("FAIL %s: %s %s: %s%s; tolerance %s\n", tag.c_str(), verdict, refPath.string().c_str(),
                     describe(s, c_.tolerance.threshold).c_str(),
                     s.sizeMismatch ? (" (rendered " + std::to_string(image.width) + "x" + std::to_string(image.height) +
                                       ", reference " + std::to_string(ref.width) + "x" + std::to_string(ref.height) + ")")
@@ -137,12 +207,14 @@ private:
             std::printf("  oracle: ok, %s (%.0f ms)\n", describe(s, c_.oracleTolerance.threshold).c_str(), msSince(t0));
             return true;
         }
-        const std::size_t i = 4 * (std::size_t(s.worstY) * std::size_t(c_.width) + std::size_t(s.worstX));
-        std::printf("FAIL %s: differs from the CPU oracle: %s; tolerance %s\n"
-                    "  worst pixel (%d, %d): GPU (%.5f %.5f %.5f %.5f) oracle (%.5f %.5f %.5f %.5f)\n",
-                    tag.c_str(), describe(s, c_.oracleTolerance.threshold).c_str(),
-                    describe(c_.oracleTolerance).c_str(), s.worstX, s.worstY, gpu[i], gpu[i + 1], gpu[i + 2],
-                    gpu[i + 3], cpu[i], cpu[i + 1], cpu[i + 2], cpu[i + 3]);
+        std::printf("FAIL %s: differs from the CPU oracle: %s; tolerance %s\n", tag.c_str(),
+                    describe(s, c_.oracleTolerance.threshold).c_str(), describe(c_.oracleTolerance).c_str());
+        if (s.worstX >= 0 && !s.sizeMismatch) {
+            const std::size_t i = 4 * (std::size_t(s.worstY) * std::size_t(c_.width) + std::size_t(s.worstX));
+            std::printf("  worst pixel (%d, %d): GPU (%.5f %.5f %.5f %.5f) oracle (%.5f %.5f %.5f %.5f)\n", s.worstX,
+                        s.worstY, gpu[i], gpu[i + 1], gpu[i + 2], gpu[i + 3], cpu[i], cpu[i + 1], cpu[i + 2],
+                        cpu[i + 3]);
+        }
         writeFailure(tag, "rendered", toImage8(gpu, c_.width, c_.height));
         writeFailure(tag, "oracle", toImage8(cpu, c_.width, c_.height));
         writeFailure(tag, "oracle-diff", diffImage(a, b, kDiffGain));
@@ -164,6 +236,10 @@ int main(int argc, char** argv) {
     app.add_flag("--update", o.update, "rewrite the reference image from this rendering");
     app.add_option("--refs", o.refs, "reference folder (default: <case folder>/../refs)");
     app.add_option("--tolerances", o.tolerances, "tolerance presets (default: <case folder>/../tolerances.json)");
+    // Harness self-tests only (tests/render/CMakeLists.txt): not shown in --help.
+    app.add_option("--selftest-corrupt-float", o.corruptFloat, "write an invalid value into the float image")
+        ->check(CLI::IsMember({"nan", "inf", "range"}))
+        ->group("");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -59,7 +59,7 @@ Tolerance toleranceFromJson(const nlohmann::json& v, const TolerancePresets& pre
 }
 
 bool passes(const CompareStats& s, const Tolerance& t) {
-    if (s.sizeMismatch) return false;
+    if (s.sizeMismatch || s.nonFinite > 0 || s.outOfRange > 0) return false;
     return s.fractionOver <= t.maxFraction && s.maxDiff <= t.maxDiff && s.ssim >= t.minSsim;
 }
 

@@ -29,6 +29,8 @@ TolerancePresets loadTolerancePresets(const std::filesystem::path& file);
 Tolerance toleranceFromJson(const nlohmann::json& v, const TolerancePresets& presets, const std::string& keyPath,
                             const std::string& source);
 
+// False for a size mismatch or any invalid value (non-finite / outside [0, 1]) in the rendered
+// image, whatever the tolerance; otherwise the fraction, max-diff and SSIM rules.
 bool passes(const CompareStats& s, const Tolerance& t);
 // "default (≤ 2/255 on ≥ 99.9 % of pixels)".
 std::string describe(const Tolerance& t);

@@ -8,10 +8,13 @@
 #include "render/ReferenceRenderer.h"
 #include "render/Renderer.h"
 
+#include "render/FloatImageCompare.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <memory>
+#include <sstream>
 
 using namespace mvr;
 
@@ -40,21 +43,8 @@ bool allFinite(const std::vector<float>& img) {
     return true;
 }
 
-double meanAbsDiff(const std::vector<float>& a, const std::vector<float>& b) {
-    double s = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) s += std::abs(a[i] - b[i]);
-    return s / double(a.size());
-}
-
-double fractionOver(const std::vector<float>& a, const std::vector<float>& b, double t) {
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < a.size(); i += 4) {
-        double d = 0;
-        for (int k = 0; k < 4; ++k) d = std::max(d, double(std::abs(a[i + k] - b[i + k])));
-        n += d > t;
-    }
-    return double(n) / double(a.size() / 4);
-}
+using test::compareFloat;
+using test::meanAbsDiff;
 
 const RenderMode kBasic[] = {RenderMode::NN, RenderMode::Preclass, RenderMode::Embedded, RenderMode::MIP};
 
@@ -76,27 +66,56 @@ TEST_P(BasicStress, SpecialRaysMatchTheOracleAndStayFinite) {
     const Phantom ph = phantom(16);
     struct Cam {
         glm::dvec3 eye, target, up;
+        int axis; // the axis the central ray runs along, −1 if oblique
     };
     const Cam cams[] = {
-        {{8, 8, 40}, {8, 8, 0}, {0, 1, 0}},    // axis-parallel rays along −z
-        {{8, 8, 16}, {8, 8, 0}, {0, 1, 0}},    // eye exactly on the +z face
-        {{40, 40, 40}, {0, 0, 0}, {0, 1, 0}},  // the central ray runs through two corners
-        {{8, 16, 40}, {8, 16, 0}, {0, 1, 0}},  // rays along the top face / edges (y = H)
-        {{8, 8, 8}, {16, 8, 8}, {0, 1, 0}},    // camera inside, axis-parallel
-        {{0, 0, 0}, {16, 16, 16}, {0, 1, 0}},  // camera on a corner
+        {{8, 8, 40}, {8, 8, 0}, {0, 1, 0}, 2},     // axis-parallel rays along −z
+        {{8, 8, 16}, {8, 8, 0}, {0, 1, 0}, 2},     // eye exactly on the +z face
+        {{40, 40, 40}, {0, 0, 0}, {0, 1, 0}, -1},  // the central ray runs through two corners
+        {{8, 16, 40}, {8, 16, 0}, {0, 1, 0}, 2},   // rays along the top face / edges (y = H)
+        {{8, 8, 8}, {16, 8, 8}, {0, 1, 0}, 0},     // camera inside, axis-parallel
+        {{0, 0, 0}, {16, 16, 16}, {0, 1, 0}, -1},  // camera on a corner
     };
+    // Odd, so the centre pixel's ray is the optical axis itself: exactly axis-parallel for the
+    // axis cameras (the ray setup's parallel-ray branch, |dir_i| < 1e-7), and exactly through the
+    // corners for the diagonal ones. With an even size no pixel centre lies on the axis.
+    constexpr int n = 49, c0 = n / 2;
+    auto cameraOf = [](const Cam& c) {
+        Camera cam;
+        cam.eye = c.eye;
+        cam.target = c.target;
+        cam.up = c.up;
+        return cam;
+    };
+    for (const Cam& c : cams) {
+        if (c.axis < 0) continue;
+        const FloatRay ray = shaderRay(cameraOf(c), glm::dvec3(0), glm::dvec3(16), 0.5f, c0, c0, n, n);
+        for (int i = 0; i < 3; ++i)
+            if (i != c.axis) {
+                EXPECT_LT(std::abs(ray.dir[i]), 1e-7f) << "centre ray not axis-parallel, eye " << c.eye.x << ","
+                                                       << c.eye.y << "," << c.eye.z << " component " << i;
+            }
+        EXPECT_GT(ray.samples, 0) << "centre ray misses the volume, eye " << c.eye.x << "," << c.eye.y << ","
+                                  << c.eye.z;
+    }
     for (RenderMode m : kBasic) {
         Scene s = sceneOf(ph, m);
         const ReferenceRenderer oracle(s);
         for (const Cam& c : cams) {
-            Camera cam;
-            cam.eye = c.eye;
-            cam.target = c.target;
-            cam.up = c.up;
-            const auto gl = render(s, cam);
+            const Camera cam = cameraOf(c);
+            const auto gl = render(s, cam, n, n);
+            const auto ref = oracle.render(cam, n, n);
             ASSERT_TRUE(allFinite(gl)) << renderModeName(m);
-            EXPECT_LE(fractionOver(gl, oracle.render(cam, 48, 48), 2.0 / 255), 0.002)
-                << renderModeName(m) << " eye " << c.eye.x << "," << c.eye.y << "," << c.eye.z;
+            std::ostringstream what;
+            what << renderModeName(m) << " eye " << c.eye.x << "," << c.eye.y << "," << c.eye.z;
+            const test::FloatDiff all = compareFloat(gl, ref, n, n, 2.0 / 255);
+            ASSERT_FALSE(all.sizeMismatch) << what.str() << ": " << all.worst;
+            EXPECT_LE(all.fractionOver, 0.002) << what.str() << ": " << all.worst;
+            // The special rays themselves — the centre row and column, through the axis — all
+            // within 2/255, not just most of the image.
+            const test::FloatDiff axis =
+                compareFloat(gl, ref, n, n, 2.0 / 255, [](int x, int y) { return x == c0 || y == c0; });
+            EXPECT_LE(axis.maxDiff, 2.0 / 255) << what.str() << " centre row/column: " << axis.worst;
         }
     }
 }

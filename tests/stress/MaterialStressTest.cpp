@@ -3,9 +3,12 @@
 // running exactly along voxel and dual-cell edges and faces, step sizes 0.05 and 4, and a few
 // hundred seeded random cameras inside and outside. Every image must be finite (no NaN/Inf
 // pixel), rendering must not fail, and rendering the same frame twice must give identical bits.
-// A sample of the frames is also compared with the CPU oracle (loosely: these are worst cases).
+// A sample of the frames is also compared with the CPU oracle (loosely: these are worst cases;
+// render/FloatImageCompare.h: a non-finite value on either side is over, and sizes must agree).
 #include "render/GlTestContext.h"
 #include "render/MaterialTestUtil.h"
+
+#include "render/FloatImageCompare.h"
 
 #include "core/Random.h"
 #include "render/ReferenceRenderer.h"
@@ -152,7 +155,8 @@ TEST_P(MaterialStress, SeededRandomCameras) {
         const std::vector<float> gl = chk.check(s, cam, 24, 18, what);
         if (i % 8 == 0) {
             ++compared;
-            const test::ImageDiff d = test::compareImages(gl, ReferenceRenderer(s).render(cam, 24, 18), 24, 2.0 / 255.0);
+            const test::FloatDiff d =
+                test::compareFloat(gl, ReferenceRenderer(s).render(cam, 24, 18), 24, 18, 2.0 / 255.0);
             EXPECT_LE(d.fractionOver, 0.01) << what << ": " << d.worst;
         }
     }
@@ -208,7 +212,8 @@ TEST_P(MaterialStress, ExtremeStepSizes) {
                 s.settings.clutterRemoval = k & 2;
                 const Camera cam = randomCamera(rng, s.volume->width());
                 const std::vector<float> gl = chk.check(s, cam, 24, 18, describe(s, cam));
-                const test::ImageDiff d = test::compareImages(gl, ReferenceRenderer(s).render(cam, 24, 18), 24, 2.0 / 255.0);
+                const test::FloatDiff d =
+                    test::compareFloat(gl, ReferenceRenderer(s).render(cam, 24, 18), 24, 18, 2.0 / 255.0);
                 EXPECT_LE(d.fractionOver, 0.01) << describe(s, cam) << ": " << d.worst;
             }
 }
@@ -224,7 +229,8 @@ TEST_P(MaterialStress, MultiMaterialCellsMatchTheOracle) {
         for (const Camera& cam : {test::orbitCamera(10, 30, 20, 2.0), test::orbitCamera(10, -70, -35, 1.6),
                                   test::orbitCamera(10, 10, 5, 0.2)}) {
             const std::vector<float> gl = chk.check(s, cam, 40, 30, describe(s, cam));
-            const test::ImageDiff d = test::compareImages(gl, ReferenceRenderer(s).render(cam, 40, 30), 40, 2.0 / 255.0);
+            const test::FloatDiff d =
+                test::compareFloat(gl, ReferenceRenderer(s).render(cam, 40, 30), 40, 30, 2.0 / 255.0);
             EXPECT_LE(d.fractionOver, 0.005) << describe(s, cam) << ": " << d.worst;
         }
     }

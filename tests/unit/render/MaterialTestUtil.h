@@ -1,6 +1,7 @@
 #pragma once
 // Shared helpers of the material-mode tests: scenes built from a label volume (label k → material
 // k exactly), phantom scenes, cameras and GL-vs-oracle comparison.
+#include "render/FloatImageCompare.h"
 #include "core/Phantom.h"
 #include "core/Scene.h"
 #include "core/io/Png.h"
@@ -90,39 +91,11 @@ inline Camera orbitCamera(double n, double azDeg, double elDeg, double dist) {
     return c;
 }
 
-struct ImageDiff {
-    double fractionOver = 0, maxDiff = 0;
-    std::size_t nonFinite = 0;
-    std::string worst;
-};
-
+// GL against the oracle over the whole w-wide image (FloatImageCompare.h: a non-finite value on
+// either side is over, sizes must agree).
+using ImageDiff = FloatDiff;
 inline ImageDiff compareImages(const std::vector<float>& gl, const std::vector<float>& ref, int w, double threshold) {
-    ImageDiff c;
-    std::size_t over = 0;
-    const std::size_t pixels = gl.size() / 4;
-    for (std::size_t i = 0; i < pixels; ++i) {
-        double d = 0;
-        bool finite = true;
-        for (int k = 0; k < 4; ++k) {
-            finite = finite && std::isfinite(gl[4 * i + k]);
-            d = std::max(d, double(std::abs(gl[4 * i + k] - ref[4 * i + k])));
-        }
-        if (!finite) {
-            ++c.nonFinite;
-            d = 1e9;
-        }
-        if (d > threshold) ++over;
-        if (d > c.maxDiff) {
-            c.maxDiff = d;
-            std::ostringstream s;
-            s << "pixel (" << i % std::size_t(w) << "," << i / std::size_t(w) << ") gl " << gl[4 * i] << " "
-              << gl[4 * i + 1] << " " << gl[4 * i + 2] << " " << gl[4 * i + 3] << " oracle " << ref[4 * i] << " "
-              << ref[4 * i + 1] << " " << ref[4 * i + 2] << " " << ref[4 * i + 3];
-            c.worst = s.str();
-        }
-    }
-    c.fractionOver = double(over) / double(pixels);
-    return c;
+    return compareFloat(gl, ref, w, w > 0 ? int(gl.size() / 4 / std::size_t(w)) : 0, threshold);
 }
 
 inline double colorSum(const std::vector<float>& img) {

@@ -3,6 +3,7 @@
 // headless backends.
 #include "core/Phantom.h"
 #include "core/TransferFunction.h"
+#include "render/FloatImageCompare.h"
 #include "render/HeadlessContext.h"
 #include "render/ReferenceRenderer.h"
 #include "render/Renderer.h"
@@ -43,31 +44,9 @@ Camera orbit(double n, double azDeg, double elDeg, double dist) {
     return c;
 }
 
-struct Comparison {
-    double fractionOver = 0, maxDiff = 0;
-    std::string worst;
-};
-
-Comparison compare(const std::vector<float>& a, const std::vector<float>& b, int w, double threshold) {
-    Comparison c;
-    std::size_t over = 0;
-    const std::size_t pixels = a.size() / 4;
-    for (std::size_t i = 0; i < pixels; ++i) {
-        double d = 0;
-        for (int k = 0; k < 4; ++k) d = std::max(d, double(std::abs(a[4 * i + k] - b[4 * i + k])));
-        if (!std::isfinite(a[4 * i]) || !std::isfinite(a[4 * i + 3])) d = 1e9;
-        if (d > threshold) ++over;
-        if (d > c.maxDiff) {
-            c.maxDiff = d;
-            std::ostringstream s;
-            s << "pixel (" << i % std::size_t(w) << "," << i / std::size_t(w) << ") gl " << a[4 * i] << " " << a[4 * i + 1]
-              << " " << a[4 * i + 2] << " " << a[4 * i + 3] << " oracle " << b[4 * i] << " " << b[4 * i + 1] << " "
-              << b[4 * i + 2] << " " << b[4 * i + 3];
-            c.worst = s.str();
-        }
-    }
-    c.fractionOver = double(over) / double(pixels);
-    return c;
+// GL against the oracle (FloatImageCompare.h: a non-finite value on either side is over).
+test::FloatDiff compare(const std::vector<float>& a, const std::vector<float>& b, int w, double threshold) {
+    return test::compareFloat(a, b, w, int(a.size() / 4 / std::size_t(w)), threshold);
 }
 
 struct OracleCase {
@@ -99,7 +78,7 @@ TEST_P(Oracle, GlMatchesCpuReference) {
     renderer.render(s, cam, w, h);
     const std::vector<float> gl = renderer.readFloat();
     const std::vector<float> cpu = ReferenceRenderer(s).render(cam, w, h);
-    const Comparison c = compare(gl, cpu, w, 2.0 / 255.0);
+    const test::FloatDiff c = compare(gl, cpu, w, 2.0 / 255.0);
     EXPECT_LE(c.fractionOver, 0.001) << "max diff " << c.maxDiff * 255 << "/255 at " << c.worst;
     // Something must have been drawn, or the comparison would be vacuous.
     double sum = 0;
