@@ -26,7 +26,9 @@
 //    searches are exact and shared per cell (below): there it saved 3–19 % of the time on the
 //    real scenes and cost 0.4–0.5 % of the TF regions.
 //  * mixtureSearch: with a faiss Flat index (SearchResources::mixture), the searched rows of a cell
-//    with enough of them get exact neighbours from ann::MixtureSearch over the cell's corners.
+//    with enough of them get exact neighbours from ann::MixtureSearch over the cell's corners; in
+//    cells without a masked corner each box of rows (the cell, its halves per axis, …) scans only
+//    the points MixtureSearch::restrict keeps for it (the same neighbours).
 #include "core/RenderSettings.h"
 #include "core/Volume.h"
 #include "pipeline/PositionEstimator.h"
