@@ -6,7 +6,8 @@ uniform sampler2D uRamp;     // 256×1 RGBA
 uniform vec2 uChannelRange;  // min, max
 
 vec4 sampleColor(vec3 p) {
-    float v = texture(uChannelVolume, p / uVolumeSize).r;
+    vec2 s = texture(uChannelVolume, p / uVolumeSize).rg; // (x·o, o)
+    float v = s.y > 0.0 ? s.x / s.y : uChannelRange.x;
     float x = (v - uChannelRange.x) / max(uChannelRange.y - uChannelRange.x, 1e-30);
     return texture(uRamp, vec2(clamp(x, 0.0, 1.0), 0.5));
 }

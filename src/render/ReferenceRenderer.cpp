@@ -116,14 +116,16 @@ glm::dvec4 ReferenceRenderer::accumulate(const Camera& camera, int px, int py, i
     const FloatRay r = shaderRay(camera, box.lo, box.hi, step, px, py, width, height);
     glm::dvec4 acc(0.0);
     if (mode_ == RenderMode::MIP) {
-        if (r.samples == 0) {
-            acc = glm::dvec4(0.0);
-        } else {
-            double m = channelMin_;
-            for (int i = 0; i < r.samples; ++i) {
-                const glm::vec3 p = r.origin + (r.tEnter + float(i) * step) * r.dir;
-                m = std::max(m, trilinear<1>(channel_, glm::dvec3(p)).x);
-            }
+        double m = channelMin_;
+        bool hit = false;
+        for (int i = 0; i < r.samples; ++i) {
+            const glm::vec3 p = r.origin + (r.tEnter + float(i) * step) * r.dir;
+            const glm::dvec4 xo = trilinear<2>(channel_, glm::dvec3(p)); // (x·o, o)
+            if (xo.y < 0.5) continue;                                     // air
+            hit = true;
+            m = std::max(m, xo.x / xo.y);
+        }
+        if (hit) {
             const double g = std::clamp((m - channelMin_) / std::max(channelMax_ - channelMin_, 1e-30), 0.0, 1.0);
             acc = glm::dvec4(g, g, g, 1.0);
         }

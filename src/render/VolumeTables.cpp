@@ -49,8 +49,8 @@ void EmbeddingVolumeTable::update(const Volume& v, const Embedding& e) {
 void ChannelVolumeTable::update(const Volume& v, int channel) {
     if (!needsBuild({v.revision(), std::uint64_t(channel), 0, 0})) return;
     const std::vector<float> data = channelVolume(v, channel);
-    texture_ = makeVolumeTexture(GL_R32F, v.size(), GL_LINEAR);
-    texture_.upload(GL_RED, GL_FLOAT, data.data());
+    texture_ = makeVolumeTexture(GL_RG32F, v.size(), GL_LINEAR);
+    texture_.upload(GL_RG, GL_FLOAT, data.data());
 }
 
 void RampTable::update() {

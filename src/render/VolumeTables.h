@@ -40,7 +40,8 @@ public:
     void update(const Volume& v, const Embedding& e);
 };
 
-// One data channel (R32F, LINEAR) for `mip` and the benchmark baseline.
+// One data channel with its mask weight (RG32F = x·o, o; LINEAR; core's channelVolume) for `mip`
+// and the benchmark baseline.
 class ChannelVolumeTable : public GpuTable {
 public:
     ChannelVolumeTable() : GpuTable("channel-volume") {}

@@ -36,9 +36,12 @@ std::vector<float> embeddingVolume(const Volume& v, const Embedding& e) {
 
 std::vector<float> channelVolume(const Volume& v, int channel) {
     const std::int64_t n = v.voxelCount();
-    std::vector<float> out(static_cast<std::size_t>(n));
-    const float lo = v.unmaskedRange(channel).min;
-    for (std::int64_t i = 0; i < n; ++i) out[std::size_t(i)] = v.masked(i) ? lo : v.voxel(i)[channel];
+    std::vector<float> out(2 * static_cast<std::size_t>(n), 0.f);
+    for (std::int64_t i = 0; i < n; ++i) {
+        if (v.masked(i)) continue;
+        out[2 * std::size_t(i)] = v.voxel(i)[channel];
+        out[2 * std::size_t(i) + 1] = 1.f;
+    }
     return out;
 }
 

@@ -17,7 +17,9 @@ std::vector<float> premultipliedColorVolume(const Volume& v, const Embedding& e,
 // (u·o, v·o, o, 0) per voxel with o = 0 for masked voxels, 1 otherwise (4 floats per voxel).
 std::vector<float> embeddingVolume(const Volume& v, const Embedding& e);
 
-// One channel per voxel; masked voxels take the unmasked voxels' minimum (so MIP ignores them).
+// (x·o, o) per voxel for one channel x, o = 0 for masked voxels, 1 otherwise (2 floats per voxel):
+// filtered trilinearly, x·o / o is the unmasked corners' mean and o < ½ is air (the `embedded`
+// mode's rule), so MIP neither shows masked voxels nor lets them drag their neighbours.
 std::vector<float> channelVolume(const Volume& v, int channel);
 
 // Material ID per voxel (uint8): the material-ID texel at the voxel's embedding position; masked → 0.

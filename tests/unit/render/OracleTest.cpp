@@ -220,6 +220,53 @@ TEST(OracleMip, MaskedVoxelsDoNotChangeTheNormalisation) {
     EXPECT_LE(compare(ReferenceRenderer(loud).render(cam, 40, 32), quiet, 40, 2.0 / 255.0).fractionOver, 0.001);
 }
 
+// Masked voxels are air in MIP too: a ray that meets only masked voxels shows the background
+// (before: the maximum stayed at the minimum and the pixel came out opaque black), and GL and the
+// oracle agree.
+TEST(OracleMip, RaysThroughMaskedAirShowTheBackground) {
+    const int n = 10;
+    std::vector<float> values(std::size_t(n) * n * n, 0.f), xy;
+    std::vector<std::uint8_t> mask(values.size(), 1);
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x) {
+                const std::size_t i = std::size_t(x + n * (y + n * z));
+                const bool inner = x >= 3 && x < 7 && y >= 3 && y < 7 && z >= 3 && z < 7;
+                if (inner) {
+                    mask[i] = 0;
+                    values[i] = float(x + y + z); // 9 … 18 over the unmasked block
+                }
+                xy.push_back(float(i % 7));
+                xy.push_back(float(i % 5));
+            }
+    Scene s;
+    auto vol = std::make_shared<Volume>(VolumeSize{n, n, n}, 1, values);
+    vol->setMask(mask);
+    s.volume = vol;
+    s.embedding = std::make_shared<Embedding>(xy);
+    s.settings.mode = RenderMode::MIP;
+    s.settings.background = {1.0, 1.0, 1.0, 1.0};
+    Camera cam;
+    cam.target = glm::dvec3(n / 2.0);
+    cam.eye = cam.target + glm::dvec3(0.4, 0.3, 2.2 * n);
+    auto ctx = HeadlessContext::create(GlBackend::OsMesa);
+    Renderer renderer(ctx->limits());
+    renderer.render(s, cam, 48, 48);
+    const std::vector<float> gl = renderer.readFloat();
+    const std::vector<float> cpu = ReferenceRenderer(s).render(cam, 48, 48);
+    EXPECT_LE(compare(gl, cpu, 48, 2.0 / 255.0).fractionOver, 0.001);
+    int black = 0, white = 0, grey = 0;
+    for (std::size_t i = 0; i < gl.size(); i += 4) {
+        const float g = gl[i];
+        black += g < 0.02f;
+        white += g > 0.999f;
+        grey += g >= 0.02f && g <= 0.999f;
+    }
+    EXPECT_EQ(black, 0) << "pixels of masked air drawn black";
+    EXPECT_GT(white, 48 * 48 / 2); // the box around the block is air: background
+    EXPECT_GT(grey, 50);           // the block itself
+}
+
 const OracleCase kCases[] = {
     {"embedded_oblique", RenderMode::Embedded, 35, 25, 2.0, 0.5},
     {"embedded_axis", RenderMode::Embedded, 0, 0, 2.0, 0.5},
