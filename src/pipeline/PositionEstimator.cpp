@@ -31,11 +31,14 @@ int PositionEstimator::filter(std::span<const Candidate> c, int* keep) const {
     // Prim's MST on the complete graph of 2-D distances (O(n²), n ≤ 256).
     std::array<double, kMaxCandidates> best;
     std::array<int, kMaxCandidates> from;
-    std::array<bool, kMaxCandidates> inTree{};
+    // Only the first n entries of these kMaxCandidates-sized arrays are used, and only they are
+    // initialised (a row has a handful of candidates; filling all 256 cost more than the tree).
+    std::array<bool, kMaxCandidates> inTree;
+    std::fill_n(inTree.begin(), n, false);
     std::array<double, kMaxCandidates> edgeLen;
     std::array<int, kMaxCandidates> edgeA, edgeB;
     int edges = 0;
-    best.fill(std::numeric_limits<double>::infinity());
+    std::fill_n(best.begin(), n, std::numeric_limits<double>::infinity());
     inTree[0] = true;
     for (int j = 1; j < n; ++j) {
         best[std::size_t(j)] = glm::length(c[std::size_t(j)].position - c[0].position);
@@ -70,9 +73,10 @@ int PositionEstimator::filter(std::span<const Candidate> c, int* keep) const {
         if (a != b) parent[std::size_t(std::max(a, b))] = std::min(a, b);
     }
     // Component sizes and smallest label per component.
-    std::array<int, kMaxCandidates> size{};
+    std::array<int, kMaxCandidates> size;
+    std::fill_n(size.begin(), n, 0);
     std::array<std::int64_t, kMaxCandidates> minLabel;
-    minLabel.fill(std::numeric_limits<std::int64_t>::max());
+    std::fill_n(minLabel.begin(), n, std::numeric_limits<std::int64_t>::max());
     for (int i = 0; i < n; ++i) {
         const int r = findRoot(parent.data(), i);
         ++size[std::size_t(r)];

@@ -30,7 +30,8 @@ constexpr int kBoxDepth = 4;
 PositionResolver::PositionResolver(const Volume& volume, const SearchResources& resources, const FullDataParams& params)
     : volume_(volume), res_(resources), params_(params), estimator_(EstimatorParams::from(params)) {}
 
-std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* points, const float* values) {
+std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* points, const float* values,
+                                           ResolveCounts& counts) {
     const ann::MixtureSearch& mix = *res_.mixture();
     const int threads = ann::resolveThreads(params_.threads);
     const int d = volume_.dims();
@@ -182,7 +183,8 @@ std::int64_t PositionResolver::searchByCell(std::int64_t nq, const glm::dvec3* p
             boxes(boxes, 0, items.size(), zero, 1.f, nullptr, 0);
         }
     }
-    lastInSubBox_ = inSubBox;
+    counts.byCell += done;
+    counts.inSubBox += inSubBox;
     return nq - done;
 }
 
@@ -352,9 +354,7 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
     dist_.resize(labels_.size());
     // The rows shared per cell read their data where the collector wrote it; only the rows left
     // for the index are gathered into one contiguous block (every row when there is no mixture).
-    const std::int64_t rest = res_.mixture() ? searchByCell(nq, points, values) : nq;
-    counts.byCell += nq - rest;
-    if (res_.mixture()) counts.inSubBox += lastInSubBox_;
+    const std::int64_t rest = res_.mixture() ? searchByCell(nq, points, values, counts) : nq;
     const double cellSeconds = since(t0);
     if (rest > 0) {
         const bool all = rest == nq;

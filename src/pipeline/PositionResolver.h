@@ -74,9 +74,9 @@ public:
 
 private:
     // Exact searches of the query rows by cell (SearchResources::mixture), reading each row's data
-    // from `values`: rows of cells with enough of them get their neighbours here (byCell_ = 1);
-    // returns how many rows are left.
-    std::int64_t searchByCell(std::int64_t nq, const glm::dvec3* points, const float* values);
+    // from `values`: rows of cells with enough of them get their neighbours here (byCell_ = 1,
+    // counted in counts.byCell / inSubBox); returns how many rows are left.
+    std::int64_t searchByCell(std::int64_t nq, const glm::dvec3* points, const float* values, ResolveCounts& counts);
     // FullDataParams::refineSpread: the searched rows whose neighbours spread wider are searched
     // again at ef refineEf (their labels_ / dist_ replaced); returns how many.
     std::int64_t refine(std::int64_t nq, int k, int d, const LabelPositions& positions);
@@ -94,7 +94,6 @@ private:
     std::vector<std::pair<std::int64_t, std::int64_t>> cellRows_; // (cell, query row), sorted
     std::vector<std::pair<std::size_t, std::size_t>> groups_;     // [begin, end) in cellRows_
     std::vector<std::uint8_t> byCell_;
-    std::int64_t lastInSubBox_ = 0; // searchByCell's rows that scanned a sub-box's points
     std::vector<float> restQueries_, restDist_; // refine()'s rows; the rows searchByCell left
     std::vector<std::int64_t> restLabels_, redo_;
 };

@@ -110,10 +110,9 @@ glm::dvec4 ReferenceRenderer::sampleColor(const glm::dvec3& p) const {
 glm::dvec4 ReferenceRenderer::accumulate(const Camera& camera, int px, int py, int width, int height) const {
     if (material_) return material_->accumulate(camera, px, py, width, height);
     const RenderSettings& s = scene_.settings;
-    const glm::dvec3 size(size_);
-    const ClipBox box = clipBoxVoxels(size, s.clipMin, s.clipMax);
     const float step = float(s.stepSize);
-    const FloatRay r = shaderRay(camera, box.lo, box.hi, step, px, py, width, height);
+    // shaderRay rounds the box to float as the uniforms do: the constructor's clipLo_ / clipHi_.
+    const FloatRay r = shaderRay(camera, glm::dvec3(clipLo_), glm::dvec3(clipHi_), step, px, py, width, height);
     glm::dvec4 acc(0.0);
     if (mode_ == RenderMode::MIP) {
         double m = channelMin_;
