@@ -32,7 +32,7 @@ add_test(NAME bench.smoke.ess-na
 # ess_speedup.csv that cannot be written is an error (the target is a folder here), not a 'wrote'
 # line with exit 0; no temporary file is left behind.
 add_test(NAME bench.smoke.unwritable-ess-csv
-         COMMAND sh -c "rm -rf '${out}/noess' && mkdir -p '${out}/noess/ess_speedup.csv' && if '$<TARGET_FILE:mvr>' bench --phantom 12,4 --modes nn --sizes 16x16 --runs 1 --warmup 0 --ess both --out '${out}/noess'; then exit 1; fi; ls '${out}/noess'; test -z \"$(ls '${out}/noess' | grep tmp)\"")
+         COMMAND sh -c "rm -rf '${out}/noess' && mkdir -p '${out}/noess/ess_speedup.csv' && if '$<TARGET_FILE:mvr>' bench --phantom 12,4 --modes nn --sizes 16x16 --runs 1 --warmup 0 --ess both --out '${out}/noess' 2> '${out}/noess.log'; then exit 1; fi; cat '${out}/noess.log'; grep -q 'ess_speedup.csv' '${out}/noess.log' && ls '${out}/noess'; test -z \"$(ls '${out}/noess' | grep tmp)\"")
 # Without --ess both, an earlier run's ess_speedup.csv is removed (it would pass for this run's).
 add_test(NAME bench.smoke.stale-ess-csv
          COMMAND sh -c "rm -rf '${out}/stale' && mkdir -p '${out}/stale' && echo 'size,mode,speedup' > '${out}/stale/ess_speedup.csv' && '$<TARGET_FILE:mvr>' bench --phantom 12,4 --modes nn --sizes 16x16 --runs 1 --warmup 0 --ess on --out '${out}/stale' > /dev/null && test -s '${out}/stale/bench.csv' && test ! -e '${out}/stale/ess_speedup.csv'")

@@ -30,7 +30,7 @@ add_test(NAME cli.options.checked-first
            test ! -e b")
 # Duplicate --sizes / --modes entries are errors (they were measured and written twice).
 add_test(NAME cli.bench.duplicates
-         COMMAND sh -c "mkdir -p '${out}/dup' && cd '${out}/dup' && \
+         COMMAND sh -c "rm -rf '${out}/dup' && mkdir -p '${out}/dup' && cd '${out}/dup' && \
            if '${mvr}' bench --phantom 16,4 --sizes 16x16,16x16 --runs 1 --warmup 0 --out b > s.log 2>&1; then exit 1; fi; cat s.log; grep -q -- '--sizes.*twice' s.log || exit 1; \
            if '${mvr}' bench --phantom 16,4 --modes nn,mip,nn --sizes 16x16 --runs 1 --warmup 0 --out b > m.log 2>&1; then exit 1; fi; cat m.log; grep -q -- '--modes.*twice' m.log || exit 1; \
            test ! -e b/bench.csv")

@@ -26,8 +26,8 @@ endforeach()
 # selftest/RunSteps.cmake, which checks the exit code as well as the output and the files left
 # (PASS_REGULAR_EXPRESSION alone would accept a harness that prints FAIL but exits 0). References
 # of selftest/harness.json are made in the build folder by --update and then altered by
-# mvr_render_selftest_png, so they follow the renderer; selftest/refs/ holds one committed,
-# deliberately altered copy of a real case's reference.
+# mvr_render_selftest_png, so they follow the renderer (the changed-reference test alters a real
+# case's current reference the same way).
 add_executable(mvr_render_harness_tests selftest/ImageCompareTest.cpp ImageCompare.cpp Tolerance.cpp)
 target_include_directories(mvr_render_harness_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mvr_render_harness_tests PRIVATE mvr::core GTest::gtest_main)
@@ -66,15 +66,17 @@ mvr_harness_selftest(missing-reference -DCLEAN=${W}
   "-DMATCH1=FAIL missing-reference: no reference image .*create it with: mvr_render_regress --case .*missing-reference.json --backend osmesa --out .* --refs .*/no-refs --tolerances .*/tolerances.json --update"
   -DEXISTS1=${W}/out/missing-reference.rendered.png)
 
-# A changed image is caught: a real case against a committed reference with 300 of its 16384
-# pixels changed by 40 levels must fail, say so, and write the three failure images.
+# A changed image is caught: a real case against its own reference with 300 of its 16384 pixels
+# changed by 40 levels (made here from the current reference, so it follows the renderer) must
+# fail, say so with exactly those 300 pixels, and write the three failure images.
 harness_paths(changed-reference)
 set(changed_case mip-p32-d4-axis-x)
 mvr_harness_selftest(changed-reference -DCLEAN=${W}
-  "-DSTEP1=${H}|--case|${CMAKE_CURRENT_SOURCE_DIR}/cases/${changed_case}.json|--backend|osmesa|--refs|${ST}/refs|--out|${W}/out"
-  -DRC1=1
-  "-DMATCH1=FAIL ${changed_case}: differs from .*selftest/refs/${changed_case}.png: [0-9.]+% of pixels over 2/255.*if the change is intended: .*--refs .*selftest/refs --update"
-  "-DEXISTS1=${W}/out/${changed_case}.rendered.png|${W}/out/${changed_case}.reference.png|${W}/out/${changed_case}.diff.png")
+  "-DSTEP1=${PNG}|alter|${CMAKE_CURRENT_SOURCE_DIR}/refs/${changed_case}.png|${W}/refs/${changed_case}.png|300|0|40"
+  "-DSTEP2=${H}|--case|${CMAKE_CURRENT_SOURCE_DIR}/cases/${changed_case}.json|--backend|osmesa|--refs|${W}/refs|--out|${W}/out"
+  -DRC2=1
+  "-DMATCH2=FAIL ${changed_case}: differs from .*/refs/${changed_case}.png: [0-9.]+% of pixels over 2/255 .300 px.*if the change is intended: .*--refs .*/refs --update"
+  "-DEXISTS2=${W}/out/${changed_case}.rendered.png|${W}/out/${changed_case}.reference.png|${W}/out/${changed_case}.diff.png")
 
 # The pass rule at its boundary, end to end: exactly max_fraction of the pixels over passes, one
 # pixel more fails; a difference equal to the threshold is not over.

@@ -386,7 +386,6 @@ int regionOf(const MaterialIdImage& ids, const glm::vec2& p) {
     return ids.at(texelIndex(p.x, ids.size), texelIndex(p.y, ids.size));
 }
 
-
 struct ErrorStats {
     double region = 0, meanAbs = 0, over = 0;
     std::int64_t relevant = 0, differ = 0;

@@ -164,7 +164,7 @@ TEST_P(MaterialBugTest, McInitialNormalIsNeverNaN) {
     for (const Camera& cam : {test::orbitCamera(10, 30, 20, 2.0), test::orbitCamera(10, 30, 20, 0.25), downZ(vs, 30)}) {
         const Frame f = renderGl(context(), m, cam, 33, 25);
         EXPECT_EQ(f.nonFinite(), 0u);
-        const test::ImageDiff d = test::compareImages(f.rgba, renderOracle(m, cam, 33, 25).rgba, 33, 2.0 / 255.0);
+        const test::FloatDiff d = test::compareFloat(f.rgba, renderOracle(m, cam, 33, 25).rgba, 33, 25, 2.0 / 255.0);
         EXPECT_LE(d.fractionOver, 0.002) << d.worst;
     }
     Scene flat = m;
@@ -244,7 +244,7 @@ TEST_P(MaterialBugTest, DegenerateRayDirectionsShadeWithoutNaN) {
     for (const Camera& cam : {alongY, diagonal, horizontal}) {
         const Frame f = renderGl(context(), s, cam, 41, 31);
         EXPECT_EQ(f.nonFinite(), 0u);
-        const test::ImageDiff d = test::compareImages(f.rgba, renderOracle(s, cam, 41, 31).rgba, 41, 2.0 / 255.0);
+        const test::FloatDiff d = test::compareFloat(f.rgba, renderOracle(s, cam, 41, 31).rgba, 41, 31, 2.0 / 255.0);
         EXPECT_LE(d.fractionOver, 0.002) << d.worst;
         EXPECT_GT(test::colorSum(f.rgba), 1.0);
     }
@@ -322,7 +322,7 @@ TEST_P(MaterialBugTest, ClipFaceCrossingIsShaded) {
         EXPECT_NEAR(on.centre().r, lit.r, 1e-3) << "lit with the clip face normal";
         EXPECT_NEAR(on.centre().g, lit.g, 1e-3);
         EXPECT_EQ(on.nonFinite(), 0u);
-        const test::ImageDiff d = test::compareImages(on.rgba, renderOracle(shaded, cam, 33, 33).rgba, 33, 2.0 / 255.0);
+        const test::FloatDiff d = test::compareFloat(on.rgba, renderOracle(shaded, cam, 33, 33).rgba, 33, 33, 2.0 / 255.0);
         EXPECT_LE(d.fractionOver, 0.002) << d.worst;
     }
 }

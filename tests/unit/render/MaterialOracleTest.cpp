@@ -72,7 +72,7 @@ TEST_P(MaterialOracle, GlMatchesCpuReference) {
         renderer.render(s, cam, w, h);
         const std::vector<float> gl = renderer.readFloat();
         const std::vector<float> cpu = ReferenceRenderer(s).render(cam, w, h);
-        const ImageDiff c = compareImages(gl, cpu, w, 2.0 / 255.0);
+        const FloatDiff c = compareFloat(gl, cpu, w, h, 2.0 / 255.0);
         EXPECT_EQ(c.nonFinite, 0u);
         EXPECT_LE(c.fractionOver, 0.001) << "max diff " << c.maxDiff * 255 << "/255 at " << c.worst;
         EXPECT_GT(colorSum(gl), 1.0) << "nothing drawn";

@@ -1,6 +1,6 @@
 #pragma once
 // Shared helpers of the material-mode tests: scenes built from a label volume (label k → material
-// k exactly), phantom scenes, cameras and GL-vs-oracle comparison.
+// k exactly), phantom scenes and cameras (GL-vs-oracle comparison: FloatImageCompare.h).
 #include "render/FloatImageCompare.h"
 #include "core/Phantom.h"
 #include "core/Scene.h"
@@ -89,13 +89,6 @@ inline Camera orbitCamera(double n, double azDeg, double elDeg, double dist) {
     c.eye = c.target + dist * n * glm::dvec3(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
     if (std::abs(elDeg) > 89.0) c.up = {0, 0, 1};
     return c;
-}
-
-// GL against the oracle over the whole w-wide image (FloatImageCompare.h: a non-finite value on
-// either side is over, sizes must agree).
-using ImageDiff = FloatDiff;
-inline ImageDiff compareImages(const std::vector<float>& gl, const std::vector<float>& ref, int w, double threshold) {
-    return compareFloat(gl, ref, w, w > 0 ? int(gl.size() / 4 / std::size_t(w)) : 0, threshold);
 }
 
 inline double colorSum(const std::vector<float>& img) {

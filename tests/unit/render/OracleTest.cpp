@@ -44,10 +44,7 @@ Camera orbit(double n, double azDeg, double elDeg, double dist) {
     return c;
 }
 
-// GL against the oracle (FloatImageCompare.h: a non-finite value on either side is over).
-test::FloatDiff compare(const std::vector<float>& a, const std::vector<float>& b, int w, double threshold) {
-    return test::compareFloat(a, b, w, int(a.size() / 4 / std::size_t(w)), threshold);
-}
+using test::compareFloat; // a non-finite value on either side is over; sizes must agree
 
 struct OracleCase {
     const char* name;
@@ -78,7 +75,7 @@ TEST_P(Oracle, GlMatchesCpuReference) {
     renderer.render(s, cam, w, h);
     const std::vector<float> gl = renderer.readFloat();
     const std::vector<float> cpu = ReferenceRenderer(s).render(cam, w, h);
-    const test::FloatDiff c = compare(gl, cpu, w, 2.0 / 255.0);
+    const test::FloatDiff c = compareFloat(gl, cpu, w, h, 2.0 / 255.0);
     EXPECT_LE(c.fractionOver, 0.001) << "max diff " << c.maxDiff * 255 << "/255 at " << c.worst;
     // Something must have been drawn, or the comparison would be vacuous.
     double sum = 0;
@@ -138,7 +135,7 @@ TEST(OracleClip, NnNeverShowsAVoxelBeyondAClipFaceOnAVoxelBoundary) {
             EXPECT_EQ(wrong, 0) << (img == &cpu ? "oracle" : "gl") << (fromAbove ? " from above" : " from below")
                                 << ", of " << hit << " pixels";
         }
-        EXPECT_LE(compare(gl, cpu, 48, 2.0 / 255.0).fractionOver, 0.001);
+        EXPECT_LE(compareFloat(gl, cpu, 48, 48, 2.0 / 255.0).fractionOver, 0.001);
     }
 }
 
@@ -163,7 +160,7 @@ TEST(OracleBackground, ATranslucentBackgroundGivesStraightColours) {
         renderer.render(s, cam, 40, 32);
         const std::vector<float> gl = renderer.readFloat();
         const std::vector<float> cpu = ReferenceRenderer(s).render(cam, 40, 32);
-        EXPECT_LE(compare(gl, cpu, 40, 2.0 / 255.0).fractionOver, 0.001) << "background a " << bg.a;
+        EXPECT_LE(compareFloat(gl, cpu, 40, 32, 2.0 / 255.0).fractionOver, 0.001) << "background a " << bg.a;
         int partial = 0;
         for (std::size_t i = 0; i < gl.size(); i += 4) {
             const float a = gl[i + 3];
@@ -216,8 +213,8 @@ TEST(OracleMip, MaskedVoxelsDoNotChangeTheNormalisation) {
     double sum = 0;
     for (std::size_t i = 0; i < quiet.size(); i += 4) sum += quiet[i];
     EXPECT_GT(sum, 10.0);
-    EXPECT_LE(compare(gl, quiet, 40, 2.0 / 255.0).fractionOver, 0.001);
-    EXPECT_LE(compare(ReferenceRenderer(loud).render(cam, 40, 32), quiet, 40, 2.0 / 255.0).fractionOver, 0.001);
+    EXPECT_LE(compareFloat(gl, quiet, 40, 32, 2.0 / 255.0).fractionOver, 0.001);
+    EXPECT_LE(compareFloat(ReferenceRenderer(loud).render(cam, 40, 32), quiet, 40, 32, 2.0 / 255.0).fractionOver, 0.001);
 }
 
 // Masked voxels are air in MIP too: a ray that meets only masked voxels shows the background
@@ -254,7 +251,7 @@ TEST(OracleMip, RaysThroughMaskedAirShowTheBackground) {
     renderer.render(s, cam, 48, 48);
     const std::vector<float> gl = renderer.readFloat();
     const std::vector<float> cpu = ReferenceRenderer(s).render(cam, 48, 48);
-    EXPECT_LE(compare(gl, cpu, 48, 2.0 / 255.0).fractionOver, 0.001);
+    EXPECT_LE(compareFloat(gl, cpu, 48, 48, 2.0 / 255.0).fractionOver, 0.001);
     int black = 0, white = 0, grey = 0;
     for (std::size_t i = 0; i < gl.size(); i += 4) {
         const float g = gl[i];
