@@ -1,15 +1,13 @@
 #include "core/RenderSettings.h"
 
 #include "core/Error.h"
+#include "core/SettingsSchema.h"
 
 #include <cmath>
 
 namespace mvr {
 
 namespace {
-constexpr std::array<std::string_view, 9> kModeNames = {"nn",          "preclass",    "embedded",
-                                                        "full",        "material-nn", "material-mc",
-                                                        "material-embedded", "material-full", "mip"};
 constexpr std::array<std::string_view, 7> kBackendNames = {"hnsw",  "faiss-ivf", "faiss-hnsw", "faiss-flat",
                                                            "flann", "exact",     "kdtree"};
 constexpr std::array<std::string_view, 3> kAggregationNames = {"weighted-mean", "median", "nearest"};
@@ -21,23 +19,6 @@ std::optional<E> parseName(const std::array<std::string_view, N>& names, std::st
     return std::nullopt;
 }
 } // namespace
-
-std::string_view renderModeName(RenderMode m) { return kModeNames[std::size_t(m)]; }
-std::optional<RenderMode> parseRenderMode(std::string_view s) { return parseName<RenderMode>(kModeNames, s); }
-std::string renderModeChoices() {
-    std::string out;
-    for (auto n : kModeNames) {
-        if (!out.empty()) out += '|';
-        out += n;
-    }
-    return out;
-}
-bool isMaterialMode(RenderMode m) {
-    return m == RenderMode::MaterialNN || m == RenderMode::MaterialMC || m == RenderMode::MaterialEmbedded ||
-           m == RenderMode::MaterialFull;
-}
-bool isFullDataMode(RenderMode m) { return m == RenderMode::Full || m == RenderMode::MaterialFull; }
-bool modeUsesShading(RenderMode m) { return isMaterialMode(m) && m != RenderMode::MaterialFull; }
 
 std::string_view annBackendName(AnnBackend b) { return kBackendNames[std::size_t(b)]; }
 std::optional<AnnBackend> parseAnnBackend(std::string_view s) { return parseName<AnnBackend>(kBackendNames, s); }
@@ -118,49 +99,12 @@ FullDataParams FullDataParams::defaults() {
 }
 
 void RenderSettings::validate(const std::string& source, int dims) const {
-    auto bad = [&](const char* key, const std::string& expected, double found) {
-        throw InputError(source, std::string("settings.") + key, expected, std::to_string(found));
-    };
-    if (!(std::isfinite(stepSize) && stepSize >= kMinStep && stepSize <= kMaxStep))
-        bad("step_size", "a step in [0.01, 5] voxels", stepSize);
-    for (int i = 0; i < 3; ++i) {
-        if (!(std::isfinite(clipMin[i]) && clipMin[i] >= 0.0 && clipMin[i] <= 1.0))
-            bad("clip_min", "values in [0, 1]", clipMin[i]);
-        if (!(std::isfinite(clipMax[i]) && clipMax[i] >= 0.0 && clipMax[i] <= 1.0))
-            bad("clip_max", "values in [0, 1]", clipMax[i]);
-        if (clipMin[i] > clipMax[i]) bad("clip_min", "clip_min ≤ clip_max on every axis", clipMin[i]);
-    }
-    if (!(std::isfinite(ertThreshold) && ertThreshold >= kMinErt && ertThreshold <= kMaxErt))
-        bad("ert_threshold", "a threshold in [0.01, 1]", ertThreshold);
-    if (mipDimension < 0 || (dims > 0 && mipDimension >= dims))
-        bad("mip_dimension", "a dimension in [0, " + std::to_string(dims) + ")", mipDimension);
-    for (int i = 0; i < 4; ++i)
-        if (!(std::isfinite(background[i]) && background[i] >= 0.0 && background[i] <= 1.0))
-            bad("background", "RGBA values in [0, 1]", background[i]);
-    const FullDataParams& f = fullData;
-    auto range = [&](const char* key, double v, double lo, double hi) {
-        if (!(std::isfinite(v) && v >= lo && v <= hi))
-            throw InputError(source, std::string("settings.full_data.") + key,
-                             "a value in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", std::to_string(v));
-    };
-    range("k", f.k, 1, 256);
-    range("M", f.M, 2, 128);
-    range("ef_construction", f.efConstruction, 1, 4096);
-    range("ef", f.ef, 1, 4096);
-    range("nlist", f.nlist, 1, 1 << 20);
-    range("nprobe", f.nprobe, 1, 1 << 20);
-    range("flann_trees", f.flannTrees, 1, 64);
-    range("flann_checks", f.flannChecks, 1, 1 << 20);
-    range("mst_slack", f.mstSlack, 0.0, 1.0);
-    range("retire_factor", f.retireFactor, 0.0, 1.0);
-    range("refine_spread", f.refineSpread, 0.0, 1.0);
-    range("refine_ef", f.refineEf, 1, 4096);
-    range("memory_budget_mb", f.memoryBudgetMB, 1, 1 << 20);
-    range("threads", f.threads, 0, 1024);
-    range("tight_cell_data_eps", f.tightCellDataEps, 0.0, 1e6);
-    range("tight_cell_embedding_eps", f.tightCellEmbeddingEps, 0.0, 1.0);
-    if (f.fieldFactor != 0) range("field_factor", f.fieldFactor, 2, 4);
-    range("exact_max_points", f.exactMaxPoints, 0, 1 << 24);
+    // Ranges come from the settings schema; what relates two settings is checked here.
+    for (const SettingSpec& spec : settingsSchema()) checkSettingValue(spec, spec.get(*this), source, dims);
+    for (int i = 0; i < 3; ++i)
+        if (clipMin[i] > clipMax[i])
+            throw InputError(source, "settings.clip_min", "clip_min ≤ clip_max on every axis",
+                             std::to_string(clipMin[i]) + " > " + std::to_string(clipMax[i]));
 }
 
 } // namespace mvr

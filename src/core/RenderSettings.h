@@ -1,6 +1,8 @@
 #pragma once
 // Every render option of SPEC A.1/A.2 with documented defaults; these are the values a host shows
 // at start-up and pushes to the renderer before the first frame (A.2.11).
+#include "core/RenderMode.h"
+
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -11,22 +13,6 @@
 #include <string_view>
 
 namespace mvr {
-
-enum class RenderMode { NN, Preclass, Embedded, Full, MaterialNN, MaterialMC, MaterialEmbedded, MaterialFull, MIP };
-
-inline constexpr std::array<RenderMode, 9> kAllRenderModes = {
-    RenderMode::NN,         RenderMode::Preclass,   RenderMode::Embedded,         RenderMode::Full,
-    RenderMode::MaterialNN, RenderMode::MaterialMC, RenderMode::MaterialEmbedded, RenderMode::MaterialFull,
-    RenderMode::MIP};
-
-std::string_view renderModeName(RenderMode m);         // "nn", "preclass", …, "mip"
-std::optional<RenderMode> parseRenderMode(std::string_view s);
-std::string renderModeChoices();                       // "nn|preclass|…" for messages
-bool isMaterialMode(RenderMode m);
-// The material modes that shade surfaces (material-full composites the cached positions unshaded,
-// as the reference plugin did).
-bool modeUsesShading(RenderMode m);
-bool isFullDataMode(RenderMode m);
 
 enum class AnnBackend { Hnsw, FaissIvf, FaissHnsw, FaissFlat, Flann, Exact, KdTree };
 std::string_view annBackendName(AnnBackend b);
@@ -104,10 +90,7 @@ struct FullDataParams {
 };
 
 struct RenderSettings {
-    static constexpr double kMinStep = 0.01, kMaxStep = 5.0;
-    // Early ray termination threshold range (the settings panel shows every value of it).
-    static constexpr double kMinErt = 0.01, kMaxErt = 1.0;
-
+    // Ranges, labels and units of every member: the settings schema (SettingsSchema.h).
     RenderMode mode = RenderMode::Embedded;
     double stepSize = 0.5;                      // voxels
     glm::dvec3 clipMin{0.0}, clipMax{1.0};      // normalised clip box

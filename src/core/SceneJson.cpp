@@ -1,5 +1,6 @@
 #include "core/Scene.h"
 
+#include "core/SettingsSchema.h"
 #include "core/StrictJson.h"
 #include "core/io/AtomicFile.h"
 #include "core/io/EmbeddingIO.h"
@@ -19,17 +20,6 @@ namespace {
 json rgbaJson(const Rgba& c) { return json::array({c.r, c.g, c.b, c.a}); }
 json vecJson(const glm::dvec2& v) { return json::array({v.x, v.y}); }
 json vecJson(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
-json vecJson(const glm::dvec4& v) { return json::array({v.x, v.y, v.z, v.w}); }
-
-template <typename E>
-E enumValue(StrictObject& o, const std::string& key, std::optional<E> (*parse)(std::string_view), E fallback,
-            const std::string& choices) {
-    if (!o.has(key)) return fallback;
-    const std::string s = o.string(key);
-    auto v = parse(s);
-    if (!v) o.fail(key, "one of " + choices, "\"" + s + "\"");
-    return *v;
-}
 
 AlphaGradient gradientFromJson(StrictObject o) {
     AlphaGradient g;
@@ -186,113 +176,6 @@ Camera cameraFromJson(StrictObject o) {
 json cameraToJson(const Camera& c) {
     return json{{"eye", vecJson(c.eye)},         {"target", vecJson(c.target)}, {"up", vecJson(c.up)},
                 {"fov_y_deg", c.fovYDeg},        {"near", c.nearPlane},         {"far", c.farPlane}};
-}
-
-FullDataParams fullDataFromJson(StrictObject o) {
-    FullDataParams p;
-    const std::string preset = o.string("preset", "default");
-    if (preset == "default")
-        p = FullDataParams::defaults();
-    else if (preset == "reference")
-        p = FullDataParams::reference();
-    else
-        o.fail("preset", "\"default\" or \"reference\"", "\"" + preset + "\"");
-    p.backend = enumValue<AnnBackend>(o, "backend", &parseAnnBackend, p.backend,
-                                      "hnsw|faiss-ivf|faiss-hnsw|faiss-flat|flann|kdtree|exact");
-    p.k = o.integer("k", 1, 256, p.k);
-    p.M = o.integer("M", 2, 128, p.M);
-    p.efConstruction = o.integer("ef_construction", 1, 4096, p.efConstruction);
-    p.ef = o.integer("ef", 1, 4096, p.ef);
-    p.nlist = o.integer("nlist", 1, 1 << 20, p.nlist);
-    p.nprobe = o.integer("nprobe", 1, 1 << 20, p.nprobe);
-    p.flannTrees = o.integer("flann_trees", 1, 64, p.flannTrees);
-    p.flannChecks = o.integer("flann_checks", 1, 1 << 20, p.flannChecks);
-    p.aggregation = enumValue<Aggregation>(o, "aggregation", &parseAggregation, p.aggregation,
-                                           "weighted-mean|median|nearest");
-    p.mstFilter = o.boolean("mst_filter", p.mstFilter);
-    p.mstSlack = o.number("mst_slack", 0.0, 1.0, p.mstSlack);
-    p.indexCache = o.string("index_cache", p.indexCache);
-    p.memoryBudgetMB = o.integer("memory_budget_mb", 1, 1 << 20, p.memoryBudgetMB);
-    p.threads = o.integer("threads", 0, 1024, p.threads);
-    p.skipMasked = o.boolean("skip_masked", p.skipMasked);
-    p.waveErt = o.boolean("wave_ert", p.waveErt);
-    p.retireFactor = o.number("retire_factor", 0.0, 1.0, p.retireFactor);
-    p.refineSpread = o.number("refine_spread", 0.0, 1.0, p.refineSpread);
-    p.refineEf = o.integer("refine_ef", 1, 4096, p.refineEf);
-    p.skipTightCells = o.boolean("skip_tight_cells", p.skipTightCells);
-    p.tightCellDataEps = o.number("tight_cell_data_eps", 0.0, 1e6, p.tightCellDataEps);
-    p.tightCellEmbeddingEps = o.number("tight_cell_embedding_eps", 0.0, 1.0, p.tightCellEmbeddingEps);
-    p.seedFromCorner = o.boolean("seed_from_corner", p.seedFromCorner);
-    p.fieldFactor = o.integer("field_factor", 0, 4, p.fieldFactor);
-    if (p.fieldFactor == 1) o.fail("field_factor", "0 (off) or a factor in [2, 4]", "1");
-    p.exactMaxPoints = o.integer("exact_max_points", 0, 1 << 24, p.exactMaxPoints);
-    p.mixtureSearch = o.boolean("mixture_search", p.mixtureSearch);
-    p.librarySearch = o.boolean("library_search", p.librarySearch);
-    o.finish();
-    return p;
-}
-
-json fullDataToJson(const FullDataParams& p) {
-    return json{{"backend", annBackendName(p.backend)},
-                {"k", p.k},
-                {"M", p.M},
-                {"ef_construction", p.efConstruction},
-                {"ef", p.ef},
-                {"nlist", p.nlist},
-                {"nprobe", p.nprobe},
-                {"flann_trees", p.flannTrees},
-                {"flann_checks", p.flannChecks},
-                {"aggregation", aggregationName(p.aggregation)},
-                {"mst_filter", p.mstFilter},
-                {"mst_slack", p.mstSlack},
-                {"index_cache", p.indexCache},
-                {"memory_budget_mb", p.memoryBudgetMB},
-                {"threads", p.threads},
-                {"skip_masked", p.skipMasked},
-                {"wave_ert", p.waveErt},
-                {"retire_factor", p.retireFactor},
-                {"refine_spread", p.refineSpread},
-                {"refine_ef", p.refineEf},
-                {"skip_tight_cells", p.skipTightCells},
-                {"tight_cell_data_eps", p.tightCellDataEps},
-                {"tight_cell_embedding_eps", p.tightCellEmbeddingEps},
-                {"seed_from_corner", p.seedFromCorner},
-                {"field_factor", p.fieldFactor},
-                {"exact_max_points", p.exactMaxPoints},
-                {"mixture_search", p.mixtureSearch},
-                {"library_search", p.librarySearch}};
-}
-
-RenderSettings settingsFromJson(StrictObject o) {
-    RenderSettings s;
-    s.mode = enumValue<RenderMode>(o, "mode", &parseRenderMode, s.mode, renderModeChoices());
-    s.stepSize = o.number("step_size", RenderSettings::kMinStep, RenderSettings::kMaxStep, s.stepSize);
-    s.clipMin = o.vec3("clip_min", 0.0, 1.0, s.clipMin);
-    s.clipMax = o.vec3("clip_max", 0.0, 1.0, s.clipMax);
-    s.ertThreshold = o.number("ert_threshold", RenderSettings::kMinErt, RenderSettings::kMaxErt, s.ertThreshold);
-    s.shading = o.boolean("shading", s.shading);
-    s.clutterRemoval = o.boolean("clutter_removal", s.clutterRemoval);
-    s.mipDimension = o.integer("mip_dimension", 0, 1 << 20, s.mipDimension);
-    s.emptySpaceSkipping = o.boolean("empty_space_skipping", s.emptySpaceSkipping);
-    s.background = o.vec4("background", 0.0, 1.0, s.background);
-    if (o.has("full_data")) s.fullData = fullDataFromJson(o.object("full_data"));
-    o.finish();
-    s.validate(o.file());
-    return s;
-}
-
-json settingsToJson(const RenderSettings& s) {
-    return json{{"mode", renderModeName(s.mode)},
-                {"step_size", s.stepSize},
-                {"clip_min", vecJson(s.clipMin)},
-                {"clip_max", vecJson(s.clipMax)},
-                {"ert_threshold", s.ertThreshold},
-                {"shading", s.shading},
-                {"clutter_removal", s.clutterRemoval},
-                {"mip_dimension", s.mipDimension},
-                {"empty_space_skipping", s.emptySpaceSkipping},
-                {"background", vecJson(s.background)},
-                {"full_data", fullDataToJson(s.fullData)}};
 }
 
 } // namespace

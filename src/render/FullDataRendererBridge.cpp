@@ -24,9 +24,7 @@ FrameStats Renderer::renderFullData(const Scene& scene, const Camera& camera, in
                                     bool* done) {
     const std::string name = scene.name.empty() ? "<scene>" : scene.name;
     if (!scene.volume || !scene.embedding) throw InputError(name, "volume/embedding", "loaded scene data");
-    scene.embedding->requireSize(scene.volume->voxelCount());
-    scene.settings.validate(name, scene.volume->dims());
-    camera.validate();
+    validateFrame(scene, camera); // sizes against each other and the GL limits, settings, camera
     prepareTarget(width, height);
     FullDataRenderer& full = fullData();
     const FullDataFrameInfo info =

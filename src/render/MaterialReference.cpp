@@ -15,10 +15,6 @@
 
 namespace mvr {
 
-bool isTwoStepMaterialMode(RenderMode m) {
-    return m == RenderMode::MaterialNN || m == RenderMode::MaterialEmbedded || m == RenderMode::MaterialMC;
-}
-
 namespace material {
 
 namespace {
@@ -200,7 +196,7 @@ using namespace material;
 MaterialReference::MaterialReference(const Scene& scene) : scene_(scene), mode_(scene.settings.mode) {
     if (!scene.volume || !scene.embedding) throw InputError("<scene>", "volume/embedding", "loaded scene data");
     if (!isTwoStepMaterialMode(mode_))
-        throw InputError("<scene>", "settings.mode", "material-nn, material-embedded or material-mc",
+        throw InputError("<scene>", "settings.mode", "a two-step material mode (" + renderModeList(ModeFamily::TwoStep) + ")",
                          std::string(renderModeName(mode_)));
     const Volume& v = *scene.volume;
     size_ = {v.width(), v.height(), v.depth()};

@@ -9,6 +9,7 @@
 #include "core/Camera.h"
 #include "core/Scene.h"
 #include "core/TfTextures.h"
+#include "render/ModePass.h"
 #include "render/ReferenceRenderer.h"
 
 #include <glm/vec3.hpp>
@@ -21,9 +22,6 @@
 #include <vector>
 
 namespace mvr {
-
-// The modes the renderer's two-step path draws (material-full is the full-data pipeline's).
-bool isTwoStepMaterialMode(RenderMode m);
 
 namespace material {
 
@@ -93,7 +91,7 @@ struct TwoStepCompositor {
 
 } // namespace material
 
-class MaterialReference {
+class MaterialReference : public ModeOracle {
 public:
     // Throws InputError for a scene without data or a mode other than the three two-step modes.
     explicit MaterialReference(const Scene& scene);
@@ -101,7 +99,7 @@ public:
     // Straight RGBA after the background, row 0 = top (like Renderer::readFloat()).
     // Accumulated (premultiplied-free, straight) colour of one pixel before the background;
     // ReferenceRenderer applies the background and loops over pixels.
-    glm::dvec4 accumulate(const Camera& camera, int px, int py, int width, int height) const;
+    glm::dvec4 accumulate(const Camera& camera, int px, int py, int width, int height) const override;
 
     // Pieces, public for tests.
     int voxelMaterial(const glm::ivec3& v) const; // clamped to the volume

@@ -6,7 +6,6 @@
 // the GPU image proves that skipping never changes a pixel.
 #include "core/Camera.h"
 #include "core/Scene.h"
-#include "core/TfTextures.h"
 
 #include <glm/vec4.hpp>
 
@@ -26,11 +25,14 @@ struct FloatRay {
 FloatRay shaderRay(const Camera& c, const glm::dvec3& boxLo, const glm::dvec3& boxHi, float step, int px, int py,
                    int width, int height);
 
-class MaterialReference; // the two-step material modes (MaterialReference.h)
+class ModeOracle; // the mode's oracle (ModePass.h)
 
+// Renders a scene with its mode's oracle (ModePass::oracle) and the background, pixel by pixel.
 class ReferenceRenderer {
 public:
+    // Throws InputError for a scene without data or a mode that has no oracle (full-data modes).
     explicit ReferenceRenderer(const Scene& scene);
+    ~ReferenceRenderer();
 
     // Straight RGBA per pixel after the background, row 0 = top (like Renderer::readFloat()).
     std::vector<float> render(const Camera& camera, int width, int height) const;
@@ -39,21 +41,8 @@ public:
     glm::dvec4 accumulate(const Camera& camera, int px, int py, int width, int height) const;
 
 private:
-    glm::dvec4 sampleColor(const glm::dvec3& p) const; // straight RGBA of one sample
-    // GL_LINEAR + CLAMP_TO_EDGE over C floats per voxel (texel centres at i + ½).
-    template <int C>
-    glm::dvec4 trilinear(const std::vector<float>& data, const glm::dvec3& p) const;
-
     const Scene& scene_;
-    RenderMode mode_;
-    glm::ivec3 size_;
-    glm::vec3 clipLo_{0.f}, clipHi_{0.f}; // the clip box in voxels, as the shaders get it (float)
-    ColorTfImage tf_;
-    std::vector<float> colors_;    // premultiplied per voxel
-    std::vector<float> embedding_; // (u·o, v·o, o, 0)
-    std::vector<float> channel_;
-    double channelMin_ = 0, channelMax_ = 0;
-    std::shared_ptr<const MaterialReference> material_; // set for material-nn/-embedded/-mc
+    std::unique_ptr<ModeOracle> oracle_;
 };
 
 } // namespace mvr

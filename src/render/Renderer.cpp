@@ -2,7 +2,7 @@
 
 #include "core/Error.h"
 #include "core/RayGeometry.h"
-#include "render/MaterialReference.h" // isTwoStepMaterialMode
+#include "render/ModePass.h"
 #include "render/ShaderLibrary.h"
 #include "render/gl/GlError.h"
 
@@ -14,16 +14,6 @@ namespace mvr {
 namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-
-const char* fragmentFor(RenderMode m) {
-    switch (m) {
-    case RenderMode::NN: return "modes/nn.frag";
-    case RenderMode::Preclass: return "modes/preclass.frag";
-    case RenderMode::Embedded: return "modes/embedded.frag";
-    case RenderMode::MIP: return "modes/mip.frag";
-    default: return nullptr;
-    }
-}
 
 void requireData(const Scene& s) {
     if (!s.volume || !s.embedding)
@@ -41,34 +31,15 @@ void Renderer::releaseGl() {
     target_ = gl::Texture();
     emptyOccupancy_ = gl::Texture();
     width_ = height_ = 0;
-    for (GpuTable* t : std::initializer_list<GpuTable*>{&colorTf_, &colorVolume_, &embeddingVolume_, &channelVolume_,
-                                                         &ramp_, &occupancyColor_, &occupancyEmbedding_})
-        t->release();
-    for (GpuTable* t : std::initializer_list<GpuTable*>{&materialIds_, &materialVolume_, &cleanMaterialVolume_,
-                                                         &transitions_, &mcTables_})
-        t->release();
+    tables_.release();
     if (fullData_) fullData_->releaseGl();
 }
 
-std::map<std::string, int> Renderer::buildCounts() const {
-    return {{colorTf_.name(), colorTf_.builds()},
-            {colorVolume_.name(), colorVolume_.builds()},
-            {embeddingVolume_.name(), embeddingVolume_.builds()},
-            {channelVolume_.name(), channelVolume_.builds()},
-            {"occupancy-color", occupancyColor_.builds()},
-            {"occupancy-embedding", occupancyEmbedding_.builds()},
-            {"embedding-bounds", occupancyEmbedding_.boundsBuilds()},
-            {materialIds_.name(), materialIds_.builds()},
-            {materialVolume_.name(), materialVolume_.builds()},
-            {cleanMaterialVolume_.name(), cleanMaterialVolume_.builds()},
-            {transitions_.name(), transitions_.builds()},
-            {mcTables_.name(), mcTables_.builds()}};
-}
+std::map<std::string, int> Renderer::buildCounts() const { return tables_.buildCounts(); }
 
-const gl::Program& Renderer::program(const std::string& fragment) {
+const gl::Program& Renderer::program(const std::string& fragment, const ShaderLibrary& lib) {
     auto it = programs_.find(fragment);
     if (it != programs_.end()) return it->second;
-    const ShaderLibrary& lib = ShaderLibrary::embedded();
     gl::Program p = gl::Program::graphics(fragment, lib.stage(GL_VERTEX_SHADER, "common/fullscreen.vert"),
                                           lib.stage(GL_FRAGMENT_SHADER, fragment));
     return programs_.emplace(fragment, std::move(p)).first->second;
@@ -153,60 +124,27 @@ FrameStats Renderer::draw(const gl::Program& p) {
 }
 
 FrameStats Renderer::render(const Scene& scene, const Camera& camera, int width, int height) {
-    if (isTwoStepMaterialMode(scene.settings.mode)) return renderMaterial(scene, camera, width, height);
-    if (isFullDataMode(scene.settings.mode)) return renderFullData(scene, camera, width, height, false, nullptr);
-    requireData(scene);
     const RenderSettings& rs = scene.settings;
-    const char* frag = fragmentFor(rs.mode);
-    if (!frag)
+    if (isFullDataMode(rs.mode)) return renderFullData(scene, camera, width, height, false, nullptr);
+    requireData(scene);
+    const ModePass* pass = modePass(rs.mode);
+    if (!pass)
         throw InputError(scene.name.empty() ? "<scene>" : scene.name, "settings.mode",
-                         "a mode this build renders (nn, preclass, embedded, mip)",
+                         "a mode this build renders (" + renderModeChoices(", ") + ")",
                          std::string(renderModeName(rs.mode)));
     validateFrame(scene, camera);
-    const Volume& vol = *scene.volume;
-    const Embedding& emb = *scene.embedding;
 
     const auto t0 = Clock::now();
     prepareTarget(width, height);
-    const gl::Program& p = program(frag);
+    const gl::Program& p = program(pass->fragment(rs), pass->shaders());
     setCommonUniforms(p, scene, camera, width, height);
-    const OccupancyTable* occ = nullptr;
-    switch (rs.mode) {
-    case RenderMode::NN:
-    case RenderMode::Preclass:
-        colorTf_.update(scene.tf);
-        colorVolume_.update(vol, emb, colorTf_);
-        occupancyColor_.updateFromColorVolume(vol, colorVolume_, Revision(colorVolume_.builds()));
-        colorVolume_.texture().bind(0);
-        p.setUniform("uColorVolume", 0);
-        occ = &occupancyColor_;
-        break;
-    case RenderMode::Embedded:
-        colorTf_.update(scene.tf);
-        embeddingVolume_.update(vol, emb);
-        occupancyEmbedding_.updateFromEmbedding(vol, emb, colorTf_);
-        embeddingVolume_.texture().bind(0);
-        colorTf_.texture().bind(1);
-        p.setUniform("uEmbeddingVolume", 0);
-        p.setUniform("uColorTf", 1);
-        occ = &occupancyEmbedding_;
-        break;
-    case RenderMode::MIP: {
-        channelVolume_.update(vol, rs.mipDimension);
-        channelVolume_.texture().bind(0);
-        p.setUniform("uChannelVolume", 0);
-        const ValueRange r = vol.unmaskedRange(rs.mipDimension); // what shows; masked voxels are air
-        p.setUniform("uChannelRange", glm::vec2(r.min, r.max));
-        break;
-    }
-    default: break;
-    }
+    TextureBinder binder(p);
+    const OccupancyTable* occ = pass->bind(tables_, scene, binder);
     FrameStats st;
     if (p.hasUniform("uSkipEmpty")) {
         const bool skip = rs.emptySpaceSkipping && occ;
         p.setUniform("uSkipEmpty", skip);
-        (skip ? occ->texture() : emptyOccupancy_).bind(7);
-        p.setUniform("uOccupancy", 7);
+        binder.bind("uOccupancy", skip ? occ->texture() : emptyOccupancy_);
         p.setUniform("uBrickSize", float(occ ? occ->grid().brickSize : 1));
         if (occ) {
             st.bricks = occ->grid().count();
@@ -224,19 +162,17 @@ FrameStats Renderer::renderBaseline(const Scene& scene, const Camera& camera, in
     requireData(scene);
     const auto t0 = Clock::now();
     prepareTarget(width, height);
-    const gl::Program& p = program("modes/composite1d.frag");
+    const gl::Program& p = program("modes/composite1d.frag", ShaderLibrary::embedded());
     setCommonUniforms(p, scene, camera, width, height);
-    channelVolume_.update(*scene.volume, 0);
-    ramp_.update();
-    channelVolume_.texture().bind(0);
-    ramp_.texture().bind(1);
-    p.setUniform("uChannelVolume", 0);
-    p.setUniform("uRamp", 1);
+    tables_.channelVolume.update(*scene.volume, 0);
+    tables_.ramp.update();
+    TextureBinder binder(p);
+    binder.bind("uChannelVolume", tables_.channelVolume.texture());
+    binder.bind("uRamp", tables_.ramp.texture());
     const ValueRange r = scene.volume->unmaskedRange(0);
     p.setUniform("uChannelRange", glm::vec2(r.min, r.max));
     p.setUniform("uSkipEmpty", false);
-    emptyOccupancy_.bind(7);
-    p.setUniform("uOccupancy", 7);
+    binder.bind("uOccupancy", emptyOccupancy_);
     p.setUniform("uBrickSize", 1.f);
     const double prepare = msSince(t0);
     FrameStats st = draw(p);

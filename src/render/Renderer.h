@@ -6,8 +6,7 @@
 #include "core/Scene.h"
 #include "core/io/Png.h"
 #include "render/FullDataRenderer.h" // full-data modes (full, material-full)
-#include "render/MaterialTables.h" // two-step material modes
-#include "render/VolumeTables.h"
+#include "render/DerivedTables.h"
 #include "render/gl/Framebuffer.h"
 #include "render/gl/GlLimits.h"
 #include "render/gl/Program.h"
@@ -20,6 +19,8 @@
 #include <vector>
 
 namespace mvr {
+
+class ShaderLibrary;
 
 struct FrameStats {
     double cpuPrepareMs = 0.0; // table updates (CPU work + uploads)
@@ -59,14 +60,12 @@ public:
     void releaseGl();
 
 private:
-    const gl::Program& program(const std::string& fragment);
+    const gl::Program& program(const std::string& fragment, const ShaderLibrary& lib);
     // Data sizes against each other and the GL limits, settings, camera (InputError naming them).
     void validateFrame(const Scene& scene, const Camera& camera) const;
     void prepareTarget(int width, int height);
     void setCommonUniforms(const gl::Program& p, const Scene& s, const Camera& c, int w, int h);
     FrameStats draw(const gl::Program& p);
-    // Two-step material modes (material-nn, material-embedded, material-mc): RendererMaterial.cpp.
-    FrameStats renderMaterial(const Scene& scene, const Camera& camera, int width, int height);
     FrameStats renderFullData(const Scene& scene, const Camera& camera, int width, int height, bool step, bool* done);
 
     gl::GlLimits limits_;
@@ -76,21 +75,8 @@ private:
     gl::Texture target_;
     int width_ = 0, height_ = 0;
 
-    ColorTfTable colorTf_;
-    ColorVolumeTable colorVolume_;
-    EmbeddingVolumeTable embeddingVolume_;
-    ChannelVolumeTable channelVolume_;
-    RampTable ramp_;
-    OccupancyTable occupancyColor_;
-    OccupancyTable occupancyEmbedding_;
+    DerivedTables tables_; // what the fragment passes build (ModePass::bind)
     gl::Texture emptyOccupancy_;
-
-    // Tables of the two-step material modes.
-    MaterialIdImageTable materialIds_;
-    MaterialVolumeTable materialVolume_;
-    CleanMaterialVolumeTable cleanMaterialVolume_;
-    TransitionTable transitions_;
-    McTriangleTable mcTables_;
 
     // The full-data modes (created on first use).
     std::unique_ptr<FullDataRenderer> fullData_;

@@ -1,6 +1,7 @@
 #include "ui/SettingsPanel.h"
 
 #include "core/Error.h"
+#include "core/SettingsSchema.h"
 #include "ui/FullDataSettingsGroup.h"
 #include "ui/QtConvert.h"
 #include "ui/SceneDocument.h"
@@ -23,20 +24,9 @@ namespace mvr::ui {
 
 namespace {
 
-QString modeLabel(RenderMode m) {
-    switch (m) {
-    case RenderMode::NN: return QObject::tr("nn — nearest voxel, colour TF");
-    case RenderMode::Preclass: return QObject::tr("preclass — interpolated TF colours");
-    case RenderMode::Embedded: return QObject::tr("embedded — interpolated 2-D positions");
-    case RenderMode::Full: return QObject::tr("full — full-data search");
-    case RenderMode::MaterialNN: return QObject::tr("material-nn — voxel DDA, materials");
-    case RenderMode::MaterialMC: return QObject::tr("material-mc — marching-cubes surfaces");
-    case RenderMode::MaterialEmbedded: return QObject::tr("material-embedded — 2-D positions → materials");
-    case RenderMode::MaterialFull: return QObject::tr("material-full — full data → materials");
-    case RenderMode::MIP: return QObject::tr("mip — maximum of one dimension");
-    }
-    return QString::fromLatin1(renderModeName(m).data(), qsizetype(renderModeName(m).size()));
-}
+QString fromView(std::string_view v) { return QString::fromUtf8(v.data(), qsizetype(v.size())); }
+
+QString modeLabel(const ModeInfo& m) { return fromView(m.name) + QStringLiteral(" — ") + fromView(m.label); }
 
 QDoubleSpinBox* spin(QWidget* parent, double lo, double hi, double step) {
     auto* s = new QDoubleSpinBox(parent);
@@ -69,12 +59,16 @@ SettingsPanel::SettingsPanel(SceneDocument* doc, QWidget* parent) : QWidget(pare
     form->addRow(tr("Dataset"), dataset_);
 
     mode_ = new QComboBox(this);
-    for (RenderMode m : kAllRenderModes) mode_->addItem(modeLabel(m), int(m));
+    for (const ModeInfo& m : modeTable()) {
+        mode_->addItem(modeLabel(m), int(m.mode));
+        mode_->setItemData(mode_->count() - 1, fromView(m.help), Qt::ToolTipRole);
+    }
     // The long labels show in the pop-up; the box itself stays narrow enough for a dock.
     mode_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
     mode_->setMinimumContentsLength(16);
     form->addRow(tr("Render mode"), mode_);
-    step_ = spin(this, RenderSettings::kMinStep, RenderSettings::kMaxStep, 0.05);
+    const SettingSpec& stepSpec = *findSetting("step_size");
+    step_ = spin(this, stepSpec.min, stepSpec.max, stepSpec.uiStep);
     step_->setSuffix(tr(" voxels"));
     form->addRow(tr("Step size"), step_);
     const char* axes[3] = {"X", "Y", "Z"};
@@ -87,7 +81,8 @@ SettingsPanel::SettingsPanel(SceneDocument* doc, QWidget* parent) : QWidget(pare
         row->addWidget(clipMax_[a]);
         form->addRow(tr("%1 clip range").arg(QLatin1String(axes[a])), row);
     }
-    ert_ = spin(this, RenderSettings::kMinErt, RenderSettings::kMaxErt, 0.01);
+    const SettingSpec& ertSpec = *findSetting("ert_threshold");
+    ert_ = spin(this, ertSpec.min, ertSpec.max, ertSpec.uiStep);
     ert_->setToolTip(tr("Early ray termination at this accumulated opacity"));
     form->addRow(tr("ERT threshold"), ert_);
     shading_ = new QCheckBox(tr("Surface shading (material modes)"), this);
@@ -237,12 +232,14 @@ void SettingsPanel::refresh() {
     clutter_->setChecked(s.clutterRemoval);
     ess_->setChecked(s.emptySpaceSkipping);
     if (s.mipDimension < mipDim_->count()) mipDim_->setCurrentIndex(s.mipDimension);
-    const bool material = isMaterialMode(s.mode);
-    shading_->setEnabled(modeUsesShading(s.mode)); // material-full does not shade
-    clutter_->setEnabled(material);
-    mipDim_->setEnabled(s.mode == RenderMode::MIP && mipDim_->count() > 0);
+    // Each control is enabled where the mode table says the mode reads its setting.
+    const ModeInfo& info = modeInfo(s.mode);
+    shading_->setEnabled(info.reads("shading"));
+    clutter_->setEnabled(info.reads("clutter_removal"));
+    ess_->setEnabled(info.reads("empty_space_skipping"));
+    mipDim_->setEnabled(info.reads("mip_dimension") && mipDim_->count() > 0);
     fullData_->setParams(s.fullData);
-    fullData_->setVisible(isFullDataMode(s.mode));
+    fullData_->setVisible(info.reads("full_data"));
     shownBackground_ = s.background;
     const QColor bg = QColor::fromRgbF(float(s.background.r), float(s.background.g), float(s.background.b),
                                        float(s.background.a));

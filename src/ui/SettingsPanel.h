@@ -1,5 +1,5 @@
 #pragma once
-// The render settings (SPEC §B.8.1 and A.1): mode (every mode of kAllRenderModes), step size,
+// The render settings (SPEC §B.8.1 and A.1): mode (every row of the mode table), step size,
 // clip box, early-ray-termination threshold, shading, clutter removal, MIP dimension (the
 // volume's dimension names), empty-space skipping, background, and — shown in the full-data
 // modes — the full-data pipeline's parameters (FullDataSettingsGroup). The panel holds no state

@@ -6,6 +6,7 @@
 #include "core/Error.h"
 #include "ui/FullDataSettingsGroup.h"
 #include "ui/SceneDocument.h"
+#include "core/SettingsSchema.h"
 #include "ui/SettingsPanel.h"
 
 #include <QCheckBox>
@@ -97,9 +98,9 @@ private slots:
     void listsEveryMode() {
         SceneDocument doc;
         SettingsPanel panel(&doc);
-        QCOMPARE(panel.modeBox()->count(), int(kAllRenderModes.size()));
-        for (std::size_t i = 0; i < kAllRenderModes.size(); ++i)
-            QCOMPARE(RenderMode(panel.modeBox()->itemData(int(i)).toInt()), kAllRenderModes[i]);
+        QCOMPARE(panel.modeBox()->count(), int(modeTable().size()));
+        for (std::size_t i = 0; i < modeTable().size(); ++i)
+            QCOMPARE(RenderMode(panel.modeBox()->itemData(int(i)).toInt()), modeTable()[i].mode);
     }
 
     void agreesFromTheStart() {
@@ -125,14 +126,14 @@ private slots:
         QCOMPARE(doc.scene().settings.stepSize, 0.123456789);
         // Every value validation accepts can be shown: the boxes span exactly its ranges (an ERT
         // of 0.005 used to be valid and shown as 0.01).
-        QCOMPARE(panel.stepBox()->minimum(), RenderSettings::kMinStep);
-        QCOMPARE(panel.stepBox()->maximum(), RenderSettings::kMaxStep);
-        QCOMPARE(panel.ertBox()->minimum(), RenderSettings::kMinErt);
-        QCOMPARE(panel.ertBox()->maximum(), RenderSettings::kMaxErt);
-        odd.ertThreshold = RenderSettings::kMinErt;
+        QCOMPARE(panel.stepBox()->minimum(), findSetting("step_size")->min);
+        QCOMPARE(panel.stepBox()->maximum(), findSetting("step_size")->max);
+        QCOMPARE(panel.ertBox()->minimum(), findSetting("ert_threshold")->min);
+        QCOMPARE(panel.ertBox()->maximum(), findSetting("ert_threshold")->max);
+        odd.ertThreshold = findSetting("ert_threshold")->min;
         doc.setSettings(odd);
         AGREE(panel, doc);
-        odd.ertThreshold = RenderSettings::kMinErt / 2;
+        odd.ertThreshold = findSetting("ert_threshold")->min / 2;
         QVERIFY_THROWS_EXCEPTION(mvr::InputError, odd.validate("test", 6));
     }
 
@@ -143,8 +144,8 @@ private slots:
         panel.show();
         for (int i = 0; i < panel.modeBox()->count(); ++i) {
             panel.modeBox()->setCurrentIndex(i);
-            QCOMPARE(doc.scene().settings.mode, kAllRenderModes[std::size_t(i)]);
-            const RenderMode m = kAllRenderModes[std::size_t(i)];
+            QCOMPARE(doc.scene().settings.mode, modeTable()[std::size_t(i)].mode);
+            const RenderMode m = modeTable()[std::size_t(i)].mode;
             QCOMPARE(panel.shadingBox()->isEnabled(), isMaterialMode(m) && m != RenderMode::MaterialFull);
             QCOMPARE(panel.clutterBox()->isEnabled(), isMaterialMode(m)); // clutter removal works in material-full
             AGREE(panel, doc);

@@ -47,10 +47,20 @@ namespace mvr::cli {
 
 namespace {
 
-// The modes whose pass skips empty space (Renderer::render binds an occupancy grid for these
-// only); the others render the same pass with ESS on or off.
-bool modeHasEss(RenderMode m) {
-    return m == RenderMode::NN || m == RenderMode::Preclass || m == RenderMode::Embedded;
+// The modes whose pass skips empty space (the mode table's emptySpaceSkipping); the others
+// render the same pass with ESS on or off.
+bool modeHasEss(RenderMode m) { return modeHasEmptySpaceSkipping(m); }
+
+// The default --modes: the single-pass modes of the basic TF and mip (the material modes are
+// named explicitly; the full-data modes have bench-full).
+std::string defaultModes() {
+    std::string out;
+    for (const ModeInfo& m : modeTable()) {
+        if (m.family != ModeFamily::Basic && m.family != ModeFamily::Mip) continue;
+        if (!out.empty()) out += ',';
+        out += m.name;
+    }
+    return out;
 }
 
 struct Config {
@@ -121,8 +131,9 @@ void writePlot(const std::filesystem::path& file, const std::vector<Row>& rows, 
 Action addBenchCommand(CLI::App& app) {
     auto* cmd = app.add_subcommand("bench", "Benchmark the render modes against the plain 1-D TF composite");
     struct Opts {
-        std::string scene, phantom, modes = "nn,preclass,embedded,mip", sizes = "256x256,512x512", gl,
+        std::string scene, phantom, modes = defaultModes(), sizes = "256x256,512x512", gl,
                                     ess = "on", out;
+        std::vector<std::string> set;
         int runs = 5, warmup = 1;
     };
     auto o = std::make_shared<Opts>();
@@ -139,6 +150,7 @@ Action addBenchCommand(CLI::App& app) {
         ->check(CLI::IsMember({"on", "off", "both"}))
         ->capture_default_str();
     cmd->add_option("--out", o->out, "output folder (bench.csv, ess_speedup.csv, bench.png)")->required();
+    addSetOption(cmd, o->set); // the modes and ESS of the grid override mode / empty_space_skipping
     return [o]() {
         if (o->scene.empty() == o->phantom.empty())
             throw CLI::ValidationError("--scene/--phantom", "give exactly one of --scene S.json or --phantom N[,D]");
@@ -165,8 +177,10 @@ Action addBenchCommand(CLI::App& app) {
         const std::vector<bool> essList =
             o->ess == "both" ? std::vector<bool>{true, false} : std::vector<bool>{o->ess == "on"};
         const GlBackend glBackend = o->gl.empty() ? defaultGlBackend() : parseGlBackend(o->gl);
+        checkSettingAssignments(o->set);
 
         Scene scene = o->scene.empty() ? phantomSceneOption(o->phantom) : loadScene(o->scene);
+        applySettings(scene, o->set);
         auto ctx = HeadlessContext::create(glBackend);
         const std::string backend(glBackendName(ctx->backend()));
         const std::string rendererString = ctx->description();

@@ -574,6 +574,7 @@ Action addBenchFullCommand(CLI::App& app) {
     auto* cmd = app.add_subcommand("bench-full", "Run time against error of the full-data pipeline configurations");
     struct Opts {
         std::string scene, phantom, size = "512x512", configs = "all", frameConfigs, gl, out = "bench-full";
+        std::vector<std::string> set;
         int rays = 2000, threads = 0, repeat = 3, frameRepeat = 1;
         std::uint64_t seed = 1;
         bool tfEdit = false, fullFrameDefault = false, serialBuilds = false;
@@ -610,12 +611,15 @@ Action addBenchFullCommand(CLI::App& app) {
     cmd->add_flag("--full-frame-default", o->fullFrameDefault,
                   "with --tf-edit: report the full-view run's time next to the extrapolated one");
     cmd->add_option("--out", o->out, "output folder (bench_full.csv, bench_full.png)")->capture_default_str();
+    addSetOption(cmd, o->set); // each configuration then sets its own full_data keys
     return [o]() {
         if (o->scene.empty() == o->phantom.empty())
             throw CLI::ValidationError("--scene/--phantom", "give exactly one of --scene S.json or --phantom N[,D]");
         reexecWithRuntimeSettings();
         const auto [w, h] = parseSize(o->size);
+        checkSettingAssignments(o->set);
         Scene scene = o->scene.empty() ? phantomSceneOption(o->phantom) : loadScene(o->scene);
+        applySettings(scene, o->set);
         const Camera cam = scene.effectiveCamera();
         std::filesystem::create_directories(o->out);
         // Threaded hnswlib builds differ from one build to the next, and so do the errors measured

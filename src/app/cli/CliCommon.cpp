@@ -1,5 +1,8 @@
 #include "CliCommon.h"
 
+#include "core/Error.h"
+#include "core/SettingsSchema.h"
+
 #include "core/Phantom.h"
 #include "core/Volume.h"
 
@@ -32,6 +35,29 @@ RenderMode parseModeOption(const std::string& s) {
     auto m = parseRenderMode(s);
     if (!m) throw CLI::ValidationError("--mode", "expected one of " + renderModeChoices() + ", got '" + s + "'");
     return *m;
+}
+
+void checkSettingAssignments(const std::vector<std::string>& assignments) {
+    RenderSettings scratch;
+    for (const std::string& a : assignments) {
+        try {
+            applySettingAssignment(scratch, a, "--set");
+        } catch (const InputError& e) {
+            throw CLI::ValidationError("--set", e.what());
+        }
+    }
+}
+
+void applySettings(Scene& scene, const std::vector<std::string>& assignments) {
+    for (const std::string& a : assignments) applySettingAssignment(scene.settings, a, "--set");
+    scene.settings.validate("--set", scene.volume ? scene.volume->dims() : 0);
+}
+
+void addSetOption(CLI::App* cmd, std::vector<std::string>& assignments) {
+    cmd->add_option("--set", assignments,
+                    "override a setting, key=value (repeatable; `mvr settings` lists the keys)")
+        ->allow_extra_args(false)
+        ->type_name("KEY=VALUE");
 }
 
 double median(std::vector<double> v) {

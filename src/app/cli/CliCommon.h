@@ -9,11 +9,22 @@
 #include <utility>
 #include <vector>
 
+namespace CLI {
+class App;
+}
+
 namespace mvr::cli {
 
 // "WxH" → (W, H); throws CLI::ValidationError naming `option` with the expected form.
 std::pair<int, int> parseSize(const std::string& s, const std::string& option = "--size");
 RenderMode parseModeOption(const std::string& s);
+// --set key=value (repeatable): checks each assignment against the settings schema without a
+// scene (so a typo fails before loading), then applySettings() writes them into the scene's
+// settings and validates the result. Throws CLI::ValidationError naming the option.
+void checkSettingAssignments(const std::vector<std::string>& assignments);
+void applySettings(Scene& scene, const std::vector<std::string>& assignments);
+// Adds the repeatable --set option to a command.
+void addSetOption(CLI::App* cmd, std::vector<std::string>& assignments);
 double median(std::vector<double> v);
 // "a,b,,c" → {"a", "b", "c"}.
 std::vector<std::string> splitCommas(const std::string& s);

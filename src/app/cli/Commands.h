@@ -11,6 +11,8 @@ using Action = std::function<int()>;
 
 Action addInfoCommand(CLI::App& app);
 Action addPhantomCommand(CLI::App& app);
+Action addSettingsCommand(CLI::App& app); // SchemaCommands.cpp
+Action addModesCommand(CLI::App& app);
 #ifdef MVR_HAVE_RENDER
 Action addRenderCommand(CLI::App& app);
 Action addBenchCommand(CLI::App& app);

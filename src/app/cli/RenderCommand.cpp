@@ -1,4 +1,5 @@
-// `mvr render --scene S.json [--mode M] [--size WxH] [--gl osmesa|egl] [--repeat N] --out out.png`
+// `mvr render --scene S.json [--mode M] [--set key=value …] [--size WxH] [--gl osmesa|egl] [--repeat N]
+//            --out out.png`
 //
 // The options (--mode, --size, --gl) are checked before the scene is loaded. The first frame builds
 // the mode's derived resources (colour volume, occupancy, …), so it is reported apart (its GPU time
@@ -23,6 +24,7 @@ Action addRenderCommand(CLI::App& app) {
     auto* cmd = app.add_subcommand("render", "Render a scene headless into a PNG and print the frame time");
     struct Opts {
         std::string scene, mode, size = "512x512", gl, out;
+        std::vector<std::string> set;
         int repeat = 1;
     };
     auto o = std::make_shared<Opts>();
@@ -35,14 +37,17 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option("--repeat", o->repeat,
                     "render this many times; report the first frame and the median of the others")
         ->check(CLI::Range(1, 1000));
+    addSetOption(cmd, o->set);
     return [o]() {
         // Options first: a typo must not wait for (or be hidden by) loading the scene.
         const std::optional<RenderMode> mode =
             o->mode.empty() ? std::nullopt : std::optional<RenderMode>(parseModeOption(o->mode));
         const auto [w, h] = parseSize(o->size);
         const GlBackend backend = o->gl.empty() ? defaultGlBackend() : parseGlBackend(o->gl);
+        checkSettingAssignments(o->set);
         Scene scene = loadScene(o->scene);
         if (mode) scene.settings.mode = *mode;
+        applySettings(scene, o->set);
         auto ctx = HeadlessContext::create(backend);
         Renderer renderer(ctx->limits());
         const Camera cam = scene.effectiveCamera();

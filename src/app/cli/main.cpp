@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
     auto add = [&](const char* name, mvr::cli::Action (*reg)(CLI::App&)) { commands[name] = reg(app); };
     add("info", &mvr::cli::addInfoCommand);
     add("phantom", &mvr::cli::addPhantomCommand);
+    add("settings", &mvr::cli::addSettingsCommand);
+    add("modes", &mvr::cli::addModesCommand);
 #ifdef MVR_HAVE_RENDER
     add("render", &mvr::cli::addRenderCommand);
     add("bench", &mvr::cli::addBenchCommand);

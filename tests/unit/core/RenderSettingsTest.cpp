@@ -6,7 +6,7 @@
 using namespace mvr;
 
 TEST(RenderSettings, ModeNamesRoundTrip) {
-    for (RenderMode m : kAllRenderModes) EXPECT_EQ(parseRenderMode(renderModeName(m)), m);
+    for (const ModeInfo& i : modeTable()) EXPECT_EQ(parseRenderMode(renderModeName(i.mode)), i.mode);
     EXPECT_FALSE(parseRenderMode("smooth-nn").has_value());
     EXPECT_TRUE(isMaterialMode(RenderMode::MaterialFull));
     EXPECT_FALSE(isMaterialMode(RenderMode::Full));
