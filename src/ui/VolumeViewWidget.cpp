@@ -17,11 +17,7 @@
 #include <QTimer>
 #include <QWheelEvent>
 
-#include "ann/ProgressReporter.h"
-#include "pipeline/SearchResources.h"
-
 #include <algorithm>
-#include <chrono>
 #include <exception>
 
 namespace mvr::ui {
@@ -51,16 +47,6 @@ gl::GlProc qtProc(void* user, const char* name) {
 
 void VolumeViewWidget::setDefaultSurfaceFormat() { QSurfaceFormat::setDefaultFormat(coreFormat()); }
 
-namespace {
-// A finished job whose result nobody wants any more: collect it, errors (a cancel) included.
-template <class T> void discard(std::future<T>& job) {
-    try {
-        job.get();
-    } catch (const std::exception&) {
-    }
-}
-} // namespace
-
 VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenGLWidget(parent), doc_(doc) {
     setFormat(coreFormat());
     setMinimumSize(200, 200);
@@ -82,16 +68,15 @@ VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenG
         update();
     });
     trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
+    session_.onRunningChanged([this](bool on) { emit runningChanged(on); });
+    session_.onProgress([this](double f, const std::string& stage) {
+        emit progressChanged(f, QString::fromStdString(stage));
+    });
 }
 
 VolumeViewWidget::~VolumeViewWidget() {
-    // An index job reports to this object: stop it (at its next progress report, ann::Cancelled;
-    // nothing half-built is kept) and wait for that, so closing the window does not leave a
-    // build running for minutes.
-    if (indexJobCancel_) *indexJobCancel_ = true;
-    if (fieldJobCancel_) *fieldJobCancel_ = true;
-    if (indexJob_.valid()) indexJob_.wait();
-    if (fieldJob_.valid()) fieldJob_.wait();
+    // The session's destructor stops its index and field jobs (at their next progress report;
+    // nothing half-built is kept) and waits, so closing the window leaves no build running.
     // QOpenGLWidget's destructor destroys the context (emitting aboutToBeDestroyed) after this
     // part of the object is gone: release now and cut the connection.
     if (context()) {
@@ -113,7 +98,6 @@ void VolumeViewWidget::initializeGL() {
     // undocking): every resource is re-created here, and dropped when the old context goes.
     connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &VolumeViewWidget::releaseGl, Qt::DirectConnection);
     initError_.clear();
-    keyValid_ = frameValid_ = false;
     ++glInitCount_;
     try {
         glGeneration_ = 0;
@@ -121,10 +105,9 @@ void VolumeViewWidget::initializeGL() {
         const gl::GlLimits limits = gl::GlLimits::query();
         glDescription_ = QString::fromStdString(limits.renderer + ", " + limits.version);
         gl_ = std::make_unique<Gl>(limits);
-        gl_->renderer.fullData().setProgress([this](double fraction, const std::string& stage) {
-            reportProgress(fraction, QString::fromStdString(stage));
-        });
+        session_.attach(&gl_->renderer);
     } catch (const std::exception& e) {
+        session_.detach();
         gl_.reset();
         initError_ = tr("OpenGL 4.5 core is not available: %1").arg(QString::fromStdString(e.what()));
     }
@@ -134,6 +117,7 @@ void VolumeViewWidget::releaseGl() {
     if (!gl_) return;
     // From aboutToBeDestroyed (which does not make the context current) or from our destructor.
     makeCurrent();
+    session_.detach();
     try {
         ensureGlLoaded();
         gl_->renderer.releaseGl();
@@ -143,7 +127,6 @@ void VolumeViewWidget::releaseGl() {
     }
     gl_.reset();
     doneCurrent();
-    keyValid_ = frameValid_ = false;
 }
 
 void VolumeViewWidget::resizeGL(int, int) { update(); }
@@ -153,21 +136,6 @@ void VolumeViewWidget::resizeEvent(QResizeEvent* e) {
     overlay_->setMaximumWidth(std::max(100, width() - 24));
     overlay_->move(12, 12);
     overlay_->adjustSize();
-}
-
-VolumeViewWidget::FrameKey VolumeViewWidget::currentKey(int w, int h) const {
-    const Scene& s = doc_->scene();
-    FrameKey k;
-    k.volume = s.volume ? s.volume->revision() : 0;
-    k.embedding = s.embedding ? s.embedding->revision() : 0;
-    k.color = s.tf.colorRevision();
-    k.material = s.tf.materialRevision();
-    k.transition = s.tf.transitionRevision();
-    k.settings = s.settings;
-    k.camera = s.effectiveCamera();
-    k.width = w;
-    k.height = h;
-    return k;
 }
 
 void VolumeViewWidget::showOverlay(const QString& text) {
@@ -190,20 +158,12 @@ void VolumeViewWidget::paintGL() {
             ensureGlLoaded();
             if (!doc_->hasData()) {
                 message = tr("No data loaded — File ▸ Open scene…, Open data… or New phantom…");
-                keyValid_ = frameValid_ = false;
-                error_.clear();
-                setRunning(false);
+                session_.reset();
             } else {
-                const FrameKey key = currentKey(w, h);
-                const bool changed = !keyValid_ || !(key == lastKey_);
-                if (changed) {
-                    lastKey_ = key;
-                    keyValid_ = true;
-                    cancelled_ = false;
-                }
-                if (changed || (running_ && !cancelled_)) renderFrame(key, w, h);
-                message = error_;
-                blit = frameValid_;
+                const SessionFrame f = session_.frame(doc_->scene(), doc_->scene().effectiveCamera(), w, h);
+                if (f.rendered) emit frameRendered(f.stats.gpuMs);
+                message = QString::fromStdString(session_.error());
+                blit = session_.hasFrame();
             }
             const GLuint target = defaultFramebufferObject();
             glBindFramebuffer(GL_FRAMEBUFFER, target);
@@ -226,223 +186,25 @@ void VolumeViewWidget::paintGL() {
             }
             glUseProgram(0);
             glBindVertexArray(0);
+            blitError_ = false;
         } catch (const std::exception& e) {
             message = QString::fromStdString(e.what());
-            frameValid_ = false;
+            blitError_ = true;
         }
     }
     showOverlay(message);
-    if (running_ && !cancelled_ && !stepQueued_) {
+    if (session_.wantsFrame() && !stepQueued_) {
         // Behind the input and timer events that arrived meanwhile (update() from here would
-        // be merged into the paint in progress).
+        // be merged into the paint in progress); a job is looked at again every 30 ms.
         stepQueued_ = true;
-        // While the index job runs, look again every 30 ms rather than spin.
-        QTimer::singleShot(waitingForIndex_ || waitingForField_ ? 30 : 0, this, [this] {
+        QTimer::singleShot(session_.pollIntervalMs(), this, [this] {
             stepQueued_ = false;
             update();
         });
     }
 }
 
-void VolumeViewWidget::renderFrame(const FrameKey& key, int w, int h) {
-    const bool full = isFullDataMode(key.settings.mode);
-    waitingForIndex_ = waitingForField_ = false;
-    if (full && doc_->scene().volume) { // without a volume the render below reports it
-        IndexKey index;
-        bool known = false;
-        try {
-            // A search-only edit (ef, nprobe, …) keeps the index: no index stage for it.
-            index = {key.volume, pipeline::IndexProvider::identity(key.settings.fullData, *doc_->scene().volume),
-                     key.settings.fullData};
-            known = indexKeyValid_ && index == indexKey_;
-            // Back to the index in use while a job builds another: that one is not wanted now.
-            if (known && indexJob_.valid() && !(indexJobKey_ == index) && indexJobCancel_) *indexJobCancel_ = true;
-        } catch (const std::exception& e) {
-            failFrame(e);
-            return;
-        }
-        if (!known) {
-            bool ready = false;
-            try {
-                ready = indexReady(index);
-            } catch (const std::exception& e) {
-                failFrame(e);
-                return;
-            }
-            waitingForIndex_ = !ready;
-            if (!ready) {
-                frameValid_ = false;
-                setRunning(true);
-                return;
-            }
-            indexKey_ = index;
-            indexKeyValid_ = true;
-        }
-        // The field, or a run that searches: never both at once on the shared index.
-        try {
-            const bool field = key.settings.fullData.fieldFactor > 0;
-            waitingForField_ = field ? !fieldReady() : !fieldJobStopped();
-        } catch (const std::exception& e) {
-            failFrame(e);
-            return;
-        }
-        if (waitingForField_) {
-            frameValid_ = false;
-            setRunning(true);
-            return;
-        }
-    } else if (fieldJob_.valid()) {
-        *fieldJobCancel_ = true; // other modes search nothing: it may end on its own time
-    }
-    ++renderAttempts_;
-    try {
-        const Scene& s = doc_->scene();
-        FrameStats st;
-        if (full) {
-            bool done = false;
-            st = gl_->renderer.renderStep(s, key.camera, w, h, &done);
-            ++stepCount_;
-            reportProgress(done ? 1.0 : gl_->renderer.fullData().pipeline().progress(), QStringLiteral("positions"));
-            setRunning(!done && !cancelled_); // a progress slot may have cancelled
-        } else {
-            frameValid_ = false;
-            st = gl_->renderer.render(s, key.camera, w, h);
-            setRunning(false);
-        }
-        frameValid_ = true;
-        error_.clear();
-        ++renderCount_;
-        emit frameRendered(st.gpuMs);
-    } catch (const std::exception& e) {
-        // InputError (e.g. a mode this build does not render) or GlError: show it.
-        error_ = QString::fromStdString(e.what());
-        frameValid_ = false;
-        setRunning(false);
-    }
-}
-
-bool VolumeViewWidget::indexReady(const IndexKey& key) {
-    if (indexJob_.valid()) {
-        // One job at a time: a job for an older key is cancelled, and its end awaited.
-        if (!(indexJobKey_ == key) && indexJobCancel_) *indexJobCancel_ = true;
-        if (indexJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
-        std::future<void> done = std::move(indexJob_);
-        if (indexJobKey_ == key) {
-            done.get(); // its error, if any, is this frame's
-            return true;
-        }
-        discard(done); // a cancelled (or failed) job for an index no longer wanted
-    }
-    const Scene& s = doc_->scene();
-    std::shared_ptr<const Volume> volume = s.volume;
-    const FullDataParams params = key.params; // what the job is for (the same as the scene's now)
-    // Called on the job's thread: queued to the GUI thread (the destructor waits for the job, so
-    // `this` outlives every call; events still queued for a destroyed widget are dropped).
-    auto cancel = std::make_shared<std::atomic<bool>>(false);
-    indexJobCancel_ = cancel;
-    const ann::ProgressFn progress = jobProgress(cancel, QStringLiteral("index:"), &VolumeViewWidget::waitingForIndex_);
-    reportProgress(0.0, QStringLiteral("index"));
-    indexJobKey_ = key;
-    indexJob_ = std::async(std::launch::async, [volume, params, progress] {
-        pipeline::IndexProvider::shared().get(*volume, params, progress);
-    });
-    return false;
-}
-
-void VolumeViewWidget::failFrame(const std::exception& e) {
-    error_ = QString::fromStdString(e.what());
-    frameValid_ = false;
-    waitingForIndex_ = waitingForField_ = false;
-    setRunning(false);
-}
-
-bool VolumeViewWidget::fieldJobStopped() {
-    if (!fieldJob_.valid()) return true;
-    *fieldJobCancel_ = true; // it stops at its next progress report
-    if (fieldJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
-    discard(fieldJob_);
-    return true;
-}
-
-ann::ProgressFn VolumeViewWidget::jobProgress(std::shared_ptr<std::atomic<bool>> cancel, QString prefix,
-                                              bool VolumeViewWidget::*waiting) {
-    // Called on the job's thread: queued to the GUI thread (the destructor cancels and waits for
-    // the job, so `this` outlives every call; events still queued for a destroyed widget are
-    // dropped). Once cancelled it throws ann::Cancelled before touching `this`.
-    return [this, cancel = std::move(cancel), prefix = std::move(prefix), waiting](double f, const std::string& stage) {
-        if (cancel->load()) throw ann::Cancelled();
-        const QString st = prefix + QString::fromStdString(stage);
-        QMetaObject::invokeMethod(this, [this, f, st, waiting] {
-            if (this->*waiting) reportProgress(f, st);
-        }, Qt::QueuedConnection);
-    };
-}
-
-bool VolumeViewWidget::fieldReady() {
-    const Scene& s = doc_->scene();
-    FullDataRenderer& r = gl_->renderer.fullData();
-    const pipeline::PositionField::Key want = FullDataRenderer::fieldKey(s); // its index is ready
-    if (r.field().valid() && r.field().key() == want) {
-        // Rendering from a field searches nothing: a job for another field may end meanwhile.
-        if (fieldJob_.valid()) *fieldJobCancel_ = true;
-        return true;
-    }
-    if (fieldJob_.valid() && fieldJobKey_ == want) {
-        if (fieldJob_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return false;
-        auto done = std::move(fieldJob_);
-        // Its error, if any, is this frame's; a cancelled build (null) is started again below.
-        if (std::shared_ptr<pipeline::PositionField> f = done.get()) {
-            r.adoptField(std::move(*f));
-            return true;
-        }
-    } else if (!fieldJobStopped()) {
-        return false; // a job for another field: cancelled, its end awaited
-    }
-    std::shared_ptr<const Volume> volume = s.volume;
-    std::shared_ptr<const Embedding> embedding = s.embedding;
-    const FullDataParams params = s.settings.fullData;
-    auto cancel = std::make_shared<std::atomic<bool>>(false);
-    const ann::ProgressFn progress = jobProgress(cancel, QString(), &VolumeViewWidget::waitingForField_);
-    reportProgress(0.0, QStringLiteral("field"));
-    fieldJobKey_ = want;
-    fieldJobCancel_ = cancel;
-    fieldJob_ = std::async(std::launch::async, [volume, embedding, params, progress, cancel] {
-        auto field = std::make_shared<pipeline::PositionField>();
-        try {
-            pipeline::SearchResources resources;
-            resources.update(*volume, *embedding, params, progress);
-            if (field->build(*volume, *embedding, params, params.fieldFactor, resources, progress, cancel.get()))
-                return field;
-        } catch (const ann::Cancelled&) {
-        }
-        return std::shared_ptr<pipeline::PositionField>(); // cancelled
-    });
-    return false;
-}
-
-void VolumeViewWidget::setRunning(bool on) {
-    if (running_ == on) return;
-    running_ = on;
-    emit runningChanged(on);
-}
-
-void VolumeViewWidget::reportProgress(double fraction, const QString& stage) {
-    if (fraction == progress_ && stage == stage_) return;
-    progress_ = fraction;
-    stage_ = stage;
-    emit progressChanged(fraction, stage);
-}
-
-void VolumeViewWidget::cancelRun() {
-    if (!running_) return;
-    // Between steps (this runs on the GUI thread, steps run in paintGL): simply take no more.
-    // The pipeline's own requestCancel() is for runs on other threads; prepare() clears it.
-    cancelled_ = true;
-    waitingForIndex_ = false; // a running index job finishes unseen; the next run uses its index
-    if (fieldJobCancel_) *fieldJobCancel_ = true; // a field build stops at its next slab
-    waitingForField_ = false;
-    setRunning(false);
-}
+void VolumeViewWidget::cancelRun() { session_.cancel(); }
 
 pipeline::PipelineStats VolumeViewWidget::fullDataStats() const {
     return gl_ ? gl_->renderer.fullData().pipeline().stats() : pipeline::PipelineStats{};
