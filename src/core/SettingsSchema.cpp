@@ -74,9 +74,16 @@ constexpr std::string_view kRender = "Rendering", kClip = "Clip box", kMaterial 
                            kFull = "Full-data search";
 constexpr double kBig = 1 << 20;
 
+bool graphBackend(const RenderSettings& s) {
+    return s.fullData.backend == AnnBackend::Hnsw || s.fullData.backend == AnnBackend::FaissHnsw;
+}
+
 std::vector<SettingSpec> buildSchema() {
     using T = SettingType;
     std::vector<SettingSpec> v;
+    // Refinements of the last added spec.
+    auto when = [&](bool (*f)(const RenderSettings&)) { v.back().actsWhen = f; };
+    auto zeroShows = [&](std::string_view t) { v.back().zeroText = t; };
     auto add = [&](const Row& r, auto acc) {
         SettingSpec s = make(r);
         bindMember(s, acc);
@@ -133,27 +140,37 @@ std::vector<SettingSpec> buildSchema() {
         MVR_MEMBER(fullData.k));
     add({"full_data.M", T::Int, 2, 128, "", "HNSW M", kFull, "Links per node of the hnsw graph."},
         MVR_MEMBER(fullData.M));
+    when(&graphBackend);
     add({"full_data.ef_construction", T::Int, 1, 4096, "", "HNSW efConstruction", kFull,
          "Candidate list while building the hnsw graph."},
         MVR_MEMBER(fullData.efConstruction));
+    when(&graphBackend);
     add({"full_data.ef", T::Int, 1, 4096, "", "HNSW ef", kFull, "Candidate list per search."},
         MVR_MEMBER(fullData.ef));
+    when(&graphBackend);
     add({"full_data.refine_spread", T::Double, 0.0, 1.0, "", "Refine spread", kFull,
          "Search again (with refine_ef) when the neighbours' positions spread more than this (normalised "
          "units); hnsw and faiss-hnsw, k ≥ 2; 0 = off.",
          0.01},
         MVR_MEMBER(fullData.refineSpread));
+    when(&graphBackend);
+    zeroShows("off");
     add({"full_data.refine_ef", T::Int, 1, 4096, "", "Refine ef", kFull,
          "ef of the second search (only when larger than ef)."},
         MVR_MEMBER(fullData.refineEf));
+    when(&graphBackend);
     add({"full_data.nlist", T::Int, 1, kBig, "", "IVF lists", kFull, "faiss-ivf: number of inverted lists."},
         MVR_MEMBER(fullData.nlist));
+    when([](const RenderSettings& r) { return r.fullData.backend == AnnBackend::FaissIvf; });
     add({"full_data.nprobe", T::Int, 1, kBig, "", "IVF probes", kFull, "faiss-ivf: lists visited per search."},
         MVR_MEMBER(fullData.nprobe));
+    when([](const RenderSettings& r) { return r.fullData.backend == AnnBackend::FaissIvf; });
     add({"full_data.flann_trees", T::Int, 1, 64, "", "FLANN trees", kFull, "flann: randomised k-d trees."},
         MVR_MEMBER(fullData.flannTrees));
+    when([](const RenderSettings& r) { return r.fullData.backend == AnnBackend::Flann; });
     add({"full_data.flann_checks", T::Int, 1, kBig, "", "FLANN checks", kFull, "flann: leaves checked per search."},
         MVR_MEMBER(fullData.flannChecks));
+    when([](const RenderSettings& r) { return r.fullData.backend == AnnBackend::Flann; });
     {
         SettingSpec s = make({"full_data.aggregation", T::Choice, 0, 0, "", "Aggregation", kFull,
                               "How the neighbours' embedding positions combine into the sample's."});
@@ -167,6 +184,7 @@ std::vector<SettingSpec> buildSchema() {
     add({"full_data.mst_slack", T::Double, 0.0, 1.0, "", "MST slack", kFull,
          "Tolerance of the MST filter (normalised embedding units).", 0.005},
         MVR_MEMBER(fullData.mstSlack));
+    when([](const RenderSettings& r) { return r.fullData.mstFilter; });
     add({"full_data.index_cache", T::Path, 0, 0, "", "Index cache", kFull,
          "Folder of cached indexes, relative to the scene file; empty = the user's cache directory."},
         MVR_MEMBER(fullData.indexCache));
@@ -176,6 +194,7 @@ std::vector<SettingSpec> buildSchema() {
     add({"full_data.threads", T::Int, 0, 1024, "", "Threads", kFull,
          "Search threads (0 = all cores; 1 builds indexes deterministically)."},
         MVR_MEMBER(fullData.threads));
+    zeroShows("all cores");
     add({"full_data.skip_masked", T::Bool, 0, 0, "", "Skip masked samples", kFull,
          "Samples in masked voxels are air and are not searched."},
         MVR_MEMBER(fullData.skipMasked));
@@ -187,15 +206,18 @@ std::vector<SettingSpec> buildSchema() {
          "1 − ert_threshold.",
          0.05},
         MVR_MEMBER(fullData.retireFactor));
+    when([](const RenderSettings& r) { return r.fullData.waveErt; });
     add({"full_data.skip_tight_cells", T::Bool, 0, 0, "", "Skip tight cells", kFull,
          "Cells whose corners agree in data and embedding interpolate the corners' positions instead of searching."},
         MVR_MEMBER(fullData.skipTightCells));
     add({"full_data.tight_cell_data_eps", T::Double, 0.0, 1e6, "", "Tight cell: data", kFull,
          "Data spread of a tight cell, relative to the data's RMS spread.", 0.01},
         MVR_MEMBER(fullData.tightCellDataEps));
+    when([](const RenderSettings& r) { return r.fullData.skipTightCells; });
     add({"full_data.tight_cell_embedding_eps", T::Double, 0.0, 1.0, "", "Tight cell: embedding", kFull,
          "Embedding spread of a tight cell (normalised units).", 0.01},
         MVR_MEMBER(fullData.tightCellEmbeddingEps));
+    when([](const RenderSettings& r) { return r.fullData.skipTightCells; });
     add({"full_data.seed_from_corner", T::Bool, 0, 0, "", "Seed from corner", kFull,
          "Start each search from the neighbours of the cell's nearest corner voxel."},
         MVR_MEMBER(fullData.seedFromCorner));
@@ -203,18 +225,21 @@ std::vector<SettingSpec> buildSchema() {
         SettingSpec s = make({"full_data.field_factor", T::Int, 2, 4, "", "Position field", kFull,
                               "Precompute a position field at this many times the volume resolution; 0 = off."});
         s.zeroMeansOff = true;
+        s.zeroText = "off";
         bindMember(s, MVR_MEMBER(fullData.fieldFactor));
         v.push_back(std::move(s));
     }
     add({"full_data.exact_max_points", T::Int, 0, 1 << 24, "", "Exact up to", kFull,
          "Volumes with at most this many unmasked voxels are searched exactly (faiss Flat); 0 = never."},
         MVR_MEMBER(fullData.exactMaxPoints));
+    zeroShows("never");
     add({"full_data.mixture_search", T::Bool, 0, 0, "", "Shared cell search", kFull,
          "Exact searches of one cell's samples share the dot products of its corners (same neighbours, less work)."},
         MVR_MEMBER(fullData.mixtureSearch));
     add({"full_data.library_search", T::Bool, 0, 0, "", "hnswlib's own search", kFull,
          "hnsw: search with hnswlib's searchKnn as the reference plugin does (same neighbours, slower)."},
         MVR_MEMBER(fullData.librarySearch));
+    when([](const RenderSettings& r) { return r.fullData.backend == AnnBackend::Hnsw; });
     return v;
 }
 
@@ -311,6 +336,10 @@ std::string SettingSpec::rangeText() const {
     if (type == SettingType::Vec3 || type == SettingType::Rgba) r = "each in " + r;
     if (!unit.empty()) r += " " + std::string(unit);
     return r;
+}
+
+bool SettingSpec::acts(const RenderSettings& s) const {
+    return modeInfo(s.mode).reads(key) && (!actsWhen || actsWhen(s));
 }
 
 SettingValue SettingSpec::defaultValue() const { return get(RenderSettings{}); }
@@ -521,6 +550,27 @@ void applySettingAssignment(RenderSettings& r, std::string_view assignment, cons
     const std::optional<SettingValue> v = parseSettingValue(*s, text, &why);
     if (!v) throw InputError(source, "settings." + key, why, std::string(trim(text)));
     s->set(r, *v);
+}
+
+nlohmann::json settingsSchemaJson() {
+    json modes = json::array(), settings = json::array();
+    for (const ModeInfo& m : modeTable()) modes.push_back(std::string(m.name));
+    const json defaults = settingsToJson(RenderSettings{});
+    for (const SettingSpec& s : settingsSchema()) {
+        json e = {{"key", std::string(s.key)}, {"type", std::string(settingTypeName(s.type))}};
+        if (s.type == SettingType::Int || s.type == SettingType::Double || s.type == SettingType::Vec3 ||
+            s.type == SettingType::Rgba) {
+            e["min"] = s.min;
+            e["max"] = s.max;
+        }
+        if (s.zeroMeansOff) e["zero_means_off"] = true;
+        if (s.belowDims) e["below_dims"] = true;
+        if (s.type == SettingType::Choice) e["choices"] = s.choices();
+        e["default"] = s.fullData() ? defaults.at("full_data").at(std::string(s.jsonKey()))
+                                    : defaults.at(std::string(s.key));
+        settings.push_back(std::move(e));
+    }
+    return {{"modes", modes}, {"settings", settings}, {"presets", {"default", "reference"}}};
 }
 
 std::string settingsMarkdownTable() {

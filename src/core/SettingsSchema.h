@@ -38,10 +38,15 @@ struct SettingSpec {
     std::string_view group;      // the panel's group box / ManiVault group action
     double uiStep = 0.0;         // spin-box step (0: the type's default)
     bool zeroMeansOff = false;   // Int: 0 is valid besides [min, max]
+    std::string_view zeroText;   // what a control shows for 0 ("off", "never", "all cores"), if special
+    int decimals = 4;            // Double: digits a control shows
     bool belowDims = false;      // Int: also < the volume's D
     std::function<std::vector<std::string>()> choices;                   // Choice
     std::function<SettingValue(const RenderSettings&)> get;              // the value in a settings object
     std::function<void(RenderSettings&, const SettingValue&)> set;       // writes a value of the right type
+    // Besides the mode (the mode table's ModeInfo::reads), whether the setting acts given the
+    // others (M only for the graph backends, mst_slack only with the MST filter, …); empty = always.
+    std::function<bool(const RenderSettings&)> actsWhen;
 
     bool fullData() const { return key.substr(0, 10) == "full_data."; }
     std::string_view jsonKey() const { return fullData() ? key.substr(10) : key; } // within its object
@@ -51,6 +56,9 @@ struct SettingSpec {
     SettingValue defaultValue() const;
     // Modes that read the setting (mode table); empty vector = every mode.
     std::vector<std::string_view> modes() const;
+    // Whether the setting changes anything in `s` (its mode reads it and actsWhen holds): hosts
+    // enable a control exactly then.
+    bool acts(const RenderSettings& s) const;
 };
 
 // Every setting, in the order panels and docs show them.
@@ -78,5 +86,8 @@ void applySettingAssignment(RenderSettings& s, std::string_view assignment, cons
 
 // The Markdown table of docs/scene-format.md (key, type, default, range, modes, meaning).
 std::string settingsMarkdownTable();
+// The schema and the mode names as JSON for other languages (datasets-scripts validates scenes
+// with it): {"modes": [names], "settings": [{key, type, min, max, choices, default, …}]}.
+nlohmann::json settingsSchemaJson();
 
 } // namespace mvr

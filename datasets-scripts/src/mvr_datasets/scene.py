@@ -14,25 +14,36 @@ from pathlib import Path
 from .atomic import atomic_open
 from .errors import DatasetError
 
-MODES = ("nn", "preclass", "embedded", "full", "material-nn", "material-mc", "material-embedded",
-         "material-full", "mip")
-BACKENDS = ("hnsw", "faiss-ivf", "faiss-hnsw", "faiss-flat", "flann", "exact", "kdtree")
-AGGREGATIONS = ("weighted-mean", "median", "nearest")
+# The render settings and modes come from mvr's own settings schema, exported by
+# `mvr settings --json` (a C++ unit test checks that this copy is the generated one).
+_SCHEMA = json.loads((Path(__file__).with_name("settings_schema.json")).read_text(encoding="utf-8"))
+_SETTINGS = {e["key"]: e for e in _SCHEMA["settings"]}
+MODES = tuple(_SCHEMA["modes"])
+BACKENDS = tuple(_SETTINGS["full_data.backend"]["choices"])
+AGGREGATIONS = tuple(_SETTINGS["full_data.aggregation"]["choices"])
+PRESETS = tuple(_SCHEMA["presets"])
 MAX_REGIONS = 255
 
-_FULL_DATA = {
-    "preset": ("enum", ("default", "reference")), "backend": ("enum", BACKENDS),
-    "k": ("int", 1, 256), "M": ("int", 2, 128), "ef_construction": ("int", 1, 4096), "ef": ("int", 1, 4096),
-    "nlist": ("int", 1, 1 << 20), "nprobe": ("int", 1, 1 << 20), "flann_trees": ("int", 1, 64),
-    "flann_checks": ("int", 1, 1 << 20), "aggregation": ("enum", AGGREGATIONS), "mst_filter": ("bool",),
-    "mst_slack": ("num", 0.0, 1.0), "index_cache": ("str",), "memory_budget_mb": ("int", 1, 1 << 20),
-    "threads": ("int", 0, 1024), "skip_masked": ("bool",), "wave_ert": ("bool",),
-    "retire_factor": ("num", 0.0, 1.0), "refine_spread": ("num", 0.0, 1.0), "refine_ef": ("int", 1, 4096),
-    "skip_tight_cells": ("bool",),
-    "tight_cell_data_eps": ("num", 0.0, 1e6), "tight_cell_embedding_eps": ("num", 0.0, 1.0),
-    "seed_from_corner": ("bool",), "field_factor": ("int", 0, 4), "exact_max_points": ("int", 0, 1 << 24),
-    "mixture_search": ("bool",), "library_search": ("bool",),
-}
+
+def _check_setting(c, spec: dict, value, path: str) -> None:
+    """One setting against its schema entry (type and range), as mvr's reader checks it."""
+    t = spec["type"]
+    if t == "choice":
+        c.string(value, path, tuple(spec["choices"]))
+    elif t == "bool":
+        c.boolean(value, path)
+    elif t == "int":
+        c.integer(value, path, 0 if spec.get("zero_means_off") else int(spec["min"]), int(spec["max"]))
+        if spec.get("zero_means_off") and value != 0 and value < spec["min"]:
+            c.fail(path, f"0 (off) or [{int(spec['min'])}, {int(spec['max'])}]", value)
+    elif t == "number":
+        c.num(value, path, spec["min"], spec["max"])
+    elif t == "[x, y, z]":
+        c.vec(value, path, 3, spec["min"], spec["max"])
+    elif t == "[r, g, b, a]":
+        c.vec(value, path, 4, spec["min"], spec["max"])
+    else:
+        c.string(value, path)
 
 
 class SceneError(DatasetError):
@@ -242,44 +253,21 @@ def validate_scene(scene: dict, file=None) -> None:
         if not far > near:
             c.fail("camera.far", "a far distance greater than near", far)
     if "settings" in scene:
-        s = c.obj(scene["settings"], "settings", {"mode", "step_size", "clip_min", "clip_max", "ert_threshold",
-                                                 "shading", "clutter_removal", "mip_dimension",
-                                                 "empty_space_skipping", "background", "full_data"})
-        if "mode" in s:
-            c.string(s["mode"], "settings.mode", MODES)
-        if "step_size" in s:
-            c.num(s["step_size"], "settings.step_size", 0.01, 5.0)
-        for k in ("clip_min", "clip_max"):
-            if k in s:
-                c.vec(s[k], f"settings.{k}", 3, 0.0, 1.0)
+        top = {k for k in _SETTINGS if not k.startswith("full_data.")}
+        s = c.obj(scene["settings"], "settings", top | {"full_data"})
+        for k in sorted(top & set(s)):
+            _check_setting(c, _SETTINGS[k], s[k], f"settings.{k}")
         if "clip_min" in s and "clip_max" in s and any(a > b for a, b in zip(s["clip_min"], s["clip_max"])):
             c.fail("settings.clip_min", "clip_min <= clip_max on every axis", s["clip_min"])
-        if "ert_threshold" in s:
-            c.num(s["ert_threshold"], "settings.ert_threshold", 0.01, 1.0)
-        for k in ("shading", "clutter_removal", "empty_space_skipping"):
-            if k in s:
-                c.boolean(s[k], f"settings.{k}")
-        if "mip_dimension" in s:
-            c.integer(s["mip_dimension"], "settings.mip_dimension", 0, 1 << 20)
-        if "background" in s:
-            c.vec(s["background"], "settings.background", 4, 0.0, 1.0)
         if "full_data" in s:
-            fd = c.obj(s["full_data"], "settings.full_data", set(_FULL_DATA))
+            inner = {k[len("full_data."):] for k in _SETTINGS if k.startswith("full_data.")}
+            fd = c.obj(s["full_data"], "settings.full_data", inner | {"preset"})
             for k, v in fd.items():
-                spec = _FULL_DATA[k]
                 p = f"settings.full_data.{k}"
-                if spec[0] == "enum":
-                    c.string(v, p, spec[1])
-                elif spec[0] == "int":
-                    c.integer(v, p, spec[1], spec[2])
-                    if k == "field_factor" and v == 1:
-                        c.fail(p, "0 (off) or 2-4", v)
-                elif spec[0] == "num":
-                    c.num(v, p, spec[1], spec[2])
-                elif spec[0] == "bool":
-                    c.boolean(v, p)
+                if k == "preset":
+                    c.string(v, p, PRESETS)
                 else:
-                    c.string(v, p)
+                    _check_setting(c, _SETTINGS["full_data." + k], v, p)
 
 
 def _rel(path: str | os.PathLike, scene_dir: Path) -> str:

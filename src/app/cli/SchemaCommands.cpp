@@ -6,6 +6,8 @@
 #include "core/RenderMode.h"
 #include "core/SettingsSchema.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <memory>
 
@@ -13,11 +15,17 @@ namespace mvr::cli {
 
 Action addSettingsCommand(CLI::App& app) {
     auto* cmd = app.add_subcommand("settings", "List every render setting (the keys of --set and scene JSON)");
-    auto markdown = std::make_shared<bool>(false);
+    auto markdown = std::make_shared<bool>(false), asJson = std::make_shared<bool>(false);
     cmd->add_flag("--markdown", *markdown, "print the table of docs/scene-format.md");
-    return [markdown]() {
+    cmd->add_flag("--json", *asJson,
+                  "print the schema as JSON (datasets-scripts/src/mvr_datasets/settings_schema.json)");
+    return [markdown, asJson]() {
         if (*markdown) {
             std::fputs(settingsMarkdownTable().c_str(), stdout);
+            return 0;
+        }
+        if (*asJson) {
+            std::fputs((settingsSchemaJson().dump(1) + "\n").c_str(), stdout);
             return 0;
         }
         for (std::string_view g : settingGroups()) {

@@ -233,3 +233,13 @@ TEST(SettingsSchema, DocTablesAreTheGeneratedOnes) {
         << "regenerate with: mvr settings --markdown";
     EXPECT_EQ(section(doc, "modes-table"), modeMarkdownTable()) << "regenerate with: mvr modes --markdown";
 }
+
+// datasets-scripts validates scenes with the schema exported as JSON; the committed copy must be
+// what the code generates.
+TEST(SettingsSchema, ThePythonCopyOfTheSchemaIsTheGeneratedOne) {
+    const std::string path = MVR_SOURCE_DIR "/datasets-scripts/src/mvr_datasets/settings_schema.json";
+    const std::string text = readFile(path);
+    ASSERT_FALSE(text.empty()) << path;
+    EXPECT_EQ(nlohmann::json::parse(text), settingsSchemaJson())
+        << "regenerate with: mvr settings --json > " << path;
+}
