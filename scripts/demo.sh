@@ -17,7 +17,7 @@ mkdir -p "$OUT"
 # available" (a mode this build cannot render is an InputError, exit 2, like any bad input).
 SIZE=512x512
 printf '\n%-20s %-9s %12s   %s\n' mode size "ms/frame" image
-for mode in nn preclass embedded mip material-nn material-embedded material-mc full material-full; do
+for mode in $("$MVR" modes | awk '{print $1}'); do  # every row of the mode table
   if ! line=$("$MVR" render --scene "$OUT/phantom/scene.json" --mode "$mode" --size "$SIZE" --repeat 3 \
               --out "$OUT/$mode.png"); then
     echo "demo: rendering mode '$mode' failed (mvr's error is above)" >&2

@@ -2,7 +2,7 @@
 file(GLOB MVR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(mvr ${MVR_CLI_SOURCES})
 target_link_libraries(mvr PRIVATE mvr::core CLI11::CLI11)
-foreach(lib render pipeline ann)
+foreach(lib render pipeline ann bench)
   if(TARGET mvr_${lib})
     target_link_libraries(mvr PRIVATE mvr::${lib})
     string(TOUPPER ${lib} LIB)

@@ -188,6 +188,7 @@ std::vector<SettingSpec> buildSchema() {
     add({"full_data.index_cache", T::Path, 0, 0, "", "Index cache", kFull,
          "Folder of cached indexes, relative to the scene file; empty = the user's cache directory."},
         MVR_MEMBER(fullData.indexCache));
+    zeroShows("user cache directory");
     add({"full_data.memory_budget_mb", T::Int, 1, kBig, "MB", "Memory budget", kFull,
          "Memory for one batch of samples; a smaller budget means more, smaller batches."},
         MVR_MEMBER(fullData.memoryBudgetMB));

@@ -1,5 +1,8 @@
 #include "render/FullDataGpuCollector.h"
 
+#include "render/FullDataBindings.h"
+#include "render/ModePass.h"
+
 #include "render/ShaderLibrary.h"
 #include "render/gl/GlError.h"
 
@@ -43,13 +46,12 @@ void FullDataGpuCollector::collect(const pipeline::RayPlan& plan, std::span<cons
     const AtlasLayout& l = atlas_.layout();
     const VolumeSize vs = atlas_.volumeSize();
     program_.use();
-    program_.setUniform("uAtlas", 0);
     program_.setUniform("uVolumeSize", glm::vec3(float(vs.x), float(vs.y), float(vs.z)));
     program_.setUniform("uAtlasSize", glm::vec3(l.size));
     program_.setUniform("uBrickGrid", l.grid);
     program_.setUniform("uBricks", l.bricks);
     program_.setUniform("uDims", d);
-    atlas_.texture().bind(0);
+    TextureBinder(program_).bind("uAtlas", atlas_.texture());
 
     struct Piece {
         std::int64_t outRow; // row in the caller's output
@@ -62,8 +64,8 @@ void FullDataGpuCollector::collect(const pipeline::RayPlan& plan, std::span<cons
         if (chunk.empty()) return;
         gl::Buffer segs = gl::Buffer::fromVector(chunk);
         gl::Buffer out(std::size_t(chunkRows * rowBytes));
-        segs.bindBase(GL_SHADER_STORAGE_BUFFER, 0);
-        out.bindBase(GL_SHADER_STORAGE_BUFFER, 1);
+        segs.bindBase(GL_SHADER_STORAGE_BUFFER, fullbind::kSegments);
+        out.bindBase(GL_SHADER_STORAGE_BUFFER, fullbind::kOutput);
         program_.setUniform("uSegmentCount", unsigned(chunk.size()));
         program_.setUniform("uRowCount", unsigned(chunkRows));
         const glm::uvec2 grid = computeGrid(chunkRows, 64, limits_);

@@ -2,6 +2,9 @@
 
 #include "render/PreviewFill.h"
 
+#include "render/FullDataBindings.h"
+#include "render/ModePass.h"
+
 #include "core/Color.h"
 #include "core/Error.h"
 #include "core/derived/VoxelTables.h"
@@ -260,7 +263,7 @@ void FullDataRenderer::uploadBatch(std::size_t b) {
     g.version = cache.batchVersion(b);
 }
 
-void FullDataRenderer::bindCommon(const gl::Program& p, const Scene& scene, bool material, int width, int height,
+TextureBinder FullDataRenderer::bindCommon(const gl::Program& p, const Scene& scene, bool material, int width, int height,
                                   gl::Texture& target) {
     const RenderSettings& s = scene.settings;
     p.use();
@@ -270,20 +273,18 @@ void FullDataRenderer::bindCommon(const gl::Program& p, const Scene& scene, bool
     p.setUniform("uBackground", glm::vec4(s.background));
     const VolumeSize vs = scene.volume->size();
     p.setUniform("uVolumeSize", glm::vec3(float(vs.x), float(vs.y), float(vs.z)));
-    target.bindImage(0, GL_WRITE_ONLY);
+    target.bindImage(fullbind::kTarget, GL_WRITE_ONLY);
+    TextureBinder binder(p);
     if (material) {
-        materialIdsTex_.bind(1);
-        transitionsTex_.bind(2);
-        voxelMaterialsTex_.bind(3);
-        p.setUniform("uMaterialIds", 1);
-        p.setUniform("uTransitions", 2);
-        p.setUniform("uMaterialVolume", 3);
+        binder.bind("uMaterialIds", materialIdsTex_);
+        binder.bind("uTransitions", transitionsTex_);
+        binder.bind("uMaterialVolume", voxelMaterialsTex_);
         p.setUniform("uMaterialIdSize", materialIds_.size);
         p.setUniform("uClutterRemoval", s.clutterRemoval);
     } else {
-        colorTf_.texture().bind(1);
-        p.setUniform("uColorTf", 1);
+        binder.bind("uColorTf", colorTf_.texture());
     }
+    return binder;
 }
 
 void FullDataRenderer::fillPendingOnGpu(const std::vector<std::uint8_t>& pending, int width, int height,
@@ -305,8 +306,8 @@ void FullDataRenderer::fillPendingOnGpu(const std::vector<std::uint8_t>& pending
     glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     p.use();
     p.setUniform("uImageSize", glm::ivec2(width, height));
-    target.bindImage(0, GL_READ_WRITE);
-    pendingBuf_.bindBase(GL_SHADER_STORAGE_BUFFER, 0);
+    target.bindImage(fullbind::kTarget, GL_READ_WRITE);
+    pendingBuf_.bindBase(GL_SHADER_STORAGE_BUFFER, fullbind::kPending);
     glDispatchCompute(GLuint((width + 7) / 8), GLuint((height + 7) / 8), 1);
 }
 
@@ -316,9 +317,9 @@ void FullDataRenderer::compositeBatch(std::size_t b, const Scene& scene, bool ma
     if (!g.rays || g.rayCount == 0) return;
     const gl::Program& p = program(material, false);
     bindCommon(p, scene, material, width, height, target);
-    g.rays.bindBase(GL_SHADER_STORAGE_BUFFER, 0);
-    g.positions.bindBase(GL_SHADER_STORAGE_BUFFER, 1);
-    g.open.bindBase(GL_SHADER_STORAGE_BUFFER, 2);
+    g.rays.bindBase(GL_SHADER_STORAGE_BUFFER, fullbind::kRays);
+    g.positions.bindBase(GL_SHADER_STORAGE_BUFFER, fullbind::kPositions);
+    g.open.bindBase(GL_SHADER_STORAGE_BUFFER, fullbind::kOpen);
     p.setUniform("uRayCount", unsigned(g.rayCount));
     const glm::uvec2 grid = computeGrid(std::int64_t(g.rayCount), 64, limits_);
     glDispatchCompute(grid.x, grid.y, 1);
@@ -501,13 +502,12 @@ FullDataFrameInfo FullDataRenderer::renderField(const Scene& scene, const Camera
     }
     clearTarget(scene, target);
     const gl::Program& p = program(material, true);
-    bindCommon(p, scene, material, width, height, target);
-    fieldTex_.bind(4);
-    p.setUniform("uField", 4);
+    TextureBinder binder = bindCommon(p, scene, material, width, height, target);
+    binder.bind("uField", fieldTex_);
     gl::Buffer open(sizeof(std::int32_t) * std::max<std::size_t>(1, fieldRayCounts_.empty() ? 1 : *std::max_element(fieldRayCounts_.begin(), fieldRayCounts_.end())));
-    open.bindBase(GL_SHADER_STORAGE_BUFFER, 2);
+    open.bindBase(GL_SHADER_STORAGE_BUFFER, fullbind::kOpen);
     for (std::size_t c = 0; c < fieldRays_.size(); ++c) {
-        fieldRays_[c].bindBase(GL_SHADER_STORAGE_BUFFER, 0);
+        fieldRays_[c].bindBase(GL_SHADER_STORAGE_BUFFER, fullbind::kRays);
         p.setUniform("uRayCount", unsigned(fieldRayCounts_[c]));
         const glm::uvec2 grid = computeGrid(std::int64_t(fieldRayCounts_[c]), 64, limits_);
         glDispatchCompute(grid.x, grid.y, 1);

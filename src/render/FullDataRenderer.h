@@ -33,6 +33,8 @@
 
 namespace mvr {
 
+class TextureBinder;
+
 enum class FullDataCollector { Cpu, Gpu };
 // Where cached positions are composited into the image. Auto: the GPU, except on a software
 // rasteriser (llvmpipe, softpipe, swrast), where the CPU compositor on the host's cores is
@@ -110,7 +112,8 @@ private:
     void uploadBatch(std::size_t b);
     void compositeBatch(std::size_t b, const Scene& scene, bool material, int width, int height, gl::Texture& target);
     void fillPendingOnGpu(const std::vector<std::uint8_t>& pending, int width, int height, gl::Texture& target);
-    void bindCommon(const gl::Program& p, const Scene& scene, bool material, int width, int height,
+    // Binds what every full-data composite reads; the binder hands out the next texture units.
+    TextureBinder bindCommon(const gl::Program& p, const Scene& scene, bool material, int width, int height,
                     gl::Texture& target);
     FullDataFrameInfo renderField(const Scene& scene, const Camera& camera, int width, int height,
                                   gl::Texture& target, bool material);

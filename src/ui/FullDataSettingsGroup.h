@@ -1,14 +1,16 @@
 #pragma once
-// The full-data pipeline's parameters (FullDataParams, SPEC A.2.7) as a collapsible group of the
-// settings panel, with the presets "reference" and "default". Like the panel it holds no state of
-// its own: setParams() sets the controls from the scene's parameters, a user edit emits edited()
-// with the one change to apply, and state() reads the controls back. Ranges are those of
-// RenderSettings::validate (and the scene JSON).
+// The full-data pipeline's parameters as a collapsible group of the settings panel: the presets
+// "reference" and "default", then the rows the settings schema generates for its "Full-data
+// search" group (SettingsForm; each enabled where it acts — M and ef only for the graph backends,
+// the MST slack only with the filter, …). Like the panel it holds no state of its own:
+// setSettings() shows the scene's settings, a user edit emits edited() with the one change to
+// apply, and state() reads the controls back.
 #include "core/RenderSettings.h"
 
 #include <QWidget>
 
 #include <functional>
+#include <string_view>
 
 class QCheckBox;
 class QComboBox;
@@ -20,14 +22,17 @@ class QToolButton;
 
 namespace mvr::ui {
 
+class SettingsForm;
+
 class FullDataSettingsGroup : public QWidget {
     Q_OBJECT
 public:
-    using Edit = std::function<void(FullDataParams&)>;
+    using Edit = std::function<void(RenderSettings&)>;
+    static constexpr std::string_view kGroup = "Full-data search"; // the schema's group
 
     explicit FullDataSettingsGroup(QWidget* parent = nullptr);
 
-    void setParams(const FullDataParams& p); // controls ← parameters (emits nothing)
+    void setSettings(const RenderSettings& s); // controls ← settings (emits nothing)
     // `base` with every field that has a control replaced by what the control shows.
     FullDataParams state(FullDataParams base) const;
     // A preset applied to `current`: the algorithm's fields from the preset; the index cache
@@ -37,34 +42,36 @@ public:
     void setExpanded(bool on);
     bool isExpanded() const;
 
-    QComboBox* backendBox() const { return backend_; }
-    QSpinBox* kBox() const { return k_; }
-    QSpinBox* mBox() const { return M_; }
-    QSpinBox* efConstructionBox() const { return efC_; }
-    QSpinBox* efBox() const { return ef_; }
-    QSpinBox* exactMaxPointsBox() const { return exactMax_; }
-    QSpinBox* nlistBox() const { return nlist_; }
-    QSpinBox* nprobeBox() const { return nprobe_; }
-    QSpinBox* flannTreesBox() const { return flannTrees_; }
-    QSpinBox* flannChecksBox() const { return flannChecks_; }
-    QComboBox* aggregationBox() const { return aggregation_; }
-    QCheckBox* mstFilterBox() const { return mst_; }
-    QDoubleSpinBox* mstSlackBox() const { return mstSlack_; }
-    QDoubleSpinBox* retireFactorBox() const { return retire_; }
-    QDoubleSpinBox* refineSpreadBox() const { return refineSpread_; }
-    QSpinBox* refineEfBox() const { return refineEf_; }
-    QCheckBox* skipMaskedBox() const { return skipMasked_; }
-    QCheckBox* waveErtBox() const { return waveErt_; }
-    QCheckBox* skipTightCellsBox() const { return skipTight_; }
-    QDoubleSpinBox* tightDataEpsBox() const { return tightData_; }
-    QDoubleSpinBox* tightEmbeddingEpsBox() const { return tightEmb_; }
-    QCheckBox* seedFromCornerBox() const { return seed_; }
-    QCheckBox* mixtureSearchBox() const { return mixture_; }
-    QCheckBox* librarySearchBox() const { return librarySearch_; }
-    QComboBox* fieldFactorBox() const { return field_; }
-    QSpinBox* memoryBudgetBox() const { return memory_; }
-    QSpinBox* threadsBox() const { return threads_; }
-    QLineEdit* indexCacheEdit() const { return indexCache_; }
+    SettingsForm* form() const { return form_; }
+    // Shortcuts into the form (tests, hosts).
+    QComboBox* backendBox() const;
+    QSpinBox* kBox() const;
+    QSpinBox* mBox() const;
+    QSpinBox* efConstructionBox() const;
+    QSpinBox* efBox() const;
+    QSpinBox* exactMaxPointsBox() const;
+    QSpinBox* nlistBox() const;
+    QSpinBox* nprobeBox() const;
+    QSpinBox* flannTreesBox() const;
+    QSpinBox* flannChecksBox() const;
+    QComboBox* aggregationBox() const;
+    QCheckBox* mstFilterBox() const;
+    QDoubleSpinBox* mstSlackBox() const;
+    QDoubleSpinBox* retireFactorBox() const;
+    QDoubleSpinBox* refineSpreadBox() const;
+    QSpinBox* refineEfBox() const;
+    QCheckBox* skipMaskedBox() const;
+    QCheckBox* waveErtBox() const;
+    QCheckBox* skipTightCellsBox() const;
+    QDoubleSpinBox* tightDataEpsBox() const;
+    QDoubleSpinBox* tightEmbeddingEpsBox() const;
+    QCheckBox* seedFromCornerBox() const;
+    QCheckBox* mixtureSearchBox() const;
+    QCheckBox* librarySearchBox() const;
+    QComboBox* fieldFactorBox() const;
+    QSpinBox* memoryBudgetBox() const;
+    QSpinBox* threadsBox() const;
+    QLineEdit* indexCacheEdit() const;
     QPushButton* referenceButton() const { return reference_; }
     QPushButton* defaultsButton() const { return defaults_; }
 
@@ -72,24 +79,10 @@ signals:
     void edited(const mvr::ui::FullDataSettingsGroup::Edit& apply);
 
 private:
-    void enableForBackend(AnnBackend b);
-    QSpinBox* intBox(int lo, int hi, int FullDataParams::*field);
-    QDoubleSpinBox* doubleBox(double lo, double hi, double step, double FullDataParams::*field);
-    QCheckBox* checkBox(const QString& text, bool FullDataParams::*field);
-
     QToolButton* header_ = nullptr;
     QWidget* body_ = nullptr;
-    QComboBox* backend_ = nullptr;
-    QSpinBox *k_ = nullptr, *M_ = nullptr, *efC_ = nullptr, *ef_ = nullptr, *exactMax_ = nullptr, *nlist_ = nullptr, *nprobe_ = nullptr;
-    QSpinBox *flannTrees_ = nullptr, *flannChecks_ = nullptr, *memory_ = nullptr, *threads_ = nullptr, *refineEf_ = nullptr;
-    QComboBox* aggregation_ = nullptr;
-    QCheckBox *mst_ = nullptr, *skipMasked_ = nullptr, *waveErt_ = nullptr, *skipTight_ = nullptr, *seed_ = nullptr,
-              *mixture_ = nullptr, *librarySearch_ = nullptr;
-    QDoubleSpinBox *mstSlack_ = nullptr, *retire_ = nullptr, *refineSpread_ = nullptr, *tightData_ = nullptr, *tightEmb_ = nullptr;
-    QComboBox* field_ = nullptr;
-    QLineEdit* indexCache_ = nullptr;
+    SettingsForm* form_ = nullptr;
     QPushButton *reference_ = nullptr, *defaults_ = nullptr;
-    bool updating_ = false;
 };
 
 } // namespace mvr::ui

@@ -1,10 +1,11 @@
 #pragma once
-// The render settings (SPEC §B.8.1 and A.1): mode (every row of the mode table), step size,
-// clip box, early-ray-termination threshold, shading, clutter removal, MIP dimension (the
-// volume's dimension names), empty-space skipping, background, and — shown in the full-data
-// modes — the full-data pipeline's parameters (FullDataSettingsGroup). The panel holds no state
-// of its own (A.2.11): it is built from the scene's RenderSettings, every change is written to
-// the scene at once, and it re-reads the scene whenever the settings change elsewhere.
+// The render settings: the dataset line, then the rows the settings schema generates (SettingsForm:
+// mode, step size, ERT threshold, empty-space skipping, background, clip box, material options,
+// MIP dimension — named after the volume's dimensions) and — shown in the modes that read them —
+// the full-data pipeline's parameters (FullDataSettingsGroup). The panel holds no state of its
+// own: it is built from the scene's RenderSettings, every change is written to the scene at once
+// (a rejected one shows the error and the controls go back), and it re-reads the scene whenever the
+// settings change elsewhere. Moving one end of the clip box past the other drags the other along.
 #include "core/RenderSettings.h"
 
 #include <QWidget>
@@ -19,6 +20,7 @@ namespace mvr::ui {
 
 class FullDataSettingsGroup;
 class SceneDocument;
+class SettingsForm;
 
 class SettingsPanel : public QWidget {
     Q_OBJECT
@@ -30,16 +32,18 @@ public:
     // Decimals of the spin boxes: shown values are the scene's rounded to this many places.
     static constexpr int kDecimals = 4;
 
-    QComboBox* modeBox() const { return mode_; }
-    QDoubleSpinBox* stepBox() const { return step_; }
-    QDoubleSpinBox* clipMinBox(int axis) const { return clipMin_[axis]; }
-    QDoubleSpinBox* clipMaxBox(int axis) const { return clipMax_[axis]; }
-    QDoubleSpinBox* ertBox() const { return ert_; }
-    QCheckBox* shadingBox() const { return shading_; }
-    QCheckBox* clutterBox() const { return clutter_; }
-    QComboBox* mipDimensionBox() const { return mipDim_; }
-    QCheckBox* emptySpaceBox() const { return ess_; }
-    QToolButton* backgroundButton() const { return background_; }
+    // The generated form of the settings outside the full-data group, and shortcuts into it.
+    SettingsForm* form() const { return form_; }
+    QComboBox* modeBox() const;
+    QDoubleSpinBox* stepBox() const;
+    QDoubleSpinBox* clipMinBox(int axis) const;
+    QDoubleSpinBox* clipMaxBox(int axis) const;
+    QDoubleSpinBox* ertBox() const;
+    QCheckBox* shadingBox() const;
+    QCheckBox* clutterBox() const;
+    QComboBox* mipDimensionBox() const;
+    QCheckBox* emptySpaceBox() const;
+    QToolButton* backgroundButton() const;
     QLabel* errorLabel() const { return error_; }
     FullDataSettingsGroup* fullDataGroup() const { return fullData_; }
 
@@ -50,20 +54,9 @@ private:
 
     SceneDocument* doc_;
     QLabel* dataset_ = nullptr;
-    QComboBox* mode_ = nullptr;
-    QDoubleSpinBox* step_ = nullptr;
-    QDoubleSpinBox* clipMin_[3] = {};
-    QDoubleSpinBox* clipMax_[3] = {};
-    QDoubleSpinBox* ert_ = nullptr;
-    QCheckBox* shading_ = nullptr;
-    QCheckBox* clutter_ = nullptr;
-    QComboBox* mipDim_ = nullptr;
-    QCheckBox* ess_ = nullptr;
-    QToolButton* background_ = nullptr;
+    SettingsForm* form_ = nullptr;
     FullDataSettingsGroup* fullData_ = nullptr;
     QLabel* error_ = nullptr;
-    glm::dvec4 shownBackground_{0.0, 0.0, 0.0, 1.0};
-    bool updating_ = false;
 };
 
 } // namespace mvr::ui

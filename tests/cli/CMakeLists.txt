@@ -46,7 +46,24 @@ add_test(NAME cli.phantom.seed-range
          COMMAND sh -c "rm -rf '${out}/seed' && mkdir -p '${out}/seed' && cd '${out}/seed' && \
            if '${mvr}' phantom --out p --size 8 --dims 2 --seed 99999999999999999999 > bad.log 2>&1; then exit 1; fi; cat bad.log; grep -q -- '--seed' bad.log && test ! -e p/scene.json || exit 1; \
            '${mvr}' phantom --out q --size 8 --dims 2 --seed 18446744073709551615 > ok.log && grep -q 's18446744073709551615' ok.log")
+# --set key=value: a bad key or value fails before the scene is loaded (it does not exist here),
+# naming the key; a good one changes the image exactly as the same setting in the scene does.
+add_test(NAME cli.render.set
+         COMMAND sh -c "rm -rf '${out}/set' && mkdir -p '${out}/set' && cd '${out}/set' && \
+           if '${mvr}' render --scene missing.json --set step_size=9 --out a.png > bad.log 2>&1; then exit 1; fi; cat bad.log; grep -q 'settings.step_size' bad.log && ! grep -q missing.json bad.log || exit 1; \
+           if '${mvr}' render --scene missing.json --set stepsize=0.5 --out a.png > key.log 2>&1; then exit 1; fi; cat key.log; grep -q 'step_size' key.log || exit 1; \
+           '${mvr}' phantom --out p --size 12 --dims 4 >/dev/null && \
+           '${mvr}' render --scene p/scene.json --mode preclass --size 24x24 --gl osmesa --out base.png >/dev/null && \
+           '${mvr}' render --scene p/scene.json --mode preclass --set step_size=2 --size 24x24 --gl osmesa --out set.png >/dev/null && \
+           sed -e 's/\"step_size\": *[0-9.e+-]*/\"step_size\": 2/' p/scene.json > p/edited.json && \
+           grep -q '\"step_size\": 2' p/edited.json && \
+           '${mvr}' render --scene p/edited.json --mode preclass --size 24x24 --gl osmesa --out edited.png >/dev/null && \
+           '${mvr}' render --scene p/scene.json --mode preclass --set background=1,1,1,1 --size 24x24 --gl osmesa --out white.png >/dev/null && \
+           ! cmp -s base.png set.png && cmp set.png edited.png && ! cmp -s base.png white.png")
+# The schema and the mode table as a person reads them, and as the docs' Markdown tables.
+add_test(NAME cli.settings.lists
+         COMMAND sh -c "'${mvr}' settings | grep -q 'full_data.ef  *10  *\\[1, 4096\\]' && '${mvr}' modes | grep -q '^material-mc  *two-step' && '${mvr}' settings --markdown | grep -q '^| .step_size. | number | 0.5 |' && '${mvr}' settings --json | grep -q '\"modes\"'")
 set_tests_properties(cli.render.full-first-frame cli.scene.number-overflow cli.phantom.whole-numbers
                      cli.render.repeat-first-frame cli.options.checked-first cli.bench.duplicates cli.phantom.too-large
-                     cli.phantom.seed-range PROPERTIES LABELS cli TIMEOUT 120)
+                     cli.phantom.seed-range cli.render.set cli.settings.lists PROPERTIES LABELS cli TIMEOUT 120)
 set_property(TEST cli.render.full-first-frame APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)

@@ -100,7 +100,7 @@ private slots:
         SettingsPanel panel(&doc);
         QCOMPARE(panel.modeBox()->count(), int(modeTable().size()));
         for (std::size_t i = 0; i < modeTable().size(); ++i)
-            QCOMPARE(RenderMode(panel.modeBox()->itemData(int(i)).toInt()), modeTable()[i].mode);
+            QCOMPARE(*parseRenderMode(panel.modeBox()->itemData(int(i)).toString().toStdString()), modeTable()[i].mode);
     }
 
     void agreesFromTheStart() {
@@ -196,7 +196,7 @@ private slots:
             QCOMPARE(panel.fullDataGroup()->isVisible(), isFullDataMode(doc.scene().settings.mode));
         }
         // Collapsing hides the controls, not the group.
-        panel.modeBox()->setCurrentIndex(panel.modeBox()->findData(int(RenderMode::Full)));
+        panel.modeBox()->setCurrentIndex(panel.modeBox()->findData(QStringLiteral("full")));
         ui::FullDataSettingsGroup* g = panel.fullDataGroup();
         QVERIFY(g->kBox()->isVisible());
         g->setExpanded(false);
@@ -233,8 +233,8 @@ private slots:
         // Panel → scene: every control writes its own field.
         panel.show();
         const FullDataParams want = nonDefaultFullData();
-        auto choose = [](QComboBox* box, int data) { box->setCurrentIndex(box->findData(data)); };
-        choose(g->backendBox(), int(want.backend));
+        auto choose = [](QComboBox* box, const QVariant& data) { box->setCurrentIndex(box->findData(data)); };
+        choose(g->backendBox(), QString::fromUtf8(annBackendName(want.backend).data()));
         g->kBox()->setValue(want.k);
         g->mBox()->setValue(want.M);
         g->efConstructionBox()->setValue(want.efConstruction);
@@ -243,7 +243,7 @@ private slots:
         g->nprobeBox()->setValue(want.nprobe);
         g->flannTreesBox()->setValue(want.flannTrees);
         g->flannChecksBox()->setValue(want.flannChecks);
-        choose(g->aggregationBox(), int(want.aggregation));
+        choose(g->aggregationBox(), QString::fromUtf8(aggregationName(want.aggregation).data()));
         g->mstSlackBox()->setValue(want.mstSlack);
         g->mstFilterBox()->setChecked(want.mstFilter);
         g->memoryBudgetBox()->setValue(want.memoryBudgetMB);

@@ -151,7 +151,7 @@ private slots:
         QComboBox* modes = w->settingsPanel()->modeBox();
         int rendered = 0;
         for (int i = 0; i < modes->count(); ++i) {
-            const RenderMode m = RenderMode(modes->itemData(i).toInt());
+            const RenderMode m = *parseRenderMode(modes->itemData(i).toString().toStdString());
             if (m == w->document()->scene().settings.mode) continue;
             const int attempts = view->renderAttempts();
             QElapsedTimer timer;

@@ -14,7 +14,7 @@ function(mvr_unit_tests name dir)
 endfunction()
 
 mvr_unit_tests(mvr_core_tests core mvr::core)
-foreach(lib ann pipeline render)
+foreach(lib ann pipeline render bench)
   if(TARGET mvr_${lib})
     mvr_unit_tests(mvr_${lib}_tests ${lib} mvr::${lib})
   endif()

@@ -57,6 +57,7 @@
 #include "ann/NeighborIndex.h"
 #include "ann/VoxelIndexSource.h"
 #include "core/Color.h"
+#include "bench/FullDataGrid.h"
 #include "core/Random.h"
 #include "core/io/AtomicFile.h"
 #include "core/Scene.h"
@@ -101,248 +102,14 @@ struct Config {
     FullDataParams p;
 };
 
-// The grid. Rows vary one thing at a time from a base, so each row's effect is readable.
-std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cacheFolder) {
+// The grid is data: src/bench/full_data_grid.json (or --grid FILE), see bench/FullDataGrid.h.
+std::vector<Config> makeGrid(const std::string& gridFile, const FullDataParams& def, const std::string& cacheFolder) {
+    FullDataParams run = def;
+    run.indexCache = cacheFolder;
+    const std::vector<bench::GridConfig> rows =
+        gridFile.empty() ? bench::builtInGrid(run) : bench::parseGridFile(gridFile, run);
     std::vector<Config> g;
-    auto add = [&](std::string name, std::string group, FullDataParams p) {
-        p.indexCache = cacheFolder;
-        p.threads = def.threads;
-        p.memoryBudgetMB = def.memoryBudgetMB;
-        g.push_back({std::move(name), std::move(group), p});
-    };
-    const FullDataParams ref = FullDataParams::reference();
-    add("reference", "preset", ref);
-    // The reference's parameters on mvr's own hnsw search (ann/HnswSearch.h) instead of hnswlib's
-    // searchKnn: the same neighbours, so this row separates what mvr's search code gains from what
-    // the skipping strategies gain.
-    FullDataParams refOwn = ref;
-    refOwn.librarySearch = false;
-    add("reference mvr-search", "preset", refOwn);
-    // The reference plugin with "Use Shader" on (SPEC §B.5): k = 9 with the MST filter.
-    FullDataParams ref9 = ref;
-    ref9.k = 9;
-    add("reference k9", "preset", ref9);
-    // Base: hnswlib M16 efC200 ef32, k 8, MST, weighted mean, nothing skipped.
-    FullDataParams base = FullDataParams::defaults();
-    base.backend = AnnBackend::Hnsw;
-    base.M = 16;
-    base.efConstruction = 200;
-    base.ef = 32;
-    base.k = 8;
-    base.mstFilter = true;
-    base.mstSlack = 0.02;
-    base.aggregation = Aggregation::WeightedMean;
-    base.skipMasked = false;
-    base.waveErt = false;
-    base.skipTightCells = false;
-    base.seedFromCorner = false;
-    base.fieldFactor = 0;
-    base.exactMaxPoints = 0; // every row searches with the backend it names
-    base.refineSpread = 0.0; // the second search only in the rows that name it
-
-    add("base", "base", base);
-    // Strategies, one at a time on top of skip-masked, then combined.
-    FullDataParams sm = base;
-    sm.skipMasked = true;
-    add("base+mask", "skip", sm);
-    FullDataParams t = sm;
-    t.waveErt = true;
-    add("base+mask+ert", "skip", t);
-    // The thresholds of the tight-cell and corner strategies (data: relative to the data's spread;
-    // embedding: normalised units).
-    for (auto [de, ee] : {std::pair{0.15, 0.05}, std::pair{0.3, 0.1}, std::pair{0.5, 0.15}}) {
-        FullDataParams q = sm;
-        q.waveErt = q.skipTightCells = true;
-        q.tightCellDataEps = de;
-        q.tightCellEmbeddingEps = ee;
-        add("+tight d" + fmt(de, "%g") + " e" + fmt(ee, "%g"), "skip", q);
-    }
-    for (double de : {0.1, 0.2, 0.3, 0.4, 0.5}) {
-        FullDataParams q = sm;
-        q.waveErt = q.seedFromCorner = true;
-        q.tightCellDataEps = de;
-        add("+corner d" + fmt(de, "%g"), "skip", q);
-        q.skipTightCells = true;
-        q.tightCellEmbeddingEps = 0.1;
-        add("+tight+corner d" + fmt(de, "%g") + " e0.1", "skip", q);
-    }
-    // Search parameters and estimators on top of mask + ERT + tight cells.
-    FullDataParams s = sm;
-    s.waveErt = s.skipTightCells = true;
-    s.tightCellDataEps = 0.3;
-    s.tightCellEmbeddingEps = 0.1;
-    for (int ef : {8, 16, 64}) {
-        FullDataParams q = s;
-        q.ef = ef;
-        add("S ef" + std::to_string(ef), "hnsw", q);
-    }
-    {
-        FullDataParams q = s;
-        q.M = 8;
-        q.efConstruction = 100;
-        q.ef = 16;
-        add("S M8 efC100 ef16", "hnsw", q);
-        q = s;
-        q.efConstruction = 32;
-        q.ef = 16;
-        add("S M16 efC32 ef16", "hnsw", q);
-    }
-    for (int k : {1, 4, 16}) {
-        FullDataParams q = s;
-        q.k = k;
-        q.ef = std::max(q.ef, k);
-        add("S k" + std::to_string(k), "k", q);
-        if (k == 4) {
-            q.ef = 16;
-            add("S k4 ef16", "k", q);
-            q.ef = 8;
-            add("S k4 ef8", "k", q);
-        }
-    }
-    {
-        FullDataParams q = s;
-        q.mstFilter = false;
-        add("S mst off", "estimator", q);
-        q = s;
-        q.aggregation = Aggregation::Median;
-        add("S median", "estimator", q);
-        q = s;
-        q.aggregation = Aggregation::Nearest;
-        add("S nearest", "estimator", q);
-    }
-    {
-        FullDataParams q = s;
-        q.backend = AnnBackend::FaissIvf;
-        q.nlist = 1024;
-        q.nprobe = 8;
-        add("S faiss-ivf nprobe8", "backend", q);
-        q.nprobe = 32;
-        add("S faiss-ivf nprobe32", "backend", q);
-        q = s;
-        q.backend = AnnBackend::FaissHnsw;
-        add("S faiss-hnsw", "backend", q);
-        q = s;
-        q.backend = AnnBackend::Flann;
-        add("S flann", "backend", q);
-    }
-    // Search parameters, k and the MST slack on top of mask + ERT + tight cells + corners.
-    FullDataParams cb = s;
-    cb.seedFromCorner = true;
-    for (auto [k, ef] : {std::pair{8, 16}, std::pair{4, 16}, std::pair{4, 8}, std::pair{2, 8}}) {
-        FullDataParams q = cb;
-        q.k = k;
-        q.ef = ef;
-        add("C k" + std::to_string(k) + " ef" + std::to_string(ef), "corner+", q);
-    }
-    for (double de : {0.3, 0.4, 0.5}) {
-        FullDataParams q = cb;
-        q.k = 4;
-        q.ef = 8;
-        q.tightCellDataEps = de;
-        add("C k4 ef8 d" + fmt(de, "%g"), "corner+", q);
-        q.k = 2;
-        add("C k2 ef8 d" + fmt(de, "%g"), "corner+", q);
-        for (int ef : {12, 16, 24, 32}) {
-            q.ef = ef;
-            add("C k2 ef" + std::to_string(ef) + " d" + fmt(de, "%g"), "corner+", q);
-        }
-        // A sparser graph: half the distance computations per expanded node.
-        q.M = 8;
-        q.efConstruction = 100;
-        for (int ef : {8, 12, 16, 24}) {
-            q.ef = ef;
-            add("C k2 ef" + std::to_string(ef) + " d" + fmt(de, "%g") + " M8", "corner+", q);
-        }
-    }
-    {
-        // Exact search (faiss Flat): on small indexes it can cost no more than a graph search.
-        FullDataParams q = cb;
-        q.k = 2;
-        q.backend = AnnBackend::FaissFlat;
-        add("C k2 faiss-flat d0.3", "corner+", q);
-        // Exact search (a k-d tree) with tight cells but no corner seeds: the error of the tight
-        // cells alone, the floor of every approximate row with the same thresholds.
-        q = s;
-        q.k = 2;
-        q.backend = AnnBackend::KdTree;
-        add("S k2 kdtree d0.3", "backend", q);
-        // The same with corner seeds: the error of the seeds, that of the searches aside.
-        q.seedFromCorner = true;
-        add("C k2 kdtree d0.3", "backend", q);
-        q = cb;
-        q.k = 2;
-        q.M = 8;
-        q.efConstruction = 100;
-        q.ef = 32;
-        add("C k2 ef32 d0.3 M8", "corner+", q);
-        // The same sparse graph built with a wider construction beam (build time only).
-        q.efConstruction = 400;
-        for (int ef : {12, 16}) {
-            q.ef = ef;
-            add("C k2 ef" + std::to_string(ef) + " d0.3 M8 efC400", "corner+", q);
-        }
-        // The reference's k = 1 (the nearest neighbour's position) with the skipping strategies.
-        for (int ef : {8, 12}) {
-            q = cb;
-            q.k = 1;
-            q.ef = ef;
-            add("C k1 ef" + std::to_string(ef) + " d0.3", "corner+", q);
-            q.M = 8;
-            q.efConstruction = 100;
-            add("C k1 ef" + std::to_string(ef) + " d0.3 M8", "corner+", q);
-        }
-        // A sparser graph still: a quarter of M 16's distance computations per expanded node.
-        for (int ef : {12, 16, 24}) {
-            q = cb;
-            q.k = 2;
-            q.M = 4;
-            q.efConstruction = 100;
-            q.ef = ef;
-            add("C k2 ef" + std::to_string(ef) + " d0.3 M4", "corner+", q);
-        }
-    }
-    for (double slack : {0.05, 0.1, 0.2}) {
-        FullDataParams q = cb;
-        q.mstSlack = slack;
-        add("C slack " + fmt(slack, "%g"), "corner+", q);
-        q.k = 4;
-        q.ef = 8;
-        add("C k4 ef8 slack " + fmt(slack, "%g"), "corner+", q);
-    }
-    for (int f : {2, 3, 4}) {
-        FullDataParams q = s;
-        q.fieldFactor = f;
-        q.waveErt = false;
-        add("S field s" + std::to_string(f), "field", q);
-    }
-    add("default", "preset", def);
-    // How far past the ERT threshold rays are resolved (FullDataParams::retireFactor; 1 = the
-    // defaults of earlier sessions, which retired rays where the compositor stops): the default,
-    // and ef 16 / ef 8 without the second search, as measured when retirement came in.
-    FullDataParams r1 = def;
-    r1.retireFactor = 1.0;
-    add("default r1", "skip", r1);
-    for (auto [ef, f] : {std::pair{16, 1.0}, std::pair{16, 0.5}, std::pair{16, 0.1}, std::pair{8, 1.0}}) {
-        FullDataParams q = def;
-        q.ef = ef;
-        q.refineSpread = 0.0;
-        q.retireFactor = f;
-        add("ef" + std::to_string(ef) + " r" + fmt(f, "%g"), "skip", q);
-    }
-    // The second search at ef 32 for the samples whose neighbours spread wider than 0.1
-    // (FullDataParams::refineSpread) on and off around the default's ef.
-    for (auto [ef, spread] : {std::pair{10, 0.0}, std::pair{8, 0.1}, std::pair{8, 0.0}, std::pair{12, 0.1},
-                              std::pair{12, 0.0}}) {
-        FullDataParams q = def;
-        q.ef = ef;
-        q.refineSpread = spread;
-        add("default ef" + std::to_string(ef) + (spread > 0 ? " refine0.1" : " no-refine"), "hnsw", q);
-    }
-    // The default with every exact search made point by point (ann::MixtureSearch off): only
-    // differs where the exact rule (or a faiss Flat backend) applies, e.g. the small real scenes.
-    FullDataParams noMix = def;
-    noMix.mixtureSearch = false;
-    add("default no-mixture", "preset", noMix);
+    for (const bench::GridConfig& r : rows) g.push_back({r.name, r.group, r.params});
     return g;
 }
 
@@ -573,8 +340,9 @@ void reexecWithRuntimeSettings() {
 Action addBenchFullCommand(CLI::App& app) {
     auto* cmd = app.add_subcommand("bench-full", "Run time against error of the full-data pipeline configurations");
     struct Opts {
-        std::string scene, phantom, size = "512x512", configs = "all", frameConfigs, gl, out = "bench-full";
+        std::string scene, phantom, size = "512x512", configs = "all", frameConfigs, gl, out = "bench-full", grid;
         std::vector<std::string> set;
+        bool listConfigs = false;
         int rays = 2000, threads = 0, repeat = 3, frameRepeat = 1;
         std::uint64_t seed = 1;
         bool tfEdit = false, fullFrameDefault = false, serialBuilds = false;
@@ -612,7 +380,18 @@ Action addBenchFullCommand(CLI::App& app) {
                   "with --tf-edit: report the full-view run's time next to the extrapolated one");
     cmd->add_option("--out", o->out, "output folder (bench_full.csv, bench_full.png)")->capture_default_str();
     addSetOption(cmd, o->set); // each configuration then sets its own full_data keys
+    cmd->add_option("--grid", o->grid,
+                    "JSON file of configurations to measure instead of the built-in grid (src/bench/full_data_grid.json)");
+    cmd->add_flag("--list-configs", o->listConfigs, "print the configurations (name, group, base, settings) and exit");
     return [o]() {
+        if (o->listConfigs) {
+            FullDataParams run = FullDataParams::defaults();
+            run.threads = o->threads;
+            const std::vector<bench::GridConfig> rows =
+                o->grid.empty() ? bench::builtInGrid(run) : bench::parseGridFile(o->grid, run);
+            std::fputs(bench::listGrid(rows).c_str(), stdout);
+            return 0;
+        }
         if (o->scene.empty() == o->phantom.empty())
             throw CLI::ValidationError("--scene/--phantom", "give exactly one of --scene S.json or --phantom N[,D]");
         reexecWithRuntimeSettings();
@@ -629,7 +408,7 @@ Action addBenchFullCommand(CLI::App& app) {
             (std::filesystem::path(o->out) / (o->serialBuilds ? "index-cache-serial" : "index-cache")).string();
         FullDataParams def = FullDataParams::defaults();
         def.threads = o->threads;
-        std::vector<Config> grid = makeGrid(def, cacheFolder);
+        std::vector<Config> grid = makeGrid(o->grid, def, cacheFolder);
         if (o->configs != "all") {
             std::vector<Config> pick;
             for (const std::string& n : splitCommas(o->configs)) {
@@ -644,7 +423,7 @@ Action addBenchFullCommand(CLI::App& app) {
             grid = pick;
         }
         // The whole-view configurations are checked before anything runs, not after the subset.
-        const std::vector<Config> all = makeGrid(def, cacheFolder);
+        const std::vector<Config> all = makeGrid(o->grid, def, cacheFolder);
         std::vector<const Config*> chosen;
         if (!o->frameConfigs.empty()) {
             for (const std::string& n : splitCommas(o->frameConfigs)) {
