@@ -22,7 +22,7 @@ add_library(mvr_teem INTERFACE)
 target_include_directories(mvr_teem SYSTEM INTERFACE ${TEEM_INCLUDE_DIR})
 target_link_libraries(mvr_teem INTERFACE ${TEEM_LIBRARY})
 
-# Neighbour search. OpenMP must be found before faiss (PLATFORM.md).
+# Neighbour search. OpenMP must be found before faiss (Debian's faiss 1.7.3 fails to generate otherwise).
 find_package(OpenMP REQUIRED)
 find_package(faiss CONFIG REQUIRED)
 find_package(flann CONFIG REQUIRED)

@@ -1,6 +1,6 @@
-// Front-to-back compositing with exact opacity correction (SPEC A.2.1):
+// Front-to-back compositing with exact opacity correction (docs/decisions.md D1):
 // a' = 1 − (1 − a)^(len / Δ0), Δ0 = 1 voxel; colours are straight (non-premultiplied).
-uniform float uErtThreshold; // early ray termination at accumulated alpha ≥ this (A.2.2)
+uniform float uErtThreshold; // early ray termination at accumulated alpha ≥ this (docs/decisions.md D2)
 uniform vec4 uBackground;
 
 float correctOpacity(float a, float len) {

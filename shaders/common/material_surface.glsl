@@ -1,5 +1,5 @@
-// Surface refinement and normal estimate of the interpolating material modes (SPEC §B.3.5–3.6,
-// with the §B.9.1 #10 fixes). The including mode defines, before this file:
+// Surface refinement and normal estimate of the interpolating material modes (docs/decisions.md
+// K4, with the fixes of D13). The including mode defines, before this file:
 //   int materialAt(vec3 p);   // material of the interpolated sample at voxel-space position p
 //   int nnMaterial(vec3 p);   // the clutter fallback: material of the voxel containing p
 // Needs common/two_step.glsl (uClutterRemoval, isSpike5). Mirrored by render/MaterialReference.cpp.

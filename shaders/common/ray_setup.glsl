@@ -1,4 +1,4 @@
-// Analytic ray set-up (SPEC A.2.3), mirrored on the CPU by core/RayGeometry and the oracle.
+// Analytic ray set-up (docs/decisions.md D3), mirrored on the CPU by core/RayGeometry and the oracle.
 // The pixel's ray starts on the near plane; it is clipped against the clip box by a slab test
 // that never divides by (nearly) zero, so axis-parallel rays and origins on a face are safe.
 uniform vec3 uEye;        // camera position

@@ -1,7 +1,7 @@
-// Phong shading with a headlight (SPEC §B.3.6): the light sits at the camera (uEye), so the view
+// Phong shading with a headlight (docs/decisions.md K4): the light sits at the camera (uEye), so the view
 // and light vectors coincide. k = (ambient, diffuse, specular exponent); the specular term is white
 // with weight 1. n must be a unit normal facing the viewer. The shaded colour is clamped to [0,1]
-// (the reference let values > 1 accumulate, §B.9.2). Needs common/ray_setup.glsl (uEye).
+// (the reference let values > 1 accumulate, docs/decisions.md D19). Needs common/ray_setup.glsl (uEye).
 const vec3 kPhongNN = vec3(0.1, 0.9, 128.0);     // material-nn
 const vec3 kPhongSmooth = vec3(0.1, 1.0, 64.0);  // material-embedded, material-mc (and material-full)
 

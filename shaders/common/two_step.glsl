@@ -1,4 +1,4 @@
-// Two-step (material) TF semantics shared by every material mode (SPEC §B.3 with A.2.1/A.2.10):
+// Two-step (material) TF semantics shared by every material mode (docs/decisions.md K4 with D1, D11–D13):
 // a ray is a sequence of (material, position, segment length) pieces. The compositor keeps the
 // ray's current material; a piece of another material first composites the interface colour
 // T[current][new] once, at full (uncorrected) alpha, optionally Phong shaded, and then its
@@ -6,7 +6,7 @@
 // α' = 1 − (1 − α)^len (len in voxels). Interiors are composited whatever the interface alpha.
 // The ray starts in air (0) when it enters the clip box through a face (the clipped-away part is
 // air, so a cut shows its surface) and in its first material when it starts inside the box at the
-// near plane. Clutter rules (B.3.3) operate on the material sequence.
+// near plane. Clutter rules (D14) operate on the material sequence.
 // Needs common/ray_setup.glsl first. Mirrored by render/MaterialReference.cpp.
 #include "common/compositing.glsl"
 #include "common/material_lookup.glsl"
@@ -50,13 +50,13 @@ void twoStepInterior(inout TwoStep s, float len) {
     if (len > 0.0 && s.interior.a > 0.0) compositeSample(s.acc, s.interior.rgb, correctOpacity(s.interior.a, len));
 }
 
-// The 3-sample clutter rule of material-nn (B.3.3): a material that differs from both neighbours
+// The 3-sample clutter rule of material-nn (docs/decisions.md K4): a material that differs from both neighbours
 // takes the previous one.
 int clutter3(int prev, int cur, int next) {
     return (cur != prev && cur != next) ? prev : cur;
 }
 
-// The 5-sample spike test (B.3.3): m2 is an isolated one-sample spike between two runs.
+// The 5-sample spike test (docs/decisions.md K4): m2 is an isolated one-sample spike between two runs.
 bool isSpike5(int m0, int m1, int m2, int m3, int m4) {
     return m0 == m1 && m3 == m4 && m2 != m1 && m2 != m3;
 }
@@ -67,7 +67,8 @@ bool rayStartsInside(RayInfo r) {
 }
 
 // Normal of the clip-box face through which the ray entered, facing the viewer (the "clip-plane
-// normal" of B.3.6); −dir when the ray starts inside. Never NaN.
+// normal" of the reference's surface shading, docs/decisions.md K4); −dir when the ray starts
+// inside. Never NaN.
 vec3 rayEntryNormal(RayInfo r) {
     if (rayStartsInside(r)) return -r.dir;
     int axis = -1;

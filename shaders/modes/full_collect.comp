@@ -3,7 +3,7 @@
 // 1 otherwise), with o itself as channel D, lives in a brick atlas of RGBA32F bricks of W×H×Z
 // texels (channel j in brick j/4, component j mod 4; render/FullDataAtlas). There are no guard
 // voxels: the sample position is clamped to [½, size − ½] inside its brick, so the trilinear
-// footprint never reaches a neighbouring brick (no bleeding between dimensions, SPEC A.2.4), and
+// footprint never reaches a neighbouring brick (no bleeding between dimensions, docs/decisions.md D4), and
 // the clamp gives exactly what CLAMP_TO_EDGE gives for a texture of its own.
 // One invocation per sample; a sample finds its segment by binary search over the segments'
 // output offsets. Output rows: D values (divided by o; 0 where o = 0) and o.

@@ -1,4 +1,4 @@
-// Mode `material-embedded` (thesis Fig. 5.6g, SPEC §B.2.5, §B.3.3–3.6 with the §B.9.1 #10
+// Mode `material-embedded` (thesis Fig. 5.6g, docs/decisions.md K4 with the D13
 // fixes): fixed steps Δ on the basic modes' sample lattice; a sample's material is the material-ID
 // texel at the trilinearly interpolated normalised embedding position (o < ½ → air). A 5-sample
 // window with two samples of look-ahead (the position freezes at the last sample, so the last

@@ -1,4 +1,4 @@
-// Mode `material-mc` (thesis Fig. 5.6f, SPEC §B.4 with the §B.9.1 #9 fixes): a DDA over the dual
+// Mode `material-mc` (thesis Fig. 5.6f, docs/decisions.md K5 with the D12 fixes): a DDA over the dual
 // grid (marching-cubes cells whose corners are voxel centres, boundaries at integer + ½). Each cell
 // is classified from the ray's perspective (corner bit set iff its material differs from the
 // ray's current material); its classic MC triangles (edge-midpoint vertices, IDs are categorical)

@@ -1,4 +1,4 @@
-// Mode `material-nn` (thesis Fig. 5.6e, SPEC §B.2.6 with the §B.9.1 #8 fixes): an exact voxel
+// Mode `material-nn` (thesis Fig. 5.6e, with the fixes of docs/decisions.md D11): an exact voxel
 // DDA over the per-voxel material IDs from the ray's entry to its exit. Each voxel is one piece of
 // the two-step sequence: its material over its own segment length. Clutter removal (3-sample
 // rule) looks one voxel ahead; past the last voxel the look-ahead repeats its material, so the

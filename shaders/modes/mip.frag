@@ -2,7 +2,7 @@
 // (max − min)/(max − min of the dimension over the unmasked voxels, Volume::unmaskedRange: the
 // range of what shows; a masked outlier does not dim the image). Masked voxels are air (o < ½,
 // o-weighted values as in `embedded`); a ray through air only shows the background.
-// (The reference plugin showed max / the volume's maximum with 0 as the start, SPEC §B.2.4; mvr
+// (The reference plugin showed max / the volume's maximum with 0 as the start, docs/decisions.md D18; mvr
 // maps the visible range to black…white, so data with a positive minimum is not washed out.)
 #include "common/ray_setup.glsl"
 #include "common/compositing.glsl"

@@ -1,6 +1,6 @@
 #pragma once
 // faiss IndexHNSWFlat: an alternative HNSW implementation (2–3× slower than hnswlib at similar
-// recall here, PLATFORM.md), kept for the benchmark. Its parallel add is not deterministic.
+// recall, measured at N = 200 k), kept for the benchmark. Its parallel add is not deterministic.
 #include "ann/FaissIndexBase.h"
 
 namespace mvr::ann {

@@ -1,7 +1,7 @@
 #pragma once
 // What the three faiss backends share: ownership of one faiss::Index, a single batched search call
 // (faiss parallelises over queries itself; calling it from our own OpenMP loop nests thread pools
-// and is ~10× slower, PLATFORM.md), chunked adds for progress, and write_index/read_index payloads.
+// and is ~10× slower, measured), chunked adds for progress, and write_index/read_index payloads.
 #include "ann/NeighborIndex.h"
 
 #include <memory>

@@ -1,7 +1,7 @@
 #pragma once
 // faiss IndexIVFFlat with an exact IndexFlatL2 coarse quantizer. `nprobe` is a real search
-// parameter here (the reference plugin left faiss's default of 1 in force, §B.9.1 #17: recall
-// ≈ 0.66 instead of ≈ 0.9997 at nprobe 32, PLATFORM.md).
+// parameter here (the reference plugin left faiss's default of 1 in force, docs/decisions.md D23:
+// recall ≈ 0.66 instead of ≈ 0.9997 at nprobe 32, measured at N = 200 k).
 //
 // Build: the number of lists actually used is min(nlist, n / 39) (faiss wants ≥ 39 training points
 // per centroid), and k-means is trained on at most 64 points per list, drawn by a seeded stratified

@@ -5,7 +5,7 @@
 // The key is an XXH64 over: the cache format versions, the backend, the backend's build parameters
 // (NeighborIndex::buildParams), W×H×Z×D, every value, the mask and the merge result of
 // VoxelIndexSource. The reference plugin keyed only by M, efC, D and N and silently loaded another
-// dataset's index (§B.9.1 #17); here a different dataset is a different key and a different file.
+// dataset's index (docs/decisions.md D8); here a different dataset is a different key and a different file.
 // Search parameters (ef, nprobe, checks) and the thread count are not in the key: they do not change
 // the built structure and are re-applied after every load.
 //

@@ -4,7 +4,7 @@
 // The index holds n points of dimension d, each with a caller-chosen 64-bit label (for voxel
 // indexes: the representative voxel's index, see VoxelIndexSource). Results are labels, never
 // internal positions, and a missing result (fewer than k found, or k > n) is label -1 with distance
-// +inf — callers must test for it and never use it as an index (reference bug §B.9.1 #17).
+// +inf — callers must test for it and never use it as an index (docs/decisions.md D22).
 //
 // Thread safety: `search` is const and may run concurrently with other `search` calls on the same
 // object; `build`, `load` and the search-parameter setters must not overlap with anything.

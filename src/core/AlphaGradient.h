@@ -1,5 +1,5 @@
 #pragma once
-// Optional alpha ramp of a TF region (SPEC §B.6.5), evaluated analytically instead of by
+// Optional alpha ramp of a TF region (docs/decisions.md K3), evaluated analytically instead of by
 // cropping a 2000² image. With region-local coordinates (s, t) ∈ [0,1]² (s along x, t along y,
 // t = 0 at the region's bottom), the reference crops its gradient image (rows downward, Qt) and
 // draws the crop's first row at the region's top, so without rotation

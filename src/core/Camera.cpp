@@ -77,7 +77,7 @@ glm::dvec3 TrackballCamera::upVector() const { return rotation_ * glm::dvec3(0.0
 glm::dvec3 TrackballCamera::leftVector() const { return rotation_ * glm::dvec3(-1.0, 0.0, 0.0); }
 
 void TrackballCamera::rotate(double dx, double dy) {
-    // Incremental rotations about the current up and left axes (no arcball projection), §B.8.2.
+    // Incremental rotations about the current up and left axes (no arcball projection), docs/decisions.md K1.
     rotation_ = glm::angleAxis(glm::radians(-kDegreesPerPixel * dx), upVector()) * rotation_;
     rotation_ = glm::angleAxis(glm::radians(kDegreesPerPixel * dy), leftVector()) * rotation_;
     rotation_ = glm::normalize(rotation_);

@@ -1,7 +1,8 @@
 #pragma once
 // Cameras in world space = voxel units (voxel i spans [i, i+1]).
 //  * Camera: the explicit look-at form stored in scenes and consumed by the renderer.
-//  * TrackballCamera: the interactive form of SPEC §B.8.2 (rotate, pan, zoom), convertible to Camera.
+//  * TrackballCamera: the reference plugin's trackball (docs/decisions.md K1: rotate, pan, zoom),
+//    convertible to Camera.
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>

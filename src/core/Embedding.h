@@ -1,7 +1,7 @@
 #pragma once
 // N×2 embedding positions, one per voxel (point index = voxel index). The transfer function
 // lives in normalised embedding coordinates [0,1]²: u = (x − min_x)/(max_x − min_x), same for y,
-// with the true minimum and maximum of each axis (SPEC A.2.6). A constant axis maps to 0.5.
+// with the true minimum and maximum of each axis (docs/decisions.md D6). A constant axis maps to 0.5.
 #include "core/Revision.h"
 
 #include <glm/vec2.hpp>

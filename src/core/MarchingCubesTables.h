@@ -1,7 +1,7 @@
 #pragma once
 // The classic marching-cubes tables (Lorensen & Cline 1987, in the public-domain form published
 // by Paul Bourke, "Polygonising a scalar field", tables by Cory Gene Bloyd), used by the
-// `material-mc` mode (SPEC §B.4). Cube corner order and edge numbering:
+// `material-mc` mode (docs/decisions.md K5). Cube corner order and edge numbering:
 //   corners v0 (0,0,0) v1 (1,0,0) v2 (1,1,0) v3 (0,1,0) v4 (0,0,1) v5 (1,0,1) v6 (1,1,1) v7 (0,1,1);
 //   edges 0..3 = bottom ring v0v1 v1v2 v2v3 v3v0, 4..7 = top ring v4v5 v5v6 v6v7 v7v4,
 //   8..11 = verticals v0v4 v1v5 v2v6 v3v7.

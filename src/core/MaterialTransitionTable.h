@@ -1,5 +1,5 @@
 #pragma once
-// The (M+1)×(M+1) material-transition matrix of the two-step TF (SPEC §B.3.2):
+// The (M+1)×(M+1) material-transition matrix of the two-step TF (docs/decisions.md K4):
 // row = from (previous) material, column = to (current) material; index 0 = air.
 // Diagonal cells are interior colours (per unit length, opacity-corrected), off-diagonal cells
 // are interface colours (once per crossing). New cells are transparent grey (50,50,50,0)/255.
@@ -29,7 +29,7 @@ public:
     // (std::length_error past kMaxMaterials).
     void addMaterial();
     // Removes material `id` (1..M): its row and column go; later materials shift down by one,
-    // keeping their cells (SPEC A.2.5; the reference only truncated rows, §B.9.1 #19).
+    // keeping their cells (docs/decisions.md D5; the reference only truncated rows).
     // Throws std::out_of_range for an id outside 1..M.
     void removeMaterial(int id);
 

@@ -1,6 +1,6 @@
 #pragma once
 // Analytic ray set-up shared by the GPU shaders (mirrored in shaders/common/ray_setup.glsl), the
-// CPU oracle and the full-data ray planner (SPEC A.2.3), so planned and sampled counts agree.
+// CPU oracle and the full-data ray planner (docs/decisions.md D3), so planned and sampled counts agree.
 //
 // A ray o + t·d (|d| = 1, o on the camera's near plane) is clipped against the box
 // [lo, hi] = [clipMin·size, clipMax·size] (voxel units) by a slab test that never divides by zero:

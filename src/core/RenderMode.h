@@ -26,7 +26,7 @@ std::string_view modeFamilyName(ModeFamily f); // "basic", "two-step", "full-dat
 
 // The derived resources a mode's pass builds (on demand, cached by input version). A bit set.
 enum ModeResource : std::uint32_t {
-    kColorTf = 1u << 0,            // 2-D colour TF table (256×256)
+    kColorTf = 1u << 0,            // 2-D colour TF table (512×512, kColorTfSize)
     kColorVolume = 1u << 1,        // per-voxel premultiplied colour
     kEmbeddingVolume = 1u << 2,    // per-voxel (u·o, v·o, o)
     kChannelVolume = 1u << 3,      // one dimension (x·o, o)

@@ -28,7 +28,7 @@ std::optional<Aggregation> parseAggregation(std::string_view s) {
 }
 
 FullDataParams FullDataParams::reference() {
-    // The reference plugin (§B.5.2/B.5.3): hnswlib M 16, efC 32, ef 8, k 1, plain weighted mean
+    // The reference plugin (docs/decisions.md D7): hnswlib M 16, efC 32, ef 8, k 1, plain weighted mean
     // with the MST filter (it only acts for k > 1), no skipping.
     FullDataParams p;
     p.backend = AnnBackend::Hnsw;

@@ -1,6 +1,6 @@
 #pragma once
-// Every render option of SPEC A.1/A.2 with documented defaults; these are the values a host shows
-// at start-up and pushes to the renderer before the first frame (A.2.11).
+// Every render option (docs/scene-format.md) with documented defaults; these are the values a host shows
+// at start-up and pushes to the renderer before the first frame (docs/decisions.md D20).
 #include "core/RenderMode.h"
 
 #include <glm/vec3.hpp>
@@ -22,7 +22,7 @@ enum class Aggregation { WeightedMean, Median, Nearest };
 std::string_view aggregationName(Aggregation a);
 std::optional<Aggregation> parseAggregation(std::string_view s);
 
-// Parameters of the full-data pipeline (A.2.7). `reference()` is the reference plugin's choice,
+// Parameters of the full-data pipeline (docs/decisions.md D7). `reference()` is the reference plugin's choice,
 // `defaults()` mvr's, picked from the run-time-vs-error benchmark. The member initialisers are not
 // a preset (tests and the benchmark's base configuration start from them): a scene's settings
 // start from defaults().

@@ -1,5 +1,5 @@
 #pragma once
-// The Scene: the single source of truth shared by every host (DESIGN idea 1).
+// The Scene: the single source of truth shared by every host (docs/architecture.md).
 #include "core/Camera.h"
 #include "core/Embedding.h"
 #include "core/RenderSettings.h"

@@ -1,6 +1,6 @@
 #pragma once
 // CPU rasterisation of a TransferFunction into the three tables the renderer samples
-// (SPEC §B.1.4 with A.2.5): texel (x, r) samples the TF at the texel centre
+// (docs/decisions.md D5, D15): texel (x, r) samples the TF at the texel centre
 // ((x + ½)/S, (r + ½)/S) of normalised embedding space, row 0 = minimum embedding y (y up).
 //  * colour TF: S_tf² straight RGBA float (all regions SourceOver in list order)
 //  * material IDs: S_mp² uint8 (0 = air, i = i-th region, the last containing region wins)

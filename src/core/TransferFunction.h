@@ -63,7 +63,7 @@ public:
     void setRegion(int i, TfRegion r);
     void setRegionColor(int i, const Rgba& c);
     void setRegionGradient(int i, const AlphaGradient& g);
-    // Removes region i: material ids of later regions shift down, matrix re-indexed (A.2.5).
+    // Removes region i: material ids of later regions shift down, matrix re-indexed (docs/decisions.md D5).
     void removeRegion(int i);
 
     const GlobalAlpha& globalAlpha() const { return globalAlpha_; }

@@ -1,6 +1,6 @@
 #pragma once
 // `material-full`: the estimated position → material id (nearest texel of the material-ID image,
-// air samples → 0) → the two-step material compositing of SPEC §B.3, with exactly the semantics
+// air samples → 0) → the two-step material compositing (docs/decisions.md K4), with exactly the semantics
 // of the other material modes (shaders/common/two_step.glsl, used by material-embedded; this is
 // its CPU mirror for the full-data pipeline, which cannot depend on src/render):
 //  * the ray's current material starts as air (0) when it enters the clip box through a face,
@@ -9,7 +9,7 @@
 //    current one first composites the interface T[cur][new] once at full α, then the piece
 //    composites the interior T[m][m] with α' = 1 − (1 − α)^len — interiors whatever the
 //    interface α. No shading (the reference's material-full had none);
-//  * clutter removal (reference bug §B.9.1 #11: its uniform was never set in material-full) uses
+//  * clutter removal (docs/decisions.md D14: the reference never enabled it in material-full) uses
 //    the 5-sample spike rule on the window m[c−2 … c+2] (the two slots before the first sample
 //    hold the outside material, indices past the end repeat the last sample) and replaces a spike
 //    by the material of the voxel containing the sample (per-voxel materials in voxel units — the

@@ -1,5 +1,5 @@
 #pragma once
-// Full-data positions of one view (SPEC A.2.9): the ray plan and its batches, and per planned
+// Full-data positions of one view (docs/decisions.md D9): the ray plan and its batches, and per planned
 // sample its normalised embedding position (or kAirPosition, or kUnresolvedPosition while not
 // computed). A TF edit re-composites from here; a change of anything in the PositionCacheKey
 // starts a new cache.

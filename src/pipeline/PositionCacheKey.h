@@ -1,6 +1,6 @@
 #pragma once
-// Everything that changes the per-sample positions of a full-data frame (SPEC A.2.9; reference bug
-// §B.9.1 #17 was a key that missed most of its inputs): the view (camera, size, clip box, step,
+// Everything that changes the per-sample positions of a full-data frame (docs/decisions.md D9;
+// the reference plugin's keys missed most of their inputs, D8): the view (camera, size, clip box, step,
 // volume extent), the volume and embedding revisions, the index instance, and every parameter of
 // search and estimation — with the parameters a backend ignores normalised away, so changing e.g.
 // nprobe while searching with hnswlib keeps the cache.

@@ -1,6 +1,6 @@
 #pragma once
-// k neighbours in data space → one normalised 2-D embedding position (SPEC §B.5.3 step 3, with
-// the fixes of A.2.7 and §B.9.1 #16/#17):
+// k neighbours in data space → one normalised 2-D embedding position (the reference plugin's
+// estimate with the fixes of docs/decisions.md D22):
 //
 //  1. Missing neighbours (label −1, the backends' "fewer than k found") are dropped, never used as
 //     an index. No neighbour left → no position (the caller treats the sample as air).

@@ -372,7 +372,7 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
             restLabels_.resize(std::size_t(rest) * std::size_t(k));
             restDist_.resize(restLabels_.size());
         }
-        // One batched call, outside any OpenMP region of ours (PLATFORM.md: nested pools are slow).
+        // One batched call, outside any OpenMP region of ours (nested thread pools made faiss ~10× slower).
         res_.index().index->setSearchParams(ann::SearchParams::from(params_));
         res_.index().index->search(queries_.data(), rest, k, all ? labels_.data() : restLabels_.data(),
                                    all ? dist_.data() : restDist_.data(), params_.threads);

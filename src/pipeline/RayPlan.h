@@ -1,10 +1,10 @@
 #pragma once
-// The analytic rays of one full-data frame (SPEC A.2.3): one entry per pixel whose ray hits the
+// The analytic rays of one full-data frame (docs/decisions.md D3): one entry per pixel whose ray hits the
 // clipped box, in progressive order (see RayPlanner). Sample i of a ray lies at
 // origin + (tEnter + i·step)·dir for i = 0 … samples−1 and stands for the segment
 // [t_i, min(t_i + step, tExit)] — the same lattice and count (core/RayGeometry sampleCount) that
 // the planner reserves, the collectors sample and the compositors walk, so they cannot disagree
-// (reference bug §B.9.1 #12).
+// (the reference plugin's could, D3).
 #include "pipeline/ViewSpec.h"
 
 #include <glm/vec3.hpp>

@@ -31,7 +31,7 @@ public:
     // Throws std::invalid_argument for a non-positive size or step, or an empty volume extent.
     static RayPlan plan(const ViewSpec& view);
     // Batches of consecutive rays; every ray is in exactly one batch; no batch is empty; an empty
-    // plan gives no batches (callers must not index into an empty list, §B.9.1 #14).
+    // plan gives no batches (callers must not index into an empty list, docs/decisions.md D10).
     static std::vector<RayBatch> batches(const RayPlan& plan, const BatchLimits& limits);
     // The rays `indices` (ascending) of `plan`, with firstSample renumbered: a sub-plan for the
     // benchmark's seeded subsets of rays.

@@ -2,8 +2,8 @@
 // What resolving a sample position needs besides the sample itself: the neighbour index over the
 // unmasked voxels, what its labels stand for (LabelPositions), the voxels' own normalised
 // positions (tight-cell interpolation), the tight-cell map and the data spread. Each is a derived
-// resource keyed by its inputs (DESIGN idea 2) and rebuilt only when one of them changed; the
-// index itself comes from ann::IndexCache (memory, then disk, then build).
+// resource keyed by its inputs (docs/architecture.md, "Derived resources") and rebuilt only when
+// one of them changed; the index itself comes from ann::IndexCache (memory, then disk, then build).
 //
 // IndexProvider::shared() keeps the last few indexes of this process in memory, so the renderer,
 // the field builder and the benchmark share one build per (volume, backend, build parameters).

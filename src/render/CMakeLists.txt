@@ -15,7 +15,7 @@ set_target_properties(mvr_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(mvr_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 
 # No libGL/libOpenGL on the link line: every GL entry point comes from the context's
-# getProcAddress through glad (PLATFORM.md: -lGL before -lOSMesa breaks OSMesa). OpenGL::EGL
+# getProcAddress through glad (with -lGL before -lOSMesa, glGetString returns NULL). OpenGL::EGL
 # would drag in GLVND's libOpenGL, so only its libEGL and headers are used.
 if(OPENGL_egl_LIBRARY)
   set(MVR_EGL_LINK ${OPENGL_egl_LIBRARY})

@@ -1,5 +1,5 @@
 #pragma once
-// The D-dim data on the GPU for the full-data sample collector (SPEC A.2.4): channels
+// The D-dim data on the GPU for the full-data sample collector (docs/decisions.md D4): channels
 // 0 … D−1 = the voxel's values premultiplied by its weight o (0 masked, 1 otherwise), channel D =
 // o, four channels per RGBA32F brick of W×H×Z texels; bricks laid out on a grid within the
 // queried GL_MAX_3D_TEXTURE_SIZE (never an assumed constant). Bricks have no guard voxels: the

@@ -1,5 +1,5 @@
 #pragma once
-// Modes `full` and `material-full` on the GPU (SPEC §B.5 with A.2.7–A.2.9): drives a
+// Modes `full` and `material-full` on the GPU (docs/decisions.md K6, D7–D9): drives a
 // pipeline::FullDataPipeline (positions per camera and viewport, progressive, cancellable) and
 // composites its cached positions with a compute pass (shaders/modes/full_composite.comp) into
 // the renderer's RGBA32F target. A TF edit (or full ↔ material-full) re-composites from the cache
@@ -9,7 +9,7 @@
 //
 // Progressive use (Qt host): call renderStep() once per frame until FullDataFrameInfo::done;
 // every call first re-plans if the view changed, so a resize or camera move during a run never
-// composites stale pixel lists (reference bug §B.9.1 #14). Headless: render() steps to the end.
+// composites stale pixel lists (docs/decisions.md D9). Headless: render() steps to the end.
 // Needs the GL context current for every call.
 #include "core/Scene.h"
 #include "core/TfTextures.h"

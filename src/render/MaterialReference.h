@@ -59,11 +59,11 @@ inline bool isSpike5(int m0, int m1, int m2, int m3, int m4) {
 // embedding → ID; material-full later: its own). `materialAt` is the sample classifier,
 // `nnMaterial` the clutter fallback (the material of the voxel containing the position).
 using MaterialFn = std::function<int(const glm::dvec3&)>;
-// Bisection (B.3.5) along low → low + k·stepVec, k ≤ 6; nullopt when no change is found.
+// Bisection (docs/decisions.md K4) along low → low + k·stepVec, k ≤ 6; nullopt when no change is found.
 std::optional<glm::dvec3> findSurface(const MaterialFn& materialAt, glm::dvec3 low, const glm::dvec3& stepVec,
                                       int iterations, double bias);
-// Three-probe normal (B.3.6 fixed), facing the viewer; nullopt when ≥ 2 probes fail or the probe
-// triangle is degenerate.
+// Three-probe normal (K4, with the fixes of D13), facing the viewer; nullopt when ≥ 2 probes fail
+// or the probe triangle is degenerate.
 std::optional<glm::dvec3> estimateNormal(const MaterialFn& materialAt, const MaterialFn& nnMaterial, bool clutter,
                                          const glm::dvec3& surfacePos, const glm::dvec3& dir, double stepLen,
                                          int cur, int w0, int w1, int w3, int w4);
@@ -105,10 +105,10 @@ public:
     int voxelMaterial(const glm::ivec3& v) const; // clamped to the volume
     int materialAt(const glm::dvec3& p) const;    // material-embedded: interpolated position → ID
     int nnMaterial(const glm::dvec3& p) const { return voxelMaterial(glm::ivec3(glm::floor(p))); }
-    // Bisection (B.3.5); nullopt when no material change is found within 6 steps.
+    // Bisection (docs/decisions.md K4); nullopt when no material change is found within 6 steps.
     std::optional<glm::dvec3> findSurface(glm::dvec3 low, const glm::dvec3& stepVec, int iterations,
                                           double bias) const;
-    // Three-probe normal (B.3.6 fixed); nullopt when ≥ 2 probes fail or the triangle is degenerate.
+    // Three-probe normal (K4, fixed as in D13); nullopt when ≥ 2 probes fail or the triangle is degenerate.
     std::optional<glm::dvec3> estimateNormal(const glm::dvec3& surfacePos, const glm::dvec3& dir, double stepLen,
                                              int cur, int w0, int w1, int w3, int w4) const;
     const std::vector<std::uint8_t>& materials() const { return materials_; }

@@ -1,5 +1,5 @@
 #pragma once
-// GPU tables of the two-step material modes (SPEC §B.3, A.2.5). Like VolumeTables, each table
+// GPU tables of the two-step material modes (docs/decisions.md K4, D5). Like VolumeTables, each table
 // rebuilds only when its inputs changed:
 //  * a transition-matrix colour edit re-uploads only the transition texture;
 //  * a region geometry edit rebuilds the material-ID image and the material volume(s), never the

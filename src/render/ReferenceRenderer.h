@@ -1,9 +1,9 @@
 #pragma once
-// The CPU oracle (DESIGN idea 4): a plain implementation of each mode's per-ray algorithm at the
-// same sample positions as the GLSL. The ray set-up is evaluated in float with the shader's
-// expressions (so both walk the same lattice); everything after it — interpolation, TF lookup,
-// opacity correction, compositing — is double precision. No empty-space skipping: comparing with
-// the GPU image proves that skipping never changes a pixel.
+// The CPU oracle (docs/architecture.md, "Mode passes"): a plain implementation of each mode's
+// per-ray algorithm at the same sample positions as the GLSL. The ray set-up is evaluated in float
+// with the shader's expressions (so both walk the same lattice); everything after it —
+// interpolation, TF lookup, opacity correction, compositing — is double precision. No empty-space
+// skipping: comparing with the GPU image proves that skipping never changes a pixel.
 #include "core/Camera.h"
 #include "core/Scene.h"
 

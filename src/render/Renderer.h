@@ -1,5 +1,5 @@
 #pragma once
-// The one renderer every host shares (DESIGN: one renderer, three hosts). It needs a current
+// The one renderer every host shares (docs/architecture.md). It needs a current
 // GL 4.5 core context whose functions were loaded (HeadlessContext or Qt), reads the Scene, and
 // renders one pass per mode into a float target; the host reads the image back or blits it.
 #include "core/Camera.h"

@@ -24,7 +24,7 @@ void ColorTfTable::update(const TransferFunction& tf) {
         texture_.setWrap(GL_CLAMP_TO_EDGE);
     }
     // Premultiplied on the GPU: bilinear filtering of straight colour would darken the edge of a
-    // region towards an empty (black, α 0) texel (SPEC §B.9.2); lookupColorTf divides again.
+    // region towards an empty (black, α 0) texel (docs/decisions.md D16); lookupColorTf divides again.
     std::vector<Rgba> premultiplied(image_.texels);
     for (Rgba& c : premultiplied) c = {c.r * c.a, c.g * c.a, c.b * c.a, c.a};
     texture_.upload(GL_RGBA, GL_FLOAT, premultiplied.data());

@@ -1,5 +1,5 @@
 #pragma once
-// A compact colour picker with alpha (SPEC §B.6.4): a swatch that opens a QColorDialog with an
+// A compact colour picker with alpha (docs/decisions.md K3): a swatch that opens a QColorDialog with an
 // alpha channel (live: every change in the dialog is an edit), and integer sliders Hue 0–359,
 // Saturation 0–255, Lightness 0–255 (HSL) and Alpha 0–255. Used for TF regions and matrix cells.
 #include <QColor>

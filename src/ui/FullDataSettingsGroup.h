@@ -1,5 +1,5 @@
 #pragma once
-// The full-data pipeline's parameters (FullDataParams, SPEC A.2.7) as a collapsible group of the
+// The full-data pipeline's parameters (FullDataParams, docs/decisions.md D7) as a collapsible group of the
 // settings panel, with the presets "reference" and "default". Like the panel it holds no state of
 // its own: setParams() sets the controls from the scene's parameters, a user edit emits edited()
 // with the one change to apply, and state() reads the controls back. Ranges are those of

@@ -1,9 +1,9 @@
 #pragma once
-// The material-transition matrix of the two-step TF (SPEC §B.3.2, §B.6.7): an (M+1)² table,
+// The material-transition matrix of the two-step TF (docs/decisions.md K4): an (M+1)² table,
 // row = from material, column = to material, index 0 = air; headers coloured with the region
 // colours; diagonal cells (interior colours) marked. Selecting a cell loads its colour into the
 // picker; editing the picker writes that cell. The table follows region creation and deletion
-// (the model re-indexes rows and columns, A.2.5).
+// (the model re-indexes rows and columns, docs/decisions.md D5).
 #include "core/Revision.h"
 
 #include <QPoint>

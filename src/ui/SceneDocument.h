@@ -1,6 +1,6 @@
 #pragma once
 // The Scene a host edits, wrapped for Qt: the single source of truth of every widget in src/ui
-// (DESIGN idea 1). Widgets never keep their own copy of the state; they edit through this object
+// (docs/architecture.md). Widgets never keep their own copy of the state; they edit through this object
 // and repaint from it when it signals a change. TF edits go through an undo stack; settings and
 // camera changes mark the document dirty but are not undoable (they are view state, not work).
 #include "core/Camera.h"
@@ -29,7 +29,7 @@ public:
 
     // Replaces the whole scene (new data): clears the undo stack, marks the document clean and
     // emits every signal. A scene with data but no camera gets the trackball's reset camera
-    // (SPEC §B.8.2: centre = volume centre, distance 2·W), so what is shown is what is saved.
+    // (docs/decisions.md K1: centre = volume centre, distance 2·W), so what is shown is what is saved.
     // Like the loaders, it refuses data that does not fit (checkSceneData: N = W·H·Z,
     // mip_dimension < D) with InputError and changes nothing.
     void setScene(Scene s, const QString& filePath = {});

@@ -1,9 +1,9 @@
 #pragma once
-// The render settings (SPEC §B.8.1 and A.1): mode (every row of the mode table), step size,
+// The render settings (docs/scene-format.md): mode (every row of the mode table), step size,
 // clip box, early-ray-termination threshold, shading, clutter removal, MIP dimension (the
 // volume's dimension names), empty-space skipping, background, and — shown in the full-data
 // modes — the full-data pipeline's parameters (FullDataSettingsGroup). The panel holds no state
-// of its own (A.2.11): it is built from the scene's RenderSettings, every change is written to
+// of its own (docs/decisions.md D20): it is built from the scene's RenderSettings, every change is written to
 // the scene at once, and it re-reads the scene whenever the settings change elsewhere.
 #include "core/RenderSettings.h"
 

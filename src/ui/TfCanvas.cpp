@@ -389,7 +389,8 @@ void TfCanvas::applyDrag(const QPointF& p) {
     } else {
         const glm::dvec2 lo = dragStart_.boundsMin(), hi = dragStart_.boundsMax();
         // Per axis: the grabbed edge follows the mouse, the opposite one stays; passing it flips
-        // the shape (the grabbed side becomes the other side), as in SPEC §B.6.3.
+        // the shape (the grabbed side becomes the other side), as the reference plugin did
+        // (docs/decisions.md K2).
         auto axis = [&](bool lowEdge, bool highEdge, double loV, double hiV, double delta, double& fixed,
                         double& moving, double& movingOld) {
             if (lowEdge) {

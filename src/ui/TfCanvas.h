@@ -1,5 +1,5 @@
 #pragma once
-// The painting surface of the TF editor (SPEC §B.6.1–§B.6.3): the embedding (density or points)
+// The painting surface of the TF editor (docs/decisions.md K2): the embedding (density or points)
 // in a centred square plot with y up, the TF as the renderer sees it, and the regions with a 2 px
 // outline and a delete handle. Mouse: drag on empty space creates a rectangle or a lasso (tool
 // R / L); a press on a region's delete handle deletes it, within 10 px of an edge resizes that edge
@@ -52,7 +52,7 @@ public:
 
     int selectedRegion() const { return selected_; }
     void setSelectedRegion(int i);
-    // The colour the next created region gets (random hue, alpha 50/255; SPEC §B.6.2).
+    // The colour the next created region gets (random hue, alpha 50/255, as in the reference plugin).
     const Rgba& newRegionColor() const { return newColor_; }
     void setNewRegionColor(const Rgba& c) { newColor_ = c; }
 

@@ -169,7 +169,7 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     g->setColumnStretch(3, 1);
     root->addWidget(gradientBox_);
 
-    // Global alpha (SPEC §B.6.6).
+    // Global alpha (docs/decisions.md D17).
     auto* globalRow = new QHBoxLayout;
     globalEnabled_ = new QCheckBox(tr("Global alpha"), this);
     globalEnabled_->setToolTip(tr("Replace every region's alpha by one value (gradients still apply)"));

@@ -1,5 +1,5 @@
 #pragma once
-// The transfer-function editor (SPEC §B.6): the embedding canvas with its tool bar (rectangle /
+// The transfer-function editor (docs/decisions.md K2, K3): the embedding canvas with its tool bar (rectangle /
 // lasso, density / points, colour map, undo / redo), the hover read-out (raw embedding
 // coordinates and the voxels the region under the cursor covers), and the selected region's
 // colour (with alpha), alpha gradient (with a live preview) and the global alpha. No GL.

@@ -475,7 +475,7 @@ void VolumeViewWidget::mouseMoveEvent(QMouseEvent* e) {
     const double dx = p.x() - lastPos_.x(), dy = p.y() - lastPos_.y();
     lastPos_ = p;
     if (!doc_->hasData()) return;
-    // Only exactly-left or exactly-right drags navigate (SPEC §B.8.2).
+    // Only exactly-left or exactly-right drags navigate (docs/decisions.md K1).
     if (e->buttons() == Qt::LeftButton)
         trackball_.rotate(dx, dy);
     else if (e->buttons() == Qt::RightButton)

@@ -1,7 +1,7 @@
 #pragma once
 // The volume view (QOpenGLWidget): hosts the one shared mvr::Renderer, renders the document's
 // scene into the renderer's float target and blits it to the widget. Renders only when what it
-// shows changed (TF, settings, camera, data, size). Trackball camera (SPEC §B.8.2): left drag
+// shows changed (TF, settings, camera, data, size). Trackball camera (docs/decisions.md K1): left drag
 // rotates, right drag pans, the wheel zooms; every change is written to the scene's camera.
 // Errors (a mode this build cannot render, missing data, GL failures) are shown as overlay text.
 //

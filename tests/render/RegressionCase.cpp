@@ -136,7 +136,8 @@ RegressionCase loadCase(const std::filesystem::path& file, const TolerancePreset
     c.tolerance = toleranceFromJson(o.has("tolerance") ? o.at("tolerance") : json("default"), presets, "tolerance",
                                     source);
     c.oracle = o.boolean("oracle", false);
-    // SPEC: the GPU image equals the double-precision oracle within 2/255 on ≥ 99.9 % of pixels.
+    // The oracle rule (tests/unit/render/OracleTest.cpp): the GPU image equals the double-precision
+    // oracle within 2/255 on ≥ 99.9 % of pixels.
     c.oracleTolerance = {"oracle", 2.0, 0.001, 255.0, -1.0};
     if (o.has("oracle_tolerance"))
         c.oracleTolerance = toleranceFromJson(o.at("oracle_tolerance"), presets, "oracle_tolerance", source);

@@ -121,7 +121,7 @@ TEST_P(BasicStress, SpecialRaysMatchTheOracleAndStayFinite) {
 }
 
 TEST_P(BasicStress, ExactOpacityCorrectionIsStepSizeIndependent) {
-    // A.2.1 analytically: a homogeneous volume of one colour with alpha a per voxel must show
+    // docs/decisions.md D1 analytically: a homogeneous volume of one colour with alpha a per voxel must show
     // alpha 1 − (1 − a)^L for a chord of length L, at every step size (the reference's linear
     // a·Δ gives 1 − (1 − aΔ)^(L/Δ), which depends on Δ: 0.33 vs 0.30 for L = 4, a = 0.1).
     const VolumeSize size{12, 12, 12};

@@ -1,5 +1,6 @@
-# Numerical stress suite (CTest label `stress`, DESIGN idea 4): one GoogleTest executable built
-# from every tests/stress/*.cpp, so further stress tests only add a file here.
+# Numerical stress suite (CTest label `stress`; docs/architecture.md, "Mode passes"): one
+# GoogleTest executable built from every tests/stress/*.cpp, so further stress tests only add a
+# file here.
 if(NOT TARGET mvr_render)
   return()
 endif()

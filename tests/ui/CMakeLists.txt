@@ -1,6 +1,6 @@
 # UI tests (label `ui`). The widget tests need no GL and run on Qt's offscreen platform; the
 # studio tests open mvr-studio's MainWindow with a real GL 4.5 core context under xvfb-run
-# (PLATFORM.md: offscreen gives no usable GL context). See README.md for updating the
+# (Qt 6.4's offscreen platform gives no usable GL context). See README.md for updating the
 # screenshot reference.
 if(NOT TARGET mvr_ui)
   return()

@@ -105,7 +105,7 @@ private slots:
         clickCell(3, 4);
         doc->editTf("remove", [](TransferFunction& tf) { tf.removeRegion(0); });
         QCOMPARE(t->rowCount(), n + 1);
-        // Rows and columns shifted down by one (A.2.5): old 3 → 4 is now 2 → 3.
+        // Rows and columns shifted down by one (docs/decisions.md D5): old 3 → 4 is now 2 → 3.
         QCOMPARE(doc->tf().transitions().at(2, 3), kept);
         QCOMPARE(t->item(2, 3)->data(Qt::UserRole + 1).value<QColor>(), ui::toQColor(kept));
         // Removing everything leaves the 1×1 air table and a valid selection.

@@ -1,5 +1,5 @@
 // SceneDocument: undo/redo of TF edits, merging, dirty flag, and saving/reopening the user's
-// work (A.2.12) — for generated data (written next to the scene) and for file-backed data.
+// work (docs/decisions.md D21) — for generated data (written next to the scene) and for file-backed data.
 #include "UiTestUtil.h"
 
 #include "core/Error.h"
@@ -28,7 +28,7 @@ private slots:
         QVERIFY(doc.scene().camera.has_value());
         TrackballCamera tb;
         tb.reset(doc.scene().volume->size());
-        QVERIFY(*doc.scene().camera == tb.camera()); // SPEC §B.8.2 reset on load
+        QVERIFY(*doc.scene().camera == tb.camera()); // trackball reset on load (docs/decisions.md K1)
         QVERIFY(!doc.isDirty());
         QVERIFY(!doc.undoStack()->canUndo());
     }

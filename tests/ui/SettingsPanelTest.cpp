@@ -1,6 +1,6 @@
-// A.2.11: the settings panel IS the scene's RenderSettings — from the first frame (built from the
-// scene, also when the scene arrives after the panel) and after every edit in either direction,
-// the full-data parameters (A.2.7) included.
+// docs/decisions.md D20: the settings panel IS the scene's RenderSettings — from the first frame
+// (built from the scene, also when the scene arrives after the panel) and after every edit in
+// either direction, the full-data parameters (D7) included.
 #include "UiTestUtil.h"
 
 #include "core/Error.h"

@@ -117,7 +117,7 @@ private slots:
         w->document()->editTf("recolour", [](TransferFunction& tf) { tf.setRegionColor(0, {1.f, 0.f, 0.f, 0.5f}); });
         QVERIFY(QTest::qWaitFor([&] { return view->renderCount() == frames + 1; }, 20000));
 
-        // Left drag rotates by exactly the trackball rule (SPEC §B.8.2).
+        // Left drag rotates by exactly the trackball rule (docs/decisions.md K1).
         TrackballCamera expected(*w->document()->scene().camera);
         expected.rotate(20, -10);
         const QPoint c = view->rect().center();
@@ -207,7 +207,7 @@ private slots:
 
     void saveAndReopenThroughTheWindow() {
         // The user's work (TF, camera, settings) goes into the scene JSON; the generated phantom's
-        // data is written next to it; reopening restores all of it (A.2.12).
+        // data is written next to it; reopening restores all of it (docs/decisions.md D21).
         QTemporaryDir dir;
         QVERIFY(dir.isValid());
         auto w = phantomWindow();

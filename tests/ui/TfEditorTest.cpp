@@ -243,7 +243,7 @@ private slots:
         doc->editTf("cell", [](TransferFunction& t) { t.setTransition(2, 0, {1.f, 0.f, 0.f, 0.5f}); });
         QTest::mouseClick(canvas, Qt::LeftButton, {}, canvas->deleteHandle(0).center().toPoint());
         QCOMPARE(matrix.table()->rowCount(), 2);
-        QCOMPARE(tf().transitions().at(1, 0), (Rgba{1.f, 0.f, 0.f, 0.5f})); // re-indexed, A.2.5
+        QCOMPARE(tf().transitions().at(1, 0), (Rgba{1.f, 0.f, 0.f, 0.5f})); // re-indexed, docs/decisions.md D5
         QCOMPARE(matrix.table()->verticalHeaderItem(1)->background().color(), ui::opaque(tf().region(0).color));
     }
 

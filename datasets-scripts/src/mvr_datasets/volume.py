@@ -1,5 +1,5 @@
-"""The in-memory multivariate volume and the files mvr reads (SPEC: src/core/io/VolumeIO.h,
-EmbeddingIO.h).
+"""The in-memory multivariate volume and the files mvr reads (src/core/io/VolumeIO.h,
+EmbeddingIO.h; README.md "File formats").
 
 Voxel order everywhere is x fastest: v = x + y·W + z·W·H. A numpy array indexed ``[x, y, z, d]``
 reshaped with ``order="F"`` to (N, D) gives exactly that order.

@@ -1,8 +1,9 @@
-"""Point clouds → voxel grid by per-voxel mean (SPEC §B.7 "Point cloud", with its bugs fixed).
+"""Point clouds → voxel grid by per-voxel mean (the reference loader's mapping, with its bugs
+fixed: docs/decisions.md D24).
 
 Reference behaviour: bounds = per-axis min/max of the positions, voxel = round((p − min) /
 (max − min) · (size − 1)) per axis, values summed per voxel and divided by the count, empty voxels 0.
-Fixed here (SPEC §B.9.1 #22): the maxima start from the data (not FLT_MIN, which broke all-negative
+Fixed here: the maxima start from the data (not FLT_MIN, which broke all-negative
 coordinates); a flat axis (max == min) maps every point to voxel 0 instead of dividing by zero;
 positions are an explicit (P, 2|3) array chosen by column name, never a flattened array read with
 stride 3. Empty voxels are counted and reported (and can be written as a mask).

@@ -2,7 +2,7 @@
 //                 [--configs all|name,…] [--frame-configs name,… [--frame-repeat R]] [--serial-builds]
 //                 [--gl egl|osmesa] [--tf-edit] [--out DIR]`
 //
-// Run time against error for the full-data pipeline (SPEC A.3, DESIGN idea 5). On a seeded random
+// Run time against error for the full-data pipeline (docs/decisions.md D7). On a seeded random
 // subset of the view's rays (every ray with --rays 0) each configuration of the grid — the
 // reference plugin's preset, backends, M / efConstruction / ef, k, MST on/off, aggregation, each
 // "skip what a scene does not need" strategy and the position field factor s — resolves every
@@ -118,7 +118,7 @@ std::vector<Config> makeGrid(const FullDataParams& def, const std::string& cache
     FullDataParams refOwn = ref;
     refOwn.librarySearch = false;
     add("reference mvr-search", "preset", refOwn);
-    // The reference plugin with "Use Shader" on (SPEC §B.5): k = 9 with the MST filter.
+    // The reference plugin with "Use Shader" on (docs/decisions.md D7): k = 9 with the MST filter.
     FullDataParams ref9 = ref;
     ref9.k = 9;
     add("reference k9", "preset", ref9);
@@ -530,7 +530,8 @@ void writeParetoPlot(const std::filesystem::path& file, const std::vector<Row>& 
 //    backends'); with the default spin-waiting, idle team threads burn the other core, which on a
 //    shared 2-core machine slowed runs down by up to 10× (measured). The user's choice wins.
 //  * OPENBLAS_CORETYPE: OpenBLAS 0.3.21 does not recognise this CPU family and falls back to a
-//    slow generic kernel (PLATFORM.md); pick the kernel the CPU has (faiss backends use BLAS).
+//    slow generic kernel (≈ 17 GFLOP/s against ≈ 90 with SkylakeX, measured on a 2-core
+//    AVX-512 machine); pick the kernel the CPU has (faiss backends use BLAS).
 void reexecWithRuntimeSettings() {
     if (std::getenv("MVR_BENCH_FULL_REEXEC")) return;
     bool change = false;

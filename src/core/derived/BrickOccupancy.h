@@ -1,8 +1,8 @@
 #pragma once
-// Empty-space skipping tables (DESIGN idea 3). A brick is B³ voxels; it is "occupied" when any
-// sample inside it could be visible. Every test is conservative: the footprint of a brick is the
-// brick dilated by one voxel (the reach of trilinear interpolation), so skipping never changes
-// the image (checked against the oracle, which does not skip).
+// Empty-space skipping tables (docs/architecture.md, "Derived resources"). A brick is B³ voxels;
+// it is "occupied" when any sample inside it could be visible. Every test is conservative: the
+// footprint of a brick is the brick dilated by one voxel (the reach of trilinear interpolation),
+// so skipping never changes the image (checked against the oracle, which does not skip).
 #include "core/Embedding.h"
 #include "core/TfTextures.h"
 #include "core/Volume.h"

@@ -1,6 +1,6 @@
 #pragma once
-// Clutter removal on the voxel grid for `material-mc` (SPEC A.1: clutter removal in every material
-// mode). The per-ray spike rules of B.3.3 need samples along the ray; the marching-cubes mode
+// Clutter removal on the voxel grid for `material-mc` (docs/decisions.md D14: clutter removal in
+// every material mode). The per-ray spike rules (K4) need samples along the ray; the marching-cubes mode
 // classifies cells from voxel corners, so its clutter is an isolated voxel: one whose material
 // differs from every face neighbour inside the volume. Such a voxel takes the most frequent
 // material of those neighbours (ties to the lowest ID); every other voxel is unchanged. The rule

@@ -78,7 +78,7 @@ TEST(HnswRecall, M16EfC200Ef64) {
 }
 
 TEST(HnswRecall, ReferencePresetEf8IsLowerButSane) {
-    // The reference plugin's M 16 / efC 32 / ef 8 (§B.5.2), for comparison.
+    // The reference plugin's M 16 / efC 32 / ef 8 (docs/decisions.md D7), for comparison.
     HnswIndex index(16, 32, 8, 1);
     const Measured m = measure(index, 16);
     EXPECT_GE(m.r1, 0.70);
@@ -97,7 +97,7 @@ TEST(FaissIvfRecall, NprobeIsReallyApplied) {
     EXPECT_EQ(index.effectiveNlist(), 64);
     EXPECT_GE(all.r1, 0.99); // nprobe = nlist visits every list: exact up to float rounding
     EXPECT_GE(all.r10, 0.99);
-    index.setNprobe(1); // faiss's default, which the reference plugin left in force (§B.9.1 #17)
+    index.setNprobe(1); // faiss's default, which the reference plugin left in force (docs/decisions.md D23)
     const Measured one = measure(index, 16, false);
     EXPECT_LT(one.r10, all.r10 - 0.1);
     EXPECT_LT(one.r10, 0.9);

@@ -11,7 +11,7 @@ namespace {
 
 using namespace test;
 
-// §B.9.1 #17: with few lists probed faiss returns fewer than k results and pads with label −1;
+// docs/decisions.md D22/D23: with few lists probed faiss returns fewer than k results and pads with label −1;
 // the reference used those as voxel indices. Here they must be (−1, +inf), after every real result.
 TEST(FaissIvfIndex, FewerResultsThanKArePaddedWithMinusOne) {
     const auto x = clusteredPoints(5000, 8, 16, 81);

@@ -65,7 +65,7 @@ TEST(HnswIndex, EfSmallerThanKStillReturnsK) {
     for (auto l : r.labels) EXPECT_GE(l, 0);
 }
 
-// hnswlib's saveIndex writes through an std::ofstream and never reports a failure (§B.9.1 #17:
+// hnswlib's saveIndex writes through an std::ofstream and never reports a failure (docs/decisions.md D8:
 // the reference plugin's try/catch could not see it). Simulate a full disk with RLIMIT_FSIZE:
 // writes past the limit fail with EFBIG. The save must throw and leave nothing under the name.
 TEST(HnswIndex, SaveFailureOnAFullDiskIsReported) {

@@ -100,7 +100,7 @@ TEST(IndexCache, SameDataIsLoadedNotRebuilt) {
     EXPECT_EQ(second.getOrBuild(vol, params), loaded.index);
 }
 
-// §B.9.1 #17: the reference keyed its file by M, efC, D and N only.
+// docs/decisions.md D8: the reference keyed its file by M, efC, D and N only.
 TEST(IndexCache, DifferentDatasetWithTheSameShapeIsRebuilt) {
     TempDir dir;
     const Volume a = makeVolume(1), b = makeVolume(2);

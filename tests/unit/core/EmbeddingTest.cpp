@@ -9,7 +9,7 @@
 using namespace mvr;
 
 TEST(Embedding, NormalisesWithTrueMinAndMax) {
-    // All-negative axis: the reference's FLT_MIN maxima made this range wrong (§B.9.1 #5).
+    // All-negative axis: the reference's FLT_MIN maxima made this range wrong (docs/decisions.md D6).
     Embedding e({-4.f, -10.f, -2.f, -30.f, -3.f, -20.f});
     EXPECT_DOUBLE_EQ(e.bounds().minX, -4.0);
     EXPECT_DOUBLE_EQ(e.bounds().maxX, -2.0);

@@ -22,7 +22,7 @@ TEST(Volume, IndexingIsXFastestAndInterleaved) {
 }
 
 TEST(Volume, RangeUsesTrueMinimumForNegativeData) {
-    // The reference initialised maxima with FLT_MIN (§B.9.1 #5/#22): an all-negative channel broke.
+    // The reference initialised maxima with FLT_MIN (docs/decisions.md D6, D24): an all-negative channel broke.
     Volume vol({2, 1, 1}, 1, {-5.f, -3.f});
     EXPECT_EQ(vol.range(0).min, -5.f);
     EXPECT_EQ(vol.range(0).max, -3.f);

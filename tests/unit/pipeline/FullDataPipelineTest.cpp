@@ -1,5 +1,5 @@
 // The pipeline end to end on small phantoms against the exact CPU oracle: batches, waves,
-// cancellation, the cache key and the reference bugs §B.9.1 #12, #14, #15, #17.
+// cancellation, the cache key and the reference-plugin bugs of docs/decisions.md D3, D7, D8, D9, D10.
 #include "PipelineTestUtil.h"
 
 #include "ann/MixtureSearch.h"
@@ -59,7 +59,7 @@ TEST(FullDataPipeline, ExactBackendReproducesTheOracle) {
     }
     EXPECT_GT(air, 0);
     EXPECT_LT(air, std::int64_t(pos.size()));
-    // Planned == collected for every ray (§B.9.1 #12): every slot was written, none beyond.
+    // Planned == collected for every ray (docs/decisions.md D3): every slot was written, none beyond.
     for (std::size_t r = 0; r < pipe.cache().plan().rays.size(); ++r)
         EXPECT_EQ(pipe.cache().resolved(r), pipe.cache().plan().rays[r].samples);
     for (const glm::vec2& q : pos) EXPECT_NE(q.x, kUnresolvedPosition);
@@ -323,7 +323,8 @@ TEST(FullDataPipeline, CancelledRunStaysConsistentAndResumesToTheSameResult) {
 }
 
 TEST(FullDataPipeline, ViewChangeDuringARunStartsAFreshPlan) {
-    // Reference bug §B.9.1 #14: a resize or camera move during a run reused stale pixel lists.
+    // docs/decisions.md D9: in the reference plugin a resize or camera move during a run reused
+    // stale pixel lists.
     const SmallScene s = smallPhantom(14, 4);
     FullDataParams p = exactParams(4);
     p.memoryBudgetMB = 1;
@@ -357,8 +358,8 @@ TEST(FullDataPipeline, EmptyViewCompletesWithoutBatches) {
 }
 
 TEST(FullDataPipeline, KIsARealSetting) {
-    // Reference bug §B.9.1 #15: k was 1 or 9 depending on the shading toggle. Here k alone decides,
-    // and the render settings' shading flag is not an input of the pipeline at all.
+    // docs/decisions.md D7: in the reference plugin k was 1 or 9 depending on the shading toggle.
+    // Here k alone decides, and the render settings' shading flag is not an input of the pipeline at all.
     const SmallScene s = smallPhantom(12, 4);
     const ViewSpec v = viewOf(*s.volume, 16, 16);
     FullDataPipeline a, b, c;
@@ -374,7 +375,7 @@ TEST(FullDataPipeline, KIsARealSetting) {
 }
 
 TEST(FullDataPipeline, CacheKeyHasEveryPositionInputAndNothingElse) {
-    // Reference bug §B.9.1 #17 (a key that missed its inputs), for the position cache.
+    // docs/decisions.md D8/D9 (the reference's keys missed their inputs), for the position cache.
     const SmallScene s = smallPhantom(10, 3);
     const ViewSpec v = viewOf(*s.volume, 12, 10);
     const FullDataParams p = exactParams(4);
@@ -674,8 +675,8 @@ TEST(FullDataPipeline, FieldGridPointsHoldTheirResolvedPositions) {
 }
 
 TEST(MaterialRayCompositor, ClutterRemovalReplacesOneSampleSpikesAndTheLastSamplesCount) {
-    // Reference bug §B.9.1 #11: clutter removal never reached material-full, and its last two
-    // samples were never composited.
+    // docs/decisions.md D14: in the reference plugin clutter removal never reached material-full,
+    // and its last two samples were never composited.
     TransferFunction tf;
     TfRegion a, b;
     a.rectMin = {0.0, 0.0};

@@ -1,5 +1,5 @@
-// PositionEstimator: MST filter in normalised units with deterministic ties (§B.9.1 #16), safe
-// weights (zero distance, scale-free ε), median, nearest, missing labels (§B.9.1 #17).
+// PositionEstimator: MST filter in normalised units with deterministic ties (docs/decisions.md D22), safe
+// weights (zero distance, scale-free ε), median, nearest, missing labels (D22).
 #include "PipelineTestUtil.h"
 
 #include <algorithm>

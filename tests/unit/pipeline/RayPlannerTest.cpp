@@ -1,5 +1,5 @@
-// RayPlanner: planned counts come from core/RayGeometry (A.2.3), misses cost nothing, the order is
-// progressive, batches respect the budget and cover every ray once.
+// RayPlanner: planned counts come from core/RayGeometry (docs/decisions.md D3), misses cost
+// nothing, the order is progressive, batches respect the budget and cover every ray once.
 #include "PipelineTestUtil.h"
 
 #include "core/RayGeometry.h"
@@ -110,7 +110,8 @@ TEST(RayPlanner, BatchesRespectTheBudgetAndCoverEveryRayOnce) {
 }
 
 TEST(RayPlanner, EmptyViewPlansNothingAndHasNoBatches) {
-    // Reference bug §B.9.1 #14: an empty view left an empty batch list that was indexed anyway.
+    // docs/decisions.md D10: in the reference plugin an empty view left an empty batch list that
+    // was indexed anyway.
     ViewSpec v;
     v.camera.target = glm::dvec3(-100, 0, 0);
     v.camera.eye = glm::dvec3(-90, 0, 0); // looking away from the volume

@@ -210,7 +210,7 @@ TEST_P(FullDataGl, MaterialFullCompositesWithClutterRemoval) {
                                              s.settings.ertThreshold);
     const std::vector<float> withClutter = target.download<float>();
     expectImageMatchesCache(withClutter, w, h, on, r.pipeline().cache(), s.settings.background);
-    // Clutter removal is a real switch in material-full (reference bug §B.9.1 #11): toggling it
+    // Clutter removal is a real switch in material-full (docs/decisions.md D14): toggling it
     // re-composites (no new run) and changes the image on this noisy phantom.
     s.settings.clutterRemoval = false;
     const FullDataFrameInfo off = r.render(s, cam, w, h, target);
@@ -242,7 +242,7 @@ TEST_P(FullDataGl, ProgressiveStepsEndWithTheHeadlessImageAndSurviveAResize) {
     EXPECT_FALSE(i.done);
     i = r.renderStep(s, cam, 36, 30, big);
     EXPECT_FALSE(i.done);
-    // Resize mid-run (reference bug §B.9.1 #14): a fresh plan for the new size.
+    // Resize mid-run (docs/decisions.md D9): a fresh plan for the new size.
     gl::Texture small2 = makeTarget(20, 16);
     int steps = 0;
     do {

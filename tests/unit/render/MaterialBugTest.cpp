@@ -1,4 +1,4 @@
-// One test per reference-plugin bug (SPEC §B.9.1 #8–10, A.2.10) that mvr's material modes fix,
+// One test per reference-plugin bug (docs/decisions.md D11–D13) that mvr's material modes fix,
 // each written so that the buggy behaviour fails it, plus the two-step semantics every material
 // mode shares (direction matters, 255 materials, clutter removal, clip faces shaded).
 #include "GlTestContext.h"
@@ -79,11 +79,11 @@ const RenderMode kModes[] = {RenderMode::MaterialNN, RenderMode::MaterialEmbedde
 
 using MaterialBugTest = GlContextTest;
 
-// §B.9.1 #8: the composited voxel's opacity used |newest crossing − oldest window crossing|
+// docs/decisions.md D11: the composited voxel's opacity used |newest crossing − oldest window crossing|
 // (≈ 4 voxels) with the linear a·d; mvr uses the voxel's own segment with 1 − (1 − a)^len. A slab
 // of L voxels of one material seen along its normal gives exactly 1 − (1 − a)^L. The same holds
 // for material-mc, whose interior segments run between MC surfaces at the voxel faces, and whose
-// interiors count although the surface is transparent (§B.9.1 #9).
+// interiors count although the surface is transparent (D12).
 TEST_P(MaterialBugTest, SlabOpacityIsExactForTheSlabThickness) {
     const VolumeSize vs{9, 9, 12};
     const int L = 6;
@@ -106,8 +106,8 @@ TEST_P(MaterialBugTest, SlabOpacityIsExactForTheSlabThickness) {
     EXPECT_NEAR(f.centre().a, expected, 0.05);
 }
 
-// §B.9.1 #8 and B.2.5: the reference's DDA never composited the last two voxels; its 2-D mode
-// needed two extra samples; its MC mode dropped the last partial cell (§B.9.1 #9). A material in
+// docs/decisions.md D11 and D12: the reference's DDA never composited the last two voxels; its 2-D mode
+// needed two extra samples; its MC mode dropped the last partial cell. A material in
 // the last voxel layer before the exit must show its surface and interior.
 TEST_P(MaterialBugTest, LastVoxelsAndLastPartialCellAreComposited) {
     const VolumeSize vs{9, 9, 8};
@@ -129,7 +129,7 @@ TEST_P(MaterialBugTest, LastVoxelsAndLastPartialCellAreComposited) {
     }
 }
 
-// §B.9.1 #9: "skip when the interface alpha is 0" dropped the interior in front of the surface.
+// docs/decisions.md D12: "skip when the interface alpha is 0" dropped the interior in front of the surface.
 // Material 1 (translucent interior) in front of material 2 with a transparent 1 → 2 interface:
 // the interior of 1 must be composited.
 TEST_P(MaterialBugTest, McCompositesInteriorsBeforeTransparentInterfaces) {
@@ -145,7 +145,7 @@ TEST_P(MaterialBugTest, McCompositesInteriorsBeforeTransparentInterfaces) {
     EXPECT_NEAR(f.centre().a, 1.0 - std::pow(1.0 - double(0.25f), 8), 2e-4);
 }
 
-// §B.9.1 #9: the initial MC normal was normalize(clip gradient) → NaN unless the entry lay on a
+// docs/decisions.md D12: the initial MC normal was normalize(clip gradient) → NaN unless the entry lay on a
 // face. With shading, cameras outside (entry surfaces at the box faces) and inside (entry at the
 // near plane, inside a material) give finite pixels equal to the oracle, and the entry surface is
 // shaded (differs from the unshaded colour).
@@ -174,7 +174,7 @@ TEST_P(MaterialBugTest, McInitialNormalIsNeverNaN) {
     EXPECT_GT(std::abs(shaded.r - plain.r), 0.05) << "the entry surface is shaded with the face normal";
 }
 
-// §B.9.1 #10: findSurfacePos returned the sentinel (−1,−1,−1) when it found no surface and the
+// docs/decisions.md D13: findSurfacePos returned the sentinel (−1,−1,−1) when it found no surface and the
 // main loop lit the sample there. mvr's bisection reports failure, and the caller then leaves the
 // interface unshaded.
 TEST(MaterialSurfaceSearch, NoSurfaceIsReportedNotASentinel) {
@@ -196,7 +196,7 @@ TEST(MaterialSurfaceSearch, NoSurfaceIsReportedNotASentinel) {
     EXPECT_FALSE(ref.estimateNormal({4.5, 4.5, 4.5}, {0, 0, 1}, 0.5, 1, 1, 1, 1, 1).has_value());
 }
 
-// §B.9.1 #10: the probe directions were dir × (0,1,0), dir × (±1,±1,0): opposite pairs, all
+// docs/decisions.md D13: the probe directions were dir × (0,1,0), dir × (±1,±1,0): opposite pairs, all
 // parallel to z for rays in the xy-plane, normalize(0) = NaN for rays along ±y or ±(1,1,0).
 TEST(MaterialSurfaceSearch, ProbeDirectionsArePerpendicularAndIndependentForEveryRay) {
     std::vector<glm::dvec3> dirs = {{0, 1, 0},  {0, -1, 0}, {1, 0, 0},  {-1, 0, 0}, {0, 0, 1},
@@ -250,7 +250,7 @@ TEST_P(MaterialBugTest, DegenerateRayDirectionsShadeWithoutNaN) {
     }
 }
 
-// B.3.2: direction matters. Two materials side by side with T[1][2] red and T[2][1] blue: seen
+// docs/decisions.md K4: direction matters. Two materials side by side with T[1][2] red and T[2][1] blue: seen
 // from the side of 1 the crossing is red, from the side of 2 blue, in every mode.
 TEST_P(MaterialBugTest, TransitionDirectionMatters) {
     const VolumeSize vs{12, 9, 9};
@@ -272,8 +272,9 @@ TEST_P(MaterialBugTest, TransitionDirectionMatters) {
     }
 }
 
-// A.2.5: up to 255 materials. A 16×16 grid of columns, material k in column k (the last cell air),
-// each with its own surface colour: every material appears in the image, in every mode.
+// docs/decisions.md D5: up to 255 materials. A 16×16 grid of columns, material k in column k (the
+// last cell air), each with its own surface colour: every material appears in the image, in every
+// mode.
 TEST_P(MaterialBugTest, TwoHundredFiftyFiveMaterialsRender) {
     const VolumeSize vs{16, 16, 2};
     Scene s = labelScene(vs, labelsWhere(vs, [](int x, int y, int) { return x + 16 * y < 255 ? x + 16 * y + 1 : 0; }),
@@ -294,7 +295,7 @@ TEST_P(MaterialBugTest, TwoHundredFiftyFiveMaterialsRender) {
     }
 }
 
-// §B.9.1 #8: a crossing on a clip-plane face got its normal computed but no shading. The cut
+// docs/decisions.md D11: a crossing on a clip-plane face got its normal computed but no shading. The cut
 // surface (air → material at the clip face) is shaded with the clip face normal.
 TEST_P(MaterialBugTest, ClipFaceCrossingIsShaded) {
     const VolumeSize vs{10, 10, 10};
@@ -346,7 +347,7 @@ TEST_P(MaterialBugTest, ClutterRemovalDropsIsolatedVoxels) {
     }
 }
 
-// A.2.1: images agree across step sizes 0.25 / 0.5 / 1.0 (interiors exactly opacity-corrected,
+// docs/decisions.md D1: images agree across step sizes 0.25 / 0.5 / 1.0 (interiors exactly opacity-corrected,
 // interfaces once per crossing). material-nn and material-mc do not step at all: identical bits.
 TEST_P(MaterialBugTest, ImagesAgreeAcrossStepSizes) {
     static const auto ph = test::sharedPhantom(32);

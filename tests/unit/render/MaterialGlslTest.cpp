@@ -1,7 +1,7 @@
 // The GLSL surface search and normal estimate of the material modes (common/material_surface.glsl)
 // evaluated directly on the GPU against an analytic material (a tilted plane), next to the CPU
 // oracle's functions: for rays along ±y, ±(1,1,0)/√2, in the xy-plane and along ±z — the rays
-// that gave the reference parallel or NaN probe directions (§B.9.1 #10) — the normal is finite,
+// that gave the reference parallel or NaN probe directions (docs/decisions.md D13) — the normal is finite,
 // faces the viewer, matches the oracle and the plane; a search without a surface reports failure
 // (no sentinel position).
 #include "GlTestContext.h"

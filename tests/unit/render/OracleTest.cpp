@@ -1,6 +1,6 @@
-// GL vs CPU oracle (DESIGN idea 4): each basic mode within 2/255 on ≥ 99.9 % of the pixels for
-// cameras outside, inside, axis-aligned and grazing, several step sizes and clip boxes, on both
-// headless backends.
+// GL vs CPU oracle (docs/architecture.md, "Mode passes"): each basic mode within 2/255 on
+// ≥ 99.9 % of the pixels for cameras outside, inside, axis-aligned and grazing, several step sizes
+// and clip boxes, on both headless backends.
 #include "core/Phantom.h"
 #include "core/TransferFunction.h"
 #include "render/FloatImageCompare.h"

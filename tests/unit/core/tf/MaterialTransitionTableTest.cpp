@@ -73,7 +73,7 @@ TEST(MaterialTable, AddMaterialKeepsCellsAtTheirIndices) {
     }
 }
 
-// §B.9.1 #19: the reference only dropped the last row, so after deleting material 2 the cells
+// docs/decisions.md D5: the reference only dropped the last row, so after deleting material 2 the cells
 // of material 3 stayed at index 3 (now out of the table) and column 2 kept material 2's cells.
 TEST(MaterialTable, RemoveDeletesRowAndColumnAndShiftsLaterIds) {
     MaterialTransitionTable t(3);

@@ -46,7 +46,7 @@ TEST(TfTextures, BottomLeftRegionCoversRowZero) {
     EXPECT_EQ(col.at(1, 6), Rgba{});
 }
 
-// §B.9.2: bilinear filtering of straight colour towards an empty (black, α 0) texel halved the
+// docs/decisions.md D16: bilinear filtering of straight colour towards an empty (black, α 0) texel halved the
 // colour at a region's edge (dark fringes in `embedded` and `full`); filtered premultiplied, the
 // edge keeps its colour and only its alpha fades.
 TEST(TfTextures, BilinearLookupFadesARegionEdgeWithoutDarkeningIt) {
@@ -73,7 +73,7 @@ TEST(TfTextures, BilinearLookupFadesARegionEdgeWithoutDarkeningIt) {
     EXPECT_NEAR(m.b, 0.25, 1e-6);
 }
 
-// §B.9.1 #6: the reference uploaded 512×511, losing the top row.
+// docs/decisions.md D15: the reference uploaded 512×511, losing the top row.
 TEST(TfTextures, TopRowIsPresent) {
     TransferFunction tf;
     tf.addRegion(rect({0.0, 0.9}, {1.0, 1.0}, kBlue));
@@ -199,7 +199,7 @@ TEST(TfTextures, TexelsEqualPointQueriesAtCentres) {
 
 // ---- state hygiene --------------------------------------------------------------------------
 
-// §B.9.1 #18: the reference never cleared its offscreen images.
+// docs/decisions.md D15: the reference never cleared its offscreen images.
 TEST(TfTextures, BackgroundIsExactlyZero) {
     const TransferFunction empty;
     for (int size : {3, 64, 512}) {
@@ -218,7 +218,7 @@ TEST(TfTextures, BackgroundIsExactlyZero) {
     EXPECT_TRUE(bitEqual(a.at(63, 63), Rgba{}));
 }
 
-// §B.9.1 #7: the reference rebuilt the material volume from the previous material image. Each
+// docs/decisions.md D15: the reference rebuilt the material volume from the previous material image. Each
 // table here is a function of the current TF alone, whichever was rebuilt first.
 TEST(TfTextures, TablesFollowTheCurrentTfInAnyOrder) {
     TransferFunction tf;

@@ -234,7 +234,7 @@ TEST(TfColor, TransparentRegionLeavesTheColourBelow) {
     EXPECT_EQ(clear.colorAt({0.3, 0.3}), Rgba{}); // nothing visible: no stray colour either
 }
 
-// §B.9.1 #20: the reference drew global alpha with the gradient-less pixmap and painted it over
+// docs/decisions.md D17: the reference drew global alpha with the gradient-less pixmap and painted it over
 // the colour. Here it replaces the region's alpha and the gradient still shapes it.
 TEST(TfGlobalAlpha, ReplacesAlphaButKeepsTheGradient) {
     TransferFunction tf;
