@@ -16,11 +16,15 @@ option(MVR_BUILD_TESTS "Build the test suite" ON)
 option(MVR_BUILD_UI "Build the Qt user interface and mvr-studio" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
+# Installed headers keep their path below src/: <prefix>/include/mvr/core/Volume.h.
+set(MVR_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/mvr)
 include(Warnings)
 include(Sanitizers)
 include(Dependencies)
 
 add_subdirectory(src)
+include(mvrInstall)
 
 if(MVR_BUILD_TESTS)
   enable_testing()

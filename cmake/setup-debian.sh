@@ -9,12 +9,12 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   # Qt 6 (widgets, OpenGL widgets, moc/uic/rcc)
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev
-  # GL: headers, OSMesa, EGL, Mesa's llvmpipe driver
+  # GL: headers, OSMesa, EGL, Mesa's llvmpipe driver (the build needs EGL or OSMesa, and uses both)
   libgl-dev libegl-dev libegl1-mesa-dev libosmesa6-dev libgl1-mesa-dri
   # maths and neighbour search
   libglm-dev libhnswlib-dev libfaiss-dev libopenblas-dev libflann-dev liblz4-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # tests (the benchmarks are mvr's own harness: `mvr bench`, `mvr bench-full`)
+  libgtest-dev libgmock-dev
   # JSON, CLI, PNG, compression, volume formats (NIfTI via nifticlib, NRRD via teem)
   nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev libnifti2-dev libteem-dev
   # GUI tests under a virtual X server

@@ -4,9 +4,9 @@
 file(GLOB_RECURSE MVR_ANN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(mvr_ann STATIC ${MVR_ANN_SOURCES})
 add_library(mvr::ann ALIAS mvr_ann)
-set_target_properties(mvr_ann PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(mvr_ann PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ann)
 target_link_libraries(mvr_ann PUBLIC mvr::core
-                              PRIVATE faiss flann::flann_cpp mvr_hnswlib OpenMP::OpenMP_CXX)
+                              PRIVATE faiss flann::flann_cpp $<BUILD_INTERFACE:mvr_hnswlib> OpenMP::OpenMP_CXX)
 # Imported targets' include folders are SYSTEM already; say so explicitly for faiss and FLANN so a
 # future NO_SYSTEM_FROM_IMPORTED does not make -Werror trip on their headers.
 foreach(dep faiss flann::flann_cpp)

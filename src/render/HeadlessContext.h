@@ -6,16 +6,28 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace mvr {
 
 enum class GlBackend { OsMesa, Egl };
 
-// "osmesa" / "egl" (case-insensitive); throws std::invalid_argument listing the choices.
+// "osmesa" / "egl" (case-insensitive); throws std::invalid_argument listing the choices (and the
+// ones this build has). A known name is accepted even if this build lacks that backend.
 GlBackend parseGlBackend(std::string_view name);
 std::string_view glBackendName(GlBackend backend);
-// $MVR_GL if set (validated: a typo throws instead of silently picking another backend), else EGL,
-// which keeps working where Mesa has dropped OSMesa and on real GPUs.
+// The backends this build has, EGL first (the CMake options MVR_WITH_EGL and MVR_WITH_OSMESA
+// decide; a build has at least one).
+std::vector<GlBackend> availableGlBackends();
+bool isGlBackendAvailable(GlBackend backend);
+// The names of availableGlBackends() joined by `separator`, e.g. "egl, osmesa".
+std::string availableGlBackendNames(std::string_view separator = ", ");
+// parseGlBackend(), then throws std::invalid_argument naming the available backends if this build
+// lacks the one named.
+GlBackend parseAvailableGlBackend(std::string_view name);
+// $MVR_GL if set (validated: a typo, or a backend this build lacks, throws instead of silently
+// picking another one), else EGL, which keeps working where Mesa has dropped OSMesa and on real
+// GPUs; a build without EGL uses OSMesa.
 GlBackend defaultGlBackend();
 
 // An OpenGL 4.5 core context without a window, for the CLI and tests. It has only a token 16×16
@@ -31,7 +43,8 @@ GlBackend defaultGlBackend();
 class HeadlessContext {
 public:
     // Creates the context, makes it current and loads GL. Throws gl::GlError saying which step
-    // failed (for EGL: every display that was tried, with the eglGetError code name).
+    // failed (for EGL: every display that was tried, with the eglGetError code name), or that
+    // this build has no such backend (and which ones it has).
     static std::unique_ptr<HeadlessContext> create(GlBackend backend);
     static std::unique_ptr<HeadlessContext> create() { return create(defaultGlBackend()); }
 

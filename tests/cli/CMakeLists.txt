@@ -8,7 +8,7 @@ set(mvr "$<TARGET_FILE:mvr>")
 # Full-data modes: the first frame computes the positions, the repeats find them cached;
 # both are printed, and the first frame is not the (near-zero) composite time alone.
 add_test(NAME cli.render.full-first-frame
-         COMMAND sh -c "rm -rf '${out}/full' && '${mvr}' phantom --out '${out}/full' --size 12 --dims 4 --seed 1 >/dev/null && '${mvr}' render --scene '${out}/full/scene.json' --mode full --size 32x32 --repeat 3 --gl osmesa --out '${out}/full/f.png' > '${out}/full.log' && cat '${out}/full.log' && grep -q 'first frame [0-9.]* ms (positions [0-9.]* ms, composite [0-9.]* ms); 2 repeats of the same view reuse the cache' '${out}/full.log' && test -s '${out}/full/f.png'")
+         COMMAND sh -c "rm -rf '${out}/full' && '${mvr}' phantom --out '${out}/full' --size 12 --dims 4 --seed 1 >/dev/null && '${mvr}' render --scene '${out}/full/scene.json' --mode full --size 32x32 --repeat 3 --gl ${MVR_TEST_GL_BACKEND} --out '${out}/full/f.png' > '${out}/full.log' && cat '${out}/full.log' && grep -q 'first frame [0-9.]* ms (positions [0-9.]* ms, composite [0-9.]* ms); 2 repeats of the same view reuse the cache' '${out}/full.log' && test -s '${out}/full/f.png'")
 # A number no double holds is a syntax error naming the scene file (exit 2, not an uncaught json exception).
 add_test(NAME cli.scene.number-overflow
          COMMAND sh -c "mkdir -p '${out}' && printf '{\"mvr_scene\": 1, \"volume\": {\"file\": \"v.nrrd\"}, \"embedding\": {\"file\": \"e.npy\"}, \"settings\": {\"step_size\": 1e400}}' > '${out}/big.json' && '${mvr}' info '${out}/big.json' > '${out}/big.log' 2>&1; rc=$?; cat '${out}/big.log'; test $rc -eq 2 && grep -q 'big.json' '${out}/big.log'")
@@ -18,7 +18,7 @@ add_test(NAME cli.phantom.whole-numbers
 # Basic modes: the first (cold) frame is reported apart, time and prepare; "ms per frame" is the
 # median of frames 2..N (the old line gave the median of all N and the last frame's prepare).
 add_test(NAME cli.render.repeat-first-frame
-         COMMAND sh -c "rm -rf '${out}/rep' && mkdir -p '${out}/rep' && '${mvr}' phantom --out '${out}/rep' --size 16 --dims 4 >/dev/null && '${mvr}' render --scene '${out}/rep/scene.json' --mode nn --size 16x16 --repeat 3 --gl osmesa --out '${out}/rep/a.png' > '${out}/rep/3.log' && '${mvr}' render --scene '${out}/rep/scene.json' --mode nn --size 16x16 --gl osmesa --out '${out}/rep/b.png' > '${out}/rep/1.log' && cat '${out}/rep/3.log' '${out}/rep/1.log' && grep -q ': [0-9.]* ms per frame (median of frames 2..3; prepare [0-9.]* ms); first frame [0-9.]* ms (prepare [0-9.]* ms)' '${out}/rep/3.log' && grep -q ': [0-9.]* ms per frame (the first frame; prepare [0-9.]* ms)' '${out}/rep/1.log'")
+         COMMAND sh -c "rm -rf '${out}/rep' && mkdir -p '${out}/rep' && '${mvr}' phantom --out '${out}/rep' --size 16 --dims 4 >/dev/null && '${mvr}' render --scene '${out}/rep/scene.json' --mode nn --size 16x16 --repeat 3 --gl ${MVR_TEST_GL_BACKEND} --out '${out}/rep/a.png' > '${out}/rep/3.log' && '${mvr}' render --scene '${out}/rep/scene.json' --mode nn --size 16x16 --gl ${MVR_TEST_GL_BACKEND} --out '${out}/rep/b.png' > '${out}/rep/1.log' && cat '${out}/rep/3.log' '${out}/rep/1.log' && grep -q ': [0-9.]* ms per frame (median of frames 2..3; prepare [0-9.]* ms); first frame [0-9.]* ms (prepare [0-9.]* ms)' '${out}/rep/3.log' && grep -q ': [0-9.]* ms per frame (the first frame; prepare [0-9.]* ms)' '${out}/rep/1.log'")
 # Options are checked before the scene is loaded or the phantom generated: the error names the
 # option (here the scene file does not even exist), and --sizes is called --sizes.
 add_test(NAME cli.options.checked-first
@@ -46,7 +46,22 @@ add_test(NAME cli.phantom.seed-range
          COMMAND sh -c "rm -rf '${out}/seed' && mkdir -p '${out}/seed' && cd '${out}/seed' && \
            if '${mvr}' phantom --out p --size 8 --dims 2 --seed 99999999999999999999 > bad.log 2>&1; then exit 1; fi; cat bad.log; grep -q -- '--seed' bad.log && test ! -e p/scene.json || exit 1; \
            '${mvr}' phantom --out q --size 8 --dims 2 --seed 18446744073709551615 > ok.log && grep -q 's18446744073709551615' ok.log")
+# --gl offers the backends this build has (MVR_GL_BACKENDS): its help lists them, and a typo or a
+# backend the build lacks fails naming them, before the scene is loaded.
+string(JOIN ", " gl_names ${MVR_GL_BACKENDS})
+string(JOIN "|" gl_bar ${MVR_GL_BACKENDS})
+set(gl_missing_checks "")
+foreach(b egl osmesa)
+  if(NOT b IN_LIST MVR_GL_BACKENDS)
+    string(APPEND gl_missing_checks "if '${mvr}' render --scene missing.json --gl ${b} --out a.png > ${b}.log 2>&1; then exit 1; fi; cat ${b}.log; grep -q -- '--gl.*no ${b} GL backend.*it has: ${gl_names}' ${b}.log || exit 1; ")
+  endif()
+endforeach()
+add_test(NAME cli.options.gl-backends
+         COMMAND sh -c "rm -rf '${out}/gl' && mkdir -p '${out}/gl' && cd '${out}/gl' && \
+           '${mvr}' render --help > help.log && grep -q -- '--gl.*GL backend ${gl_bar} (the ones this build has' help.log || exit 1; \
+           if '${mvr}' render --scene missing.json --gl bogus --out a.png > bogus.log 2>&1; then exit 1; fi; cat bogus.log; grep -q 'this build has: ${gl_names})' bogus.log || exit 1; \
+           ${gl_missing_checks}test ! -e a.png")
 set_tests_properties(cli.render.full-first-frame cli.scene.number-overflow cli.phantom.whole-numbers
                      cli.render.repeat-first-frame cli.options.checked-first cli.bench.duplicates cli.phantom.too-large
-                     cli.phantom.seed-range PROPERTIES LABELS cli TIMEOUT 120)
+                     cli.phantom.seed-range cli.options.gl-backends PROPERTIES LABELS cli TIMEOUT 120)
 set_property(TEST cli.render.full-first-frame APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)

@@ -1,4 +1,5 @@
-# Image regression of the renderer: one CTest test per case file per GL backend (label `render`).
+# Image regression of the renderer: one CTest test per case file per GL backend this build has
+# (MVR_GL_BACKENDS; label `render`).
 # Cases are data (cases/*.json, format in README.md); adding a file and re-running CMake — or
 # just the build, thanks to CONFIGURE_DEPENDS — adds its tests.
 if(NOT TARGET mvr_render)
@@ -13,7 +14,7 @@ set(MVR_RENDER_OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 file(GLOB MVR_RENDER_CASES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cases/*.json)
 foreach(case IN LISTS MVR_RENDER_CASES)
   get_filename_component(name ${case} NAME_WLE)
-  foreach(backend osmesa egl)
+  foreach(backend IN LISTS MVR_GL_BACKENDS)
     add_test(NAME render.${name}.${backend}
              COMMAND mvr_render_regress --case ${case} --backend ${backend} --out ${MVR_RENDER_OUT}/${backend})
     set_tests_properties(render.${name}.${backend} PROPERTIES LABELS render TIMEOUT 120)
@@ -53,7 +54,7 @@ endfunction()
 # current rendering (out of W/out, so it leaves no failure image there).
 macro(harness_paths name)
   set(W ${CMAKE_CURRENT_BINARY_DIR}/selftest/${name})
-  set(HARNESS "${H}|--case|${ST}/harness.json|--backend|osmesa|--tolerances|${ST}/tolerances.json")
+  set(HARNESS "${H}|--case|${ST}/harness.json|--backend|${MVR_TEST_GL_BACKEND}|--tolerances|${ST}/tolerances.json")
   set(BASE "${HARNESS}|--refs|${W}/base|--out|${W}/base-out|--update")
 endmacro()
 
@@ -61,9 +62,9 @@ endmacro()
 # run's --refs and --tolerances.
 harness_paths(missing-reference)
 mvr_harness_selftest(missing-reference -DCLEAN=${W}
-  "-DSTEP1=${H}|--case|${ST}/missing-reference.json|--backend|osmesa|--refs|${W}/no-refs|--tolerances|${CMAKE_CURRENT_SOURCE_DIR}/tolerances.json|--out|${W}/out"
+  "-DSTEP1=${H}|--case|${ST}/missing-reference.json|--backend|${MVR_TEST_GL_BACKEND}|--refs|${W}/no-refs|--tolerances|${CMAKE_CURRENT_SOURCE_DIR}/tolerances.json|--out|${W}/out"
   -DRC1=1
-  "-DMATCH1=FAIL missing-reference: no reference image .*create it with: mvr_render_regress --case .*missing-reference.json --backend osmesa --out .* --refs .*/no-refs --tolerances .*/tolerances.json --update"
+  "-DMATCH1=FAIL missing-reference: no reference image .*create it with: mvr_render_regress --case .*missing-reference.json --backend ${MVR_TEST_GL_BACKEND} --out .* --refs .*/no-refs --tolerances .*/tolerances.json --update"
   -DEXISTS1=${W}/out/missing-reference.rendered.png)
 
 # A changed image is caught: a real case against its own reference with 300 of its 16384 pixels
@@ -73,7 +74,7 @@ harness_paths(changed-reference)
 set(changed_case mip-p32-d4-axis-x)
 mvr_harness_selftest(changed-reference -DCLEAN=${W}
   "-DSTEP1=${PNG}|alter|${CMAKE_CURRENT_SOURCE_DIR}/refs/${changed_case}.png|${W}/refs/${changed_case}.png|300|0|40"
-  "-DSTEP2=${H}|--case|${CMAKE_CURRENT_SOURCE_DIR}/cases/${changed_case}.json|--backend|osmesa|--refs|${W}/refs|--out|${W}/out"
+  "-DSTEP2=${H}|--case|${CMAKE_CURRENT_SOURCE_DIR}/cases/${changed_case}.json|--backend|${MVR_TEST_GL_BACKEND}|--refs|${W}/refs|--out|${W}/out"
   -DRC2=1
   "-DMATCH2=FAIL ${changed_case}: differs from .*/refs/${changed_case}.png: [0-9.]+% of pixels over 2/255 .300 px.*if the change is intended: .*--refs .*/refs --update"
   "-DEXISTS2=${W}/out/${changed_case}.rendered.png|${W}/out/${changed_case}.reference.png|${W}/out/${changed_case}.diff.png")
@@ -138,7 +139,7 @@ mvr_harness_selftest(stale-failures -DCLEAN=${W} "-DTOUCH=${stale}|${W}/out/othe
 # A non-finite or out-of-[0, 1] value in the float image fails the case even where the 8-bit image
 # (clamped on readback) matches the reference and the clamped value would match the oracle.
 harness_paths(invalid-float)
-set(ORACLE "${H}|--case|${ST}/harness-oracle.json|--backend|osmesa|--tolerances|${ST}/tolerances.json|--refs|${W}/base|--out|${W}/out")
+set(ORACLE "${H}|--case|${ST}/harness-oracle.json|--backend|${MVR_TEST_GL_BACKEND}|--tolerances|${ST}/tolerances.json|--refs|${W}/base|--out|${W}/out")
 mvr_harness_selftest(invalid-float -DCLEAN=${W}
   "-DSTEP1=${BASE}"
   "-DSTEP2=${ORACLE}" "-DMATCH2=oracle: ok"

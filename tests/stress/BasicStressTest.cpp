@@ -9,6 +9,7 @@
 #include "render/Renderer.h"
 
 #include "render/FloatImageCompare.h"
+#include "render/GlTestContext.h"
 
 #include <gtest/gtest.h>
 
@@ -242,7 +243,7 @@ TEST_P(BasicStress, DegenerateVolumesRenderOrFailClearly) {
     EXPECT_THROW(renderer->render(s, Camera::framing(ph.volume.size()), 0, 10), InputError);
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, BasicStress, ::testing::Values(GlBackend::OsMesa, GlBackend::Egl),
+INSTANTIATE_TEST_SUITE_P(Backends, BasicStress, ::testing::ValuesIn(test::testBackends()),
                          [](const auto& p) { return std::string(glBackendName(p.param)); });
 
 } // namespace

@@ -144,8 +144,7 @@ Action addBenchCommand(CLI::App& app) {
     cmd->add_option("--sizes", o->sizes, "comma-separated image sizes WxH")->capture_default_str();
     cmd->add_option("--runs", o->runs, "timed renders per configuration")->check(CLI::Range(1, 1000))->capture_default_str();
     cmd->add_option("--warmup", o->warmup, "untimed renders first")->check(CLI::Range(0, 100))->capture_default_str();
-    cmd->add_option("--gl", o->gl, "GL backend osmesa|egl (default: $MVR_GL or egl)")
-        ->check(CLI::IsMember({"osmesa", "egl"}, CLI::ignore_case));
+    addGlOption(cmd, o->gl);
     cmd->add_option("--ess", o->ess, "empty-space skipping on|off|both")
         ->check(CLI::IsMember({"on", "off", "both"}))
         ->capture_default_str();
@@ -176,7 +175,7 @@ Action addBenchCommand(CLI::App& app) {
         if (modes.empty() || sizes.empty()) throw CLI::ValidationError("--modes/--sizes", "at least one entry each");
         const std::vector<bool> essList =
             o->ess == "both" ? std::vector<bool>{true, false} : std::vector<bool>{o->ess == "on"};
-        const GlBackend glBackend = o->gl.empty() ? defaultGlBackend() : parseGlBackend(o->gl);
+        const GlBackend glBackend = glBackendOption(o->gl);
         checkSettingAssignments(o->set);
 
         Scene scene = o->scene.empty() ? phantomSceneOption(o->phantom) : loadScene(o->scene);

@@ -603,7 +603,7 @@ Action addBenchFullCommand(CLI::App& app) {
     cmd->add_option("--threads", o->threads, "threads (0 = all cores)")
         ->check(CLI::Range(0, 1024))
         ->capture_default_str();
-    cmd->add_option("--gl", o->gl, "GL backend osmesa|egl (default: $MVR_GL or egl)");
+    addGlOption(cmd, o->gl);
     cmd->add_flag("--serial-builds", o->serialBuilds,
                   "build every graph index on one thread (deterministic: errors reproduce from run to run; "
                   "cached apart in DIR/index-cache-serial); searches still use --threads");
@@ -797,7 +797,7 @@ Action addBenchFullCommand(CLI::App& app) {
         std::unique_ptr<gl::Texture> target;
         auto gl = [&]() {
             if (!ctx) {
-                ctx = HeadlessContext::create(o->gl.empty() ? defaultGlBackend() : parseGlBackend(o->gl));
+                ctx = HeadlessContext::create(glBackendOption(o->gl));
                 target = std::make_unique<gl::Texture>(gl::Texture::create2D(GL_RGBA32F, w, h));
             }
         };

@@ -60,6 +60,28 @@ void addSetOption(CLI::App* cmd, std::vector<std::string>& assignments) {
         ->type_name("KEY=VALUE");
 }
 
+#ifdef MVR_HAVE_RENDER
+void addGlOption(CLI::App* cmd, std::string& gl) {
+    const std::string names = availableGlBackendNames("|");
+    const std::string fallback(glBackendName(availableGlBackends().front()));
+    cmd->add_option("--gl", gl, "GL backend " + names + " (the ones this build has; default: $MVR_GL or " + fallback + ")")
+        ->check(CLI::Validator(
+            [](std::string& value) -> std::string {
+                try {
+                    (void)parseAvailableGlBackend(value);
+                    return {};
+                } catch (const std::invalid_argument& e) {
+                    return e.what();
+                }
+            },
+            "BACKEND", "GL backend"));
+}
+
+GlBackend glBackendOption(const std::string& gl) {
+    return gl.empty() ? defaultGlBackend() : parseAvailableGlBackend(gl);
+}
+#endif
+
 double median(std::vector<double> v) {
     if (v.empty()) return 0.0;
     std::sort(v.begin(), v.end());

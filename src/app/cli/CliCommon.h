@@ -2,6 +2,9 @@
 // Small parsing helpers shared by the CLI commands.
 #include "core/RenderSettings.h"
 #include "core/Scene.h"
+#ifdef MVR_HAVE_RENDER
+#include "render/HeadlessContext.h"
+#endif
 
 #include <cstdint>
 #include <functional>
@@ -25,6 +28,13 @@ void checkSettingAssignments(const std::vector<std::string>& assignments);
 void applySettings(Scene& scene, const std::vector<std::string>& assignments);
 // Adds the repeatable --set option to a command.
 void addSetOption(CLI::App* cmd, std::vector<std::string>& assignments);
+#ifdef MVR_HAVE_RENDER
+// Adds --gl to a command. Its help lists the backends this build has; a typo or a backend the build
+// lacks fails the parse with a message naming the available ones.
+void addGlOption(CLI::App* cmd, std::string& gl);
+// The backend --gl names, or defaultGlBackend() ($MVR_GL, else EGL, else OSMesa) when it is empty.
+GlBackend glBackendOption(const std::string& gl);
+#endif
 double median(std::vector<double> v);
 // "a,b,,c" → {"a", "b", "c"}.
 std::vector<std::string> splitCommas(const std::string& s);

@@ -31,8 +31,7 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option("--scene", o->scene, "scene JSON")->required();
     cmd->add_option("--mode", o->mode, "render mode, overrides the scene's: " + renderModeChoices());
     cmd->add_option("--size", o->size, "image size WxH")->capture_default_str();
-    cmd->add_option("--gl", o->gl, "GL backend osmesa|egl (default: $MVR_GL or egl)")
-        ->check(CLI::IsMember({"osmesa", "egl"}, CLI::ignore_case));
+    addGlOption(cmd, o->gl);
     cmd->add_option("--out", o->out, "output PNG")->required();
     cmd->add_option("--repeat", o->repeat,
                     "render this many times; report the first frame and the median of the others")
@@ -43,7 +42,7 @@ Action addRenderCommand(CLI::App& app) {
         const std::optional<RenderMode> mode =
             o->mode.empty() ? std::nullopt : std::optional<RenderMode>(parseModeOption(o->mode));
         const auto [w, h] = parseSize(o->size);
-        const GlBackend backend = o->gl.empty() ? defaultGlBackend() : parseGlBackend(o->gl);
+        const GlBackend backend = glBackendOption(o->gl);
         checkSettingAssignments(o->set);
         Scene scene = loadScene(o->scene);
         if (mode) scene.settings.mode = *mode;

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace mvr::test {
 
@@ -21,12 +22,29 @@ private:
     std::unique_ptr<HeadlessContext> context_;
 };
 
+// The backends this build has (HeadlessContext's availableGlBackends(): a build may lack EGL or
+// OSMesa), for ::testing::ValuesIn. Tests instantiated over them exist only for those backends.
+inline std::vector<GlBackend> testBackends() { return availableGlBackends(); }
+// One backend for tests that need a context but do not compare backends: OSMesa if the build has
+// it (deterministic llvmpipe everywhere), else EGL.
+inline GlBackend anyTestBackend() {
+    return isGlBackendAvailable(GlBackend::OsMesa) ? GlBackend::OsMesa : GlBackend::Egl;
+}
+// Skips the calling test unless the build has both backends.
+#define MVR_REQUIRE_BOTH_BACKENDS()                                                                         \
+    do {                                                                                                    \
+        if (!::mvr::isGlBackendAvailable(::mvr::GlBackend::OsMesa) ||                                       \
+            !::mvr::isGlBackendAvailable(::mvr::GlBackend::Egl))                                            \
+            GTEST_SKIP() << "this build has only " << ::mvr::availableGlBackendNames();                     \
+    } while (false)
+
 inline std::string backendTestName(const ::testing::TestParamInfo<GlBackend>& info) {
     return info.param == GlBackend::OsMesa ? "OsMesa" : "Egl";
 }
 
 } // namespace mvr::test
 
+// Instantiates a GlContextTest-style suite once per backend this build has.
 #define MVR_INSTANTIATE_FOR_BACKENDS(Suite)                                                                   \
-    INSTANTIATE_TEST_SUITE_P(Backends, Suite, ::testing::Values(::mvr::GlBackend::OsMesa, ::mvr::GlBackend::Egl), \
+    INSTANTIATE_TEST_SUITE_P(Backends, Suite, ::testing::ValuesIn(::mvr::test::testBackends()),              \
                              ::mvr::test::backendTestName)

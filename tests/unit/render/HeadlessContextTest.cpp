@@ -8,7 +8,10 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace mvr {
 namespace {
@@ -32,13 +35,59 @@ TEST(HeadlessBackend, DefaultFollowsEnvironment) {
     const char* saved = std::getenv("MVR_GL");
     const std::string savedValue = saved != nullptr ? saved : "";
     ::unsetenv("MVR_GL");
-    EXPECT_EQ(defaultGlBackend(), GlBackend::Egl);
-    ::setenv("MVR_GL", "osmesa", 1);
-    EXPECT_EQ(defaultGlBackend(), GlBackend::OsMesa);
+    // EGL unless the build lacks it.
+    EXPECT_EQ(defaultGlBackend(), isGlBackendAvailable(GlBackend::Egl) ? GlBackend::Egl : GlBackend::OsMesa);
+    for (GlBackend b : {GlBackend::OsMesa, GlBackend::Egl}) {
+        ::setenv("MVR_GL", std::string(glBackendName(b)).c_str(), 1);
+        if (isGlBackendAvailable(b)) {
+            EXPECT_EQ(defaultGlBackend(), b);
+        } else {
+            EXPECT_THROW((void)defaultGlBackend(), std::invalid_argument);
+        }
+    }
     ::setenv("MVR_GL", "vulkan", 1);
     EXPECT_THROW((void)defaultGlBackend(), std::invalid_argument);
     if (saved != nullptr) ::setenv("MVR_GL", savedValue.c_str(), 1);
     else ::unsetenv("MVR_GL");
+}
+
+TEST(HeadlessBackend, AvailableBackendsMatchTheBuild) {
+    const std::vector<GlBackend> backends = availableGlBackends();
+    ASSERT_FALSE(backends.empty());
+    std::string names;
+    for (GlBackend b : backends) {
+        EXPECT_TRUE(isGlBackendAvailable(b));
+        names += (names.empty() ? "" : ", ") + std::string(glBackendName(b));
+    }
+    EXPECT_EQ(availableGlBackendNames(), names);
+    if (isGlBackendAvailable(GlBackend::Egl)) {
+        EXPECT_EQ(backends.front(), GlBackend::Egl);
+    }
+}
+
+// A backend the build lacks: parsing its name works, asking for it says what the build has.
+TEST(HeadlessBackend, MissingBackendNamesTheAvailableOnes) {
+    std::optional<GlBackend> missing;
+    for (GlBackend b : {GlBackend::OsMesa, GlBackend::Egl}) {
+        if (!isGlBackendAvailable(b)) missing = b;
+    }
+    if (!missing) GTEST_SKIP() << "this build has both backends";
+    const std::string name(glBackendName(*missing));
+    EXPECT_EQ(parseGlBackend(name), *missing);
+    try {
+        (void)parseAvailableGlBackend(name);
+        FAIL() << "no exception";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("no " + name), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(availableGlBackendNames()), std::string::npos) << e.what();
+    }
+    try {
+        (void)HeadlessContext::create(*missing);
+        FAIL() << "no exception";
+    } catch (const gl::GlError& e) {
+        EXPECT_NE(std::string(e.what()).find("no " + name), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(availableGlBackendNames()), std::string::npos) << e.what();
+    }
 }
 
 using HeadlessContextTest = GlContextTest;
@@ -93,6 +142,7 @@ float clearAndRead(float value) {
 }
 
 TEST(HeadlessSwitching, OsMesaThenEglThenOsMesaInOneProcess) {
+    MVR_REQUIRE_BOTH_BACKENDS();
     auto osmesa = HeadlessContext::create(GlBackend::OsMesa);
     EXPECT_FLOAT_EQ(clearAndRead(1.5f), 1.5f);
     auto osmesaTexture = gl::Texture::create2D(GL_R32F, 2, 2);
@@ -130,7 +180,7 @@ gl::GlProc nullProc(void*, const char*) { return nullptr; }
 void* objectProc(const char*) { return nullptr; }
 
 TEST(HeadlessLoader, FailedLoadThrowsAndMakeCurrentRecovers) {
-    auto context = HeadlessContext::create(GlBackend::OsMesa);
+    auto context = HeadlessContext::create(test::anyTestBackend());
     EXPECT_THROW(gl::loadGl(&nullProc, nullptr), gl::GlError);
     EXPECT_THROW(gl::loadGl([](const char*) -> gl::GlProc { return nullptr; }), gl::GlError);
     EXPECT_THROW(gl::loadGlFromObjectPointers(&objectProc), gl::GlError);
@@ -143,6 +193,7 @@ TEST(HeadlessLoader, FailedLoadThrowsAndMakeCurrentRecovers) {
 }
 
 TEST(HeadlessSwitching, EglThenOsMesaThenEgl) {
+    MVR_REQUIRE_BOTH_BACKENDS();
     auto egl = HeadlessContext::create(GlBackend::Egl);
     EXPECT_FLOAT_EQ(clearAndRead(1.0f), 1.0f);
     {

@@ -7,6 +7,7 @@
 #include "MaterialTestUtil.h"
 
 #include "core/Phantom.h"
+#include "render/GlTestContext.h"
 #include "render/HeadlessContext.h"
 #include "render/MaterialReference.h"
 #include "render/ReferenceRenderer.h"
@@ -119,7 +120,7 @@ TEST_P(MaterialOracle, GlMatchesCpuReference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, MaterialOracle,
-                         ::testing::Combine(::testing::Values(GlBackend::OsMesa, GlBackend::Egl),
+                         ::testing::Combine(::testing::ValuesIn(test::testBackends()),
                                             ::testing::Values(RenderMode::MaterialNN, RenderMode::MaterialEmbedded,
                                                               RenderMode::MaterialMC)),
                          [](const auto& p) {

@@ -4,6 +4,7 @@
 #include "core/Phantom.h"
 #include "core/TransferFunction.h"
 #include "render/FloatImageCompare.h"
+#include "render/GlTestContext.h"
 #include "render/HeadlessContext.h"
 #include "render/ReferenceRenderer.h"
 #include "render/Renderer.h"
@@ -119,7 +120,7 @@ TEST(OracleClip, NnNeverShowsAVoxelBeyondAClipFaceOnAVoxelBoundary) {
         cam.target = glm::dvec3(n / 2.0);
         cam.eye = cam.target + glm::dvec3(0.3, 0.2, fromAbove ? 2.5 * n : -2.5 * n);
         const std::vector<float> cpu = ReferenceRenderer(s).render(cam, 48, 48);
-        auto ctx = HeadlessContext::create(GlBackend::OsMesa);
+        auto ctx = HeadlessContext::create(test::anyTestBackend());
         Renderer renderer(ctx->limits());
         renderer.render(s, cam, 48, 48);
         const std::vector<float> gl = renderer.readFloat();
@@ -153,7 +154,7 @@ TEST(OracleBackground, ATranslucentBackgroundGivesStraightColours) {
     s.tf.addRegion(all);
     s.settings.mode = RenderMode::Preclass;
     const Camera cam = orbit(16, 30, 20, 2.0);
-    auto ctx = HeadlessContext::create(GlBackend::OsMesa);
+    auto ctx = HeadlessContext::create(test::anyTestBackend());
     Renderer renderer(ctx->limits());
     for (const glm::dvec4 bg : {glm::dvec4(0, 0, 0, 0), glm::dvec4(1, 0, 1, 0.5), glm::dvec4(0.2, 0.4, 0.6, 1.0)}) {
         s.settings.background = bg;
@@ -204,7 +205,7 @@ TEST(OracleMip, MaskedVoxelsDoNotChangeTheNormalisation) {
     EXPECT_EQ(vol->unmaskedRange(0).max, top);
     EXPECT_GT(vol->range(0).max, top);
     loud.volume = vol;
-    auto ctx = HeadlessContext::create(GlBackend::OsMesa);
+    auto ctx = HeadlessContext::create(test::anyTestBackend());
     Renderer renderer(ctx->limits());
     renderer.render(s, cam, 40, 32);
     const std::vector<float> quiet = renderer.readFloat();
@@ -246,7 +247,7 @@ TEST(OracleMip, RaysThroughMaskedAirShowTheBackground) {
     Camera cam;
     cam.target = glm::dvec3(n / 2.0);
     cam.eye = cam.target + glm::dvec3(0.4, 0.3, 2.2 * n);
-    auto ctx = HeadlessContext::create(GlBackend::OsMesa);
+    auto ctx = HeadlessContext::create(test::anyTestBackend());
     Renderer renderer(ctx->limits());
     renderer.render(s, cam, 48, 48);
     const std::vector<float> gl = renderer.readFloat();
@@ -283,7 +284,7 @@ const OracleCase kCases[] = {
 };
 
 INSTANTIATE_TEST_SUITE_P(Modes, Oracle,
-                         ::testing::Combine(::testing::Values(GlBackend::OsMesa, GlBackend::Egl),
+                         ::testing::Combine(::testing::ValuesIn(test::testBackends()),
                                             ::testing::ValuesIn(kCases)),
                          [](const auto& p) {
                              return std::string(glBackendName(std::get<0>(p.param))) + "_" +

@@ -168,7 +168,7 @@ std::string essName(const ::testing::TestParamInfo<std::tuple<GlBackend, RenderM
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, EssBitExactTest,
-                         ::testing::Combine(::testing::Values(GlBackend::OsMesa, GlBackend::Egl),
+                         ::testing::Combine(::testing::ValuesIn(test::testBackends()),
                                             ::testing::Values(RenderMode::Embedded, RenderMode::NN,
                                                               RenderMode::Preclass)),
                          essName);
