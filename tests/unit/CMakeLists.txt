@@ -19,3 +19,9 @@ foreach(lib ann pipeline render bench)
     mvr_unit_tests(mvr_${lib}_tests ${lib} mvr::${lib})
   endif()
 endforeach()
+# Tests that only make sense with one backend or with both are compiled in only where they apply
+# (never skipped at run time): the number of headless backends this build has.
+if(TARGET mvr_render_tests)
+  list(LENGTH MVR_GL_BACKENDS n_gl_backends)
+  target_compile_definitions(mvr_render_tests PRIVATE MVR_TEST_GL_BACKENDS=${n_gl_backends})
+endif()

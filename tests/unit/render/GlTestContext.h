@@ -30,14 +30,6 @@ inline std::vector<GlBackend> testBackends() { return availableGlBackends(); }
 inline GlBackend anyTestBackend() {
     return isGlBackendAvailable(GlBackend::OsMesa) ? GlBackend::OsMesa : GlBackend::Egl;
 }
-// Skips the calling test unless the build has both backends.
-#define MVR_REQUIRE_BOTH_BACKENDS()                                                                         \
-    do {                                                                                                    \
-        if (!::mvr::isGlBackendAvailable(::mvr::GlBackend::OsMesa) ||                                       \
-            !::mvr::isGlBackendAvailable(::mvr::GlBackend::Egl))                                            \
-            GTEST_SKIP() << "this build has only " << ::mvr::availableGlBackendNames();                     \
-    } while (false)
-
 inline std::string backendTestName(const ::testing::TestParamInfo<GlBackend>& info) {
     return info.param == GlBackend::OsMesa ? "OsMesa" : "Egl";
 }

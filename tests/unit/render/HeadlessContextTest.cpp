@@ -65,13 +65,15 @@ TEST(HeadlessBackend, AvailableBackendsMatchTheBuild) {
     }
 }
 
-// A backend the build lacks: parsing its name works, asking for it says what the build has.
+// A backend the build lacks: parsing its name works, asking for it says what the build has. Only
+// compiled into a build that lacks one (MVR_TEST_GL_BACKENDS, tests/unit/CMakeLists.txt).
+#if MVR_TEST_GL_BACKENDS < 2
 TEST(HeadlessBackend, MissingBackendNamesTheAvailableOnes) {
     std::optional<GlBackend> missing;
     for (GlBackend b : {GlBackend::OsMesa, GlBackend::Egl}) {
         if (!isGlBackendAvailable(b)) missing = b;
     }
-    if (!missing) GTEST_SKIP() << "this build has both backends";
+    ASSERT_TRUE(missing) << "the build was configured with one backend";
     const std::string name(glBackendName(*missing));
     EXPECT_EQ(parseGlBackend(name), *missing);
     try {
@@ -89,6 +91,7 @@ TEST(HeadlessBackend, MissingBackendNamesTheAvailableOnes) {
         EXPECT_NE(std::string(e.what()).find(availableGlBackendNames()), std::string::npos) << e.what();
     }
 }
+#endif
 
 using HeadlessContextTest = GlContextTest;
 
@@ -141,8 +144,9 @@ float clearAndRead(float value) {
     return tex.download<float>()[5];
 }
 
+// Switching needs both backends: only compiled into a build that has them.
+#if MVR_TEST_GL_BACKENDS == 2
 TEST(HeadlessSwitching, OsMesaThenEglThenOsMesaInOneProcess) {
-    MVR_REQUIRE_BOTH_BACKENDS();
     auto osmesa = HeadlessContext::create(GlBackend::OsMesa);
     EXPECT_FLOAT_EQ(clearAndRead(1.5f), 1.5f);
     auto osmesaTexture = gl::Texture::create2D(GL_R32F, 2, 2);
@@ -175,6 +179,7 @@ TEST(HeadlessSwitching, OsMesaThenEglThenOsMesaInOneProcess) {
     osmesa->makeCurrent();
     EXPECT_FLOAT_EQ(clearAndRead(7.5f), 7.5f);
 }
+#endif
 
 gl::GlProc nullProc(void*, const char*) { return nullptr; }
 void* objectProc(const char*) { return nullptr; }
@@ -192,8 +197,8 @@ TEST(HeadlessLoader, FailedLoadThrowsAndMakeCurrentRecovers) {
     EXPECT_FLOAT_EQ(clearAndRead(2.25f), 2.25f);
 }
 
+#if MVR_TEST_GL_BACKENDS == 2
 TEST(HeadlessSwitching, EglThenOsMesaThenEgl) {
-    MVR_REQUIRE_BOTH_BACKENDS();
     auto egl = HeadlessContext::create(GlBackend::Egl);
     EXPECT_FLOAT_EQ(clearAndRead(1.0f), 1.0f);
     {
@@ -208,6 +213,7 @@ TEST(HeadlessSwitching, EglThenOsMesaThenEgl) {
     egl2->makeCurrent();
     EXPECT_FLOAT_EQ(clearAndRead(5.0f), 5.0f);
 }
+#endif
 
 } // namespace
 } // namespace mvr
