@@ -1,5 +1,5 @@
 add_subdirectory(unit)
-foreach(dir render stress bench cli ui)
+foreach(dir render stress bench cli ui manivault)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -21,3 +21,8 @@ foreach(lib mvr_ui mvr_render mvr_glad mvr_pipeline mvr_ann mvr_core)
   endif()
 endforeach()
 mvr_warnings(mvr_plugin_linkcheck)
+
+# The ManiVault Studio plugins (view/), built only when the ManiVault v1.2 SDK is found. Where it is:
+# the cache variable MVR_MANIVAULT_DIR or ManiVault_DIR (<install>/cmake/mv), or the environment
+# variable ManiVault_DIR. Without it nothing below is built and the rest of the build is unchanged.
+include(${CMAKE_CURRENT_SOURCE_DIR}/ManiVault.cmake)

@@ -1,0 +1,345 @@
+// glad (through the render headers in VolumeViewWidget.h) before any Qt GL header.
+#include "ui/VolumeViewWidget.h"
+
+#include "MvrViewPlugin.h"
+
+#include "DataBridge.h"
+
+#include "core/Error.h"
+#include "core/Scene.h"
+#include "ui/MaterialMatrixWidget.h"
+#include "ui/SceneDocument.h"
+#include "ui/TfEditorWidget.h"
+
+#include <Application.h>
+#include <CoreInterface.h>
+#include <actions/PluginTriggerAction.h>
+#include <actions/WidgetAction.h>
+
+#include <nlohmann/json.hpp>
+
+#include <QLabel>
+#include <QTimer>
+#include <QVBoxLayout>
+
+#include <functional>
+
+namespace mvr::mvplugin {
+
+using namespace mv;
+using namespace mv::gui;
+
+namespace {
+
+// A docked panel whose widget is one of src/ui's editors (each widget a view of the document).
+class EditorAction : public WidgetAction {
+public:
+    using Make = std::function<QWidget*(QWidget* parent)>;
+    EditorAction(QObject* parent, const QString& title, Make make) : WidgetAction(parent, title), make_(std::move(make)) {}
+
+protected:
+    QWidget* getWidget(QWidget* parent, const std::int32_t& /*widgetFlags*/) override { return make_(parent); }
+
+private:
+    Make make_;
+};
+
+QString datasetKey(const Dataset<Points>& d) { return d.isValid() ? d->getId() : QString(); }
+
+} // namespace
+
+MvrViewPlugin::MvrViewPlugin(const plugin::PluginFactory* factory)
+    : ViewPlugin(factory),
+      doc_(std::make_unique<ui::SceneDocument>()),
+      dataGroup_(this, "Data", true),
+      volumePicker_(this, "Volume"),
+      embeddingPicker_(this, "Embedding"),
+      gridW_(this, "Grid W", 0, Volume::kMaxExtent, 0),
+      gridH_(this, "Grid H", 0, Volume::kMaxExtent, 0),
+      gridZ_(this, "Grid Z", 0, Volume::kMaxExtent, 0),
+      dataStatus_(this, "Status") {
+    auto isPoints = [](Dataset<DatasetImpl> d) { return d.isValid() && d->getDataType() == PointType; };
+    volumePicker_.setFilterFunction(isPoints);
+    embeddingPicker_.setFilterFunction(
+        [isPoints](Dataset<DatasetImpl> d) { return isPoints(d) && Dataset<Points>(d)->getNumDimensions() == 2; });
+    volumePicker_.setToolTip("A Points dataset with one point per voxel (x fastest), grid in xDim/yDim/zDim");
+    embeddingPicker_.setToolTip("A 2-D Points dataset: the t-SNE/UMAP embedding of the volume or of a subset of it");
+    for (IntegralAction* a : {&gridW_, &gridH_, &gridZ_})
+        a->setToolTip("The grid, when the volume dataset has no xDim/yDim/zDim properties (W·H·Z must be N)");
+    dataStatus_.setEnabled(false);
+    dataGroup_.addAction(&volumePicker_);
+    dataGroup_.addAction(&embeddingPicker_);
+    dataGroup_.addAction(&gridW_);
+    dataGroup_.addAction(&gridH_);
+    dataGroup_.addAction(&gridZ_);
+    dataGroup_.addAction(&dataStatus_);
+
+    connect(&volumePicker_, &DatasetPickerAction::datasetPicked, this, [this](Dataset<DatasetImpl> d) {
+        volume_ = d;
+        scheduleRebuild();
+    });
+    connect(&embeddingPicker_, &DatasetPickerAction::datasetPicked, this, [this](Dataset<DatasetImpl> d) {
+        embedding_ = d;
+        scheduleRebuild();
+    });
+    for (IntegralAction* a : {&gridW_, &gridH_, &gridZ_})
+        connect(a, &IntegralAction::valueChanged, this, [this](std::int32_t) { scheduleRebuild(); });
+    // A re-run t-SNE (or any new values) re-classifies without a reload.
+    connect(&volume_, &Dataset<Points>::dataChanged, this, [this] {
+        shownKey_.clear();
+        scheduleRebuild();
+    });
+    connect(&embedding_, &Dataset<Points>::dataChanged, this, [this] {
+        shownKey_.clear();
+        scheduleRebuild();
+    });
+    connect(&volume_, &Dataset<Points>::aboutToBeRemoved, this, [this] {
+        volume_ = Dataset<Points>();
+        scheduleRebuild();
+    });
+    connect(&embedding_, &Dataset<Points>::aboutToBeRemoved, this, [this] {
+        embedding_ = Dataset<Points>();
+        scheduleRebuild();
+    });
+}
+
+MvrViewPlugin::~MvrViewPlugin() = default;
+
+void MvrViewPlugin::init() {
+    QWidget& w = getWidget();
+    auto* layout = new QVBoxLayout(&w);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->setSpacing(0);
+    message_ = new QLabel(&w);
+    message_->setWordWrap(true);
+    message_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    message_->setStyleSheet("QLabel { color: #ffe0e0; background: #600010; padding: 6px; }");
+    message_->hide();
+    layout->addWidget(message_);
+    view_ = new ui::VolumeViewWidget(doc_.get(), &w);
+    layout->addWidget(view_, 1);
+
+    settings_ = new SettingsActions(this, doc_.get());
+    auto* tfAction = new EditorAction(this, "Transfer function",
+                                      [this](QWidget* parent) { return new ui::TfEditorWidget(doc_.get(), parent); });
+    auto* materialAction = new EditorAction(
+        this, "Material matrix", [this](QWidget* parent) { return new ui::MaterialMatrixWidget(doc_.get(), parent); });
+    addDockingAction(&dataGroup_, nullptr, DockAreaFlag::Left, false, AutoHideLocation::Left, QSize(256, 160));
+    addDockingAction(tfAction, nullptr, DockAreaFlag::Right, false, AutoHideLocation::Right, QSize(320, 320));
+    addDockingAction(materialAction, tfAction, DockAreaFlag::Bottom, true, AutoHideLocation::Right, QSize(256, 200));
+    WidgetAction* dockTo = &dataGroup_;
+    for (GroupAction* g : settings_->groups()) {
+        addDockingAction(g, dockTo, DockAreaFlag::Bottom, g != settings_->groups().front(), AutoHideLocation::Left,
+                         QSize(256, 160));
+        dockTo = g;
+    }
+
+    // Progress of index builds and full-data runs: a ManiVault task on the view, abort = cancel.
+    task_ = new ForegroundTask(this, "mvr render");
+    task_->setMayKill(true);
+    setProgressTask(task_);
+    connect(view_, &ui::VolumeViewWidget::runningChanged, this, [this](bool running) {
+        if (running) task_->setRunning();
+        else task_->setFinished();
+    });
+    connect(view_, &ui::VolumeViewWidget::progressChanged, this, [this](double f, const QString& stage) {
+        task_->setProgress(float(f), stage);
+    });
+    connect(task_, &Task::requestAbort, view_, &ui::VolumeViewWidget::cancelRun);
+    rebuild();
+}
+
+void MvrViewPlugin::loadData(const Datasets& datasets) {
+    if (datasets.isEmpty()) return;
+    // [volume, embedding], or one dataset: a 2-D one derived from something is an embedding of
+    // its source, anything else is a volume.
+    Dataset<Points> first = datasets[0];
+    if (datasets.size() >= 2) {
+        volumePicker_.setCurrentDataset(datasets[0]);
+        embeddingPicker_.setCurrentDataset(datasets[1]);
+        volume_ = datasets[0];
+        embedding_ = datasets[1];
+    } else if (first.isValid() && first->getNumDimensions() == 2 && first->isDerivedData()) {
+        Dataset<Points> src = first->getSourceDataset<Points>();
+        volumePicker_.setCurrentDataset(src);
+        embeddingPicker_.setCurrentDataset(first);
+        volume_ = src;
+        embedding_ = first;
+    } else {
+        volumePicker_.setCurrentDataset(first);
+        volume_ = first;
+        // The embedding: the first 2-D dataset derived from the volume, if there is one.
+        for (const Dataset<DatasetImpl>& d : mv::data().getAllDatasets({PointType})) {
+            Dataset<Points> p = d;
+            if (p.isValid() && p->isDerivedData() && p->getNumDimensions() == 2 &&
+                p->getSourceDataset<Points>()->getRawDataName() == first->getRawDataName()) {
+                embeddingPicker_.setCurrentDataset(p);
+                embedding_ = p;
+                break;
+            }
+        }
+    }
+    scheduleRebuild();
+}
+
+void MvrViewPlugin::scheduleRebuild() {
+    if (rebuildQueued_) return;
+    rebuildQueued_ = true;
+    QTimer::singleShot(0, this, [this] {
+        rebuildQueued_ = false;
+        rebuild();
+    });
+}
+
+void MvrViewPlugin::showDataError(const QString& text) {
+    dataError_ = text;
+    dataStatus_.setString(text.isEmpty() ? QString("shown") : text);
+    if (message_) {
+        message_->setText(text);
+        message_->setVisible(!text.isEmpty());
+    }
+    if (!text.isEmpty()) qWarning().noquote() << "mvr Volume View:" << text;
+}
+
+void MvrViewPlugin::rebuild() {
+    if (!view_) return; // before init()
+    const QString key = datasetKey(volume_) + "|" + datasetKey(embedding_) + "|" + QString::number(gridW_.getValue()) +
+                        "x" + QString::number(gridH_.getValue()) + "x" + QString::number(gridZ_.getValue());
+    if (key == shownKey_ && pendingScene_.isEmpty()) return;
+    try {
+        if (!volume_.isValid() && !embedding_.isValid()) {
+            doc_->setScene(Scene{});
+            shownKey_ = key;
+            showDataError("Pick a volume and its 2-D embedding (Data panel), or open the view from the data "
+                          "hierarchy's context menu.");
+            return;
+        }
+        const BridgedData data =
+            bridgeDatasets(volume_, embedding_, VolumeSize{gridW_.getValue(), gridH_.getValue(), gridZ_.getValue()});
+        const Scene& cur = doc_->scene();
+        Scene s;
+        s.name = volume_->getGuiName().toStdString();
+        s.tf = cur.tf;
+        s.settings = cur.settings;
+        if (cur.volume && cur.volume->size() == data.volume->size()) s.camera = cur.camera;
+        if (s.settings.mipDimension >= data.volume->dims()) s.settings.mipDimension = 0;
+        s.volume = data.volume;
+        s.embedding = data.embedding;
+        if (!pendingScene_.isEmpty()) {
+            const Scene p = sceneFromJson(nlohmann::json::parse(pendingScene_.toStdString()), "<project>");
+            s.tf = p.tf;
+            s.settings = p.settings;
+            s.camera = p.camera;
+            pendingScene_.clear();
+        }
+        doc_->setScene(std::move(s));
+        shownKey_ = key;
+        showDataError({});
+    } catch (const std::exception& e) { // InputError (bad data) or a JSON error: shown, never thrown at Studio
+        shownKey_ = key;
+        doc_->setScene(Scene{});
+        showDataError(QString::fromUtf8(e.what()));
+    }
+}
+
+QString MvrViewPlugin::sceneJson() const { return QString::fromStdString(sceneToJson(doc_->scene()).dump(1)); }
+
+QString MvrViewPlugin::applySceneJson(const QString& json) {
+    try {
+        const Scene p = sceneFromJson(nlohmann::json::parse(json.toStdString()), "<applySceneJson>");
+        Scene s = doc_->scene();
+        s.tf = p.tf;
+        s.settings = p.settings;
+        s.camera = p.camera;
+        doc_->setScene(std::move(s));
+        return {};
+    } catch (const std::exception& e) {
+        return QString::fromUtf8(e.what());
+    }
+}
+
+QString MvrViewPlugin::setSetting(const QString& key, const QString& value) {
+    return settings_ ? settings_->setFromText(key, value) : QString("not initialised");
+}
+
+QString MvrViewPlugin::viewError() const { return view_ ? view_->errorText() : QString("not initialised"); }
+bool MvrViewPlugin::hasFrame() const { return view_ && view_->hasFrame(); }
+int MvrViewPlugin::renderAttempts() const { return view_ ? view_->renderAttempts() : 0; }
+
+void MvrViewPlugin::setViewSize(int width, int height) {
+    if (!view_) return;
+    if (width > 0 && height > 0) {
+        view_->setMinimumSize(width, height);
+        view_->setFixedSize(width, height);
+    } else {
+        view_->setMinimumSize(200, 200);
+        view_->setMaximumSize(QWIDGETSIZE_MAX, QWIDGETSIZE_MAX);
+    }
+}
+
+QImage MvrViewPlugin::grabView() { return view_ ? view_->grabFramebuffer() : QImage(); }
+
+bool MvrViewPlugin::sameDataAsPickers() const {
+    return datasetKey(volume_) == volumePicker_.getCurrentDatasetId() &&
+           datasetKey(embedding_) == embeddingPicker_.getCurrentDatasetId();
+}
+
+QVariantMap MvrViewPlugin::toVariantMap() const {
+    QVariantMap m = ViewPlugin::toVariantMap();
+    volumePicker_.insertIntoVariantMap(m);
+    embeddingPicker_.insertIntoVariantMap(m);
+    gridW_.insertIntoVariantMap(m);
+    gridH_.insertIntoVariantMap(m);
+    gridZ_.insertIntoVariantMap(m);
+    // TF, settings and camera as mvr's scene JSON (the same text a scene.json holds, minus data).
+    m["mvrScene"] = sceneJson();
+    return m;
+}
+
+void MvrViewPlugin::fromVariantMap(const QVariantMap& m) {
+    ViewPlugin::fromVariantMap(m);
+    mv::util::variantMapMustContain(m, "mvrScene");
+    pendingScene_ = m["mvrScene"].toString();
+    gridW_.fromParentVariantMap(m);
+    gridH_.fromParentVariantMap(m);
+    gridZ_.fromParentVariantMap(m);
+    volumePicker_.fromParentVariantMap(m);
+    embeddingPicker_.fromParentVariantMap(m);
+    volume_ = volumePicker_.getCurrentDataset();
+    embedding_ = embeddingPicker_.getCurrentDataset();
+    shownKey_.clear();
+    scheduleRebuild();
+}
+
+// ---- factory ----
+
+MvrViewPluginFactory::MvrViewPluginFactory() = default;
+
+QIcon MvrViewPluginFactory::getIcon(const QColor& color) const {
+    return Application::getIconFont("FontAwesome").getIcon("cube", color);
+}
+
+plugin::ViewPlugin* MvrViewPluginFactory::produce() {
+    // mvr's view needs OpenGL 4.5 core; the widget asks for it itself (Studio's default is 3.3).
+    return new MvrViewPlugin(this);
+}
+
+DataTypes MvrViewPluginFactory::supportedDataTypes() const { return {PointType}; }
+
+PluginTriggerActions MvrViewPluginFactory::getPluginTriggerActions(const Datasets& datasets) const {
+    PluginTriggerActions actions;
+    if (datasets.isEmpty() || !PluginFactory::areAllDatasetsOfTheSameType(datasets, PointType)) return actions;
+    auto* self = const_cast<MvrViewPluginFactory*>(this);
+    auto open = [this](const Datasets& ds) { mv::plugins().requestViewPlugin(getKind(), nullptr, DockAreaFlag::Right, ds); };
+    if (datasets.size() == 1) {
+        actions << new PluginTriggerAction(self, this, "mvr Volume View", "Show the volume (and its embedding) in mvr",
+                                           getIcon(), [open, datasets](PluginTriggerAction&) { open(datasets); });
+    } else if (datasets.size() == 2) {
+        actions << new PluginTriggerAction(self, this, "mvr Volume View (volume + embedding)",
+                                           "Show the first dataset as the volume, classified by the second (2-D)",
+                                           getIcon(), [open, datasets](PluginTriggerAction&) { open(datasets); });
+    }
+    return actions;
+}
+
+} // namespace mvr::mvplugin

@@ -1,0 +1,99 @@
+#pragma once
+// "mvr Volume View": ManiVault Studio's view plugin of mvr. Thin: the view is src/ui's
+// VolumeViewWidget on a SceneDocument the plugin owns; the TF editor and the material matrix are
+// docked panels; the render settings are actions generated from the settings schema
+// (SettingsActions); ManiVault datasets become the scene's volume and embedding in DataBridge.
+// Glad (render headers, through VolumeViewWidget.h) is included by the .cpp before Qt's GL headers.
+#include "SettingsActions.h"
+
+#include <ViewPlugin.h>
+
+#include <Dataset.h>
+#include <ForegroundTask.h>
+#include <PointData/PointData.h>
+#include <actions/DatasetPickerAction.h>
+#include <actions/GroupAction.h>
+#include <actions/IntegralAction.h>
+#include <actions/StringAction.h>
+#include <actions/TriggerAction.h>
+
+#include <QImage>
+#include <QString>
+
+#include <memory>
+
+class QLabel;
+
+namespace mvr::ui {
+class SceneDocument;
+class VolumeViewWidget;
+} // namespace mvr::ui
+
+namespace mvr::mvplugin {
+
+class MvrViewPlugin : public mv::plugin::ViewPlugin {
+    Q_OBJECT
+public:
+    explicit MvrViewPlugin(const mv::plugin::PluginFactory* factory);
+    ~MvrViewPlugin() override;
+
+    void init() override;
+    // [volume] or [volume, embedding] (the data hierarchy's trigger actions, requestViewPlugin).
+    void loadData(const mv::Datasets& datasets) override;
+
+    QVariantMap toVariantMap() const override;
+    void fromVariantMap(const QVariantMap& variantMap) override;
+
+    // For hosts and the test driver (invokable by name: no type is shared across plugins).
+    // The scene's description as mvr scene JSON (TF, camera, settings; no data).
+    Q_INVOKABLE QString sceneJson() const;
+    // Applies TF, settings and camera of a scene JSON text; returns the error (empty = applied).
+    Q_INVOKABLE QString applySceneJson(const QString& json);
+    // Sets one render setting through its generated action; returns the error shown (empty = ok).
+    Q_INVOKABLE QString setSetting(const QString& key, const QString& value);
+    // Why the datasets could not be shown (empty = they are).
+    Q_INVOKABLE QString dataError() const { return dataError_; }
+    // The view's own error (a mode it cannot render, GL); empty when the last frame rendered.
+    Q_INVOKABLE QString viewError() const;
+    Q_INVOKABLE bool hasFrame() const;
+    Q_INVOKABLE int renderAttempts() const;
+    // Gives the view a fixed size in pixels (0 = free again).
+    Q_INVOKABLE void setViewSize(int width, int height);
+    Q_INVOKABLE QImage grabView();
+    Q_INVOKABLE bool sameDataAsPickers() const;
+
+private:
+    void scheduleRebuild();
+    void rebuild(); // datasets → scene
+    void showDataError(const QString& text);
+
+    std::unique_ptr<ui::SceneDocument> doc_;
+    ui::VolumeViewWidget* view_ = nullptr;
+    QLabel* message_ = nullptr;
+    SettingsActions* settings_ = nullptr;
+    mv::gui::GroupAction dataGroup_;
+    mv::gui::DatasetPickerAction volumePicker_;
+    mv::gui::DatasetPickerAction embeddingPicker_;
+    mv::gui::IntegralAction gridW_, gridH_, gridZ_;
+    mv::gui::StringAction dataStatus_;
+    mv::Dataset<Points> volume_, embedding_;
+    mv::ForegroundTask* task_ = nullptr;
+    QString dataError_;
+    QString pendingScene_; // from a project, applied once its datasets are shown
+    bool rebuildQueued_ = false;
+    QString shownKey_; // which datasets the scene holds
+};
+
+class MvrViewPluginFactory : public mv::plugin::ViewPluginFactory {
+    Q_INTERFACES(mv::plugin::ViewPluginFactory mv::plugin::PluginFactory)
+    Q_OBJECT
+    Q_PLUGIN_METADATA(IID "nl.mvr.MvrVolumeView" FILE "MvrViewPlugin.json")
+public:
+    MvrViewPluginFactory();
+    QIcon getIcon(const QColor& color = Qt::black) const override;
+    mv::plugin::ViewPlugin* produce() override;
+    mv::DataTypes supportedDataTypes() const override;
+    mv::gui::PluginTriggerActions getPluginTriggerActions(const mv::Datasets& datasets) const override;
+};
+
+} // namespace mvr::mvplugin
