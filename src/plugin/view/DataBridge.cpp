@@ -39,7 +39,8 @@ BridgedData bridgeDatasets(const mv::Dataset<Points>& volume, const mv::Dataset<
                          "W·H·Z = the number of points (" + std::to_string(n) + ")",
                          std::to_string(grid.x) + " × " + std::to_string(grid.y) + " × " + std::to_string(grid.z) +
                              " = " + std::to_string(grid.voxels()));
-    std::vector<float> values;
+    // populateDataForDimensions writes into a container of the right size (it does not resize).
+    std::vector<float> values(std::size_t(n) * std::size_t(std::max(d, 0)));
     std::vector<int> dimIdx(std::size_t(std::max(d, 0)));
     std::iota(dimIdx.begin(), dimIdx.end(), 0);
     volume->populateDataForDimensions<std::vector<float>, std::vector<int>>(values, dimIdx);
@@ -76,7 +77,7 @@ BridgedData bridgeDatasets(const mv::Dataset<Points>& volume, const mv::Dataset<
     if (std::int64_t(voxelOf.size()) != m)
         throw InputError(ename, "embedding", std::to_string(m) + " global indices", std::to_string(voxelOf.size()));
 
-    std::vector<float> xy;
+    std::vector<float> xy(std::size_t(2 * m));
     std::vector<int> xyDims{0, 1};
     embedding->populateDataForDimensions<std::vector<float>, std::vector<int>>(xy, xyDims);
     for (std::int64_t i = 0; i < 2 * m; ++i)

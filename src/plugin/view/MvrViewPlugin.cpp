@@ -124,15 +124,12 @@ void MvrViewPlugin::init() {
                                       [this](QWidget* parent) { return new ui::TfEditorWidget(doc_.get(), parent); });
     auto* materialAction = new EditorAction(
         this, "Material matrix", [this](QWidget* parent) { return new ui::MaterialMatrixWidget(doc_.get(), parent); });
+    // Docked panels (none auto-hidden: ADS 4.3.1 in v1.2 crashes docking next to an auto-hidden one).
     addDockingAction(&dataGroup_, nullptr, DockAreaFlag::Left, false, AutoHideLocation::Left, QSize(256, 160));
     addDockingAction(tfAction, nullptr, DockAreaFlag::Right, false, AutoHideLocation::Right, QSize(320, 320));
-    addDockingAction(materialAction, tfAction, DockAreaFlag::Bottom, true, AutoHideLocation::Right, QSize(256, 200));
-    WidgetAction* dockTo = &dataGroup_;
-    for (GroupAction* g : settings_->groups()) {
-        addDockingAction(g, dockTo, DockAreaFlag::Bottom, g != settings_->groups().front(), AutoHideLocation::Left,
-                         QSize(256, 160));
-        dockTo = g;
-    }
+    addDockingAction(materialAction, tfAction, DockAreaFlag::Bottom, false, AutoHideLocation::Right, QSize(256, 200));
+    for (GroupAction* g : settings_->groups())
+        addDockingAction(g, &dataGroup_, DockAreaFlag::Bottom, false, AutoHideLocation::Left, QSize(256, 160));
 
     // Progress of index builds and full-data runs: a ManiVault task on the view, abort = cancel.
     task_ = new ForegroundTask(this, "mvr render");
@@ -330,7 +327,11 @@ PluginTriggerActions MvrViewPluginFactory::getPluginTriggerActions(const Dataset
     PluginTriggerActions actions;
     if (datasets.isEmpty() || !PluginFactory::areAllDatasetsOfTheSameType(datasets, PointType)) return actions;
     auto* self = const_cast<MvrViewPluginFactory*>(this);
-    auto open = [this](const Datasets& ds) { mv::plugins().requestViewPlugin(getKind(), nullptr, DockAreaFlag::Right, ds); };
+    // v1.2's requestViewPlugin does not pass the datasets on: load them into the new view here.
+    auto open = [this](const Datasets& ds) {
+        if (plugin::ViewPlugin* v = mv::plugins().requestViewPlugin(getKind(), nullptr, DockAreaFlag::Right, ds))
+            v->loadData(ds);
+    };
     if (datasets.size() == 1) {
         actions << new PluginTriggerAction(self, this, "mvr Volume View", "Show the volume (and its embedding) in mvr",
                                            getIcon(), [open, datasets](PluginTriggerAction&) { open(datasets); });

@@ -9,6 +9,8 @@
 #include "core/Scene.h"
 
 #include <Application.h>
+#include <ApplicationStartupTask.h>
+#include <AbstractProjectManager.h>
 #include <CoreInterface.h>
 #include <PointData/PointData.h>
 
@@ -140,6 +142,7 @@ Scene referenceScene(const Data& d, QObject* view) {
 QObject* openView(const Datasets& ds) {
     plugin::ViewPlugin* v = mv::plugins().requestViewPlugin("mvr Volume View", nullptr, gui::DockAreaFlag::Right, ds);
     if (!v) return nullptr;
+    v->loadData(ds); // what the data hierarchy's trigger action does (v1.2 does not pass them on)
     QMetaObject::invokeMethod(v, "setViewSize", Qt::DirectConnection, Q_ARG(int, kW), Q_ARG(int, kH));
     return v;
 }
@@ -305,6 +308,9 @@ void caseBadData() {
 void run() {
     const QString which = qEnvironmentVariable("MVR_MV_TEST");
     say("case " + which);
+    // Views live in a project: a blank one, unless Studio opened one (-p).
+    if (!mv::projects().hasProject()) mv::projects().newBlankProject();
+    check(waitFor([] { return mv::projects().hasProject(); }, 20000), "Studio has a project");
     if (which == "modes") caseModes();
     else if (which == "tf-edit") caseTfEdit();
     else if (which == "bad-data") caseBadData();
@@ -333,6 +339,7 @@ void MvrTestDriverFactory::initialize() {
         if (!mv::core() || !mv::core()->isInitialized()) return;
         QMainWindow* w = Application::getMainWindow();
         if (!w || !w->isVisible()) return;
+        if (!Application::current()->getStartupTask().isFinished()) return;
         poll->stop();
         QTimer::singleShot(0, [] { run(); });
     });
