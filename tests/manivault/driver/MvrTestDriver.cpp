@@ -203,7 +203,8 @@ QObject* openPhantomView(Data& d) {
     QObject* view = openView({d.volume, d.embedding});
     check(view != nullptr, "the mvr Volume View opens on volume + embedding");
     if (!view) finish();
-    check(waitShown(view), "the view shows the datasets (" + call<QString>(view, "dataError") + ")");
+    const bool shown = waitShown(view);
+    check(shown, "the view shows the datasets" + (shown ? QString() : " (" + call<QString>(view, "dataError") + ")"));
     // The phantom's TF and camera, as a user's scene would bring them.
     const QString err = call<QString>(view, "applySceneJson",
                                       Q_ARG(QString, QString::fromStdString(sceneToJson(makePhantomScene(d.phantom)).dump())));
@@ -288,7 +289,7 @@ void caseBadData() {
     const std::vector<Bad> cases = {
         {"N != W*H*Z", {shortVol, shortEmb}, "W·H·Z"},
         {"no xDim/yDim/zDim", {noGrid, noGridEmb}, "xDim"},
-        {"3-D embedding", {d.volume, emb3}, "2-D"},
+        {"3-D embedding", {d.volume, emb3}, "2 dimensions per point"},
         {"embedding of another dataset", {d.volume, otherEmb}, "embedding of"},
         {"NaN values", {nanVol, nanEmb}, "NaN"},
     };
@@ -296,7 +297,13 @@ void caseBadData() {
         QObject* view = openView(b.ds);
         check(view != nullptr, b.name + ": the view opens");
         if (!view) continue;
-        const bool got = waitFor([&] { return !call<QString>(view, "dataError").isEmpty(); }, 20000);
+        // The view starts with "Pick a volume …" until its datasets are read.
+        const bool got = waitFor(
+            [&] {
+                const QString e = call<QString>(view, "dataError");
+                return !e.isEmpty() && !e.startsWith("Pick a volume");
+            },
+            20000);
         const QString msg = call<QString>(view, "dataError");
         check(got && msg.contains(b.expect), b.name + ": message \"" + msg + "\"");
     }
