@@ -7,7 +7,7 @@ else()
 endif()
 
 add_subdirectory(unit)
-foreach(dir render stress bench cli ui install)
+foreach(dir render stress bench cli ui install manivault)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
