@@ -21,7 +21,6 @@ using namespace mv::gui;
 
 namespace {
 
-constexpr int kDecimals = 4; // as mvr-studio's panel: values are the scene's rounded to 4 places
 
 QString qs(std::string_view v) { return QString::fromUtf8(v.data(), qsizetype(v.size())); }
 
@@ -53,7 +52,7 @@ SettingsActions::SettingsActions(QObject* parent, ui::SceneDocument* doc)
 
 bool SettingsActions::acts(const SettingSpec& spec, const RenderSettings& settings, int dims) {
     if (spec.belowDims && dims <= 0) return false;
-    return modeInfo(settings.mode).reads(spec.key);
+    return spec.acts(settings); // the mode reads it and it acts given the other settings
 }
 
 void SettingsActions::build(const SettingSpec& spec, GroupAction* group) {
@@ -89,7 +88,7 @@ void SettingsActions::build(const SettingSpec& spec, GroupAction* group) {
         break;
     }
     case SettingType::Double: {
-        auto* a = new DecimalAction(this, label, float(spec.min), float(spec.max), float(spec.min), kDecimals);
+        auto* a = new DecimalAction(this, label, float(spec.min), float(spec.max), float(spec.min), spec.decimals);
         a->setSingleStep(float(spec.uiStep > 0 ? spec.uiStep : 0.01));
         if (!spec.unit.empty()) a->setSuffix(" " + qs(spec.unit));
         connect(a, &DecimalAction::valueChanged, this, [this, sp](float v) {
@@ -124,7 +123,7 @@ void SettingsActions::build(const SettingSpec& spec, GroupAction* group) {
         const char* axes[3] = {"X", "Y", "Z"};
         for (int k = 0; k < 3; ++k) {
             auto* a = new DecimalAction(this, label + " " + axes[k], float(spec.min), float(spec.max), float(spec.min),
-                                        kDecimals);
+                                        spec.decimals);
             a->setSingleStep(float(spec.uiStep > 0 ? spec.uiStep : 0.01));
             connect(a, &DecimalAction::valueChanged, this, [this, sp, k](float v) {
                 if (updating_) return;

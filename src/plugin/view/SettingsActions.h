@@ -5,7 +5,8 @@
 // The actions hold no state of their own: a value change writes the scene's settings through
 // SceneDocument::setSettings (an invalid combination leaves the scene as it was and shows mvr's
 // error message in the error action), and every change of the scene's settings re-reads them.
-// An action is enabled exactly when the current mode reads its setting (mode table).
+// An action is enabled exactly where SettingSpec::acts says the setting acts (the mode reads it and
+// the other settings let it act: M only for the graph backends, …), like mvr-studio's panel.
 #include "core/SettingsSchema.h"
 
 #include <actions/GroupAction.h>
@@ -41,7 +42,7 @@ public:
     QString error() const;
     mv::gui::StringAction& errorAction() { return error_; }
 
-    // Whether the control of `spec` acts under `settings` (the mode reads it; mip_dimension also
+    // Whether the control of `spec` acts under `settings` (SettingSpec::acts; mip_dimension also
     // needs a volume with dimensions).
     static bool acts(const SettingSpec& spec, const RenderSettings& settings, int dims);
 
