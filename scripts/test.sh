@@ -5,6 +5,19 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash cmake/setup-debian.sh
 if [ -f cmake/setup-venv.sh ]; then bash cmake/setup-venv.sh; fi
-cmake --preset ci >/dev/null
+# The ManiVault plugins and their tests (label manivault) are built when a ManiVault v1.2 SDK is
+# found: $ManiVault_DIR, or the install location docs/manivault.md suggests.
+mv_args=()
+for d in "${ManiVault_DIR:-}" /opt/manivault/install/cmake/mv; do
+  if [ -n "$d" ] && [ -f "$d/ManiVaultConfig.cmake" ]; then
+    mv_args=("-DManiVault_DIR=$d")
+    echo "test.sh: ManiVault SDK in $d: the ManiVault plugins and their tests are built"
+    break
+  fi
+done
+if [ ${#mv_args[@]} -eq 0 ]; then
+  echo "test.sh: no ManiVault SDK (ManiVault_DIR unset, none in /opt/manivault): the ManiVault plugins and their tests are not built (docs/manivault.md)"
+fi
+cmake --preset ci "${mv_args[@]}" >/dev/null
 cmake --build --preset ci -j "$(nproc)"
 ctest --preset ci "$@"

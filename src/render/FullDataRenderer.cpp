@@ -155,9 +155,13 @@ void FullDataRenderer::updateTables(const Scene& scene, bool material) {
     }
 }
 
-FullDataRenderer::CompositorRevisions FullDataRenderer::compositorRevision(const Scene& scene, bool material) {
-    const RenderSettings& s = scene.settings;
-    std::vector<std::uint64_t> key = {material ? 1u : 0u, bitsOf(s.stepSize), bitsOf(s.ertThreshold)};
+FullDataRenderer::CompositeSpec FullDataRenderer::spec(const RenderSettings& s) {
+    return {s.stepSize, s.ertThreshold, s.background, s.clutterRemoval};
+}
+
+FullDataRenderer::CompositorRevisions FullDataRenderer::compositorRevision(const Scene& scene, const CompositeSpec& s,
+                                                                           bool material) {
+    std::vector<std::uint64_t> key = {material ? 1u : 0u, bitsOf(s.step), bitsOf(s.ertThreshold)};
     std::vector<std::uint64_t> ert = key;
     if (material) {
         key.insert(key.end(), {materialIdsRev_, transitionsRev_, voxelMaterialsKey_[0], voxelMaterialsKey_[1],
@@ -183,10 +187,10 @@ FullDataRenderer::CompositorRevisions FullDataRenderer::compositorRevision(const
         ++compositorRevision_;
         if (material)
             compositor_ = std::make_unique<pipeline::MaterialRayCompositor>(
-                materialIds_, transitions_, voxelMaterials_, scene.volume->size(), s.clutterRemoval, s.stepSize,
+                materialIds_, transitions_, voxelMaterials_, scene.volume->size(), s.clutterRemoval, s.step,
                 s.ertThreshold);
         else
-            compositor_ = std::make_unique<pipeline::ColorRayCompositor>(colorTf_.image(), s.stepSize, s.ertThreshold);
+            compositor_ = std::make_unique<pipeline::ColorRayCompositor>(colorTf_.image(), s.step, s.ertThreshold);
     }
     if (ert != ertKey_) {
         ertKey_ = ert;
@@ -202,14 +206,15 @@ bool FullDataRenderer::compositesOnCpu() const {
            r.find("swrast") != std::string::npos;
 }
 
-bool FullDataRenderer::compositeBatchCpu(std::size_t b, const Scene& scene, int width, int height) {
+bool FullDataRenderer::compositeBatchCpu(std::size_t b, const Scene& scene, const CompositeSpec& spec, int width,
+                                         int height) {
     const pipeline::PositionCache& cache = pipeline_.cache();
     const pipeline::RayBatch& batch = cache.batches()[b];
-    const glm::dvec4 bg = scene.settings.background;
+    const glm::dvec4 bg = spec.background;
     const bool useBasis = scene.settings.mode == RenderMode::Full && basis_.usable();
     bool fresh = false;
     if (useBasis && basisVersion_[b] != cache.batchVersion(b)) {
-        basis_.composite(cache, batch.rayBegin, batch.rayEnd, scene.settings.stepSize, scene.settings.ertThreshold);
+        basis_.composite(cache, batch.rayBegin, batch.rayEnd, spec.step, spec.ertThreshold);
         basisVersion_[b] = cache.batchVersion(b);
         fresh = true;
     }
@@ -233,8 +238,8 @@ bool FullDataRenderer::compositeBatchCpu(std::size_t b, const Scene& scene, int 
     return fresh;
 }
 
-void FullDataRenderer::clearTarget(const Scene& scene, gl::Texture& target) {
-    const glm::vec4 bg(scene.settings.background);
+void FullDataRenderer::clearTarget(const CompositeSpec& spec, gl::Texture& target) {
+    const glm::vec4 bg(spec.background);
     glClearTexImage(target.id(), 0, GL_RGBA, GL_FLOAT, &bg[0]);
 }
 
@@ -263,12 +268,11 @@ void FullDataRenderer::uploadBatch(std::size_t b) {
     g.version = cache.batchVersion(b);
 }
 
-TextureBinder FullDataRenderer::bindCommon(const gl::Program& p, const Scene& scene, bool material, int width, int height,
-                                  gl::Texture& target) {
-    const RenderSettings& s = scene.settings;
+TextureBinder FullDataRenderer::bindCommon(const gl::Program& p, const Scene& scene, const CompositeSpec& s,
+                                           bool material, int width, int height, gl::Texture& target) {
     p.use();
     p.setUniform("uImageSize", glm::ivec2(width, height));
-    p.setUniform("uStep", float(s.stepSize));
+    p.setUniform("uStep", float(s.step));
     p.setUniform("uErtThreshold", float(s.ertThreshold));
     p.setUniform("uBackground", glm::vec4(s.background));
     const VolumeSize vs = scene.volume->size();
@@ -311,12 +315,12 @@ void FullDataRenderer::fillPendingOnGpu(const std::vector<std::uint8_t>& pending
     glDispatchCompute(GLuint((width + 7) / 8), GLuint((height + 7) / 8), 1);
 }
 
-void FullDataRenderer::compositeBatch(std::size_t b, const Scene& scene, bool material, int width, int height,
-                                      gl::Texture& target) {
+void FullDataRenderer::compositeBatch(std::size_t b, const Scene& scene, const CompositeSpec& spec, bool material,
+                                      int width, int height, gl::Texture& target) {
     const BatchGpu& g = batches_[b];
     if (!g.rays || g.rayCount == 0) return;
     const gl::Program& p = program(material, false);
-    bindCommon(p, scene, material, width, height, target);
+    bindCommon(p, scene, spec, material, width, height, target);
     g.rays.bindBase(GL_SHADER_STORAGE_BUFFER, fullbind::kRays);
     g.positions.bindBase(GL_SHADER_STORAGE_BUFFER, fullbind::kPositions);
     g.open.bindBase(GL_SHADER_STORAGE_BUFFER, fullbind::kOpen);
@@ -358,7 +362,8 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
         basisVersion_.assign(cache.batches().size(), 0);
         shownTarget_ = 0;
     }
-    const CompositorRevisions rev = compositorRevision(scene, material);
+    const CompositeSpec cs = spec(rs); // the frame's step, ERT threshold, background and clutter rule
+    const CompositorRevisions rev = compositorRevision(scene, cs, material);
     pipeline_.setCompositor(compositor_.get(), rev.ert);
     const pipeline::StepReport step = pipeline_.step();
     info.pipelineMs = msSince(t0);
@@ -367,27 +372,27 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
     const bool cpu = compositesOnCpu();
     if (cpu && !material &&
         (basisTfRevision_ != scene.tf.colorRevision() || basis_.rays() != cache.plan().rays.size() ||
-         basisVersion_.size() != cache.batches().size() || basisErt_ != rs.ertThreshold)) {
+         basisVersion_.size() != cache.batches().size() || basisErt_ != cs.ertThreshold)) {
         // A new colour TF or a new run: the stored basis weights survive iff the basis rasters and
         // the rays are unchanged (a colour-only edit), see pipeline/ColorBasis.h. The weights
         // include early ray termination, so a new ERT threshold recomposites them.
         if (!basis_.update(scene.tf, colorTf_.image().size, cache.plan().rays.size()) ||
-            basisVersion_.size() != cache.batches().size() || basisErt_ != rs.ertThreshold)
+            basisVersion_.size() != cache.batches().size() || basisErt_ != cs.ertThreshold)
             basisVersion_.assign(cache.batches().size(), 0);
         basisTfRevision_ = scene.tf.colorRevision();
-        basisErt_ = rs.ertThreshold;
+        basisErt_ = cs.ertThreshold;
     }
-    const std::uint64_t shownKey = rev.shown ^ (bitsOf(rs.background.r) * 3) ^ (bitsOf(rs.background.g) * 5) ^
-                                   (bitsOf(rs.background.b) * 7) ^ (bitsOf(rs.background.a) * 11) ^ (cpu ? 13u : 0u);
+    const std::uint64_t shownKey = rev.shown ^ (bitsOf(cs.background.r) * 3) ^ (bitsOf(cs.background.g) * 5) ^
+                                   (bitsOf(cs.background.b) * 7) ^ (bitsOf(cs.background.a) * 11) ^ (cpu ? 13u : 0u);
     const bool all = shownTarget_ != target.id() || shownWidth_ != width || shownHeight_ != height ||
                      shownCompositor_ != shownKey;
     if (all) {
         if (cpu) {
-            const glm::vec4 bg(rs.background);
+            const glm::vec4 bg(cs.background);
             image_.resize(std::size_t(width) * std::size_t(height) * 4);
             for (std::size_t i = 0; i < image_.size(); i += 4) std::copy(&bg[0], &bg[0] + 4, image_.begin() + std::ptrdiff_t(i));
         } else {
-            clearTarget(scene, target);
+            clearTarget(cs, target);
         }
         std::fill(shownVersion_.begin(), shownVersion_.end(), 0);
         shownTarget_ = target.id();
@@ -399,10 +404,10 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
     for (std::size_t b = 0; b < cache.batches().size(); ++b) {
         if (cache.batchVersion(b) == shownVersion_[b]) continue;
         if (cpu) {
-            info.basisBatches += compositeBatchCpu(b, scene, width, height) ? 1 : 0;
+            info.basisBatches += compositeBatchCpu(b, scene, cs, width, height) ? 1 : 0;
         } else {
             if (batches_[b].version != cache.batchVersion(b)) uploadBatch(b);
-            compositeBatch(b, scene, material, width, height, target);
+            compositeBatch(b, scene, cs, material, width, height, target);
         }
         shownVersion_[b] = cache.batchVersion(b);
         ++info.compositedBatches;
@@ -500,9 +505,10 @@ FullDataFrameInfo FullDataRenderer::renderField(const Scene& scene, const Camera
             fieldRayCounts_.push_back(e - b);
         }
     }
-    clearTarget(scene, target);
+    const CompositeSpec cs = spec(scene.settings);
+    clearTarget(cs, target);
     const gl::Program& p = program(material, true);
-    TextureBinder binder = bindCommon(p, scene, material, width, height, target);
+    TextureBinder binder = bindCommon(p, scene, cs, material, width, height, target);
     binder.bind("uField", fieldTex_);
     gl::Buffer open(sizeof(std::int32_t) * std::max<std::size_t>(1, fieldRayCounts_.empty() ? 1 : *std::max_element(fieldRayCounts_.begin(), fieldRayCounts_.end())));
     open.bindBase(GL_SHADER_STORAGE_BUFFER, fullbind::kOpen);

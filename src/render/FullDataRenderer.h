@@ -106,18 +106,29 @@ private:
     struct CompositorRevisions {
         std::uint64_t ert = 0, shown = 0;
     };
-    CompositorRevisions compositorRevision(const Scene& scene, bool material);
+    // What every composite of one frame depends on besides the positions and the TF tables: built
+    // once per frame from the settings (spec()) and handed to each stage — the compositor, CPU and
+    // GPU compositing, clearing, the key of the image shown — so no stage reads the settings itself.
+    struct CompositeSpec {
+        double step = 0.5, ertThreshold = 0.99;
+        glm::dvec4 background{0.0, 0.0, 0.0, 1.0};
+        bool clutterRemoval = false;
+    };
+    static CompositeSpec spec(const RenderSettings& s);
+    CompositorRevisions compositorRevision(const Scene& scene, const CompositeSpec& spec, bool material);
     // Returns whether the batch's colour-basis weights were composited anew.
-    bool compositeBatchCpu(std::size_t b, const Scene& scene, int width, int height);
+    bool compositeBatchCpu(std::size_t b, const Scene& scene, const CompositeSpec& spec, int width, int height);
     void uploadBatch(std::size_t b);
-    void compositeBatch(std::size_t b, const Scene& scene, bool material, int width, int height, gl::Texture& target);
+    void compositeBatch(std::size_t b, const Scene& scene, const CompositeSpec& spec, bool material, int width,
+                        int height, gl::Texture& target);
     void fillPendingOnGpu(const std::vector<std::uint8_t>& pending, int width, int height, gl::Texture& target);
     // Binds what every full-data composite reads; the binder hands out the next texture units.
-    TextureBinder bindCommon(const gl::Program& p, const Scene& scene, bool material, int width, int height,
+    TextureBinder bindCommon(const gl::Program& p, const Scene& scene, const CompositeSpec& spec, bool material,
+                             int width, int height,
                     gl::Texture& target);
     FullDataFrameInfo renderField(const Scene& scene, const Camera& camera, int width, int height,
                                   gl::Texture& target, bool material);
-    void clearTarget(const Scene& scene, gl::Texture& target);
+    static void clearTarget(const CompositeSpec& spec, gl::Texture& target);
 
     gl::GlLimits limits_;
     pipeline::FullDataPipeline pipeline_;
