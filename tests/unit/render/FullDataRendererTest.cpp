@@ -3,6 +3,7 @@
 // the compositor for `full` and `material-full`, the position field, TF-edit re-composites
 // without a new search, progressive steps and view changes during a run.
 #include "GlTestContext.h"
+#include "PhantomScene.h"
 
 #include "core/Phantom.h"
 #include "core/TfTextures.h"
@@ -28,16 +29,7 @@ using mvr::test::GlContextTest;
 namespace {
 
 Scene phantomScene(int n, int dims, std::uint64_t seed = 5) {
-    PhantomParams p;
-    p.size = n;
-    p.dims = dims;
-    p.seed = seed;
-    const Phantom ph = makePhantom(p);
-    Scene s;
-    s.name = "full-data-test";
-    s.volume = std::make_shared<Volume>(ph.volume);
-    s.embedding = std::make_shared<Embedding>(ph.embedding);
-    s.tf = ph.tf;
+    Scene s = test::phantomScene(n, dims, seed, "full-data-test");
     s.settings.mode = RenderMode::Full;
     FullDataParams& f = s.settings.fullData;
     f = FullDataParams::defaults();

@@ -4,7 +4,7 @@
 // and two sessions at once — each image checked against a plain Renderer::render of the same view.
 #include "GlTestContext.h"
 
-#include "core/Phantom.h"
+#include "PhantomScene.h"
 #include "render/FloatImageCompare.h"
 #include "render/RenderSession.h"
 #include "render/Renderer.h"
@@ -22,16 +22,7 @@ using mvr::test::GlContextTest;
 namespace {
 
 Scene fullScene(int n, std::uint64_t seed) {
-    PhantomParams p;
-    p.size = n;
-    p.dims = 4;
-    p.seed = seed;
-    const Phantom ph = makePhantom(p);
-    Scene s;
-    s.name = "session-test";
-    s.volume = std::make_shared<Volume>(ph.volume);
-    s.embedding = std::make_shared<Embedding>(ph.embedding);
-    s.tf = ph.tf;
+    Scene s = test::phantomScene(n, 4, seed, "session-test");
     s.settings.mode = RenderMode::Full;
     FullDataParams& f = s.settings.fullData;
     f.exactMaxPoints = 0; // a real graph index, built by the session's worker job
@@ -80,13 +71,23 @@ std::vector<float> plainRender(HeadlessContext& ctx, const Scene& s, const Camer
 
 class RenderSessionTest : public GlContextTest {};
 
-TEST_P(RenderSessionTest, DrawsOnlyWhenSomethingChanged) {
+// A preclass scene with a session attached to a renderer: the set-up of the single-frame tests.
+struct PreclassSession {
+    explicit PreclassSession(const gl::GlLimits& limits) : r(limits) {
+        s.settings.mode = RenderMode::Preclass;
+        session.attach(&r);
+    }
     Scene s = fullScene(12, 3);
-    s.settings.mode = RenderMode::Preclass;
-    Renderer r(context().limits());
+    Renderer r;
     RenderSession session;
-    session.attach(&r);
     const Camera cam = orbit(12, 0.3);
+};
+
+TEST_P(RenderSessionTest, DrawsOnlyWhenSomethingChanged) {
+    PreclassSession f(context().limits());
+    Scene& s = f.s;
+    RenderSession& session = f.session;
+    const Camera& cam = f.cam;
     EXPECT_TRUE(session.frame(s, cam, 32, 32).rendered);
     EXPECT_FALSE(session.frame(s, cam, 32, 32).rendered);
     EXPECT_FALSE(session.wantsFrame());
@@ -202,12 +203,10 @@ TEST_P(RenderSessionTest, TwoSessionsAtOnceEachEndAtTheirOwnImage) {
 }
 
 TEST_P(RenderSessionTest, ErrorsEndTheRunAndClearOnTheNextGoodFrame) {
-    Scene s = fullScene(12, 3);
-    s.settings.mode = RenderMode::Preclass;
-    Renderer r(context().limits());
-    RenderSession session;
-    session.attach(&r);
-    const Camera cam = orbit(12, 0.3);
+    PreclassSession f(context().limits());
+    Scene& s = f.s;
+    RenderSession& session = f.session;
+    const Camera& cam = f.cam;
     s.settings.stepSize = 50.0; // out of range: the renderer refuses the frame
     EXPECT_FALSE(session.frame(s, cam, 16, 16).rendered);
     EXPECT_NE(session.error().find("step_size"), std::string::npos) << session.error();

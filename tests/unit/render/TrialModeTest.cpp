@@ -3,7 +3,7 @@
 // here, its oracle a lambda — and renders it on both backends against its oracle. It would fail if
 // the renderer, the oracle or scene JSON still enumerated the modes themselves.
 #include "core/Error.h"
-#include "core/Phantom.h"
+#include "PhantomScene.h"
 #include "core/RenderMode.h"
 #include "render/FloatImageCompare.h"
 #include "render/GlTestContext.h"
@@ -68,15 +68,7 @@ protected:
 };
 
 TEST_P(TrialMode, ARegisteredModeRendersAgainstItsOracle) {
-    PhantomParams pp;
-    pp.size = 20;
-    pp.dims = 3;
-    const Phantom ph = makePhantom(pp);
-    Scene s;
-    s.name = "trial";
-    s.volume = std::make_shared<Volume>(ph.volume);
-    s.embedding = std::make_shared<Embedding>(ph.embedding);
-    s.tf = ph.tf;
+    Scene s = test::phantomScene(20, 3, 1, "trial");
     s.settings.mode = *parseRenderMode("trial-position");
     s.settings.clipMin = {0.1, 0.0, 0.2};
     Camera cam;
@@ -106,13 +98,7 @@ TEST_P(TrialMode, ARegisteredModeRendersAgainstItsOracle) {
 
 TEST_P(TrialMode, AModeWithoutAPassIsAClearError) {
     unregisterModePass(kTrial);
-    PhantomParams pp;
-    pp.size = 8;
-    pp.dims = 2;
-    const Phantom ph = makePhantom(pp);
-    Scene s;
-    s.volume = std::make_shared<Volume>(ph.volume);
-    s.embedding = std::make_shared<Embedding>(ph.embedding);
+    Scene s = test::phantomScene(8, 2, 1);
     s.settings.mode = kTrial;
     Renderer renderer(context().limits());
     try {
