@@ -58,7 +58,12 @@ ann::ProgressFn terminalProgress() {
 }
 } // namespace
 
-FullDataRenderer::FullDataRenderer(const gl::GlLimits& limits) : limits_(limits) {
+FullDataRenderer::FullDataRenderer(const gl::GlLimits& limits, DerivedTables* tables) : limits_(limits) {
+    if (!tables) {
+        ownTables_ = std::make_unique<DerivedTables>();
+        tables = ownTables_.get();
+    }
+    tables_ = tables;
     setProgress(terminalProgress());
     // One batch's positions are bound as one SSBO.
     pipeline_.setMaxPositionBytes(std::min<std::int64_t>(64ll << 20, limits.maxShaderStorageBlockSize));
@@ -76,12 +81,7 @@ void FullDataRenderer::releaseGl() {
     atlas_.release();
     pipeline_.setCollector(nullptr); // its program belongs to the context going away
     gpuCollector_.reset();
-    colorTf_.release();
-    materialIdsTex_ = gl::Texture();
-    transitionsTex_ = gl::Texture();
-    voxelMaterialsTex_ = gl::Texture();
-    materialIdsRev_ = transitionsRev_ = 0;
-    std::fill(std::begin(voxelMaterialsKey_), std::end(voxelMaterialsKey_), 0);
+    if (ownTables_) ownTables_->release(); // shared tables are the renderer's to release
     batches_.clear();
     shownVersion_.clear();
     shownTarget_ = 0;
@@ -118,41 +118,14 @@ const gl::Program& FullDataRenderer::program(bool material, bool field) {
 }
 
 void FullDataRenderer::updateTables(const Scene& scene, bool material) {
-    const TransferFunction& tf = scene.tf;
+    DerivedTables& t = *tables_;
     if (!material) {
-        colorTf_.update(tf);
+        t.colorTf.update(scene.tf);
         return;
     }
-    if (!materialIdsTex_ || materialIdsRev_ != tf.materialRevision()) {
-        materialIds_ = rasterizeMaterialIds(tf);
-        if (!materialIdsTex_ || materialIdsTex_.width() != materialIds_.size) {
-            materialIdsTex_ = gl::Texture::create2D(GL_R8UI, materialIds_.size, materialIds_.size);
-            materialIdsTex_.setFilter(GL_NEAREST, GL_NEAREST);
-            materialIdsTex_.setWrap(GL_CLAMP_TO_EDGE);
-        }
-        materialIdsTex_.upload(GL_RED_INTEGER, GL_UNSIGNED_BYTE, materialIds_.texels.data());
-        materialIdsRev_ = tf.materialRevision();
-    }
-    if (!transitionsTex_ || transitionsRev_ != tf.transitionRevision()) {
-        transitions_ = rasterizeTransitions(tf);
-        if (!transitionsTex_) {
-            transitionsTex_ = gl::Texture::create2D(GL_RGBA32F, TransitionImage::kSize, TransitionImage::kSize);
-            transitionsTex_.setFilter(GL_NEAREST, GL_NEAREST);
-            transitionsTex_.setWrap(GL_CLAMP_TO_EDGE);
-        }
-        transitionsTex_.upload(GL_RGBA, GL_FLOAT, transitions_.texels.data());
-        transitionsRev_ = tf.transitionRevision();
-    }
-    const Revision key[3] = {scene.volume->revision(), scene.embedding->revision(), tf.materialRevision()};
-    if (!voxelMaterialsTex_ || !std::equal(key, key + 3, voxelMaterialsKey_)) {
-        voxelMaterials_ = materialVolume(*scene.volume, *scene.embedding, materialIds_);
-        const VolumeSize s = scene.volume->size();
-        voxelMaterialsTex_ = gl::Texture::create3D(GL_R8UI, s.x, s.y, s.z);
-        voxelMaterialsTex_.setFilter(GL_NEAREST, GL_NEAREST);
-        voxelMaterialsTex_.setWrap(GL_CLAMP_TO_EDGE);
-        voxelMaterialsTex_.upload(GL_RED_INTEGER, GL_UNSIGNED_BYTE, voxelMaterials_.data());
-        std::copy(key, key + 3, voxelMaterialsKey_);
-    }
+    t.materialIds.update(scene.tf);
+    t.transitions.update(scene.tf);
+    t.materialVolume.update(*scene.volume, *scene.embedding, t.materialIds);
 }
 
 FullDataRenderer::CompositeSpec FullDataRenderer::spec(const RenderSettings& s) {
@@ -164,15 +137,15 @@ FullDataRenderer::CompositorRevisions FullDataRenderer::compositorRevision(const
     std::vector<std::uint64_t> key = {material ? 1u : 0u, bitsOf(s.step), bitsOf(s.ertThreshold)};
     std::vector<std::uint64_t> ert = key;
     if (material) {
-        key.insert(key.end(), {materialIdsRev_, transitionsRev_, voxelMaterialsKey_[0], voxelMaterialsKey_[1],
-                               voxelMaterialsKey_[2], s.clutterRemoval ? 1u : 0u});
+        key.insert(key.end(), {tables_->materialIds.revision(), tables_->transitions.revision(),
+                               tables_->materialVolume.revision(), s.clutterRemoval ? 1u : 0u});
         ert = key;
     } else {
-        key.push_back(colorTf_.revision());
+        key.push_back(tables_->colorTf.revision());
         if (key != compositorKey_) {
             // Retirement depends on the TF's opacity only: a colour edit keeps every retired ray.
             std::uint64_t h = 1469598103934665603ull;
-            for (const Rgba& t : colorTf_.image().texels) {
+            for (const Rgba& t : tables_->colorTf.image().texels) {
                 std::uint32_t a;
                 std::memcpy(&a, &t.a, sizeof a);
                 h = (h ^ a) * 1099511628211ull;
@@ -187,10 +160,11 @@ FullDataRenderer::CompositorRevisions FullDataRenderer::compositorRevision(const
         ++compositorRevision_;
         if (material)
             compositor_ = std::make_unique<pipeline::MaterialRayCompositor>(
-                materialIds_, transitions_, voxelMaterials_, scene.volume->size(), s.clutterRemoval, s.step,
+                tables_->materialIds.image(), tables_->transitions.image(), tables_->materialVolume.data(),
+                scene.volume->size(), s.clutterRemoval, s.step,
                 s.ertThreshold);
         else
-            compositor_ = std::make_unique<pipeline::ColorRayCompositor>(colorTf_.image(), s.step, s.ertThreshold);
+            compositor_ = std::make_unique<pipeline::ColorRayCompositor>(tables_->colorTf.image(), s.step, s.ertThreshold);
     }
     if (ert != ertKey_) {
         ertKey_ = ert;
@@ -280,13 +254,13 @@ TextureBinder FullDataRenderer::bindCommon(const gl::Program& p, const Scene& sc
     target.bindImage(fullbind::kTarget, GL_WRITE_ONLY);
     TextureBinder binder(p);
     if (material) {
-        binder.bind("uMaterialIds", materialIdsTex_);
-        binder.bind("uTransitions", transitionsTex_);
-        binder.bind("uMaterialVolume", voxelMaterialsTex_);
-        p.setUniform("uMaterialIdSize", materialIds_.size);
+        binder.bind("uMaterialIds", tables_->materialIds.texture());
+        binder.bind("uTransitions", tables_->transitions.texture());
+        binder.bind("uMaterialVolume", tables_->materialVolume.texture());
+        p.setUniform("uMaterialIdSize", tables_->materialIds.image().size);
         p.setUniform("uClutterRemoval", s.clutterRemoval);
     } else {
-        binder.bind("uColorTf", colorTf_.texture());
+        binder.bind("uColorTf", tables_->colorTf.texture());
     }
     return binder;
 }
@@ -376,7 +350,7 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
         // A new colour TF or a new run: the stored basis weights survive iff the basis rasters and
         // the rays are unchanged (a colour-only edit), see pipeline/ColorBasis.h. The weights
         // include early ray termination, so a new ERT threshold recomposites them.
-        if (!basis_.update(scene.tf, colorTf_.image().size, cache.plan().rays.size()) ||
+        if (!basis_.update(scene.tf, tables_->colorTf.image().size, cache.plan().rays.size()) ||
             basisVersion_.size() != cache.batches().size() || basisErt_ != cs.ertThreshold)
             basisVersion_.assign(cache.batches().size(), 0);
         basisTfRevision_ = scene.tf.colorRevision();

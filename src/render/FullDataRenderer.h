@@ -18,6 +18,7 @@
 #include "pipeline/FullDataPipeline.h"
 #include "pipeline/MaterialRayCompositor.h"
 #include "pipeline/PositionField.h"
+#include "render/DerivedTables.h"
 #include "render/FullDataAtlas.h"
 #include "render/FullDataGpuCollector.h"
 #include "render/VolumeTables.h"
@@ -60,7 +61,10 @@ struct FullDataFrameInfo {
 
 class FullDataRenderer {
 public:
-    explicit FullDataRenderer(const gl::GlLimits& limits);
+    // `tables`: the renderer's derived-resource cache (Renderer passes its own, so buildCounts()
+    // covers the full-data modes and the material tables are shared with material-nn & co);
+    // nullptr = a cache of its own (tests that drive this class alone).
+    explicit FullDataRenderer(const gl::GlLimits& limits, DerivedTables* tables = nullptr);
     ~FullDataRenderer();
 
     // Steps the run to completion (or until cancelled) and composites into `target`, which must
@@ -138,13 +142,9 @@ private:
     std::shared_ptr<FullDataGpuCollector> gpuCollector_;
     std::map<std::string, gl::Program> programs_;
 
-    // TF tables (GPU) and their CPU images for the CPU compositors.
-    ColorTfTable colorTf_;
-    Revision materialIdsRev_ = 0, transitionsRev_ = 0, voxelMaterialsKey_[3] = {0, 0, 0};
-    MaterialIdImage materialIds_;
-    TransitionImage transitions_;
-    std::vector<std::uint8_t> voxelMaterials_;
-    gl::Texture materialIdsTex_, transitionsTex_, voxelMaterialsTex_;
+    // The TF tables (GPU textures and the CPU images the CPU compositors read): the renderer's cache.
+    std::unique_ptr<DerivedTables> ownTables_;
+    DerivedTables* tables_ = nullptr;
     std::unique_ptr<pipeline::RayCompositor> compositor_;
     std::vector<std::uint64_t> compositorKey_, ertKey_;
     std::uint64_t compositorRevision_ = 0, ertRevision_ = 0;

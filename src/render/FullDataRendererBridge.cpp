@@ -10,7 +10,7 @@
 namespace mvr {
 
 FullDataRenderer& Renderer::fullData() {
-    if (!fullData_) fullData_ = std::make_unique<FullDataRenderer>(limits_);
+    if (!fullData_) fullData_ = std::make_unique<FullDataRenderer>(limits_, &tables_); // one resource cache
     return *fullData_;
 }
 

@@ -43,7 +43,9 @@ void CleanMaterialVolumeTable::update(const Volume& v, const MaterialVolumeTable
 
 void TransitionTable::update(const TransferFunction& tf) {
     if (!needsBuild({tf.transitionRevision(), 0, 0, 0})) return;
-    const TransitionImage img = rasterizeTransitions(tf);
+    image_ = rasterizeTransitions(tf);
+    revision_ = nextRevision();
+    const TransitionImage& img = image_;
     if (!texture_) {
         texture_ = gl::Texture::create2D(GL_RGBA32F, TransitionImage::kSize, TransitionImage::kSize);
         texture_.setFilter(GL_NEAREST, GL_NEAREST);

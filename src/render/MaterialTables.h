@@ -49,10 +49,16 @@ public:
 };
 
 // The 256² transition image (RGBA32F, NEAREST, read with texelFetch): texel (to, from) = T[from][to].
+// Keeps the CPU image for the full-data compositor (pipeline/MaterialRayCompositor).
 class TransitionTable : public GpuTable {
 public:
     TransitionTable() : GpuTable("transitions") {}
     void update(const TransferFunction& tf);
+    const TransitionImage& image() const { return image_; }
+    Revision revision() const { return revision_; }
+private:
+    TransitionImage image_;
+    Revision revision_ = 0;
 };
 
 // The marching-cubes triangle table as a 16×256 R8I texture (row = case, −1 terminated).

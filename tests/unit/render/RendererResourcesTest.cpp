@@ -173,6 +173,33 @@ INSTANTIATE_TEST_SUITE_P(Backends, EssBitExactTest,
                                                               RenderMode::Preclass)),
                          essName);
 
+// The full-data modes build their TF tables in the renderer's one cache: buildCounts() sees them,
+// material-full and material-nn share the material tables, and a colour edit in `full` rebuilds
+// the colour TF alone (the positions are cached, nothing else is rebuilt).
+TEST_P(RendererResourcesTest, FullDataModesShareTheRenderersTables) {
+    Scene s = phantomScene(12, 4);
+    s.settings.fullData.backend = AnnBackend::Exact;
+    s.settings.fullData.threads = 1;
+    Renderer r(context().limits());
+    const Camera cam = s.effectiveCamera();
+    s.settings.mode = RenderMode::MaterialFull;
+    r.render(s, cam, 24, 24);
+    const Counts afterFull = r.buildCounts();
+    EXPECT_EQ(afterFull.at("material-ids"), 1);
+    EXPECT_EQ(afterFull.at("transitions"), 1);
+    EXPECT_EQ(afterFull.at("material-volume"), 1);
+    s.settings.mode = RenderMode::MaterialNN;
+    r.render(s, cam, 24, 24);
+    EXPECT_EQ(changed(afterFull, r.buildCounts()), Counts{}) << "material-nn rebuilt what material-full built";
+    s.settings.mode = RenderMode::Full;
+    r.render(s, cam, 24, 24);
+    const Counts afterColor = r.buildCounts();
+    EXPECT_EQ(changed(afterFull, afterColor), (Counts{{"color-tf", 1}}));
+    s.tf.setRegionColor(0, Rgba{0.2f, 0.9f, 0.3f, 0.4f});
+    r.render(s, cam, 24, 24);
+    EXPECT_EQ(changed(afterColor, r.buildCounts()), (Counts{{"color-tf", 1}}));
+}
+
 MVR_INSTANTIATE_FOR_BACKENDS(RendererResourcesTest);
 
 } // namespace
