@@ -46,7 +46,11 @@ std::vector<ModeInfo>& table() {
     return t;
 }
 
-constexpr std::size_t kBuiltIn = 9;
+// Built-in rows come first; registered ones after them.
+std::size_t builtInCount() {
+    static const std::size_t n = builtInModes().size();
+    return n;
+}
 
 const std::string_view kResourceNames[] = {"color-tf",    "color-volume",          "embedding-volume",
                                            "channel-volume", "material-ids",       "material-volume",
@@ -103,7 +107,7 @@ void registerMode(ModeInfo info) {
 
 void unregisterMode(RenderMode m) {
     auto& t = table();
-    for (std::size_t i = kBuiltIn; i < t.size(); ++i)
+    for (std::size_t i = builtInCount(); i < t.size(); ++i)
         if (t[i].mode == m) {
             t.erase(t.begin() + std::ptrdiff_t(i));
             return;
