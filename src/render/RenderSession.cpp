@@ -48,6 +48,7 @@ void RenderSession::detach() {
 void RenderSession::reset() {
     keyValid_ = frameValid_ = false;
     error_.clear();
+    errorException_ = nullptr;
     setRunning(false);
 }
 
@@ -146,10 +147,12 @@ void RenderSession::renderFrame(const Scene& s, const FrameKey& key) {
         lastStats_ = st;
         frameValid_ = true;
         error_.clear();
+        errorException_ = nullptr;
         ++renderCount_;
     } catch (const std::exception& e) {
         // InputError (e.g. a mode this build does not render) or GlError: show it.
         error_ = e.what();
+        errorException_ = std::current_exception();
         frameValid_ = false;
         setRunning(false);
     }
@@ -182,6 +185,7 @@ bool RenderSession::indexReady(const Scene& s, const IndexKey& key) {
 
 void RenderSession::fail(const std::exception& e) {
     error_ = e.what();
+    errorException_ = std::current_exception(); // fail() is called from catch blocks
     frameValid_ = false;
     waitingForIndex_ = waitingForField_ = false;
     setRunning(false);

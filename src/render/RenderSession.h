@@ -17,6 +17,7 @@
 #include "render/Renderer.h"
 
 #include <atomic>
+#include <exception>
 #include <functional>
 #include <future>
 #include <memory>
@@ -72,6 +73,9 @@ public:
     bool waitingForField() const { return waitingForField_; }
     bool hasFrame() const { return frameValid_; }
     const std::string& error() const { return error_; }
+    // The exception behind error() (null when none), for hosts that report errors by type (the CLI's
+    // exit code: 2 for bad input, 1 otherwise).
+    std::exception_ptr errorException() const { return errorException_; }
     double progress() const { return progress_; }
     const std::string& stage() const { return stage_; }
     int renderCount() const { return renderCount_; }    // frames and steps drawn
@@ -118,6 +122,7 @@ private:
     int renderCount_ = 0, renderAttempts_ = 0, stepCount_ = 0;
     FrameStats lastStats_;
     std::string error_;
+    std::exception_ptr errorException_;
     bool running_ = false;
     bool cancelled_ = false; // by the host, until the next change
     double progress_ = 0.0;

@@ -11,9 +11,12 @@
 #include "core/Scene.h"
 #include "core/io/Png.h"
 #include "render/HeadlessContext.h"
+#include "render/RenderSession.h"
 #include "render/Renderer.h"
 
+#include <chrono>
 #include <cstdio>
+#include <thread>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -52,7 +55,25 @@ Action addRenderCommand(CLI::App& app) {
         const Camera cam = scene.effectiveCamera();
         std::vector<double> times, prepares; // frames 2..N
         FrameStats st, first;
-        for (int i = 0; i < o->repeat; ++i) {
+        if (isFullDataMode(scene.settings.mode)) {
+            // A full-data view is a run of steps, its index built on a worker: the render session does
+            // it (as in mvr-studio) and its progress goes to stderr. Timed on the wall clock, index
+            // build included; "composite" is the steps' GPU time.
+            const auto t0 = std::chrono::steady_clock::now();
+            RenderSession session;
+            session.onProgress(stderrProgress("[" + std::string(renderModeName(scene.settings.mode)) + "]"));
+            session.attach(&renderer);
+            do {
+                first.gpuMs += session.frame(scene, cam, w, h).stats.gpuMs;
+                if (session.pollIntervalMs() > 0)
+                    std::this_thread::sleep_for(std::chrono::milliseconds(session.pollIntervalMs()));
+            } while (session.wantsFrame());
+            if (session.errorException()) std::rethrow_exception(session.errorException());
+            session.detach();
+            first.cpuPrepareMs =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() - first.gpuMs;
+        }
+        for (int i = isFullDataMode(scene.settings.mode) ? 1 : 0; i < o->repeat; ++i) {
             st = renderer.render(scene, cam, w, h);
             if (i == 0) {
                 first = st;
