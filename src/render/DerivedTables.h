@@ -3,6 +3,7 @@
 // they need (each table rebuilds only when its inputs changed), the renderer reports their build
 // counts and releases them together. docs/architecture.md describes the cache.
 #include "render/MaterialTables.h"
+#include "render/ProgramCache.h"
 #include "render/VolumeTables.h"
 
 #include <array>
@@ -25,12 +26,15 @@ struct DerivedTables {
     CleanMaterialVolumeTable cleanMaterialVolume;
     TransitionTable transitions;
     McTriangleTable mcTables;
+    // The compiled programs of every mode (fragment passes and full-data compute shaders).
+    ProgramCache programs;
 
     void release() {
         for (GpuTable* t : std::array<GpuTable*, 12>{&colorTf, &colorVolume, &embeddingVolume, &channelVolume, &ramp,
                                                      &occupancyColor, &occupancyEmbedding, &materialIds,
                                                      &materialVolume, &cleanMaterialVolume, &transitions, &mcTables})
             t->release();
+        programs.clear();
     }
     // How often each table was built (names as Renderer::buildCounts reports them).
     std::map<std::string, int> buildCounts() const {

@@ -77,7 +77,6 @@ void FullDataRenderer::setProgress(ann::ProgressFn progress) {
 }
 
 void FullDataRenderer::releaseGl() {
-    programs_.clear();
     atlas_.release();
     pipeline_.setCollector(nullptr); // its program belongs to the context going away
     gpuCollector_.reset();
@@ -106,15 +105,9 @@ pipeline::ViewSpec FullDataRenderer::viewOf(const Scene& scene, const Camera& ca
 }
 
 const gl::Program& FullDataRenderer::program(bool material, bool field) {
-    const std::string name = std::string("modes/full_composite.comp") + (material ? "+material" : "") +
-                             (field ? "+field" : "");
-    auto it = programs_.find(name);
-    if (it != programs_.end()) return it->second;
     const std::string defines = std::string("#define MATERIAL ") + (material ? "1" : "0") + "\n#define FIELD " +
                                 (field ? "1" : "0") + "\n";
-    gl::Program p = gl::Program::compute(
-        name, ShaderLibrary::embedded().stage(GL_COMPUTE_SHADER, "modes/full_composite.comp", defines));
-    return programs_.emplace(name, std::move(p)).first->second;
+    return tables_->programs.compute("modes/full_composite.comp", defines);
 }
 
 void FullDataRenderer::updateTables(const Scene& scene, bool material) {
@@ -271,15 +264,7 @@ void FullDataRenderer::fillPendingOnGpu(const std::vector<std::uint8_t>& pending
     const std::size_t bytes = flags.size() * sizeof(std::uint32_t);
     if (!pendingBuf_ || pendingBuf_.size() < bytes) pendingBuf_ = gl::Buffer(bytes);
     pendingBuf_.upload(0, bytes, flags.data());
-    auto it = programs_.find("modes/full_preview_fill.comp");
-    if (it == programs_.end())
-        it = programs_
-                 .emplace("modes/full_preview_fill.comp",
-                          gl::Program::compute("modes/full_preview_fill.comp",
-                                               ShaderLibrary::embedded().stage(GL_COMPUTE_SHADER,
-                                                                               "modes/full_preview_fill.comp", "")))
-                 .first;
-    const gl::Program& p = it->second;
+    const gl::Program& p = tables_->programs.compute("modes/full_preview_fill.comp");
     // The composites of this step must land before the corners are read.
     glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     p.use();

@@ -140,7 +140,6 @@ private:
     FullDataCollector collectorKind_ = FullDataCollector::Cpu;
     FullDataAtlas atlas_;
     std::shared_ptr<FullDataGpuCollector> gpuCollector_;
-    std::map<std::string, gl::Program> programs_;
 
     // The TF tables (GPU textures and the CPU images the CPU compositors read): the renderer's cache.
     std::unique_ptr<DerivedTables> ownTables_;

@@ -25,7 +25,6 @@ Renderer::Renderer(const gl::GlLimits& limits) : limits_(limits) {}
 Renderer::~Renderer() = default;
 
 void Renderer::releaseGl() {
-    programs_.clear();
     vao_.reset();
     fbo_.reset();
     target_ = gl::Texture();
@@ -38,11 +37,7 @@ void Renderer::releaseGl() {
 std::map<std::string, int> Renderer::buildCounts() const { return tables_.buildCounts(); }
 
 const gl::Program& Renderer::program(const std::string& fragment, const ShaderLibrary& lib) {
-    auto it = programs_.find(fragment);
-    if (it != programs_.end()) return it->second;
-    gl::Program p = gl::Program::graphics(fragment, lib.stage(GL_VERTEX_SHADER, "common/fullscreen.vert"),
-                                          lib.stage(GL_FRAGMENT_SHADER, fragment));
-    return programs_.emplace(fragment, std::move(p)).first->second;
+    return tables_.programs.graphics(fragment, lib);
 }
 
 void Renderer::validateFrame(const Scene& scene, const Camera& camera) const {

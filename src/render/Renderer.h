@@ -69,7 +69,6 @@ private:
     FrameStats renderFullData(const Scene& scene, const Camera& camera, int width, int height, bool step, bool* done);
 
     gl::GlLimits limits_;
-    std::map<std::string, gl::Program> programs_;
     std::unique_ptr<gl::VertexArray> vao_;
     std::unique_ptr<gl::Framebuffer> fbo_;
     gl::Texture target_;
