@@ -20,16 +20,31 @@ add_custom_command(TARGET MvrTestDriver POST_BUILD
           "-DMVR_PLUGINS=$<TARGET_FILE:MvrVolumeView>" -P ${CMAKE_CURRENT_SOURCE_DIR}/SetupStudio.cmake
   COMMENT "Setting up the manivault tests' Studio folder (links the SDK's plugins and mvr's)" VERBATIM)
 
-# name, case, extra environment (WILL_FAIL cases show that the comparison can fail).
+# The project cases: phase 1 saves it (and the view's image), phase 2 starts Studio with -p on it.
+set(MVR_MV_PROJECT "${CMAKE_CURRENT_BINARY_DIR}/out/project/phantom.mv")
+# The README's screenshot (docs/screenshots/README.md says how it is copied there).
+set(MVR_MV_SCREENSHOT "${CMAKE_CURRENT_BINARY_DIR}/out/screenshot/manivault.png")
+
+# name, case, extra environment (WILL_FAIL cases show that the comparison can fail), Studio's arguments
+# separated by "|".
 set(MVR_MV_TESTS
-    render-modes modes ""
-    render-modes-broken modes "MVR_MV_BREAK=1"
-    tf-edit tf-edit ""
-    bad-data bad-data "")
+    render-modes modes "" ""
+    render-modes-broken modes "MVR_MV_BREAK=1" ""
+    tf-edit tf-edit "" ""
+    bad-data bad-data "" ""
+    project-save project-save "MVR_MV_PROJECT=${MVR_MV_PROJECT}" ""
+    project-open project-open "MVR_MV_PROJECT=${MVR_MV_PROJECT}" "-p|${MVR_MV_PROJECT}"
+    selection selection "" ""
+    selection-broken selection "MVR_MV_BREAK=1" ""
+    subset subset "" ""
+    screenshot screenshot "MVR_MV_SCREENSHOT=${MVR_MV_SCREENSHOT}" "")
 while(MVR_MV_TESTS)
   list(POP_FRONT MVR_MV_TESTS name case extra)
+  list(POP_FRONT MVR_MV_TESTS args)
+  string(REPLACE "|" ";" args "${args}") # "|" separates arguments
   add_test(NAME manivault.${name}
-           COMMAND ${MVR_XVFB_RUN} -a -s "-screen 0 1280x1024x24" timeout -k 5 150 "${MVR_MV_STUDIO_DIR}/ManiVault Studio")
+           COMMAND ${MVR_XVFB_RUN} -a -s "-screen 0 1600x1000x24" timeout -k 5 150 "${MVR_MV_STUDIO_DIR}/ManiVault Studio"
+                   ${args})
   # xvfb-run -a picks a display number racily: one at a time (as the ui.studio tests).
   set(env MVR_MV_TEST=${case} MVR_MV_TIMEOUT_S=120 MVR_MV_OUT=${CMAKE_CURRENT_BINARY_DIR}/out/${name}
           HOME=${CMAKE_CURRENT_BINARY_DIR}/home XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}/xdg QT_QPA_PLATFORM=xcb)
@@ -42,3 +57,5 @@ while(MVR_MV_TESTS)
     set_tests_properties(manivault.${name} PROPERTIES WILL_FAIL TRUE)
   endif()
 endwhile()
+set_tests_properties(manivault.project-save PROPERTIES FIXTURES_SETUP mvr_mv_project)
+set_tests_properties(manivault.project-open PROPERTIES FIXTURES_REQUIRED mvr_mv_project)

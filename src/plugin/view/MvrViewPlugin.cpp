@@ -9,6 +9,7 @@
 #include "core/Scene.h"
 #include "ui/MaterialMatrixWidget.h"
 #include "ui/SceneDocument.h"
+#include "ui/TfCanvas.h"
 #include "ui/TfEditorWidget.h"
 
 #include <Application.h>
@@ -57,7 +58,12 @@ MvrViewPlugin::MvrViewPlugin(const plugin::PluginFactory* factory)
       gridW_(this, "Grid W", 0, Volume::kMaxExtent, 0),
       gridH_(this, "Grid H", 0, Volume::kMaxExtent, 0),
       gridZ_(this, "Grid Z", 0, Volume::kMaxExtent, 0),
-      dataStatus_(this, "Status") {
+      dataStatus_(this, "Status"),
+      selectionGroup_(this, "Selection", true),
+      selectionRegion_(this, "Region", 1, TransferFunction::kMaxRegions, 1),
+      selectRegionAction_(this, "Select voxels of region"),
+      showSelectionOnly_(this, "Show selection only", false),
+      selectionStatus_(this, "Selected") {
     auto isPoints = [](Dataset<DatasetImpl> d) { return d.isValid() && d->getDataType() == PointType; };
     volumePicker_.setFilterFunction(isPoints);
     embeddingPicker_.setFilterFunction(
@@ -73,6 +79,26 @@ MvrViewPlugin::MvrViewPlugin(const plugin::PluginFactory* factory)
     dataGroup_.addAction(&gridH_);
     dataGroup_.addAction(&gridZ_);
     dataGroup_.addAction(&dataStatus_);
+
+    // Linked selection: a region's voxels become the volume dataset's selection (shared with the
+    // embedding and every other view of it); a selection made elsewhere masks the rest when
+    // "Show selection only" is on (an empty selection masks nothing).
+    selectionRegion_.setToolTip("The TF region (1 = first) whose voxels \"Select voxels of region\" selects; "
+                                "follows the region selected in the TF editor");
+    selectRegionAction_.setToolTip("Select the voxels this region classifies (their embedding position has its "
+                                   "material) in the volume dataset, and so in every linked view");
+    showSelectionOnly_.setToolTip("Render only the selected voxels (the others as background); with an empty "
+                                  "selection everything is shown");
+    selectionStatus_.setEnabled(false);
+    selectionGroup_.addAction(&selectionRegion_);
+    selectionGroup_.addAction(&selectRegionAction_);
+    selectionGroup_.addAction(&showSelectionOnly_);
+    selectionGroup_.addAction(&selectionStatus_);
+    connect(&selectRegionAction_, &TriggerAction::triggered, this,
+            [this] { selectRegionVoxels(selectionRegion_.getValue() - 1); });
+    connect(&showSelectionOnly_, &ToggleAction::toggled, this, [this](bool) { scheduleSelectionUpdate(); });
+    connect(&volume_, &Dataset<Points>::dataSelectionChanged, this, [this] { scheduleSelectionUpdate(); });
+    connect(&embedding_, &Dataset<Points>::dataSelectionChanged, this, [this] { scheduleSelectionUpdate(); });
 
     connect(&volumePicker_, &DatasetPickerAction::datasetPicked, this, [this](Dataset<DatasetImpl> d) {
         volume_ = d;
@@ -120,16 +146,31 @@ void MvrViewPlugin::init() {
     layout->addWidget(view_, 1);
 
     settings_ = new SettingsActions(this, doc_.get());
-    auto* tfAction = new EditorAction(this, "Transfer function",
-                                      [this](QWidget* parent) { return new ui::TfEditorWidget(doc_.get(), parent); });
+    auto* tfAction = new EditorAction(this, "Transfer function", [this](QWidget* parent) {
+        auto* editor = new ui::TfEditorWidget(doc_.get(), parent);
+        connect(editor->canvas(), &ui::TfCanvas::selectionChanged, this, [this](int region) {
+            if (region >= 0) selectionRegion_.setValue(region + 1);
+        });
+        return editor;
+    });
     auto* materialAction = new EditorAction(
         this, "Material matrix", [this](QWidget* parent) { return new ui::MaterialMatrixWidget(doc_.get(), parent); });
     // Docked panels (none auto-hidden: ADS 4.3.1 in v1.2 crashes docking next to an auto-hidden one).
     addDockingAction(&dataGroup_, nullptr, DockAreaFlag::Left, false, AutoHideLocation::Left, QSize(256, 160));
     addDockingAction(tfAction, nullptr, DockAreaFlag::Right, false, AutoHideLocation::Right, QSize(320, 320));
     addDockingAction(materialAction, tfAction, DockAreaFlag::Bottom, false, AutoHideLocation::Right, QSize(256, 200));
-    for (GroupAction* g : settings_->groups())
-        addDockingAction(g, &dataGroup_, DockAreaFlag::Bottom, false, AutoHideLocation::Left, QSize(256, 160));
+    addDockingAction(&selectionGroup_, &dataGroup_, DockAreaFlag::Bottom, false, AutoHideLocation::Left,
+                     QSize(256, 120));
+    // The settings groups as tabs of one panel below Data and Selection (seven stacked panels would
+    // leave each a few pixels high).
+    GroupAction* firstGroup = nullptr;
+    for (GroupAction* g : settings_->groups()) {
+        if (!firstGroup)
+            addDockingAction(g, &selectionGroup_, DockAreaFlag::Bottom, false, AutoHideLocation::Left, QSize(256, 320));
+        else
+            addDockingAction(g, firstGroup, DockAreaFlag::Center, false, AutoHideLocation::Left, QSize(256, 320));
+        if (!firstGroup) firstGroup = g;
+    }
 
     // Progress of index builds and full-data runs: a ManiVault task on the view, abort = cancel.
     task_ = new ForegroundTask(this, "mvr render");
@@ -195,7 +236,7 @@ void MvrViewPlugin::showDataError(const QString& text) {
         message_->setText(text);
         message_->setVisible(!text.isEmpty());
     }
-    if (!text.isEmpty()) qWarning().noquote() << "mvr Volume View:" << text;
+    if (!text.isEmpty() && !text.startsWith("Pick a volume")) qWarning().noquote() << "mvr Volume View:" << text;
 }
 
 void MvrViewPlugin::rebuild() {
@@ -206,37 +247,116 @@ void MvrViewPlugin::rebuild() {
     try {
         if (!volume_.isValid() && !embedding_.isValid()) {
             doc_->setScene(Scene{});
+            base_ = BridgedData{};
             shownKey_ = key;
             showDataError("Pick a volume and its 2-D embedding (Data panel), or open the view from the data "
                           "hierarchy's context menu.");
             return;
         }
-        const BridgedData data =
-            bridgeDatasets(volume_, embedding_, VolumeSize{gridW_.getValue(), gridH_.getValue(), gridZ_.getValue()});
-        const Scene& cur = doc_->scene();
-        Scene s;
-        s.name = volume_->getGuiName().toStdString();
-        s.tf = cur.tf;
-        s.settings = cur.settings;
-        if (cur.volume && cur.volume->size() == data.volume->size()) s.camera = cur.camera;
-        if (s.settings.mipDimension >= data.volume->dims()) s.settings.mipDimension = 0;
-        s.volume = data.volume;
-        s.embedding = data.embedding;
-        if (!pendingScene_.isEmpty()) {
-            const Scene p = sceneFromJson(nlohmann::json::parse(pendingScene_.toStdString()), "<project>");
-            s.tf = p.tf;
-            s.settings = p.settings;
-            s.camera = p.camera;
-            pendingScene_.clear();
-        }
-        doc_->setScene(std::move(s));
+        base_ = bridgeDatasets(volume_, embedding_,
+                               VolumeSize{gridW_.getValue(), gridH_.getValue(), gridZ_.getValue()});
+        showData();
         shownKey_ = key;
         showDataError({});
     } catch (const std::exception& e) { // InputError (bad data) or a JSON error: shown, never thrown at Studio
         shownKey_ = key;
+        base_ = BridgedData{};
         doc_->setScene(Scene{});
         showDataError(QString::fromUtf8(e.what()));
     }
+}
+
+std::vector<std::uint32_t> MvrViewPlugin::currentSelection() const {
+    if (!volume_.isValid()) return {};
+    return volume_->getSelection<Points>()->indices; // global indices = voxel indices (a full volume)
+}
+
+void MvrViewPlugin::showData() {
+    const Scene& cur = doc_->scene();
+    Scene s;
+    s.name = volume_->getGuiName().toStdString();
+    s.tf = cur.tf;
+    s.settings = cur.settings;
+    if (cur.volume && cur.volume->size() == base_.volume->size()) s.camera = cur.camera;
+    if (s.settings.mipDimension >= base_.volume->dims()) s.settings.mipDimension = 0;
+    s.volume = base_.volume;
+    const std::vector<std::uint32_t> sel = currentSelection();
+    selectionMasked_ = showSelectionOnly_.isChecked() && !sel.empty();
+    if (selectionMasked_) {
+        // Unselected voxels become background too (on top of the subset's mask).
+        const std::int64_t n = base_.volume->voxelCount();
+        std::vector<std::uint8_t> mask(std::size_t(n), 1);
+        for (std::uint32_t v : sel)
+            if (std::int64_t(v) < n) mask[v] = 0;
+        if (base_.volume->hasMask())
+            for (std::int64_t v = 0; v < n; ++v) mask[std::size_t(v)] |= base_.volume->mask()[std::size_t(v)];
+        auto masked = std::make_shared<Volume>(*base_.volume);
+        masked->setMask(std::move(mask), "selection");
+        s.volume = std::move(masked);
+    }
+    s.embedding = base_.embedding;
+    if (!pendingScene_.isEmpty()) {
+        const Scene p = sceneFromJson(nlohmann::json::parse(pendingScene_.toStdString()), "<project>");
+        s.tf = p.tf;
+        s.settings = p.settings;
+        s.camera = p.camera;
+        pendingScene_.clear();
+    }
+    doc_->setScene(std::move(s));
+    ++dataRevision_;
+    selectionStatus_.setString(QString("%1 voxel(s)%2")
+                                   .arg(sel.size())
+                                   .arg(selectionMasked_ ? QString(", the rest hidden") : QString()));
+}
+
+void MvrViewPlugin::scheduleSelectionUpdate() {
+    if (selectionQueued_) return;
+    selectionQueued_ = true;
+    QTimer::singleShot(0, this, [this] {
+        selectionQueued_ = false;
+        if (!base_.volume || !view_) return;
+        const bool wantMask = showSelectionOnly_.isChecked() && !currentSelection().empty();
+        if (!wantMask && !selectionMasked_) { // nothing shown changes
+            selectionStatus_.setString(QString("%1 voxel(s)").arg(currentSelection().size()));
+            return;
+        }
+        try {
+            showData();
+        } catch (const std::exception& e) {
+            showDataError(QString::fromUtf8(e.what()));
+        }
+    });
+}
+
+int MvrViewPlugin::selectRegionVoxels(int region) {
+    const Scene& s = doc_->scene();
+    if (!base_.volume || !s.embedding || !volume_.isValid()) {
+        qWarning() << "mvr Volume View: no data to select voxels of";
+        return -1;
+    }
+    if (region < 0 || region >= s.tf.regionCount()) {
+        qWarning().noquote() << "mvr Volume View: there is no region" << region + 1 << "(the TF has"
+                             << s.tf.regionCount() << "regions)";
+        return -1;
+    }
+    std::vector<std::uint32_t> indices;
+    const std::int64_t n = base_.volume->voxelCount();
+    for (std::int64_t v = 0; v < n; ++v)
+        if (!base_.volume->masked(v) && s.tf.materialAt(s.embedding->normalized(v)) == region + 1)
+            indices.push_back(std::uint32_t(v));
+    const int count = int(indices.size());
+    // As the Scatterplot plugin does: global indices on the source, then notify it.
+    Dataset<Points> source = volume_->getSourceDataset<Points>();
+    source->setSelectionIndices(indices);
+    mv::events().notifyDatasetDataSelectionChanged(source);
+    return count;
+}
+
+QStringList MvrViewPlugin::datasetIds() const { return {datasetKey(volume_), datasetKey(embedding_)}; }
+
+int MvrViewPlugin::maskedVoxels() const {
+    const Scene& s = doc_->scene();
+    return s.volume ? int(s.volume->maskedCount()) : -1;
 }
 
 QString MvrViewPlugin::sceneJson() const { return QString::fromStdString(sceneToJson(doc_->scene()).dump(1)); }
@@ -288,6 +408,8 @@ QVariantMap MvrViewPlugin::toVariantMap() const {
     gridW_.insertIntoVariantMap(m);
     gridH_.insertIntoVariantMap(m);
     gridZ_.insertIntoVariantMap(m);
+    selectionRegion_.insertIntoVariantMap(m);
+    showSelectionOnly_.insertIntoVariantMap(m);
     // TF, settings and camera as mvr's scene JSON (the same text a scene.json holds, minus data).
     m["mvrScene"] = sceneJson();
     return m;
@@ -300,6 +422,8 @@ void MvrViewPlugin::fromVariantMap(const QVariantMap& m) {
     gridW_.fromParentVariantMap(m);
     gridH_.fromParentVariantMap(m);
     gridZ_.fromParentVariantMap(m);
+    if (m.contains(selectionRegion_.getSerializationName())) selectionRegion_.fromParentVariantMap(m);
+    if (m.contains(showSelectionOnly_.getSerializationName())) showSelectionOnly_.fromParentVariantMap(m);
     volumePicker_.fromParentVariantMap(m);
     embeddingPicker_.fromParentVariantMap(m);
     volume_ = volumePicker_.getCurrentDataset();

@@ -4,6 +4,7 @@
 // docked panels; the render settings are actions generated from the settings schema
 // (SettingsActions); ManiVault datasets become the scene's volume and embedding in DataBridge.
 // Glad (render headers, through VolumeViewWidget.h) is included by the .cpp before Qt's GL headers.
+#include "DataBridge.h"
 #include "SettingsActions.h"
 
 #include <ViewPlugin.h>
@@ -15,6 +16,7 @@
 #include <actions/GroupAction.h>
 #include <actions/IntegralAction.h>
 #include <actions/StringAction.h>
+#include <actions/ToggleAction.h>
 #include <actions/TriggerAction.h>
 
 #include <QImage>
@@ -61,11 +63,26 @@ public:
     Q_INVOKABLE void setViewSize(int width, int height);
     Q_INVOKABLE QImage grabView();
     Q_INVOKABLE bool sameDataAsPickers() const;
+    // Linked selection. Publishes the voxels region `region` (0-based) classifies — unmasked voxels
+    // whose embedding position has that material (TransferFunction::materialAt, the last region
+    // containing it) — as the volume dataset's selection; returns their number, or -1 (and logs why).
+    Q_INVOKABLE int selectRegionVoxels(int region);
+    // Voxels masked in the shown scene (outside an embedded subset, and with "Show selection only"
+    // the unselected ones), and how often the scene was rebuilt from the datasets / re-masked:
+    // conditions for the test driver to wait on.
+    Q_INVOKABLE int maskedVoxels() const;
+    Q_INVOKABLE int dataRevision() const { return dataRevision_; }
+    // The GUIDs of the shown volume and embedding datasets.
+    Q_INVOKABLE QStringList datasetIds() const;
 
 private:
     void scheduleRebuild();
     void rebuild(); // datasets → scene
+    void scheduleSelectionUpdate();
+    // Shows base_ (the bridged datasets) with the selection mask of "Show selection only".
+    void showData();
     void showDataError(const QString& text);
+    std::vector<std::uint32_t> currentSelection() const;
 
     std::unique_ptr<ui::SceneDocument> doc_;
     ui::VolumeViewWidget* view_ = nullptr;
@@ -76,6 +93,15 @@ private:
     mv::gui::DatasetPickerAction embeddingPicker_;
     mv::gui::IntegralAction gridW_, gridH_, gridZ_;
     mv::gui::StringAction dataStatus_;
+    mv::gui::GroupAction selectionGroup_;
+    mv::gui::IntegralAction selectionRegion_; // 1-based, follows the TF editor's selected region
+    mv::gui::TriggerAction selectRegionAction_;
+    mv::gui::ToggleAction showSelectionOnly_;
+    mv::gui::StringAction selectionStatus_;
+    BridgedData base_; // the datasets as bridged (subset mask only)
+    int dataRevision_ = 0;
+    bool selectionQueued_ = false;
+    bool selectionMasked_ = false; // the shown volume masks the unselected voxels
     mv::Dataset<Points> volume_, embedding_;
     mv::ForegroundTask* task_ = nullptr;
     QString dataError_;

@@ -13,6 +13,9 @@
 #include <AbstractProjectManager.h>
 #include <CoreInterface.h>
 #include <PointData/PointData.h>
+#include <actions/IntegralAction.h>
+#include <actions/ToggleAction.h>
+#include <actions/TriggerAction.h>
 
 #include <nlohmann/json.hpp>
 
@@ -21,14 +24,22 @@
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QFileInfo>
 #include <QImage>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QMouseEvent>
+#include <QPixmap>
+#include <QSplitter>
 #include <QMainWindow>
 #include <QMetaObject>
 #include <QTimer>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -137,6 +148,39 @@ Scene referenceScene(const Data& d, QObject* view) {
     s.volume = vol;
     s.embedding = std::make_shared<Embedding>(d.phantom.embedding.raw(), "reference");
     return s;
+}
+
+// The same with other data: `xy` one embedding point per voxel, `mask` 1 = background (empty = none).
+Scene referenceSceneWith(const Data& d, QObject* view, std::vector<float> xy, std::vector<std::uint8_t> mask) {
+    Scene s = referenceScene(d, view);
+    auto vol = std::make_shared<Volume>(d.phantom.volume.size(), d.phantom.volume.dims(), d.phantom.volume.values(),
+                                        "reference");
+    if (!mask.empty()) vol->setMask(std::move(mask), "reference");
+    s.volume = vol;
+    s.embedding = std::make_shared<Embedding>(std::move(xy), "reference");
+    return s;
+}
+
+// One of the view's actions (they are its children; the driver links ManiVault's action types).
+template <typename A> A* findAction(QObject* view, const QString& text) {
+    for (A* a : view->findChildren<A*>())
+        if (a->text() == text) return a;
+    say("no action \"" + text + "\" in the view");
+    return nullptr;
+}
+
+std::vector<std::uint32_t> sorted(std::vector<std::uint32_t> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+}
+
+// Voxels the headless classification assigns to region r: material r+1 at their normalised
+// embedding position (TransferFunction::materialAt), unmasked.
+std::vector<std::uint32_t> voxelsOfRegion(const Scene& s, int r) {
+    std::vector<std::uint32_t> out;
+    for (std::int64_t v = 0; v < s.volume->voxelCount(); ++v)
+        if (!s.volume->masked(v) && s.tf.materialAt(s.embedding->normalized(v)) == r + 1) out.push_back(std::uint32_t(v));
+    return out;
 }
 
 QObject* openView(const Datasets& ds) {
@@ -312,6 +356,303 @@ void caseBadData() {
     check(view && waitShown(view), "after the bad data a good pair still renders");
 }
 
+
+// ---- projects: phase 1 saves, phase 2 (Studio started with -p) opens and compares ----
+
+QString projectFile() { return qEnvironmentVariable("MVR_MV_PROJECT", outDir() + "/phantom.mv"); }
+QString projectSide(const QString& suffix) {
+    const QFileInfo f(projectFile());
+    return f.absolutePath() + "/" + f.completeBaseName() + suffix;
+}
+
+void caseProjectSave() {
+    Data d = makeData();
+    QObject* view = openPhantomView(d);
+    // A state that differs from every default: mode, a setting, an edited region, a moved camera.
+    QString e = call<QString>(view, "setSetting", Q_ARG(QString, "mode"), Q_ARG(QString, QString("material-embedded")));
+    check(e.isEmpty(), "mode material-embedded (" + e + ")");
+    e = call<QString>(view, "setSetting", Q_ARG(QString, "background"), Q_ARG(QString, QString("[0.1, 0.15, 0.2, 1]")));
+    check(e.isEmpty(), "background (" + e + ")");
+    Scene s = sceneFromJson(nlohmann::json::parse(call<QString>(view, "sceneJson").toStdString()), "<view>");
+    Camera c = s.effectiveCamera();
+    c.eye += glm::dvec3(12.0, 7.0, -4.0);
+    s.camera = c;
+    s.tf.setRegionColor(0, {0.9f, 0.4f, 0.1f, 0.7f});
+    e = call<QString>(view, "applySceneJson", Q_ARG(QString, QString::fromStdString(sceneToJson(s).dump())));
+    check(e.isEmpty(), "TF edit and camera apply (" + e + ")");
+    // A selection shown with "Show selection only" (the selection is ManiVault's, the toggle the view's).
+    std::vector<std::uint32_t> sel;
+    std::vector<std::uint8_t> mask(std::size_t(kSize) * kSize * kSize, 1);
+    for (std::uint32_t v = 0; v < mask.size(); ++v)
+        if (v % kSize < 12) {
+            sel.push_back(v);
+            mask[v] = 0;
+        }
+    d.volume->setSelectionIndices(sel);
+    mv::events().notifyDatasetDataSelectionChanged(d.volume);
+    auto* showOnly = findAction<gui::ToggleAction>(view, "Show selection only");
+    if (!showOnly) finish();
+    showOnly->setChecked(true);
+    const int masked = int(mask.size() - sel.size());
+    check(waitFor([&] { return call<int>(view, "maskedVoxels") == masked; }, 10000), "the selection is shown");
+    compareWithHeadless(view, referenceSceneWith(d, view, d.phantom.embedding.raw(), mask), "project-saved");
+    const QImage saved = call<QImage>(view, "grabView");
+    QDir().mkpath(QFileInfo(projectFile()).absolutePath());
+    QFile::remove(projectFile());
+    check(saved.save(projectSide(".png")), "the view's image is kept for phase 2");
+    const QStringList ids = call<QStringList>(view, "datasetIds");
+    QJsonObject meta{{"scene", call<QString>(view, "sceneJson")},
+                     {"volume", ids.value(0)},
+                     {"embedding", ids.value(1)},
+                     {"masked", masked}};
+    QFile mf(projectSide(".json"));
+    check(mf.open(QIODevice::WriteOnly) && mf.write(QJsonDocument(meta).toJson()) > 0, "the view's state is kept");
+    mf.close();
+    mv::projects().saveProject(projectFile()); // what File → Save does once a path is chosen
+    check(QFileInfo(projectFile()).size() > 0, "the project is saved to " + projectFile());
+}
+
+void caseProjectOpen() {
+    check(mv::projects().hasProject() && !mv::projects().getCurrentProject()->getFilePath().isEmpty(),
+          "Studio opened the project given with -p");
+    QFile mf(projectSide(".json"));
+    check(mf.open(QIODevice::ReadOnly), "phase 1's state is there (" + mf.fileName() + ")");
+    const QJsonObject meta = QJsonDocument::fromJson(mf.readAll()).object();
+    const QImage saved(projectSide(".png"));
+    QObject* view = nullptr;
+    waitFor(
+        [&] {
+            for (plugin::Plugin* p : mv::plugins().getPluginsByFactory(mv::plugins().getPluginFactory("mvr Volume View")))
+                view = p;
+            return view != nullptr;
+        },
+        20000);
+    check(view != nullptr, "the project restored an mvr Volume View");
+    if (!view) finish();
+    QMetaObject::invokeMethod(view, "setViewSize", Qt::DirectConnection, Q_ARG(int, kW), Q_ARG(int, kH));
+    const bool shown = waitShown(view);
+    check(shown, "the restored view shows its datasets (" + call<QString>(view, "dataError") + ")");
+    const QStringList ids = call<QStringList>(view, "datasetIds");
+    check(ids.value(0) == meta["volume"].toString() && ids.value(1) == meta["embedding"].toString(),
+          "the same volume and embedding datasets (" + ids.join(", ") + ")");
+    check(waitFor([&] { return call<int>(view, "maskedVoxels") == meta["masked"].toInt(); }, 10000),
+          QString("the same selection shown (%1 voxels masked)").arg(call<int>(view, "maskedVoxels")));
+    const nlohmann::json savedScene = nlohmann::json::parse(meta["scene"].toString().toStdString());
+    const nlohmann::json restored = nlohmann::json::parse(call<QString>(view, "sceneJson").toStdString());
+    check(savedScene == restored, "the same TF, settings and camera (scene JSON equal)");
+    if (savedScene != restored) say(QString::fromStdString("restored: " + restored.dump()));
+    const QImage img = call<QImage>(view, "grabView");
+    img.save(outDir() + "/project-restored.png");
+    const uitest::Diff diff = uitest::compare(img, saved, 0);
+    check(!saved.isNull() && img.size() == saved.size() && diff.over == 0,
+          QString("the restored image equals phase 1's exactly (%1 of %2 pixels differ, max %3)")
+              .arg(diff.over)
+              .arg(diff.pixels)
+              .arg(diff.maxDiff));
+}
+
+// ---- linked selection ----
+
+void caseSelection() {
+    Data d = makeData();
+    QObject* view = openPhantomView(d);
+    const Scene ref0 = referenceScene(d, view);
+    const std::int64_t n = ref0.volume->voxelCount();
+    int region = -1;
+    std::vector<std::uint32_t> expected;
+    for (int r = 0; r < ref0.tf.regionCount() && region < 0; ++r) {
+        expected = voxelsOfRegion(ref0, r);
+        if (!expected.empty() && std::int64_t(expected.size()) < n) region = r;
+    }
+    check(region >= 0, QString("a region classifies some but not all voxels (region %1, %2 voxels)").arg(region + 1).arg(expected.size()));
+    // Through the view's actions: pick the region, trigger "Select voxels of region".
+    auto* regionAction = findAction<gui::IntegralAction>(view, "Region");
+    auto* selectAction = findAction<gui::TriggerAction>(view, "Select voxels of region");
+    auto* showOnly = findAction<gui::ToggleAction>(view, "Show selection only");
+    if (!regionAction || !selectAction || !showOnly) finish();
+    regionAction->setValue(region + 1);
+    selectAction->trigger();
+    const bool got = waitFor([&] { return !d.embedding->getSelection<Points>()->indices.empty(); }, 10000);
+    const std::vector<std::uint32_t> sel = sorted(d.embedding->getSelection<Points>()->indices);
+    check(got && sel == expected, QString("the region's voxels are the embedding dataset's selection (%1 selected, %2 expected)")
+                                      .arg(sel.size())
+                                      .arg(expected.size()));
+    std::vector<std::uint32_t> local;
+    d.embedding->getLocalSelectionIndices(local);
+    check(sorted(local) == expected, "… and its local selection (the embedding's own point indices)");
+    check(sorted(d.volume->getSelection<Points>()->indices) == expected, "… and the volume dataset's selection");
+
+    // A selection made elsewhere (on the embedding), shown with "Show selection only".
+    const QImage before = call<QImage>(view, "grabView");
+    auto selectElsewhere = [&](const std::function<bool(int, int, int)>& in, const QString& name) {
+        std::vector<std::uint32_t> idx;
+        std::vector<std::uint8_t> mask(std::size_t(n), 1);
+        for (int z = 0; z < kSize; ++z)
+            for (int y = 0; y < kSize; ++y)
+                for (int x = 0; x < kSize; ++x)
+                    if (in(x, y, z)) {
+                        const auto v = std::uint32_t(x + kSize * (y + kSize * z));
+                        idx.push_back(v);
+                        mask[v] = 0;
+                    }
+        d.embedding->setSelectionIndices(idx);
+        mv::events().notifyDatasetDataSelectionChanged(d.embedding->getSourceDataset<Points>());
+        const int want = int(n) - int(idx.size());
+        const bool masked = waitFor([&] { return call<int>(view, "maskedVoxels") == want; }, 10000);
+        check(masked, name + QString(": the view masks the %1 unselected voxels (%2)").arg(want).arg(call<int>(view, "maskedVoxels")));
+        Scene ref = referenceSceneWith(d, view, d.phantom.embedding.raw(), mask);
+        maybeBreak(ref);
+        compareWithHeadless(view, ref, name);
+    };
+    showOnly->setChecked(true);
+    selectElsewhere([](int x, int, int) { return x < 9; }, "selection-x-lt-9");
+    const QImage half = call<QImage>(view, "grabView");
+    check(uitest::compare(before, half, 2).over > 50, "the selection changed the image");
+    selectElsewhere([](int, int y, int z) { return y >= 5 && z < 11; }, "selection-y-z");
+    check(uitest::compare(half, call<QImage>(view, "grabView"), 2).over > 50, "a new selection updates the image");
+    // Off again: everything shown.
+    showOnly->setChecked(false);
+    check(waitFor([&] { return call<int>(view, "maskedVoxels") == 0; }, 10000), "\"Show selection only\" off: nothing masked");
+    compareWithHeadless(view, referenceScene(d, view), "selection-off");
+}
+
+// ---- an embedding of a subset, and new coordinates (a re-run) ----
+
+void caseSubset() {
+    Data d = makeData();
+    const std::int64_t n = std::int64_t(kSize) * kSize * kSize;
+    std::vector<std::uint32_t> sub;
+    std::vector<std::uint8_t> mask(std::size_t(n), 1);
+    for (int z = 0; z < kSize; ++z)
+        for (int y = 0; y < kSize; ++y)
+            for (int x = 0; x < kSize; ++x) {
+                const double dx = x - 7.5, dy = y - 7.5, dz = z - 7.5;
+                if (dx * dx + dy * dy + dz * dz < 6.5 * 6.5) {
+                    const auto v = std::uint32_t(x + kSize * (y + kSize * z));
+                    sub.push_back(v);
+                    mask[v] = 0;
+                }
+            }
+    d.volume->setSelectionIndices(sub);
+    Dataset<Points> subset = d.volume->createSubsetFromSelection("object", d.volume);
+    d.volume->setSelectionIndices({});
+    mv::events().notifyDatasetDataSelectionChanged(d.volume);
+    std::vector<unsigned int> global;
+    subset->getGlobalIndices(global);
+    check(subset->getNumPoints() == sub.size() && std::vector<std::uint32_t>(global.begin(), global.end()) == sub,
+          QString("a subset of %1 of the %2 voxels").arg(sub.size()).arg(n));
+    auto subsetXy = [&](bool swap) {
+        std::vector<float> xy;
+        const std::vector<float>& raw = d.phantom.embedding.raw();
+        for (std::uint32_t v : sub) {
+            xy.push_back(raw[2 * v + (swap ? 1 : 0)]);
+            xy.push_back(raw[2 * v + (swap ? 0 : 1)]);
+        }
+        return xy;
+    };
+    // The reference: outside voxels masked, placed on the first embedded point (the bridge's
+    // documented convention: the embedding's bounds are those of the real points).
+    auto fullXy = [&](const std::vector<float>& xy) {
+        std::vector<float> full(std::size_t(2 * n));
+        for (std::int64_t v = 0; v < n; ++v) {
+            full[std::size_t(2 * v)] = xy[0];
+            full[std::size_t(2 * v + 1)] = xy[1];
+        }
+        for (std::size_t i = 0; i < sub.size(); ++i) {
+            full[2 * std::size_t(sub[i])] = xy[2 * i];
+            full[2 * std::size_t(sub[i]) + 1] = xy[2 * i + 1];
+        }
+        return full;
+    };
+    Dataset<Points> emb = makeEmbedding("object embedding", subset, subsetXy(false));
+    QObject* view = openView({d.volume, emb});
+    if (!view) finish();
+    const bool shown = waitShown(view);
+    check(shown, "the view shows volume + the subset's embedding (" + call<QString>(view, "dataError") + ")");
+    const QString err = call<QString>(view, "applySceneJson",
+                                      Q_ARG(QString, QString::fromStdString(sceneToJson(makePhantomScene(d.phantom)).dump())));
+    check(err.isEmpty(), "the phantom's TF and camera apply (" + err + ")");
+    check(call<int>(view, "maskedVoxels") == int(n - std::int64_t(sub.size())),
+          QString("voxels outside the subset are background (%1 masked)").arg(call<int>(view, "maskedVoxels")));
+    Scene ref = referenceSceneWith(d, view, fullXy(subsetXy(false)), mask);
+    maybeBreak(ref);
+    compareWithHeadless(view, ref, "subset");
+    const QImage first = call<QImage>(view, "grabView");
+    // New coordinates written into the embedding (what a re-run t-SNE does): re-classified in place.
+    const int rev = call<int>(view, "dataRevision");
+    emb->setData(subsetXy(true), 2);
+    mv::events().notifyDatasetDataChanged(emb);
+    check(waitFor([&] { return call<int>(view, "dataRevision") > rev; }, 10000), "dataChanged rebuilt the view's data");
+    Scene ref2 = referenceSceneWith(d, view, fullXy(subsetXy(true)), mask);
+    maybeBreak(ref2);
+    compareWithHeadless(view, ref2, "subset-new-coordinates");
+    check(uitest::compare(first, call<QImage>(view, "grabView"), 2).over > 50, "the new coordinates changed the image");
+}
+
+// ---- the README's screenshot: Studio's whole main window ----
+
+void caseScreenshot() {
+    QMainWindow* w = Application::getMainWindow();
+    w->showNormal();
+    w->resize(1400, 860);
+    Data d = makeData();
+    plugin::ViewPlugin* v = mv::plugins().requestViewPlugin("mvr Volume View", nullptr, gui::DockAreaFlag::Right, {d.volume, d.embedding});
+    check(v != nullptr, "the view opens");
+    if (!v) finish();
+    v->loadData({d.volume, d.embedding});
+    check(waitShown(v), "the view shows the phantom");
+    Scene s = makePhantomScene(d.phantom);
+    s.settings.background = {0.12f, 0.12f, 0.14f, 1.f};
+    QString e = call<QString>(v, "applySceneJson", Q_ARG(QString, QString::fromStdString(sceneToJson(s).dump())));
+    check(e.isEmpty(), "the phantom's scene applies (" + e + ")");
+    e = call<QString>(v, "setSetting", Q_ARG(QString, "mode"), Q_ARG(QString, QString("embedded")));
+    check(e.isEmpty(), "mode embedded (" + e + ")");
+    // Readable panels: ADS gives the docked panels their minimum widths; widen the outer columns of
+    // the view's dock layout (left: Data, Selection, settings; right: TF editor, material matrix).
+    waitFor([&] { return v->getWidget().width() > 0 && w->isVisible(); }, 5000);
+    for (QSplitter* sp : w->findChildren<QSplitter*>()) {
+        if (sp->orientation() == Qt::Horizontal && sp->count() == 3) {
+            const int total = sp->width();
+            sp->setSizes({330, std::max(200, total - 330 - 420), 420});
+        } else if (sp->orientation() == Qt::Vertical && sp->count() == 3) { // Data, Selection, settings
+            sp->setSizes({250, 170, std::max(100, sp->height() - 420)});
+        } else if (sp->orientation() == Qt::Vertical && sp->count() == 2) { // TF editor, material matrix
+            sp->setSizes({sp->height() * 3 / 5, sp->height() * 2 / 5});
+        }
+    }
+    // Show the settings panel's first tab (Rendering): ADS makes the last docked tab current.
+    std::map<QWidget*, std::vector<QWidget*>> tabs;
+    for (QWidget* t : w->findChildren<QWidget*>())
+        if (QString(t->metaObject()->className()) == "ads::CDockWidgetTab" && t->isVisible()) tabs[t->parentWidget()].push_back(t);
+    for (auto& [parent, list] : tabs) {
+        if (list.size() < 4) continue;
+        QWidget* first = *std::min_element(list.begin(), list.end(), [](QWidget* a, QWidget* b) { return a->x() < b->x(); });
+        const QPointF c(first->width() / 2.0, first->height() / 2.0);
+        QMouseEvent press(QEvent::MouseButtonPress, c, first->mapToGlobal(c), Qt::LeftButton, Qt::LeftButton, Qt::NoModifier);
+        QMouseEvent release(QEvent::MouseButtonRelease, c, first->mapToGlobal(c), Qt::LeftButton, Qt::NoButton, Qt::NoModifier);
+        QCoreApplication::sendEvent(first, &press);
+        QCoreApplication::sendEvent(first, &release);
+    }
+    // Settle: until the window has its size and the view has rendered at its final size.
+    QSize last;
+    int lastAttempts = -1, stable = 0;
+    const bool settled = waitFor(
+        [&] {
+            const QSize now = v->getWidget().size();
+            const int attempts = call<int>(v, "renderAttempts");
+            stable = (now == last && attempts == lastAttempts && call<bool>(v, "hasFrame")) ? stable + 1 : 0;
+            last = now;
+            lastAttempts = attempts;
+            return stable >= 25; // 25 polls (≥ 0.5 s) without a resize or a new frame
+        },
+        20000);
+    check(settled, "the window and the view settled");
+    const QImage shot = w->grab().toImage();
+    const QString file = qEnvironmentVariable("MVR_MV_SCREENSHOT", outDir() + "/manivault.png");
+    check(shot.save(file), QString("the main window (%1x%2) grabbed into %3").arg(shot.width()).arg(shot.height()).arg(file));
+    check(distinctColours(shot) > 50, "not a blank picture");
+}
+
 void run() {
     const QString which = qEnvironmentVariable("MVR_MV_TEST");
     say("case " + which);
@@ -321,6 +662,11 @@ void run() {
     if (which == "modes") caseModes();
     else if (which == "tf-edit") caseTfEdit();
     else if (which == "bad-data") caseBadData();
+    else if (which == "project-save") caseProjectSave();
+    else if (which == "project-open") caseProjectOpen();
+    else if (which == "selection") caseSelection();
+    else if (which == "subset") caseSubset();
+    else if (which == "screenshot") caseScreenshot();
     else check(false, "unknown case " + which);
     finish();
 }
