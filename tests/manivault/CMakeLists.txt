@@ -37,6 +37,7 @@ set(MVR_MV_TESTS
     selection selection "" ""
     selection-broken selection "MVR_MV_BREAK=1" ""
     subset subset "" ""
+    tsne tsne "" ""
     screenshot screenshot "MVR_MV_SCREENSHOT=${MVR_MV_SCREENSHOT}" "")
 while(MVR_MV_TESTS)
   list(POP_FRONT MVR_MV_TESTS name case extra)
@@ -57,5 +58,6 @@ while(MVR_MV_TESTS)
     set_tests_properties(manivault.${name} PROPERTIES WILL_FAIL TRUE)
   endif()
 endwhile()
+set_tests_properties(manivault.tsne PROPERTIES SKIP_REGULAR_EXPRESSION "\\[mvr-test\\] SKIP")
 set_tests_properties(manivault.project-save PROPERTIES FIXTURES_SETUP mvr_mv_project)
 set_tests_properties(manivault.project-open PROPERTIES FIXTURES_REQUIRED mvr_mv_project)

@@ -9,11 +9,13 @@
 #include "core/Scene.h"
 
 #include <Application.h>
+#include <AnalysisPlugin.h>
 #include <ApplicationStartupTask.h>
 #include <AbstractProjectManager.h>
 #include <CoreInterface.h>
 #include <PointData/PointData.h>
 #include <actions/IntegralAction.h>
+#include <actions/OptionAction.h>
 #include <actions/ToggleAction.h>
 #include <actions/TriggerAction.h>
 
@@ -39,6 +41,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <type_traits>
 #include <map>
 #include <set>
 #include <string>
@@ -391,6 +394,7 @@ void caseProjectSave() {
     d.volume->setSelectionIndices(sel);
     mv::events().notifyDatasetDataSelectionChanged(d.volume);
     auto* showOnly = findAction<gui::ToggleAction>(view, "Show selection only");
+    check(showOnly != nullptr, "the view's \"Show selection only\"");
     if (!showOnly) finish();
     showOnly->setChecked(true);
     const int masked = int(mask.size() - sel.size());
@@ -469,6 +473,7 @@ void caseSelection() {
     auto* regionAction = findAction<gui::IntegralAction>(view, "Region");
     auto* selectAction = findAction<gui::TriggerAction>(view, "Select voxels of region");
     auto* showOnly = findAction<gui::ToggleAction>(view, "Show selection only");
+    check(regionAction && selectAction && showOnly, "the view's selection actions");
     if (!regionAction || !selectAction || !showOnly) finish();
     regionAction->setValue(region + 1);
     selectAction->trigger();
@@ -589,6 +594,83 @@ void caseSubset() {
     check(uitest::compare(first, call<QImage>(view, "grabView"), 2).over > 50, "the new coordinates changed the image");
 }
 
+// ---- end to end with ManiVault's own t-SNE analysis (issue 25) ----
+
+void caseTsne() {
+    if (!mv::plugins().getPluginFactory("tSNE Analysis")) {
+        say("SKIP the tSNE Analysis plugin is not installed in Studio's Plugins folder");
+        return;
+    }
+    Data d = makeData();
+    auto* tsne = dynamic_cast<plugin::AnalysisPlugin*>(mv::plugins().requestPlugin("tSNE Analysis", {d.volume}));
+    check(tsne != nullptr, "ManiVault's tSNE Analysis starts on the volume");
+    if (!tsne) finish();
+    // Its settings are children of the plugin, moved under its output dataset (addAction): look in both.
+    Dataset<Points> out = tsne->getOutputDataset<Points>();
+    auto find = [&](auto* tag, const QString& text) {
+        using A = std::remove_pointer_t<decltype(tag)>;
+        for (QObject* root : {static_cast<QObject*>(tsne), static_cast<QObject*>(out.get())})
+            if (root)
+                for (A* a : root->findChildren<A*>())
+                    if (a->text() == text) return a;
+        check(false, "the t-SNE plugin has an action \"" + text + "\"");
+        return static_cast<A*>(nullptr);
+    };
+    auto* gd = find(static_cast<gui::OptionAction*>(nullptr), "GD implementation");
+    auto* newSeed = find(static_cast<gui::ToggleAction*>(nullptr), "New seed on re-initialization");
+    auto* seed = find(static_cast<gui::IntegralAction*>(nullptr), "Random seed");
+    auto* iterations = find(static_cast<gui::IntegralAction*>(nullptr), "New iterations");
+    auto* computed = find(static_cast<gui::IntegralAction*>(nullptr), "Computed iterations");
+    auto* running = find(static_cast<gui::ToggleAction*>(nullptr), "Running");
+    auto* start = find(static_cast<gui::TriggerAction*>(nullptr), "Start");
+    if (!gd || !newSeed || !seed || !iterations || !computed || !running || !start) finish();
+    gd->setCurrentText("CPU"); // Barnes-Hut: the GPU (A-tSNE) descent stalls on llvmpipe
+    newSeed->setChecked(false);
+    seed->setValue(42);
+    iterations->setValue(200);
+    check(gd->getCurrentText() == "CPU" && seed->getValue() == 42, "CPU gradient descent, seed 42, 200 iterations");
+    start->trigger();
+    // Its task: "Computed iterations" reaches the last one, "Running" goes off.
+    const bool done = waitFor([&] { return computed->getValue() >= 199 && !running->isChecked(); }, 90000);
+    check(done, QString("the t-SNE finished (%1 iterations)").arg(computed->getValue()));
+    check(out.isValid() && out->getNumDimensions() == 2 && out->isDerivedData(),
+          "its output is a 2-D dataset derived from the volume");
+    QObject* view = openView({d.volume, out});
+    if (!view) finish();
+    const bool shown = waitShown(view);
+    check(shown, "the mvr view shows volume + the t-SNE output (" + call<QString>(view, "dataError") + ")");
+    // The embedding as ManiVault holds it (exported), for the headless side.
+    std::vector<float> xy(std::size_t(out->getNumPoints()) * 2);
+    std::vector<int> dims{0, 1};
+    out->populateDataForDimensions<std::vector<float>, std::vector<int>>(xy, dims);
+    // A region drawn through the plugin: a rectangle around the centre voxel's t-SNE position.
+    const glm::dvec2 c = Embedding(xy, "t-SNE").normalized(std::int64_t(kSize / 2) * (1 + kSize + kSize * kSize));
+    Scene s = makePhantomScene(d.phantom);
+    s.tf = TransferFunction{};
+    TfRegion r;
+    r.rectMin = glm::max(c - 0.15, glm::dvec2(0.0));
+    r.rectMax = glm::min(c + 0.15, glm::dvec2(1.0));
+    r.color = {0.9f, 0.5f, 0.1f, 0.8f};
+    s.tf.addRegion(r);
+    const QString e = call<QString>(view, "applySceneJson", Q_ARG(QString, QString::fromStdString(sceneToJson(s).dump())));
+    check(e.isEmpty(), "a region drawn through the plugin (" + e + ")");
+    Scene ref = referenceSceneWith(d, view, xy, {});
+    const std::vector<std::uint32_t> expected = voxelsOfRegion(ref, 0);
+    check(!expected.empty() && expected.size() < std::size_t(ref.volume->voxelCount()),
+          QString("the region classifies %1 voxels (headless, t-SNE embedding)").arg(expected.size()));
+    auto* regionAction = findAction<gui::IntegralAction>(view, "Region");
+    auto* selectAction = findAction<gui::TriggerAction>(view, "Select voxels of region");
+    check(regionAction && selectAction, "the view's selection actions");
+    if (!regionAction || !selectAction) finish();
+    regionAction->setValue(1);
+    selectAction->trigger();
+    waitFor([&] { return !out->getSelection<Points>()->indices.empty(); }, 10000);
+    check(sorted(out->getSelection<Points>()->indices) == expected,
+          QString("the region's voxels are the t-SNE dataset's selection (%1)").arg(out->getSelection<Points>()->indices.size()));
+    maybeBreak(ref);
+    compareWithHeadless(view, ref, "tsne");
+}
+
 // ---- the README's screenshot: Studio's whole main window ----
 
 void caseScreenshot() {
@@ -667,6 +749,7 @@ void run() {
     else if (which == "selection") caseSelection();
     else if (which == "subset") caseSubset();
     else if (which == "screenshot") caseScreenshot();
+    else if (which == "tsne") caseTsne();
     else check(false, "unknown case " + which);
     finish();
 }
