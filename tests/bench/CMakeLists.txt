@@ -2,14 +2,31 @@
 # `mvr bench-full` (full-data configurations: time vs error against exact search). These smoke tests
 # run both on a tiny phantom and check that the table, CSV and plot are written; the numbers
 # themselves are never asserted (performance is shown by the harness, not by timed tests).
+# The plots are drawn by `mvr-plot` of the datasets-scripts venv (cmake/setup-venv.sh), handed to
+# mvr through MVR_PLOT; a missing venv fails those tests (as it fails datasets_pytest).
 if(NOT TARGET mvr)
   return()
 endif()
 set(out ${CMAKE_CURRENT_BINARY_DIR}/smoke)
+# The venv's bin folder: beside MVR_VENV_PYTHON when it is set (datasets-scripts/CMakeLists.txt,
+# configured after this folder), else where that file's default puts it.
+if(MVR_VENV_PYTHON)
+  get_filename_component(_venv_bin "${MVR_VENV_PYTHON}" DIRECTORY)
+else()
+  set(_venv_bin "${PROJECT_SOURCE_DIR}/datasets-scripts/.venv/bin")
+endif()
+set(mvr_plot "${_venv_bin}/mvr-plot")
+set(check_png "sh '${CMAKE_CURRENT_SOURCE_DIR}/check_png.sh'")
 add_test(NAME bench.smoke.modes
-         COMMAND sh -c "rm -rf '${out}/modes' && '$<TARGET_FILE:mvr>' bench --phantom 16,4 --sizes 32x32 --runs 1 --warmup 0 --ess both --out '${out}/modes' && test -s '${out}/modes/bench.csv' && test -s '${out}/modes/bench.png' && grep -q '^32x32,embedded,on,' '${out}/modes/bench.csv'")
+         COMMAND sh -c "rm -rf '${out}/modes' && '$<TARGET_FILE:mvr>' bench --phantom 16,4 --sizes 32x32 --runs 1 --warmup 0 --ess both --out '${out}/modes' > '${out}/modes.log' 2>&1; rc=$?; cat '${out}/modes.log'; test $rc -eq 0 && test -s '${out}/modes/bench.csv' && grep -q '^32x32,embedded,on,' '${out}/modes/bench.csv' && grep -q '^wrote ${out}/modes/bench.png$' '${out}/modes.log' && ${check_png} '${out}/modes/bench.png' 600 400 20000")
 add_test(NAME bench.smoke.full
-         COMMAND sh -c "rm -rf '${out}/full' && '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 40 --repeat 1 --configs reference,default --frame-configs reference,default --frame-repeat 2 --out '${out}/full' && test -s '${out}/full/bench_full.csv' && test -s '${out}/full/bench_full.png' && grep -q '^\"reference\",' '${out}/full/bench_full.csv' && grep -q '^\"default\",[0-9.e-]*,[0-9.e+-]*,2,' '${out}/full/bench_full_frames.csv'")
+         COMMAND sh -c "rm -rf '${out}/full' && '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 40 --repeat 1 --configs reference,default --frame-configs reference,default --frame-repeat 2 --out '${out}/full' > '${out}/full.log' 2>&1; rc=$?; cat '${out}/full.log'; test $rc -eq 0 && test -s '${out}/full/bench_full.csv' && grep -q '^\"reference\",' '${out}/full/bench_full.csv' && grep -q '^\"default\",[0-9.e-]*,[0-9.e+-]*,2,' '${out}/full/bench_full_frames.csv' && grep -q '^wrote ${out}/full/bench_full.png$' '${out}/full.log' && ${check_png} '${out}/full/bench_full.png' 800 500 20000")
+set_property(TEST bench.smoke.modes bench.smoke.full APPEND PROPERTY ENVIRONMENT "MVR_PLOT=${mvr_plot}")
+# Without mvr-plot (MVR_PLOT names no file, PATH has none; then an mvr-plot that fails) the CSVs are
+# still written, the exit code is 0, one line says why there is no plot and gives the command that
+# draws it, and no figure of an earlier run is left beside the new CSVs.
+add_test(NAME bench.smoke.no-plot
+         COMMAND sh -c "rm -rf '${out}/noplot' && mkdir -p '${out}/noplot/b' && echo old > '${out}/noplot/b/bench.png' && MVR_PLOT='${out}/noplot/none/mvr-plot' PATH=/usr/bin:/bin '$<TARGET_FILE:mvr>' bench --phantom 12,4 --modes nn --sizes 16x16 --runs 1 --warmup 0 --ess both --out '${out}/noplot/b' > '${out}/noplot/b.log' 2>&1 || exit 1; cat '${out}/noplot/b.log'; test -s '${out}/noplot/b/bench.csv' && test -s '${out}/noplot/b/ess_speedup.csv' && test ! -e '${out}/noplot/b/bench.png' && grep -qx 'no plot: MVR_PLOT=${out}/noplot/none/mvr-plot is not an executable file and mvr-plot not found on PATH (install datasets-scripts, or set MVR_PLOT); draw it with: mvr-plot bench ${out}/noplot/b/bench.csv -o ${out}/noplot/b/bench.png' '${out}/noplot/b.log' || exit 1; MVR_PLOT=/bin/false PATH=/usr/bin:/bin '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 10 --repeat 1 --configs default --out '${out}/noplot/f' > '${out}/noplot/f.log' 2>&1 || exit 1; cat '${out}/noplot/f.log'; test -s '${out}/noplot/f/bench_full.csv' && test ! -e '${out}/noplot/f/bench_full.png' && test $(grep -c '^no plot: ' '${out}/noplot/f.log') -eq 1 && grep -qx 'no plot: /bin/false failed with exit status 1; draw it with: mvr-plot full ${out}/noplot/f/bench_full.csv -o ${out}/noplot/f/bench_full.png' '${out}/noplot/f.log'")
 # --serial-builds: two runs build byte-identical graph indexes and measure the same errors (at this
 # size two threaded builds already differ, so the test fails if the option builds threaded).
 set(errcol "awk -F, 'NR==1{for(i=1;i<=NF;i++) if($i==\"region_error\") c=i} NR==2{print $c}'")
@@ -39,11 +56,12 @@ add_test(NAME bench.smoke.stale-ess-csv
 # A full-data mode reports its progress (index build, positions) on stderr, also into a log.
 add_test(NAME bench.smoke.full-progress
          COMMAND sh -c "rm -rf '${out}/progress' && mkdir -p '${out}/progress' && '$<TARGET_FILE:mvr>' bench --phantom 12,4 --modes full --sizes 16x16 --runs 1 --warmup 0 --ess on --out '${out}/progress/b' > /dev/null 2> '${out}/progress/err.log'; rc=$?; cat '${out}/progress/err.log'; test $rc -eq 0 && grep -q '^\\[16x16 full\\] positions *100 %' '${out}/progress/err.log'")
-set_tests_properties(bench.smoke.modes bench.smoke.modes-full bench.smoke.full bench.smoke.full-serial bench.smoke.full-bad-frame-configs
+set_tests_properties(bench.smoke.modes bench.smoke.modes-full bench.smoke.full bench.smoke.no-plot bench.smoke.full-serial bench.smoke.full-bad-frame-configs
                      bench.smoke.full-unwritable-csv bench.smoke.ess-na bench.smoke.unwritable-ess-csv bench.smoke.stale-ess-csv
                      bench.smoke.full-progress PROPERTIES LABELS bench TIMEOUT 300)
 set_property(TEST bench.smoke.ess-na APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)
 set_property(TEST bench.smoke.full-progress APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache-progress)
 set_property(TEST bench.smoke.full APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)
+set_property(TEST bench.smoke.no-plot APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache-noplot)
 set_property(TEST bench.smoke.modes-full APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)
 set_property(TEST bench.smoke.full-serial APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)

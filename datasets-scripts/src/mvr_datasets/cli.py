@@ -289,10 +289,61 @@ def embed_main(argv=None) -> int:
 
 # ---------------------------------------------------------------------------------------- plot
 
+_PLOT_USAGE = """mvr-plot bench BENCH.csv [-o OUT.png] [--ess-csv FILE | --no-ess] [--title T]
+       mvr-plot full BENCH_FULL.csv [-o OUT.png] [--x COL] [--y COL] [--title T]
+       mvr-plot [pareto] CSV OUT.png [--x COL] [--y COL] [--label COL] [--group COL] [--log-x] [--log-y]"""
+
+
+def _plot_output(a) -> str:
+    return a.output or str(Path(a.csv).with_suffix(".png"))
+
+
 @_cli("mvr-plot")
 def plot_main(argv=None) -> int:
-    p = argparse.ArgumentParser(prog="mvr-plot", description="Benchmark CSV -> Pareto plot PNG (run time against "
-                                "error). Expected columns: config,mode,ms_per_frame,error (names are options).")
+    argv = list(sys.argv[1:] if argv is None else argv)
+    sub = argv[0] if argv and argv[0] in ("bench", "full", "pareto") else None
+    if sub == "bench":
+        p = argparse.ArgumentParser(prog="mvr-plot bench", description="`mvr bench`'s bench.csv -> PNG: each "
+                                    "render mode's time relative to the plain 1-D TF composite per image size, and "
+                                    "the ESS speed-ups of ess_speedup.csv (beside bench.csv) when present.")
+        _common(p)
+        p.add_argument("csv", help="bench.csv (size,mode,ess,median_ms,...,ratio_to_baseline,...)")
+        p.add_argument("-o", "--output", help=".png (default: the CSV's name with .png)")
+        g = p.add_mutually_exclusive_group()
+        g.add_argument("--ess-csv", help="ess_speedup.csv (default: the one beside the CSV, if any)")
+        g.add_argument("--no-ess", action="store_true", help="no ESS speed-up panel")
+        p.add_argument("--title")
+        a = p.parse_args(argv[1:])
+        from .plot import plot_bench
+
+        out = _plot_output(a)
+        info = plot_bench(a.csv, out, ess_csv=False if a.no_ess else a.ess_csv, title=a.title)
+        log(f"mvr-plot: wrote {out}: {len(info['modes'])} modes, {len(info['sizes'])} sizes"
+            + (", ESS speed-ups" if info["ess_panel"] else ""), quiet=a.quiet)
+        return 0
+    if sub == "full":
+        p = argparse.ArgumentParser(prog="mvr-plot full", description="`mvr bench-full`'s bench_full.csv -> PNG: "
+                                    "time per frame (log) against region error, the Pareto front highlighted, "
+                                    "default and reference labelled.")
+        _common(p)
+        p.add_argument("csv", help="bench_full.csv (config,group,...,seconds_per_frame,...,region_error,...)")
+        p.add_argument("-o", "--output", help=".png (default: the CSV's name with .png)")
+        p.add_argument("--x", default="seconds_per_frame", help="time column (default seconds_per_frame)")
+        p.add_argument("--y", default="region_error", help="error column (default region_error)")
+        p.add_argument("--title")
+        a = p.parse_args(argv[1:])
+        from .plot import plot_full
+
+        out = _plot_output(a)
+        info = plot_full(a.csv, out, x=a.x, y=a.y, title=a.title)
+        log(f"mvr-plot: wrote {out}: {info['points']} points, {len(info['front'])} on the Pareto front, "
+            f"{len(info['unlabelled'])} unlabelled", quiet=a.quiet)
+        return 0
+    p = argparse.ArgumentParser(prog="mvr-plot" if sub is None else "mvr-plot pareto", usage=_PLOT_USAGE,
+                                description="Benchmark CSV -> PNG. `bench` and `full` draw the figures of "
+                                "`mvr bench` and `mvr bench-full` (see `mvr-plot bench --help`); the default "
+                                "(`pareto`) is a Pareto plot (run time against error) of any CSV with the columns "
+                                "config,mode,ms_per_frame,error (names are options).")
     _common(p)
     p.add_argument("csv")
     p.add_argument("output", help=".png")
@@ -303,7 +354,7 @@ def plot_main(argv=None) -> int:
     p.add_argument("--title")
     p.add_argument("--log-x", action="store_true")
     p.add_argument("--log-y", action="store_true")
-    a = p.parse_args(argv)
+    a = p.parse_args(argv if sub is None else argv[1:])
     from .plot import plot_pareto
 
     info = plot_pareto(a.csv, a.output, x=a.x, y=a.y, label=a.label, group=a.group or None, title=a.title,

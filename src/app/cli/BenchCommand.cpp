@@ -5,8 +5,10 @@
 // renderBaseline: same camera, step and clip box). Per image size, every configuration (the
 // baseline and each mode × ESS setting) is warmed up, then rendered round-robin `runs` times, so
 // slow drifts of the machine (thermal, other load) hit all of them alike; the ratio is
-// median(mode) / median(baseline) of the same rounds. Writes DIR/bench.csv, DIR/ess_speedup.csv
-// and DIR/bench.png (ratios and ESS speed-ups, drawn by PlotPng). A full-data mode's figure is a
+// median(mode) / median(baseline) of the same rounds. Writes DIR/bench.csv and DIR/ess_speedup.csv
+// (the result), then draws DIR/bench.png (ratios and ESS speed-ups) with `mvr-plot bench` when that
+// program is installed ($MVR_PLOT, else PATH: PlotScript.h); without it the CSVs stand alone and a
+// line names the command that draws the figure. A full-data mode's figure is a
 // new view's whole frame (neighbour positions + composite; `mvr bench-full` measures those in
 // depth), not the near-free re-composite of a view already computed; their progress (index builds
 // can take minutes) goes to stderr.
@@ -22,7 +24,7 @@
 #ifdef MVR_HAVE_RENDER
 #include "CliCommon.h"
 #include "Commands.h"
-#include "PlotPng.h"
+#include "PlotScript.h"
 
 #include "core/Scene.h"
 #include "core/io/AtomicFile.h"
@@ -88,44 +90,6 @@ std::string csvField(const std::string& s) {
     return q + "\"";
 }
 
-void writePlot(const std::filesystem::path& file, const std::vector<Row>& rows, const std::vector<std::string>& sizes,
-               const std::vector<RenderMode>& modes, const std::vector<bool>& essList,
-               const std::vector<std::vector<double>>& speedups, const std::string& title) {
-    const bool both = essList.size() == 2;
-    plot::BarChart ratio;
-    ratio.title = "GPU time / plain 1-D TF composite (median)";
-    ratio.yLabel = "ratio to baseline";
-    for (RenderMode m : modes) ratio.categories.emplace_back(renderModeName(m));
-    for (const std::string& size : sizes)
-        for (bool ess : essList) {
-            ratio.series.push_back(size + (both || !ess ? std::string(ess ? " ESS on" : " ESS off") : ""));
-            std::vector<double> v;
-            for (RenderMode m : modes) {
-                double r = NAN;
-                for (const Row& row : rows)
-                    if (row.size == size && row.mode == renderModeName(m) &&
-                        (row.ess == (ess ? "on" : "off") || row.ess == "n/a")) // n/a: the same pass either way
-                        r = row.ratio;
-                v.push_back(r);
-            }
-            ratio.values.push_back(v);
-        }
-    const int W = 960, H = both ? 900 : 480;
-    plot::Canvas cv(W, H);
-    cv.text(W / 2, 6, title, {90, 90, 90}, 1, plot::Align::Centre);
-    plot::drawBarChart(cv, 0, 18, W, 450, ratio);
-    if (both) {
-        plot::BarChart ess;
-        ess.title = "ESS speed-up (median ESS off / median ESS on)";
-        ess.yLabel = "speed-up";
-        ess.categories = ratio.categories;
-        ess.series = sizes;
-        ess.values = speedups;
-        plot::drawBarChart(cv, 0, 18 + 450, W, 430, ess);
-    }
-    cv.save(file);
-}
-
 } // namespace
 
 Action addBenchCommand(CLI::App& app) {
@@ -148,7 +112,7 @@ Action addBenchCommand(CLI::App& app) {
     cmd->add_option("--ess", o->ess, "empty-space skipping on|off|both")
         ->check(CLI::IsMember({"on", "off", "both"}))
         ->capture_default_str();
-    cmd->add_option("--out", o->out, "output folder (bench.csv, ess_speedup.csv, bench.png)")->required();
+    cmd->add_option("--out", o->out, "output folder (bench.csv, ess_speedup.csv; bench.png with mvr-plot)")->required();
     addSetOption(cmd, o->set); // the modes and ESS of the grid override mode / empty_space_skipping
     return [o]() {
         if (o->scene.empty() == o->phantom.empty())
@@ -313,10 +277,10 @@ Action addBenchCommand(CLI::App& app) {
             std::filesystem::remove(essCsv, ec);
             if (ec) throw std::runtime_error(essCsv.string() + ": cannot remove the stale file: " + ec.message());
         }
-        writePlot(dir / "bench.png", rows, sizeNames, modes, essList, speedups,
-                  "mvr bench: " + what + ", " + backend + ", " + std::to_string(o->runs) + " runs");
-        std::printf("\nwrote %s%s, %s\n", (dir / "bench.csv").string().c_str(),
-                    essList.size() == 2 ? (", " + essCsv.string()).c_str() : "", (dir / "bench.png").string().c_str());
+        std::printf("\nwrote %s%s\n", (dir / "bench.csv").string().c_str(),
+                    essList.size() == 2 ? (", " + essCsv.string()).c_str() : "");
+        // mvr-plot finds ess_speedup.csv beside bench.csv; the figure is optional (the exit code is the CSVs').
+        drawPlot("bench", dir / "bench.csv", dir / "bench.png");
         return 0;
     };
 }

@@ -45,12 +45,15 @@
 //
 // --tf-edit additionally renders the whole view with the default preset through the renderer,
 // then edits the TF (colours only, then opacities) and reports the re-composite time against the
-// full run. Writes DIR/bench_full.csv and DIR/bench_full.png (Pareto plot: time vs region error).
+// full run. Writes DIR/bench_full.csv, then draws DIR/bench_full.png (time per frame against region
+// error, the Pareto front, default and reference labelled) with `mvr-plot full` when that program is
+// installed ($MVR_PLOT, else PATH: PlotScript.h); without it the CSV stands alone and a line names
+// the command that draws the figure.
 #ifdef MVR_HAVE_RENDER
 #include "BenchFullExact.h"
 #include "CliCommon.h"
 #include "Commands.h"
-#include "PlotPng.h"
+#include "PlotScript.h"
 
 #include "ann/ExactIndex.h"
 #include "ann/HnswIndex.h"
@@ -211,86 +214,6 @@ std::string fmt(double v, const char* f) {
     return b;
 }
 
-// Scatter plot of (frame time, region error) with the Pareto front; log axes.
-void writeParetoPlot(const std::filesystem::path& file, const std::vector<Row>& rows, const std::string& title) {
-    plot::Canvas cv(1400, 900);
-    const int x0 = 90, y0 = 60, w = 760, h = 700;
-    double tmin = 1e300, tmax = 0, emin = 1e300, emax = 0;
-    const double floorErr = 1e-5;
-    for (const Row& r : rows) {
-        tmin = std::min(tmin, r.frameSeconds);
-        tmax = std::max(tmax, r.frameSeconds);
-        const double e = std::max(r.regionOwn, floorErr);
-        emin = std::min(emin, e);
-        emax = std::max(emax, e);
-    }
-    const double lt0 = std::floor(std::log10(std::max(tmin, 1e-4))), lt1 = std::ceil(std::log10(std::max(tmax, 1e-3)));
-    const double le0 = std::floor(std::log10(emin)), le1 = std::max(le0 + 1, std::ceil(std::log10(emax)));
-    auto X = [&](double t) { return x0 + int((std::log10(std::max(t, 1e-9)) - lt0) / std::max(lt1 - lt0, 1.0) * w); };
-    auto Y = [&](double e) {
-        return y0 + h - int((std::log10(std::max(e, floorErr)) - le0) / std::max(le1 - le0, 1.0) * h);
-    };
-    const plot::Rgb8 grey{200, 200, 200}, black{0, 0, 0};
-    for (double d = lt0; d <= lt1; d += 1) {
-        cv.line(X(std::pow(10, d)), y0, X(std::pow(10, d)), y0 + h, grey);
-        cv.text(X(std::pow(10, d)), y0 + h + 8, fmt(std::pow(10, d), "%g") + " s", black, 1, plot::Align::Centre);
-    }
-    for (double d = le0; d <= le1; d += 1) {
-        cv.line(x0, Y(std::pow(10, d)), x0 + w, Y(std::pow(10, d)), grey);
-        cv.text(x0 - 8, Y(std::pow(10, d)) - 3, fmt(std::pow(10, d), "%g"), black, 1, plot::Align::Right);
-    }
-    cv.strokeRect(x0, y0, x0 + w, y0 + h, black);
-    cv.text(x0 + w / 2, 20, title, black, 2, plot::Align::Centre);
-    cv.text(x0 + w / 2, y0 + h + 30, "time per frame (s, log; measured on the ray subset, extrapolated)", black, 1,
-            plot::Align::Centre);
-    cv.textVertical(22, y0 + h / 2, "fraction of samples in another TF region than exact search (log)", black);
-    // Pareto front: sorted by time, keep strictly decreasing error.
-    std::vector<const Row*> order;
-    for (const Row& r : rows) order.push_back(&r);
-    std::sort(order.begin(), order.end(), [](const Row* a, const Row* b) { return a->frameSeconds < b->frameSeconds; });
-    std::vector<const Row*> front;
-    double best = 1e300;
-    for (const Row* r : order)
-        if (r->regionOwn < best) {
-            best = r->regionOwn;
-            front.push_back(r);
-        }
-    for (std::size_t i = 1; i < front.size(); ++i)
-        cv.line(X(front[i - 1]->frameSeconds), Y(front[i - 1]->regionOwn), X(front[i]->frameSeconds),
-                Y(front[i]->regionOwn), {230, 120, 0}, 2, 4);
-    std::map<std::string, std::size_t> groups;
-    int legendY = y0;
-    const int lx = x0 + w + 20;
-    for (const Row& r : rows) {
-        if (!groups.count(r.c.group)) {
-            const std::size_t gi = groups.size();
-            groups[r.c.group] = gi;
-            cv.fillRect(lx, legendY, lx + 10, legendY + 10, plot::seriesColour(gi));
-            cv.strokeRect(lx, legendY, lx + 10, legendY + 10, black);
-            if (gi >= 8) cv.line(lx, legendY, lx + 10, legendY + 10, black); // colours repeat after 8
-            cv.text(lx + 16, legendY + 2, r.c.group, black);
-            legendY += 16;
-        }
-    }
-    legendY += 10;
-    const int perColumn = (y0 + h + 60 - legendY) / 11;
-    int idx = 0;
-    for (const Row& r : rows) {
-        const std::size_t gi = groups[r.c.group];
-        const plot::Rgb8 c = plot::seriesColour(gi);
-        const int px = X(r.frameSeconds), py = Y(r.regionOwn);
-        cv.fillRect(px - 3, py - 3, px + 4, py + 4, c);
-        cv.strokeRect(px - 4, py - 4, px + 4, py + 4, black);
-        if (gi >= 8) cv.line(px - 4, py - 4, px + 4, py + 4, black);
-        const std::string tag = std::to_string(++idx);
-        const bool named = r.c.name == "reference" || r.c.name == "default";
-        cv.text(px + 6, py - 9, named ? tag + " " + r.c.name : tag, black, named ? 2 : 1);
-        const int col = (idx - 1) / std::max(perColumn, 1), rowInCol = (idx - 1) % std::max(perColumn, 1);
-        cv.text(lx + col * 260, legendY + rowInCol * 11, tag + " " + r.c.name, black);
-    }
-    cv.save(file);
-}
-
 // OpenMP's wait policy and OpenBLAS's kernel are read when the libraries load, so they can only
 // be chosen by starting the process again with them in the environment:
 //  * OMP_WAIT_POLICY=passive: the pipeline alternates many short parallel regions (ours and the
@@ -379,7 +302,7 @@ Action addBenchFullCommand(CLI::App& app) {
     cmd->add_flag("--tf-edit", o->tfEdit, "also time a full-view run of the default preset and TF-edit re-composites");
     cmd->add_flag("--full-frame-default", o->fullFrameDefault,
                   "with --tf-edit: report the full-view run's time next to the extrapolated one");
-    cmd->add_option("--out", o->out, "output folder (bench_full.csv, bench_full.png)")->capture_default_str();
+    cmd->add_option("--out", o->out, "output folder (bench_full.csv; bench_full.png with mvr-plot)")->capture_default_str();
     addSetOption(cmd, o->set); // each configuration then sets its own full_data keys
     cmd->add_option("--grid", o->grid,
                     "JSON file of configurations to measure instead of the built-in grid (src/bench/full_data_grid.json)");
@@ -745,11 +668,9 @@ Action addBenchFullCommand(CLI::App& app) {
             std::printf("%-28s %10.3f %9.3f %9.1f %8.1f %10.5f %10.5f %9.5f %9.4f\n", r.c.name.c_str(), r.frameSeconds,
                         r.usPerSample, reference ? reference->frameSeconds / std::max(r.frameSeconds, 1e-12) : 0.0,
                         r.buildSeconds, r.regionOwn, r.regionCommon, r.imageMeanAbs, r.imageOver);
-        const std::filesystem::path png = std::filesystem::path(o->out) / "bench_full.png";
-        char title[256];
-        std::snprintf(title, sizeof title, "full-data pipeline, %s at %dx%d", scene.name.c_str(), w, h);
-        writeParetoPlot(png, rows, title);
-        std::printf("\nwrote %s and %s\n", csv.c_str(), png.c_str());
+        std::printf("\nwrote %s\n", csv.c_str());
+        // The figure is optional: without mvr-plot the CSV is the result (the exit code is its).
+        drawPlot("full", csv, std::filesystem::path(o->out) / "bench_full.png");
 
         // --- whole-view runs of chosen configurations (time measured, not extrapolated) ---
         if (!chosen.empty()) {
