@@ -33,6 +33,17 @@ def test_custom_columns(tmp_path):
     assert info["front"] == ["a", "b"] and out.exists()
 
 
+def _assert_malformed(plot, tmp_path, csv_name, text, field):
+    """A bad CSV: the error names the file and the field, and no PNG (nor a temp file) is left."""
+    csv = tmp_path / csv_name
+    csv.write_text(text)
+    out = tmp_path / "p.png"
+    with pytest.raises(DatasetError) as e:
+        plot(csv, out)
+    assert e.value.field == field and str(csv) in str(e.value)
+    assert not out.exists() and no_temp_files(tmp_path) == []
+
+
 @pytest.mark.parametrize("text,field", [
     ("", "header"),
     ("config,mode,ms_per_frame\na,b,1\n", "column 'error'"),
@@ -42,13 +53,7 @@ def test_custom_columns(tmp_path):
     ("config,mode,ms_per_frame,error\na,b,1\n", "line 2"),
 ])
 def test_malformed(tmp_path, text, field):
-    csv = tmp_path / "b.csv"
-    csv.write_text(text)
-    out = tmp_path / "p.png"
-    with pytest.raises(DatasetError) as e:
-        plot_pareto(csv, out)
-    assert e.value.field == field and str(csv) in str(e.value)
-    assert not out.exists() and no_temp_files(tmp_path) == []
+    _assert_malformed(plot_pareto, tmp_path, "b.csv", text, field)
 
 
 def test_output_must_be_png(tmp_path):
@@ -149,13 +154,7 @@ def test_bench_log_axis_and_no_ess_panel(tmp_path):
     (BENCH_HEADER, "rows"),
 ])
 def test_bench_malformed(tmp_path, text, field):
-    csv = tmp_path / "bench.csv"
-    csv.write_text(text)
-    out = tmp_path / "bench.png"
-    with pytest.raises(DatasetError) as e:
-        plot_bench(csv, out)
-    assert e.value.field == field and str(csv) in str(e.value)
-    assert not out.exists() and no_temp_files(tmp_path) == []
+    _assert_malformed(plot_bench, tmp_path, "bench.csv", text, field)
 
 
 def test_bench_bad_ess_csv(tmp_path):
@@ -247,13 +246,7 @@ def test_full_zero_error_and_few_points(tmp_path):
     ("", "header"),
 ])
 def test_full_malformed(tmp_path, text, field):
-    csv = tmp_path / "bench_full.csv"
-    csv.write_text(text)
-    out = tmp_path / "bench_full.png"
-    with pytest.raises(DatasetError) as e:
-        plot_full(csv, out)
-    assert e.value.field == field and str(csv) in str(e.value)
-    assert not out.exists() and no_temp_files(tmp_path) == []
+    _assert_malformed(plot_full, tmp_path, "bench_full.csv", text, field)
 
 
 def test_full_zero_time_message(tmp_path):
