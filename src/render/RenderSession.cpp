@@ -206,23 +206,19 @@ ann::ProgressFn RenderSession::jobProgress(std::shared_ptr<std::atomic<bool>> ca
                                                                                        const std::string& stage) {
         if (cancel->load()) throw ann::Cancelled();
         std::lock_guard lock(box->mutex);
-        box->pending = true;
-        box->fraction = f;
-        box->stage = prefix + stage;
+        if (box->pending.size() >= JobProgress::kMax) box->pending.erase(box->pending.begin());
+        box->pending.emplace_back(f, prefix + stage);
     };
 }
 
 void RenderSession::deliverJobProgress() {
-    double f = 0.0;
-    std::string stage;
+    std::vector<std::pair<double, std::string>> reports;
     {
         std::lock_guard lock(jobProgress_->mutex);
-        if (!jobProgress_->pending) return;
-        jobProgress_->pending = false;
-        f = jobProgress_->fraction;
-        stage = jobProgress_->stage;
+        reports.swap(jobProgress_->pending);
     }
-    if (waitingForIndex_ || waitingForField_) report(f, stage);
+    if (!(waitingForIndex_ || waitingForField_)) return; // a job nobody waits for any more
+    for (const auto& [f, stage] : reports) report(f, stage);
 }
 
 bool RenderSession::fieldReady(const Scene& s) {

@@ -24,6 +24,8 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace mvr {
 
@@ -96,12 +98,13 @@ private:
         FullDataParams params; // what a job for it is started with (search-only fields do not count)
         bool operator==(const IndexKey& o) const { return volume == o.volume && index == o.index; }
     };
-    // A worker job's latest progress, handed to the host's thread at the next frame().
+    // A worker job's progress reports, handed to the host's thread in order at the next frame()
+    // (every one: a host counting the stages' intermediate reports sees them all; at most kMax are
+    // kept between two frames, the oldest dropped first).
     struct JobProgress {
+        static constexpr std::size_t kMax = 1024;
         std::mutex mutex;
-        bool pending = false;
-        double fraction = 0.0;
-        std::string stage;
+        std::vector<std::pair<double, std::string>> pending;
     };
 
     void renderFrame(const Scene& scene, const FrameKey& key);

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <map>
 #include <filesystem>
 #include <thread>
 #include <unistd.h>
@@ -127,6 +128,36 @@ TEST_P(RenderSessionTest, ProgressiveRunBuildsItsIndexOnAWorkerAndEndsAtThePlain
     const std::vector<float> ref = plainRender(context(), s, cam, w, h);
     const test::FloatDiff d = test::compareFloat(img, ref, w, h, 2.0 / 255.0);
     EXPECT_EQ(d.over, 0) << "max " << d.maxDiff * 255 << "/255";
+}
+
+// A worker's progress reports reach the host in order, every one, even when the host polls rarely
+// (a loaded machine): a host counting a stage's intermediate reports must see them.
+TEST_P(RenderSessionTest, EveryWorkerProgressReportArrivesInOrderWhenPolledRarely) {
+    pipeline::IndexProvider::shared().clear();
+    const Scene s = fullScene(24, 5);
+    const Camera cam = orbit(24, 0.4);
+    Renderer r(context().limits());
+    RenderSession session;
+    std::vector<std::pair<double, std::string>> seen;
+    session.onProgress([&](double f, const std::string& st) { seen.emplace_back(f, st); });
+    session.attach(&r);
+    int calls = 0;
+    do {
+        session.frame(s, cam, 24, 24);
+        std::this_thread::sleep_for(std::chrono::milliseconds(session.waitingForIndex() ? 150 : 0));
+    } while (session.wantsFrame() && ++calls < 20000);
+    ASSERT_TRUE(session.error().empty()) << session.error();
+    int inside = 0;
+    std::map<std::string, double> last;
+    for (const auto& [f, st] : seen) {
+        if (st.rfind("index:", 0) != 0) continue;
+        if (f > 0.0 && f < 1.0) ++inside;
+        if (last.count(st)) {
+            EXPECT_GE(f, last[st]) << st << " went backwards";
+        }
+        last[st] = f;
+    }
+    EXPECT_GE(inside, 2) << "the index build's intermediate reports were lost";
 }
 
 TEST_P(RenderSessionTest, CancelStopsTheRunAndACameraChangeStartsANewOne) {
