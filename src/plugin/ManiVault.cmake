@@ -74,3 +74,4 @@ function(mvr_manivault_plugin target)
 endfunction()
 
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/view)
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/loader)
