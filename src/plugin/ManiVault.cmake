@@ -1,4 +1,4 @@
-# Finds the ManiVault SDK and, when found, builds mvr's ManiVault plugins (src/plugin/view). (and src/plugin/loader)
+# Finds the ManiVault SDK and, when found, builds mvr's ManiVault plugins (src/plugin/view, src/plugin/loader).
 # Sets the global property MVR_MANIVAULT_FOUND (tests/manivault reads it) and, when found, the
 # function mvr_manivault_plugin(target) that gives a plugin target ManiVault's headers (as SYSTEM
 # includes, so their warnings do not break -Werror builds), libraries and the Plugins output folder.
