@@ -31,6 +31,8 @@ set(MVR_MV_TESTS
     render-modes modes "" ""
     render-modes-broken modes "MVR_MV_BREAK=1" ""
     tf-edit tf-edit "" ""
+    progress progress "" ""
+    progress-broken progress "MVR_MV_BREAK=1" ""
     bad-data bad-data "" ""
     project-save project-save "MVR_MV_PROJECT=${MVR_MV_PROJECT}" ""
     project-open project-open "MVR_MV_PROJECT=${MVR_MV_PROJECT}" "-p|${MVR_MV_PROJECT}"

@@ -177,8 +177,12 @@ void MvrViewPlugin::init() {
     task_->setMayKill(true);
     setProgressTask(task_);
     connect(view_, &ui::VolumeViewWidget::runningChanged, this, [this](bool running) {
-        if (running) task_->setRunning();
-        else task_->setFinished();
+        if (running)
+            task_->setRunning();
+        else if (task_->isAboutToBeAborted() || task_->isAborting())
+            task_->setAborted(); // the run stopped because the task was aborted (the partial image stays)
+        else
+            task_->setFinished();
     });
     connect(view_, &ui::VolumeViewWidget::progressChanged, this, [this](double f, const QString& stage) {
         task_->setProgress(float(f), stage);
@@ -395,6 +399,10 @@ void MvrViewPlugin::setViewSize(int width, int height) {
 }
 
 QImage MvrViewPlugin::grabView() { return view_ ? view_->grabFramebuffer() : QImage(); }
+
+QObject* MvrViewPlugin::progressTask() const { return task_; }
+
+bool MvrViewPlugin::running() const { return view_ && view_->isRunning(); }
 
 bool MvrViewPlugin::sameDataAsPickers() const {
     return datasetKey(volume_) == volumePicker_.getCurrentDatasetId() &&

@@ -62,6 +62,9 @@ public:
     // Gives the view a fixed size in pixels (0 = free again).
     Q_INVOKABLE void setViewSize(int width, int height);
     Q_INVOKABLE QImage grabView();
+    // The ManiVault task that shows the full-data runs' progress (abort = cancel), and whether a run goes.
+    Q_INVOKABLE QObject* progressTask() const;
+    Q_INVOKABLE bool running() const;
     Q_INVOKABLE bool sameDataAsPickers() const;
     // Linked selection. Publishes the voxels region `region` (0-based) classifies — unmasked voxels
     // whose embedding position has that material (TransferFunction::materialAt, the last region

@@ -13,6 +13,7 @@
 #include <Application.h>
 #include <AnalysisPlugin.h>
 #include <ApplicationStartupTask.h>
+#include <Task.h>
 #include <AbstractProjectManager.h>
 #include <CoreInterface.h>
 #include <PointData/PointData.h>
@@ -1002,6 +1003,45 @@ void caseLoaderBad() {
     check(r.dialog.isEmpty() && datasetCount() == before + 2, "after the bad files a good one still loads");
 }
 
+// The full-data modes' progress in ManiVault's own UI: the view's task runs while a progressive run
+// goes, reports fractions inside (0, 1), is finished at the end with the headless image; killing it
+// (what the task's Abort button does) stops a run: the view stops taking steps, the task is aborted.
+void caseProgress() {
+    Data d = makeData();
+    QObject* view = openPhantomView(d);
+    auto* task = qobject_cast<Task*>(call<QObject*>(view, "progressTask"));
+    check(task != nullptr, "the view has a progress task");
+    if (!task) finish();
+    int running = 0, inside = 0;
+    QObject::connect(task, &Task::statusChangedToRunning, task, [&] { ++running; });
+    QObject::connect(task, &Task::progressChanged, task, [&](float p) { inside += p > 0.f && p < 1.f; });
+    // Exact search (identical neighbours for the view and the headless reference) and a small
+    // memory budget (a run of many steps).
+    for (auto [k, v] : {std::pair{"full_data.backend", "exact"}, std::pair{"full_data.memory_budget_mb", "1"},
+                        std::pair{"mode", "full"}}) {
+        const QString e = call<QString>(view, "setSetting", Q_ARG(QString, QString(k)), Q_ARG(QString, QString(v)));
+        check(e.isEmpty(), QString("%1=%2 through its action (%3)").arg(k, v, e));
+    }
+    const bool done = waitFor([&] { return running > 0 && !call<bool>(view, "running") && task->isFinished(); }, 90000);
+    check(done, QString("the task ran and finished (status %1)").arg(int(task->getStatus())));
+    check(inside >= 1, QString("the task reported progress inside (0, 1): %1 times").arg(inside));
+    Scene ref = referenceScene(d, view);
+    maybeBreak(ref);
+    compareWithHeadless(view, ref, "full-finished");
+    // A new run (another step size), killed while it runs.
+    const int runsBefore = running;
+    const QString e = call<QString>(view, "setSetting", Q_ARG(QString, "step_size"), Q_ARG(QString, QString("0.3")));
+    check(e.isEmpty(), "step_size=0.3 (" + e + ")");
+    const bool started = waitFor([&] { return running > runsBefore && task->isRunning(); }, 30000);
+    check(started, "a new run starts and the task runs again");
+    task->kill();
+    const bool stopped = waitFor([&] { return !call<bool>(view, "running") && task->isAborted(); }, 30000);
+    check(stopped, QString("killing the task stops the run and the task is aborted (status %1)").arg(int(task->getStatus())));
+    const int steps = call<int>(view, "renderAttempts");
+    waitFor([] { return false; }, 300); // events keep flowing: no step is taken after the abort
+    check(call<int>(view, "renderAttempts") == steps && !call<bool>(view, "running"), "no step after the abort");
+}
+
 void run() {
     const QString which = qEnvironmentVariable("MVR_MV_TEST");
     say("case " + which);
@@ -1020,6 +1060,7 @@ void run() {
     else if (which == "loader-volume") caseLoaderVolume();
     else if (which == "loader-scene") caseLoaderScene();
     else if (which == "loader-bad") caseLoaderBad();
+    else if (which == "progress") caseProgress();
     else check(false, "unknown case " + which);
     finish();
 }
