@@ -1028,13 +1028,20 @@ void caseProgress() {
     Scene ref = referenceScene(d, view);
     maybeBreak(ref);
     compareWithHeadless(view, ref, "full-finished");
-    // A new run (another step size), killed while it runs.
+    // A new run (another step size), killed as soon as it runs: the kill is queued from the task's
+    // own "running" signal, so it lands before the run's next step however fast the machine is.
     const int runsBefore = running;
+    bool killed = false;
+    QObject::connect(task, &Task::statusChangedToRunning, task, [&] {
+        if (running > runsBefore && !killed) {
+            killed = true;
+            QMetaObject::invokeMethod(task, [task] { task->kill(); }, Qt::QueuedConnection);
+        }
+    });
     const QString e = call<QString>(view, "setSetting", Q_ARG(QString, "step_size"), Q_ARG(QString, QString("0.3")));
     check(e.isEmpty(), "step_size=0.3 (" + e + ")");
-    const bool started = waitFor([&] { return running > runsBefore && task->isRunning(); }, 30000);
+    const bool started = waitFor([&] { return killed; }, 30000);
     check(started, "a new run starts and the task runs again");
-    task->kill();
     const bool stopped = waitFor([&] { return !call<bool>(view, "running") && task->isAborted(); }, 30000);
     check(stopped, QString("killing the task stops the run and the task is aborted (status %1)").arg(int(task->getStatus())));
     const int steps = call<int>(view, "renderAttempts");
