@@ -30,8 +30,8 @@ std::vector<GridConfig> parseGrid(const json& grid, const std::string& source, c
         const std::string at = "[" + std::to_string(i) + "]";
         if (!row.is_object()) throw InputError(source, at, "a configuration object", jsonTypeName(row));
         for (const auto& [k, v] : row.items())
-            if (k != "name" && k != "group" && k != "from" && k != "set")
-                throw InputError(source, at + "." + k, "name, group, from or set", "an unknown key");
+            if (k != "name" && k != "group" && k != "from" && k != "set" && k != "note")
+                throw InputError(source, at + "." + k, "name, group, from, set or note", "an unknown key");
         auto text = [&](const char* key) {
             if (!row.contains(key) || !row[key].is_string())
                 throw InputError(source, at + "." + key, "a string", row.contains(key) ? jsonTypeName(row[key]) : "nothing");
@@ -41,6 +41,7 @@ std::vector<GridConfig> parseGrid(const json& grid, const std::string& source, c
         c.name = text("name");
         c.group = text("group");
         c.from = text("from");
+        if (row.contains("note")) c.note = text("note");
         const std::string where = at + " (" + c.name + ")";
         if (known.count(c.name) && c.name != "default" && c.name != "reference")
             throw InputError(source, where + ".name", "a name not used before", c.name);
@@ -93,6 +94,7 @@ std::string listGrid(const std::vector<GridConfig>& grid) {
     for (const GridConfig& c : grid) {
         o << c.name << "\t" << c.group << "\tfrom " << c.from;
         for (const auto& [k, v] : c.set) o << "  " << k << "=" << v;
+        if (!c.note.empty()) o << "  # " << c.note;
         o << "\n";
     }
     return o.str();

@@ -1,6 +1,7 @@
 #pragma once
 // The configurations `mvr bench-full` measures, as data: a JSON array of
-//   {"name": "S ef16", "group": "hnsw", "from": "+tight d0.3 e0.1", "set": {"full_data.ef": 16}}
+//   {"name": "S ef16", "group": "hnsw", "from": "+tight d0.3 e0.1", "set": {"full_data.ef": 16},
+//    "note": "why the row is there (optional)"}
 // where `from` is a preset ("default", "reference") or an earlier configuration and `set` holds
 // settings-schema keys under full_data (checked like `--set`: type and range). The built-in grid is
 // src/bench/full_data_grid.json; `mvr bench-full --grid FILE` reads another, `--list-configs`
@@ -17,7 +18,7 @@
 namespace mvr::bench {
 
 struct GridConfig {
-    std::string name, group, from;
+    std::string name, group, from, note;
     std::vector<std::pair<std::string, std::string>> set; // key, value as `--set` text
     FullDataParams params;                               // the result
 };

@@ -63,7 +63,7 @@ TEST(FullDataGrid, TheBuiltInGridParsesWithUniqueNamesAndThePresetsAsTheyAre) {
 TEST(FullDataGrid, ARowIsItsBaseWithItsAssignments) {
     const json grid = json::parse(R"([
         {"name": "a", "group": "g", "from": "default", "set": {"full_data.ef": 40, "full_data.backend": "faiss-ivf"}},
-        {"name": "b", "group": "g", "from": "a", "set": {"full_data.mst_filter": false}}
+        {"name": "b", "group": "g", "from": "a", "set": {"full_data.mst_filter": false}, "note": "why"}
     ])");
     const std::vector<bench::GridConfig> g = bench::parseGrid(grid, "grid.json", runParams());
     ASSERT_EQ(g.size(), 2u);
@@ -74,7 +74,8 @@ TEST(FullDataGrid, ARowIsItsBaseWithItsAssignments) {
     FullDataParams b = a;
     b.mstFilter = false;
     EXPECT_EQ(g[1].params, b);
-    EXPECT_NE(bench::listGrid(g).find("b\tg\tfrom a  full_data.mst_filter=false"), std::string::npos)
+    EXPECT_EQ(g[1].note, "why");
+    EXPECT_NE(bench::listGrid(g).find("b\tg\tfrom a  full_data.mst_filter=false  # why"), std::string::npos)
         << bench::listGrid(g);
 }
 
