@@ -29,19 +29,12 @@ std::vector<GridConfig> parseGrid(const json& grid, const std::string& source, c
         const json& row = grid[i];
         const std::string at = "[" + std::to_string(i) + "]";
         if (!row.is_object()) throw InputError(source, at, "a configuration object", jsonTypeName(row));
-        for (const auto& [k, v] : row.items())
-            if (k != "name" && k != "group" && k != "from" && k != "set" && k != "note")
-                throw InputError(source, at + "." + k, "name, group, from, set or note", "an unknown key");
-        auto text = [&](const char* key) {
-            if (!row.contains(key) || !row[key].is_string())
-                throw InputError(source, at + "." + key, "a string", row.contains(key) ? jsonTypeName(row[key]) : "nothing");
-            return row[key].get<std::string>();
-        };
+        StrictObject o(row, at, source); // types and unknown keys, errors naming "[i].key"
         GridConfig c;
-        c.name = text("name");
-        c.group = text("group");
-        c.from = text("from");
-        if (row.contains("note")) c.note = text("note");
+        c.name = o.string("name");
+        c.group = o.string("group");
+        c.from = o.string("from");
+        c.note = o.string("note", "");
         const std::string where = at + " (" + c.name + ")";
         if (known.count(c.name) && c.name != "default" && c.name != "reference")
             throw InputError(source, where + ".name", "a name not used before", c.name);
@@ -50,8 +43,8 @@ std::vector<GridConfig> parseGrid(const json& grid, const std::string& source, c
             throw InputError(source, where + ".from", "default, reference or an earlier configuration", c.from);
         RenderSettings s;
         s.fullData = base->second;
-        if (row.contains("set")) {
-            const json& set = row["set"];
+        if (o.has("set")) {
+            const json& set = o.at("set");
             if (!set.is_object()) throw InputError(source, where + ".set", "an object of settings", jsonTypeName(set));
             for (const auto& [k, v] : set.items()) {
                 if (k.rfind("full_data.", 0) != 0)
@@ -60,6 +53,7 @@ std::vector<GridConfig> parseGrid(const json& grid, const std::string& source, c
                 applySettingAssignment(s, k + "=" + valueText(v), source + " " + where);
             }
         }
+        o.finish();
         s.fullData.indexCache = run.indexCache;
         s.fullData.threads = run.threads;
         s.fullData.memoryBudgetMB = run.memoryBudgetMB;
@@ -72,15 +66,19 @@ std::vector<GridConfig> parseGrid(const json& grid, const std::string& source, c
 }
 
 std::vector<GridConfig> parseGridFile(const std::string& path, const FullDataParams& run) {
-    std::ifstream f(path);
+    std::ifstream f(path, std::ios::binary);
     if (!f) throw InputError(path, "<file>", "a readable JSON file of configurations", "cannot open");
     json j;
     try {
         j = json::parse(f);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) { // a syntax error, or a number no double holds (1e400)
         throw InputError(path, "<json>", "valid JSON", e.what());
     }
     return parseGrid(j, path, run);
+}
+
+std::vector<GridConfig> loadGrid(const std::string& path, const FullDataParams& run) {
+    return path.empty() ? builtInGrid(run) : parseGridFile(path, run);
 }
 
 std::string_view builtInGridText() { return kBuiltInGridJson; }

@@ -30,6 +30,8 @@ std::vector<GridConfig> parseGrid(const nlohmann::json& grid, const std::string&
 std::vector<GridConfig> parseGridFile(const std::string& path, const FullDataParams& run);
 // The built-in grid.
 std::vector<GridConfig> builtInGrid(const FullDataParams& run);
+// The grid of `path`, or the built-in one when `path` is empty (`mvr bench-full --grid`).
+std::vector<GridConfig> loadGrid(const std::string& path, const FullDataParams& run);
 std::string_view builtInGridText();
 
 // One line per configuration: name, group, from and its assignments.

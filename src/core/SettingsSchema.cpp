@@ -473,7 +473,9 @@ json settingsToJson(const RenderSettings& r) {
 
 namespace {
 
-// Reads the keys of `o` that the schema declares for one object (top level or full_data).
+// Reads the keys of `o` that the schema declares for one object (top level or full_data): the
+// reader checks each value's type and range as it reads (naming the key path); the rules between
+// settings (0-or-range, clip_min ≤ clip_max) are RenderSettings::validate's, called once at the end.
 void readObject(StrictObject& o, RenderSettings& r, bool fullData) {
     for (const SettingSpec& s : settingsSchema()) {
         if (s.fullData() != fullData) continue;
@@ -499,7 +501,6 @@ void readObject(StrictObject& o, RenderSettings& r, bool fullData) {
             break;
         }
         }
-        checkSettingValue(s, s.get(r), o.file());
     }
 }
 

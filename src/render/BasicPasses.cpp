@@ -25,6 +25,11 @@ const OccupancyTable* bindColorVolume(DerivedTables& t, const Scene& s, TextureB
     return &t.occupancyColor;
 }
 
+// The oracles' twin of the colour volume nn and preclass sample.
+std::vector<float> oracleColorVolume(const Scene& s) {
+    return premultipliedColorVolume(*s.volume, *s.embedding, rasterizeColorTf(s.tf));
+}
+
 class NnPass : public ModePass {
 public:
     std::string fragment(const RenderSettings&) const override { return "modes/nn.frag"; }
@@ -33,11 +38,9 @@ public:
     }
     std::unique_ptr<ModeOracle> oracle(const Scene& s) const override {
         const glm::ivec3 size = volumeSize(s);
-        const ClipBox box = clipBoxVoxels(glm::dvec3(size), s.settings.clipMin, s.settings.clipMax);
-        const glm::vec3 lo(box.lo), hi(box.hi);
-        std::vector<float> colors = premultipliedColorVolume(*s.volume, *s.embedding, rasterizeColorTf(s.tf));
-        return makeRaymarchOracle(s, [colors = std::move(colors), size, lo, hi](const glm::dvec3& p) {
-            const glm::ivec3 v = voxelInClip(glm::vec3(p), lo, hi, size);
+        const FloatBox box = shaderClipBox(s);
+        return makeRaymarchOracle(s, [colors = oracleColorVolume(s), size, box](const glm::dvec3& p) {
+            const glm::ivec3 v = voxelInClip(glm::vec3(p), box.lo, box.hi, size);
             const float* c = colors.data() + 4 * (v.x + std::int64_t(size.x) * (v.y + std::int64_t(size.y) * v.z));
             if (c[3] <= 0.f) return glm::dvec4(0.0);
             return glm::dvec4(double(c[0]) / c[3], double(c[1]) / c[3], double(c[2]) / c[3], c[3]);
@@ -53,8 +56,7 @@ public:
     }
     std::unique_ptr<ModeOracle> oracle(const Scene& s) const override {
         const glm::ivec3 size = volumeSize(s);
-        std::vector<float> colors = premultipliedColorVolume(*s.volume, *s.embedding, rasterizeColorTf(s.tf));
-        return makeRaymarchOracle(s, [colors = std::move(colors), size](const glm::dvec3& p) {
+        return makeRaymarchOracle(s, [colors = oracleColorVolume(s), size](const glm::dvec3& p) {
             const glm::dvec4 c = sampleLinear3D<4>(colors.data(), size, p);
             if (c.a <= 0.0) return glm::dvec4(0.0);
             return glm::dvec4(c.r / c.a, c.g / c.a, c.b / c.a, c.a);
@@ -94,9 +96,9 @@ public:
         const ValueRange r = s.volume->unmaskedRange(s.settings.mipDimension);
         min_ = r.min;
         max_ = r.max;
-        const ClipBox box = clipBoxVoxels(glm::dvec3(size_), s.settings.clipMin, s.settings.clipMax);
-        lo_ = glm::dvec3(glm::vec3(box.lo));
-        hi_ = glm::dvec3(glm::vec3(box.hi));
+        const FloatBox box = shaderClipBox(s);
+        lo_ = glm::dvec3(box.lo);
+        hi_ = glm::dvec3(box.hi);
     }
     glm::dvec4 accumulate(const Camera& camera, int px, int py, int width, int height) const override {
         const FloatRay r = shaderRay(camera, lo_, hi_, step_, px, py, width, height);

@@ -200,9 +200,9 @@ MaterialReference::MaterialReference(const Scene& scene) : scene_(scene), mode_(
                          std::string(renderModeName(mode_)));
     const Volume& v = *scene.volume;
     size_ = {v.width(), v.height(), v.depth()};
-    const ClipBox box = clipBoxVoxels(glm::dvec3(size_), scene.settings.clipMin, scene.settings.clipMax);
-    boxLo_ = glm::vec3(box.lo);
-    boxHi_ = glm::vec3(box.hi);
+    const FloatBox box = shaderClipBox(scene);
+    boxLo_ = box.lo;
+    boxHi_ = box.hi;
     ids_ = rasterizeMaterialIds(scene.tf);
     transitions_ = rasterizeTransitions(scene.tf);
     materials_ = materialVolume(v, *scene.embedding, ids_);

@@ -25,11 +25,9 @@ class RaymarchOracle : public ModeOracle {
 public:
     RaymarchOracle(const Scene& scene, SampleColorFn sample)
         : sample_(std::move(sample)), step_(float(scene.settings.stepSize)), ert_(scene.settings.ertThreshold) {
-        const Volume& v = *scene.volume;
-        const ClipBox box = clipBoxVoxels(glm::dvec3(v.width(), v.height(), v.depth()), scene.settings.clipMin,
-                                          scene.settings.clipMax);
-        lo_ = glm::dvec3(glm::vec3(box.lo)); // rounded to float as the shaders' uniforms are
-        hi_ = glm::dvec3(glm::vec3(box.hi));
+        const FloatBox box = shaderClipBox(scene);
+        lo_ = glm::dvec3(box.lo);
+        hi_ = glm::dvec3(box.hi);
     }
     glm::dvec4 accumulate(const Camera& camera, int px, int py, int width, int height) const override {
         const FloatRay r = shaderRay(camera, lo_, hi_, step_, px, py, width, height);

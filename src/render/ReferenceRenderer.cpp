@@ -2,12 +2,20 @@
 
 #include "core/Color.h"
 #include "core/Error.h"
+#include "core/RayGeometry.h"
 #include "render/ModePass.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace mvr {
+
+FloatBox shaderClipBox(const Scene& scene) {
+    const Volume& v = *scene.volume;
+    const ClipBox box = clipBoxVoxels(glm::dvec3(v.width(), v.height(), v.depth()), scene.settings.clipMin,
+                                      scene.settings.clipMax);
+    return {glm::vec3(box.lo), glm::vec3(box.hi)};
+}
 
 FloatRay shaderRay(const Camera& c, const glm::dvec3& boxLo, const glm::dvec3& boxHi, float step, int px, int py,
                    int width, int height) {

@@ -21,6 +21,12 @@ struct FloatRay {
     int samples = 0; // 0 = miss
 };
 
+// The clip box in voxels as the shaders get it (uBoxLo / uBoxHi: rounded to float).
+struct FloatBox {
+    glm::vec3 lo{0.f}, hi{0.f};
+};
+FloatBox shaderClipBox(const Scene& scene);
+
 // The shader's setupRay(), in float.
 FloatRay shaderRay(const Camera& c, const glm::dvec3& boxLo, const glm::dvec3& boxHi, float step, int px, int py,
                    int width, int height);

@@ -143,13 +143,11 @@ QWidget* SettingsForm::makeControl(const SettingSpec& spec, Row& row) {
             d->setMinimumWidth(0);
             lay->addWidget(d);
             row.components.push_back(d);
-            connect(d, &QDoubleSpinBox::valueChanged, this, [this, &spec, holder](double) {
-                const Row* r = nullptr;
-                for (const Row& x : rows_)
-                    if (x.control == holder) r = &x;
-                if (r) emitEdit(spec, shown(*r));
-            });
         }
+        for (QDoubleSpinBox* d : row.components)
+            connect(d, &QDoubleSpinBox::valueChanged, this, [this, &spec, xyz = row.components](double) {
+                emitEdit(spec, glm::dvec3(xyz[0]->value(), xyz[1]->value(), xyz[2]->value()));
+            });
         return holder;
     }
     case SettingType::Rgba: {

@@ -49,10 +49,6 @@ namespace mvr::cli {
 
 namespace {
 
-// The modes whose pass skips empty space (the mode table's emptySpaceSkipping); the others
-// render the same pass with ESS on or off.
-bool modeHasEss(RenderMode m) { return modeHasEmptySpaceSkipping(m); }
-
 // The default --modes: the single-pass modes of the basic TF and mip (the material modes are
 // named explicitly; the full-data modes have bench-full).
 std::string defaultModes() {
@@ -70,10 +66,10 @@ struct Config {
     bool ess = true;
     std::vector<double> times;
     std::int64_t bricks = 0; // 0 = the pass uses no occupancy grid, so ESS cannot change it
-    std::string essName() const { return !mode ? "-" : !modeHasEss(*mode) ? "n/a" : ess ? "on" : "off"; }
+    std::string essName() const { return !mode ? "-" : !modeHasEmptySpaceSkipping(*mode) ? "n/a" : ess ? "on" : "off"; }
     std::string label() const {
         if (!mode) return "baseline";
-        return std::string(renderModeName(*mode)) + (modeHasEss(*mode) ? "/ess-" + essName() : "");
+        return std::string(renderModeName(*mode)) + (modeHasEmptySpaceSkipping(*mode) ? "/ess-" + essName() : "");
     }
 };
 
@@ -165,7 +161,7 @@ Action addBenchCommand(CLI::App& app) {
             const auto [w, h] = sizes[si];
             std::vector<Config> configs{Config{}};
             for (RenderMode m : modes) {
-                if (!modeHasEss(m)) {
+                if (!modeHasEmptySpaceSkipping(m)) {
                     configs.push_back(Config{m, essList.front(), {}}); // the same pass either way: once
                     continue;
                 }
@@ -222,7 +218,7 @@ Action addBenchCommand(CLI::App& app) {
                     // pass either way and was measured once: its speed-up is n/a (NaN).
                     const Config *cOn = nullptr, *cOff = nullptr;
                     for (const Config& c : configs)
-                        if (c.mode == modes[mi] && modeHasEss(modes[mi])) (c.ess ? cOn : cOff) = &c;
+                        if (c.mode == modes[mi] && modeHasEmptySpaceSkipping(modes[mi])) (c.ess ? cOn : cOff) = &c;
                     if (!cOn || !cOff) continue;
                     const double on = median(cOn->times), off = median(cOff->times);
                     speedups[si][mi] = cOn->bricks > 0 && on > 0 ? off / on : NAN;

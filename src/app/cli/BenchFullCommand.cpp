@@ -100,21 +100,8 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 
 std::string fmt(double v, const char* f = "%.4g");
 
-struct Config {
-    std::string name, group;
-    FullDataParams p;
-};
-
 // The grid is data: src/bench/full_data_grid.json (or --grid FILE), see bench/FullDataGrid.h.
-std::vector<Config> makeGrid(const std::string& gridFile, const FullDataParams& def, const std::string& cacheFolder) {
-    FullDataParams run = def;
-    run.indexCache = cacheFolder;
-    const std::vector<bench::GridConfig> rows =
-        gridFile.empty() ? bench::builtInGrid(run) : bench::parseGridFile(gridFile, run);
-    std::vector<Config> g;
-    for (const bench::GridConfig& r : rows) g.push_back({r.name, r.group, r.params});
-    return g;
-}
+using Config = bench::GridConfig;
 
 struct EstimatorKey {
     int k;
@@ -311,9 +298,7 @@ Action addBenchFullCommand(CLI::App& app) {
         if (o->listConfigs) {
             FullDataParams run = FullDataParams::defaults();
             run.threads = o->threads;
-            const std::vector<bench::GridConfig> rows =
-                o->grid.empty() ? bench::builtInGrid(run) : bench::parseGridFile(o->grid, run);
-            std::fputs(bench::listGrid(rows).c_str(), stdout);
+            std::fputs(bench::listGrid(bench::loadGrid(o->grid, run)).c_str(), stdout);
             return 0;
         }
         if (o->scene.empty() == o->phantom.empty())
@@ -332,14 +317,18 @@ Action addBenchFullCommand(CLI::App& app) {
             (std::filesystem::path(o->out) / (o->serialBuilds ? "index-cache-serial" : "index-cache")).string();
         FullDataParams def = FullDataParams::defaults();
         def.threads = o->threads;
-        std::vector<Config> grid = makeGrid(o->grid, def, cacheFolder);
+        // The whole grid once: --configs picks from it, --frame-configs points into it.
+        FullDataParams gridRun = def; // where and how the rows run
+        gridRun.indexCache = cacheFolder;
+        const std::vector<Config> all = bench::loadGrid(o->grid, gridRun);
+        std::vector<Config> grid = all;
         if (o->configs != "all") {
             std::vector<Config> pick;
             for (const std::string& n : splitCommas(o->configs)) {
-                auto it = std::find_if(grid.begin(), grid.end(), [&](const Config& c) { return c.name == n; });
-                if (it == grid.end()) {
+                auto it = std::find_if(all.begin(), all.end(), [&](const Config& c) { return c.name == n; });
+                if (it == all.end()) {
                     std::string names;
-                    for (const Config& c : grid) names += (names.empty() ? "" : ", ") + c.name;
+                    for (const Config& c : all) names += (names.empty() ? "" : ", ") + c.name;
                     throw CLI::ValidationError("--configs", "unknown configuration '" + n + "'; known: " + names);
                 }
                 pick.push_back(*it);
@@ -347,12 +336,11 @@ Action addBenchFullCommand(CLI::App& app) {
             grid = pick;
         }
         // The whole-view configurations are checked before anything runs, not after the subset.
-        const std::vector<Config> all = makeGrid(o->grid, def, cacheFolder);
         std::vector<const Config*> chosen;
         if (!o->frameConfigs.empty()) {
             for (const std::string& n : splitCommas(o->frameConfigs)) {
                 auto it = std::find_if(all.begin(), all.end(), [&](const Config& c) { return c.name == n; });
-                if (it == all.end() || it->p.fieldFactor > 0)
+                if (it == all.end() || it->params.fieldFactor > 0)
                     throw CLI::ValidationError("--frame-configs", "unknown or field configuration '" + n + "'");
                 chosen.push_back(&*it);
             }
@@ -413,7 +401,7 @@ Action addBenchFullCommand(CLI::App& app) {
         pipeline::LabelPositions truthLabels;
         {
             int kMax = EstimatorKey::of(def).k;
-            for (const Config& c : grid) kMax = std::max(kMax, EstimatorKey::of(c.p).k);
+            for (const Config& c : grid) kMax = std::max(kMax, EstimatorKey::of(c.params).k);
             truth.kMax = kMax;
             const int d = scene.volume->dims();
             std::vector<float> values(std::size_t(sub.totalSamples) * std::size_t(d)), weights(std::size_t(sub.totalSamples));
@@ -510,15 +498,15 @@ Action addBenchFullCommand(CLI::App& app) {
         for (const Config& c : grid) {
             std::printf("[%zu/%zu] %s ...\n", rows.size() + 1, grid.size(), c.name.c_str());
             std::fflush(stdout);
-            ensureIndex(c.p);
+            ensureIndex(c.params);
             Row row;
             row.c = c;
             std::vector<glm::vec2> pos;
             std::vector<std::int32_t> known(sub.rays.size());
             pipeline::FullDataPipeline pipe; // outlives the error split below (its tight-cell map)
-            if (c.p.fieldFactor > 0) {
-                const std::int64_t bytes = std::int64_t(vs.x) * vs.y * vs.z * c.p.fieldFactor * c.p.fieldFactor *
-                                           c.p.fieldFactor * 16;
+            if (c.params.fieldFactor > 0) {
+                const std::int64_t bytes = std::int64_t(vs.x) * vs.y * vs.z * c.params.fieldFactor * c.params.fieldFactor *
+                                           c.params.fieldFactor * 16;
                 if (bytes > pipeline::PositionField::kMaxBytes) {
                     std::printf("    skipped: the field would take %lld MiB (limit %lld MiB)\n", (long long)(bytes >> 20),
                                 (long long)(pipeline::PositionField::kMaxBytes >> 20));
@@ -527,7 +515,7 @@ Action addBenchFullCommand(CLI::App& app) {
                 gl();
                 Scene fs = scene;
                 fs.settings.mode = RenderMode::Full;
-                fs.settings.fullData = c.p;
+                fs.settings.fullData = c.params;
                 fieldRenderer = std::make_unique<FullDataRenderer>(ctx->limits());
                 fieldRenderer->setProgress(progress);
                 const FullDataFrameInfo first = fieldRenderer->render(fs, cam, w, h, *target);
@@ -548,7 +536,7 @@ Action addBenchFullCommand(CLI::App& app) {
                 fieldRenderer.reset();
             } else {
                 pipe.setProgress(progress);
-                pipe.preparePlan(scene.volume, scene.embedding, c.p, sub, 1);
+                pipe.preparePlan(scene.volume, scene.embedding, c.params, sub, 1);
                 row.indexSeconds = pipe.stats().indexSeconds;
                 // Counted once per index (many rows share one).
                 const pipeline::IndexHandle& ih = pipe.resources().index();
@@ -578,9 +566,9 @@ Action addBenchFullCommand(CLI::App& app) {
                 row.usPerSample = row.seconds * 1e6 / double(std::max<std::int64_t>(sub.totalSamples, 1));
             }
             // The tight cells the run used (null for field rows and rows without them).
-            const pipeline::TightCellMap* tightMap = c.p.fieldFactor == 0 ? pipe.resources().tightCells() : nullptr;
+            const pipeline::TightCellMap* tightMap = c.params.fieldFactor == 0 ? pipe.resources().tightCells() : nullptr;
             const ErrorStats own =
-                compare(sub, pos, known, truthFor(c.p), comp, ids, rs.background, tightMap, scene.volume->size());
+                compare(sub, pos, known, truthFor(c.params), comp, ids, rs.background, tightMap, scene.volume->size());
             if (tightMap) {
                 row.relevantTight = own.relevantTight;
                 row.differTight = own.differTight;
@@ -613,9 +601,9 @@ Action addBenchFullCommand(CLI::App& app) {
             std::printf("timing round %d of %d ...\n", rep + 1, o->repeat);
             std::fflush(stdout);
             for (Row& row : rows) {
-                if (row.c.p.fieldFactor > 0) continue;
+                if (row.c.params.fieldFactor > 0) continue;
                 pipeline::FullDataPipeline pipe;
-                pipe.preparePlan(scene.volume, scene.embedding, row.c.p, sub, 1);
+                pipe.preparePlan(scene.volume, scene.embedding, row.c.params, sub, 1);
                 pipe.setCompositor(&comp, 1);
                 const auto t0 = Clock::now();
                 pipe.run();
@@ -623,7 +611,7 @@ Action addBenchFullCommand(CLI::App& app) {
             }
         }
         for (Row& row : rows) {
-            if (row.c.p.fieldFactor > 0) continue;
+            if (row.c.params.fieldFactor > 0) continue;
             row.seconds = median(row.times);
             row.frameSeconds = row.seconds * scale;
             row.usPerSample = row.seconds * 1e6 / double(std::max<std::int64_t>(sub.totalSamples, 1));
@@ -643,7 +631,7 @@ Action addBenchFullCommand(CLI::App& app) {
                  "field_build_s,region_error,region_error_common,image_mean_abs,image_over_2_255,relevant_samples,relevant_tight,region_error_in_tight,"
                  "exact_queries,exact_seconds\n";
             for (const Row& r : rows) {
-                const FullDataParams& p = r.c.p;
+                const FullDataParams& p = r.c.params;
                 f << '"' << r.c.name << "\"," << r.c.group << ',' << annBackendName(p.backend) << ',' << p.M << ','
                   << p.efConstruction << ',' << p.ef << ',' << p.nlist << ',' << p.nprobe << ',' << p.k << ','
                   << p.mstFilter << ',' << p.mstSlack << ',' << aggregationName(p.aggregation) << ',' << p.skipMasked
@@ -682,10 +670,10 @@ Action addBenchFullCommand(CLI::App& app) {
                     const Config& c = *chosen[ci];
                     std::printf("whole view, %s (round %d of %d) ...\n", c.name.c_str(), round + 1, o->frameRepeat);
                     std::fflush(stdout);
-                    ensureIndex(c.p);
+                    ensureIndex(c.params);
                     pipeline::FullDataPipeline pipe;
                     pipe.setProgress(progress);
-                    pipe.prepare(scene.volume, scene.embedding, c.p, view);
+                    pipe.prepare(scene.volume, scene.embedding, c.params, view);
                     pipe.setCompositor(&comp, 1);
                     const auto t0 = Clock::now();
                     pipe.run();

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
+#include <fstream>
 #include <set>
 
 using namespace mvr;
@@ -96,4 +98,19 @@ TEST(FullDataGrid, BadTablesNameTheRowAndTheKey) {
     EXPECT_NE(errorOf(json::parse(R"([{"name": "a", "group": "g", "from": "default", "extra": 1}])")).find("[0].extra"),
               std::string::npos);
     EXPECT_NE(errorOf(json::parse(R"([{"group": "g", "from": "default"}])")).find("[0].name"), std::string::npos);
+}
+
+TEST(FullDataGrid, AGridFileWithANumberNoDoubleHoldsIsAnInputErrorNamingTheFile) {
+    const std::string path = ::testing::TempDir() + "/mvr-grid-overflow.json";
+    {
+        std::ofstream f(path);
+        f << R"([{"name": "a", "group": "g", "from": "default", "set": {"full_data.mst_slack": 1e400}}])";
+    }
+    try {
+        bench::parseGridFile(path, runParams());
+        ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+    std::remove(path.c_str());
 }
