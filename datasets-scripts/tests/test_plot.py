@@ -67,7 +67,7 @@ def test_output_must_be_png(tmp_path):
 from itertools import combinations  # noqa: E402
 
 from mvr_datasets.cli import plot_main  # noqa: E402
-from mvr_datasets.plot import (LABEL_GID, VALUE_GID, full_figure, label_boxes, plot_bench,  # noqa: E402
+from mvr_datasets.plot import (LABEL_GID, full_figure, label_boxes, plot_bench,  # noqa: E402
                                plot_full)
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -280,5 +280,9 @@ def test_cli_bench_full_pareto(tmp_path, rng, capsys):
     assert not (tmp_path / "bad.png").exists() and no_temp_files(tmp_path) == []
 
 
-def test_value_gid_distinct():
-    assert LABEL_GID != VALUE_GID
+def test_the_overlap_checker_itself():
+    # The tests' own overlap rule (independent of plot._overlap): overlapping boxes are reported,
+    # boxes that only touch or lie apart are not.
+    a, b, c, d = (0, 0, 10, 10), (5, 5, 15, 15), (10, 0, 20, 10), (30, 30, 40, 40)
+    assert len(_disjoint([("a", a), ("b", b)])) == 1
+    assert _disjoint([("a", a), ("c", c), ("d", d)]) == []

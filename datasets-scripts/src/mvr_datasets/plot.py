@@ -398,6 +398,12 @@ def _fit_xlim(fig, ax, texts, values, log: bool) -> None:
                         b + frac_r * span * 1.1)
 
 
+def _wants_log(values) -> bool:
+    """A log axis when the finite positive values (and 1, the baseline) span more than 10x."""
+    fin = [v for v in values if math.isfinite(v) and v > 0] + [1.0]
+    return max(fin) / min(fin) > 10
+
+
 def plot_bench(csv_path, out_png, *, ess_csv=None, title: str | None = None, dpi: int = 120) -> dict:
     """The figure of ``mvr bench`` (see the module docstring). ``ess_csv``: None = ess_speedup.csv
     beside ``csv_path`` when it exists, False = no ESS panel, else the file (which must exist)."""
@@ -427,8 +433,7 @@ def plot_bench(csv_path, out_png, *, ess_csv=None, title: str | None = None, dpi
         ticks.append(((first + y - 1) / 2, mode))
         y += 0.8
     ratio_values = [r["value"] for r in ratio_rows]
-    fin = [v for v in ratio_values if math.isfinite(v) and v > 0] + [1.0]
-    log_ratio = max(fin) / min(fin) > 10
+    log_ratio = _wants_log(ratio_values)
 
     ess_rows, ess_ticks, ey = [], [], 0.0
     if speedups is not None:
@@ -445,8 +450,7 @@ def plot_bench(csv_path, out_png, *, ess_csv=None, title: str | None = None, dpi
             ess_ticks.append(((first + ey - 1) / 2, mode))
             ey += 0.8
     ess_values = [r["value"] for r in ess_rows]
-    fin_e = [v for v in ess_values if math.isfinite(v) and v > 0] + [1.0]
-    log_ess = max(fin_e) / min(fin_e) > 10
+    log_ess = _wants_log(ess_values)
 
     # Explicit layout in inches: title, ratio panel, gap (x label + next title), ESS panel, x label.
     row_in = 0.24  # per dot row: room for one line of 8 pt text with air between rows

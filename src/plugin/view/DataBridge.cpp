@@ -48,6 +48,16 @@ BridgedData bridgeDatasets(const mv::Dataset<Points>& volume, const mv::Dataset<
     std::vector<std::string> names;
     for (const QString& s : volume->getDimensionNames()) names.push_back(s.toStdString());
     if (int(names.size()) == d) vol->setDimensionNames(std::move(names));
+    // Spacing and origin as the loader stores them (three numbers each); metadata only.
+    auto vec3Property = [&](const char* name, glm::dvec3& out) {
+        const QVariantList l = volume->getProperty(name).toList();
+        if (l.size() != 3) return false;
+        for (int i = 0; i < 3; ++i) out[i] = l[i].toDouble();
+        return true;
+    };
+    glm::dvec3 sp(1.0), org(0.0);
+    if (vec3Property("spacing", sp)) vol->setSpacing(sp);
+    if (vec3Property("origin", org)) vol->setOrigin(org);
 
     if (!embedding.isValid())
         throw InputError("<ManiVault>", "embedding", "a 2-D embedding Points dataset", "none picked");

@@ -7,6 +7,8 @@
 
 #include "core/Error.h"
 #include "core/Scene.h"
+#include "core/TfTextures.h"
+#include "core/derived/VoxelTables.h"
 #include "ui/MaterialMatrixWidget.h"
 #include "ui/SceneDocument.h"
 #include "ui/TfCanvas.h"
@@ -24,6 +26,7 @@
 #include <QVBoxLayout>
 
 #include <functional>
+#include <utility>
 
 namespace mvr::mvplugin {
 
@@ -243,6 +246,13 @@ void MvrViewPlugin::showDataError(const QString& text) {
     if (!text.isEmpty() && !text.startsWith("Pick a volume")) qWarning().noquote() << "mvr Volume View:" << text;
 }
 
+void MvrViewPlugin::takeViewState(Scene& into, const QString& json, const char* source) {
+    const Scene p = sceneFromJson(nlohmann::json::parse(json.toStdString()), source);
+    into.tf = p.tf;
+    into.settings = p.settings;
+    into.camera = p.camera;
+}
+
 void MvrViewPlugin::rebuild() {
     if (!view_) return; // before init()
     const QString key = datasetKey(volume_) + "|" + datasetKey(embedding_) + "|" + QString::number(gridW_.getValue()) +
@@ -300,11 +310,8 @@ void MvrViewPlugin::showData() {
     }
     s.embedding = base_.embedding;
     if (!pendingScene_.isEmpty()) {
-        const Scene p = sceneFromJson(nlohmann::json::parse(pendingScene_.toStdString()), "<project>");
-        s.tf = p.tf;
-        s.settings = p.settings;
-        s.camera = p.camera;
-        pendingScene_.clear();
+        const QString json = std::exchange(pendingScene_, QString()); // a bad one is reported once, not retried
+        takeViewState(s, json, "<project>");
     }
     doc_->setScene(std::move(s));
     ++dataRevision_;
@@ -343,11 +350,12 @@ int MvrViewPlugin::selectRegionVoxels(int region) {
                              << s.tf.regionCount() << "regions)";
         return -1;
     }
+    // The classification the material modes draw: the rasterised material IDs at each voxel's
+    // embedding position (masked voxels are air, 0).
+    const std::vector<std::uint8_t> ids = materialVolume(*base_.volume, *s.embedding, rasterizeMaterialIds(s.tf));
     std::vector<std::uint32_t> indices;
-    const std::int64_t n = base_.volume->voxelCount();
-    for (std::int64_t v = 0; v < n; ++v)
-        if (!base_.volume->masked(v) && s.tf.materialAt(s.embedding->normalized(v)) == region + 1)
-            indices.push_back(std::uint32_t(v));
+    for (std::size_t v = 0; v < ids.size(); ++v)
+        if (ids[v] == region + 1) indices.push_back(std::uint32_t(v));
     const int count = int(indices.size());
     // As the Scatterplot plugin does: global indices on the source, then notify it.
     Dataset<Points> source = volume_->getSourceDataset<Points>();
@@ -367,11 +375,8 @@ QString MvrViewPlugin::sceneJson() const { return QString::fromStdString(sceneTo
 
 QString MvrViewPlugin::applySceneJson(const QString& json) {
     try {
-        const Scene p = sceneFromJson(nlohmann::json::parse(json.toStdString()), "<applySceneJson>");
         Scene s = doc_->scene();
-        s.tf = p.tf;
-        s.settings = p.settings;
-        s.camera = p.camera;
+        takeViewState(s, json, "<applySceneJson>");
         doc_->setScene(std::move(s));
         return {};
     } catch (const std::exception& e) {

@@ -26,6 +26,10 @@
 
 class QLabel;
 
+namespace mvr {
+struct Scene;
+}
+
 namespace mvr::ui {
 class SceneDocument;
 class VolumeViewWidget;
@@ -81,6 +85,8 @@ public:
 private:
     void scheduleRebuild();
     void rebuild(); // datasets → scene
+    // The TF, settings and camera of a scene JSON (a project's, or applySceneJson's) into `into`.
+    static void takeViewState(Scene& into, const QString& json, const char* source);
     void scheduleSelectionUpdate();
     // Shows base_ (the bridged datasets) with the selection mask of "Show selection only".
     void showData();
