@@ -10,7 +10,9 @@ get_property(MVR_MANIVAULT_RUNTIME GLOBAL PROPERTY MVR_MANIVAULT_RUNTIME)
 find_program(MVR_XVFB_RUN xvfb-run REQUIRED)
 
 set(MVR_MV_STUDIO_DIR "${CMAKE_CURRENT_BINARY_DIR}/studio")
-add_library(MvrTestDriver MODULE driver/MvrTestDriver.h driver/MvrTestDriver.cpp driver/MvrTestDriver.json)
+add_library(MvrTestDriver MODULE driver/MvrTestDriver.h driver/MvrTestDriver.cpp driver/MvrTestDriver.json
+            driver/DriverSupport.h driver/DriverSupport.cpp driver/ViewCases.cpp driver/LoaderCases.cpp
+            driver/TsneCases.cpp)
 mvr_manivault_plugin(MvrTestDriver)
 set_target_properties(MvrTestDriver PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${MVR_MV_STUDIO_DIR}/Plugins")
 target_compile_definitions(MvrTestDriver PRIVATE MVR_UI_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
@@ -40,6 +42,10 @@ set(MVR_MV_TESTS
     selection-broken selection "MVR_MV_BREAK=1" ""
     subset subset "" ""
     tsne tsne "" ""
+    tsne-broken tsne "MVR_MV_BREAK=1" ""
+    tsne-subset tsne-subset "" ""
+    tsne-subset-broken tsne-subset "MVR_MV_BREAK=1" ""
+    user-flow user-flow "" ""
     screenshot screenshot "MVR_MV_SCREENSHOT=${MVR_MV_SCREENSHOT}" ""
     loader-volume loader-volume "" ""
     loader-volume-broken loader-volume "MVR_MV_BREAK=1" ""
@@ -76,6 +82,8 @@ endwhile()
 foreach(t loader-volume loader-volume-broken loader-scene loader-scene-broken loader-bad loader-bad-broken)
   set_tests_properties(manivault.${t} PROPERTIES FIXTURES_REQUIRED mvr_mv_loader_phantom)
 endforeach()
-set_tests_properties(manivault.tsne PROPERTIES SKIP_REGULAR_EXPRESSION "\\[mvr-test\\] SKIP")
+# Without ManiVault's t-SNE plugin these cases say so and CTest shows them as skipped.
+set_tests_properties(manivault.tsne manivault.tsne-broken manivault.tsne-subset manivault.tsne-subset-broken
+                     manivault.user-flow PROPERTIES SKIP_REGULAR_EXPRESSION "\\[mvr-test\\] SKIP")
 set_tests_properties(manivault.project-save PROPERTIES FIXTURES_SETUP mvr_mv_project)
 set_tests_properties(manivault.project-open PROPERTIES FIXTURES_REQUIRED mvr_mv_project)

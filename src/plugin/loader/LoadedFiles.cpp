@@ -12,21 +12,17 @@ namespace mvr::mvplugin {
 std::vector<std::uint32_t> LoadedFiles::keptVoxels() const {
     const std::int64_t n = volume->voxelCount();
     std::vector<std::uint32_t> kept;
-    kept.reserve(std::size_t(n));
+    kept.reserve(std::size_t(n - volume->maskedCount()));
     for (std::int64_t v = 0; v < n; ++v)
-        if (mask.empty() || mask[std::size_t(v)] == 0) kept.push_back(std::uint32_t(v));
+        if (!volume->masked(v)) kept.push_back(std::uint32_t(v));
     return kept;
-}
-
-bool LoadedFiles::masks() const {
-    return std::any_of(mask.begin(), mask.end(), [](std::uint8_t m) { return m != 0; });
 }
 
 namespace {
 
 // A mask that keeps no voxel would make an empty subset: refuse it like any other bad input.
-void checkMaskKeepsSomething(const LoadedFiles& f, const std::string& source) {
-    if (!f.mask.empty() && std::all_of(f.mask.begin(), f.mask.end(), [](std::uint8_t m) { return m != 0; }))
+void checkMaskKeepsSomething(const Volume& v, const std::string& source) {
+    if (v.hasMask() && v.maskedCount() == v.voxelCount())
         throw InputError(source, "mask", "at least one unmasked (zero) voxel", "every voxel masked");
 }
 
@@ -38,8 +34,8 @@ LoadedFiles readVolumeFiles(const std::filesystem::path& volume, const std::file
     auto vol = std::make_shared<Volume>(io::readVolume(volume));
     f.volumeName = volume.filename().string();
     if (!mask.empty()) {
-        f.mask = io::readMask(mask, vol->size());
-        checkMaskKeepsSomething(f, mask.string());
+        vol->setMask(io::readMask(mask, vol->size()), mask.string());
+        checkMaskKeepsSomething(*vol, mask.string());
     }
     if (!embedding.empty()) {
         f.embedding = std::make_shared<Embedding>(io::readEmbedding(embedding, vol->voxelCount()));
@@ -53,8 +49,7 @@ LoadedFiles readSceneFiles(const std::filesystem::path& scene) {
     LoadedFiles f;
     Scene s = loadScene(scene, true); // reads and cross-checks volume, mask, embedding
     f.volume = s.volume;
-    f.mask = s.volume->mask();
-    checkMaskKeepsSomething(f, scene.string());
+    checkMaskKeepsSomething(*s.volume, scene.string());
     f.embedding = s.embedding;
     f.volumeName = s.name.empty() ? std::filesystem::path(s.files.volume).filename().string() : s.name;
     f.embeddingName = std::filesystem::path(s.files.embedding).filename().string();

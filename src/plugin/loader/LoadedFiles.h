@@ -16,15 +16,14 @@
 namespace mvr::mvplugin {
 
 struct LoadedFiles {
-    std::shared_ptr<const Volume> volume;       // always set
+    std::shared_ptr<const Volume> volume;       // always set; holds the mask (Volume::mask), if any
     std::shared_ptr<const Embedding> embedding; // null: no embedding file
-    std::vector<std::uint8_t> mask;             // empty: none; else one byte per voxel, nonzero = masked
     std::optional<Scene> scene;                 // set when read from a scene file
     std::string volumeName, embeddingName;      // dataset names (file names)
 
-    // The voxels the mask keeps (all of them without a mask), ascending.
+    // The voxels the mask keeps, ascending (only asked for when masks()).
     std::vector<std::uint32_t> keptVoxels() const;
-    bool masks() const; // the mask masks at least one voxel
+    bool masks() const { return volume->maskedCount() > 0; } // the mask masks at least one voxel
 };
 
 // A volume file (.nii/.nii.gz, .nrrd/.nhdr, .raw/.bin + "<file>.json") with, optionally, an

@@ -16,7 +16,6 @@
 #include <QDebug>
 #include <QFileInfo>
 #include <QMetaObject>
-#include <QTimer>
 #include <QVariantList>
 
 #include <filesystem>
@@ -76,7 +75,6 @@ QString MvrLoaderPlugin::loadFiles(const QString& volume, const QString& embeddi
 
 QString MvrLoaderPlugin::openScene(const QString& sceneFile) {
     lastError_.clear();
-    sceneApplied_ = false;
     sceneView_ = nullptr;
     try {
         const LoadedFiles f = readSceneFiles(toPath(sceneFile));
@@ -108,9 +106,10 @@ void MvrLoaderPlugin::createDatasets(const LoadedFiles& f, Dataset<Points>& volu
         mv::events().notifyDatasetDataChanged(volume);
 
         Dataset<Points> source = volume;
-        const std::vector<std::uint32_t> kept = f.keptVoxels();
+        std::vector<std::uint32_t> kept; // the subset's voxels (only with a mask)
         if (f.masks()) {
             // The unmasked voxels as a subset; an embedding belongs to it, not to the whole grid.
+            kept = f.keptVoxels();
             volume->setSelectionIndices(kept);
             source = volume->createSubsetFromSelection(QString::fromStdString(f.volumeName) + " (unmasked)", volume);
             volume->setSelectionIndices({});
@@ -118,12 +117,16 @@ void MvrLoaderPlugin::createDatasets(const LoadedFiles& f, Dataset<Points>& volu
             made.push_back(source);
         }
         if (f.embedding) {
-            const std::vector<float>& raw = f.embedding->raw();
             std::vector<float> xy;
-            xy.reserve(kept.size() * 2);
-            for (std::uint32_t i : kept) {
-                xy.push_back(raw[2 * std::size_t(i)]);
-                xy.push_back(raw[2 * std::size_t(i) + 1]);
+            if (f.masks()) {
+                const std::vector<float>& raw = f.embedding->raw();
+                xy.reserve(kept.size() * 2);
+                for (std::uint32_t i : kept) {
+                    xy.push_back(raw[2 * std::size_t(i)]);
+                    xy.push_back(raw[2 * std::size_t(i) + 1]);
+                }
+            } else {
+                xy = f.embedding->raw();
             }
             embedding = mv::data().createDerivedDataset<Points>(QString::fromStdString(f.embeddingName), source, source);
             made.push_back(embedding);
@@ -154,38 +157,24 @@ void MvrLoaderPlugin::openView(const LoadedFiles& f, const Dataset<Points>& volu
                              << "plugin is not available to show the scene";
         return;
     }
+    // The view applies the scene's TF, settings and camera when it first shows the datasets
+    // (its project path): the camera meets the data it was made for, and no one polls.
+    const QString json = QString::fromStdString(sceneToJson(*f.scene).dump());
+    QString err;
+    QMetaObject::invokeMethod(view, "applySceneWithData", Qt::DirectConnection, Q_RETURN_ARG(QString, err), Q_ARG(QString, json));
+    if (!err.isEmpty()) util::exceptionMessageBox("mvr volume: the scene's TF and settings could not be applied", err);
     view->loadData(shown); // v1.2's requestViewPlugin does not pass the datasets on
     sceneView_ = view;
-    // The view shows the datasets on its next event-loop turn, keeping the TF, settings and camera
-    // it has then: apply the scene's once it has rebuilt from them (dataRevision > 0).
-    const QString json = QString::fromStdString(sceneToJson(*f.scene).dump());
-    auto* poll = new QTimer(this);
-    auto started = std::make_shared<int>(0);
-    connect(poll, &QTimer::timeout, this, [this, poll, json, started] {
-        QObject* v = sceneView_.data();
-        int revision = 0;
-        QString dataError;
-        if (v) {
-            QMetaObject::invokeMethod(v, "dataRevision", Qt::DirectConnection, Q_RETURN_ARG(int, revision));
-            QMetaObject::invokeMethod(v, "dataError", Qt::DirectConnection, Q_RETURN_ARG(QString, dataError));
-        }
-        const bool failed = !dataError.isEmpty() && !dataError.startsWith("Pick a volume");
-        if (!v || failed || ++*started > 1500) { // 30 s
-            poll->deleteLater();
-            if (v) qWarning().noquote() << "mvr volume: the scene's TF and camera were not applied:" << dataError;
-            return;
-        }
-        if (revision == 0) return;
-        poll->deleteLater();
-        QString err;
-        QMetaObject::invokeMethod(v, "applySceneJson", Qt::DirectConnection, Q_RETURN_ARG(QString, err), Q_ARG(QString, json));
-        if (!err.isEmpty()) {
-            util::exceptionMessageBox("mvr volume: the scene's TF and settings could not be applied", err);
-            return;
-        }
-        sceneApplied_ = true;
-    });
-    poll->start(20);
+}
+
+bool MvrLoaderPlugin::sceneApplied() const {
+    QObject* v = sceneView_.data();
+    if (!v) return false;
+    bool pending = true;
+    int revision = 0;
+    QMetaObject::invokeMethod(v, "scenePending", Qt::DirectConnection, Q_RETURN_ARG(bool, pending));
+    QMetaObject::invokeMethod(v, "dataRevision", Qt::DirectConnection, Q_RETURN_ARG(int, revision));
+    return !pending && revision > 0;
 }
 
 QIcon MvrLoaderPluginFactory::getIcon(const QColor& color) const {

@@ -48,7 +48,7 @@ public:
     // The view openScene opened (null if none), and whether the scene's TF, settings and camera
     // have been applied to it.
     Q_INVOKABLE QObject* sceneView() const { return sceneView_.data(); }
-    Q_INVOKABLE bool sceneApplied() const { return sceneApplied_; }
+    Q_INVOKABLE bool sceneApplied() const;
 
 private:
     // Turns what was read into datasets; on any failure removes those it made and rethrows.
@@ -58,7 +58,6 @@ private:
     QString lastError_;
     QStringList created_;
     QPointer<QObject> sceneView_;
-    bool sceneApplied_ = false;
 };
 
 class MvrLoaderPluginFactory : public mv::plugin::LoaderPluginFactory {

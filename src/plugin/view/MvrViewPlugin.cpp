@@ -269,7 +269,7 @@ void MvrViewPlugin::rebuild() {
         }
         base_ = bridgeDatasets(volume_, embedding_,
                                VolumeSize{gridW_.getValue(), gridH_.getValue(), gridZ_.getValue()});
-        showData();
+        showData(currentSelection());
         shownKey_ = key;
         showDataError({});
     } catch (const std::exception& e) { // InputError (bad data) or a JSON error: shown, never thrown at Studio
@@ -285,7 +285,7 @@ std::vector<std::uint32_t> MvrViewPlugin::currentSelection() const {
     return volume_->getSelection<Points>()->indices; // global indices = voxel indices (a full volume)
 }
 
-void MvrViewPlugin::showData() {
+void MvrViewPlugin::showData(const std::vector<std::uint32_t>& sel) {
     const Scene& cur = doc_->scene();
     Scene s;
     s.name = volume_->getGuiName().toStdString();
@@ -294,7 +294,6 @@ void MvrViewPlugin::showData() {
     if (cur.volume && cur.volume->size() == base_.volume->size()) s.camera = cur.camera;
     if (s.settings.mipDimension >= base_.volume->dims()) s.settings.mipDimension = 0;
     s.volume = base_.volume;
-    const std::vector<std::uint32_t> sel = currentSelection();
     selectionMasked_ = showSelectionOnly_.isChecked() && !sel.empty();
     if (selectionMasked_) {
         // Unselected voxels become background too (on top of the subset's mask).
@@ -326,13 +325,14 @@ void MvrViewPlugin::scheduleSelectionUpdate() {
     QTimer::singleShot(0, this, [this] {
         selectionQueued_ = false;
         if (!base_.volume || !view_) return;
-        const bool wantMask = showSelectionOnly_.isChecked() && !currentSelection().empty();
+        const std::vector<std::uint32_t> sel = currentSelection(); // fetched once per event
+        const bool wantMask = showSelectionOnly_.isChecked() && !sel.empty();
         if (!wantMask && !selectionMasked_) { // nothing shown changes
-            selectionStatus_.setString(QString("%1 voxel(s)").arg(currentSelection().size()));
+            selectionStatus_.setString(QString("%1 voxel(s)").arg(sel.size()));
             return;
         }
         try {
-            showData();
+            showData(sel);
         } catch (const std::exception& e) {
             showDataError(QString::fromUtf8(e.what()));
         }
@@ -382,6 +382,18 @@ QString MvrViewPlugin::applySceneJson(const QString& json) {
     } catch (const std::exception& e) {
         return QString::fromUtf8(e.what());
     }
+}
+
+QString MvrViewPlugin::applySceneWithData(const QString& json) {
+    try {
+        Scene check;
+        takeViewState(check, json, "<applySceneWithData>"); // refused now, not at the next rebuild
+    } catch (const std::exception& e) {
+        return QString::fromUtf8(e.what());
+    }
+    pendingScene_ = json;
+    scheduleRebuild();
+    return {};
 }
 
 QString MvrViewPlugin::setSetting(const QString& key, const QString& value) {

@@ -55,6 +55,11 @@ public:
     Q_INVOKABLE QString sceneJson() const;
     // Applies TF, settings and camera of a scene JSON text; returns the error (empty = applied).
     Q_INVOKABLE QString applySceneJson(const QString& json);
+    // The same, applied when the view next shows its datasets (as a project's scene is): what a
+    // host calls before loadData so that the scene's camera meets the scene's data. Returns the
+    // JSON's error (empty = it will be applied); scenePending() is true until it has been.
+    Q_INVOKABLE QString applySceneWithData(const QString& json);
+    Q_INVOKABLE bool scenePending() const { return !pendingScene_.isEmpty(); }
     // Sets one render setting through its generated action; returns the error shown (empty = ok).
     Q_INVOKABLE QString setSetting(const QString& key, const QString& value);
     // Why the datasets could not be shown (empty = they are).
@@ -89,7 +94,7 @@ private:
     static void takeViewState(Scene& into, const QString& json, const char* source);
     void scheduleSelectionUpdate();
     // Shows base_ (the bridged datasets) with the selection mask of "Show selection only".
-    void showData();
+    void showData(const std::vector<std::uint32_t>& selection);
     void showDataError(const QString& text);
     std::vector<std::uint32_t> currentSelection() const;
 
