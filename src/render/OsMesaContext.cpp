@@ -5,9 +5,18 @@
 // Only the OSMesa API is used here; all GL calls go through glad elsewhere.
 #include <GL/osmesa.h>
 
+#include <string>
+
 namespace mvr {
 namespace {
 constexpr int kSize = 16;
+// What to try instead: the other backend only where this build has it.
+#ifdef MVR_HAVE_EGL
+constexpr const char* kInstead = " (try MVR_GL=egl)";
+#else
+constexpr const char* kInstead = " (this build has no other backend: rebuild with -DMVR_WITH_EGL=ON, or use a Mesa "
+                                 "whose libOSMesa offers core profiles)";
+#endif
 } // namespace
 
 OsMesaContext::OsMesaContext() : HeadlessContext(GlBackend::OsMesa), buffer_(kSize * kSize * 4) {
@@ -17,8 +26,8 @@ OsMesaContext::OsMesaContext() : HeadlessContext(GlBackend::OsMesa), buffer_(kSi
                            OSMESA_CONTEXT_MINOR_VERSION, 5,          0};
     context_ = OSMesaCreateContextAttribs(attribs, nullptr);
     if (context_ == nullptr)
-        throw gl::GlError("OSMesa: OSMesaCreateContextAttribs(core profile 4.5, RGBA) failed — this libOSMesa "
-                          "cannot make an OpenGL 4.5 core context (try MVR_GL=egl)");
+        throw gl::GlError(std::string("OSMesa: OSMesaCreateContextAttribs(core profile 4.5, RGBA) failed — this "
+                                      "libOSMesa cannot make an OpenGL 4.5 core context") + kInstead);
 }
 
 OsMesaContext::~OsMesaContext() {
