@@ -26,6 +26,17 @@ Embedding::Embedding(std::vector<float> xy, std::string source) : xy_(std::move(
     scaleY_ = hi[1] > lo[1] ? 1.0 / (hi[1] - lo[1]) : 0.0;
 }
 
+Embedding::Embedding(std::vector<float> xy, const EmbeddingBounds& frame, std::string source)
+    : Embedding(std::move(xy), std::move(source)) {
+    if (bounds_.minX < frame.minX || bounds_.maxX > frame.maxX || bounds_.minY < frame.minY || bounds_.maxY > frame.maxY)
+        throw InputError(source_, "positions", "points inside the frame embedding's bounds",
+                         "bounds x [" + std::to_string(bounds_.minX) + ", " + std::to_string(bounds_.maxX) + "], y [" +
+                             std::to_string(bounds_.minY) + ", " + std::to_string(bounds_.maxY) + "]");
+    bounds_ = frame;
+    scaleX_ = frame.maxX > frame.minX ? 1.0 / (frame.maxX - frame.minX) : 0.0;
+    scaleY_ = frame.maxY > frame.minY ? 1.0 / (frame.maxY - frame.minY) : 0.0;
+}
+
 glm::dvec2 Embedding::normalized(std::int64_t i) const {
     const glm::vec2 p = at(i);
     const double u = scaleX_ > 0 ? (double(p.x) - bounds_.minX) * scaleX_ : 0.5;

@@ -22,6 +22,10 @@ public:
     // xy holds N interleaved (x, y) pairs. Throws InputError naming `source` for an odd length,
     // N = 0, or a NaN/Inf coordinate (with its index).
     explicit Embedding(std::vector<float> xy, std::string source = "<memory>");
+    // The same, normalised in the frame of `frame` (another embedding's bounds) instead of its own:
+    // a part of an embedding (a region of interest's points) keeps the TF's meaning. Throws
+    // InputError as above, and for a point outside `frame`.
+    Embedding(std::vector<float> xy, const EmbeddingBounds& frame, std::string source);
 
     std::int64_t size() const { return std::int64_t(xy_.size() / 2); }
     bool empty() const { return xy_.empty(); }

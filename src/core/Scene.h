@@ -5,6 +5,7 @@
 #include "core/RenderSettings.h"
 #include "core/TransferFunction.h"
 #include "core/Volume.h"
+#include "core/VolumeRegion.h"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -28,6 +29,7 @@ struct Scene {
     std::string name;
     std::filesystem::path baseDir;     // folder the file paths are relative to
     SceneFiles files;
+    VolumeRegion region;                         // the part of the volume file shown (default: all)
     std::shared_ptr<const Volume> volume;        // null until loaded
     std::shared_ptr<const Embedding> embedding;  // null until loaded
     TransferFunction tf;

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -178,6 +179,26 @@ json cameraToJson(const Camera& c) {
                 {"fov_y_deg", c.fovYDeg},        {"near", c.nearPlane},         {"far", c.farPlane}};
 }
 
+VolumeRegion volumeRegionFromJson(StrictObject o) {
+    VolumeRegion r;
+    auto ivec = [&](const char* key, double lo, const glm::ivec3& fallback) {
+        if (!o.has(key)) return fallback;
+        const glm::dvec3 v = o.vec3(key, lo, double(Volume::kMaxExtent));
+        for (int a = 0; a < 3; ++a)
+            if (v[a] != std::floor(v[a])) o.fail(key, "three whole voxel coordinates", std::to_string(v[a]));
+        return glm::ivec3(v);
+    };
+    r.min = ivec("min", 0.0, r.min);
+    r.max = ivec("max", -1.0, r.max);
+    r.downsample = o.integer("downsample", 1, VolumeRegion::kMaxDownsample, 1);
+    o.finish();
+    return r;
+}
+
+json volumeRegionToJson(const VolumeRegion& r) {
+    return json{{"min", {r.min.x, r.min.y, r.min.z}}, {"max", {r.max.x, r.max.y, r.max.z}}, {"downsample", r.downsample}};
+}
+
 } // namespace
 
 std::filesystem::path Scene::resolve(const std::string& file) const {
@@ -191,7 +212,8 @@ Camera Scene::effectiveCamera() const {
 }
 
 bool Scene::sameDescription(const Scene& o) const {
-    return name == o.name && files == o.files && tf == o.tf && camera == o.camera && settings == o.settings;
+    return name == o.name && files == o.files && region == o.region && tf == o.tf && camera == o.camera &&
+           settings == o.settings;
 }
 
 Scene sceneFromJson(const json& j, const std::string& source) {
@@ -205,6 +227,7 @@ Scene sceneFromJson(const json& j, const std::string& source) {
         StrictObject v = root.object("volume");
         s.files.volume = v.string("file");
         s.files.mask = v.string("mask", "");
+        if (v.has("region")) s.region = volumeRegionFromJson(v.object("region"));
         v.finish();
     }
     {
@@ -225,6 +248,7 @@ json sceneToJson(const Scene& s) {
     if (!s.name.empty()) j["name"] = s.name;
     j["volume"] = json{{"file", s.files.volume}};
     if (!s.files.mask.empty()) j["volume"]["mask"] = s.files.mask;
+    if (!s.region.whole()) j["volume"]["region"] = volumeRegionToJson(s.region);
     j["embedding"] = json{{"file", s.files.embedding}};
     j["transfer_function"] = tfToJson(s.tf);
     if (s.camera) j["camera"] = cameraToJson(*s.camera);
@@ -240,6 +264,12 @@ void loadSceneData(Scene& s) {
     }
     // readEmbedding refuses a wrong N from the file's header already, before reading the points.
     auto embedding = std::make_shared<Embedding>(io::readEmbedding(s.resolve(s.files.embedding), volume->voxelCount()));
+    if (!s.region.whole()) {
+        // The region's voxels with their mask bits and embedding points; the embedding keeps the
+        // whole embedding's bounds, so the TF's regions mean what they meant (VolumeRegion.h).
+        embedding = std::make_shared<Embedding>(extractRegion(*embedding, volume->size(), s.region, volume->source()));
+        volume = std::make_shared<Volume>(extractRegion(*volume, s.region));
+    }
     s.volume = std::move(volume);
     s.embedding = std::move(embedding);
     checkSceneData(s, s.resolve(s.files.volume).string());

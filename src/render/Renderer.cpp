@@ -47,7 +47,9 @@ void Renderer::validateFrame(const Scene& scene, const Camera& camera) const {
     const std::int64_t maxExtent = std::max({vol.width(), vol.height(), vol.depth()});
     if (maxExtent > limits_.max3DTextureSize)
         throw InputError(vol.source(), "size",
-                         "extents ≤ GL_MAX_3D_TEXTURE_SIZE = " + std::to_string(limits_.max3DTextureSize),
+                         "extents ≤ GL_MAX_3D_TEXTURE_SIZE = " + std::to_string(limits_.max3DTextureSize) +
+                             " (show a part or a coarser level: the scene's volume.region, mvr render --roi / "
+                             "--downsample " + std::to_string((maxExtent + limits_.max3DTextureSize - 1) / limits_.max3DTextureSize) + ")",
                          std::to_string(maxExtent));
     scene.settings.validate(scene.name, vol.dims());
     camera.validate();

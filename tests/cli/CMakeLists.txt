@@ -82,3 +82,11 @@ set_tests_properties(cli.render.full-first-frame cli.scene.number-overflow cli.p
                      cli.render.repeat-first-frame cli.options.checked-first cli.bench.duplicates cli.phantom.too-large
                      cli.phantom.seed-range cli.options.gl-backends cli.render.set cli.settings.lists PROPERTIES LABELS cli TIMEOUT 120)
 set_property(TEST cli.render.full-first-frame APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)
+# A region of interest and a reduction factor from the command line: the render works on the part,
+# a box outside the volume names volume.region.max, a malformed --roi names --roi.
+add_test(NAME cli.render.roi
+         COMMAND sh -c "rm -rf '${out}/roi' && '${mvr}' phantom --out '${out}/roi' --size 16 --dims 4 >/dev/null && cd '${out}/roi' && \
+           '${mvr}' render --scene scene.json --roi 0:8,:,4: --downsample 2 --size 32x32 --gl ${MVR_TEST_GL_BACKEND} --out r.png > r.log 2>&1 || { cat r.log; exit 1; }; cat r.log; grep -q 'framed to the region' r.log && test -s r.png || exit 1; \
+           if '${mvr}' render --scene scene.json --roi 0:99,:,: --out x.png > x.log 2>&1; then exit 1; fi; cat x.log; grep -q 'volume.region.max' x.log || exit 1; \
+           if '${mvr}' render --scene scene.json --roi 0:4 --out y.png > y.log 2>&1; then exit 1; fi; cat y.log; grep -q -- '--roi' y.log && test ! -e x.png && test ! -e y.png")
+set_tests_properties(cli.render.roi PROPERTIES LABELS cli TIMEOUT 120)

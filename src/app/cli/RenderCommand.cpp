@@ -26,9 +26,9 @@ namespace mvr::cli {
 Action addRenderCommand(CLI::App& app) {
     auto* cmd = app.add_subcommand("render", "Render a scene headless into a PNG and print the frame time");
     struct Opts {
-        std::string scene, mode, size = "512x512", gl, out;
+        std::string scene, mode, size = "512x512", gl, out, roi;
         std::vector<std::string> set;
-        int repeat = 1;
+        int repeat = 1, downsample = 0;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("--scene", o->scene, "scene JSON")->required();
@@ -40,15 +40,34 @@ Action addRenderCommand(CLI::App& app) {
                     "render this many times; report the first frame and the median of the others")
         ->check(CLI::Range(1, 1000));
     addSetOption(cmd, o->set);
+    cmd->add_option("--roi", o->roi,
+                    "region of interest x0:x1,y0:y1,z0:z1 (half-open voxel ranges of the volume file; an empty "
+                    "bound = start or end), overrides the scene's volume.region");
+    cmd->add_option("--downsample", o->downsample,
+                    "keep every f-th voxel per axis (the one nearest each f-block's centre), overrides the scene's")
+        ->check(CLI::Range(1, VolumeRegion::kMaxDownsample));
     return [o]() {
         // Options first: a typo must not wait for (or be hidden by) loading the scene.
-        const std::optional<RenderMode> mode =
-            o->mode.empty() ? std::nullopt : std::optional<RenderMode>(parseModeOption(o->mode));
+        const bool hasMode = !o->mode.empty();
+        const RenderMode mode = hasMode ? parseModeOption(o->mode) : RenderMode::NN;
         const auto [w, h] = parseSize(o->size);
         const GlBackend backend = glBackendOption(o->gl);
         checkSettingAssignments(o->set);
-        Scene scene = loadScene(o->scene);
-        if (mode) scene.settings.mode = *mode;
+        const std::optional<VolumeRegion> roi =
+            o->roi.empty() ? std::nullopt : std::optional<VolumeRegion>(parseRoiText(o->roi, "<command line>"));
+        Scene scene = loadScene(o->scene, false);
+        if (roi || o->downsample > 0) {
+            if (roi) {
+                scene.region.min = roi->min;
+                scene.region.max = roi->max;
+            }
+            if (o->downsample > 0) scene.region.downsample = o->downsample;
+            // The scene's camera was placed for what the scene shows; frame the new part instead.
+            if (scene.camera) std::fprintf(stderr, "--roi/--downsample: the view is framed to the region (the scene's camera is not used)\n");
+            scene.camera.reset();
+        }
+        loadSceneData(scene);
+        if (hasMode) scene.settings.mode = mode;
         applySettings(scene, o->set);
         auto ctx = HeadlessContext::create(backend);
         Renderer renderer(ctx->limits());
