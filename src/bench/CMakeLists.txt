@@ -1,14 +1,25 @@
-# mvr::bench — the benchmark harness as a library: the full-data configuration grid is data
-# (full_data_grid.json, compiled in), parsed and checked against the settings schema.
+# mvr::bench — the benchmark harness as a library (README.md): the full-data configuration grid is
+# data (full_data_grid.json, compiled in), parsed and checked against the settings schema; the
+# measurement loops of `mvr bench` / `mvr bench-full` render, so they are built with mvr::render only.
 set(grid_json ${CMAKE_CURRENT_SOURCE_DIR}/full_data_grid.json)
 set(grid_cpp ${CMAKE_CURRENT_BINARY_DIR}/FullDataGridJson.cpp)
 file(READ ${grid_json} MVR_GRID_JSON)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/FullDataGridJson.cpp.in ${grid_cpp} @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${grid_json})
 file(GLOB MVR_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+set(MVR_BENCH_RENDER_SOURCES ModeBench.cpp FullDataBench.cpp FullDataBenchCsv.cpp FullDataBenchErrors.cpp
+    FullDataBenchTruth.cpp ExactKnn.cpp)
+list(TRANSFORM MVR_BENCH_RENDER_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+if(NOT TARGET mvr_render)
+  list(REMOVE_ITEM MVR_BENCH_SOURCES ${MVR_BENCH_RENDER_SOURCES})
+endif()
 add_library(mvr_bench STATIC ${MVR_BENCH_SOURCES} ${grid_cpp})
 add_library(mvr::bench ALIAS mvr_bench)
 set_target_properties(mvr_bench PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(mvr_bench PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
 target_link_libraries(mvr_bench PUBLIC mvr::core)
+if(TARGET mvr_render)
+  target_link_libraries(mvr_bench PUBLIC mvr::render mvr::pipeline mvr::ann)
+  target_compile_definitions(mvr_bench PUBLIC MVR_BENCH_HAVE_RENDER=1)
+endif()
 mvr_warnings(mvr_bench)

@@ -82,21 +82,6 @@ GlBackend glBackendOption(const std::string& gl) {
 }
 #endif
 
-double median(std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::vector<std::string> splitCommas(const std::string& s) {
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    for (std::string item; std::getline(ss, item, ',');)
-        if (!item.empty()) out.push_back(item);
-    return out;
-}
-
 Scene phantomSceneOption(const std::string& spec) {
     const std::vector<std::string> parts = splitCommas(spec);
     PhantomParams p;

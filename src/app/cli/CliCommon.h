@@ -1,7 +1,9 @@
 #pragma once
 // Small parsing helpers shared by the CLI commands.
+#include "core/Median.h"      // median (mvr::, found from mvr::cli)
 #include "core/RenderSettings.h"
 #include "core/Scene.h"
+#include "core/SplitCommas.h" // splitCommas
 #ifdef MVR_HAVE_RENDER
 #include "render/HeadlessContext.h"
 #endif
@@ -35,9 +37,6 @@ void addGlOption(CLI::App* cmd, std::string& gl);
 // The backend --gl names, or defaultGlBackend() ($MVR_GL, else EGL, else OSMesa) when it is empty.
 GlBackend glBackendOption(const std::string& gl);
 #endif
-double median(std::vector<double> v);
-// "a,b,,c" → {"a", "b", "c"}.
-std::vector<std::string> splitCommas(const std::string& s);
 // --phantom N[,D]: generates the phantom (core/Phantom) as an in-memory scene, with the camera
 // `mvr phantom` writes; throws CLI::ValidationError for a bad spec.
 Scene phantomSceneOption(const std::string& spec);

@@ -1,4 +1,4 @@
-#include "BenchFullExact.h"
+#include "bench/ExactKnn.h"
 
 #include "core/Random.h"
 
@@ -7,7 +7,7 @@
 #include <limits>
 #include <thread>
 
-namespace mvr::cli {
+namespace mvr::bench {
 
 namespace {
 
@@ -33,7 +33,7 @@ template <class F> void parallelFor(std::int64_t n, int threads, F f) {
 
 } // namespace
 
-BenchFullExact::BenchFullExact(const float* points, std::int64_t n, int d, std::vector<std::int64_t> labels, int threads)
+ExactKnn::ExactKnn(const float* points, std::int64_t n, int d, std::vector<std::int64_t> labels, int threads)
     : d_(d), threads_(threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()))) {
     if (d <= kKdTreeMaxDims) {
         tree_ = std::make_unique<ann::KdTreeIndex>();
@@ -79,12 +79,12 @@ BenchFullExact::BenchFullExact(const float* points, std::int64_t n, int d, std::
     }
 }
 
-std::string BenchFullExact::method() const {
+std::string ExactKnn::method() const {
     if (tree_) return "k-d tree, " + std::to_string(tree_->leafCount()) + " leaves";
     return std::to_string(pivots_.size()) + " pivot groups";
 }
 
-void BenchFullExact::search(const float* queries, std::int64_t nq, int k, std::int64_t* outLabels,
+void ExactKnn::search(const float* queries, std::int64_t nq, int k, std::int64_t* outLabels,
                             float* outSqDist) const {
     if (tree_) {
         tree_->search(queries, nq, k, outLabels, outSqDist, threads_);
@@ -135,4 +135,4 @@ void BenchFullExact::search(const float* queries, std::int64_t nq, int k, std::i
     });
 }
 
-} // namespace mvr::cli
+} // namespace mvr::bench

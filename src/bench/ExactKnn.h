@@ -23,12 +23,12 @@
 #include <string>
 #include <vector>
 
-namespace mvr::cli {
+namespace mvr::bench {
 
-class BenchFullExact {
+class ExactKnn {
 public:
     // n row-major points of dimension d with their labels. threads 0 = all cores.
-    BenchFullExact(const float* points, std::int64_t n, int d, std::vector<std::int64_t> labels, int threads = 0);
+    ExactKnn(const float* points, std::int64_t n, int d, std::vector<std::int64_t> labels, int threads = 0);
     // k neighbours per query: labels (−1 past n) and squared distances.
     void search(const float* queries, std::int64_t nq, int k, std::int64_t* outLabels, float* outSqDist) const;
     static constexpr int kKdTreeMaxDims = 16;
@@ -47,4 +47,4 @@ private:
     std::vector<double> radius_;
 };
 
-} // namespace mvr::cli
+} // namespace mvr::bench

@@ -1,0 +1,30 @@
+#include "bench/PeakRss.h"
+
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace mvr::bench {
+
+bool resetPeakRss() {
+    std::ofstream f("/proc/self/clear_refs");
+    if (!f) return false;
+    f << "5";
+    f.flush();
+    return bool(f);
+}
+
+std::int64_t peakRssBytes() {
+    std::ifstream f("/proc/self/status");
+    for (std::string line; std::getline(f, line);) {
+        if (line.rfind("VmHWM:", 0) != 0) continue;
+        std::istringstream in(line.substr(6));
+        long long kb = -1;
+        std::string unit;
+        in >> kb >> unit;
+        return in && unit == "kB" && kb >= 0 ? std::int64_t(kb) * 1024 : -1;
+    }
+    return -1;
+}
+
+} // namespace mvr::bench
