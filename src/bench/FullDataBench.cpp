@@ -101,10 +101,13 @@ struct FullDataBench::Impl {
         row.index = info.loaded ? "disk" : fresh ? "built" : "shared";
         row.indexBuildSeconds = info.loaded ? 0.0 : info.dedupSeconds + info.buildSeconds;
         row.indexLoadSeconds = info.loaded ? info.dedupSeconds + info.hashSeconds + info.loadSeconds : 0.0;
-        say("    index %s: %s", row.index.c_str(),
-            row.index == "disk"     ? ("loaded in " + std::to_string(row.indexLoadSeconds) + " s").c_str()
-            : row.index == "built"  ? ("built in " + std::to_string(row.indexBuildSeconds) + " s").c_str()
-                                    : ("built by '" + it->second + "' (" + std::to_string(row.indexBuildSeconds) + " s)").c_str());
+        if (row.index == "disk")
+            say("    index from disk: %s in %.3g s", fresh ? "loaded" : ("loaded by '" + it->second + "'").c_str(),
+                row.indexLoadSeconds);
+        else if (row.index == "built")
+            say("    index built in %.3g s", row.indexBuildSeconds);
+        else
+            say("    index shared: built by '%s' in %.3g s", it->second.c_str(), row.indexBuildSeconds);
     }
 
     void prepare();
