@@ -71,7 +71,8 @@ from mvr_datasets.plot import (LABEL_GID, full_figure, label_boxes, plot_bench, 
                                plot_full)
 
 PNG = b"\x89PNG\r\n\x1a\n"
-# The headers `mvr bench` and `mvr bench-full` write (src/app/cli/BenchCommand.cpp, BenchFullCommand.cpp).
+# The headers `mvr bench` and `mvr bench-full` wrote before their RSS / GL renderer / index columns
+# (src/bench/ModeBench.cpp, FullDataBenchCsv.cpp write more columns; the plots read them by name).
 BENCH_HEADER = "size,mode,ess,median_ms,min_ms,max_ms,ratio_to_baseline,runs,backend,renderer_string\n"
 FULL_HEADER = ("config,group,backend,M,efC,ef,nlist,nprobe,k,mst,mst_slack,aggregation,skip_masked,wave_ert,"
                "retire_factor,refine_spread,refine_ef,tight_cells,corner_seed,field,exact_max_points,mixture_search,"
@@ -124,12 +125,37 @@ def test_bench_figure(tmp_path):
     info = plot_bench(csv, out)
     assert info["modes"] == ["nn", "preclass", "embedded", "mip"] and info["sizes"] == ["64x64", "128x128"]
     assert info["ess_panel"] and not info["log"] and not info["ess_log"]
-    # one value label per dot (12 + 2 ratios, 6 speed-ups + 2 n/a), none overlapping another
-    assert len(info["value_boxes"]) == 22
+    # one value label per dot (12 + 2 ratios, 6 speed-ups), none overlapping another; mip has no
+    # ESS (speed-up n/a): it is drawn once, in the ratio panel, and the ESS legend names it
+    assert len(info["value_boxes"]) == 20
+    assert info["ess_modes"] == ["nn", "preclass", "embedded"] and info["no_ess"] == ["mip"]
+    assert info["ytick_labels"].count("mip") == 1
+    assert "no ESS (not drawn): mip" in info["texts"]
     assert _disjoint([("", b) for b in info["value_boxes"]]) == []
     data = out.read_bytes()
     assert data[:8] == PNG and len(data) > 20000
     assert no_temp_files(tmp_path) == []
+
+
+def test_bench_names_the_gl_renderer_that_timed_it(tmp_path):
+    # bench.csv as mvr bench writes it now: gl_renderer is what did the timing; on a software
+    # rasteriser the figure says so and never calls it GPU time.
+    header = BENCH_HEADER.strip() + ",peak_rss_bytes,volume_bytes,rss_to_volume,gl_renderer\n"
+    ctx = '"llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa 22.3.6 (EGL 1.5, surfaceless)"'
+    body = "".join(f'32x32,{m},{e},{t},{t},{t},{r},3,egl,{ctx},120000000,65536,1831.055,"llvmpipe (LLVM 15.0.6, 256 bits)"\n'
+                   for m, e, t, r in (("baseline", "-", 1.0, 1.0), ("nn", "on", 2.0, 2.0)))
+    (tmp_path / "bench.csv").write_text(header + body)
+    info = plot_bench(tmp_path / "bench.csv", tmp_path / "b.png")
+    assert info["timer"] == "llvmpipe (LLVM 15.0.6, 256 bits) — software rasteriser, CPU time"
+    assert any(info["timer"] in t for t in info["texts"])
+    assert not any("GPU" in t for t in info["texts"])
+    # an older bench.csv without gl_renderer: the first part of renderer_string
+    csv = _bench_csv(tmp_path, [("32x32", "baseline", "-", 1.0, 1.0), ("32x32", "nn", "on", 2.0, 2.0)])
+    assert plot_bench(csv, tmp_path / "c.png")["timer"].startswith("llvmpipe (LLVM 15.0.6, 256 bits) — software")
+    # a hardware renderer is named as it is
+    (tmp_path / "bench.csv").write_text(header + body.replace('"llvmpipe (LLVM 15.0.6, 256 bits)"\n',
+                                                              '"NVIDIA H100 PCIe/PCIe/SSE2"\n'))
+    assert plot_bench(tmp_path / "bench.csv", tmp_path / "d.png")["timer"] == "NVIDIA H100 PCIe/PCIe/SSE2"
 
 
 def test_bench_log_axis_and_no_ess_panel(tmp_path):

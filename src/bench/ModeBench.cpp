@@ -210,6 +210,7 @@ ModeBenchResult runModeBench(Scene& scene, HeadlessContext& ctx, const ModeBench
     ModeBenchResult res;
     res.backend = std::string(glBackendName(ctx.backend()));
     res.renderer = ctx.description();
+    res.glRenderer = ctx.limits().renderer;
     res.runs = o.runs;
     res.essBoth = o.ess == EssChoice::Both;
     const VolumeSize vs = scene.volume->size();
@@ -257,7 +258,7 @@ void writeBenchCsv(const ModeBenchResult& res, const std::filesystem::path& path
     io::AtomicFile file(path);
     std::ofstream& csv = file.stream();
     csv << "size,mode,ess,median_ms,min_ms,max_ms,ratio_to_baseline,runs,backend,renderer_string,"
-           "peak_rss_bytes,volume_bytes,rss_to_volume\n";
+           "peak_rss_bytes,volume_bytes,rss_to_volume,gl_renderer\n";
     char buf[160];
     for (const ModeBenchRow& r : res.rows) {
         std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f,%.4f,%d", r.median, r.min, r.max, r.ratio, int(r.times.size()));
@@ -267,10 +268,11 @@ void writeBenchCsv(const ModeBenchResult& res, const std::filesystem::path& path
             std::snprintf(buf, sizeof buf, "%lld,%lld,%.3f", static_cast<long long>(r.peakRssBytes),
                           static_cast<long long>(res.volumeBytes),
                           res.volumeBytes > 0 ? double(r.peakRssBytes) / double(res.volumeBytes) : NAN);
-            csv << buf << '\n';
+            csv << buf;
         } else {
-            csv << ',' << res.volumeBytes << ",\n";
+            csv << ',' << res.volumeBytes << ',';
         }
+        csv << ',' << csvField(res.glRenderer) << '\n';
     }
     file.commit();
 }

@@ -79,7 +79,8 @@ struct EssSpeedup {
 };
 
 struct ModeBenchResult {
-    std::string backend, renderer; // glBackendName, the GL renderer string (HeadlessContext::description)
+    std::string backend, renderer; // glBackendName, the GL context's description (HeadlessContext::description)
+    std::string glRenderer;        // GL_RENDERER alone: what did the timing ("llvmpipe (LLVM 15.0.6, 256 bits)")
     std::string what;              // "name (WxHxZ, D d, step s)"
     std::int64_t volumeBytes = 0;  // the volume's voxel values: W·H·Z·D·4
     int runs = 0;
@@ -110,7 +111,7 @@ ModeBenchResult runModeBench(Scene& scene, HeadlessContext& ctx, const ModeBench
                              const ModeBenchProgress& progress = {});
 
 // bench.csv: size,mode,ess,median_ms,min_ms,max_ms,ratio_to_baseline,runs,backend,renderer_string,
-// peak_rss_bytes,volume_bytes,rss_to_volume (the RSS fields empty when not measured).
+// peak_rss_bytes,volume_bytes,rss_to_volume (the RSS fields empty when not measured),gl_renderer.
 void writeBenchCsv(const ModeBenchResult& result, const std::filesystem::path& file);
 // ess_speedup.csv: size,mode,speedup ("n/a" for a mode without ESS).
 void writeEssSpeedupCsv(const ModeBenchResult& result, const std::filesystem::path& file);

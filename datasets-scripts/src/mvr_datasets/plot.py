@@ -8,11 +8,15 @@ is an option (``--x``, ``--y``, ``--label``, ``--group``). Points on the Pareto 
 point is both faster and more accurate) are joined by a step line and labelled.
 
 ``plot_bench`` (``mvr-plot bench DIR/bench.csv -o DIR/bench.png``): ``mvr bench``'s ``bench.csv``
-(``size,mode,ess,median_ms,…,ratio_to_baseline,runs,backend,renderer_string``) — each render mode's
-median time relative to the plain 1-D TF composite of the same image size, as a dot plot with
-stems from 1 (log axis when the ratios span more than 10×), every value written beside its dot;
-with ``ess_speedup.csv`` (``size,mode,speedup``, found beside ``bench.csv`` or given) a second
-panel shows the empty-space-skipping speed-ups.
+(``size,mode,ess,median_ms,…,ratio_to_baseline,runs,backend,renderer_string[,…,gl_renderer]``) —
+each render mode's median time relative to the plain 1-D TF composite of the same image size, as a
+dot plot with stems from 1 (log axis when the ratios span more than 10×), every value written
+beside its dot; the panel names the GL renderer that did the timing (``gl_renderer``, else the
+first part of ``renderer_string``), and says so when it is a software rasteriser (its "GPU" time is
+CPU time). With ``ess_speedup.csv`` (``size,mode,speedup``, found beside ``bench.csv`` or given) a
+second panel shows the empty-space-skipping speed-ups of the modes that have it; a mode without
+(mip, the full-data and material modes: speed-up n/a) is drawn once, in the first panel, and the
+second panel's legend names it.
 
 ``plot_full`` (``mvr-plot full DIR/bench_full.csv -o DIR/bench_full.png``): ``mvr bench-full``'s
 ``bench_full.csv`` — time per frame (``seconds_per_frame``, log axis) against region error
@@ -102,7 +106,7 @@ def read_bench(path: str | os.PathLike) -> dict:
     path, header, rows = _read_table(path, ["size", "mode", "ess", "median_ms", "ratio_to_baseline"])
     col = {c: header.index(c) for c in header}
     sizes, modes, baseline_ms, entries, seen = [], [], {}, [], set()
-    backend = renderer = runs = None
+    backend = renderer = runs = gl_renderer = None
     for n, r in rows:
         size, mode, ess = r[col["size"]].strip(), r[col["mode"]].strip(), r[col["ess"]].strip()
         if not size or not mode:
@@ -121,6 +125,8 @@ def read_bench(path: str | os.PathLike) -> dict:
             backend = r[col["backend"]].strip()
         if "renderer_string" in col and renderer is None:
             renderer = r[col["renderer_string"]].strip()
+        if "gl_renderer" in col and gl_renderer is None:
+            gl_renderer = r[col["gl_renderer"]].strip() or None
         if "runs" in col and runs is None:
             runs = r[col["runs"]].strip()
         if mode == "baseline":
@@ -131,8 +137,33 @@ def read_bench(path: str | os.PathLike) -> dict:
         entries.append({"size": size, "mode": mode, "ess": ess, "median_ms": med, "ratio": ratio})
     if not entries:
         raise DatasetError(path, "rows", "at least one render mode row besides the baseline", "only baseline rows")
+    if gl_renderer is None and renderer:
+        gl_renderer = _first_part(renderer)
     return {"path": path, "sizes": sizes, "modes": modes, "baseline_ms": baseline_ms, "entries": entries,
-            "backend": backend, "renderer": renderer, "runs": runs}
+            "backend": backend, "renderer": renderer, "gl_renderer": gl_renderer, "runs": runs}
+
+
+def _first_part(text: str) -> str:
+    """The text up to the first comma outside parentheses: the GL_RENDERER part of mvr's renderer
+    string ("llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile) Mesa …" → "llvmpipe (LLVM …)")."""
+    depth = 0
+    for i, c in enumerate(text):
+        depth += (c == "(") - (c == ")")
+        if c == "," and depth == 0:
+            return text[:i].strip()
+    return text.strip()
+
+
+# GL renderers that rasterise on the CPU: their timer-query / glFinish time is CPU time.
+_SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast", "swiftshader", "lavapipe", "software rasterizer")
+
+
+def timer_label(gl_renderer) -> str:
+    """What did the timing, for the ratio panel: the GL renderer, marked when it is software."""
+    if not gl_renderer:
+        return "an unnamed GL renderer"
+    low = gl_renderer.lower()
+    return gl_renderer + (" — software rasteriser, CPU time" if any(k in low for k in _SOFTWARE_RENDERERS) else "")
 
 
 def read_ess_speedup(path: str | os.PathLike) -> list[dict]:
@@ -362,7 +393,10 @@ def _lollipops(ax, rows, *, xlabel: str, log: bool) -> list:
                                  textcoords="offset points", ha="left" if right else "right", va="center",
                                  fontsize=8, gid=VALUE_GID))
     if log:
+        from matplotlib.ticker import NullFormatter
+
         ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())  # labelled minor ticks collide ("3×10⁻¹4×10⁻¹")
     ax.set_xlabel(xlabel)
     ax.grid(True, axis="x", alpha=0.3)
     return texts
@@ -435,9 +469,12 @@ def plot_bench(csv_path, out_png, *, ess_csv=None, title: str | None = None, dpi
     ratio_values = [r["value"] for r in ratio_rows]
     log_ratio = _wants_log(ratio_values)
 
-    ess_rows, ess_ticks, ey = [], [], 0.0
+    ess_rows, ess_ticks, ey, no_ess = [], [], 0.0, []
     if speedups is not None:
         modes = list(dict.fromkeys([s["mode"] for s in speedups]))
+        # A mode without empty-space skipping (every speed-up n/a) is drawn once, in the ratio panel.
+        no_ess = [m for m in modes if not any(math.isfinite(s["speedup"]) for s in speedups if s["mode"] == m)]
+        modes = [m for m in modes if m not in no_ess]
         sizes = list(dict.fromkeys([s["size"] for s in speedups]))
         for s in sizes:
             size_colour.setdefault(s, f"C{len(size_colour) % 10}")
@@ -458,7 +495,8 @@ def plot_bench(csv_path, out_png, *, ess_csv=None, title: str | None = None, dpi
     head = [title] if title else ["mvr bench" + (f" ({b['backend']})" if b["backend"] else "")]
     if not title and b["renderer"]:
         head += textwrap.wrap(b["renderer"], 105)
-    top_in, gap_in, bottom_in = 0.6 + 0.19 * len(head), 1.15, 0.6
+    # The ratio panel's x label has 2 lines (the second names the GL renderer).
+    top_in, gap_in, bottom_in = 0.6 + 0.19 * len(head), 1.35, 0.6 if ess_rows else 0.8
     a_r = max(1.6, y * row_in)
     a_e = max(1.2, ey * row_in) if ess_rows else 0.0
     fig_h = top_in + a_r + (gap_in + a_e if ess_rows else 0.0) + bottom_in
@@ -466,9 +504,10 @@ def plot_bench(csv_path, out_png, *, ess_csv=None, title: str | None = None, dpi
     left, width = 0.12, 0.62
     ax = fig.add_axes((left, 1 - (top_in + a_r) / fig_h, width, a_r / fig_h))
     runs = f"median of {b['runs']} runs" if b["runs"] else "median"
+    timer = timer_label(b["gl_renderer"])
     texts = _lollipops(ax, ratio_rows,
                        xlabel=f"time / plain 1-D TF composite of the same size ({runs}"
-                              + (", log scale)" if log_ratio else ")"), log=log_ratio)
+                              + (", log scale)" if log_ratio else ")") + f"\ntimed on {timer}", log=log_ratio)
     ax.set_yticks([t for t, _ in ticks], [m for _, m in ticks])
     ax.set_ylim(y - 1.1, -0.7)  # y is past the last group gap (0.8)
     ax.set_title("Render modes' time relative to the baseline (lower is faster)", fontsize=10, loc="left")
@@ -495,7 +534,8 @@ def plot_bench(csv_path, out_png, *, ess_csv=None, title: str | None = None, dpi
         ax2.set_title("Empty-space skipping speed-up per image size", fontsize=10, loc="left")
         ax2.legend(handles=[Line2D([], [], ls="", marker="D", ms=7, color=size_colour[s], label=s)
                             for s in dict.fromkeys(s["size"] for s in speedups)]
-                   + [Line2D([], [], ls="--", lw=1.0, color="0.25", label="no change (= 1)")],
+                   + [Line2D([], [], ls="--", lw=1.0, color="0.25", label="no change (= 1)")]
+                   + ([Line2D([], [], ls="", label="no ESS (not drawn): " + ", ".join(no_ess))] if no_ess else []),
                    fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
         axes.append((ax2, texts2, ess_values, log_ess))
     fig.text(0.5, 1 - 0.12 / fig_h, head[0], ha="center", va="top", fontsize=11)
@@ -504,6 +544,9 @@ def plot_bench(csv_path, out_png, *, ess_csv=None, title: str | None = None, dpi
     for a, t, v, lg in axes:
         _fit_xlim(fig, a, t, v, lg)
     info = {"modes": b["modes"], "sizes": b["sizes"], "log": log_ratio, "ess_panel": bool(ess_rows),
+            "ess_modes": [m for _, m in ess_ticks], "no_ess": no_ess, "timer": timer,
+            "ytick_labels": [t.get_text() for a in fig.axes for t in a.get_yticklabels()],
+            "texts": [t.get_text() for t in fig.findobj(lambda o: hasattr(o, "get_text") and o.get_text())],
             "ess_log": log_ess, "value_boxes": [bx for _, bx in label_boxes(fig, VALUE_GID)]}
     _save(fig, out_png)
     return info

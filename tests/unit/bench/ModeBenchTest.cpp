@@ -168,12 +168,14 @@ TEST(ModeBench, TheCsvHasItsColumnsOneRowPerMeasurementAndTheRssPerVolume) {
     const test::CsvTable t = test::readCsv(dir / "bench.csv");
     EXPECT_EQ(t.header, (std::vector<std::string>{"size", "mode", "ess", "median_ms", "min_ms", "max_ms",
                                                    "ratio_to_baseline", "runs", "backend", "renderer_string",
-                                                   "peak_rss_bytes", "volume_bytes", "rss_to_volume"}));
+                                                   "peak_rss_bytes", "volume_bytes", "rss_to_volume", "gl_renderer"}));
     ASSERT_EQ(t.rows.size(), 4u); // baseline, nn on, nn off, mip n/a
     for (std::size_t i = 0; i < t.rows.size(); ++i) {
         EXPECT_EQ(t.fieldCounts[i], t.header.size());
         const auto& r = t.rows[i];
         EXPECT_EQ(r.at("renderer_string"), ctx->description());
+        EXPECT_EQ(r.at("gl_renderer"), ctx->limits().renderer);
+        EXPECT_FALSE(r.at("gl_renderer").empty());
         const double rss = std::stod(r.at("peak_rss_bytes")), vol = std::stod(r.at("volume_bytes"));
         EXPECT_GT(rss, 0);
         EXPECT_EQ(vol, 12.0 * 12 * 12 * 4 * 4);
