@@ -289,7 +289,7 @@ void writeEssSpeedupCsv(const ModeBenchResult& res, const std::filesystem::path&
 std::string formatModeBenchTable(const ModeBenchResult& res) {
     std::string out;
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%-10s %-10s %-4s %10s %10s %10s %8s %10s %7s\n", "size", "mode", "ess", "median ms",
+    std::snprintf(buf, sizeof buf, "%-10s %-17s %-4s %10s %10s %10s %8s %10s %7s\n", "size", "mode", "ess", "median ms",
                   "min ms", "max ms", "ratio", "peak RSS", "/data");
     out += buf;
     for (const ModeBenchRow& r : res.rows) {
@@ -300,7 +300,7 @@ std::string formatModeBenchTable(const ModeBenchResult& res) {
             std::snprintf(buf, sizeof buf, "%.2fx", double(r.peakRssBytes) / double(std::max<std::int64_t>(res.volumeBytes, 1)));
             per = buf;
         }
-        std::snprintf(buf, sizeof buf, "%-10s %-10s %-4s %10.1f %10.1f %10.1f %7.2fx %10s %7s\n", r.size.c_str(),
+        std::snprintf(buf, sizeof buf, "%-10s %-17s %-4s %10.1f %10.1f %10.1f %7.2fx %10s %7s\n", r.size.c_str(),
                       r.mode.c_str(), r.ess.c_str(), r.median, r.min, r.max, r.ratio, rss.c_str(), per.c_str());
         out += buf;
     }

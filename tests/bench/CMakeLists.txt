@@ -1,7 +1,8 @@
-# The benchmark harness itself is `mvr bench` (render modes vs the plain 1-D TF composite) and
-# `mvr bench-full` (full-data configurations: time vs error against exact search). These smoke tests
-# run both on a tiny phantom and check that the table, CSV and plot are written; the numbers
-# themselves are never asserted (performance is shown by the harness, not by timed tests).
+# The benchmark harness itself is `mvr bench` (render modes vs the plain 1-D TF composite, peak RSS
+# per mode) and `mvr bench-full` (full-data configurations: time vs error against exact search),
+# thin commands around src/bench (its unit tests: tests/unit/bench). These smoke tests run both on a
+# tiny phantom and check that the table, CSV and plot are written; the numbers themselves are never
+# asserted (performance is shown by the harness, not by timed tests).
 # The plots are drawn by `mvr-plot` of the datasets-scripts venv (cmake/setup-venv.sh), handed to
 # mvr through MVR_PLOT; a missing venv fails those tests (as it fails datasets_pytest).
 if(NOT TARGET mvr)
@@ -18,9 +19,9 @@ endif()
 set(mvr_plot "${_venv_bin}/mvr-plot")
 set(check_png "sh '${CMAKE_CURRENT_SOURCE_DIR}/check_png.sh'")
 add_test(NAME bench.smoke.modes
-         COMMAND sh -c "rm -rf '${out}/modes' && mkdir -p '${out}' && '$<TARGET_FILE:mvr>' bench --phantom 16,4 --sizes 32x32 --runs 1 --warmup 0 --ess both --out '${out}/modes' > '${out}/modes.log' 2>&1; rc=$?; cat '${out}/modes.log'; test $rc -eq 0 && test -s '${out}/modes/bench.csv' && grep -q '^32x32,embedded,on,' '${out}/modes/bench.csv' && grep -q '^wrote ${out}/modes/bench.png$' '${out}/modes.log' && ${check_png} '${out}/modes/bench.png' 600 400 20000")
+         COMMAND sh -c "rm -rf '${out}/modes' && mkdir -p '${out}' && '$<TARGET_FILE:mvr>' bench --phantom 16,4 --sizes 32x32 --runs 1 --warmup 0 --ess both --out '${out}/modes' > '${out}/modes.log' 2>&1; rc=$?; cat '${out}/modes.log'; test $rc -eq 0 && test -s '${out}/modes/bench.csv' && grep -q '^32x32,embedded,on,' '${out}/modes/bench.csv' && head -1 '${out}/modes/bench.csv' | grep -q ',peak_rss_bytes,volume_bytes,rss_to_volume,gl_renderer$' && grep -q '^wrote ${out}/modes/bench.png$' '${out}/modes.log' && ${check_png} '${out}/modes/bench.png' 600 400 20000")
 add_test(NAME bench.smoke.full
-         COMMAND sh -c "rm -rf '${out}/full' && mkdir -p '${out}' && '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 40 --repeat 1 --configs reference,default --frame-configs reference,default --frame-repeat 2 --out '${out}/full' > '${out}/full.log' 2>&1; rc=$?; cat '${out}/full.log'; test $rc -eq 0 && test -s '${out}/full/bench_full.csv' && grep -q '^\"reference\",' '${out}/full/bench_full.csv' && grep -q '^\"default\",[0-9.e-]*,[0-9.e+-]*,2,' '${out}/full/bench_full_frames.csv' && grep -q '^wrote ${out}/full/bench_full.png$' '${out}/full.log' && ${check_png} '${out}/full/bench_full.png' 800 500 20000")
+         COMMAND sh -c "rm -rf '${out}/full' && mkdir -p '${out}' && '$<TARGET_FILE:mvr>' bench-full --phantom 8,4 --size 16x16 --rays 40 --repeat 1 --configs reference,default --frame-configs reference,default --frame-repeat 2 --out '${out}/full' > '${out}/full.log' 2>&1; rc=$?; cat '${out}/full.log'; test $rc -eq 0 && test -s '${out}/full/bench_full.csv' && grep -q '^\"reference\",' '${out}/full/bench_full.csv' && head -1 '${out}/full/bench_full.csv' | grep -q ',index,index_build_s,index_load_s$' && grep -q '^\"default\",[0-9.e-]*,[0-9.e+-]*,2,' '${out}/full/bench_full_frames.csv' && grep -q '^wrote ${out}/full/bench_full.png$' '${out}/full.log' && ${check_png} '${out}/full/bench_full.png' 800 500 20000")
 set_property(TEST bench.smoke.modes bench.smoke.full APPEND PROPERTY ENVIRONMENT "MVR_PLOT=${mvr_plot}")
 # Without mvr-plot (MVR_PLOT names no file, PATH has none; then an mvr-plot that fails) the CSVs are
 # still written, the exit code is 0, one line says why there is no plot and gives the command that
