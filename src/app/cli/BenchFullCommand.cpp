@@ -79,18 +79,46 @@ void reexecWithRuntimeSettings() {
     // exec failed: carry on with the settings we have.
 }
 
+struct Opts {
+    std::string scene, phantom, size = "512x512", configs = "all", frameConfigs, gl, out = "bench-full", grid;
+    std::vector<std::string> set;
+    bool listConfigs = false;
+    int rays = 2000, threads = 0, repeat = 3, frameRepeat = 1;
+    std::uint64_t seed = 1;
+    bool tfEdit = false, fullFrameDefault = false, serialBuilds = false;
+};
+
+// The command line as the library's options (the lists split; an empty list is refused here).
+bench::FullDataBenchOptions benchOptions(const Opts& o) {
+    bench::FullDataBenchOptions opts;
+    const auto [w, h] = parseSize(o.size);
+    opts.size = {w, h};
+    opts.rays = o.rays;
+    opts.seed = o.seed;
+    opts.repeat = o.repeat;
+    opts.threads = o.threads;
+    if (o.configs != "all") {
+        opts.configs = splitCommas(o.configs);
+        if (opts.configs.empty())
+            throw InputError("--configs", "", "'all' or configuration names", "'" + o.configs + "'");
+    }
+    if (!o.frameConfigs.empty()) {
+        opts.frameConfigs = splitCommas(o.frameConfigs);
+        if (opts.frameConfigs.empty())
+            throw InputError("--frame-configs", "", "configuration names", "'" + o.frameConfigs + "'");
+    }
+    opts.frameRepeat = o.frameRepeat;
+    opts.serialBuilds = o.serialBuilds;
+    opts.out = o.out;
+    opts.grid = o.grid;
+    opts.gl = glBackendOption(o.gl);
+    return opts;
+}
+
 } // namespace
 
 Action addBenchFullCommand(CLI::App& app) {
     auto* cmd = app.add_subcommand("bench-full", "Run time against error of the full-data pipeline configurations");
-    struct Opts {
-        std::string scene, phantom, size = "512x512", configs = "all", frameConfigs, gl, out = "bench-full", grid;
-        std::vector<std::string> set;
-        bool listConfigs = false;
-        int rays = 2000, threads = 0, repeat = 3, frameRepeat = 1;
-        std::uint64_t seed = 1;
-        bool tfEdit = false, fullFrameDefault = false, serialBuilds = false;
-    };
     auto o = std::make_shared<Opts>();
     auto* sceneOpt = cmd->add_option("--scene", o->scene, "scene JSON");
     auto* phantomOpt = cmd->add_option("--phantom", o->phantom, "the phantom N³ with D values: N[,D] (D 8)");
@@ -137,28 +165,7 @@ Action addBenchFullCommand(CLI::App& app) {
         if (o->scene.empty() == o->phantom.empty())
             throw CLI::ValidationError("--scene/--phantom", "give exactly one of --scene S.json or --phantom N[,D]");
         reexecWithRuntimeSettings();
-        bench::FullDataBenchOptions opts;
-        const auto [w, h] = parseSize(o->size);
-        opts.size = {w, h};
-        opts.rays = o->rays;
-        opts.seed = o->seed;
-        opts.repeat = o->repeat;
-        opts.threads = o->threads;
-        if (o->configs != "all") {
-            opts.configs = splitCommas(o->configs);
-            if (opts.configs.empty())
-                throw InputError("--configs", "", "'all' or configuration names", "'" + o->configs + "'");
-        }
-        if (!o->frameConfigs.empty()) {
-            opts.frameConfigs = splitCommas(o->frameConfigs);
-            if (opts.frameConfigs.empty())
-                throw InputError("--frame-configs", "", "configuration names", "'" + o->frameConfigs + "'");
-        }
-        opts.frameRepeat = o->frameRepeat;
-        opts.serialBuilds = o->serialBuilds;
-        opts.out = o->out;
-        opts.grid = o->grid;
-        opts.gl = glBackendOption(o->gl);
+        const bench::FullDataBenchOptions opts = benchOptions(*o);
         checkSettingAssignments(o->set);
         Scene scene = o->scene.empty() ? phantomSceneOption(o->phantom) : loadScene(o->scene);
         applySettings(scene, o->set);
