@@ -2,6 +2,7 @@
 
 #include "bench/PeakRss.h"
 #include "core/Error.h"
+#include "core/ImageSizeText.h"
 #include "core/Median.h"
 #include "core/SplitCommas.h"
 #include "core/io/AtomicFile.h"
@@ -48,19 +49,9 @@ std::vector<RenderMode> parseModeList(const std::string& text, const std::string
 std::vector<ImageSize> parseSizeList(const std::string& text, const std::string& option) {
     std::vector<ImageSize> sizes;
     for (const std::string& s : splitCommas(text)) {
-        ImageSize size;
-        const auto x = s.find('x');
-        std::size_t a = 0, b = 0;
-        try {
-            if (x == std::string::npos) throw std::invalid_argument(s);
-            size.width = std::stoi(s.substr(0, x), &a);
-            size.height = std::stoi(s.substr(x + 1), &b);
-        } catch (const std::logic_error&) {
-            a = b = std::string::npos;
-        }
-        if (x == std::string::npos || a != x || b != s.size() - x - 1 || size.width < 1 || size.height < 1 ||
-            size.width > 16384 || size.height > 16384)
-            throw InputError(option, "", "WxH with 1 ≤ W, H ≤ 16384", "'" + s + "'");
+        const auto wh = parseImageSize(s);
+        if (!wh) throw InputError(option, "", "WxH with 1 ≤ W, H ≤ 16384", "'" + s + "'");
+        const ImageSize size{wh->first, wh->second};
         if (std::find(sizes.begin(), sizes.end(), size) != sizes.end())
             throw InputError(option, "", "each size once", size.name() + " twice in '" + text + "'");
         sizes.push_back(size);

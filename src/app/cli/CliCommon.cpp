@@ -1,6 +1,7 @@
 #include "CliCommon.h"
 
 #include "core/Error.h"
+#include "core/ImageSizeText.h"
 #include "core/SettingsSchema.h"
 
 #include "core/Phantom.h"
@@ -19,16 +20,8 @@
 namespace mvr::cli {
 
 std::pair<int, int> parseSize(const std::string& s, const std::string& option) {
-    const auto x = s.find('x');
-    try {
-        if (x == std::string::npos) throw std::invalid_argument(s);
-        std::size_t a = 0, b = 0;
-        const int w = std::stoi(s.substr(0, x), &a), h = std::stoi(s.substr(x + 1), &b);
-        if (a != x || b != s.size() - x - 1 || w < 1 || h < 1 || w > 16384 || h > 16384) throw std::invalid_argument(s);
-        return {w, h};
-    } catch (const std::logic_error&) {
-        throw CLI::ValidationError(option, "expected WxH with 1 ≤ W, H ≤ 16384, got '" + s + "'");
-    }
+    if (const auto size = parseImageSize(s)) return *size;
+    throw CLI::ValidationError(option, "expected WxH with 1 ≤ W, H ≤ 16384, got '" + s + "'");
 }
 
 RenderMode parseModeOption(const std::string& s) {

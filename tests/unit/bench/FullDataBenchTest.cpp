@@ -171,3 +171,22 @@ TEST(FullDataBenchCsv, TheSpeedUpIsAgainstTheReferenceRowOfTheSameRun) {
     EXPECT_EQ(test::readCsv(dir / "bench_full.csv").rows[0].at("speedup_vs_reference"), "");
     std::filesystem::remove_all(dir);
 }
+
+// With serial builds the index is built before the row's pipeline asks for it (which then finds it
+// in memory): the row still reports that build, from the index's own record.
+TEST(FullDataBench, ASerialBuildIsReportedAsTheRowsBuild) {
+    const Scene scene = tinyPhantom();
+    const auto dir = tempDir("serial");
+    bench::FullDataBenchOptions o = options(dir);
+    o.configs = {"S ef8"};
+    o.repeat = 1;
+    o.serialBuilds = true;
+    pipeline::IndexProvider::shared().clear();
+    bench::FullDataBench lab(scene, o);
+    const std::vector<bench::FullDataBenchRow> rows = lab.measureConfigs();
+    ASSERT_EQ(rows.size(), 1u);
+    EXPECT_EQ(rows[0].index, "built");
+    EXPECT_GT(rows[0].indexBuildSeconds, 0.0);
+    EXPECT_TRUE(std::filesystem::is_directory(dir / "index-cache-serial"));
+    std::filesystem::remove_all(dir);
+}
