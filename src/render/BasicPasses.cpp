@@ -7,6 +7,7 @@
 #include "core/derived/VoxelTables.h"
 #include "render/LinearSample.h"
 #include "render/ReferenceRenderer.h"
+#include "render/oracle/ClassificationOracle.h"
 
 #include <algorithm>
 
@@ -25,9 +26,11 @@ const OccupancyTable* bindColorVolume(DerivedTables& t, const Scene& s, TextureB
     return &t.occupancyColor;
 }
 
-// The oracles' twin of the colour volume nn and preclass sample.
+// The oracles' colour volume for nn and preclass: the independent classification
+// (render/oracle), never the production table builders the GPU path uploads.
 std::vector<float> oracleColorVolume(const Scene& s) {
-    return premultipliedColorVolume(*s.volume, *s.embedding, rasterizeColorTf(s.tf));
+    const oracle::ColorGrid tf(oracle::TfOracle(s.tf), kColorTfSize);
+    return oracle::voxelColors(*s.volume, *s.embedding, tf);
 }
 
 class NnPass : public ModePass {
@@ -77,12 +80,13 @@ public:
     }
     std::unique_ptr<ModeOracle> oracle(const Scene& s) const override {
         const glm::ivec3 size = volumeSize(s);
-        std::vector<float> emb = embeddingVolume(*s.volume, *s.embedding);
+        std::vector<float> emb = oracle::voxelEmbedding(*s.volume, *s.embedding);
         return makeRaymarchOracle(
-            s, [emb = std::move(emb), tf = rasterizeColorTf(s.tf), size](const glm::dvec3& p) {
+            s, [emb = std::move(emb), tf = oracle::ColorGrid(oracle::TfOracle(s.tf), kColorTfSize),
+                size](const glm::dvec3& p) {
                 const glm::dvec4 e = sampleLinear3D<4>(emb.data(), size, p);
                 if (e.z < 0.5) return glm::dvec4(0.0);
-                return sampleColorTfBilinear(tf, e.x / e.z, e.y / e.z);
+                return tf.sample(e.x / e.z, e.y / e.z);
             });
     }
 };
@@ -92,10 +96,10 @@ class MipOracle : public ModeOracle {
 public:
     explicit MipOracle(const Scene& s)
         : size_(volumeSize(s)), step_(float(s.settings.stepSize)),
-          channel_(channelVolume(*s.volume, s.settings.mipDimension)) {
-        const ValueRange r = s.volume->unmaskedRange(s.settings.mipDimension);
-        min_ = r.min;
-        max_ = r.max;
+          channel_(oracle::voxelChannel(*s.volume, s.settings.mipDimension)) {
+        const glm::dvec2 r = oracle::channelRange(*s.volume, s.settings.mipDimension);
+        min_ = double(float(r.x)); // the shader's float uniform uChannelRange
+        max_ = double(float(r.y));
         const FloatBox box = shaderClipBox(s);
         lo_ = glm::dvec3(box.lo);
         hi_ = glm::dvec3(box.hi);

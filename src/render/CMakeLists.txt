@@ -13,7 +13,8 @@ target_compile_options(mvr_glad PRIVATE -w)
 # a backend's context file is only compiled when the build has it, and HeadlessContext.cpp learns
 # which ones exist from MVR_HAVE_EGL / MVR_HAVE_OSMESA.
 file(GLOB MVR_RENDER_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/oracle/*.cpp)
 if(NOT MVR_HAVE_EGL)
   list(REMOVE_ITEM MVR_RENDER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/EglContext.cpp)
 endif()

@@ -1,6 +1,7 @@
 #include "render/MaterialReference.h"
 
 #include "render/LinearSample.h"
+#include "render/oracle/ClassificationOracle.h"
 
 #include "core/Error.h"
 #include "core/MarchingCubesTables.h"
@@ -203,12 +204,15 @@ MaterialReference::MaterialReference(const Scene& scene) : scene_(scene), mode_(
     const FloatBox box = shaderClipBox(scene);
     boxLo_ = box.lo;
     boxHi_ = box.hi;
-    ids_ = rasterizeMaterialIds(scene.tf);
-    transitions_ = rasterizeTransitions(scene.tf);
-    materials_ = materialVolume(v, *scene.embedding, ids_);
+    // The independent classification (render/oracle), never the tables the GPU path uploads.
+    const oracle::TfOracle tf(scene.tf);
+    const oracle::MaterialGrid ids(tf, kMaterialIdSize);
+    ids_ = oracle::toImage(ids);
+    transitions_ = oracle::transitionImage(tf);
+    materials_ = oracle::voxelMaterials(v, *scene.embedding, ids);
     if (mode_ == RenderMode::MaterialMC && scene.settings.clutterRemoval)
-        materials_ = removeIsolatedVoxels(materials_, v.size());
-    if (mode_ == RenderMode::MaterialEmbedded) embedding_ = embeddingVolume(v, *scene.embedding);
+        materials_ = oracle::withoutIsolatedVoxels(materials_, size_);
+    if (mode_ == RenderMode::MaterialEmbedded) embedding_ = oracle::voxelEmbedding(v, *scene.embedding);
 }
 
 TwoStepCompositor MaterialReference::compositor() const {
@@ -229,7 +233,7 @@ int MaterialReference::materialAt(const glm::dvec3& p) const {
     // GL_LINEAR with CLAMP_TO_EDGE on (u·o, v·o, o): texel centres at i + ½.
     const glm::dvec4 e = sampleLinear3D<4>(embedding_.data(), size_, p);
     if (e.z < 0.5) return 0;
-    return ids_.at(texelIndex(e.x / e.z, ids_.size), texelIndex(e.y / e.z, ids_.size));
+    return ids_.at(oracle::nearestTexel(e.x / e.z, ids_.size), oracle::nearestTexel(e.y / e.z, ids_.size));
 }
 
 std::optional<glm::dvec3> MaterialReference::findSurface(glm::dvec3 low, const glm::dvec3& stepVec, int iterations,
@@ -375,10 +379,9 @@ glm::dvec4 MaterialReference::castMC(const FloatRay& r, const glm::dvec3& eye) c
         std::array<int, 8> mats{};
         int index = 0;
         for (int k = 0; k < 8; ++k) {
-            const auto& o = mc::kCornerOffsets[std::size_t(k)];
-            mats[std::size_t(k)] = voxelMaterial(d.cell + glm::ivec3(o[0], o[1], o[2]));
-            if (mats[std::size_t(k)] != s.cur) index |= 1 << k;
+            mats[std::size_t(k)] = voxelMaterial(d.cell + oracle::mcCorner(k));
         }
+        index = oracle::mcCase(mats, s.cur);
         if (index != 0) {
             const int other = majorityOther(mats, s.cur);
             if (index == 255) {
@@ -392,10 +395,8 @@ glm::dvec4 MaterialReference::castMC(const FloatRay& r, const glm::dvec3& eye) c
                 const double segLen = double(tEnd - tStart);
                 const glm::dvec3 origin = glm::dvec3(glm::vec3(d.cell) + 0.5f);
                 auto mid = [&](int e) {
-                    const auto& ec = mc::kEdgeCorners[std::size_t(e)];
-                    const auto& c0 = mc::kCornerOffsets[std::size_t(ec[0])];
-                    const auto& c1 = mc::kCornerOffsets[std::size_t(ec[1])];
-                    return origin + 0.5 * glm::dvec3(c0[0] + c1[0], c0[1] + c1[1], c0[2] + c1[2]);
+                    const std::array<int, 2> ec = oracle::mcEdge(e);
+                    return origin + 0.5 * glm::dvec3(oracle::mcCorner(ec[0]) + oracle::mcCorner(ec[1]));
                 };
                 double ht[3];
                 glm::dvec3 hn[3];
