@@ -52,9 +52,10 @@ TEST(FullDataPipeline, ExactBackendReproducesTheOracle) {
     const auto pos = runToEnd(s, p, v, pipe);
     const auto oracle = oraclePositions(*s.volume, *s.embedding, pipe.cache().plan(), p);
     ASSERT_EQ(pos.size(), oracle.size());
+    EXPECT_EQ(compareWithOracle(pos, oracle), "");
     std::int64_t air = 0;
     for (std::size_t i = 0; i < pos.size(); ++i) {
-        EXPECT_EQ(pos[i], oracle[i]) << "sample " << i;
+        EXPECT_EQ(isAir(pos[i]), isAir(oracle[i])) << "sample " << i;
         air += isAir(pos[i]);
     }
     EXPECT_GT(air, 0);
@@ -366,8 +367,8 @@ TEST(FullDataPipeline, KIsARealSetting) {
     FullDataParams p1 = exactParams(1), p5 = exactParams(5);
     const auto k1 = runToEnd(s, p1, v, a), k5 = runToEnd(s, p5, v, b);
     EXPECT_NE(k1, k5);
-    EXPECT_EQ(k1, oraclePositions(*s.volume, *s.embedding, a.cache().plan(), p1));
-    EXPECT_EQ(k5, oraclePositions(*s.volume, *s.embedding, b.cache().plan(), p5));
+    EXPECT_EQ(compareWithOracle(k1, oraclePositions(*s.volume, *s.embedding, a.cache().plan(), p1)), "");
+    EXPECT_EQ(compareWithOracle(k5, oraclePositions(*s.volume, *s.embedding, b.cache().plan(), p5)), "");
     RenderSettings shaded;
     shaded.shading = true;
     shaded.fullData = p5;

@@ -133,3 +133,45 @@ TEST(PositionEstimator, MissingLabelsAreSkippedNeverUsedAsIndices) {
     const std::int64_t none[2] = {-1, -1};
     EXPECT_FALSE(PositionResolver::estimateFromRow(est, pos, none, dist + 1, 2, p));
 }
+
+// The MST slack pinned at intermediate values with positions worked out by hand. Candidates on
+// the line y = ½ with gaps 0.01 (A–B), 0.025 (B–C), 0.045 (C–D), 0.12 (D–E), and F far away
+// (0.72 from E) but the nearest in data space. The shortest MST edge is 0.01, so slack s keeps
+// the component of edges ≤ 0.01 + s holding A:
+//   s = 0.005 → {A, B}; 0.02 (the default) → {A, B, C}; 0.04 → {A…D}; 0.2 → {A…E}; 1 → all six.
+// Weighted mean with w = 1/(d + ε), ε = 10⁻³ · (largest kept d); e.g. for s = 0.005:
+//   ε = 2·10⁻⁴, w_A = 1/0.1002, w_B = 1/0.2002, x = (0.10 w_A + 0.11 w_B)/(w_A + w_B) = 0.1033355…
+// A slack off by a factor (×10: 0.02 → 0.2) moves the default's answer from 0.1079 to 0.1265.
+TEST(PositionEstimator, IntermediateSlacksGiveTheHandComputedPositions) {
+    const std::vector<Candidate> c = {{6, 0.05, {0.90, 0.10}}, {1, 0.10, {0.10, 0.50}}, {2, 0.20, {0.11, 0.50}},
+                                      {3, 0.40, {0.135, 0.50}}, {4, 0.50, {0.18, 0.50}}, {5, 0.80, {0.30, 0.50}}};
+    struct Pin {
+        double slack;
+        int kept;
+        glm::dvec2 want;
+    };
+    const Pin pins[] = {{0.005, 2, {0.103335552596538, 0.5}},
+                        {0.02, 3, {0.107869973124736, 0.5}},
+                        {0.04, 4, {0.115289014496973, 0.5}},
+                        {0.2, 5, {0.126481922625452, 0.5}},
+                        {1.0, 6, {0.504069902102659, 0.304742518360370}}};
+    for (const Pin& pin : pins) {
+        const PositionEstimator est({Aggregation::WeightedMean, true, pin.slack});
+        int keep[PositionEstimator::kMaxCandidates];
+        EXPECT_EQ(est.filter(c, keep), pin.kept) << "slack " << pin.slack;
+        glm::dvec2 p;
+        ASSERT_TRUE(est.estimate(c, p));
+        EXPECT_NEAR(p.x, pin.want.x, 1e-12) << "slack " << pin.slack;
+        EXPECT_NEAR(p.y, pin.want.y, 1e-12) << "slack " << pin.slack;
+    }
+    // The default parameters are the s = 0.02 row.
+    glm::dvec2 p;
+    ASSERT_TRUE(PositionEstimator().estimate(c, p));
+    EXPECT_NEAR(p.x, 0.107869973124736, 1e-12);
+    // Median of the default's {A, B, C}: x = 0.11 (the middle one), y = ½.
+    ASSERT_TRUE(PositionEstimator({Aggregation::Median, true, 0.02}).estimate(c, p));
+    EXPECT_EQ(p, glm::dvec2(0.11, 0.5));
+    // Nearest: the first kept candidate (A), not F — F is cut off although nearest in data space.
+    ASSERT_TRUE(PositionEstimator({Aggregation::Nearest, true, 0.02}).estimate(c, p));
+    EXPECT_EQ(p, glm::dvec2(0.10, 0.5));
+}
