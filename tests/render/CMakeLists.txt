@@ -16,7 +16,8 @@ foreach(case IN LISTS MVR_RENDER_CASES)
   get_filename_component(name ${case} NAME_WLE)
   foreach(backend IN LISTS MVR_GL_BACKENDS)
     add_test(NAME render.${name}.${backend}
-             COMMAND mvr_render_regress --case ${case} --backend ${backend} --out ${MVR_RENDER_OUT}/${backend})
+             COMMAND mvr_render_regress --case ${case} --backend ${backend} --out ${MVR_RENDER_OUT}/${backend}
+                     --bitstable ${CMAKE_CURRENT_SOURCE_DIR}/bitstable.json)
     set_tests_properties(render.${name}.${backend} PROPERTIES LABELS render TIMEOUT 120)
   endforeach()
 endforeach()

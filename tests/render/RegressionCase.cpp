@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Phantom.h"
+#include "core/RenderMode.h"
 #include "core/StrictJson.h"
 
 #include <glm/geometric.hpp>
@@ -136,10 +137,8 @@ RegressionCase loadCase(const std::filesystem::path& file, const TolerancePreset
     c.tolerance = toleranceFromJson(o.has("tolerance") ? o.at("tolerance") : json("default"), presets, "tolerance",
                                     source);
     c.oracle = o.boolean("oracle", false);
-    // The oracle rule (tests/unit/render/OracleTest.cpp): the GPU image equals the double-precision
-    // oracle within 2/255 on ≥ 99.9 % of pixels.
-    c.oracleTolerance = {"oracle", 2.0, 0.001, 255.0, -1.0};
-    if (o.has("oracle_tolerance"))
+    const bool ownOracleTolerance = o.has("oracle_tolerance");
+    if (ownOracleTolerance)
         c.oracleTolerance = toleranceFromJson(o.at("oracle_tolerance"), presets, "oracle_tolerance", source);
 
     const Scene base = baseScene(o.object("scene"), file.parent_path());
@@ -162,6 +161,16 @@ RegressionCase loadCase(const std::filesystem::path& file, const TolerancePreset
                                 source + (k ? " (variants[" + std::to_string(k) + "])" : ""));
         v.camera = v.scene.effectiveCamera();
         c.variants.push_back(std::move(v));
+    }
+    // The oracle rule by default: the preset "oracle-<family>" of the first variant's mode family
+    // (tolerances.json: the GPU-vs-oracle agreement measured per family, with a small margin),
+    // else "oracle", else 2/255 on ≥ 99.9 % with no pixel over 8/255.
+    if (!ownOracleTolerance) {
+        const RenderMode mode = c.variants.front().scene.settings.mode;
+        const std::string family = "oracle-" + std::string(modeFamilyName(modeInfo(mode).family));
+        if (auto it = presets.find(family); it != presets.end()) c.oracleTolerance = it->second;
+        else if (auto any = presets.find("oracle"); any != presets.end()) c.oracleTolerance = any->second;
+        else c.oracleTolerance = {"oracle", 2.0, 0.001, 8.0, -1.0};
     }
     return c;
 }

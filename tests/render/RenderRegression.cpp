@@ -14,6 +14,7 @@
 #include "Tolerance.h"
 
 #include "core/Error.h"
+#include "core/StrictJson.h"
 #include "core/io/Png.h"
 #include "render/HeadlessContext.h"
 #include "render/ReferenceRenderer.h"
@@ -24,6 +25,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <optional>
@@ -43,7 +45,7 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }
 
 struct Options {
-    std::string casePath, backend, out, refs, tolerances;
+    std::string casePath, backend, out, refs, tolerances, bitstable;
     bool update = false;
     std::string corruptFloat; // self-test only: nan|inf|range written into the float image (hidden)
 };
@@ -74,9 +76,68 @@ bool sameImage(const io::Image8& a, const io::Image8& b) {
     return a.width == b.width && a.height == b.height && a.rgba == b.rgba;
 }
 
+// The bit-stable rule (README.md, "Bit-stable references"): on llvmpipe a case's image equals its
+// reference exactly; a case that may differ is named in the file with its pixel allowance and why.
+struct BitStable {
+    bool enabled = false;  // --bitstable given and the driver is llvmpipe
+    std::string why;       // why the check does not run (printed), empty when enabled
+    std::int64_t allowed = 0;
+    std::string reason;    // the named exception's reason
+};
+
+BitStable loadBitStable(const std::string& file, const std::string& caseName, const std::string& driver) {
+    BitStable b;
+    if (file.empty()) return b;
+    if (driver.find("llvmpipe") == std::string::npos) {
+        b.why = "not llvmpipe (" + driver + "), whose images are not known to be bit-stable";
+        return b;
+    }
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw InputError(file, "", "a readable bit-stable exception file");
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw InputError(file, "<syntax>", "valid JSON", e.what());
+    }
+    if (!j.is_object()) throw InputError(file, "", "an object", jsonTypeName(j));
+    StrictObject root(j, "", file);
+    (void)root.string("description", "");
+    const nlohmann::json& ex = root.at("exceptions");
+    if (!ex.is_object()) root.fail("exceptions", "an object of case name → {pixels, reason}");
+    StrictObject list(ex, "exceptions", file);
+    for (const auto& [name, value] : ex.items()) {
+        (void)value;
+        StrictObject e = list.object(name);
+        const double px = e.number("pixels", 0.0, 1e9);
+        const std::string reason = e.string("reason", "");
+        if (reason.empty()) e.fail("reason", "a non-empty reason for the exception");
+        e.finish();
+        if (name == caseName) {
+            b.allowed = std::int64_t(px);
+            b.reason = reason;
+        }
+    }
+    list.finish();
+    root.finish();
+    b.enabled = true;
+    return b;
+}
+
+std::int64_t differingPixels(const io::Image8& a, const io::Image8& b) {
+    if (a.width != b.width || a.height != b.height) return std::int64_t(a.width) * a.height + 1;
+    std::int64_t n = 0;
+    for (std::size_t p = 0; p + 3 < a.rgba.size(); p += 4)
+        n += (a.rgba[p] != b.rgba[p] || a.rgba[p + 1] != b.rgba[p + 1] || a.rgba[p + 2] != b.rgba[p + 2] ||
+              a.rgba[p + 3] != b.rgba[p + 3])
+                 ? 1
+                 : 0;
+    return n;
+}
+
 class CaseRun {
 public:
-    CaseRun(const Options& o, const RegressionCase& c) : o_(o), c_(c) {}
+    CaseRun(const Options& o, const RegressionCase& c, BitStable bits) : o_(o), c_(c), bits_(std::move(bits)) {}
 
     bool run(Renderer& renderer) {
         const fs::path refPath = refsDir() / (c_.reference + ".png");
@@ -178,7 +239,7 @@ private:
         if (passes(s, c_.tolerance)) {
             std::printf("  reference: ok, %s; tolerance %s\n", describe(s, c_.tolerance.threshold).c_str(),
                         describe(c_.tolerance).c_str());
-            return true;
+            return checkBitStable(tag, refPath, image, ref);
         }
         CompareStats pixelsOnly = s;
         pixelsOnly.nonFinite = pixelsOnly.outOfRange = 0;
@@ -198,17 +259,53 @@ private:
         return false;
     }
 
+    // After the tolerance passed: on llvmpipe the image must equal the reference (or stay within
+    // the case's named exception).
+    bool checkBitStable(const std::string& tag, const fs::path& refPath, const io::Image8& image,
+                        const io::Image8& ref) {
+        if (o_.bitstable.empty()) return true;
+        if (!bits_.enabled) {
+            std::printf("  bit-stable check not run: %s\n", bits_.why.c_str());
+            return true;
+        }
+        const std::int64_t n = differingPixels(image, ref);
+        const std::string allowance =
+            bits_.reason.empty() ? std::string("0 px") : std::to_string(bits_.allowed) + " px: " + bits_.reason;
+        if (n <= bits_.allowed) {
+            std::printf("  bit-stable: %lld px differ from the reference (allowed %s)\n", static_cast<long long>(n),
+                        allowance.c_str());
+            return true;
+        }
+        std::printf("FAIL %s: %lld px differ from %s although llvmpipe is bit-stable (allowed %s); the reference is "
+                    "stale or the renderer changed: find the cause before regenerating (README.md)\n",
+                    tag.c_str(), static_cast<long long>(n), refPath.string().c_str(), allowance.c_str());
+        writeFailure(tag, "rendered", image);
+        writeFailure(tag, "reference", ref);
+        writeFailure(tag, "diff", diffImage(levels(image), levels(ref), kDiffGain));
+        return false;
+    }
+
+    // Pixels over 0.5, 1, 2, 4 and 8 levels: the measured agreement (tolerances.json's oracle presets).
+    static std::string histogram(const LevelImage& a, const LevelImage& b) {
+        std::string out = "over";
+        for (double t : {0.5, 1.0, 2.0, 4.0, 8.0})
+            out += " " + std::to_string(compare(a, b, t).pixelsOver) + "@" + (t < 1 ? std::string("0.5") : std::to_string(int(t)));
+        return out;
+    }
+
     bool compareWithOracle(const std::string& tag, const CaseVariant& v, const std::vector<float>& gpu) {
         const auto t0 = std::chrono::steady_clock::now();
         const std::vector<float> cpu = ReferenceRenderer(v.scene).render(v.camera, c_.width, c_.height);
         const LevelImage a = levels(gpu, c_.width, c_.height), b = levels(cpu, c_.width, c_.height);
         const CompareStats s = compare(a, b, c_.oracleTolerance.threshold);
         if (passes(s, c_.oracleTolerance)) {
-            std::printf("  oracle: ok, %s (%.0f ms)\n", describe(s, c_.oracleTolerance.threshold).c_str(), msSince(t0));
+            std::printf("  oracle: ok, %s; %s; tolerance %s (%.0f ms)\n", describe(s, c_.oracleTolerance.threshold).c_str(),
+                        histogram(a, b).c_str(), describe(c_.oracleTolerance).c_str(), msSince(t0));
             return true;
         }
-        std::printf("FAIL %s: differs from the CPU oracle: %s; tolerance %s\n", tag.c_str(),
-                    describe(s, c_.oracleTolerance.threshold).c_str(), describe(c_.oracleTolerance).c_str());
+        std::printf("FAIL %s: differs from the CPU oracle: %s; %s; tolerance %s\n", tag.c_str(),
+                    describe(s, c_.oracleTolerance.threshold).c_str(), histogram(a, b).c_str(),
+                    describe(c_.oracleTolerance).c_str());
         if (s.worstX >= 0 && !s.sizeMismatch) {
             const std::size_t i = 4 * (std::size_t(s.worstY) * std::size_t(c_.width) + std::size_t(s.worstX));
             std::printf("  worst pixel (%d, %d): GPU (%.5f %.5f %.5f %.5f) oracle (%.5f %.5f %.5f %.5f)\n", s.worstX,
@@ -223,6 +320,7 @@ private:
 
     const Options& o_;
     const RegressionCase& c_;
+    BitStable bits_;
 };
 
 } // namespace
@@ -236,6 +334,9 @@ int main(int argc, char** argv) {
     app.add_flag("--update", o.update, "rewrite the reference image from this rendering");
     app.add_option("--refs", o.refs, "reference folder (default: <case folder>/../refs)");
     app.add_option("--tolerances", o.tolerances, "tolerance presets (default: <case folder>/../tolerances.json)");
+    app.add_option("--bitstable", o.bitstable,
+                   "on llvmpipe, also require the image to equal its reference but for the exceptions in FILE "
+                   "(tests/render/bitstable.json)");
     // Harness self-tests only (tests/render/CMakeLists.txt): not shown in --help.
     app.add_option("--selftest-corrupt-float", o.corruptFloat, "write an invalid value into the float image")
         ->check(CLI::IsMember({"nan", "inf", "range"}))
@@ -254,7 +355,7 @@ int main(int argc, char** argv) {
         std::printf("case %s%s%s on %s\n", c.name.c_str(), c.description.empty() ? "" : ": ",
                     c.description.c_str(), ctx->description().c_str());
         Renderer renderer(ctx->limits());
-        const bool ok = CaseRun(o, c).run(renderer);
+        const bool ok = CaseRun(o, c, loadBitStable(o.bitstable, c.name, ctx->description())).run(renderer);
         std::printf("%s %s (%s)\n", ok ? "PASS" : "FAIL", c.name.c_str(), o.backend.c_str());
         return ok ? 0 : 1;
     } catch (const InputError& e) {
