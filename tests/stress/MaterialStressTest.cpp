@@ -19,6 +19,8 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <map>
+#include <array>
 
 namespace mvr {
 namespace {
@@ -131,6 +133,19 @@ std::string describe(const Scene& s, const Camera& c) {
 
 using MaterialStress = GlContextTest;
 
+// Rays along cube edges and faces against the oracle, at what is measured on llvmpipe (both
+// backends alike): of 504 renders × 289 px, 49 px over 2/255 (0.034 %), at most 3 in one render,
+// at most 10.3/255 in material-nn/-embedded, and in material-mc single pixels up to 114/255 —
+// rays that meet a marching-cubes triangle where the hit test's epsilons (material_mc.frag's
+// triangleHit) decide differently in float (GPU) and double (oracle); one centre (axis) ray
+// differs (shaded material-embedded along x = 0.5, by 8.4/255).
+constexpr double kEdgeThreshold = 2.0 / 255.0;
+constexpr double kEdgeMaxFraction = 0.0005;
+constexpr std::int64_t kEdgeMaxPerRender = 3;
+constexpr double kEdgeMaxDiff = 12.0 / 255.0;   // material-nn, material-embedded
+constexpr double kEdgeMaxDiffMc = 128.0 / 255.0; // material-mc: the triangle-hit epsilons (above)
+constexpr int kEdgeMaxCentreOff = 1;
+
 TEST_P(MaterialStress, SeededRandomCameras) {
     Checker chk(context());
     const Scene scenes[] = {randomScene(12, 5), thinScene(13)};
@@ -165,9 +180,17 @@ TEST_P(MaterialStress, SeededRandomCameras) {
 
 // Rays exactly along voxel edges, voxel faces, dual-cell edges and faces (integer and
 // half-integer coordinates, axis-parallel), through multi-material cells and thin structures.
+// Every image is compared with the CPU oracle, which walks the same cells (its DDA and ray set-up
+// are the shader's float expressions), so an axis ray on a cell boundary must be classified alike;
+// the centre pixel (the ray exactly on the line) is held to the oracle on its own.
 TEST_P(MaterialStress, RaysAlongCubeEdgesAndFaces) {
     Checker chk(context());
     const int n = 12;
+    int renders = 0, drawn = 0, centreOff = 0;
+    std::int64_t over = 0;
+    double worst = 0;
+    std::string worstWhat;
+    std::map<std::string, std::array<double, 3>> byMode; // renders with a pixel over, pixels over, worst
     const Scene base = randomScene(n, 17);
     const double offsets[][2] = {{6.0, 6.0}, {6.0, 6.5}, {6.5, 6.5}, {0.0, 0.0}, {12.0, 12.0}, {0.5, 6.0}, {6.25, 6.0}};
     for (RenderMode m : kModes)
@@ -191,9 +214,40 @@ TEST_P(MaterialStress, RaysAlongCubeEdgesAndFaces) {
                             c.up = glm::dvec3(0.0);
                             c.up[(axis + 1) % 3] = 1.0;
                             // Odd size: the centre pixel's ray is exactly the axis line.
-                            const std::vector<float> img = chk.check(s, c, 17, 17, describe(s, c));
-                            (void)img;
+                            const std::string what = describe(s, c);
+                            const std::vector<float> img = chk.check(s, c, 17, 17, what);
+                            const std::vector<float> cpu = ReferenceRenderer(s).render(c, 17, 17);
+                            const test::FloatDiff d = test::compareFloat(img, cpu, 17, 17, kEdgeThreshold);
+                            ++renders;
+                            const std::int64_t px = std::int64_t(std::lround(d.fractionOver * 17 * 17));
+                            over += px;
+                            auto& bm = byMode[std::string(renderModeName(m)) + (shading ? " shaded" : "")];
+                            bm[0] += px > 0 ? 1 : 0;
+                            bm[1] += double(px);
+                            bm[2] = std::max(bm[2], d.maxDiff * 255);
+                            if (d.maxDiff > worst) worst = d.maxDiff, worstWhat = what + ": " + d.worst;
+                            const std::size_t centre = 4 * (8 * 17 + 8);
+                            double dc = 0, alpha = 0;
+                            for (int k = 0; k < 4; ++k) dc = std::max(dc, double(std::abs(img[centre + k] - cpu[centre + k])));
+                            for (std::size_t i = 3; i < img.size(); i += 4) alpha += img[i];
+                            if (dc > kEdgeThreshold) {
+                                ++centreOff;
+                                std::printf("  centre pixel over: %s: %.3f/255\n", what.c_str(), dc * 255);
+                            }
+                            drawn += alpha > 17 * 17 * 0.05 ? 1 : 0;
+                            EXPECT_LE(d.maxDiff, m == RenderMode::MaterialMC ? kEdgeMaxDiffMc : kEdgeMaxDiff)
+                                << what << ": " << d.worst;
+                            EXPECT_LE(px, kEdgeMaxPerRender) << what << ": " << d.worst;
                         }
+    std::printf("edges and faces: %d renders, %d with more than 5 %% coverage, %lld px over %.2f/255, %d centre "
+                "pixels over, worst %.3f/255 (%s)\n",
+                renders, drawn, static_cast<long long>(over), kEdgeThreshold * 255, centreOff, worst * 255,
+                worstWhat.c_str());
+    for (const auto& [mode, v] : byMode)
+        std::printf("  %s: %g renders with pixels over, %g px over, worst %.3f/255\n", mode.c_str(), v[0], v[1], v[2]);
+    EXPECT_LE(double(over), kEdgeMaxFraction * renders * 17 * 17);
+    EXPECT_LE(centreOff, kEdgeMaxCentreOff);
+    EXPECT_GT(drawn, renders / 2) << "most views must show the scene, or the comparison is vacuous";
 }
 
 // Extreme step sizes for the fixed-step mode, with shading and clutter removal.

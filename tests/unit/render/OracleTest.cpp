@@ -11,7 +11,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <sstream>
 
@@ -47,6 +49,16 @@ Camera orbit(double n, double azDeg, double elDeg, double dist) {
 
 using test::compareFloat; // a non-finite value on either side is over; sizes must agree
 
+constexpr double kBasicOracleLevels = 0.5;
+
+// Pixels of a straight-RGBA image over the default black background that show something.
+int drawnPixels(const std::vector<float>& img) {
+    int n = 0;
+    for (std::size_t i = 0; i + 3 < img.size(); i += 4)
+        n += std::max({img[i], img[i + 1], img[i + 2]}) > 4.f / 255.f ? 1 : 0;
+    return n;
+}
+
 struct OracleCase {
     const char* name;
     RenderMode mode;
@@ -76,12 +88,15 @@ TEST_P(Oracle, GlMatchesCpuReference) {
     renderer.render(s, cam, w, h);
     const std::vector<float> gl = renderer.readFloat();
     const std::vector<float> cpu = ReferenceRenderer(s).render(cam, w, h);
-    const test::FloatDiff c = compareFloat(gl, cpu, w, h, 2.0 / 255.0);
-    EXPECT_LE(c.fractionOver, 0.001) << "max diff " << c.maxDiff * 255 << "/255 at " << c.worst;
-    // Something must have been drawn, or the comparison would be vacuous.
-    double sum = 0;
-    for (std::size_t i = 0; i < gl.size(); i += 4) sum += gl[i] + gl[i + 1] + gl[i + 2];
-    EXPECT_GT(sum, 1.0);
+    // The measured agreement of the basic modes and MIP is ≤ 0.08/255 (tests/render/tolerances.json,
+    // oracle-basic): every pixel within 0.5/255.
+    const test::FloatDiff c = compareFloat(gl, cpu, w, h, kBasicOracleLevels / 255.0);
+    EXPECT_EQ(c.fractionOver, 0.0) << "max diff " << c.maxDiff * 255 << "/255 at " << c.worst;
+    std::printf("%s: max diff %.4f/255\n", oc.name, c.maxDiff * 255);
+    // A real share of the image must be drawn, or the comparison would be (nearly) vacuous: at
+    // least 5 % of the pixels differ from the black background by more than 4/255, in both images.
+    EXPECT_GE(drawnPixels(gl), w * h / 20) << "GPU image nearly blank";
+    EXPECT_GE(drawnPixels(cpu), w * h / 20) << "oracle image nearly blank";
 }
 
 // A clip face on a voxel boundary: the voxels beyond it are clipped away and must not show. The
