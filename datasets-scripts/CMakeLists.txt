@@ -2,7 +2,8 @@
 # Registers CTest tests that run in the venv made by cmake/setup-venv.sh:
 #   datasets_pytest                 the package's pytest suite (label python)
 #   datasets_realdata               `python -m mvr_datasets datasets realdata` into ${CMAKE_BINARY_DIR}/realdata
-#   datasets_realdata_info_<name>   `mvr info <scene>` per written scene, only if the C++ target `mvr` exists
+#   datasets_realdata_info_<name>   `mvr info <scene>` per written scene (exit code and output: shape,
+#                                   points, regions, validation), only if the C++ target `mvr` exists
 # A missing venv is not skipped: the tests then fail (run `bash cmake/setup-venv.sh`, or build the
 # `datasets-venv` target).
 cmake_minimum_required(VERSION 3.25)
@@ -48,9 +49,19 @@ function(_mvr_datasets_add_info_tests)
     message(STATUS "datasets-scripts: no target `mvr`; datasets_realdata_info_* tests not added")
     return()
   endif()
+  # What `mvr info` must report for each scene (the datasets' shapes as realdata.py lists them, one
+  # embedding point per voxel, at least one TF region, a valid scene); checked with the exit code
+  # by tests/render/selftest/RunSteps.cmake.
+  set(_shape_small_64D "10 x 10 x 10 voxels, D = 65 values per voxel;1000")
+  set(_shape_small_101D "6 x 10 x 10 voxels, D = 102 values per voxel;600")
+  set(_shape_fmri1 "10 x 10 x 18 voxels, D = 40 values per voxel;1800")
   foreach(name IN LISTS MVR_REALDATA_SCENES)
+    list(GET _shape_${name} 0 _size)
+    list(GET _shape_${name} 1 _points)
     add_test(NAME datasets_realdata_info_${name}
-      COMMAND $<TARGET_FILE:mvr> info "${MVR_REALDATA_DIR}/${name}/scene.json")
+      COMMAND ${CMAKE_COMMAND} "-DSTEP1=$<TARGET_FILE:mvr>|info|${MVR_REALDATA_DIR}/${name}/scene.json"
+              "-DMATCH1=scene +${name}: .*size +${_size} .*embedding .*points +${_points} .*tf +[1-9][0-9]* regions.*validation OK"
+              -P "${CMAKE_SOURCE_DIR}/tests/render/selftest/RunSteps.cmake")
     set_tests_properties(datasets_realdata_info_${name} PROPERTIES LABELS python FIXTURES_REQUIRED mvr_realdata
       TIMEOUT 300)
   endforeach()

@@ -39,6 +39,8 @@ namespace {
 
 constexpr int kPhantomSize = 24;
 const QSize kWindowSize(1280, 800);
+// Share of the volume view's pixels that may differ from the reference by more than 16/255.
+constexpr double kViewScreenshotFraction = 0.002;
 
 std::unique_ptr<MainWindow> phantomWindow(int size = kPhantomSize) {
     auto w = std::make_unique<MainWindow>();
@@ -301,6 +303,16 @@ private slots:
         QVERIFY2(double(d.over) <= 0.05 * double(d.pixels),
                  qPrintable(QStringLiteral("the window differs from %1 (see %2/studio.png); if the change is intended: "
                                            "MVR_UPDATE_UI_REFS=1 ctest -R ui.studio.screenshot")
+                                .arg(refPath, outDir())));
+        // The volume view on its own: the window-wide bound above leaves room for fonts and styles,
+        // which the view does not have, so a wrong volume (or TF, or camera) must fail here.
+        const QRect vr(w->view()->mapTo(w.get(), QPoint(0, 0)), w->view()->size());
+        QVERIFY(QRect(QPoint(0, 0), shot.size()).contains(vr));
+        const Diff dv = compare(shot.copy(vr), ref.copy(vr), 16);
+        qInfo("screenshot view %dx%d: %lld of %lld pixels over 16/255 (%.3f %%), max %d", vr.width(), vr.height(),
+              qlonglong(dv.over), qlonglong(dv.pixels), 100.0 * double(dv.over) / double(dv.pixels), dv.maxDiff);
+        QVERIFY2(double(dv.over) <= kViewScreenshotFraction * double(dv.pixels),
+                 qPrintable(QStringLiteral("the volume view differs from its part of %1 (see %2/studio.png)")
                                 .arg(refPath, outDir())));
     }
 };
