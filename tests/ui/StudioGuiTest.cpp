@@ -300,10 +300,6 @@ private slots:
         const Diff d = compare(shot, ref, 16);
         qInfo("screenshot: %lld of %lld pixels over 16/255 (%.2f %%)", qlonglong(d.over), qlonglong(d.pixels),
               100.0 * double(d.over) / double(d.pixels));
-        QVERIFY2(double(d.over) <= 0.05 * double(d.pixels),
-                 qPrintable(QStringLiteral("the window differs from %1 (see %2/studio.png); if the change is intended: "
-                                           "MVR_UPDATE_UI_REFS=1 ctest -R ui.studio.screenshot")
-                                .arg(refPath, outDir())));
         // The volume view on its own: the window-wide bound above leaves room for fonts and styles,
         // which the view does not have, so a wrong volume (or TF, or camera) must fail here.
         const QRect vr(w->view()->mapTo(w.get(), QPoint(0, 0)), w->view()->size());
@@ -313,6 +309,10 @@ private slots:
               qlonglong(dv.over), qlonglong(dv.pixels), 100.0 * double(dv.over) / double(dv.pixels), dv.maxDiff);
         QVERIFY2(double(dv.over) <= kViewScreenshotFraction * double(dv.pixels),
                  qPrintable(QStringLiteral("the volume view differs from its part of %1 (see %2/studio.png)")
+                                .arg(refPath, outDir())));
+        QVERIFY2(double(d.over) <= 0.05 * double(d.pixels),
+                 qPrintable(QStringLiteral("the window differs from %1 (see %2/studio.png); if the change is intended: "
+                                           "MVR_UPDATE_UI_REFS=1 ctest -R ui.studio.screenshot")
                                 .arg(refPath, outDir())));
     }
 };
