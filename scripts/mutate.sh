@@ -79,14 +79,13 @@ targets = sorted({t for m in muts for t in m["targets"].split()})
 print(f"building {', '.join(targets)} unmutated ...", flush=True)
 if run(["nice", "-n", "5", "cmake", "--build", build, f"-j{jobs}", "--target", *targets], f"{log}/baseline.log"):
     sys.exit(f"mutate.sh: the unmutated build fails (see {log}/baseline.log)")
-# The named tests must pass unmutated, or a "kill" would mean nothing: one run of all of them on
-# the clean build (the binaries of a mutant are rebuilt by the next mutant's build).
-union = "|".join(f"({m['tests']})" for m in muts)
-if run(["ctest", "--test-dir", build, "-R", union, "-j", jobs, "--no-tests=error"], f"{log}/baseline.log"):
-    failing = set(re.findall(r"\d+ - (\S+) \(Failed\)", open(f"{log}/baseline.log").read()))
-    print(f"unmutated failures (their mutants are invalid): {', '.join(sorted(failing)) or '?'}", flush=True)
-else:
-    failing = set()
+# The named tests must pass unmutated, or a "kill" would mean nothing: each distinct test set runs
+# once on the clean build before any mutant (a mutant's binaries are rebuilt by the next build).
+failing = set()
+for regex in dict.fromkeys(m["tests"] for m in muts):
+    if run(["ctest", "--test-dir", build, "-R", regex, "-j", jobs, "--no-tests=error"], f"{log}/baseline.log"):
+        failing.add(regex)
+        print(f"unmutated, these tests fail (their mutants are invalid): {regex}", flush=True)
 results = []
 for m in muts:
     path = f"{scratch}/{m['file']}"
@@ -97,7 +96,7 @@ for m in muts:
     t0 = time.time()
     if n != 1:
         results.append((m, f"invalid ({n} matches)", 0.0)); print(f"{m['id']}: invalid ({n} matches)", flush=True); continue
-    if any(re.search(m["tests"], t) for t in failing):
+    if m["tests"] in failing:
         results.append((m, "invalid (tests fail unmutated)", 0.0)); print(f"{m['id']}: its tests fail unmutated", flush=True); continue
     open(path, "w", encoding="utf-8").write(text.replace(m["find"], m["replace"], 1))
     try:

@@ -150,6 +150,8 @@ TEST(ClassificationOracle, HandComputedColoursMaterialsAndGradients) {
     EXPECT_EQ(oracle::nearestTexel(0.125, 8), 1);
     EXPECT_EQ(oracle::nearestTexel(1.0, 8), 7);
     EXPECT_EQ(oracle::nearestTexel(std::nan(""), 8), 0);
+    for (double u : {-0.5, 0.0, 0.124, 0.125, 0.5, 0.999, 1.0, 1.5, std::nan("")}) // the production lookup
+        EXPECT_EQ(texelIndex(u, 8), oracle::nearestTexel(u, 8)) << u;
 }
 
 TEST(ClassificationOracle, HandComputedBilinearAndClutter) {
@@ -260,6 +262,13 @@ TEST(ClassificationOracle, PerVoxelTablesEqualTheOracles) {
             lasso.gradient.rotationDeg = 30.0;
             lasso.gradient.width = 2.0;
             tf.addRegion(lasso);
+            TfRegion edge; // the right and top edges of the plane: u or v = 1 is the last texel
+            edge.rectMin = {0.97, 0.0};
+            edge.rectMax = {1.0, 1.0};
+            edge.color = {1.f, 0.f, 1.f, 0.7f};
+            tf.addRegion(edge);
+            edge.rectMin = {0.0, 0.97};
+            tf.addRegion(edge);
         }
         const oracle::TfOracle o(tf);
         const oracle::ColorGrid grid(o, kColorTfSize);
