@@ -18,6 +18,7 @@
 #include "core/io/Png.h"
 #include "render/HeadlessContext.h"
 #include "render/ReferenceRenderer.h"
+#include "render/oracle/FullDataOracle.h"
 #include "render/Renderer.h"
 
 #include <CLI/CLI.hpp>
@@ -295,7 +296,11 @@ private:
 
     bool compareWithOracle(const std::string& tag, const CaseVariant& v, const std::vector<float>& gpu) {
         const auto t0 = std::chrono::steady_clock::now();
-        const std::vector<float> cpu = ReferenceRenderer(v.scene).render(v.camera, c_.width, c_.height);
+        // `full` has its own whole-image oracle (brute-force positions); the fragment modes ReferenceRenderer.
+        const std::vector<float> cpu =
+            v.scene.settings.mode == RenderMode::Full
+                ? oracle::renderFullData(v.scene, v.camera, c_.width, c_.height)
+                : ReferenceRenderer(v.scene).render(v.camera, c_.width, c_.height);
         const LevelImage a = levels(gpu, c_.width, c_.height), b = levels(cpu, c_.width, c_.height);
         const CompareStats s = compare(a, b, c_.oracleTolerance.threshold);
         if (passes(s, c_.oracleTolerance)) {
