@@ -115,7 +115,8 @@ run(["nice", "-n", "5", "cmake", "--build", build, f"-j{jobs}", "--target", *tar
 
 print("\n| mutant | file | tests | result |\n|---|---|---|---|")
 for m, v, _ in results:
-    print(f"| {m['id']} | {m['file']} | `{m['tests']}` | {v} |")
+    tests = m["tests"].replace("|", "\\|")  # a | inside a Markdown table cell
+    print(f"| {m['id']} | {m['file']} | `{tests}` | {v} |")
 valid = [r for r in results if not r[1].startswith("invalid")]
 killed = sum(1 for r in valid if r[1].startswith("killed"))
 print(f"\n{killed} of {len(valid)} valid mutants killed ({100.0 * killed / max(len(valid), 1):.0f} %), "
