@@ -3,12 +3,14 @@
 #include "core/SettingsSchema.h"
 #include "core/StrictJson.h"
 #include "core/io/AtomicFile.h"
+#include "core/io/BinaryFile.h"
 #include "core/io/EmbeddingIO.h"
 #include "core/io/VolumeIO.h"
 
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace mvr {
@@ -123,6 +125,12 @@ TransferFunction tfFromJson(StrictObject o) {
     if (o.has("transitions")) {
         const json& t = o.at("transitions");
         const std::string path = o.keyPath("transitions");
+        // A table without the regions it has rows for is missing its regions, not a wrong table.
+        if (!o.has("regions") && t.is_array() && t.size() > 1)
+            throw InputError(o.file(), o.keyPath("regions"),
+                             "the " + std::to_string(t.size() - 1) + " regions the transitions table has rows for (" +
+                                 std::to_string(t.size()) + " rows = regions + 1 for air)",
+                             "no regions");
         const std::size_t order = std::size_t(tf.regionCount() + 1);
         if (!t.is_array() || t.size() != order)
             throw InputError(o.file(), path, std::to_string(order) + " rows (regions + 1 for air)",
@@ -196,7 +204,8 @@ bool Scene::sameDescription(const Scene& o) const {
 
 Scene sceneFromJson(const json& j, const std::string& source) {
     StrictObject root(j, "", source);
-    const int version = root.integer("mvr_scene", 0, 1 << 20);
+    // Any integer is read, so that a wrong one is told the one valid version (not a range).
+    const int version = root.integer("mvr_scene", std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
     if (version != Scene::kVersion)
         root.fail("mvr_scene", "schema version " + std::to_string(Scene::kVersion), std::to_string(version));
     Scene s;
@@ -250,12 +259,15 @@ void checkSceneData(const Scene& s, const std::string& source) {
     s.settings.validate(source, s.volume ? s.volume->dims() : 0);
 }
 
+constexpr std::uint64_t kMaxSceneBytes = std::uint64_t(256) << 20; // a scene is a description, not data
+
 Scene loadScene(const std::filesystem::path& file, bool loadData) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw InputError(file.string(), "", "a readable scene file");
+    // A regular, readable file of bounded size: a FIFO would block for ever, a folder or an
+    // unreadable file is named with its reason (io::regularFileSize).
+    const std::string text = io::readWholeFile(file, kMaxSceneBytes);
     json j;
     try {
-        j = json::parse(in);
+        j = json::parse(text);
     } catch (const json::exception& e) { // parse_error, and out_of_range for a number no double holds (1e400)
         throw InputError(file.string(), "<syntax>", "valid JSON", e.what());
     }
@@ -265,7 +277,15 @@ Scene loadScene(const std::filesystem::path& file, bool loadData) {
     // directory's); it is kept resolved, so a saved copy elsewhere still points at the same folder.
     std::string& cache = s.settings.fullData.indexCache;
     if (!cache.empty() && std::filesystem::path(cache).is_relative()) cache = s.resolve(cache).lexically_normal().string();
-    if (loadData) loadSceneData(s);
+    if (loadData) {
+        try {
+            loadSceneData(s);
+        } catch (const InputError& e) {
+            // A setting that does not fit the data (mip_dimension ≥ D) is the scene's, not the volume's.
+            if (e.field().rfind("settings.", 0) != 0 || e.file() == file.string()) throw;
+            throw InputError(file.string(), e.field(), e.expected() + " (D of " + e.file() + ")", e.found());
+        }
+    }
     return s;
 }
 

@@ -9,6 +9,7 @@
 #include "CliCommon.h"
 
 #include "core/Scene.h"
+#include "core/io/AtomicFile.h"
 #include "core/io/Png.h"
 #include "render/HeadlessContext.h"
 #include "render/RenderSession.h"
@@ -41,7 +42,9 @@ Action addRenderCommand(CLI::App& app) {
         ->check(CLI::Range(1, 1000));
     addSetOption(cmd, o->set);
     return [o]() {
-        // Options first: a typo must not wait for (or be hidden by) loading the scene.
+        // Options first: a typo must not wait for (or be hidden by) loading the scene; an unusable
+        // --out fails now, not after the whole frame was rendered.
+        io::checkWritableTarget(o->out);
         const std::optional<RenderMode> mode =
             o->mode.empty() ? std::nullopt : std::optional<RenderMode>(parseModeOption(o->mode));
         const auto [w, h] = parseSize(o->size);
@@ -50,6 +53,17 @@ Action addRenderCommand(CLI::App& app) {
         Scene scene = loadScene(o->scene);
         if (mode) scene.settings.mode = *mode;
         applySettings(scene, o->set);
+        if (isMaterialMode(scene.settings.mode)) { // material modes draw only the transitions
+            const auto& t = scene.tf.transitions();
+            bool visible = false;
+            for (int a = 0; a < t.order() && !visible; ++a)
+                for (int b = 0; b < t.order() && !visible; ++b) visible = t.at(a, b).a > 0.f;
+            if (!visible)
+                std::fprintf(stderr,
+                             "warning: %s: every material transition (transfer_function.transitions) is transparent "
+                             "(absent or α = 0): the %s image shows only the background\n",
+                             o->scene.c_str(), std::string(renderModeName(scene.settings.mode)).c_str());
+        }
         auto ctx = HeadlessContext::create(backend);
         Renderer renderer(ctx->limits());
         const Camera cam = scene.effectiveCamera();

@@ -4,20 +4,42 @@
 #include "core/io/ByteOrder.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 namespace mvr::io {
 
+std::string errnoText(int err) { return std::strerror(err); }
+std::string errnoText() { return errnoText(errno); }
+
 std::uint64_t regularFileSize(const std::filesystem::path& p) {
+    if (p.empty()) throw InputError("<empty path>", "file", "a file name", "an empty path");
     std::error_code ec;
     const auto st = std::filesystem::status(p, ec);
+    // ENOENT is "no such file"; anything else (a symlink loop, a folder on the way that cannot be
+    // searched, a name too long) is said as the system says it.
+    if (ec && ec != std::errc::no_such_file_or_directory)
+        throw InputError(p.string(), "file", "an existing file", ec.message());
     if (ec || !std::filesystem::exists(st))
         throw InputError(p.string(), "file", "an existing file", "no such file");
     if (!std::filesystem::is_regular_file(st))
         throw InputError(p.string(), "file", "a regular file",
-                         std::filesystem::is_directory(st) ? "a directory" : "not a regular file");
+                         std::filesystem::is_directory(st) ? "a directory"
+                         : std::filesystem::is_fifo(st)    ? "a FIFO (named pipe)"
+                         : std::filesystem::is_socket(st)  ? "a socket"
+                         : std::filesystem::is_character_file(st) || std::filesystem::is_block_file(st) ? "a device"
+                                                                                                       : "not a regular file");
+    // Readable by this process (a file with no read permission must say so, not fail later in a
+    // library with "no header found").
+    const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+    if (fd < 0) throw InputError(p.string(), "file", "a readable file", errnoText());
+    ::close(fd);
     const auto size = std::filesystem::file_size(p, ec);
     if (ec) throw InputError(p.string(), "file", "a readable file", ec.message());
     return size;
@@ -25,7 +47,7 @@ std::uint64_t regularFileSize(const std::filesystem::path& p) {
 
 void readExact(const std::filesystem::path& p, std::uint64_t offset, void* dst, std::size_t count) {
     std::ifstream in(p, std::ios::binary);
-    if (!in) throw InputError(p.string(), "file", "a readable file", "cannot open");
+    if (!in) throw InputError(p.string(), "file", "a readable file", "cannot open: " + errnoText());
     in.seekg(std::streamoff(offset));
     in.read(static_cast<char*>(dst), std::streamsize(count));
     if (!in || std::size_t(in.gcount()) != count)

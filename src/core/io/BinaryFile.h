@@ -11,7 +11,12 @@
 
 namespace mvr::io {
 
-// Size of a regular file; InputError(field "file") if it is missing, a folder or unreadable.
+// strerror of errno (or of `err`), for the "found" part of a message.
+std::string errnoText();
+std::string errnoText(int err);
+
+// Size of a regular file; InputError(field "file") if it is missing, a folder, a FIFO/device,
+// a symlink loop or unreadable (the system's reason: "Permission denied", …).
 std::uint64_t regularFileSize(const std::filesystem::path& p);
 
 // Reads exactly `count` bytes at `offset` into dst; InputError(field "file length") if the file is shorter.

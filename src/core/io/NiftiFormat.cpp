@@ -181,8 +181,15 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
     }
     std::vector<unsigned char> raw;
     {
-        znzFile fp = znzopen(nim->iname, "rb", gz ? 1 : 0);
-        if (znz_isnull(fp)) throw InputError(nim->iname, "file", "a readable file", "cannot open");
+        // Closed on every path (an exception below must not leak the handle and zlib's state).
+        struct ZnzCloser {
+            znzFile f;
+            ~ZnzCloser() {
+                if (!znz_isnull(f)) znzclose(f);
+            }
+        } guard{znzopen(nim->iname, "rb", gz ? 1 : 0)};
+        znzFile fp = guard.f;
+        if (znz_isnull(fp)) throw InputError(nim->iname, "file", "a readable file", "cannot open: " + errnoText());
         // fseek and gzseek disagree on return values; the position afterwards is what matters.
         znzseek(fp, znz_off_t(nim->iname_offset), SEEK_SET);
         if (znztell(fp) == znz_off_t(nim->iname_offset)) {
@@ -195,11 +202,22 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
                 const std::size_t at = raw.size();
                 raw.resize(at + want);
                 const std::size_t got = znzread(raw.data() + at, 1, want, fp);
+                // gzread's −1 (a CRC or deflate error) comes back as a huge size_t.
+                if (got > want)
+                    throw InputError(nim->iname, "data", gz ? "an intact gzip stream" : "a readable file",
+                                     gz ? "a corrupt gzip stream (CRC or deflate error) after uncompressed byte " +
+                                              std::to_string(std::uint64_t(nim->iname_offset) + at)
+                                        : "a read error");
                 raw.resize(at + got);
                 if (got < want) break;
             }
+            // zlib checks the CRC only when it reaches the trailer: read past the data to get there.
+            unsigned char extra[64];
+            if (gz && raw.size() == bytes && znzread(extra, 1, sizeof extra, fp) > sizeof extra)
+                throw InputError(nim->iname, "data", "an intact gzip stream",
+                                 "a corrupt gzip stream (CRC or deflate error) after the " +
+                                     std::to_string(std::uint64_t(nim->iname_offset) + bytes) + " bytes of header and data");
         }
-        znzclose(fp);
         if (raw.size() != bytes)
             throw InputError(nim->iname, "file length",
                              std::to_string(std::uint64_t(nim->iname_offset) + bytes) + " bytes of (uncompressed) header and data",

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -217,6 +218,60 @@ void precheckDataFileField(const std::filesystem::path& header) {
     }
 }
 
+// Teem's ASCII decoder reads each value with fscanf("%s") into a fixed 1 025-byte buffer
+// (AIR_STRLEN_HUGE): a longer token overruns its stack. No number needs more than a few dozen
+// characters, so the text is scanned first and a long token is refused here.
+constexpr std::size_t kMaxAsciiToken = 256;
+
+// Scans `f` from `offset` for a whitespace-separated token longer than kMaxAsciiToken.
+void checkAsciiTokens(const std::filesystem::path& f, std::uint64_t offset, const std::filesystem::path& header) {
+    std::ifstream in(f, std::ios::binary);
+    if (!in) return; // Teem reports it
+    in.seekg(std::streamoff(offset));
+    std::vector<char> buf(std::size_t(1) << 16);
+    std::size_t run = 0;
+    std::uint64_t at = offset;
+    while (in) {
+        in.read(buf.data(), std::streamsize(buf.size()));
+        const std::size_t got = std::size_t(in.gcount());
+        for (std::size_t i = 0; i < got; ++i, ++at) {
+            const unsigned char c = static_cast<unsigned char>(buf[i]);
+            if (c == ' ' || (c >= '\t' && c <= '\r')) {
+                run = 0;
+            } else if (++run > kMaxAsciiToken) {
+                throw InputError(header.string(), "data",
+                                 "ASCII values of at most " + std::to_string(kMaxAsciiToken) + " characters each",
+                                 "a value longer than that at byte " + std::to_string(at - kMaxAsciiToken) + " of " +
+                                     f.string());
+            }
+        }
+        if (got == 0) break;
+    }
+}
+
+// Where attached data starts: after the blank line that ends the header.
+std::uint64_t attachedDataOffset(const std::filesystem::path& header) {
+    std::ifstream in(header, std::ios::binary);
+    std::string line;
+    std::uint64_t at = 0;
+    while (std::getline(in, line)) {
+        at += line.size() + 1;
+        if (line.empty() || line == "\r") return at;
+    }
+    return at;
+}
+
+// The offset in a detached data file after its "line skip" lines (Teem skips them first).
+std::uint64_t lineSkipOffset(const std::filesystem::path& f, unsigned lines) {
+    std::ifstream in(f, std::ios::binary);
+    std::uint64_t at = 0;
+    for (unsigned i = 0; i < lines && in; ++i) {
+        in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+        at = in ? std::uint64_t(in.tellg()) : at;
+    }
+    return at;
+}
+
 // Deflate's output is at least 1/1032 of its input (RFC 1951: a 258-byte match in 2 bits, ≈ 1032:1).
 constexpr std::uint64_t kMaxDeflateRatio = 1032;
 
@@ -283,6 +338,12 @@ Volume readNrrdVolume(const std::filesystem::path& p) {
         // (bzip2 and the zero run-length encoding have no useful ratio bound: left to Teem.)
         if (!need.empty())
             throw InputError(file, "file length", "at least " + need, std::to_string(have) + " bytes in the data file(s)");
+        if (enc == nrrdEncodingAscii) {
+            const std::vector<std::filesystem::path> files = dataFiles(io.nio, p);
+            const bool attached = files.size() == 1 && files[0] == p;
+            for (const std::filesystem::path& f : files)
+                checkAsciiTokens(f, attached ? attachedDataOffset(p) : lineSkipOffset(f, io.nio->lineSkip), p);
+        }
     }
     auto h = std::make_unique<NrrdHandle>();
     if (nrrdLoad(h->n, file.c_str(), nullptr)) throw InputError(file, "data", "a complete NRRD data section", biffMessage());

@@ -133,7 +133,7 @@ Volume readRawVolume(const std::filesystem::path& p) {
 
     std::vector<float> values(static_cast<std::size_t>(n));
     std::ifstream in(p, std::ios::binary);
-    if (!in) throw InputError(file, "file", "a readable file", "cannot open");
+    if (!in) throw InputError(file, "file", "a readable file", "cannot open: " + errnoText());
     if (*type == ScalarType{'f', 4} && bigEndian == kHostBigEndian) {
         in.read(reinterpret_cast<char*>(values.data()), std::streamsize(expected));
         if (!in) throw InputError(file, "file length", std::to_string(expected) + " bytes", "a read error");

@@ -82,6 +82,12 @@ void writeVolume(const Volume& v, const std::filesystem::path& p, VolumeFormat f
 
 std::vector<std::uint8_t> readMask(const std::filesystem::path& p, VolumeSize expected) {
     if (endsWith(lowerName(p), ".npy")) return maskFromNpy(p, expected);
+    try {
+        (void)volumeFormatFromPath(p);
+    } catch (const InputError&) { // a mask may also be .npy: say so
+        throw InputError(p.string(), "extension", "a mask file (.npy, .nii, .nii.gz, .nrrd, .nhdr, .raw, .bin)",
+                         p.extension().empty() ? "no extension" : "'" + p.extension().string() + "'");
+    }
     const Volume v = readVolume(p);
     if (v.dims() != 1) throw InputError(p.string(), "dims", "1 value per voxel (a mask)", std::to_string(v.dims()));
     if (!(v.size() == expected))
