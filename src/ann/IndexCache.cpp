@@ -3,6 +3,7 @@
 #include "ann/ContentHash.h"
 #include "ann/IndexFile.h"
 #include "ann/NeighborIndexFactory.h"
+#include "core/io/TemporaryFiles.h"
 
 #include <signal.h>
 #include <unistd.h>
@@ -12,6 +13,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <mutex>
+#include <set>
 #include <sstream>
 #include <system_error>
 
@@ -29,23 +32,22 @@ std::string hex16(std::uint64_t v) {
 }
 
 // Temporaries that a killed process left in the cache folder ("<name>.tmp-<pid>-<n>", from
-// NeighborIndex::save before its rename, or from earlier versions' hnsw staging copies): removed
-// once their process is gone and they are an hour old (the age spares a process of another
-// machine sharing the folder, whose pid means nothing here). Returns how many were removed.
-int sweepStaleTemporaries(const std::filesystem::path& folder) {
-    int removed = 0;
-    std::error_code ec;
-    const auto now = std::filesystem::file_time_type::clock::now();
-    for (std::filesystem::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
-        long pid = 0;
-        if (!it->is_regular_file(ec) || !IndexFile::parseTemporary(it->path().filename().string(), pid)) continue;
-        if (pid <= 0 || pid == long(::getpid())) continue;
-        if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) continue; // alive (or not ours to ask)
-        const auto t = std::filesystem::last_write_time(it->path(), ec);
-        if (ec || now - t < std::chrono::hours(1)) continue;
-        removed += std::filesystem::remove(it->path(), ec) ? 1 : 0;
-    }
-    return removed;
+// NeighborIndex::save before its rename): removed when their process is gone from this machine and
+// no writer holds their lock (io::TemporaryFileGuard; a writer of another machine sharing the
+// folder holds it, so its unknown pid does not matter). Returns how many were removed.
+int sweepStaleTemporaries(const std::filesystem::path& folder) { return io::sweepDeadTemporaries(folder, ""); }
+
+// An unusable cache folder or a failed save is said once per folder and process on stderr (the
+// note and the log carry it every time): otherwise every run silently rebuilds.
+void warnOnce(const std::filesystem::path& folder, const std::string& why) {
+    static std::mutex m;
+    static std::set<std::string> said;
+    std::lock_guard<std::mutex> lock(m);
+    if (!said.insert(folder.string()).second) return;
+    std::fprintf(stderr, "mvr: warning: the index cache in %s is not written (%s); the index is rebuilt on every run "
+                         "(set full_data.index_cache or XDG_CACHE_HOME to a writable folder)\n",
+                 folder.string().c_str(), why.c_str());
+    std::fflush(stderr);
 }
 
 } // namespace
@@ -149,6 +151,7 @@ IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& 
         std::filesystem::create_directories(folder, ec);
         if (ec || !std::filesystem::is_directory(folder)) {
             r.note = "cache folder " + folder.string() + " unusable: " + (ec ? ec.message() : "not a directory");
+            warnOnce(folder, "unusable folder: " + (ec ? ec.message() : std::string("not a directory")));
         } else {
             folderOk = true;
             r.file = folder / fileName(params.backend, r.key);
@@ -204,6 +207,7 @@ IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& 
                 const std::string why = "could not save the index (" + std::string(e.what()) + ")";
                 r.note = r.note.empty() ? why : r.note + "; " + why;
                 log(why);
+                warnOnce(r.file.parent_path(), why);
             }
             r.saveSeconds = secondsSince(t0);
         }

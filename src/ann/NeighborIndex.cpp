@@ -1,5 +1,7 @@
 #include "ann/NeighborIndex.h"
 
+#include "core/io/TemporaryFiles.h"
+
 #include "ann/IndexFile.h"
 #include "ann/ThreadCount.h"
 
@@ -157,6 +159,7 @@ void NeighborIndex::save(const std::filesystem::path& path, std::uint64_t key) c
     try {
         FilePtr f(std::fopen(tmp.c_str(), "w+b"));
         if (!f) fail(path, "cannot create " + tmp.string() + ": " + std::strerror(errno));
+        const io::TemporaryFileGuard guard(tmp); // a SIGINT/SIGTERM removes it; its lock says "alive"
         IndexFileHeader h;
         h.backend = backend();
         h.d = d_;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -245,11 +247,47 @@ TEST(IndexCache, FolderIsCreatedAndAnUnusableFolderOnlyCostsTheCache) {
 
     std::ofstream(dir.path() / "file") << "not a folder";
     p.indexCache = (dir.path() / "file").string();
+    ::testing::internal::CaptureStderr();
     const IndexCacheResult bad = IndexCache().lookup(vol, p);
+    const IndexCacheResult again = IndexCache().lookup(vol, p);
+    const std::string said = ::testing::internal::GetCapturedStderr();
     EXPECT_FALSE(bad.saved);
     EXPECT_FALSE(bad.note.empty());
     ASSERT_TRUE(bad.index);
     EXPECT_EQ(bad.index->size(), bad.source->uniqueCount());
+    EXPECT_FALSE(again.saved);
+    // Issue 21 finding 6: said once on stderr (not silently skipped, not once per lookup).
+    const std::string folder = (dir.path() / "file").string();
+    const std::size_t first = said.find("index cache in " + folder + " is not written");
+    EXPECT_NE(first, std::string::npos) << said;
+    EXPECT_EQ(said.find("index cache in " + folder, first + 1), std::string::npos) << said;
+}
+
+TEST(IndexCache, AFailedSaveIsSaidOnce) {
+    // A folder that exists but cannot be written (read-only: full disks fail the same path).
+    TempDir dir;
+    const Volume vol = makeVolume(10);
+    FullDataParams p = cacheParams(dir);
+    const std::filesystem::path ro = dir.path() / "ro";
+    std::filesystem::create_directories(ro);
+    p.indexCache = ro.string();
+    if (::geteuid() == 0) {
+        // Root writes read-only folders: /proc/self is a folder no one may create files in.
+        p.indexCache = "/proc/self";
+    } else {
+        std::filesystem::permissions(ro, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    }
+    ::testing::internal::CaptureStderr();
+    const IndexCacheResult a = IndexCache().lookup(vol, p);
+    const IndexCacheResult b = IndexCache().lookup(vol, p);
+    const std::string said = ::testing::internal::GetCapturedStderr();
+    std::filesystem::permissions(ro, std::filesystem::perms::owner_all);
+    EXPECT_FALSE(a.saved);
+    EXPECT_FALSE(b.saved);
+    EXPECT_NE(a.note.find("could not save"), std::string::npos) << a.note;
+    const std::size_t first = said.find("is not written");
+    EXPECT_NE(first, std::string::npos) << said;
+    EXPECT_EQ(said.find("is not written", first + 1), std::string::npos) << said;
 }
 
 class EnvGuard {
@@ -313,13 +351,22 @@ TEST(IndexCache, TemporariesOfKilledProcessesAreSweptOthersKept) {
     };
     const auto stale = make("hnsw-0123456789abcdef.mvrann.tmp-" + dead + "-0", true);
     const auto staleCopy = make("hnsw-payload.tmp-" + dead + "-1", true);
-    const auto recent = make("hnsw-0123456789abcdef.mvrann.tmp-" + dead + "-2", false); // maybe another machine's
+    // Issue 21 finding 6: a fresh orphan (a signal during the write, then the next run at once)
+    // was kept for an hour; it goes at the next start now, its writer's pid being gone and its lock free.
+    const auto recent = make("hnsw-0123456789abcdef.mvrann.tmp-" + dead + "-2", false);
+    // A writer of another machine sharing the folder (its pid means nothing here) holds the lock.
+    const auto locked = make("hnsw-0123456789abcdef.mvrann.tmp-" + dead + "-4", false);
+    const int lockFd = ::open(locked.c_str(), O_RDONLY);
+    ASSERT_GE(lockFd, 0);
+    ASSERT_EQ(::flock(lockFd, LOCK_EX), 0);
     const auto alive = make("hnsw-0123456789abcdef.mvrann.tmp-" + std::to_string(::getppid()) + "-3", true);
     const auto user = make("notes.txt", true);
     const IndexCacheResult r = IndexCache().lookup(vol, p);
+    ::close(lockFd);
     EXPECT_FALSE(std::filesystem::exists(stale));
     EXPECT_FALSE(std::filesystem::exists(staleCopy));
-    EXPECT_TRUE(std::filesystem::exists(recent));
+    EXPECT_FALSE(std::filesystem::exists(recent));
+    EXPECT_TRUE(std::filesystem::exists(locked));
     EXPECT_TRUE(std::filesystem::exists(alive));
     EXPECT_TRUE(std::filesystem::exists(user));
     EXPECT_TRUE(r.saved) << r.note;
