@@ -3,6 +3,7 @@
 #include "ann/ThreadCount.h"
 #include "pipeline/CpuSampleCollector.h"
 #include "pipeline/DirectSpan.h"
+#include "pipeline/ScaledVolume.h"
 
 #include <algorithm>
 #include <chrono>
@@ -43,6 +44,7 @@ bool FullDataPipeline::prepareImpl(std::shared_ptr<const Volume> volume, std::sh
                                    const FullDataParams& params, const ViewSpec& viewIn, const RayPlan* given,
                                    std::uint64_t planId) {
     if (!volume || !embedding || volume->empty()) throw std::invalid_argument("FullDataPipeline: no volume/embedding");
+    volume = workingVolume(volume); // extreme values: a power-of-two scaled copy (ScaledVolume.h)
     embedding->requireSize(volume->voxelCount());
     clearCancel();
     ViewSpec view = viewIn;

@@ -7,6 +7,8 @@
 #include "pipeline/RayBatch.h"
 #include "pipeline/RayCompositor.h"
 
+#include "pipeline/ScaledVolume.h"
+
 #include <algorithm>
 #include <chrono>
 
@@ -18,9 +20,11 @@ PositionField::Key PositionField::keyFor(const Volume& v, const Embedding& e, co
             PositionCacheKey::positionParams(IndexProvider::indexParams(p, v)), factor};
 }
 
-bool PositionField::build(const Volume& volume, const Embedding& embedding, const FullDataParams& params, int factor,
+bool PositionField::build(const Volume& given, const Embedding& embedding, const FullDataParams& params, int factor,
                           const SearchResources& resources, const ann::ProgressFn& progress,
                           const std::atomic<bool>* cancel) {
+    const std::shared_ptr<const Volume> scaled = scaledCopyFor(given); // extreme values (ScaledVolume.h)
+    const Volume& volume = scaled ? *scaled : given;
     if (factor < 1 || factor > 8)
         throw InputError("<settings>", "settings.full_data.field_factor", "a factor in [2, 4]", std::to_string(factor));
     const auto t0 = std::chrono::steady_clock::now();

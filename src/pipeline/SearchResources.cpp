@@ -2,6 +2,7 @@
 
 #include "ann/NeighborIndexFactory.h"
 #include "ann/SearchParams.h"
+#include "pipeline/ScaledVolume.h"
 
 #include <algorithm>
 
@@ -31,7 +32,9 @@ std::string IndexProvider::identity(const FullDataParams& requested, const Volum
     return std::string(annBackendName(params.backend)) + " " + ann::makeNeighborIndex(params)->buildParams();
 }
 
-IndexHandle IndexProvider::get(const Volume& volume, const FullDataParams& requested, const ann::ProgressFn& progress) {
+IndexHandle IndexProvider::get(const Volume& given, const FullDataParams& requested, const ann::ProgressFn& progress) {
+    const std::shared_ptr<const Volume> scaled = scaledCopyFor(given); // extreme values (ScaledVolume.h)
+    const Volume& volume = scaled ? *scaled : given;
     const FullDataParams params = indexParams(requested, volume);
     const std::string build = ann::makeNeighborIndex(params)->buildParams(); // validates too
     const Key key{volume.revision(), params.backend, build};
@@ -74,8 +77,10 @@ IndexHandle IndexProvider::get(const Volume& volume, const FullDataParams& reque
     return h; // the lock is released after the entry is in: a woken waiter finds it
 }
 
-void SearchResources::update(const Volume& volume, const Embedding& embedding, const FullDataParams& params,
+void SearchResources::update(const Volume& given, const Embedding& embedding, const FullDataParams& params,
                              const ann::ProgressFn& progress, IndexProvider* provider) {
+    const std::shared_ptr<const Volume> scaled = scaledCopyFor(given); // extreme values (ScaledVolume.h)
+    const Volume& volume = scaled ? *scaled : given;
     embedding.requireSize(volume.voxelCount());
     IndexProvider& p = provider ? *provider : IndexProvider::shared();
     IndexHandle h = p.get(volume, params, progress);

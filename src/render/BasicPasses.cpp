@@ -94,8 +94,9 @@ public:
         : size_(volumeSize(s)), step_(float(s.settings.stepSize)),
           channel_(channelVolume(*s.volume, s.settings.mipDimension)) {
         const ValueRange r = s.volume->unmaskedRange(s.settings.mipDimension);
-        min_ = r.min;
-        max_ = r.max;
+        const double scale = channelScale(*s.volume, s.settings.mipDimension); // channel_'s (VoxelTables.h)
+        min_ = float(r.min * scale);
+        max_ = float(r.max * scale);
         const FloatBox box = shaderClipBox(s);
         lo_ = glm::dvec3(box.lo);
         hi_ = glm::dvec3(box.hi);
@@ -131,7 +132,8 @@ public:
         t.channelVolume.update(*s.volume, s.settings.mipDimension);
         b.bind("uChannelVolume", t.channelVolume.texture());
         const ValueRange r = s.volume->unmaskedRange(s.settings.mipDimension); // what shows; masked voxels are air
-        b.program().setUniform("uChannelRange", glm::vec2(r.min, r.max));
+        const double scale = channelScale(*s.volume, s.settings.mipDimension); // the table's (VoxelTables.h)
+        b.program().setUniform("uChannelRange", glm::vec2(float(r.min * scale), float(r.max * scale)));
         return nullptr;
     }
     std::unique_ptr<ModeOracle> oracle(const Scene& s) const override { return std::make_unique<MipOracle>(s); }

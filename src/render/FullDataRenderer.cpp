@@ -8,6 +8,7 @@
 #include "core/Color.h"
 #include "core/Error.h"
 #include "core/derived/VoxelTables.h"
+#include "pipeline/ScaledVolume.h"
 #include "pipeline/RayPlanner.h"
 #include "render/ShaderLibrary.h"
 #include "render/gl/GlError.h"
@@ -305,7 +306,8 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
     const auto t0 = Clock::now();
     const FullDataParams& params = rs.fullData;
     if (collectorKind_ == FullDataCollector::Gpu) {
-        atlas_.update(*scene.volume, limits_);
+        // The values the pipeline works on (extreme ones scaled by a power of two, pipeline/ScaledVolume.h).
+        atlas_.update(*pipeline::workingVolume(scene.volume), limits_);
         if (!gpuCollector_) gpuCollector_ = std::make_shared<FullDataGpuCollector>(atlas_, limits_);
         pipeline_.setCollector(gpuCollector_);
     } else {

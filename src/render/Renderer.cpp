@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/RayGeometry.h"
+#include "core/derived/VoxelTables.h"
 #include "render/ModePass.h"
 #include "render/ShaderLibrary.h"
 #include "render/gl/GlError.h"
@@ -165,7 +166,8 @@ FrameStats Renderer::renderBaseline(const Scene& scene, const Camera& camera, in
     binder.bind("uChannelVolume", tables_.channelVolume.texture());
     binder.bind("uRamp", tables_.ramp.texture());
     const ValueRange r = scene.volume->unmaskedRange(0);
-    p.setUniform("uChannelRange", glm::vec2(r.min, r.max));
+    const double s = channelScale(*scene.volume, 0); // the table's scale (VoxelTables.h)
+    p.setUniform("uChannelRange", glm::vec2(float(r.min * s), float(r.max * s)));
     p.setUniform("uSkipEmpty", false);
     binder.bind("uOccupancy", emptyOccupancy_);
     p.setUniform("uBrickSize", 1.f);

@@ -1,5 +1,8 @@
 #include "core/derived/VoxelTables.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace mvr {
 
 std::vector<float> premultipliedColorVolume(const Volume& v, const Embedding& e, const ColorTfImage& tf) {
@@ -34,12 +37,21 @@ std::vector<float> embeddingVolume(const Volume& v, const Embedding& e) {
     return out;
 }
 
+double channelScale(const Volume& v, int channel) {
+    const ValueRange r = v.range(channel);
+    const double maxAbs = std::max(std::fabs(double(r.min)), std::fabs(double(r.max)));
+    if (maxAbs == 0.0) return 1.0;
+    const int e = std::ilogb(maxAbs);
+    return e >= -40 && e <= 40 ? 1.0 : std::ldexp(1.0, -e);
+}
+
 std::vector<float> channelVolume(const Volume& v, int channel) {
     const std::int64_t n = v.voxelCount();
+    const double s = channelScale(v, channel);
     std::vector<float> out(2 * static_cast<std::size_t>(n), 0.f);
     for (std::int64_t i = 0; i < n; ++i) {
         if (v.masked(i)) continue;
-        out[2 * std::size_t(i)] = v.voxel(i)[channel];
+        out[2 * std::size_t(i)] = float(double(v.voxel(i)[channel]) * s);
         out[2 * std::size_t(i) + 1] = 1.f;
     }
     return out;

@@ -20,7 +20,12 @@ std::vector<float> embeddingVolume(const Volume& v, const Embedding& e);
 // (x·o, o) per voxel for one channel x, o = 0 for masked voxels, 1 otherwise (2 floats per voxel):
 // filtered trilinearly, x·o / o is the unmasked corners' mean and o < ½ is air (the `embedded`
 // mode's rule), so MIP neither shows masked voxels nor lets them drag their neighbours.
+// x is multiplied by channelScale(v, channel): 1 for ordinary values, else the power of two that
+// brings the channel's largest magnitude into [1, 2) — a GPU flushes denormals (×1e-40 data) to
+// zero and overflows on (max − min) of ±FLT_MAX data; a power of two is exact, so min/max scaled
+// by it give the unscaled image. Users of the table scale the channel's range the same way.
 std::vector<float> channelVolume(const Volume& v, int channel);
+double channelScale(const Volume& v, int channel);
 
 // Material ID per voxel (uint8): the material-ID texel at the voxel's embedding position; masked → 0.
 std::vector<std::uint8_t> materialVolume(const Volume& v, const Embedding& e, const MaterialIdImage& ids);
