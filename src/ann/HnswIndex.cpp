@@ -84,8 +84,13 @@ HnswIndex::HnswIndex(int M, int efConstruction, int ef, int buildThreads)
 
 HnswIndex::~HnswIndex() = default;
 
+int HnswIndex::effectiveBuildThreads() const { return buildThreads_ == 0 ? 1 : resolveThreads(buildThreads_); }
+
 std::string HnswIndex::buildParams() const {
-    return "M=" + std::to_string(M_) + ";efC=" + std::to_string(efConstruction_) + ";seed=" + std::to_string(kSeed);
+    // A threaded graph differs from build to build: its key says so, so that it never stands for
+    // the reproducible serial build (whose key has no such part).
+    return "M=" + std::to_string(M_) + ";efC=" + std::to_string(efConstruction_) + ";seed=" + std::to_string(kSeed) +
+           (effectiveBuildThreads() > 1 ? ";build=threaded" : "");
 }
 
 SearchParams HnswIndex::searchParams() const {
@@ -113,7 +118,7 @@ void HnswIndex::buildImpl(const float* data, std::int64_t n, int d, const Progre
     ProgressReporter report(progress, "add", n);
     // Internal label = position; NeighborIndex maps positions to the caller's labels.
     alg->addPoint(data, 0);
-    const int threads = std::min<std::int64_t>(resolveThreads(buildThreads_), std::max<std::int64_t>(n / 64, 1));
+    const int threads = int(std::min<std::int64_t>(effectiveBuildThreads(), std::max<std::int64_t>(n / 64, 1)));
     if (threads <= 1) {
         for (std::int64_t i = 1; i < n; ++i) {
             alg->addPoint(data + std::size_t(i) * std::size_t(d), std::size_t(i));

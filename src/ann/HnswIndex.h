@@ -1,10 +1,13 @@
 #pragma once
 // hnswlib 0.6.2 HierarchicalNSW<float> with L2Space (squared Euclidean) — mvr's default backend.
 //
-// Determinism: with buildThreads == 1 the build is deterministic (points are inserted in order and
-// the level generator has a fixed seed), so two builds of the same data search identically. With
-// more threads insertion order depends on scheduling and the graph differs from run to run (hnswlib
-// supports concurrent addPoint; concurrent add and search it does not, and we never do that).
+// Determinism: the default build (buildThreads 0 or 1) is serial and deterministic (points are
+// inserted in order and the level generator has a fixed seed), so two builds of the same data
+// search identically and two fresh caches give the same image. Only an explicit buildThreads ≥ 2
+// builds on threads: insertion order then depends on scheduling and the graph differs from run to
+// run, and buildParams() (so the cache key) says ";build=threaded" (hnswlib supports concurrent
+// addPoint; concurrent add and search it does not, and we never do that). The cost of the serial
+// default is measured in src/ann/README.md.
 // `ef` is a search-time parameter hnswlib does not store in its files; it is re-applied after load.
 #include "ann/NeighborIndex.h"
 
@@ -29,10 +32,11 @@ public:
     SearchParams searchParams() const override;
     void setEf(int ef);
     int ef() const { return ef_; }
-    // 1 = deterministic serial build; 0 = all cores; does not change what the index means, so it
-    // is not a build parameter (not in the cache key).
+    // 0 or 1 = the deterministic serial build; N ≥ 2 = a threaded build on N threads (not
+    // reproducible; marked in buildParams, so cached apart).
     void setBuildThreads(int threads) { buildThreads_ = threads; }
     int buildThreads() const { return buildThreads_; }
+    int effectiveBuildThreads() const; // 1 for 0 and 1
     // Searches with hnswlib's own searchKnn instead of mvr's scratch-buffer search (HnswSearch.h):
     // the same results, slower (shared atomic counters, a mutex and allocations per query). Kept
     // as the oracle the faster path is tested against.

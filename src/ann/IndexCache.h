@@ -6,8 +6,9 @@
 // (NeighborIndex::buildParams), W×H×Z×D, every value, the mask and the merge result of
 // VoxelIndexSource. The reference plugin keyed only by M, efC, D and N and silently loaded another
 // dataset's index (docs/decisions.md D8); here a different dataset is a different key and a different file.
-// Search parameters (ef, nprobe, checks) and the thread count are not in the key: they do not change
-// the built structure and are re-applied after every load.
+// Search parameters (ef, nprobe, checks) and the search thread count are not in the key: they do
+// not change the built structure and are re-applied after every load. (A threaded HNSW build,
+// threads ≥ 2, is marked in buildParams: it is not reproducible, HnswIndex.h.)
 //
 // A file is used only if its header (magic, version, backend, key, n, d, parameters), its payload
 // hash and its labels all match; anything else — stale, truncated, corrupt, unreadable — is rebuilt
@@ -49,7 +50,8 @@ struct IndexCacheResult {
 
 class IndexCache {
 public:
-    static constexpr std::uint32_t kKeyVersion = 1;
+    // 2: HNSW's default build became serial (issue 21); files of 1 may hold threaded graphs.
+    static constexpr std::uint32_t kKeyVersion = 2;
     using LogFn = std::function<void(const std::string&)>;
 
     IndexCache() = default;

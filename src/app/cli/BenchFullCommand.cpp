@@ -538,6 +538,9 @@ Action addBenchFullCommand(CLI::App& app) {
                 pipe.setProgress(progress);
                 pipe.preparePlan(scene.volume, scene.embedding, c.params, sub, 1);
                 row.indexSeconds = pipe.stats().indexSeconds;
+                if (row.indexSeconds > 0 && !pipe.resources().index().info.loaded) // a fresh build: its time
+                    std::printf("    index built in %.3f s (%s)\n", pipe.resources().index().info.buildSeconds,
+                                pipe.resources().index().info.index->buildParams().c_str());
                 // Counted once per index (many rows share one).
                 const pipeline::IndexHandle& ih = pipe.resources().index();
                 if (auto* hi = dynamic_cast<const ann::HnswIndex*>(ih.index.get())) {

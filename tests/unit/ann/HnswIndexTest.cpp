@@ -1,10 +1,13 @@
 #include "AnnTestData.h"
 #include "ann/HnswIndex.h"
+#include "ann/NeighborIndexFactory.h"
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
 #include <csignal>
+#include <fstream>
+#include <iterator>
 
 namespace mvr::ann {
 namespace {
@@ -20,6 +23,38 @@ TEST(HnswIndex, SingleThreadedBuildsAreDeterministic) {
     const Knn ra = search(a, q, 8, 2), rb = search(b, q, 8, 1);
     EXPECT_EQ(ra.labels, rb.labels);
     EXPECT_EQ(ra.dist, rb.dist);
+}
+
+// Issue 21 finding 7: two fresh builds with the default settings (threads 0 = all cores) gave
+// different graphs, so two fresh caches of the same key gave different full-mode images. The
+// default build is serial now: the saved files are byte for byte the same. A threaded build is
+// asked for explicitly and its cache key says so.
+TEST(HnswIndex, DefaultBuildIsReproducibleAndThreadedBuildsAreKeyedApart) {
+    const FullDataParams def = FullDataParams::defaults();
+    ASSERT_EQ(def.threads, 0);
+    const std::int64_t n = 6000;
+    const auto x = clusteredPoints(n, 8, 12, 91);
+    std::vector<std::int64_t> labels(static_cast<std::size_t>(n));
+    for (std::int64_t i = 0; i < n; ++i) labels[std::size_t(i)] = i;
+    TempDir dir;
+    std::string bytes[2];
+    for (int r = 0; r < 2; ++r) {
+        const auto index = makeNeighborIndex(def);
+        index->build(x.data(), n, 8, labels);
+        const auto file = dir.path() / ("b" + std::to_string(r) + ".mvrann");
+        index->save(file, 1);
+        std::ifstream in(file, std::ios::binary);
+        bytes[r].assign(std::istreambuf_iterator<char>(in), {});
+    }
+    ASSERT_FALSE(bytes[0].empty());
+    EXPECT_TRUE(bytes[0] == bytes[1]) << "two default builds of the same data differ";
+    const auto serial = makeNeighborIndex(def);
+    FullDataParams threaded = def;
+    threaded.threads = 2;
+    const auto t = makeNeighborIndex(threaded);
+    EXPECT_EQ(serial->buildParams().find("threaded"), std::string::npos) << serial->buildParams();
+    EXPECT_NE(t->buildParams(), serial->buildParams());
+    EXPECT_NE(t->buildParams().find("build=threaded"), std::string::npos) << t->buildParams();
 }
 
 TEST(HnswIndex, UnreachableCountsLayerZeroComponentsTheEntryPointCannotReach) {

@@ -189,7 +189,10 @@ TEST(IndexCache, KeyCoversBuildParametersButNotSearchParameters) {
     EXPECT_NE(changed([](FullDataParams& p) { p.efConstruction = 61; }), k0);
     EXPECT_NE(changed([](FullDataParams& p) { p.backend = AnnBackend::FaissHnsw; }), k0);
     EXPECT_EQ(changed([](FullDataParams& p) { p.ef = 200; }), k0);
-    EXPECT_EQ(changed([](FullDataParams& p) { p.threads = 2; }), k0);
+    // Threads 0 and 1 are the same serial build; an explicit threaded HNSW build is not
+    // reproducible, so its key differs (issue 21 finding 7: an honest key).
+    EXPECT_EQ(changed([](FullDataParams& p) { p.threads = 0; }), k0);
+    EXPECT_NE(changed([](FullDataParams& p) { p.threads = 2; }), k0);
     EXPECT_EQ(changed([](FullDataParams& p) { p.k = 3; }), k0);
     FullDataParams ivf = base;
     ivf.backend = AnnBackend::FaissIvf;
