@@ -9,6 +9,10 @@
 #include "core/io/ScalarDecode.h"
 
 #include <teem/nrrd.h>
+#include <zlib.h>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -159,6 +163,15 @@ std::vector<std::string> numberedNames(const std::string& format, long long lo, 
     return out;
 }
 
+constexpr std::size_t kMaxHeaderLine = 512;
+
+// Control bytes shown as '?' (for messages that quote the file).
+std::string printable(std::string s) {
+    for (char& c : s)
+        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+    return s;
+}
+
 // Before Teem reads the header: it sprintf's a "data file:" format from the file and opens the
 // data files even when told to skip the data (a FIFO blocks it for good). So the field is looked
 // at here first: a format must be safe, and a named data file that exists must be a regular file.
@@ -172,12 +185,27 @@ void precheckDataFileField(const std::filesystem::path& header) {
     while (std::getline(in, line) && read < (std::size_t(1) << 20)) {
         read += line.size() + 1;
         if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (first) { // the magic "NRRD000x"
+        if (first) { // the magic "NRRD000x"; Teem leaks its line buffers on an unknown one
             first = false;
+            if (line.size() != 8 || line.compare(0, 7, "NRRD000") != 0 || line[7] < '1' || line[7] > '5')
+                throw InputError(header.string(), "header", "the magic NRRD0001 … NRRD0005 on the first line",
+                                 "'" + printable(line.substr(0, 40)) + "'");
             continue;
         }
+        // Teem formats a line it cannot parse into a fixed 1 025-byte message buffer (biffAddf):
+        // a longer field line smashes its stack. No field of a 3-D/4-D header needs that much;
+        // comments and key/value pairs (":=", e.g. the channel names) are not limited.
+        if (line.size() > kMaxHeaderLine && line[0] != '#' && line.find(":=") == std::string::npos)
+            throw InputError(header.string(), "header",
+                             "header lines of at most " + std::to_string(kMaxHeaderLine) + " characters",
+                             "a line of " + std::to_string(line.size()) + " characters: '" +
+                                 printable(line.substr(0, 40)) + "…'");
         if (list) {
             if (line.empty()) break;
+            if (line.size() > kMaxHeaderLine)
+                throw InputError(header.string(), "data file",
+                                 "data file names of at most " + std::to_string(kMaxHeaderLine) + " characters",
+                                 std::to_string(line.size()) + " characters");
             names.push_back(line);
             continue;
         }
@@ -272,6 +300,46 @@ std::uint64_t lineSkipOffset(const std::filesystem::path& f, unsigned lines) {
     return at;
 }
 
+// Teem's gzip decoder returns on a corrupt or short stream without closing it (zlib's inflate
+// state, ~56 KB, leaks per failure) and says only "error reading": the streams are inflated here
+// first, each data file from `offset`, so that Teem only ever reads intact data of the right length.
+void checkGzipData(const std::vector<std::filesystem::path>& files, const std::vector<std::uint64_t>& offsets,
+                   std::uint64_t bytes, const std::filesystem::path& header) {
+    std::uint64_t total = 0;
+    std::vector<unsigned char> buf(std::size_t(1) << 16);
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        const int fd = ::open(files[i].c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0) return; // Teem reports it
+        if (::lseek(fd, off_t(offsets[i]), SEEK_SET) != off_t(offsets[i])) {
+            ::close(fd);
+            return;
+        }
+        gzFile g = gzdopen(fd, "rb"); // owns fd
+        if (!g) {
+            ::close(fd);
+            return;
+        }
+        for (;;) {
+            const int got = gzread(g, buf.data(), unsigned(buf.size()));
+            if (got < 0) {
+                int err = 0;
+                const std::string why = gzerror(g, &err);
+                gzclose(g);
+                throw InputError(header.string(), "data", "an intact gzip stream",
+                                 "a corrupt gzip stream in " + files[i].string() + " (" + why + ") after " +
+                                     std::to_string(total) + " bytes");
+            }
+            if (got == 0) break;
+            total += std::uint64_t(got);
+            if (total > bytes + (std::uint64_t(1) << 20)) break; // enough: the rest is Teem's (trailing data)
+        }
+        gzclose(g);
+    }
+    if (total < bytes)
+        throw InputError(header.string(), "file length", std::to_string(bytes) + " bytes of data once decompressed",
+                         std::to_string(total) + " bytes in the gzip data");
+}
+
 // Deflate's output is at least 1/1032 of its input (RFC 1951: a 258-byte match in 2 bits, ≈ 1032:1).
 constexpr std::uint64_t kMaxDeflateRatio = 1032;
 
@@ -338,6 +406,14 @@ Volume readNrrdVolume(const std::filesystem::path& p) {
         // (bzip2 and the zero run-length encoding have no useful ratio bound: left to Teem.)
         if (!need.empty())
             throw InputError(file, "file length", "at least " + need, std::to_string(have) + " bytes in the data file(s)");
+        if (enc == nrrdEncodingGzip && io.nio->byteSkip == 0) {
+            const std::vector<std::filesystem::path> files = dataFiles(io.nio, p);
+            const bool attached = files.size() == 1 && files[0] == p;
+            std::vector<std::uint64_t> offsets;
+            for (const std::filesystem::path& f : files)
+                offsets.push_back(attached ? attachedDataOffset(p) : lineSkipOffset(f, io.nio->lineSkip));
+            checkGzipData(files, offsets, bytes, p);
+        }
         if (enc == nrrdEncodingAscii) {
             const std::vector<std::filesystem::path> files = dataFiles(io.nio, p);
             const bool attached = files.size() == 1 && files[0] == p;

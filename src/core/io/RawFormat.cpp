@@ -77,10 +77,12 @@ Volume readRawVolume(const std::filesystem::path& p) {
         throw InputError(sidecar, "json", "valid JSON", e.what());
     }
     if (!j.is_object()) throw InputError(sidecar, "json", "a JSON object", typeOf(j));
-    for (const auto& [key, _] : j.items())
+    for (const auto& item : j.items()) { // (a named key: clang 14 cannot capture a structured binding)
+        const std::string key = item.key();
         if (std::find_if(std::begin(kKeys), std::end(kKeys), [&](const char* k) { return key == k; }) == std::end(kKeys))
             throw InputError(sidecar, key, "only the keys size, dims, dtype, endian, spacing, origin, dim_names",
                              "unknown key '" + key + "'");
+    }
 
     if (!j.contains("size")) throw InputError(sidecar, "size", "a \"size\": [W, H, Z] entry", "none");
     const json& js = j["size"];

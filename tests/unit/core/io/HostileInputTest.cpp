@@ -38,6 +38,31 @@ TEST_F(HostileInputTest, NrrdAsciiLongTokenIsRefusedBeforeTeem) {
     EXPECT_TRUE(contains(d->what(), "text-long-token.ascii")) << "names the data file: " << d->what();
 }
 
+// Found by the fuzz suite (tests/fuzz, fuzz_nrrd): an unparsable header line of ~1 KB smashed the
+// stack in Teem's biffAddf (it formats the line into a fixed buffer); an unknown magic leaked.
+TEST_F(HostileInputTest, NrrdLongFieldLineAndBadMagicAreRefusedBeforeTeem) {
+    const fs::path f = kRegress / "nrrd-long-field-line.nrrd";
+    const auto e = expectInputError([&] { readNrrdVolume(f); }, f, "header");
+    ASSERT_TRUE(e);
+    EXPECT_TRUE(contains(e->what(), "at most 512 characters")) << e->what();
+    writeFile(path("m.nrrd"), "NRRD0999\ntype: float\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n\n    ");
+    expectInputError([&] { readNrrdVolume(path("m.nrrd")); }, path("m.nrrd"), "header");
+    // Long key/value pairs (channel names) and comments are not header fields: still read.
+    std::string names = "mvr_datasets:={\"mvr_datasets\": 1, \"channels\": [\"" + std::string(2000, 'a') + "\"]}";
+    writeFile(path("k.nrrd"), "NRRD0004\n# " + std::string(2000, 'c') + "\ntype: float\ndimension: 3\nsizes: 1 1 1\n" + names +
+                                  "\nencoding: ascii\n\n1.5\n");
+    EXPECT_FLOAT_EQ(readNrrdVolume(path("k.nrrd")).values()[0], 1.5f);
+}
+
+// Found by fuzz_nrrd under LeakSanitizer: a corrupt gzip-encoded NRRD leaked zlib's state in Teem
+// (its decoder returns without closing the stream); the stream is checked before Teem reads it.
+TEST_F(HostileInputTest, NrrdCorruptGzipIsAnInputErrorBeforeTeem) {
+    const fs::path f = kRegress / "nrrd-gzip-corrupt.nrrd";
+    const auto e = expectInputError([&] { readNrrdVolume(f); }, f, "data");
+    ASSERT_TRUE(e);
+    EXPECT_TRUE(contains(e->what(), "corrupt gzip stream")) << e->what();
+}
+
 TEST_F(HostileInputTest, NrrdAsciiOrdinaryTokensStillRead) {
     const Volume v = readNrrdVolume(kRegress / "ascii-ok.nrrd");
     ASSERT_EQ(v.values().size(), 8u);

@@ -1,0 +1,3 @@
+// .csv embeddings (fuzz_embedding.inc).
+#define MVR_FUZZ_EXT ".csv"
+#include "fuzz_embedding.inc"
