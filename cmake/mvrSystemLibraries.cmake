@@ -21,5 +21,7 @@ if(NOT TARGET mvr_teem)
   find_library(MVR_TEEM_LIBRARY teem REQUIRED)
   add_library(mvr_teem INTERFACE IMPORTED)
   target_include_directories(mvr_teem SYSTEM INTERFACE ${MVR_TEEM_INCLUDE_DIR})
-  target_link_libraries(mvr_teem INTERFACE ${MVR_TEEM_LIBRARY})
+  # mvr checks bzip2-encoded data with libbz2 itself before Teem reads it (NrrdFormat.cpp).
+  find_package(BZip2 REQUIRED)
+  target_link_libraries(mvr_teem INTERFACE ${MVR_TEEM_LIBRARY} BZip2::BZip2)
 endif()

@@ -15,8 +15,10 @@ PACKAGES=(
   libglm-dev libhnswlib-dev libfaiss-dev libopenblas-dev libflann-dev liblz4-dev
   # tests (the benchmarks are mvr's own harness: `mvr bench`, `mvr bench-full`)
   libgtest-dev libgmock-dev
+  # the fuzz suite (tests/fuzz: clang's libFuzzer, ASan, UBSan, LSan runtimes) and its bzip2 seeds
+  clang-14 libclang-rt-14-dev
   # JSON, CLI, PNG, compression, volume formats (NIfTI via nifticlib, NRRD via teem)
-  nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev libnifti2-dev libteem-dev
+  nlohmann-json3-dev libcli11-dev libpng-dev zlib1g-dev libbz2-dev libnifti2-dev libteem-dev
   # GUI tests under a virtual X server
   xvfb xauth
   # datasets-scripts/ (Python venv) and the real test data shipped by Debian

@@ -21,3 +21,10 @@ fi
 cmake --preset ci "${mv_args[@]}" >/dev/null
 cmake --build --preset ci -j "$(nproc)"
 ctest --preset ci "$@"
+# The fuzz suite (tests/fuzz, label fuzz): a separate clang build with libFuzzer, ASan, UBSan and
+# LeakSanitizer; each target runs MVR_FUZZ_SECONDS (default 20 s) on the committed corpus, and a
+# crash or a leak fails the run (the input is kept under build/fuzz/artifacts).
+cmake -S tests/fuzz -B build/fuzz -G Ninja -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+  -DMVR_FUZZ_SECONDS="${MVR_FUZZ_SECONDS:-20}" >/dev/null
+cmake --build build/fuzz -j "$(nproc)"
+ctest --test-dir build/fuzz -L fuzz -j "$(nproc)" --output-on-failure

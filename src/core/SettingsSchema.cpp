@@ -193,7 +193,7 @@ std::vector<SettingSpec> buildSchema() {
          "Memory for one batch of samples; a smaller budget means more, smaller batches."},
         MVR_MEMBER(fullData.memoryBudgetMB));
     add({"full_data.threads", T::Int, 0, 1024, "", "Threads", kFull,
-         "Search threads (0 = all cores; 1 builds indexes deterministically)."},
+         "Search threads (0 = all cores); hnsw graphs build serially (reproducible) unless this is 2 or more."},
         MVR_MEMBER(fullData.threads));
     zeroShows("all cores");
     add({"full_data.skip_masked", T::Bool, 0, 0, "", "Skip masked samples", kFull,

@@ -10,6 +10,7 @@
 
 #include <teem/nrrd.h>
 #include <zlib.h>
+#include <bzlib.h>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -340,6 +341,40 @@ void checkGzipData(const std::vector<std::filesystem::path>& files, const std::v
                          std::to_string(total) + " bytes in the gzip data");
 }
 
+// The same for bzip2: Teem's decoder leaks libbz2's state (~3.7 MB) on a corrupt stream.
+void checkBzip2Data(const std::vector<std::filesystem::path>& files, const std::vector<std::uint64_t>& offsets,
+                    std::uint64_t bytes, const std::filesystem::path& header) {
+    std::uint64_t total = 0;
+    std::vector<char> buf(std::size_t(1) << 16);
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        std::FILE* f = std::fopen(files[i].c_str(), "rb");
+        if (!f) return; // Teem reports it
+        if (std::fseek(f, long(offsets[i]), SEEK_SET) != 0) {
+            std::fclose(f);
+            return;
+        }
+        int err = BZ_OK;
+        BZFILE* b = BZ2_bzReadOpen(&err, f, 0, 0, nullptr, 0);
+        std::string bad;
+        while (err == BZ_OK) {
+            const int got = BZ2_bzRead(&err, b, buf.data(), int(buf.size()));
+            if (err == BZ_OK || err == BZ_STREAM_END) total += std::uint64_t(std::max(got, 0));
+            if (total > bytes + (std::uint64_t(1) << 20)) break;
+        }
+        if (err != BZ_OK && err != BZ_STREAM_END) bad = "libbz2 error " + std::to_string(err);
+        int closeErr = BZ_OK;
+        BZ2_bzReadClose(&closeErr, b);
+        std::fclose(f);
+        if (!bad.empty())
+            throw InputError(header.string(), "data", "an intact bzip2 stream",
+                             "a corrupt bzip2 stream in " + files[i].string() + " (" + bad + ") after " +
+                                 std::to_string(total) + " bytes");
+    }
+    if (total < bytes)
+        throw InputError(header.string(), "file length", std::to_string(bytes) + " bytes of data once decompressed",
+                         std::to_string(total) + " bytes in the bzip2 data");
+}
+
 // Deflate's output is at least 1/1032 of its input (RFC 1951: a 258-byte match in 2 bits, ≈ 1032:1).
 constexpr std::uint64_t kMaxDeflateRatio = 1032;
 
@@ -406,13 +441,14 @@ Volume readNrrdVolume(const std::filesystem::path& p) {
         // (bzip2 and the zero run-length encoding have no useful ratio bound: left to Teem.)
         if (!need.empty())
             throw InputError(file, "file length", "at least " + need, std::to_string(have) + " bytes in the data file(s)");
-        if (enc == nrrdEncodingGzip && io.nio->byteSkip == 0) {
+        if ((enc == nrrdEncodingGzip || enc == nrrdEncodingBzip2) && io.nio->byteSkip == 0) {
             const std::vector<std::filesystem::path> files = dataFiles(io.nio, p);
             const bool attached = files.size() == 1 && files[0] == p;
             std::vector<std::uint64_t> offsets;
             for (const std::filesystem::path& f : files)
                 offsets.push_back(attached ? attachedDataOffset(p) : lineSkipOffset(f, io.nio->lineSkip));
-            checkGzipData(files, offsets, bytes, p);
+            if (enc == nrrdEncodingGzip) checkGzipData(files, offsets, bytes, p);
+            else checkBzip2Data(files, offsets, bytes, p);
         }
         if (enc == nrrdEncodingAscii) {
             const std::vector<std::filesystem::path> files = dataFiles(io.nio, p);
