@@ -62,11 +62,16 @@ std::ofstream& AtomicFile::stream() {
 }
 
 void AtomicFile::commit() {
+    errno = 0;
     stream().flush();
-    const bool ok = bool(out_);
+    const bool flushed = bool(out_);
+    const int flushErr = errno;
     out_.close();
-    if (!ok) throw std::runtime_error(target_.string() + ": write failed (disk full or I/O error" +
-                                      (errno ? std::string(": ") + std::strerror(errno) : std::string()) + ")");
+    const bool ok = flushed && bool(out_);
+    const int err = flushErr ? flushErr : errno;
+    if (!ok)
+        throw std::runtime_error(target_.string() + ": write failed (" +
+                                 (err ? std::string(std::strerror(err)) : std::string("disk full or I/O error")) + ")");
     std::error_code ec;
     std::filesystem::rename(temp_, target_, ec);
     if (ec && std::filesystem::is_directory(target_)) {

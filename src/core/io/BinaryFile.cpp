@@ -68,8 +68,11 @@ std::string readWholeFile(const std::filesystem::path& p, std::uint64_t maxBytes
 
 void writeBytes(AtomicFile& f, const void* data, std::size_t count, const std::filesystem::path& target) {
     auto& out = f.stream();
+    errno = 0;
     out.write(static_cast<const char*>(data), std::streamsize(count));
-    if (!out) throw std::runtime_error(target.string() + ": write failed (disk full or I/O error)");
+    if (!out)
+        throw std::runtime_error(target.string() + ": write failed (" +
+                                 (errno ? errnoText() : std::string("disk full or I/O error")) + ")");
 }
 
 void writeFloat32LE(AtomicFile& f, const float* data, std::size_t count, const std::filesystem::path& target) {
