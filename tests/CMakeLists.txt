@@ -7,7 +7,7 @@ else()
 endif()
 
 add_subdirectory(unit)
-foreach(dir render stress bench cli ui install manivault fault)
+foreach(dir render stress bench cli ui install manivault fault regress)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
