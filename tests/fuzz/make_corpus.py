@@ -21,7 +21,7 @@ def main():
     seeds = tempfile.mkdtemp()
     subprocess.run([sys.argv[1], seeds], check=True)
     rd = lambda n: open(os.path.join(seeds, n), "rb").read()
-    shutil.rmtree(corpus, ignore_errors=True)
+    # (Seeds are rewritten in place; the inputs the suite found, committed next to them, stay.)
 
     nii = rd("v.nii")
     put("nifti", "v.nii", nii)
