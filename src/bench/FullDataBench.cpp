@@ -129,9 +129,10 @@ FullDataBench::FullDataBench(const Scene& scene, FullDataBenchOptions options, P
     checkRange(o.frameRepeat, 1, 20, "--frame-repeat", "whole-view rounds");
     checkRange(o.threads, 0, 1024, "--threads", "a thread count (0 = all cores)");
     m.cam = scene.effectiveCamera();
-    // Threaded hnswlib builds differ from one build to the next, and so do the errors measured
-    // on them; a serial build is deterministic. The cache key does not hold the thread count,
-    // so serial builds get a folder of their own.
+    // Threaded hnswlib builds (threads ≥ 2) differ from one build to the next, and so do the errors
+    // measured on them; a serial build is deterministic. The cache key tells the two apart
+    // (build=threaded); serial builds also keep a folder of their own, so a --serial-builds run
+    // never even looks at threaded files.
     m.cacheFolder = (o.out / (o.serialBuilds ? "index-cache-serial" : "index-cache")).string();
     m.def = FullDataParams::defaults();
     m.def.threads = o.threads;

@@ -135,7 +135,8 @@ public:
         t.channelVolume.update(*s.volume, s.settings.mipDimension);
         b.bind("uChannelVolume", t.channelVolume.texture());
         const ValueRange r = s.volume->unmaskedRange(s.settings.mipDimension); // what shows; masked voxels are air
-        b.program().setUniform("uChannelRange", glm::vec2(r.min, r.max));
+        const double scale = channelScale(*s.volume, s.settings.mipDimension); // the table's (VoxelTables.h)
+        b.program().setUniform("uChannelRange", glm::vec2(float(r.min * scale), float(r.max * scale)));
         return nullptr;
     }
     std::unique_ptr<ModeOracle> oracle(const Scene& s) const override { return std::make_unique<MipOracle>(s); }
