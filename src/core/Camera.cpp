@@ -10,14 +10,6 @@
 
 namespace mvr {
 
-Camera Camera::framing(VolumeSize size) {
-    Camera c;
-    c.target = glm::dvec3(size.x, size.y, size.z) * 0.5;
-    const double extent = std::max({size.x, size.y, size.z, 1});
-    c.eye = c.target + glm::dvec3(0.0, 0.0, 2.0 * extent);
-    return c;
-}
-
 glm::dmat4 Camera::view() const { return glm::lookAt(eye, target, up); }
 
 glm::dmat4 Camera::projection(double aspect) const {
@@ -66,10 +58,16 @@ TrackballCamera::TrackballCamera(const Camera& c)
     rotation_ = glm::normalize(glm::quat_cast(glm::dmat3(x, y, z)));
 }
 
-void TrackballCamera::reset(VolumeSize size) {
-    centre_ = glm::dvec3(size.x, size.y, size.z) * 0.5;
-    distance_ = 2.0 * size.x;
-    rotation_ = glm::dquat(1.0, 0.0, 0.0, 0.0);
+void TrackballCamera::reset(const Volume& v, double aspect) {
+    Camera c = Camera::framing(v, aspect);
+    c.nearPlane = nearPlane;
+    *this = TrackballCamera(c);
+}
+
+void TrackballCamera::reset(VolumeSize size, double aspect) {
+    Camera c = Camera::framing(size, aspect);
+    c.nearPlane = nearPlane;
+    *this = TrackballCamera(c);
 }
 
 glm::dvec3 TrackballCamera::eye() const { return centre_ + rotation_ * glm::dvec3(0.0, 0.0, distance_); }

@@ -35,8 +35,9 @@ struct Scene {
     RenderSettings settings;
 
     std::filesystem::path resolve(const std::string& file) const;
-    // The camera to render with: the scene's own, or the default framing of the volume.
-    Camera effectiveCamera() const;
+    // The camera to render with: the scene's own, or the default framing of the volume
+    // (Camera::framing) for an image of width/height `aspect`.
+    Camera effectiveCamera(double aspect = 1.0) const;
     // Everything but the loaded data and baseDir.
     bool sameDescription(const Scene& o) const;
 };

@@ -185,9 +185,9 @@ std::filesystem::path Scene::resolve(const std::string& file) const {
     return p.is_absolute() ? p : baseDir / p;
 }
 
-Camera Scene::effectiveCamera() const {
+Camera Scene::effectiveCamera(double aspect) const {
     if (camera) return *camera;
-    return Camera::framing(volume ? volume->size() : VolumeSize{1, 1, 1});
+    return volume ? Camera::framing(*volume, aspect) : Camera::framing(VolumeSize{1, 1, 1}, aspect);
 }
 
 bool Scene::sameDescription(const Scene& o) const {

@@ -66,11 +66,8 @@ SceneDocument::~SceneDocument() {
 
 void SceneDocument::setScene(Scene s, const QString& filePath) {
     checkSceneData(s, s.name.empty() ? "<scene>" : s.name); // before anything changes
-    if (s.volume && !s.camera) {
-        TrackballCamera tb;
-        tb.reset(s.volume->size());
-        s.camera = tb.camera();
-    }
+    cameraIsFraming_ = s.volume && !s.camera;
+    if (cameraIsFraming_) s.camera = Camera::framing(*s.volume); // square; the view refits it to its aspect
     scene_ = std::move(s);
     undo_.clear();
     undo_.setClean();
@@ -198,8 +195,16 @@ void SceneDocument::setCamera(const Camera& c) {
     c.validate();
     if (scene_.camera && *scene_.camera == c) return;
     scene_.camera = c;
+    cameraIsFraming_ = false;
     viewDirty_ = true;
     updateDirty();
+    emit cameraChanged();
+}
+
+void SceneDocument::setFramingCamera(const Camera& c) {
+    c.validate();
+    if (!cameraIsFraming_ || (scene_.camera && *scene_.camera == c)) return;
+    scene_.camera = c;
     emit cameraChanged();
 }
 

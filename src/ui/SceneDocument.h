@@ -60,6 +60,11 @@ public:
     // Validated against the volume (InputError); emits settingsChanged when different.
     void setSettings(const RenderSettings& s);
     void setCamera(const Camera& c);
+    // True while the camera is the default framing setScene() gave a scene without one (no user
+    // change since): the view refits it to its own aspect with setFramingCamera, which changes
+    // nothing the user made, so it does not mark the document dirty.
+    bool cameraIsFraming() const { return cameraIsFraming_; }
+    void setFramingCamera(const Camera& c);
 
 signals:
     void tfChanged();
@@ -81,6 +86,7 @@ private:
     int mergeSerial_ = 1;
     int lastMergeKey_ = 0;
     bool viewDirty_ = false; // settings or camera changed since the last save/load
+    bool cameraIsFraming_ = false;
     bool dirty_ = false;
 };
 

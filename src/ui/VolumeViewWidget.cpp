@@ -65,6 +65,7 @@ VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenG
     });
     connect(doc_, &SceneDocument::dataChanged, this, [this] {
         trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
+        refitFramingCamera();
         update();
     });
     trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
@@ -129,7 +130,10 @@ void VolumeViewWidget::releaseGl() {
     doneCurrent();
 }
 
-void VolumeViewWidget::resizeGL(int, int) { update(); }
+void VolumeViewWidget::resizeGL(int, int) {
+    refitFramingCamera();
+    update();
+}
 
 void VolumeViewWidget::resizeEvent(QResizeEvent* e) {
     QOpenGLWidget::resizeEvent(e);
@@ -220,11 +224,37 @@ void VolumeViewWidget::setCameraFromTrackball() {
     ownCameraChange_ = false;
 }
 
-void VolumeViewWidget::resetCamera() {
+void VolumeViewWidget::resetCamera() { setViewPreset(ViewPreset::Iso); }
+
+double VolumeViewWidget::aspect() const { return width() > 0 && height() > 0 ? double(width()) / height() : 1.0; }
+
+void VolumeViewWidget::setViewPreset(ViewPreset preset) {
     const Scene& s = doc_->scene();
     if (!s.volume) return;
-    trackball_.reset(s.volume->size());
+    std::vector<glm::dvec3> pts = framingPoints(*s.volume);
+    if (pts.empty()) pts = framingPoints(s.volume->size());
+    Camera c = Camera::fitted(pts, viewPresetAngles(preset), aspect(), 1.0, trackball_.fovYDeg);
+    c.nearPlane = trackball_.nearPlane;
+    trackball_ = TrackballCamera(c);
     setCameraFromTrackball();
+}
+
+void VolumeViewWidget::fitCamera() {
+    const Scene& s = doc_->scene();
+    if (!s.volume) return;
+    std::vector<glm::dvec3> pts = framingPoints(*s.volume);
+    if (pts.empty()) pts = framingPoints(s.volume->size());
+    trackball_ = TrackballCamera(trackball_.camera().refitted(pts, aspect()));
+    setCameraFromTrackball();
+}
+
+void VolumeViewWidget::refitFramingCamera() {
+    if (!doc_->cameraIsFraming() || !doc_->scene().volume || width() <= 0 || height() <= 0) return;
+    try {
+        doc_->setFramingCamera(Camera::framing(*doc_->scene().volume, aspect()));
+    } catch (const std::exception&) {
+        // A degenerate fit (cannot happen for a loaded volume) keeps the camera as it is.
+    }
 }
 
 void VolumeViewWidget::mousePressEvent(QMouseEvent* e) {

@@ -70,8 +70,12 @@ public:
     pipeline::PipelineStats fullDataStats() const;
 
 public slots:
-    // Trackball reset (volume centre, distance 2·W), written to the scene.
+    // The default view (Camera::framing: three-quarter view fitted to the drawn voxels for this
+    // view's aspect), written to the scene.
     void resetCamera();
+    // A named view (Camera.h ViewPreset) fitted like resetCamera; fitCamera keeps the direction.
+    void setViewPreset(mvr::ViewPreset preset);
+    void fitCamera();
     // Stops the progressive run after the step in progress; the partial image stays shown.
     void cancelRun();
 
@@ -99,6 +103,8 @@ private:
     void releaseGl(); // context about to go: drop every GL resource
     void ensureGlLoaded();
     void setCameraFromTrackball();
+    double aspect() const;
+    void refitFramingCamera(); // while the document's camera is its default framing
     void showOverlay(const QString& text);
 
     SceneDocument* doc_;

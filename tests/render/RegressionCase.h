@@ -44,7 +44,8 @@ inline constexpr int kMaxCaseExtent = 256; // regression renders must stay fast 
 RegressionCase loadCase(const std::filesystem::path& file, const TolerancePresets& presets);
 
 // The orbit camera of a case: around the volume centre at distance_factor · (largest extent),
-// azimuth about +y from +z towards +x, elevation towards +y. (0, 0, 2) is the scene default framing.
+// azimuth about +y from +z towards +x, elevation towards +y. (0, 0, 2) was the scene default framing
+// before Camera::framing fitted a three-quarter view.
 Camera orbitCamera(VolumeSize size, double azimuthDeg, double elevationDeg, double distanceFactor);
 
 } // namespace mvr::test

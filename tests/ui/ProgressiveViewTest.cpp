@@ -58,6 +58,12 @@ std::unique_ptr<MainWindow> fullDataWindow(const QString& cacheDir, RenderMode m
     if (!QTest::qWaitForWindowExposed(w.get())) qFatal("window not exposed");
     if (!QTest::qWaitFor([&] { return w->view()->hasFrame(); }, 30000)) qFatal("no first frame");
     QTest::qWait(50); // layout settled: the run below is not restarted by a resize
+    // The camera these tests were sized for (the framing before Camera::framing fitted the view:
+    // from +z at 2·N), so a run's ray count stays what their time limits assume.
+    Camera cam;
+    cam.target = glm::dvec3(phantomSize / 2.0);
+    cam.eye = cam.target + glm::dvec3(0.0, 0.0, 2.0 * phantomSize);
+    w->document()->setCamera(cam);
     RenderSettings s = w->document()->scene().settings;
     s.mode = mode;
     s.fullData.memoryBudgetMB = 1;

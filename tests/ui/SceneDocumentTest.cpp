@@ -26,10 +26,24 @@ private slots:
         doc.setScene(uitest::phantomScene(16));
         QCOMPARE(data.count(), 1);
         QVERIFY(doc.scene().camera.has_value());
-        TrackballCamera tb;
-        tb.reset(doc.scene().volume->size());
-        QVERIFY(*doc.scene().camera == tb.camera()); // trackball reset on load (docs/decisions.md K1)
-        QVERIFY(!doc.isDirty());
+        // The default framing on load (docs/decisions.md K1), square until a view refits it.
+        QVERIFY(*doc.scene().camera == Camera::framing(*doc.scene().volume));
+        QVERIFY(doc.cameraIsFraming());
+        // A view's refit to its aspect changes nothing the user made: still clean, still framing.
+        QSignalSpy cam(&doc, &SceneDocument::cameraChanged);
+        doc.setFramingCamera(Camera::framing(*doc.scene().volume, 2.0));
+        QCOMPARE(cam.count(), 1);
+        QVERIFY(*doc.scene().camera == Camera::framing(*doc.scene().volume, 2.0));
+        QVERIFY(doc.cameraIsFraming() && !doc.isDirty());
+        // A user's camera ends the framing: later refits are ignored.
+        Camera mine = *doc.scene().camera;
+        mine.eye += glm::dvec3(1.0, 0.0, 0.0);
+        doc.setCamera(mine);
+        QVERIFY(!doc.cameraIsFraming() && doc.isDirty());
+        doc.setFramingCamera(Camera::framing(*doc.scene().volume, 0.5));
+        QVERIFY(*doc.scene().camera == mine);
+        doc.setScene(uitest::phantomScene(16)); // a new scene is framed again, clean
+        QVERIFY(doc.cameraIsFraming() && !doc.isDirty());
         QVERIFY(!doc.undoStack()->canUndo());
     }
 

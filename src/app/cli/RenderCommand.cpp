@@ -1,5 +1,10 @@
 // `mvr render --scene S.json [--mode M] [--set key=value …] [--size WxH] [--gl osmesa|egl] [--repeat N]
-//            --out out.png`
+//            [--view iso|±x|±y|±z] [--azimuth A] [--elevation E] [--zoom Z] --out out.png`
+//
+// The camera: the scene's (or the default framing, fitted to the image's aspect); --view, --azimuth
+// or --elevation replace it by that view fitted to the drawn voxels (Camera::fitted: the preset's
+// angles, default iso, with the given ones instead); --zoom divides the camera's distance to its
+// target (2 = closer, the object about twice as large).
 //
 // The options (--mode, --size, --gl) are checked before the scene is loaded. The first frame builds
 // the mode's derived resources (colour volume, occupancy, …), so it is reported apart (its GPU time
@@ -29,6 +34,8 @@ Action addRenderCommand(CLI::App& app) {
         std::string scene, mode, size = "512x512", gl, out;
         std::vector<std::string> set;
         int repeat = 1;
+        std::string view;
+        std::optional<double> azimuth, elevation, zoom;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("--scene", o->scene, "scene JSON")->required();
@@ -40,6 +47,19 @@ Action addRenderCommand(CLI::App& app) {
                     "render this many times; report the first frame and the median of the others")
         ->check(CLI::Range(1, 1000));
     addSetOption(cmd, o->set);
+    cmd->add_option("--view", o->view, "view the volume from " + viewPresetChoices() +
+                                           " (iso: the three-quarter view; +x: from the +x side), fitted to the image")
+        ->check(CLI::IsMember([] {
+            std::vector<std::string> names;
+            for (ViewPreset p : kViewPresets) names.emplace_back(viewPresetName(p));
+            return names;
+        }()));
+    cmd->add_option("--azimuth", o->azimuth, "degrees about +y from +z towards +x (default: the view's)")
+        ->check(CLI::Range(-360.0, 360.0));
+    cmd->add_option("--elevation", o->elevation, "degrees towards +y (default: the view's)")
+        ->check(CLI::Range(-90.0, 90.0));
+    cmd->add_option("--zoom", o->zoom, "divide the camera's distance to its target by Z (2 = twice as close)")
+        ->check(CLI::Range(0.01, 100.0));
     return [o]() {
         // Options first: a typo must not wait for (or be hidden by) loading the scene.
         const std::optional<RenderMode> mode =
@@ -52,7 +72,16 @@ Action addRenderCommand(CLI::App& app) {
         applySettings(scene, o->set);
         auto ctx = HeadlessContext::create(backend);
         Renderer renderer(ctx->limits());
-        const Camera cam = scene.effectiveCamera();
+        Camera cam = scene.effectiveCamera(double(w) / double(h));
+        if (!o->view.empty() || o->azimuth || o->elevation) {
+            ViewAngles a = viewPresetAngles(parseViewPreset(o->view.empty() ? "iso" : o->view).value());
+            if (o->azimuth) a.azimuthDeg = *o->azimuth;
+            if (o->elevation) a.elevationDeg = *o->elevation;
+            std::vector<glm::dvec3> pts = framingPoints(*scene.volume);
+            if (pts.empty()) pts = framingPoints(scene.volume->size());
+            cam = Camera::fitted(pts, a, double(w) / double(h), 1.0, cam.fovYDeg);
+        }
+        if (o->zoom) cam.eye = cam.target + (cam.eye - cam.target) / *o->zoom;
         std::vector<double> times, prepares; // frames 2..N
         FrameStats st, first;
         if (isFullDataMode(scene.settings.mode)) {

@@ -129,6 +129,12 @@ void MainWindow::buildMenus() {
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     view->addAction(tr("&Reset camera"), QKeySequence(Qt::CTRL | Qt::Key_0), view_, &ui::VolumeViewWidget::resetCamera);
+    view->addAction(tr("&Fit volume"), QKeySequence(Qt::Key_F), view_, &ui::VolumeViewWidget::fitCamera);
+    QMenu* presets = view->addMenu(tr("View &from"));
+    for (ViewPreset p : kViewPresets) {
+        const QString name = QString::fromUtf8(viewPresetName(p).data(), qsizetype(viewPresetName(p).size()));
+        presets->addAction(name, view_, [this, p] { view_->setViewPreset(p); })->setObjectName("view-" + name);
+    }
     view->addSeparator();
     view->addAction(tfDock_->toggleViewAction());
     view->addAction(matrixDock_->toggleViewAction());

@@ -175,6 +175,20 @@ void MvrViewPlugin::init() {
         if (!firstGroup) firstGroup = g;
     }
 
+    // Camera: fit and the named views of mvr-studio's View menu (Camera.h ViewPreset).
+    auto* cameraGroup = new GroupAction(this, "Camera", true);
+    auto* fit = new TriggerAction(this, "Fit volume");
+    connect(fit, &TriggerAction::triggered, view_, &ui::VolumeViewWidget::fitCamera);
+    cameraGroup->addAction(fit);
+    for (ViewPreset p : kViewPresets) {
+        auto* a = new TriggerAction(this, QString("View from ") + QString::fromUtf8(viewPresetName(p).data(),
+                                                                               qsizetype(viewPresetName(p).size())));
+        connect(a, &TriggerAction::triggered, view_, [this, p] { view_->setViewPreset(p); });
+        cameraGroup->addAction(a);
+    }
+    addDockingAction(cameraGroup, &selectionGroup_, DockAreaFlag::Bottom, false, AutoHideLocation::Left,
+                     QSize(256, 120));
+
     // Progress of index builds and full-data runs: a ManiVault task on the view, abort = cancel.
     task_ = new ForegroundTask(this, "mvr render");
     task_->setMayKill(true);

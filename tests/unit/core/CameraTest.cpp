@@ -14,6 +14,14 @@ void expectNear(const glm::dvec3& a, const glm::dvec3& b, double eps = 1e-9) {
     EXPECT_NEAR(a.y, b.y, eps);
     EXPECT_NEAR(a.z, b.z, eps);
 }
+// A trackball at the centre of a W×H×Z box, looking from +z at distance 2·W (the pre-fit reset;
+// the tests below measure motions from it).
+TrackballCamera fromPlusZ(VolumeSize s) {
+    Camera c;
+    c.target = glm::dvec3(s.x, s.y, s.z) * 0.5;
+    c.eye = c.target + glm::dvec3(0.0, 0.0, 2.0 * s.x);
+    return TrackballCamera(c);
+}
 } // namespace
 
 TEST(Camera, CentrePixelRayPointsAtTargetFromNearPlane) {
@@ -67,16 +75,16 @@ TEST(Camera, ValidateRejectsDegenerateCameras) {
 
 TEST(Trackball, ResetFramesTheVolume) {
     TrackballCamera t;
-    t.reset({40, 20, 10});
-    const Camera c = t.camera();
-    expectNear(c.target, {20, 10, 5});
-    expectNear(c.eye, {20, 10, 85}); // distance 2·W along +z
-    expectNear(c.up, {0, 1, 0});
+    t.rotate(40, 10);
+    t.reset({40, 20, 10}, 2.0);
+    const Camera c = t.camera(), want = Camera::framing(VolumeSize{40, 20, 10}, 2.0); // FramingTest.cpp
+    expectNear(c.target, want.target, 1e-9);
+    expectNear(c.eye, want.eye, 1e-9);
+    expectNear(c.up, want.up, 1e-9);
 }
 
 TEST(Trackball, LeftDragRotatesHalfADegreePerPixel) {
-    TrackballCamera t;
-    t.reset({10, 10, 10});
+    TrackballCamera t = fromPlusZ({10, 10, 10});
     t.rotate(180.0, 0.0); // 90° about up
     const Camera c = t.camera();
     const glm::dvec3 d = glm::normalize(c.eye - c.target);
@@ -86,8 +94,7 @@ TEST(Trackball, LeftDragRotatesHalfADegreePerPixel) {
 }
 
 TEST(Trackball, PanAndZoom) {
-    TrackballCamera t;
-    t.reset({100, 100, 100}); // distance 200
+    TrackballCamera t = fromPlusZ({100, 100, 100}); // distance 200
     t.pan(10, 0, 200, 100);   // 0.1·10·200/200 = 1 unit along left (−x)
     expectNear(t.centre(), {49, 50, 50});
     t.pan(0, 5, 200, 100);    // 0.1·5·200/100 = 1 unit along up
@@ -99,8 +106,7 @@ TEST(Trackball, PanAndZoom) {
 }
 
 TEST(Trackball, RoundTripsThroughLookAt) {
-    TrackballCamera t;
-    t.reset({30, 20, 10});
+    TrackballCamera t = fromPlusZ({30, 20, 10});
     t.rotate(37, -12);
     t.pan(5, 9, 300, 200);
     const Camera c = t.camera();
