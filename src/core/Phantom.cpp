@@ -145,11 +145,18 @@ Phantom makePhantom(const PhantomParams& p) {
         reg.color = clusterColor(k, tfAlpha[k]);
         ph.tf.addRegion(reg);
     }
+    const bool layered = p.materials == PhantomMaterials::Layered;
     for (int k = 1; k < kPhantomClusters; ++k) {
+        const bool outer = k == int(PhantomLabel::OuterShell);
+        const bool tissue = k == int(PhantomLabel::Tissue);
+        // Tissue fills the space between the structures: invisible in the layered matrix, also where
+        // interpolated embedding positions (material-embedded) make it border the air.
+        const float surface = layered ? (outer ? 0.3f : tissue ? 0.f : 0.6f) : 0.85f;
+        const float into = tissue ? 0.f : (layered && outer ? 0.3f : 0.6f);
         ph.tf.setTransition(k, k, clusterColor(k, interiorAlpha[k]));       // interior
-        ph.tf.setTransition(0, k, clusterColor(k, 0.85f));                  // air → k surface
+        ph.tf.setTransition(0, k, clusterColor(k, surface));                // air → k surface
         for (int j = 1; j < kPhantomClusters; ++j)
-            if (j != k) ph.tf.setTransition(j, k, clusterColor(k, k == int(PhantomLabel::Tissue) ? 0.f : 0.6f));
+            if (j != k) ph.tf.setTransition(j, k, clusterColor(k, into));
     }
     return ph;
 }

@@ -21,12 +21,22 @@ enum class PhantomLabel : std::uint8_t { Background = 0, OuterShell = 1, InnerSh
 inline constexpr int kPhantomClusters = 6; // including background
 std::string_view phantomLabelName(PhantomLabel l);
 
+// The material matrix of the phantom's default TF. Layered (the default): the outer shell's
+// surface and the interfaces into it are translucent (0.3), every other structure's 0.6 and the
+// tissue's 0, so the inner shell, the tube and the blobs show through the outer shell in every
+// material mode.
+// OpaqueShell: the matrix before that (every surface from air 0.85), which hid everything behind
+// the outer shell; the render regression cases on the in-memory phantom keep it
+// (tests/render/RegressionCase.cpp), so their reference images stay what they were.
+enum class PhantomMaterials { Layered, OpaqueShell };
+
 struct PhantomParams {
     int size = 64;          // N: the volume is N³
     int dims = 8;           // D: values per voxel, 1..550 (more allowed)
     std::uint64_t seed = 1;
     double dataNoise = 0.03;     // per-dimension σ of the D-dim values around their cluster centre
     double embeddingSpread = 0.6; // σ of the 2-D spread around a cluster's layout position
+    PhantomMaterials materials = PhantomMaterials::Layered;
 };
 
 struct Phantom {

@@ -27,6 +27,8 @@ Scene phantomScene(StrictObject o) {
     p.dims = o.integer("dims", 1, 4096, p.dims);
     p.seed = std::uint64_t(o.integer("seed", 0, 1 << 30, int(p.seed)));
     o.finish();
+    // The material matrix the cases' reference images were made with (core/Phantom.h).
+    p.materials = PhantomMaterials::OpaqueShell;
     Phantom ph = makePhantom(p);
     Scene s;
     s.name = "phantom-" + std::to_string(p.size) + "-d" + std::to_string(p.dims) + "-s" + std::to_string(p.seed);

@@ -224,10 +224,14 @@ def embed_main(argv=None) -> int:
     g.add_argument("--umap-min-dist", type=float, default=d.umap_min_dist)
     t = p.add_argument_group("default transfer function")
     t.add_argument("--max-regions", type=int, default=8, help="at most this many clusters/regions (default 8)")
-    t.add_argument("--region-alpha", type=float, default=0.2)
-    t.add_argument("--interior-alpha", type=float, default=0.1, help="diagonal of the transition matrix")
-    t.add_argument("--air-interface-alpha", type=float, default=0.8, help="air -> material interfaces")
-    t.add_argument("--interface-alpha", type=float, default=0.5, help="material -> material interfaces")
+    t.add_argument("--region-alpha", type=float, default=None,
+                   help="basic modes' alpha of every region (default: per cluster, large ones translucent)")
+    t.add_argument("--interior-alpha", type=float, default=None,
+                   help="diagonal of the transition matrix (default: half the region's basic alpha)")
+    t.add_argument("--air-interface-alpha", type=float, default=None,
+                   help="air -> material interfaces (default: 0.25 for the largest cluster ... 0.55)")
+    t.add_argument("--interface-alpha", type=float, default=None,
+                   help="material -> material interfaces (default: 0.3 into the largest cluster ... 0.65)")
     a = p.parse_args(argv)
 
     import numpy as np
@@ -252,7 +256,7 @@ def embed_main(argv=None) -> int:
         raise DatasetError(None, "--umap-min-dist", "a finite number >= 0", str(a.umap_min_dist))
     for name, v in (("--region-alpha", a.region_alpha), ("--interior-alpha", a.interior_alpha),
                     ("--air-interface-alpha", a.air_interface_alpha), ("--interface-alpha", a.interface_alpha)):
-        if not 0.0 <= v <= 1.0:
+        if v is not None and not 0.0 <= v <= 1.0:
             raise DatasetError(None, name, "a value in [0, 1]", str(v))
     if not 1 <= a.max_regions <= 255:
         raise DatasetError(None, "--max-regions", "1..255", str(a.max_regions))
@@ -276,7 +280,8 @@ def embed_main(argv=None) -> int:
                                                            region_alpha=a.region_alpha,
                                                            interior_alpha=a.interior_alpha,
                                                            air_interface_alpha=a.air_interface_alpha,
-                                                           interface_alpha=a.interface_alpha))
+                                                           interface_alpha=a.interface_alpha),
+                            size=vol.size)
             scene = build_scene(scene_p, volume=a.volume, embedding=emb_p, mask=a.mask,
                                 name=a.name or Path(a.volume).name, tf=tf, mode=a.mode)
             with open(grp.path(scene_p), "w", encoding="utf-8") as f:
@@ -379,8 +384,11 @@ def datasets_main(argv=None) -> int:
     r.add_argument("--seed", type=int, default=0)
     r.add_argument("--threads", type=int, default=1)
     r.add_argument("--mode", default="embedded", help="render mode stored in the scenes")
+    r.add_argument("--compare", metavar="DIR",
+                   help="then check that the scenes written equal those in DIR byte for byte (e.g. the committed "
+                        "tests/render/data/realdata); exit 1 naming each file that differs")
     a = p.parse_args(argv)
-    from .realdata import DATASETS, build_all, locate, report_table
+    from .realdata import DATASETS, build_all, compare_with, locate, report_table
 
     if a.cmd == "list":
         for ds in DATASETS:
@@ -395,6 +403,13 @@ def datasets_main(argv=None) -> int:
     infos = build_all(a.out, names=names, method=a.method, seed=a.seed, threads=a.threads, mode=a.mode,
                       quiet=a.quiet)
     print(report_table(infos))
+    if a.compare:
+        diffs = compare_with(a.out, a.compare, [i["name"] for i in infos])
+        for d in diffs:
+            print(f"differs: {d}", file=sys.stderr)
+        if diffs:
+            return 1
+        print(f"identical to {a.compare}: " + ", ".join(i["name"] for i in infos))
     return 0
 
 

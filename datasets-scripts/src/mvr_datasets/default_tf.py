@@ -8,13 +8,24 @@ islands) and, unlike DBSCAN/HDBSCAN, needs no density parameter and labels no po
 
 Regions: one rectangle per cluster spanning the 2nd–98th percentile of its points (plus a small
 margin), drawn largest first so that smaller clusters on top keep their material.
-Colours: a qualitative palette (Tableau 10, then golden-angle hues).
+Colours: a perceptual palette: the first colours are Tableau 10's (without its grey), the rest are
+chosen greedily from an sRGB grid of saturated mid-light colours so that each is as far as possible
+(CIELAB ΔE) from those before it.
+
+Opacities, so that nested or layered clusters stay visible (a large outer cluster must not hide
+the ones inside it). Each cluster c has a voxel share f_c and a size s_c = 1 − f_c / f_max (0 for
+the largest cluster, near 1 for small ones), and a thickness L_c: the mean length in voxels of its
+runs along x, y and z when the volume's size is known (else the cube root of its voxel count).
+  * Basic modes (region colour): the per-sample alpha for which crossing L_c voxels of c gives
+    the opacity ``crossing_opacity`` interpolated by s_c (0.25 for the largest cluster … 0.7),
+    a = 1 − (1 − O)^(1/L_c) (mvr's opacity correction is per voxel of path, docs/decisions.md D1).
 Transitions ((M+1)×(M+1), row = from, column = to, 0 = air):
-  air → air transparent; material m interior (diagonal) = its colour at alpha ``interior_alpha``
-  (0.1: interiors stay see-through); air → m = its colour at ``air_interface_alpha`` (0.8: an
-  opaque-ish surface where a ray enters m); a → b (a ≠ b, both materials) = b's colour at
-  ``interface_alpha`` (0.5); m → air transparent (the back face of a structure is hidden behind
-  its front face anyway).
+  air → air transparent; air → m (the surface where a ray enters m from outside) semi-transparent,
+  ``air_interface_alpha`` interpolated by s_m (0.25 … 0.55); a → b (a ≠ b, both materials: b
+  nested in or layered on a) b's colour at ``interface_alpha`` interpolated by s_b (0.3 … 0.65);
+  interior m → m half of m's basic per-sample alpha (a haze, the surfaces carry the shape);
+  m → air transparent (the back face of a structure is hidden behind its front face anyway).
+Given explicitly (TfOptions.region_alpha etc. not None) an alpha is used for every cluster as is.
 """
 from __future__ import annotations
 
@@ -28,14 +39,39 @@ TABLEAU10 = [
     (0.580, 0.404, 0.741), (0.549, 0.337, 0.294), (0.890, 0.467, 0.761), (0.498, 0.498, 0.498),
     (0.737, 0.741, 0.133), (0.090, 0.745, 0.812),
 ]
+_GREY = (0.498, 0.498, 0.498)  # reads as "nothing" next to the background; left out
+
+
+def srgb_to_lab(rgb) -> np.ndarray:
+    """sRGB in [0, 1] (..., 3) → CIELAB (D65), for colour distances."""
+    c = np.asarray(rgb, dtype=np.float64)
+    lin = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    m = np.array([[0.4124564, 0.3575761, 0.1804375], [0.2126729, 0.7151522, 0.0721750],
+                  [0.0193339, 0.1191920, 0.9503041]])
+    xyz = lin @ m.T / np.array([0.95047, 1.0, 1.08883])
+    f = np.where(xyz > (6 / 29) ** 3, np.cbrt(xyz), xyz / (3 * (6 / 29) ** 2) + 4 / 29)
+    return np.stack([116 * f[..., 1] - 16, 500 * (f[..., 0] - f[..., 1]), 200 * (f[..., 1] - f[..., 2])], axis=-1)
 
 
 def palette(n: int) -> list[tuple[float, float, float]]:
-    out = list(TABLEAU10[:n])
-    h = 0.0
+    """n distinct colours: Tableau 10 without grey, then greedy farthest-point picks in CIELAB."""
+    out = [c for c in TABLEAU10 if c != _GREY][:n]
+    if len(out) >= n:
+        return out
+    g = np.linspace(0.0, 1.0, 9)
+    cand = np.array([(r, gg, b) for r in g for gg in g for b in g])
+    lab = srgb_to_lab(cand)
+    chroma = np.hypot(lab[:, 1], lab[:, 2])
+    keep = (chroma >= 35) & (lab[:, 0] >= 35) & (lab[:, 0] <= 85)
+    cand, lab = cand[keep], lab[keep]
+    dmin = np.full(len(cand), np.inf)
+    for c in out:
+        dmin = np.minimum(dmin, np.linalg.norm(lab - srgb_to_lab(c), axis=1))
     while len(out) < n:
-        h = (h + 0.618033988749895) % 1.0
-        out.append(tuple(round(c, 3) for c in colorsys.hsv_to_rgb(h, 0.65, 0.9)))  # type: ignore[misc]
+        i = int(np.argmax(dmin))  # ties: the first in grid order (deterministic)
+        out.append(tuple(round(float(v), 3) for v in cand[i]))  # type: ignore[arg-type]
+        dmin = np.minimum(dmin, np.linalg.norm(lab - lab[i], axis=1))
+        dmin[i] = -1.0
     return out
 
 
@@ -44,10 +80,14 @@ class TfOptions:
     max_regions: int = 8
     min_regions: int = 2
     seed: int = 0
-    region_alpha: float = 0.2
-    interior_alpha: float = 0.1
-    air_interface_alpha: float = 0.8
-    interface_alpha: float = 0.5
+    # None = chosen per cluster (module docstring); a number = that alpha for every cluster
+    region_alpha: float | None = None
+    interior_alpha: float | None = None
+    air_interface_alpha: float | None = None
+    interface_alpha: float | None = None
+    crossing_opacity: tuple[float, float] = (0.25, 0.7)     # largest cluster … smallest
+    air_interface_range: tuple[float, float] = (0.25, 0.55)
+    interface_range: tuple[float, float] = (0.3, 0.65)
     margin: float = 0.01
     silhouette_sample: int = 2000
     fit_sample: int = 20000
@@ -111,13 +151,38 @@ def _cluster(u: np.ndarray, opts: TfOptions) -> tuple[np.ndarray, int, float, di
     return np.asarray(best[0]), best[1], best[2], scores
 
 
-def default_tf(emb: np.ndarray, mask: np.ndarray | None = None, opts: TfOptions | None = None) -> DefaultTf:
-    """emb: (N, 2) raw embedding of all voxels; mask: (N,) True = background (not clustered)."""
+def run_lengths(labels: np.ndarray, size: tuple[int, int, int], k: int) -> np.ndarray:
+    """Mean length (voxels) of the runs of each label along x, y and z; labels: (W·H·Z,) in voxel
+    order (x fastest), −1 = not a cluster (background). Returns (k,) (0 for an absent label)."""
+    w, h, z = size
+    g = np.asarray(labels).reshape(z, h, w)
+    total = np.zeros(k)
+    runs = np.zeros(k)
+    for axis in range(3):
+        a = np.moveaxis(g, axis, -1).reshape(-1, g.shape[axis])
+        # a run starts where the label differs from the previous voxel of the line
+        start = np.ones_like(a, dtype=bool)
+        start[:, 1:] = a[:, 1:] != a[:, :-1]
+        for c in range(k):
+            total[c] += np.count_nonzero(a == c)
+            runs[c] += np.count_nonzero(start & (a == c))
+    return np.where(runs > 0, total / np.maximum(runs, 1), 0.0)
+
+
+def _lerp(rng: tuple[float, float], t: float) -> float:
+    return float(rng[0] + (rng[1] - rng[0]) * t)
+
+
+def default_tf(emb: np.ndarray, mask: np.ndarray | None = None, opts: TfOptions | None = None,
+               size: tuple[int, int, int] | None = None) -> DefaultTf:
+    """emb: (N, 2) raw embedding of all voxels; mask: (N,) True = background (not clustered);
+    size: the volume's (W, H, Z) with N = W·H·Z, for the clusters' thickness (optional)."""
     from .embed import normalized
 
     opts = opts or TfOptions()
     u_all = normalized(emb)
-    u = u_all if mask is None or not np.any(mask) else u_all[~np.asarray(mask, bool)]
+    fg = np.ones(len(u_all), bool) if mask is None else ~np.asarray(mask, bool).reshape(-1)
+    u = u_all[fg]
     labels, k, sil, scores = cluster_embedding(u, opts)
     boxes = []
     for c in range(k):
@@ -131,22 +196,41 @@ def default_tf(emb: np.ndarray, mask: np.ndarray | None = None, opts: TfOptions 
                 lo[a], hi[a] = mid - 0.01, mid + 0.01
         area = float((hi[0] - lo[0]) * (hi[1] - lo[1]))
         centre = pts.mean(axis=0)
-        boxes.append((area, float(centre[0]), float(centre[1]), lo, hi, int(pts.shape[0])))
+        boxes.append((area, float(centre[0]), float(centre[1]), lo, hi, int(pts.shape[0]), c))
     boxes.sort(key=lambda b: (-b[0], b[1], b[2]))  # largest first; ties by position: deterministic
+    counts = np.array([b[5] for b in boxes], dtype=np.float64)
+    if size is not None and int(np.prod(size)) == len(u_all):
+        full = np.full(len(u_all), -1, dtype=np.int64)
+        order = {b[6]: i for i, b in enumerate(boxes)}
+        full[fg] = np.array([order[int(c)] for c in labels]) if len(labels) else []
+        thick = run_lengths(full, size, len(boxes))
+    else:
+        thick = np.cbrt(counts)
+    thick = np.maximum(thick, 1.0)
+    small = 1.0 - counts / max(counts.max(), 1.0)  # 0 = the largest cluster
     cols = palette(len(boxes))
-    regions = []
-    for i, (area, _, _, lo, hi, npts) in enumerate(boxes):
+    regions, basic = [], []
+    for i, (area, _, _, lo, hi, npts, _) in enumerate(boxes):
+        o = _lerp(opts.crossing_opacity, small[i])
+        a = opts.region_alpha if opts.region_alpha is not None else \
+            float(np.clip(1.0 - (1.0 - o) ** (1.0 / thick[i]), 0.01, 0.9))
+        basic.append(a)
         regions.append(Region(f"cluster {i + 1}", (round(float(lo[0]), 6), round(float(lo[1]), 6)),
                               (round(float(hi[0]), 6), round(float(hi[1]), 6)),
-                              (*cols[i], opts.region_alpha), npts))  # type: ignore[arg-type]
+                              (*cols[i], round(a, 4)), npts))  # type: ignore[arg-type]
     m = len(regions)
     clear = [0.0, 0.0, 0.0, 0.0]
     T = [[list(clear) for _ in range(m + 1)] for _ in range(m + 1)]
     for i, r in enumerate(regions, start=1):
         rgb = list(r.color[:3])
-        T[i][i] = rgb + [opts.interior_alpha]
-        T[0][i] = rgb + [opts.air_interface_alpha]
+        interior = opts.interior_alpha if opts.interior_alpha is not None else 0.5 * basic[i - 1]
+        air = opts.air_interface_alpha if opts.air_interface_alpha is not None else \
+            _lerp(opts.air_interface_range, small[i - 1])
+        T[i][i] = rgb + [round(float(interior), 4)]
+        T[0][i] = rgb + [round(float(air), 4)]
         for j, rj in enumerate(regions, start=1):
             if j != i:
-                T[i][j] = list(rj.color[:3]) + [opts.interface_alpha]
+                into = opts.interface_alpha if opts.interface_alpha is not None else \
+                    _lerp(opts.interface_range, small[j - 1])
+                T[i][j] = list(rj.color[:3]) + [round(float(into), 4)]
     return DefaultTf(regions, T, k, sil, scores)
