@@ -40,6 +40,14 @@ add_test(NAME datasets_realdata
   WORKING_DIRECTORY "${MVR_DATASETS_DIR}")
 set_tests_properties(datasets_realdata PROPERTIES LABELS python TIMEOUT 900 ENVIRONMENT "${_mvr_py_env}"
   FIXTURES_SETUP mvr_realdata)
+# The committed scenes (tests/render/data/realdata, rendered by the real-* cases) are what the
+# generator writes: the written files equal them byte for byte (realdata.py: no BLAS dependence).
+add_test(NAME datasets_realdata_matches_committed
+  COMMAND "${MVR_VENV_PYTHON}" -m mvr_datasets.realdata --compare "${MVR_REALDATA_DIR}"
+          "${_mvr_repo_root}/tests/render/data/realdata" ${MVR_REALDATA_SCENES}
+  WORKING_DIRECTORY "${MVR_DATASETS_DIR}")
+set_tests_properties(datasets_realdata_matches_committed PROPERTIES LABELS python TIMEOUT 120
+  ENVIRONMENT "${_mvr_py_env}" FIXTURES_REQUIRED mvr_realdata)
 
 # `mvr info` checks, added at the end of the top-level directory so that the C++ target `mvr`
 # is seen whether it is defined before or after add_subdirectory(datasets-scripts).

@@ -96,3 +96,25 @@ def test_errors(blobs):
 def test_normalized_matches_mvr_rule():
     e = np.array([[0, 5], [2, 5], [4, 5]], np.float32)
     np.testing.assert_allclose(normalized(e), [[0, 0.5], [0.5, 0.5], [1, 0.5]])
+
+
+def test_progress_is_readable(blobs, capsys):
+    """The log says how far the fit is in percent and in words, not raw iteration counters
+    ("250/500") or bare KL values (the transform placement's KL of a partial map is meaningless)."""
+    import re
+
+    x, _ = blobs
+    embed_features(x, None, EmbedOptions(seed=1, n_iter=100, early_exaggeration_iter=50, progress_every=25,
+                                         max_points=300, placement="transform"))
+    err = capsys.readouterr().err
+    lines = [ln.strip() for ln in err.splitlines() if ln.strip()]
+    fit = [ln for ln in lines if ln.startswith("t-SNE fit:")]
+    pct = [int(m.group(1)) for ln in fit if (m := re.match(r"t-SNE fit: (\d+) %", ln))]
+    assert pct == sorted(pct) and pct[-1] == 100 and len(pct) == 6, fit   # 150 iterations, every 25
+    assert any("early exaggeration" in ln for ln in fit) and any("refinement" in ln for ln in fit)
+    assert any(re.search(r"about \d+ s left", ln) for ln in fit)
+    assert not re.search(r"\b\d+/\d+\b", err), err                         # no raw "250/500"
+    kl = [ln for ln in lines if "KL" in ln]
+    assert len(kl) == 1 and "lower is better" in kl[0], kl                # once, explained
+    placed = [ln for ln in lines if ln.startswith("placing the points not fitted")]
+    assert placed and placed[-1].startswith("placing the points not fitted (t-SNE transform): 100 % (300 of 300")

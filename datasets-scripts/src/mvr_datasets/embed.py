@@ -14,6 +14,10 @@ Steps:
 Reproducibility: the same input, options, seed and ``threads`` give a bitwise identical result
 (openTSNE's approximate neighbour search and Barnes–Hut split work by thread, so a different
 thread count gives a different, equally valid embedding; UMAP with a seed is single-threaded).
+The t-SNE start is a PCA computed here without BLAS (``pca_init``): openTSNE's own (scikit-learn's
+PCA) differs by ~1e-6 relative between BLAS kernels, and t-SNE turns that into a different map
+(measured on the real scenes: up to 35 units of a ~95-unit map between OPENBLAS_CORETYPE=Katmai
+and SkylakeX); with ``pca_init`` the three BLAS kernels give byte-identical embeddings.
 """
 from __future__ import annotations
 
@@ -69,19 +73,83 @@ class EmbedResult:
                 f"{self.n_fitted} fitted, {self.n_placed} placed, {self.seconds:.1f} s ({self.cpu_seconds:.1f} s CPU)")
 
 
-def _progress_callback(opts: EmbedOptions, phase_len: list[int]):
-    state = {"phase": 0, "last": 0}
+def _seconds(t: float) -> str:
+    return f"{t:.0f} s" if t < 90 else f"{t / 60:.1f} min"
 
-    def cb(iteration, error, embedding):
-        if iteration <= state["last"]:
-            state["phase"] += 1
-        state["last"] = iteration
-        names = ("early exaggeration", "optimisation")
-        ph = min(state["phase"], 1)
-        log(f"  t-SNE {names[ph]} {iteration}/{phase_len[ph]}: KL divergence {error:.3f}", quiet=opts.quiet)
+
+class TsneProgress:
+    """openTSNE callback for the fit: lines a person can read, e.g.
+    ``t-SNE fit: 40 % (early exaggeration: clusters forming), 6 s so far, about 9 s left``, and at
+    the end the fit's KL divergence with what it means. openTSNE calls ``optimization_about_to_start``
+    before each of its phases; the transform() placements inherit the callback, so it is switched
+    off (``active = False``) before them (they are reported per chunk by the placement)."""
+
+    PHASES = ("early exaggeration: clusters forming", "refinement: clusters settling")
+
+    def __init__(self, phase_len: list[int], quiet: bool = False):
+        self.phase_len = phase_len
+        self.total = max(1, sum(phase_len))
+        self.phase = -1
+        self.quiet = quiet
+        self.active = True
+        self.t0 = time.perf_counter()
+        self.error = float("nan")
+
+    def optimization_about_to_start(self):
+        if self.active:
+            self.phase = min(self.phase + 1, len(self.phase_len) - 1)
+
+    def __call__(self, iteration, error, embedding):
+        if not self.active:
+            return False
+        ph = max(self.phase, 0)
+        done = sum(self.phase_len[:ph]) + min(int(iteration), self.phase_len[ph])
+        self.error = float(error)
+        f = done / self.total
+        el = time.perf_counter() - self.t0
+        left = f", about {_seconds(el * (1 - f) / f)} left" if 0 < f < 1 else ""
+        log(f"  t-SNE fit: {100 * f:.0f} % ({self.PHASES[min(ph, 1)]}), {_seconds(el)} so far{left}",
+            quiet=self.quiet)
         return False
 
-    return cb
+    def finished(self, kl: float) -> None:
+        log(f"  t-SNE fit: done in {_seconds(time.perf_counter() - self.t0)}; KL divergence {kl:.2f} (how much "
+            "of the points' neighbourhoods the map loses; lower is better, typically 0.5-3)", quiet=self.quiet)
+
+
+def pca_init(X: np.ndarray, seed: int, iterations: int = 100) -> np.ndarray:
+    """openTSNE's PCA initialisation (top two principal components, first one's std rescaled to
+    1e-4, 1 % jitter from ``seed``) computed without BLAS, so its bits do not depend on the BLAS
+    kernel: float64 subspace iteration from a fixed start with ``np.einsum`` (its own loops), a
+    fixed number of rounds, Gram–Schmidt, signs fixed by the largest loading."""
+    Xc = np.asarray(X, dtype=np.float64)
+    n, d = Xc.shape
+    Xc = Xc - np.einsum("ij->j", Xc) / n
+    k = min(2, d)
+    V = np.zeros((d, 2))
+    V[np.arange(k), np.arange(k)] = 1.0
+    V += np.linspace(0.5, 1.0, d)[:, None] * np.array([1.0, -1.0])[None, :] / np.sqrt(d)
+
+    def orthonormal(W):
+        for c in range(W.shape[1]):
+            for p in range(c):
+                W[:, c] -= np.einsum("i,i->", W[:, c], W[:, p]) * W[:, p]
+            norm = np.sqrt(np.einsum("i,i->", W[:, c], W[:, c]))
+            W[:, c] = W[:, c] / norm if norm > 0 else 0.0
+        return W
+
+    V = orthonormal(V)
+    for _ in range(iterations):
+        V = orthonormal(np.einsum("ij,jk->ik", Xc.T, np.einsum("ij,jk->ik", Xc, V)))
+    for c in range(2):
+        if V[int(np.argmax(np.abs(V[:, c]))), c] < 0:
+            V[:, c] = -V[:, c]
+    Y = np.einsum("ij,jk->ik", Xc, V)
+    sd = float(np.sqrt(np.einsum("i,i->", Y[:, 0] - Y[:, 0].mean(), Y[:, 0] - Y[:, 0].mean()) / n))
+    Y = Y / (sd / 1e-4) if sd > 0 else Y
+    jitter_sd = 1e-4 * 0.01
+    Y += np.random.RandomState(seed).normal(0, jitter_sd, Y.shape)
+    return np.ascontiguousarray(Y)
 
 
 def _fit_tsne(X: np.ndarray, opts: EmbedOptions):
@@ -96,15 +164,18 @@ def _fit_tsne(X: np.ndarray, opts: EmbedOptions):
     log(f"  t-SNE on {n} points: perplexity {perplexity:g}, gradient {chosen}"
         f"{' (auto)' if grad == 'auto' else ''}, neighbours {opts.neighbors}, {opts.threads} thread(s), "
         f"seed {opts.seed}", quiet=opts.quiet)
-    cb = None if opts.quiet else _progress_callback(opts, [opts.early_exaggeration_iter, opts.n_iter])
+    cb = None if opts.quiet else TsneProgress([opts.early_exaggeration_iter, opts.n_iter])
     tsne = openTSNE.TSNE(
         n_components=2, perplexity=perplexity, n_iter=opts.n_iter,
-        early_exaggeration_iter=opts.early_exaggeration_iter, initialization="pca",
+        early_exaggeration_iter=opts.early_exaggeration_iter, initialization=pca_init(X, opts.seed),
         negative_gradient_method=grad, neighbors=opts.neighbors, n_jobs=opts.threads,
         random_state=opts.seed, callbacks=cb, callbacks_every_iters=opts.progress_every, verbose=False)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", category=FutureWarning)
         emb = tsne.fit(X)
+    if cb is not None:
+        cb.finished(float(emb.kl_divergence))
+        cb.active = False  # transform() placements reuse the callbacks
     return emb, f"t-SNE ({chosen})"
 
 
@@ -128,22 +199,32 @@ def _fit_umap(X: np.ndarray, opts: EmbedOptions):
     return model, "UMAP"
 
 
+def _placed(opts: EmbedOptions, how: str, done: int, total: int, t0: float) -> None:
+    el = time.perf_counter() - t0
+    f = done / max(total, 1)
+    left = f", about {_seconds(el * (1 - f) / f)} left" if 0 < f < 1 else ""
+    log(f"  placing the points not fitted ({how}): {100 * f:.0f} % ({done:,} of {total:,} voxel values), "
+        f"{_seconds(el)} so far{left}", quiet=opts.quiet)
+
+
 def _place_knn(Xfit: np.ndarray, Yfit: np.ndarray, Xrest: np.ndarray, k: int, opts: EmbedOptions) -> np.ndarray:
     from sklearn.neighbors import NearestNeighbors
 
     k = int(min(k, Xfit.shape[0]))
     nn = NearestNeighbors(n_neighbors=k, n_jobs=opts.threads).fit(Xfit)
+    t0 = time.perf_counter()
     out = np.empty((Xrest.shape[0], 2), dtype=np.float64)
     chunk = 50_000
     for s in range(0, Xrest.shape[0], chunk):
         _, idx = nn.kneighbors(Xrest[s:s + chunk])
         out[s:s + chunk] = np.median(Yfit[idx], axis=1)
-        log(f"  k-NN median placement {min(s + chunk, Xrest.shape[0])}/{Xrest.shape[0]}", quiet=opts.quiet)
+        _placed(opts, "k-NN median", min(s + chunk, Xrest.shape[0]), Xrest.shape[0], t0)
     return out
 
 
 def _place_tsne_transform(emb, Xrest: np.ndarray, opts: EmbedOptions) -> np.ndarray:
     ref = np.array(emb, dtype=np.float64, copy=True)
+    t0 = time.perf_counter()
     out = np.empty((Xrest.shape[0], 2), dtype=np.float64)
     chunk = 20_000
     for s in range(0, Xrest.shape[0], chunk):
@@ -155,7 +236,7 @@ def _place_tsne_transform(emb, Xrest: np.ndarray, opts: EmbedOptions) -> np.ndar
         shift = (np.asarray(emb, dtype=np.float64) - ref).mean(axis=0)
         out[s:s + chunk] = part - shift
         emb[...] = ref
-        log(f"  t-SNE transform placement {min(s + chunk, Xrest.shape[0])}/{Xrest.shape[0]}", quiet=opts.quiet)
+        _placed(opts, "t-SNE transform", min(s + chunk, Xrest.shape[0]), Xrest.shape[0], t0)
     return out
 
 

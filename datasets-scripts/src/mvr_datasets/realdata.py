@@ -10,12 +10,17 @@ packages' installed-file metadata, so neither package is imported. Every dataset
 all-zero voxels masked (none in these three), per-channel z-score, seeded t-SNE (openTSNE, exact
 neighbours below 1000 points / Annoy above, Barnes–Hut, 1 thread), default TF from k-means
 clusters. Output per dataset in DIR/NAME/: volume.nii, embedding.npy, [mask.npy], scene.json —
-written as one atomic group. Deterministic: the same seed gives byte-identical files.
+written as one atomic group. Deterministic: the same seed gives byte-identical files, also across
+BLAS kernels (embed.py: the t-SNE start is computed without BLAS; measured: byte-identical with
+OPENBLAS_CORETYPE=Katmai, Haswell and SkylakeX). tests/render/data/realdata holds the output of the
+pinned environment (datasets-scripts/requirements.lock) at seed 0; the CTest test
+datasets_realdata_matches_committed checks, with ``--compare``, that it is reproduced exactly.
 """
 from __future__ import annotations
 
 import json
 import os
+import sys
 import time
 from dataclasses import dataclass
 from importlib import metadata
@@ -79,7 +84,7 @@ def build_dataset(ds: RealDataset, out_dir: Path, *, method: str = "tsne", seed:
         quiet=quiet)
     opts = EmbedOptions(method=method, seed=seed, threads=threads, quiet=quiet, progress_every=250)
     res = embed_features(prep.features(), bg, opts, source=src)
-    tf = default_tf(res.embedding, bg, TfOptions(seed=seed))
+    tf = default_tf(res.embedding, bg, TfOptions(seed=seed), size=vol.size)
     d = out_dir / ds.name
     vol_p, emb_p, mask_p, scene_p = d / "volume.nii", d / "embedding.npy", d / "mask.npy", d / "scene.json"
     with AtomicGroup() as g:
@@ -128,6 +133,27 @@ def build_all(out_dir: str | os.PathLike, *, names=None, method: str = "tsne", s
     return infos
 
 
+def compare_with(out_dir: str | os.PathLike, ref_dir: str | os.PathLike, names: list[str]) -> list[str]:
+    """The files of the data sets `names` that differ between two realdata folders (byte for byte;
+    an embedding that differs is reported with its largest coordinate difference)."""
+    diffs = []
+    for name in names:
+        a, b = Path(out_dir) / name, Path(ref_dir) / name
+        files = sorted({p.name for p in a.iterdir()} | ({p.name for p in b.iterdir()} if b.is_dir() else set()))
+        for f in files:
+            pa, pb = a / f, b / f
+            if not pa.is_file() or not pb.is_file():
+                diffs.append(f"{name}/{f}: only in {a if pa.is_file() else b}")
+            elif pa.read_bytes() != pb.read_bytes():
+                what = ""
+                if f == "embedding.npy":
+                    ea, eb = np.load(pa), np.load(pb)
+                    if ea.shape == eb.shape:
+                        what = f" (largest coordinate difference {float(np.abs(ea - eb).max()):.4g})"
+                diffs.append(f"{name}/{f}: {pa} differs from {pb}{what}")
+    return diffs
+
+
 def report_table(infos: list[dict]) -> str:
     rows = [("dataset", "size", "values", "voxels", "regions", "embed s", "embed CPU s")]
     for i in infos:
@@ -135,3 +161,17 @@ def report_table(infos: list[dict]) -> str:
                      str(i["regions"]), f"{i['embed_s']:.2f}", f"{i['embed_cpu_s']:.2f}"))
     wid = [max(len(r[c]) for r in rows) for c in range(len(rows[0]))]
     return "\n".join("  ".join(v.ljust(wid[c]) for c, v in enumerate(r)) for r in rows)
+
+
+def _compare_main(argv: list[str]) -> int:
+    """python -m mvr_datasets.realdata --compare OUT_DIR REF_DIR NAME...: the CTest check."""
+    if len(argv) < 4 or argv[0] != "--compare":
+        print("usage: python -m mvr_datasets.realdata --compare OUT_DIR REF_DIR NAME...", file=sys.stderr)
+        return 2
+    diffs = compare_with(argv[1], argv[2], argv[3:])
+    print("\n".join(diffs) if diffs else f"identical: {', '.join(argv[3:])} in {argv[1]} and {argv[2]}")
+    return 1 if diffs else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(_compare_main(sys.argv[1:]))
