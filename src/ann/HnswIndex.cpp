@@ -1,5 +1,6 @@
 #include "ann/HnswIndex.h"
 
+#include "ann/HnswIndexRelink.h"
 #include "ann/HnswSearch.h"
 #include "ann/IndexFile.h"
 #include "ann/ThreadCount.h"
@@ -85,7 +86,8 @@ HnswIndex::HnswIndex(int M, int efConstruction, int ef, int buildThreads)
 HnswIndex::~HnswIndex() = default;
 
 std::string HnswIndex::buildParams() const {
-    return "M=" + std::to_string(M_) + ";efC=" + std::to_string(efConstruction_) + ";seed=" + std::to_string(kSeed);
+    return "M=" + std::to_string(M_) + ";efC=" + std::to_string(efConstruction_) + ";seed=" + std::to_string(kSeed) +
+           (relink_ ? ";relink" : "");
 }
 
 SearchParams HnswIndex::searchParams() const {
@@ -142,6 +144,7 @@ void HnswIndex::buildImpl(const float* data, std::int64_t n, int d, const Progre
         if (error) std::rethrow_exception(error);
     }
     report.finish();
+    relinked_ = relink_ ? ann::relinkUnreachable(*alg).linksAdded : 0;
     alg->setEf(std::size_t(ef_));
     impl_->adopt(std::move(alg), std::move(space));
 }
@@ -267,6 +270,7 @@ void HnswIndex::readPayload(std::FILE* f, std::uint64_t bytes, std::int64_t n, i
     if (std::int64_t(alg->cur_element_count) != n || alg->data_size_ != std::size_t(d) * sizeof(float) ||
         alg->M_ != std::size_t(M_))
         throw std::runtime_error("hnsw payload does not match its header (n, d or M)");
+    relinked_ = 0;
     alg->setEf(std::size_t(ef_));
     impl_->adopt(std::move(alg), std::move(space));
 }

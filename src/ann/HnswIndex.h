@@ -43,6 +43,13 @@ public:
     // components that only the upper layers connect: a search whose descent lands in the wrong
     // one never leaves it, whatever its ef. A diagnostic (bench-full prints it).
     std::int64_t unreachableFromEntry() const;
+    // After a build, points unreachable from the entry point are linked in (HnswIndexRelink.h), so
+    // unreachableFromEntry() is 0; on by default, part of the build parameters (the cache key).
+    // Off only to measure what it gains (HnswIndexTest.cpp).
+    void setRelinkUnreachable(bool on) { relink_ = on; }
+    bool relinksUnreachable() const { return relink_; }
+    // Links the last build added (0 after a load: the file holds the re-linked graph).
+    std::int64_t relinkedLinks() const { return relinked_; }
 
 protected:
     void buildImpl(const float* data, std::int64_t n, int d, const ProgressFn& progress) override;
@@ -61,6 +68,8 @@ private:
 
     int M_, efConstruction_, ef_, buildThreads_;
     bool librarySearch_ = false;
+    bool relink_ = true;
+    std::int64_t relinked_ = 0;
 };
 
 } // namespace mvr::ann

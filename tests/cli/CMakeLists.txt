@@ -82,3 +82,10 @@ set_tests_properties(cli.render.full-first-frame cli.scene.number-overflow cli.p
                      cli.render.repeat-first-frame cli.options.checked-first cli.bench.duplicates cli.phantom.too-large
                      cli.phantom.seed-range cli.options.gl-backends cli.render.set cli.settings.lists PROPERTIES LABELS cli TIMEOUT 120)
 set_property(TEST cli.render.full-first-frame APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)
+# Camera options of render, info on every file kind, progress on a terminal and in a log.
+foreach(check view info progress-log progress-terminal)
+  add_test(NAME cli.${check}
+           COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/views_info_progress.sh" ${check} "${mvr}" "${out}"
+                   ${MVR_TEST_GL_BACKEND} "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(cli.${check} PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "XDG_CACHE_HOME=${out}/cache-${check}")
+endforeach()

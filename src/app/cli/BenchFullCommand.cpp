@@ -377,17 +377,8 @@ Action addBenchFullCommand(CLI::App& app) {
         const ColorTfImage tf = rasterizeColorTf(scene.tf);
         const MaterialIdImage ids = rasterizeMaterialIds(scene.tf);
         const pipeline::ColorRayCompositor comp(tf, rs.stepSize, rs.ertThreshold);
-        auto progress = [](double f, const std::string& stage) {
-            static std::string last;
-            static int lastPct = -1;
-            const int pct = int(f * 100);
-            if (stage == last && pct == lastPct) return;
-            last = stage;
-            lastPct = pct;
-            std::fprintf(stderr, "\r  %-22s %3d %%   ", stage.c_str(), pct);
-            if (f >= 1.0) std::fprintf(stderr, "\n");
-            std::fflush(stderr);
-        };
+        // A bar on a terminal, a few plain lines in a log (CliCommon's stderrProgress).
+        const auto progress = stderrProgress(" ");
         auto ensureIndex = [&](const FullDataParams& p) {
             if (!o->serialBuilds) return;
             FullDataParams q = p;

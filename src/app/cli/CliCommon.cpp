@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <mutex>
@@ -144,35 +145,68 @@ void checkPhantomBytes(int size, int dims, const std::string& options) {
     throw CLI::ValidationError(options, buf);
 }
 
+std::string progressLine(const std::string& prefix, const std::string& stage, double fraction, bool bar) {
+    const double f = std::clamp(fraction, 0.0, 1.0);
+    const int pct = int(f * 100.0);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%3d %%", pct);
+    std::string line = prefix + (prefix.empty() ? "" : " ");
+    if (bar) {
+        constexpr int kWidth = 24;
+        const int filled = int(f * kWidth);
+        line += "[" + std::string(std::size_t(filled), '#') + std::string(std::size_t(kWidth - filled), '.') + "] ";
+    }
+    line += buf;
+    line += "  " + stage;
+    return line;
+}
+
 std::function<void(double, const std::string&)> stderrProgress(std::string prefix) {
+    return progressPrinter(std::move(prefix), stderr, ::isatty(2) != 0);
+}
+
+std::function<void(double, const std::string&)> progressPrinter(std::string prefix, std::FILE* out, bool terminal,
+                                                                 double minSeconds) {
     struct State {
         std::mutex m;
         std::string stage;
         int step = -1;
         bool open = false;    // a terminal line without its newline yet
         bool started = false; // anything printed yet
+        std::size_t width = 0; // of the open terminal line (to blank a longer one)
+        std::chrono::steady_clock::time_point last{};
     };
     auto st = std::make_shared<State>();
-    const bool tty = ::isatty(2) != 0;
-    return [st, tty, prefix = std::move(prefix)](double f, const std::string& stage) {
+    return [st, terminal, out, minSeconds, prefix = std::move(prefix)](double f, const std::string& stage) {
         const int pct = std::clamp(int(f * 100.0), 0, 100);
-        // A terminal gets every percent; a log every 10 % of a stage, its start and its end.
-        const int step = tty ? pct : (f >= 1.0 ? 10 : pct / 10);
+        const bool end = f >= 1.0;
+        // A terminal redraws its bar every percent; a log gets a stage's start and end, and in
+        // between a line per 10 % at most every minSeconds (no \r, no flood).
+        const int step = terminal ? pct : (end ? 10 : pct / 10);
         std::lock_guard<std::mutex> lock(st->m);
-        if (stage == st->stage && step == st->step) return;
+        const bool newStage = stage != st->stage;
+        if (!newStage && step == st->step) return;
+        const auto now = std::chrono::steady_clock::now();
+        if (!terminal && !newStage && !end &&
+            std::chrono::duration<double>(now - st->last).count() < minSeconds)
+            return;
         // On a terminal the caller's stdout line may be unfinished (bench's "run k/N:" line): the
         // first report starts a line of its own instead of overwriting it with \r.
-        if (tty && (!st->started || (st->open && stage != st->stage))) std::fputc('\n', stderr);
+        if (terminal && (!st->started || (st->open && newStage))) std::fputc('\n', out);
         st->started = true;
         st->stage = stage;
         st->step = step;
-        if (tty) {
-            std::fprintf(stderr, "\r%s %-20s %3d %%%s", prefix.c_str(), stage.c_str(), pct, f >= 1.0 ? "\n" : "");
-            st->open = f < 1.0;
+        st->last = now;
+        const std::string line = progressLine(prefix, stage, f, terminal);
+        if (terminal) {
+            const std::size_t pad = st->width > line.size() ? st->width - line.size() : 0;
+            std::fprintf(out, "\r%s%s%s", line.c_str(), std::string(pad, ' ').c_str(), end ? "\n" : "");
+            st->open = !end;
+            st->width = end ? 0 : line.size();
         } else {
-            std::fprintf(stderr, "%s %-20s %3d %%\n", prefix.c_str(), stage.c_str(), pct);
+            std::fprintf(out, "%s\n", line.c_str());
         }
-        std::fflush(stderr);
+        std::fflush(out);
     };
 }
 

@@ -7,6 +7,7 @@
 #endif
 
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <utility>
@@ -47,11 +48,16 @@ Scene phantomSceneOption(const std::string& spec);
 void checkPhantomBytes(int size, int dims, const std::string& options);
 // min(Volume::kMaxValues floats (64 GiB), this machine's physical memory).
 std::int64_t phantomByteLimit();
-// Progress of long full-data work (index builds, position runs) on stderr: on a terminal one
-// line rewritten in place per percent (the first one starts on a new line, as the caller's stdout
-// line may be unfinished), otherwise a line per stage start, every 10 % and its end.
-// `prefix` leads each line (e.g. "[full-data]").
+// Progress of long full-data work (index builds, position runs) on stderr: on a terminal a bar
+// redrawn in place per percent (the first one starts on a new line, as the caller's stdout line
+// may be unfinished), otherwise plain lines without \r: a stage's start and end and, in between,
+// a line per 10 % at most every 5 s. `prefix` leads each line (e.g. "[full-data]").
 // The same type as ann::ProgressFn (CliCommon builds without the ann library too).
 std::function<void(double fraction, const std::string& stage)> stderrProgress(std::string prefix);
+// stderrProgress's printer for any stream, terminal or not (tests drive it directly).
+std::function<void(double fraction, const std::string& stage)> progressPrinter(std::string prefix, std::FILE* out,
+                                                                               bool terminal, double minSeconds = 5.0);
+// One progress line: "prefix [#####.......]  42 %  stage" (the bar only for a terminal).
+std::string progressLine(const std::string& prefix, const std::string& stage, double fraction, bool bar);
 
 } // namespace mvr::cli

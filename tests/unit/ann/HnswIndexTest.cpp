@@ -32,11 +32,54 @@ TEST(HnswIndex, UnreachableCountsLayerZeroComponentsTheEntryPointCannotReach) {
     // layer 0 splits (deterministic: a serial build).
     const auto tight = clusteredPoints(3000, 4, 6, 82, 0.001);
     HnswIndex b(4, 32, 16, 1);
+    b.setRelinkUnreachable(false); // the raw hnswlib graph (the re-link is tested below)
     b.build(tight.data(), 3000, 4, {});
     EXPECT_GT(b.unreachableFromEntry(), 0);
     EXPECT_LT(b.unreachableFromEntry(), 3000);
     HnswIndex empty;
     EXPECT_EQ(empty.unreachableFromEntry(), 0);
+}
+
+TEST(HnswIndex, RelinkingMakesEveryPointReachableAndCostsNoRecall) {
+    // Tight clusters far apart with M = 4 (as above): layer 0 falls apart. Recall against exact
+    // search (naiveKnn) of the points themselves and of interpolated queries, with and without the
+    // re-link (HnswIndexRelink.h), on the same serial build.
+    const int d = 4, k = 8;
+    const std::int64_t n = 3000;
+    const auto x = clusteredPoints(n, d, 6, 82, 0.001);
+    std::vector<std::int64_t> labels(static_cast<std::size_t>(n));
+    for (std::int64_t i = 0; i < n; ++i) labels[std::size_t(i)] = i;
+    const std::vector<float> self(x.begin(), x.begin() + 1500 * d); // the first 1500 points as queries
+    const std::vector<float> mixed = interpolatedQueries(x, d, 1500, 83);
+    HnswIndex off(4, 32, 16, 1), on(4, 32, 16, 1);
+    off.setRelinkUnreachable(false);
+    off.build(x.data(), n, d, {});
+    on.build(x.data(), n, d, {});
+    EXPECT_NE(off.buildParams(), on.buildParams()); // different graphs, different cache keys
+    const std::int64_t before = off.unreachableFromEntry();
+    ASSERT_GT(before, 0);
+    EXPECT_EQ(on.unreachableFromEntry(), 0);
+    EXPECT_GT(on.relinkedLinks(), 0);
+    EXPECT_LE(on.relinkedLinks(), 2 * before); // at most two links per unreachable point
+    for (const std::vector<float>* q : {&self, &mixed}) {
+        const Knn truth = naiveKnn(x, labels, d, *q, k);
+        const double rOff = recall(truth, search(off, *q, k, 1), k), rOn = recall(truth, search(on, *q, k, 1), k);
+        std::printf("%s queries: recall@%d %.4f without the re-link (%lld of %lld points unreachable), %.4f with it "
+                    "(%lld links added)\n",
+                    q == &self ? "self" : "interpolated", k, rOff, (long long)before, (long long)n, rOn,
+                    (long long)on.relinkedLinks());
+        EXPECT_GE(rOn, rOff - 1e-12);
+    }
+    // Deterministic, and the re-linked graph survives a save/load unchanged.
+    HnswIndex again(4, 32, 16, 1);
+    again.build(x.data(), n, d, {});
+    EXPECT_EQ(search(again, mixed, k, 1).labels, search(on, mixed, k, 1).labels);
+    TempDir dir;
+    on.save(dir.path() / "r.mvrann");
+    HnswIndex loaded(4, 32, 16, 1);
+    loaded.load(dir.path() / "r.mvrann");
+    EXPECT_EQ(loaded.unreachableFromEntry(), 0);
+    EXPECT_EQ(search(loaded, mixed, k, 1).labels, search(on, mixed, k, 1).labels);
 }
 
 TEST(HnswIndex, EfIsNotStoredInTheFileAndIsReappliedAfterLoad) {
