@@ -77,6 +77,7 @@ inline RelinkStats relinkUnreachable(hnswlib::HierarchicalNSW<float>& a) {
     std::vector<std::uint8_t> seen(n, 0);
     std::int64_t reached = flood(g, a.enterpoint_node_, seen);
     st.unreachableBefore = std::int64_t(n) - reached;
+    std::int64_t fullScanFailedAt = -1;
     for (Id u = 0; u < n && reached < std::int64_t(n); ++u) {
         if (seen[u]) continue;
         Id best = std::numeric_limits<Id>::max();
@@ -94,9 +95,15 @@ inline RelinkStats relinkUnreachable(hnswlib::HierarchicalNSW<float>& a) {
         if (best == std::numeric_limits<Id>::max()) {
             const std::size_t stride = std::max<std::size_t>(1, n / 4096);
             for (std::size_t r = 0; r < n; r += stride) consider(Id(r));
-            for (std::size_t r = 0; r < n && best == std::numeric_limits<Id>::max(); ++r) consider(Id(r));
+            // A full scan only when the reachable set grew since the last one that found no room
+            // (otherwise it would find none again): at most one per reachable-set size.
+            if (best == std::numeric_limits<Id>::max() && reached != fullScanFailedAt)
+                for (std::size_t r = 0; r < n && best == std::numeric_limits<Id>::max(); ++r) consider(Id(r));
         }
-        if (best == std::numeric_limits<Id>::max()) continue; // every reachable list is full
+        if (best == std::numeric_limits<Id>::max()) { // every reachable list is full
+            fullScanFailedAt = reached;
+            continue;
+        }
         g.add(best, u);
         ++st.linksAdded;
         bool linksOut = false;

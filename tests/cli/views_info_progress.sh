@@ -43,6 +43,9 @@ info)
   "$mvr" info --all p/volume.nrrd > all.log 2>&1 && grep -q '\[ 11\] channel11' all.log \
     && ! grep -q 'more dimensions' all.log || fail "info --all: $(cat all.log)"
   "$mvr" info --all p/scene.json > scene.log 2>&1 && grep -q '\[ 11\] channel11' scene.log || fail "scene --all"
+  head -c 32 /dev/zero > v.raw && printf '{"size": [2, 2, 2], "dims": 1, "dtype": "float32"}' > v.raw.json
+  "$mvr" info v.raw.json > raw.log 2>&1 && grep -q 'describes the raw volume' raw.log \
+    && grep -q '2 x 2 x 2 voxels' raw.log || fail "info on a raw sidecar: $(cat raw.log)"
   # A (2, 3) float32 .npy: neither an embedding nor a mask; the error says what was found.
   printf '\223NUMPY\001\000\166\000' > odd.npy
   printf "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }%58s\n" '' >> odd.npy
