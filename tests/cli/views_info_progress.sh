@@ -72,7 +72,7 @@ progress-terminal)
   "$mvr" phantom --out p --size 12 --dims 4 > /dev/null || fail "phantom"
   script -qec "'$mvr' render --scene p/scene.json --mode full --size 24x24 --gl '$gl' --out f.png" /dev/null > tty.log 2>&1 \
     || fail "render on a terminal: $(cat tty.log)"
-  grep -q '\[#\{24\}\] 100 %' tty.log || fail "no full progress bar on a terminal: $(cat -v tty.log | head -5)"
+  grep -q 'positions  *\[#\{24\}\] 100 %' tty.log || fail "no full progress bar on a terminal: $(cat -v tty.log | head -5)"
   grep -q "${cr}.*\[#*\.\.*\]" tty.log || fail "the bar is not redrawn in place"
   ;;
 *) fail "unknown check $check" ;;

@@ -147,18 +147,16 @@ void checkPhantomBytes(int size, int dims, const std::string& options) {
 
 std::string progressLine(const std::string& prefix, const std::string& stage, double fraction, bool bar) {
     const double f = std::clamp(fraction, 0.0, 1.0);
-    const int pct = int(f * 100.0);
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%3d %%", pct);
-    std::string line = prefix + (prefix.empty() ? "" : " ");
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s %-20s ", prefix.c_str(), stage.c_str());
+    std::string line = buf;
     if (bar) {
         constexpr int kWidth = 24;
         const int filled = int(f * kWidth);
         line += "[" + std::string(std::size_t(filled), '#') + std::string(std::size_t(kWidth - filled), '.') + "] ";
     }
-    line += buf;
-    line += "  " + stage;
-    return line;
+    std::snprintf(buf, sizeof buf, "%3d %%", int(f * 100.0));
+    return line + buf;
 }
 
 std::function<void(double, const std::string&)> stderrProgress(std::string prefix) {

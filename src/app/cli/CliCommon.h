@@ -57,7 +57,7 @@ std::function<void(double fraction, const std::string& stage)> stderrProgress(st
 // stderrProgress's printer for any stream, terminal or not (tests drive it directly).
 std::function<void(double fraction, const std::string& stage)> progressPrinter(std::string prefix, std::FILE* out,
                                                                                bool terminal, double minSeconds = 5.0);
-// One progress line: "prefix [#####.......]  42 %  stage" (the bar only for a terminal).
+// One progress line: "prefix stage  [#####.......]  42 %" (the bar only for a terminal).
 std::string progressLine(const std::string& prefix, const std::string& stage, double fraction, bool bar);
 
 } // namespace mvr::cli

@@ -64,11 +64,13 @@ inline Scene labelScene(VolumeSize size, const std::vector<std::uint8_t>& labels
     return s;
 }
 
-inline std::shared_ptr<const Phantom> sharedPhantom(int size, int dims = 4, std::uint64_t seed = 7) {
+inline std::shared_ptr<const Phantom> sharedPhantom(int size, int dims = 4, std::uint64_t seed = 7,
+                                                    PhantomMaterials materials = PhantomMaterials::Layered) {
     PhantomParams p;
     p.size = size;
     p.dims = dims;
     p.seed = seed;
+    p.materials = materials;
     return std::make_shared<const Phantom>(makePhantom(p));
 }
 
