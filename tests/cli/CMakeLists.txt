@@ -90,3 +90,10 @@ add_test(NAME cli.render.roi
            if '${mvr}' render --scene scene.json --roi 0:99,:,: --out x.png > x.log 2>&1; then exit 1; fi; cat x.log; grep -q 'volume.region.max' x.log || exit 1; \
            if '${mvr}' render --scene scene.json --roi 0:4 --out y.png > y.log 2>&1; then exit 1; fi; cat y.log; grep -q -- '--roi' y.log && test ! -e x.png && test ! -e y.png")
 set_tests_properties(cli.render.roi PROPERTIES LABELS cli TIMEOUT 120)
+# Camera options of render, info on every file kind, progress on a terminal and in a log.
+foreach(check view info progress-log progress-terminal)
+  add_test(NAME cli.${check}
+           COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/views_info_progress.sh" ${check} "${mvr}" "${out}"
+                   ${MVR_TEST_GL_BACKEND} "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(cli.${check} PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "XDG_CACHE_HOME=${out}/cache-${check}")
+endforeach()
