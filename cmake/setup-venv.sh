@@ -52,6 +52,6 @@ log "installing mvr_datasets (editable)"
 rm -rf "$ds/src/mvr_datasets.egg-info" "$ds/build"
 log "checking dependency consistency"
 "$vpy" -m pip check
-"$vpy" -c 'import mvr_datasets, numpy, openTSNE, umap, nibabel, tifffile, netCDF4, h5py, matplotlib' >/dev/null
+"$vpy" -c 'import mvr_datasets, numpy, openTSNE, umap, nibabel, tifffile, netCDF4, h5py, matplotlib, zarr, dask.array, distributed' >/dev/null
 echo "$want" > "$stamp"
 log "done in $(( $(date +%s) - start )) s; venv size $(du -sh "$venv" | cut -f1)"

@@ -67,6 +67,25 @@ def _add_sub(sub, name: str, **kw) -> argparse.ArgumentParser:
 
 # ------------------------------------------------------------------------------------- convert
 
+class _RoiOption(argparse.Action):
+    """--roi / --crop (one value); remembers which spelling was used, for the error messages."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        namespace.crop = values
+        namespace.roi_option = option_string
+
+
+def _pyramid_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--level", type=int, default=0, help="pyramid level, 0 = full resolution")
+    p.add_argument("--channels", help="channel names (OME) or indices, comma-separated")
+    p.add_argument("--roi", "--crop", dest="crop", action=_RoiOption, metavar="X0:X1,Y0:Y1,Z0:Z1",
+                   help="region in the voxels of --roi-level (half-open; an empty range = all); only the "
+                        "chunks / tiles it meets are read")
+    p.add_argument("--roi-level", type=int, help="the level whose voxels --roi counts (default: --level), e.g. "
+                   "a box drawn on a coarse level, read at full resolution")
+    p.set_defaults(roi_option="--roi")
+
+
 @_cli("mvr-convert")
 def convert_main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="mvr-convert", description="Convert a multivariate volume or point cloud "
@@ -79,16 +98,22 @@ def convert_main(argv=None) -> int:
     n.add_argument("output", help=".nii or .nii.gz")
     n.add_argument("--channels", help="comma-separated channel names or indices (default: all)")
 
-    t = _add_sub(sub, "tiff", help="multichannel TIFF / OME-TIFF / ImageJ z-stack")
+    t = _add_sub(sub, "tiff", aliases=["ome-tiff"],
+                 help="multichannel TIFF / OME-TIFF (pyramid) / ImageJ z-stack; ome-tiff: OME-TIFF only")
     t.add_argument("input")
     t.add_argument("output")
     t.add_argument("--series", type=int, default=0, help="image series (default 0)")
-    t.add_argument("--level", type=int, default=0, help="pyramid level, 0 = full resolution")
-    t.add_argument("--channels", help="channel names (OME) or indices, comma-separated")
-    t.add_argument("--crop", help="x0:x1,y0:y1,z0:z1 in the chosen level's voxels (half-open; empty = all)")
+    _pyramid_args(t)
     t.add_argument("--axes", help="relabel the series axes, e.g. ZCYX for a plain page stack")
     t.add_argument("--index", action="append", metavar="AXIS=I", help="pick one entry of an extra axis (T=0)")
     t.add_argument("--lenient", action="store_true", help="accept damaged files (read what tifffile can)")
+
+    z = _add_sub(sub, "ome-zarr", help="OME-Zarr (NGFF 0.4 / 0.5) multiscale image: a level, a region, channels")
+    z.add_argument("input", help="the image's folder (or a bioformats2raw root: see --series)")
+    z.add_argument("output")
+    z.add_argument("--series", type=int, default=0, help="image of a bioformats2raw layout (default 0)")
+    _pyramid_args(z)
+    z.add_argument("--index", action="append", metavar="AXIS=I", help="pick one entry of an extra axis (t=0)")
 
     c = _add_sub(sub, "netcdf", help="NetCDF variables on one 3-D grid, one variable per value dimension")
     c.add_argument("input")
@@ -114,12 +139,19 @@ def convert_main(argv=None) -> int:
         from .convert_nifti import convert_nifti
 
         vol = convert_nifti(a.input, a.output, channels=a.channels)
-    elif a.fmt == "tiff":
+    elif a.fmt in ("tiff", "ome-tiff"):
         from .convert_tiff import convert_tiff
 
         vol = convert_tiff(a.input, a.output, series=a.series, level=a.level, channels=a.channels, crop=a.crop,
                            axes=a.axes, index=_index_arg(a.index, "--index"), lenient=a.lenient,
-                           quiet=a.quiet)
+                           quiet=a.quiet, roi_level=a.roi_level, require_ome=a.fmt == "ome-tiff",
+                           roi_option=a.roi_option)
+    elif a.fmt == "ome-zarr":
+        from .convert_omezarr import convert_ome_zarr
+
+        vol = convert_ome_zarr(a.input, a.output, level=a.level, roi=a.crop, roi_level=a.roi_level,
+                               channels=a.channels, index=_index_arg(a.index, "--index"), series=a.series,
+                               quiet=a.quiet)
     elif a.fmt == "netcdf":
         from .convert_netcdf import convert_netcdf
 

@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 
 from .errors import DatasetError, log
-from .volume import Volume, parse_crop, select_channels, to_float32, write_nifti
+from .pyramid import check_level, level_slices, materialise, spacing_of_level
+from .volume import Volume, select_channels, write_nifti
 
 _PAGE_AXES = "IQ"  # generic page sequence / unknown → treated as Z when no Z axis exists
 
@@ -67,7 +68,10 @@ def _imagej_spacing(tf) -> list[float | None]:
 
 def read_tiff(path: str | os.PathLike, *, series: int = 0, level: int = 0, channels=None,
               crop: str | None = None, axes: str | None = None, index: dict[str, int] | None = None,
-              lenient: bool = False, quiet: bool = False) -> Volume:
+              lenient: bool = False, quiet: bool = False, roi_level: int | None = None,
+              require_ome: bool = False, roi_option: str = "--crop") -> Volume:
+    """One level of one series as a Volume; only the tiles / pages that meet ``crop`` (the region,
+    'x0:x1,y0:y1,z0:z1' in the voxels of ``roi_level``, default ``level``) are read."""
     import tifffile
 
     path = Path(path)
@@ -83,7 +87,8 @@ def read_tiff(path: str | os.PathLike, *, series: int = 0, level: int = 0, chann
     tlog.setLevel(logging.WARNING)
     tlog.propagate = False
     try:
-        return _read_tiff(path, tifffile, catcher, series, level, channels, crop, axes, index, lenient, quiet)
+        return _read_tiff(path, tifffile, catcher, series, level, channels, crop, axes, index, lenient, quiet,
+                          roi_level, require_ome, roi_option)
     finally:
         tlog.removeHandler(catcher)
         tlog.setLevel(old_level)
@@ -111,7 +116,8 @@ def _damaged(path, catcher: _Catcher, lenient: bool, quiet: bool) -> None:
                        "; ".join(dict.fromkeys(catcher.messages))[:300])
 
 
-def _read_tiff(path, tifffile, catcher, series, level, channels, crop, axes, index, lenient, quiet) -> Volume:
+def _read_tiff(path, tifffile, catcher, series, level, channels, crop, axes, index, lenient, quiet,
+               roi_level, require_ome, roi_option) -> Volume:
     try:
         tf = tifffile.TiffFile(path)
     except (tifffile.TiffFileError, ValueError, OSError, EOFError, IndexError) as e:
@@ -124,8 +130,7 @@ def _read_tiff(path, tifffile, catcher, series, level, channels, crop, axes, ind
             raise DatasetError(path, "series", f"a series index in [0, {len(tf.series)})", str(series))
         s = tf.series[series]
         levels = s.levels
-        if not (0 <= level < len(levels)):
-            raise DatasetError(path, "level", f"a pyramid level in [0, {len(levels)})", str(level))
+        check_level(path, level, len(levels))
         lv = levels[level]
         file_axes = str(lv.axes).upper()
         shape = tuple(int(n) for n in lv.shape)
@@ -155,21 +160,62 @@ def _read_tiff(path, tifffile, catcher, series, level, channels, crop, axes, ind
             n = shape[ax.index(a)]
             if not (0 <= i < n):
                 raise DatasetError(path, f"--index {a}", f"an index in [0, {n})", str(i))
-        try:
-            arr = lv.asarray()
-        except Exception as e:  # decoding errors, truncated strips, missing codecs
-            raise DatasetError(path, "image data", f"decodable pixel data of series {series} level {level}",
-                               f"{type(e).__name__}: {e}") from None
-        _damaged(path, catcher, lenient, quiet)
+        if require_ome and not tf.is_ome:
+            raise DatasetError(path, "OME-XML", "an OME-TIFF (OME-XML in the first page's ImageDescription)",
+                               "a plain TIFF (use `mvr-convert tiff`)")
         ome_names, ome_spacing = _ome_info(tf.ome_metadata, series) if tf.is_ome else (None, [None] * 3)
         ij_spacing = _imagej_spacing(tf) if not tf.is_ome else [None] * 3
         base_shape = tuple(int(n) for n in levels[0].shape)
+        roi_shape = None
+        if roi_level is not None:
+            check_level(path, roi_level, len(levels), "--roi-level")
+            roi_shape = tuple(int(n) for n in levels[roi_level].shape)
+        lazy = _lazy_xyzc(path, s, ax, shape, chan_axes, index, series, level)
+        nch = lazy.shape[3]
+        names = ome_names if ome_names and len(ome_names) == nch else [f"c{i}" for i in range(nch)]
+        idx = select_channels(names, channels, path)
+        roi_xyz = None if roi_shape is None else _xyz_of(roi_shape, ax)
+        sx, sy, sz = level_slices(crop, tuple(lazy.shape[:3]), roi_xyz, path, roi_option)
+        data = materialise(lazy[sx, sy, sz][..., idx], path, "image data")
+        _damaged(path, catcher, lenient, quiet)
 
-    if arr.shape != shape:
-        raise DatasetError(path, "image data", f"shape {shape}", str(arr.shape))
+    spacing = []
+    for k, (o, j) in enumerate(zip(ome_spacing, ij_spacing)):
+        v = o if o is not None else j
+        axis = "XYZ"[k]
+        full = cur = None
+        if axis in ax and level > 0 and len(base_shape) == len(ax):  # levels are downsampled in X/Y (sometimes Z)
+            full, cur = base_shape[ax.index(axis)], shape[ax.index(axis)]
+        spacing.append(spacing_of_level(v, full, cur))
+    region = ",".join(f"{s.start}:{s.stop}" for s in (sx, sy, sz))
+    vol = Volume(np.asfortranarray(data), tuple(spacing), [names[i] for i in idx], str(path),  # type: ignore[arg-type]
+                 meta={"level": level, "roi": region, "levels": len(levels)})
+    log(f"tiff: {path.name} series {series} level {level}/{len(levels)} axes {file_axes}->{ax}, region {region} "
+        f"-> {vol.describe()}", quiet=quiet)
+    return vol
+
+
+def _xyz_of(shape: tuple[int, ...], ax: str) -> tuple[int, int, int]:
+    """X, Y, Z lengths of a level of the same series (another level's shape, same axes)."""
+    return tuple(shape[ax.index(a)] if a in ax else 1 for a in "XYZ")  # type: ignore[return-value]
+
+
+def _lazy_xyzc(path, s, ax: str, shape, chan_axes, index, series, level):
+    """The level as a lazy dask array X, Y, Z, C over the file's tiles / pages (nothing is read)."""
+    import dask.array as da
+    import zarr
+
+    try:
+        z = zarr.open(s.aszarr(level=level), mode="r")
+        arr = da.from_zarr(z)
+    except Exception as e:  # unsupported layout, missing codecs
+        raise DatasetError(path, "image data", f"a chunked view of series {series} level {level}",
+                           f"{type(e).__name__}: {e}") from None
+    if tuple(arr.shape) != tuple(shape):
+        raise DatasetError(path, "image data", f"shape {shape}", str(tuple(arr.shape)))
     # pick single entries of extra axes, drop length-1 axes
     sel, kept = [], []
-    for a, n in zip(ax, shape):
+    for a in ax:
         if a in index:
             sel.append(index[a])
         elif a in "XYZCS":
@@ -181,7 +227,7 @@ def _read_tiff(path, tifffile, catcher, series, level, channels, crop, axes, ind
     # merge channel axes C and S into one C axis
     if len(chan_axes) == 2:
         ci, si = kept.index("C"), kept.index("S")
-        arr = np.moveaxis(arr, [ci, si], [-2, -1])
+        arr = da.moveaxis(arr, [ci, si], [-2, -1])
         kept = [a for a in kept if a not in "CS"] + ["C", "S"]
         arr = arr.reshape(arr.shape[:-2] + (arr.shape[-2] * arr.shape[-1],))
         kept = kept[:-2] + ["C"]
@@ -191,27 +237,7 @@ def _read_tiff(path, tifffile, catcher, series, level, channels, crop, axes, ind
         if a not in kept:
             arr = arr[..., None]
             kept.append(a)
-    arr = np.transpose(arr, [kept.index(a) for a in "XYZC"])  # → X, Y, Z, C
-    nch = arr.shape[3]
-    names = ome_names if ome_names and len(ome_names) == nch else [f"c{i}" for i in range(nch)]
-    idx = select_channels(names, channels, path)
-    sx, sy, sz = parse_crop(crop, arr.shape[:3], path)
-    arr = arr[sx, sy, sz][..., idx]
-    data = to_float32(arr, path, "image data")
-    spacing = []
-    for k, (o, j) in enumerate(zip(ome_spacing, ij_spacing)):
-        v = o if o is not None else j
-        v = float(v) if v is not None and v > 0 else 1.0
-        axis = "XYZ"[k]
-        if axis in ax and level > 0:  # pyramid levels are downsampled in X/Y (sometimes Z)
-            full = base_shape[ax.index(axis)] if len(base_shape) == len(ax) else None
-            cur = shape[ax.index(axis)]
-            if full and cur:
-                v *= full / cur
-        spacing.append(v)
-    vol = Volume(np.asfortranarray(data), tuple(spacing), [names[i] for i in idx], str(path))  # type: ignore[arg-type]
-    log(f"tiff: {path.name} series {series} level {level} axes {file_axes}->{ax} -> {vol.describe()}", quiet=quiet)
-    return vol
+    return arr.transpose([kept.index(a) for a in "XYZC"])
 
 
 def convert_tiff(src, out, **kw) -> Volume:

@@ -92,13 +92,14 @@ def to_float32(arr: np.ndarray, file, field_name: str) -> np.ndarray:
     return np.asarray(arr, dtype=np.float32)  # native byte order
 
 
-def parse_crop(spec: str | None, shape: tuple[int, ...], file=None) -> tuple[slice, slice, slice]:
+def parse_crop(spec: str | None, shape: tuple[int, ...], file=None,
+               option: str = "--crop") -> tuple[slice, slice, slice]:
     """'x0:x1,y0:y1,z0:z1' (half-open, empty parts = full range) → slices, validated against shape."""
     if not spec:
         return (slice(None),) * 3  # type: ignore[return-value]
     parts = spec.split(",")
     if len(parts) != 3:
-        raise DatasetError(file, "--crop", "three ranges 'x0:x1,y0:y1,z0:z1'", repr(spec))
+        raise DatasetError(file, option, "three ranges 'x0:x1,y0:y1,z0:z1'", repr(spec))
     out = []
     for axis, part, n in zip("xyz", parts, shape[:3]):
         part = part.strip()
@@ -107,14 +108,14 @@ def parse_crop(spec: str | None, shape: tuple[int, ...], file=None) -> tuple[sli
             continue
         lo_hi = part.split(":")
         if len(lo_hi) != 2:
-            raise DatasetError(file, f"--crop ({axis})", "a range 'start:stop'", repr(part))
+            raise DatasetError(file, f"{option} ({axis})", "a range 'start:stop'", repr(part))
         try:
             lo = int(lo_hi[0]) if lo_hi[0].strip() else 0
             hi = int(lo_hi[1]) if lo_hi[1].strip() else n
         except ValueError:
-            raise DatasetError(file, f"--crop ({axis})", "integer bounds", repr(part)) from None
+            raise DatasetError(file, f"{option} ({axis})", "integer bounds", repr(part)) from None
         if not (0 <= lo < hi <= n):
-            raise DatasetError(file, f"--crop ({axis})", f"0 <= start < stop <= {n}", f"{lo}:{hi}")
+            raise DatasetError(file, f"{option} ({axis})", f"0 <= start < stop <= {n}", f"{lo}:{hi}")
         out.append(slice(lo, hi))
     return tuple(out)  # type: ignore[return-value]
 
