@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import tifffile
-import zarr  # noqa: F401  (the pyramid writers below)
+import zarr
 
 CHANNELS = ["DAPI", "CD3", "CD8"]
 

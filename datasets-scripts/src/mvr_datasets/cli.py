@@ -247,6 +247,13 @@ def embed_main(argv=None) -> int:
     g.add_argument("--placement", choices=("auto", "transform", "knn"), default=d.placement,
                    help="how the rest are placed: transform (t-SNE default), knn median (UMAP default)")
     g.add_argument("--knn-k", type=int, default=d.knn_k)
+    g.add_argument("--dask", nargs="?", const="local", metavar="ADDRESS",
+                   help="place the points that are not fitted over a dask.distributed cluster: a LocalCluster "
+                        "without ADDRESS, else the scheduler at ADDRESS (tcp://host:8786); same result as "
+                        "without --dask. Put it after VOLUME (or write --dask=ADDRESS)")
+    g.add_argument("--dask-workers", type=int, help="LocalCluster worker processes (default: the usable cores)")
+    g.add_argument("--place-chunk", type=int, help="points per placement chunk / dask task "
+                   "(default 20000 transform, 50000 knn; the result depends on it)")
     g.add_argument("--tsne-gradient", choices=("auto", "bh", "fft"), default=d.tsne_gradient,
                    help="auto: Barnes-Hut below 10k points, FFT above (openTSNE's rule)")
     g.add_argument("--perplexity", type=float, default=d.perplexity)
@@ -277,9 +284,13 @@ def embed_main(argv=None) -> int:
     if not (math.isfinite(a.perplexity) and a.perplexity > 0):
         raise DatasetError(None, "--perplexity", "a finite number > 0", str(a.perplexity))
     for name, v, lo in (("--knn-k", a.knn_k, 1), ("--seed", a.seed, 0), ("--iterations", a.iterations, 1),
-                        ("--umap-neighbors", a.umap_neighbors, 2), ("--threads", a.threads, 1)):
+                        ("--umap-neighbors", a.umap_neighbors, 2), ("--threads", a.threads, 1),
+                        ("--dask-workers", a.dask_workers, 1), ("--place-chunk", a.place_chunk, 1)):
         if v is not None and v < lo:
             raise DatasetError(None, name, f"an integer >= {lo}", str(v))
+    if a.dask_workers is not None and a.dask not in (None, "local"):
+        raise DatasetError(None, "--dask-workers", "no value with a scheduler ADDRESS (the cluster has its workers)",
+                           str(a.dask_workers))
     if not (math.isfinite(a.umap_min_dist) and a.umap_min_dist >= 0):
         raise DatasetError(None, "--umap-min-dist", "a finite number >= 0", str(a.umap_min_dist))
     for name, v in (("--region-alpha", a.region_alpha), ("--interior-alpha", a.interior_alpha),
@@ -299,7 +310,8 @@ def embed_main(argv=None) -> int:
     opts = EmbedOptions(method=a.method, seed=a.seed, threads=a.threads, max_points=a.max_points,
                         placement=a.placement, knn_k=a.knn_k, tsne_gradient=a.tsne_gradient, perplexity=a.perplexity,
                         n_iter=a.iterations, neighbors=a.neighbors, umap_neighbors=a.umap_neighbors,
-                        umap_min_dist=a.umap_min_dist, quiet=a.quiet)
+                        umap_min_dist=a.umap_min_dist, quiet=a.quiet, dask=a.dask, dask_workers=a.dask_workers,
+                        place_chunk=a.place_chunk)
     res = embed_features(vol.features(), mask, opts, source=a.volume)
     with AtomicGroup() as grp:
         save_npy(grp.path(emb_p), embedding_array(res.embedding, vol.n_voxels))

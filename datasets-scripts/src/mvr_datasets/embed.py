@@ -3,10 +3,11 @@
 Steps:
  1. Drop background voxels (mask) and collapse identical value vectors (only unique rows are
     embedded; duplicates get their twin's position — t-SNE/UMAP behave badly on exact duplicates).
- 2. If more unique rows than ``max_points``: fit on a seeded uniform subsample and place the rest,
-    either with openTSNE's ``transform()`` (t-SNE only; in chunks, the reference embedding restored
-    after each because transform() shifts it in place) or by the median embedding position of the
-    k nearest fitted neighbours in data space (``knn``; works for both methods, faster).
+ 2. If more unique rows than ``max_points``: fit on a seeded uniform subsample and place the rest
+    in chunks, serially or over a dask.distributed cluster (embed_dask.py), either with the model's
+    ``transform()`` (openTSNE's: the reference embedding is restored after each chunk because
+    transform() shifts it in place; UMAP's) or by the median embedding position of the k nearest
+    fitted neighbours in data space (``knn``; works for both methods, faster).
  3. Background voxels are put at the lower-left corner (min x, min y) of the fitted embedding, so
     they do not change the embedding's bounds (mvr normalises by the true min/max of all N points)
     and lie outside the clusters; the scene's mask excludes them from rendering anyway.
@@ -49,6 +50,10 @@ class EmbedOptions:
     umap_epochs: int | None = None
     quiet: bool = False
     progress_every: int = 50
+    # placement of the points that were not fitted (embed_dask.py)
+    place_chunk: int | None = None   # points per chunk (default 20000 transform, 50000 knn)
+    dask: str | None = None          # None: serial; "local": a LocalCluster; else a scheduler address
+    dask_workers: int | None = None  # LocalCluster worker processes (default: the usable cores)
 
 
 @dataclass
@@ -128,35 +133,14 @@ def _fit_umap(X: np.ndarray, opts: EmbedOptions):
     return model, "UMAP"
 
 
-def _place_knn(Xfit: np.ndarray, Yfit: np.ndarray, Xrest: np.ndarray, k: int, opts: EmbedOptions) -> np.ndarray:
-    from sklearn.neighbors import NearestNeighbors
+def _place(kind: str, model, Xrest: np.ndarray, chunk: int, opts: EmbedOptions) -> np.ndarray:
+    from .embed_dask import place_dask, place_serial
 
-    k = int(min(k, Xfit.shape[0]))
-    nn = NearestNeighbors(n_neighbors=k, n_jobs=opts.threads).fit(Xfit)
-    out = np.empty((Xrest.shape[0], 2), dtype=np.float64)
-    chunk = 50_000
-    for s in range(0, Xrest.shape[0], chunk):
-        _, idx = nn.kneighbors(Xrest[s:s + chunk])
-        out[s:s + chunk] = np.median(Yfit[idx], axis=1)
-        log(f"  k-NN median placement {min(s + chunk, Xrest.shape[0])}/{Xrest.shape[0]}", quiet=opts.quiet)
-    return out
-
-
-def _place_tsne_transform(emb, Xrest: np.ndarray, opts: EmbedOptions) -> np.ndarray:
-    ref = np.array(emb, dtype=np.float64, copy=True)
-    out = np.empty((Xrest.shape[0], 2), dtype=np.float64)
-    chunk = 20_000
-    for s in range(0, Xrest.shape[0], chunk):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", category=FutureWarning)
-            part = np.asarray(emb.transform(Xrest[s:s + chunk]), dtype=np.float64)
-        # transform() moves the reference embedding in place (a translation); undo it so all chunks
-        # and the fitted points share one frame
-        shift = (np.asarray(emb, dtype=np.float64) - ref).mean(axis=0)
-        out[s:s + chunk] = part - shift
-        emb[...] = ref
-        log(f"  t-SNE transform placement {min(s + chunk, Xrest.shape[0])}/{Xrest.shape[0]}", quiet=opts.quiet)
-    return out
+    chunk = int(opts.place_chunk or chunk)
+    if opts.dask is None:
+        return place_serial(kind, model, Xrest, chunk, opts.threads, opts.quiet)
+    return place_dask(kind, model, Xrest, chunk, opts.threads, opts.quiet,
+                      address=None if opts.dask == "local" else opts.dask, workers=opts.dask_workers)
 
 
 def embed_features(feat: np.ndarray, mask: np.ndarray | None = None, opts: EmbedOptions | None = None,
@@ -223,15 +207,14 @@ def _embed(feat, mask, opts: EmbedOptions, source) -> EmbedResult:
         t2 = time.perf_counter()
         Xrest = uniq[rest_idx]
         if placement == "knn":
-            Yu[rest_idx] = _place_knn(Xfit, Yfit, Xrest, opts.knn_k, opts)
-        elif opts.method == "tsne":
-            Yu[rest_idx] = _place_tsne_transform(model, Xrest, opts)
-        else:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                Yu[rest_idx] = model.transform(Xrest)
+            from sklearn.neighbors import NearestNeighbors
+
+            nn = NearestNeighbors(n_neighbors=int(min(opts.knn_k, Xfit.shape[0])), n_jobs=opts.threads).fit(Xfit)
+            Yu[rest_idx] = _place("knn", (nn, Yfit), Xrest, 50_000, opts)
+        else:  # transform: t-SNE's restores the reference embedding after every chunk (embed_dask.py)
+            Yu[rest_idx] = _place(opts.method, model, Xrest, 20_000, opts)
         timings["place"] = time.perf_counter() - t2
-        label += f" + {placement} placement"
+        label += f" + {placement} placement" + (" on dask" if opts.dask else "")
     if not np.isfinite(Yu).all():
         raise DatasetError(source, "embedding", "finite coordinates", "NaN/Inf from the optimiser")
     out = np.empty((n, 2), dtype=np.float32)
