@@ -101,7 +101,8 @@ def _client(address: str | None, workers: int | None, quiet: bool):
                                f"{address}: {type(e).__name__}: {e}") from None
     import os
 
-    n = int(workers or max(1, len(os.sched_getaffinity(0))))
+    usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    n = int(workers or max(1, usable))
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=logging.ERROR)
     log(f"  dask: LocalCluster with {n} worker process(es), 1 thread each", quiet=quiet)
