@@ -14,6 +14,9 @@ import pytest
 import scipy  # noqa: F401
 import sklearn  # noqa: F401
 import tifffile  # noqa: F401
+import zarr  # noqa: F401
+import dask.array  # noqa: F401
+import distributed  # noqa: F401
 
 DATA = Path(__file__).parent / "data"
 

@@ -103,7 +103,7 @@ def _client(address: str | None, workers: int | None, quiet: bool):
 
     usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
     n = int(workers or max(1, usable))
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=":0",
                            silence_logs=logging.ERROR)
     log(f"  dask: LocalCluster with {n} worker process(es), 1 thread each", quiet=quiet)
     return Client(cluster), cluster
