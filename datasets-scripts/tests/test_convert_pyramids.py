@@ -69,6 +69,12 @@ def test_roi_drawn_on_a_coarse_level_read_at_full_resolution(tmp_path, full):
     for v in (read_ome_zarr(z, level=0, roi="2:5,1:3,2:4", roi_level=2, quiet=True),
               read_tiff(t, level=0, crop="2:5,1:3,2:4", roi_level=2, quiet=True)):
         np.testing.assert_array_equal(v.data, want)
+    # the other way, with rounding: x 3:13, y 5:11 at level 0 covers x 0.75:3.25, y 1.25:2.75 of
+    # level 2, so x 0:4, y 1:3 are read (lower bounds down, upper bounds up)
+    want = expected(full, 2, (slice(0, 4), slice(1, 3), slice(0, 6)))
+    for v in (read_ome_zarr(z, level=2, roi="3:13,5:11,:", roi_level=0, quiet=True),
+              read_tiff(t, level=2, crop="3:13,5:11,:", roi_level=0, quiet=True)):
+        np.testing.assert_array_equal(v.data, want)
 
 
 def test_ome_zarr_reads_only_chunks_that_meet_the_roi(tmp_path, full):
