@@ -180,7 +180,7 @@ def read_ome_zarr(path: str | os.PathLike, *, level: int = 0, roi: str | None = 
     region = ",".join(f"{s.start}:{s.stop}" for s in (sx, sy, sz))
     vol = Volume(np.asfortranarray(data), tuple(spacing), [names[i] for i in idx], str(path),  # type: ignore[arg-type]
                  meta={"level": level, "roi": region, "levels": len(datasets)})
-    log(f"ome-zarr: {path.name} level {level}/{len(datasets)} axes {''.join(axes)} shape {shape}, "
+    log(f"ome-zarr: {path.name} level {level} of {len(datasets)}, axes {''.join(axes)} shape {shape}, "
         f"region {region} -> {vol.describe()}", quiet=quiet)
     return vol
 

@@ -190,8 +190,8 @@ def _read_tiff(path, tifffile, catcher, series, level, channels, crop, axes, ind
     region = ",".join(f"{s.start}:{s.stop}" for s in (sx, sy, sz))
     vol = Volume(np.asfortranarray(data), tuple(spacing), [names[i] for i in idx], str(path),  # type: ignore[arg-type]
                  meta={"level": level, "roi": region, "levels": len(levels)})
-    log(f"tiff: {path.name} series {series} level {level}/{len(levels)} axes {file_axes}->{ax}, region {region} "
-        f"-> {vol.describe()}", quiet=quiet)
+    log(f"tiff: {path.name} series {series} level {level} of {len(levels)}, axes {file_axes}->{ax}, "
+        f"region {region} -> {vol.describe()}", quiet=quiet)
     return vol
 
 
