@@ -67,6 +67,25 @@ def _add_sub(sub, name: str, **kw) -> argparse.ArgumentParser:
 
 # ------------------------------------------------------------------------------------- convert
 
+class _RoiOption(argparse.Action):
+    """--roi / --crop (one value); remembers which spelling was used, for the error messages."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        namespace.crop = values
+        namespace.roi_option = option_string
+
+
+def _pyramid_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--level", type=int, default=0, help="pyramid level, 0 = full resolution")
+    p.add_argument("--channels", help="channel names (OME) or indices, comma-separated")
+    p.add_argument("--roi", "--crop", dest="crop", action=_RoiOption, metavar="X0:X1,Y0:Y1,Z0:Z1",
+                   help="region in the voxels of --roi-level (half-open; an empty range = all); only the "
+                        "chunks / tiles it meets are read")
+    p.add_argument("--roi-level", type=int, help="the level whose voxels --roi counts (default: --level), e.g. "
+                   "a box drawn on a coarse level, read at full resolution")
+    p.set_defaults(roi_option="--roi")
+
+
 @_cli("mvr-convert")
 def convert_main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="mvr-convert", description="Convert a multivariate volume or point cloud "
@@ -79,16 +98,22 @@ def convert_main(argv=None) -> int:
     n.add_argument("output", help=".nii or .nii.gz")
     n.add_argument("--channels", help="comma-separated channel names or indices (default: all)")
 
-    t = _add_sub(sub, "tiff", help="multichannel TIFF / OME-TIFF / ImageJ z-stack")
+    t = _add_sub(sub, "tiff", aliases=["ome-tiff"],
+                 help="multichannel TIFF / OME-TIFF (pyramid) / ImageJ z-stack; ome-tiff: OME-TIFF only")
     t.add_argument("input")
     t.add_argument("output")
     t.add_argument("--series", type=int, default=0, help="image series (default 0)")
-    t.add_argument("--level", type=int, default=0, help="pyramid level, 0 = full resolution")
-    t.add_argument("--channels", help="channel names (OME) or indices, comma-separated")
-    t.add_argument("--crop", help="x0:x1,y0:y1,z0:z1 in the chosen level's voxels (half-open; empty = all)")
+    _pyramid_args(t)
     t.add_argument("--axes", help="relabel the series axes, e.g. ZCYX for a plain page stack")
     t.add_argument("--index", action="append", metavar="AXIS=I", help="pick one entry of an extra axis (T=0)")
     t.add_argument("--lenient", action="store_true", help="accept damaged files (read what tifffile can)")
+
+    z = _add_sub(sub, "ome-zarr", help="OME-Zarr (NGFF 0.4 / 0.5) multiscale image: a level, a region, channels")
+    z.add_argument("input", help="the image's folder (or a bioformats2raw root: see --series)")
+    z.add_argument("output")
+    z.add_argument("--series", type=int, default=0, help="image of a bioformats2raw layout (default 0)")
+    _pyramid_args(z)
+    z.add_argument("--index", action="append", metavar="AXIS=I", help="pick one entry of an extra axis (t=0)")
 
     c = _add_sub(sub, "netcdf", help="NetCDF variables on one 3-D grid, one variable per value dimension")
     c.add_argument("input")
@@ -114,12 +139,19 @@ def convert_main(argv=None) -> int:
         from .convert_nifti import convert_nifti
 
         vol = convert_nifti(a.input, a.output, channels=a.channels)
-    elif a.fmt == "tiff":
+    elif a.fmt in ("tiff", "ome-tiff"):
         from .convert_tiff import convert_tiff
 
         vol = convert_tiff(a.input, a.output, series=a.series, level=a.level, channels=a.channels, crop=a.crop,
                            axes=a.axes, index=_index_arg(a.index, "--index"), lenient=a.lenient,
-                           quiet=a.quiet)
+                           quiet=a.quiet, roi_level=a.roi_level, require_ome=a.fmt == "ome-tiff",
+                           roi_option=a.roi_option)
+    elif a.fmt == "ome-zarr":
+        from .convert_omezarr import convert_ome_zarr
+
+        vol = convert_ome_zarr(a.input, a.output, level=a.level, roi=a.crop, roi_level=a.roi_level,
+                               channels=a.channels, index=_index_arg(a.index, "--index"), series=a.series,
+                               quiet=a.quiet)
     elif a.fmt == "netcdf":
         from .convert_netcdf import convert_netcdf
 
@@ -215,6 +247,13 @@ def embed_main(argv=None) -> int:
     g.add_argument("--placement", choices=("auto", "transform", "knn"), default=d.placement,
                    help="how the rest are placed: transform (t-SNE default), knn median (UMAP default)")
     g.add_argument("--knn-k", type=int, default=d.knn_k)
+    g.add_argument("--dask", nargs="?", const="local", metavar="ADDRESS",
+                   help="place the points that are not fitted over a dask.distributed cluster: a LocalCluster "
+                        "without ADDRESS, else the scheduler at ADDRESS (tcp://host:8786); same result as "
+                        "without --dask. Put it after VOLUME (or write --dask=ADDRESS)")
+    g.add_argument("--dask-workers", type=int, help="LocalCluster worker processes (default: the usable cores)")
+    g.add_argument("--place-chunk", type=int, help="points per placement chunk / dask task "
+                   "(default 20000 transform, 50000 knn; the result depends on it)")
     g.add_argument("--tsne-gradient", choices=("auto", "bh", "fft"), default=d.tsne_gradient,
                    help="auto: Barnes-Hut below 10k points, FFT above (openTSNE's rule)")
     g.add_argument("--perplexity", type=float, default=d.perplexity)
@@ -249,9 +288,13 @@ def embed_main(argv=None) -> int:
     if not (math.isfinite(a.perplexity) and a.perplexity > 0):
         raise DatasetError(None, "--perplexity", "a finite number > 0", str(a.perplexity))
     for name, v, lo in (("--knn-k", a.knn_k, 1), ("--seed", a.seed, 0), ("--iterations", a.iterations, 1),
-                        ("--umap-neighbors", a.umap_neighbors, 2), ("--threads", a.threads, 1)):
+                        ("--umap-neighbors", a.umap_neighbors, 2), ("--threads", a.threads, 1),
+                        ("--dask-workers", a.dask_workers, 1), ("--place-chunk", a.place_chunk, 1)):
         if v is not None and v < lo:
             raise DatasetError(None, name, f"an integer >= {lo}", str(v))
+    if a.dask_workers is not None and a.dask not in (None, "local"):
+        raise DatasetError(None, "--dask-workers", "no value with a scheduler ADDRESS (the cluster has its workers)",
+                           str(a.dask_workers))
     if not (math.isfinite(a.umap_min_dist) and a.umap_min_dist >= 0):
         raise DatasetError(None, "--umap-min-dist", "a finite number >= 0", str(a.umap_min_dist))
     for name, v in (("--region-alpha", a.region_alpha), ("--interior-alpha", a.interior_alpha),
@@ -271,7 +314,8 @@ def embed_main(argv=None) -> int:
     opts = EmbedOptions(method=a.method, seed=a.seed, threads=a.threads, max_points=a.max_points,
                         placement=a.placement, knn_k=a.knn_k, tsne_gradient=a.tsne_gradient, perplexity=a.perplexity,
                         n_iter=a.iterations, neighbors=a.neighbors, umap_neighbors=a.umap_neighbors,
-                        umap_min_dist=a.umap_min_dist, quiet=a.quiet)
+                        umap_min_dist=a.umap_min_dist, quiet=a.quiet, dask=a.dask, dask_workers=a.dask_workers,
+                        place_chunk=a.place_chunk)
     res = embed_features(vol.features(), mask, opts, source=a.volume)
     with AtomicGroup() as grp:
         save_npy(grp.path(emb_p), embedding_array(res.embedding, vol.n_voxels))
