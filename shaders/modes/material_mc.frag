@@ -17,6 +17,7 @@
 #include "common/ray_setup.glsl"
 #include "common/two_step.glsl"
 #include "common/dda.glsl"
+#include "common/triangle_hit.glsl"
 
 uniform isampler2D uMcTriTable; // 16 × 256 (R8I): the classic triangle table, −1 terminated
 
@@ -26,27 +27,8 @@ const ivec3 kCorner[8] = ivec3[8](ivec3(0, 0, 0), ivec3(1, 0, 0), ivec3(1, 1, 0)
                                   ivec3(1, 0, 1), ivec3(1, 1, 1), ivec3(0, 1, 1));
 const ivec2 kEdge[12] = ivec2[12](ivec2(0, 1), ivec2(1, 2), ivec2(2, 3), ivec2(3, 0), ivec2(4, 5), ivec2(5, 6),
                                   ivec2(6, 7), ivec2(7, 4), ivec2(0, 4), ivec2(1, 5), ivec2(2, 6), ivec2(3, 7));
-const float kMtParallel = 1e-4;  // |det| below this: the segment is parallel to the triangle
-const float kMtBaryEps = 1e-6;   // barycentric slack, so a ray through a shared edge is not lost
 const float kMtMinT = 1e-5;      // hits within this of the cell entry belong to the previous cell
 const float kMtDuplicate = 1e-5; // hits closer than this are one crossing (a shared edge)
-
-// Möller–Trumbore: distance along dir from o to the triangle, or −1.
-float triangleHit(vec3 o, vec3 dir, vec3 v0, vec3 v1, vec3 v2) {
-    vec3 e1 = v1 - v0;
-    vec3 e2 = v2 - v0;
-    vec3 pv = cross(dir, e2);
-    float det = dot(e1, pv);
-    if (abs(det) < kMtParallel) return -1.0;
-    float inv = 1.0 / det;
-    vec3 tv = o - v0;
-    float u = dot(tv, pv) * inv;
-    if (u < -kMtBaryEps || u > 1.0 + kMtBaryEps) return -1.0;
-    vec3 qv = cross(tv, e1);
-    float v = dot(dir, qv) * inv;
-    if (v < -kMtBaryEps || u + v > 1.0 + kMtBaryEps) return -1.0;
-    return dot(e2, qv) * inv;
-}
 
 vec3 edgeMidpoint(vec3 origin, int e) {
     return origin + 0.5 * vec3(kCorner[kEdge[e].x] + kCorner[kEdge[e].y]);

@@ -28,6 +28,11 @@ std::vector<ModeInfo> builtInModes() {
         {RenderMode::MaterialMC, "material-mc", "marching-cubes surfaces",
          "Material interfaces are marching-cubes surfaces intersected inside each cell.", ModeFamily::TwoStep,
          material | kCleanMaterialVolume | kMcTables, false, true, {"shading", "clutter_removal"}},
+        {RenderMode::MaterialSurfaceNets, "material-surfacenets", "SurfaceNets surfaces",
+         "A multi-material SurfaceNets surface, extracted once per material assignment, is intersected in the "
+         "cubes that hold a vertex.",
+         ModeFamily::TwoStep, material | kCleanMaterialVolume | kSurfaceNet, false, true,
+         {"shading", "clutter_removal", "surfacenets_smoothing"}},
         {RenderMode::MaterialEmbedded, "material-embedded", "2-D positions → materials",
          "Samples interpolate embedding positions and take the material of the region they fall in.",
          ModeFamily::TwoStep, material | kEmbeddingVolume, false, true, {"shading", "clutter_removal"}},
@@ -55,7 +60,7 @@ std::size_t builtInCount() {
 const std::string_view kResourceNames[] = {"color-tf",    "color-volume",          "embedding-volume",
                                            "channel-volume", "material-ids",       "material-volume",
                                            "clean-material-volume", "transitions", "mc-tables",
-                                           "neighbor-index", "data-atlas"};
+                                           "neighbor-index", "data-atlas", "surface-net"};
 
 } // namespace
 

@@ -16,7 +16,8 @@ namespace mvr {
 // The built-in modes. The enumerators are the modes' identities in code; their names, order and
 // properties live in the table (modeTable()). A value outside this list is valid when a row was
 // registered for it (registerMode, used by tests to add a trial mode).
-enum class RenderMode : int { NN, Preclass, Embedded, Full, MaterialNN, MaterialMC, MaterialEmbedded, MaterialFull, MIP };
+enum class RenderMode : int { NN, Preclass, Embedded, Full, MaterialNN, MaterialMC, MaterialEmbedded, MaterialFull, MIP,
+                             MaterialSurfaceNets };
 
 // How a mode is drawn: one fragment pass with a basic (colour) TF, one fragment pass with the
 // two-step material TF, the full-data pipeline (CPU search, GPU composite), or a maximum
@@ -37,6 +38,7 @@ enum ModeResource : std::uint32_t {
     kMcTables = 1u << 8,           // marching-cubes triangle table
     kNeighborIndex = 1u << 9,      // ANN index of the D-dim data (full-data modes)
     kDataAtlas = 1u << 10,         // the D-dim data on the GPU (full-data sample collection)
+    kSurfaceNet = 1u << 11,        // SurfaceNets vertices, edge patterns and normals (core/derived/SurfaceNets)
 };
 std::vector<std::string_view> modeResourceNames(std::uint32_t set); // in bit order, e.g. "color-tf"
 

@@ -97,6 +97,7 @@ struct RenderSettings {
     double ertThreshold = 0.99;                 // early ray termination at accumulated alpha ≥ this
     bool shading = false;
     bool clutterRemoval = false;
+    int surfaceNetsSmoothing = 4;               // material-surfacenets: smoothing iterations
     int mipDimension = 0;
     bool emptySpaceSkipping = true;
     glm::dvec4 background{0.0, 0.0, 0.0, 1.0};

@@ -121,6 +121,10 @@ std::vector<SettingSpec> buildSchema() {
     add({"clutter_removal", T::Bool, 0, 0, "", "Clutter removal", kMaterial,
          "Ignore isolated voxels whose material differs from their neighbours'."},
         MVR_MEMBER(clutterRemoval));
+    add({"surfacenets_smoothing", T::Int, 0, 64, "", "SurfaceNets smoothing", kMaterial,
+         "Smoothing iterations of the SurfaceNets vertices (each stays inside its cube); 0 = edge-crossing means."},
+        MVR_MEMBER(surfaceNetsSmoothing));
+    zeroShows("off");
     {
         SettingSpec s = make({"mip_dimension", T::Int, 0, kBig, "", "MIP dimension", kMip,
                               "The data dimension the mip mode shows; [0, D)."});

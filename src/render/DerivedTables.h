@@ -26,13 +26,15 @@ struct DerivedTables {
     CleanMaterialVolumeTable cleanMaterialVolume;
     TransitionTable transitions;
     McTriangleTable mcTables;
+    SurfaceNetTable surfaceNet;
     // The compiled programs of every mode (fragment passes and full-data compute shaders).
     ProgramCache programs;
 
     void release() {
-        for (GpuTable* t : std::array<GpuTable*, 12>{&colorTf, &colorVolume, &embeddingVolume, &channelVolume, &ramp,
+        for (GpuTable* t : std::array<GpuTable*, 13>{&colorTf, &colorVolume, &embeddingVolume, &channelVolume, &ramp,
                                                      &occupancyColor, &occupancyEmbedding, &materialIds,
-                                                     &materialVolume, &cleanMaterialVolume, &transitions, &mcTables})
+                                                     &materialVolume, &cleanMaterialVolume, &transitions, &mcTables,
+                                                     &surfaceNet})
             t->release();
         programs.clear();
     }
@@ -49,7 +51,8 @@ struct DerivedTables {
                 {materialVolume.name(), materialVolume.builds()},
                 {cleanMaterialVolume.name(), cleanMaterialVolume.builds()},
                 {transitions.name(), transitions.builds()},
-                {mcTables.name(), mcTables.builds()}};
+                {mcTables.name(), mcTables.builds()},
+                {surfaceNet.name(), surfaceNet.builds()}};
     }
 };
 

@@ -21,7 +21,11 @@ public:
     int builds() const { return builds_; }
     const gl::Texture& texture() const { return texture_; }
     bool valid() const { return bool(texture_); }
-    void release() {
+    // Drops the GPU texture(s) and the input key: the next update builds again.
+    virtual ~GpuTable() = default;
+    GpuTable(GpuTable&&) = default;
+    GpuTable& operator=(GpuTable&&) = default;
+    virtual void release() {
         texture_ = gl::Texture();
         key_.reset();
     }

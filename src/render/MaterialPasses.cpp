@@ -1,5 +1,5 @@
-// The passes of the two-step material modes (material-nn, material-embedded, material-mc): their
-// shaders and tables; the oracle of all three is MaterialReference.
+// The passes of the two-step material modes (material-nn, material-embedded, material-mc,
+// material-surfacenets): their shaders and tables; the oracle of all four is MaterialReference.
 #include "render/MaterialReference.h"
 #include "render/ModePass.h"
 
@@ -15,6 +15,7 @@ public:
         case RenderMode::MaterialEmbedded:
             // The refinement code is compiled only where it is used (material_embedded.frag).
             return s.shading ? "modes/material_embedded_shaded.frag" : "modes/material_embedded.frag";
+        case RenderMode::MaterialSurfaceNets: return "modes/material_surfacenets.frag";
         default: return "modes/material_mc.frag";
         }
     }
@@ -24,7 +25,8 @@ public:
         t.materialVolume.update(*s.volume, *s.embedding, t.materialIds);
         t.transitions.update(s.tf);
         const gl::Texture* materials = &t.materialVolume.texture();
-        if (rs.mode == RenderMode::MaterialMC && rs.clutterRemoval) {
+        const bool voxelSurface = rs.mode == RenderMode::MaterialMC || rs.mode == RenderMode::MaterialSurfaceNets;
+        if (voxelSurface && rs.clutterRemoval) {
             t.cleanMaterialVolume.update(*s.volume, t.materialVolume);
             materials = &t.cleanMaterialVolume.texture();
         }
@@ -40,6 +42,11 @@ public:
         if (rs.mode == RenderMode::MaterialMC) {
             t.mcTables.update();
             b.bind("uMcTriTable", t.mcTables.texture());
+        }
+        if (rs.mode == RenderMode::MaterialSurfaceNets) {
+            t.surfaceNet.update(*s.volume, t.materialVolume, rs.clutterRemoval, rs.surfaceNetsSmoothing);
+            b.bind("uSnVertices", t.surfaceNet.texture());
+            b.bind("uSnNormals", t.surfaceNet.normals());
         }
         return nullptr;
     }

@@ -206,8 +206,10 @@ MaterialReference::MaterialReference(const Scene& scene) : scene_(scene), mode_(
     ids_ = rasterizeMaterialIds(scene.tf);
     transitions_ = rasterizeTransitions(scene.tf);
     materials_ = materialVolume(v, *scene.embedding, ids_);
-    if (mode_ == RenderMode::MaterialMC && scene.settings.clutterRemoval)
-        materials_ = removeIsolatedVoxels(materials_, v.size());
+    const bool voxelSurface = mode_ == RenderMode::MaterialMC || mode_ == RenderMode::MaterialSurfaceNets;
+    if (voxelSurface && scene.settings.clutterRemoval) materials_ = removeIsolatedVoxels(materials_, v.size());
+    if (mode_ == RenderMode::MaterialSurfaceNets)
+        net_ = extractSurfaceNet(materials_, v.size(), scene.settings.surfaceNetsSmoothing);
     if (mode_ == RenderMode::MaterialEmbedded) embedding_ = embeddingVolume(v, *scene.embedding);
 }
 
@@ -348,13 +350,15 @@ glm::dvec4 MaterialReference::castEmbedded(const FloatRay& r, const glm::dvec3& 
     return s.acc;
 }
 
-glm::dvec4 MaterialReference::castMC(const FloatRay& r, const glm::dvec3& eye) const {
+glm::dvec4 MaterialReference::castMC(const FloatRay& r, const glm::dvec3& eye,
+                                     std::vector<MaterialCrossing>* log) const {
     const glm::vec3 p0 = r.origin + r.tEnter * r.dir;
     const float len = r.tExit - r.tEnter;
     const glm::dvec3 dir(r.dir), p0d(p0);
     glm::dvec3 lastNormal = entryNormal(r);
     TwoStepCompositor s = compositor();
     auto crossInto = [&](int to, const glm::dvec3& pos, const glm::dvec3& n) {
+        if (log) log->push_back({s.cur, to, pos, n});
         glm::dvec4 c = s.color(s.cur, to);
         if (s.wantsShading(c)) c = glm::dvec4(phongHeadlight(glm::dvec3(c), pos, n, eye, kPhongSmooth), c.a);
         s.cross(to, c);
@@ -471,10 +475,28 @@ glm::dvec4 MaterialReference::accumulate(const Camera& camera, int px, int py, i
         case RenderMode::MaterialNN: acc = castNN(r, eye); break;
         case RenderMode::MaterialEmbedded: acc = castEmbedded(r, eye); break;
         case RenderMode::MaterialMC: acc = castMC(r, eye); break;
+        case RenderMode::MaterialSurfaceNets: acc = castSN(r, eye); break;
         default: break;
         }
     }
     return acc;
+}
+
+std::vector<MaterialCrossing> MaterialReference::crossings(const Camera& camera, int px, int py, int width,
+                                                           int height) const {
+    if (mode_ != RenderMode::MaterialMC && mode_ != RenderMode::MaterialSurfaceNets)
+        throw InputError("<scene>", "settings.mode", "material-mc or material-surfacenets (surface crossings)",
+                         std::string(renderModeName(mode_)));
+    const RenderSettings& st = scene_.settings;
+    const FloatRay r = shaderRay(camera, glm::dvec3(boxLo_), glm::dvec3(boxHi_), float(st.stepSize), px, py, width,
+                                 height);
+    std::vector<MaterialCrossing> out;
+    if (r.samples > 0) {
+        const glm::dvec3 eye(glm::vec3(camera.eye));
+        if (mode_ == RenderMode::MaterialMC) castMC(r, eye, &out);
+        else castSN(r, eye, &out);
+    }
+    return out;
 }
 
 } // namespace mvr

@@ -1,7 +1,8 @@
 #pragma once
-// The CPU oracle of the two-step material modes (material-nn, material-embedded, material-mc):
-// the same per-ray algorithms as shaders/modes/material_*.frag and the shared includes
-// (two_step.glsl, dda.glsl, material_surface.glsl). As in ReferenceRenderer, the ray set-up and
+// The CPU oracle of the two-step material modes (material-nn, material-embedded, material-mc,
+// material-surfacenets): the same per-ray algorithms as shaders/modes/material_*.frag and the
+// shared includes (two_step.glsl, dda.glsl, material_surface.glsl, triangle_hit.glsl,
+// surface_net.glsl; material-surfacenets' ray is in MaterialReferenceSurfaceNets.cpp). As in ReferenceRenderer, the ray set-up and
 // the grid traversal (which cells a ray visits and where it crosses their boundaries) are
 // evaluated in float with the shader's expressions, so both walk the same cells and samples;
 // material lookups at interpolated positions, bisection, normals, shading and compositing are
@@ -9,6 +10,7 @@
 #include "core/Camera.h"
 #include "core/Scene.h"
 #include "core/TfTextures.h"
+#include "core/derived/SurfaceNets.h"
 #include "render/ModePass.h"
 #include "render/ReferenceRenderer.h"
 
@@ -91,6 +93,14 @@ struct TwoStepCompositor {
 
 } // namespace material
 
+// One interface event of a ray: the crossing from material `from` into `to` at `pos`, with the
+// normal the mode shades it with (unit, facing the viewer) — what the surface-accuracy measure and
+// the multi-material tests read.
+struct MaterialCrossing {
+    int from = 0, to = 0;
+    glm::dvec3 pos{0.0}, normal{0.0};
+};
+
 class MaterialReference : public ModeOracle {
 public:
     // Throws InputError for a scene without data or a mode other than the three two-step modes.
@@ -100,6 +110,10 @@ public:
     // Accumulated (premultiplied-free, straight) colour of one pixel before the background;
     // ReferenceRenderer applies the background and loops over pixels.
     glm::dvec4 accumulate(const Camera& camera, int px, int py, int width, int height) const override;
+
+    // Every interface event of one pixel's ray, in order, up to early ray termination
+    // (material-mc and material-surfacenets; InputError for the other modes).
+    std::vector<MaterialCrossing> crossings(const Camera& camera, int px, int py, int width, int height) const;
 
     // Pieces, public for tests.
     int voxelMaterial(const glm::ivec3& v) const; // clamped to the volume
@@ -112,11 +126,13 @@ public:
     std::optional<glm::dvec3> estimateNormal(const glm::dvec3& surfacePos, const glm::dvec3& dir, double stepLen,
                                              int cur, int w0, int w1, int w3, int w4) const;
     const std::vector<std::uint8_t>& materials() const { return materials_; }
+    const SurfaceNet& surfaceNet() const { return net_; } // material-surfacenets only
 
 private:
     glm::dvec4 castNN(const FloatRay& r, const glm::dvec3& eye) const;
     glm::dvec4 castEmbedded(const FloatRay& r, const glm::dvec3& eye) const;
-    glm::dvec4 castMC(const FloatRay& r, const glm::dvec3& eye) const;
+    glm::dvec4 castMC(const FloatRay& r, const glm::dvec3& eye, std::vector<MaterialCrossing>* log = nullptr) const;
+    glm::dvec4 castSN(const FloatRay& r, const glm::dvec3& eye, std::vector<MaterialCrossing>* log = nullptr) const;
     material::TwoStepCompositor compositor() const;
     glm::dvec3 entryNormal(const FloatRay& r) const;
 
@@ -126,7 +142,8 @@ private:
     glm::vec3 boxLo_{0.f}, boxHi_{0.f};
     MaterialIdImage ids_;
     TransitionImage transitions_;
-    std::vector<std::uint8_t> materials_; // per voxel (clutter-cleaned for material-mc with clutter removal)
+    std::vector<std::uint8_t> materials_; // per voxel (clutter-cleaned for material-mc/-surfacenets with clutter removal)
+    SurfaceNet net_;                      // material-surfacenets only
     std::vector<float> embedding_;        // (u·o, v·o, o, 0) per voxel, material-embedded only
 };
 

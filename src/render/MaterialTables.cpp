@@ -3,6 +3,10 @@
 #include "core/MarchingCubesTables.h"
 #include "core/derived/MaterialCleanup.h"
 #include "core/derived/VoxelTables.h"
+#include "core/Error.h"
+
+#include <chrono>
+#include <string>
 
 namespace mvr {
 
@@ -52,6 +56,41 @@ void TransitionTable::update(const TransferFunction& tf) {
         texture_.setWrap(GL_CLAMP_TO_EDGE);
     }
     texture_.upload(GL_RGBA, GL_FLOAT, img.texels.data());
+}
+
+void SurfaceNetTable::update(const Volume& v, const MaterialVolumeTable& raw, bool clutterRemoval, int smoothing) {
+    if (!needsBuild({v.revision(), raw.revision(), clutterRemoval ? 1u : 0u, std::uint64_t(smoothing)})) return;
+    normals_ = gl::Texture();
+    net_ = SurfaceNet();
+    const VolumeSize s = v.size();
+    GLint max3D = 0;
+    glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
+    if (s.x + 1 > max3D || s.y + 1 > max3D || s.z + 1 > max3D)
+        throw InputError(v.source(), "size",
+                         "material-surfacenets: a volume of at most " + std::to_string(max3D - 1) +
+                             " voxels per axis (its surface texture has one texel more, GL_MAX_3D_TEXTURE_SIZE = " +
+                             std::to_string(max3D) + ")",
+                         std::to_string(s.x) + "×" + std::to_string(s.y) + "×" + std::to_string(s.z));
+    const auto t0 = std::chrono::steady_clock::now();
+    net_ = clutterRemoval ? extractSurfaceNet(removeIsolatedVoxels(raw.data(), s), s, smoothing)
+                          : extractSurfaceNet(raw.data(), s, smoothing);
+    seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const glm::ivec3 c = net_.cells;
+    gl::Texture vertices = gl::Texture::create3D(GL_RGBA32F, c.x, c.y, c.z);
+    vertices.setFilter(GL_NEAREST, GL_NEAREST);
+    vertices.setWrap(GL_CLAMP_TO_EDGE);
+    vertices.upload(GL_RGBA, GL_FLOAT, net_.vertices.data());
+    gl::Texture normals = gl::Texture::create3D(GL_RGBA16F, c.x, c.y, c.z);
+    normals.setFilter(GL_NEAREST, GL_NEAREST);
+    normals.setWrap(GL_CLAMP_TO_EDGE);
+    normals.upload(GL_RGBA, GL_FLOAT, net_.normals.data()); // half-precision values: converted exactly
+    texture_ = std::move(vertices);
+    normals_ = std::move(normals);
+}
+
+void SurfaceNetTable::release() {
+    GpuTable::release();
+    normals_ = gl::Texture();
 }
 
 void McTriangleTable::update() {

@@ -7,6 +7,7 @@
 //  * the marching-cubes triangle table is uploaded once.
 #include "core/Scene.h"
 #include "core/TfTextures.h"
+#include "core/derived/SurfaceNets.h"
 #include "render/GpuTable.h"
 
 #include <cstdint>
@@ -59,6 +60,26 @@ public:
 private:
     TransitionImage image_;
     Revision revision_ = 0;
+};
+
+// material-surfacenets' surface (core/derived/SurfaceNets): two (W+1)×(H+1)×(D+1) textures, NEAREST,
+// read with texelFetch — texture(): RGBA32F vertex xyz + 12-bit edge pattern, normals(): RGBA16F
+// vertex normal. Built from the material volume (clutter-cleaned with clutter removal on), so only
+// a change of the material assignment, of clutter removal or of the smoothing count rebuilds it.
+// Throws InputError for a volume whose textures exceed GL_MAX_3D_TEXTURE_SIZE or
+// kSurfaceNetMaxBytes.
+class SurfaceNetTable : public GpuTable {
+public:
+    SurfaceNetTable() : GpuTable("surface-net") {}
+    void update(const Volume& v, const MaterialVolumeTable& raw, bool clutterRemoval, int smoothing);
+    void release() override;
+    const gl::Texture& normals() const { return normals_; }
+    const SurfaceNet& net() const { return net_; }
+    double lastExtractionSeconds() const { return seconds_; }
+private:
+    gl::Texture normals_;
+    SurfaceNet net_;
+    double seconds_ = 0.0;
 };
 
 // The marching-cubes triangle table as a 16×256 R8I texture (row = case, −1 terminated).

@@ -1,4 +1,5 @@
-// Numerical stress of the two-step material modes (material-nn, material-embedded, material-mc):
+// Numerical stress of the two-step material modes (material-nn, material-embedded, material-mc,
+// material-surfacenets):
 // cells with three or more materials, isolated voxels (clutter), one-voxel-thick structures, rays
 // running exactly along voxel and dual-cell edges and faces, step sizes 0.05 and 4, and a few
 // hundred seeded random cameras inside and outside. Every image must be finite (no NaN/Inf
@@ -25,7 +26,9 @@ namespace {
 
 using test::GlContextTest;
 
-constexpr RenderMode kModes[] = {RenderMode::MaterialNN, RenderMode::MaterialEmbedded, RenderMode::MaterialMC};
+constexpr RenderMode kModes[] = {RenderMode::MaterialNN, RenderMode::MaterialEmbedded, RenderMode::MaterialMC,
+                                 RenderMode::MaterialSurfaceNets};
+constexpr int kModeCount = int(std::size(kModes));
 
 std::vector<std::uint8_t> labelsWhere(VolumeSize s, const std::function<int(int, int, int)>& f) {
     std::vector<std::uint8_t> l(std::size_t(s.x) * s.y * s.z);
@@ -138,10 +141,10 @@ TEST_P(MaterialStress, SeededRandomCameras) {
     Scene phantom = test::phantomScene(*ph);
     Random rng(2024);
     int compared = 0;
-    for (int i = 0; i < 240; ++i) {
+    for (int i = 0; i < 320; ++i) {
         Scene s = i % 3 == 2 ? phantom : scenes[i % 3];
         const int n = s.volume->width();
-        s.settings.mode = kModes[(i / 3) % 3];
+        s.settings.mode = kModes[(i / 3) % kModeCount];
         s.settings.shading = rng.uniform() < 0.5;
         s.settings.clutterRemoval = rng.uniform() < 0.5;
         if (rng.uniform() < 0.3) {
@@ -160,7 +163,7 @@ TEST_P(MaterialStress, SeededRandomCameras) {
             EXPECT_LE(d.fractionOver, 0.01) << what << ": " << d.worst;
         }
     }
-    EXPECT_GT(compared, 20);
+    EXPECT_GT(compared, 30);
 }
 
 // Rays exactly along voxel edges, voxel faces, dual-cell edges and faces (integer and
@@ -219,12 +222,14 @@ TEST_P(MaterialStress, ExtremeStepSizes) {
 }
 
 // Cells with three or more materials: material-mc's "other" material is deterministic (majority,
-// ties to the lowest ID) and GL agrees with the oracle on a volume where almost every cell is such.
+// ties to the lowest ID), material-surfacenets' far-side material too, and GL agrees with the
+// oracle on a volume where almost every cell is such.
 TEST_P(MaterialStress, MultiMaterialCellsMatchTheOracle) {
     Checker chk(context());
     Scene s = randomScene(10, 41);
-    s.settings.mode = RenderMode::MaterialMC;
+    for (RenderMode m : {RenderMode::MaterialMC, RenderMode::MaterialSurfaceNets})
     for (bool shading : {false, true}) {
+        s.settings.mode = m;
         s.settings.shading = shading;
         for (const Camera& cam : {test::orbitCamera(10, 30, 20, 2.0), test::orbitCamera(10, -70, -35, 1.6),
                                   test::orbitCamera(10, 10, 5, 0.2)}) {

@@ -1,4 +1,5 @@
-// GL vs CPU oracle for the two-step material modes (material-nn, material-embedded, material-mc):
+// GL vs CPU oracle for the two-step material modes (material-nn, material-embedded, material-mc,
+// material-surfacenets):
 // each mode × shading on/off × clutter removal on/off × cameras outside, inside, axis-aligned and
 // grazing, plus clip boxes, step sizes and a second TF (transparent interiors, opaque surfaces —
 // the thesis' Fig. 4.6 style), on both headless backends; ≤ 0.1 % of the pixels may differ by more
@@ -122,7 +123,8 @@ TEST_P(MaterialOracle, GlMatchesCpuReference) {
 INSTANTIATE_TEST_SUITE_P(Modes, MaterialOracle,
                          ::testing::Combine(::testing::ValuesIn(test::testBackends()),
                                             ::testing::Values(RenderMode::MaterialNN, RenderMode::MaterialEmbedded,
-                                                              RenderMode::MaterialMC)),
+                                                              RenderMode::MaterialMC,
+                                                              RenderMode::MaterialSurfaceNets)),
                          [](const auto& p) {
                              std::string m(renderModeName(std::get<1>(p.param)));
                              for (char& ch : m)
