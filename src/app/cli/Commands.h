@@ -17,6 +17,7 @@ Action addModesCommand(CLI::App& app);
 Action addRenderCommand(CLI::App& app);
 Action addBenchCommand(CLI::App& app);
 Action addBenchFullCommand(CLI::App& app); // BenchFullCommand.cpp: the full-data pipeline
+Action addBenchSurfaceCommand(CLI::App& app); // BenchSurfaceCommand.cpp: material-surfacenets vs material-mc
 #endif
 
 } // namespace mvr::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     add("render", &mvr::cli::addRenderCommand);
     add("bench", &mvr::cli::addBenchCommand);
     add("bench-full", &mvr::cli::addBenchFullCommand);
+    add("bench-surface", &mvr::cli::addBenchSurfaceCommand);
 #endif
     try {
         app.parse(argc, argv);

@@ -105,30 +105,39 @@ SurfaceNet extractSurfaceNet(const std::vector<std::uint8_t>& ids, VolumeSize si
                     f |= 4;
                 crossed[std::size_t(i)] = f;
             }
-    auto edgeCrossed = [&](const glm::ivec3& v, int a) {
-        for (int i = 0; i < 3; ++i)
-            if (v[i] < 0 || v[i] >= vs[i]) return false;
-        return (crossed[std::size_t(voxel(v))] >> a & 1) != 0;
-    };
+    // Each crossed edge sets its bit in the four cubes around it (ring position j holds the edge
+    // with offsets (1,1), (0,1), (0,0), (1,0) along (b, c): bit 4a + 3, 2, 0, 1).
+    std::vector<std::uint16_t> patterns(std::size_t(nc), 0);
+    static constexpr int kRingBit[4] = {3, 2, 0, 1};
+    for (int z = 0; z < size.z; ++z)
+        for (int y = 0; y < size.y; ++y)
+            for (int x = 0; x < size.x; ++x) {
+                const std::uint8_t f = crossed[std::size_t(voxel({x, y, z}))];
+                if (!f) continue;
+                for (int a = 0; a < 3; ++a) {
+                    if (!(f >> a & 1)) continue;
+                    const auto ring = quadCubes({x, y, z}, a);
+                    for (int j = 0; j < 4; ++j)
+                        patterns[std::size_t(net.index(ring[std::size_t(j)]))] |= std::uint16_t(1 << (4 * a + kRingBit[j]));
+                }
+            }
 
-    // Patterns, the surface cubes and their links (bit 2·axis + (sign > 0): the face neighbour).
+    // The surface cubes and their links (bit 2·axis + (sign > 0): the face neighbour).
     std::vector<glm::ivec3> cubes;
     std::vector<std::uint8_t> links;
     for (int z = -1; z < size.z; ++z)
         for (int y = -1; y < size.y; ++y)
             for (int x = -1; x < size.x; ++x) {
                 const glm::ivec3 c(x, y, z);
-                int pattern = 0;
+                const int pattern = patterns[std::size_t(net.index(c))];
+                if (!pattern) continue;
                 std::uint8_t link = 0;
                 for (int k = 0; k < 12; ++k) {
-                    const int a = edgeAxis(k);
-                    if (!edgeCrossed(edgeLowVoxel(c, k), a)) continue;
-                    pattern |= 1 << k;
-                    const int b = (a + 1) % 3, cc = (a + 2) % 3;
+                    if (!(pattern >> k & 1)) continue;
+                    const int a = edgeAxis(k), b = (a + 1) % 3, cc = (a + 2) % 3;
                     link |= std::uint8_t(1 << (2 * b + (k & 1)));
                     link |= std::uint8_t(1 << (2 * cc + ((k >> 1) & 1)));
                 }
-                if (!pattern) continue;
                 net.vertices[std::size_t(4 * net.index(c) + 3)] = float(pattern);
                 cubes.push_back(c);
                 links.push_back(link);
