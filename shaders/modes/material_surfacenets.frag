@@ -103,8 +103,10 @@ void main() {
         int hc[kSnMaxHits]; // (edge·2 + triangle)·2 + (far side is the high end)
         vec2 huv[kSnMaxHits];
         int hits = 0;
-        for (int k = 0; k < 12; ++k) {
-            if ((pattern & (1 << k)) == 0) continue;
+        // Only the set bits, lowest first (a SIMD rasteriser runs the loop as often as the lane with
+        // the most crossed edges needs, not 12 times).
+        for (int bitsLeft = pattern; bitsLeft != 0; bitsLeft &= bitsLeft - 1) {
+            int k = findLSB(bitsLeft);
             int ax = k >> 2;
             ivec3 lowVoxel = snEdgeLowVoxel(d.cell, k);
             vec3 q[4];

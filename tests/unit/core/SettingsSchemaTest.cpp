@@ -210,7 +210,7 @@ TEST(ModeTable, NamesAreUniqueAndParse) {
         EXPECT_NE(m.resources, 0u) << m.name;
     }
     EXPECT_FALSE(parseRenderMode("smooth-nn")); // the reference's dead mode is not a mode of mvr
-    EXPECT_EQ(renderModeList(ModeFamily::TwoStep), "material-nn, material-mc, material-embedded");
+    EXPECT_EQ(renderModeList(ModeFamily::TwoStep), "material-nn, material-mc, material-surfacenets, material-embedded");
     EXPECT_THROW(registerMode({RenderMode::NN, "again", "x", "x", ModeFamily::Basic, kColorTf, false, false, {}}),
                  std::invalid_argument);
 }
