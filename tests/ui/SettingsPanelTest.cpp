@@ -7,6 +7,7 @@
 #include "ui/FullDataSettingsGroup.h"
 #include "ui/SceneDocument.h"
 #include "core/SettingsSchema.h"
+#include "ui/SettingsForm.h"
 #include "ui/SettingsPanel.h"
 
 #include <QCheckBox>
@@ -148,8 +149,16 @@ private slots:
             const RenderMode m = modeTable()[std::size_t(i)].mode;
             QCOMPARE(panel.shadingBox()->isEnabled(), isMaterialMode(m) && m != RenderMode::MaterialFull);
             QCOMPARE(panel.clutterBox()->isEnabled(), isMaterialMode(m)); // clutter removal works in material-full
+            // The SurfaceNets smoothing iterations: a schema row, enabled only in the mode that reads it.
+            QSpinBox* smoothing = panel.form()->control<QSpinBox>("surfacenets_smoothing");
+            QVERIFY(smoothing);
+            QCOMPARE(smoothing->isEnabled(), m == RenderMode::MaterialSurfaceNets);
             AGREE(panel, doc);
         }
+        panel.modeBox()->setCurrentIndex(panel.modeBox()->findData(QString("material-surfacenets")));
+        QCOMPARE(doc.scene().settings.mode, RenderMode::MaterialSurfaceNets);
+        panel.form()->control<QSpinBox>("surfacenets_smoothing")->setValue(7);
+        QCOMPARE(doc.scene().settings.surfaceNetsSmoothing, 7);
         panel.stepBox()->setValue(0.75);
         QCOMPARE(doc.scene().settings.stepSize, 0.75);
         panel.clipMinBox(0)->setValue(0.2);

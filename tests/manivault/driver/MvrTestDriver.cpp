@@ -270,7 +270,8 @@ QObject* openPhantomView(Data& d) {
 void caseModes() {
     Data d = makeData();
     QObject* view = openPhantomView(d);
-    const char* modes[] = {"nn", "preclass", "embedded", "mip", "material-nn", "material-embedded", "material-mc"};
+    const char* modes[] = {"nn", "preclass", "embedded", "mip", "material-nn", "material-embedded", "material-mc",
+                           "material-surfacenets"};
     for (const char* m : modes) {
         const QString e = call<QString>(view, "setSetting", Q_ARG(QString, "mode"), Q_ARG(QString, QString(m)));
         check(e.isEmpty(), QString("mode %1 through the generated action (%2)").arg(m, e));
