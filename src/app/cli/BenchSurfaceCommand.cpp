@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -59,21 +60,29 @@ Action addBenchSurfaceCommand(CLI::App& app) {
 
         const std::vector<std::uint8_t> raw =
             materialVolume(*s.volume, *s.embedding, rasterizeMaterialIds(s.tf));
-        std::vector<double> secs;
+        // Wall time and this process's CPU time (single-threaded: on a shared machine the CPU time
+        // is the cost, the wall time includes waiting for a core).
+        std::vector<double> secs, cpu, clean;
         SurfaceNet net;
         for (int r = 0; r < o->runs; ++r) {
             const auto t0 = std::chrono::steady_clock::now();
-            net = s.settings.clutterRemoval ? extractSurfaceNet(removeIsolatedVoxels(raw, s.volume->size()),
-                                                                s.volume->size(), o->smoothing)
-                                            : extractSurfaceNet(raw, s.volume->size(), o->smoothing);
+            const std::clock_t c0 = std::clock();
+            std::vector<std::uint8_t> ids = raw;
+            if (s.settings.clutterRemoval) ids = removeIsolatedVoxels(raw, s.volume->size());
+            const std::clock_t c1 = std::clock();
+            net = extractSurfaceNet(ids, s.volume->size(), o->smoothing);
+            const std::clock_t c2 = std::clock();
             secs.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            cpu.push_back(double(c2 - c0) / CLOCKS_PER_SEC);
+            clean.push_back(double(c1 - c0) / CLOCKS_PER_SEC);
         }
-        std::sort(secs.begin(), secs.end());
-        std::printf("extraction (smoothing %d%s): median %.3f s of %d runs (min %.3f, max %.3f); %lld surface cubes "
-                    "of %lld; GPU textures %.1f MiB\n",
+        for (auto* v : {&secs, &cpu, &clean}) std::sort(v->begin(), v->end());
+        std::printf("extraction (smoothing %d%s): median %.3f s wall (min %.3f, max %.3f), %.3f s CPU (clutter "
+                    "removal %.3f of it) of %d runs; %lld surface cubes of %lld; GPU textures %.1f MiB\n",
                     o->smoothing, s.settings.clutterRemoval ? ", after clutter removal" : "", secs[secs.size() / 2],
-                    o->runs, secs.front(), secs.back(), static_cast<long long>(net.surfaceCubes),
-                    static_cast<long long>(net.cubeCount()), double(net.gpuBytes()) / (1 << 20));
+                    secs.front(), secs.back(), cpu[cpu.size() / 2], clean[clean.size() / 2], o->runs,
+                    static_cast<long long>(net.surfaceCubes), static_cast<long long>(net.cubeCount()),
+                    double(net.gpuBytes()) / (1 << 20));
 
         std::printf("%-22s %8s %8s %14s %13s %18s\n", "mode", "rays", "hits", "mean distance", "max distance",
                     "mean normal angle");
