@@ -60,6 +60,12 @@ add_test(NAME cli.render.set
            '${mvr}' render --scene p/edited.json --mode preclass --size 24x24 --out edited.png >/dev/null && \
            '${mvr}' render --scene p/scene.json --mode preclass --set background=1,1,1,1 --size 24x24 --out white.png >/dev/null && \
            ! cmp -s base.png set.png && cmp set.png edited.png && ! cmp -s base.png white.png")
+# bench-surface: both surface modes measured on a small phantom, material-surfacenets closer to the
+# sphere than material-mc (its ratio line prints > 1 for both measures).
+add_test(NAME cli.bench-surface.runs
+         COMMAND sh -c "mkdir -p '${out}' && '${mvr}' bench-surface --size 24 --width 48 --height 48 --runs 1 > '${out}/bs.txt' && cat '${out}/bs.txt' && \
+           grep -q '^material-mc  ' '${out}/bs.txt' && grep -q '^material-surfacenets  ' '${out}/bs.txt' && grep -q 'GPU textures' '${out}/bs.txt' && \
+           grep -Eq 'distance [1-9][0-9.]*×, normal angle [1-9][0-9.]*×' '${out}/bs.txt'")
 # The schema and the mode table as a person reads them, and as the docs' Markdown tables.
 add_test(NAME cli.settings.lists
          COMMAND sh -c "'${mvr}' settings | grep -q 'full_data.ef  *10  *\\[1, 4096\\]' && '${mvr}' modes | grep -q '^material-mc  *two-step' && '${mvr}' settings --markdown | grep -q '^| .step_size. | number | 0.5 |' && '${mvr}' settings --json | grep -q '\"modes\"'")
@@ -80,5 +86,5 @@ add_test(NAME cli.options.gl-backends
            ${gl_missing_checks}test ! -e a.png")
 set_tests_properties(cli.render.full-first-frame cli.scene.number-overflow cli.phantom.whole-numbers
                      cli.render.repeat-first-frame cli.options.checked-first cli.bench.duplicates cli.phantom.too-large
-                     cli.phantom.seed-range cli.options.gl-backends cli.render.set cli.settings.lists PROPERTIES LABELS cli TIMEOUT 120)
+                     cli.phantom.seed-range cli.options.gl-backends cli.render.set cli.settings.lists cli.bench-surface.runs PROPERTIES LABELS cli TIMEOUT 120)
 set_property(TEST cli.render.full-first-frame APPEND PROPERTY ENVIRONMENT XDG_CACHE_HOME=${out}/cache)
