@@ -61,7 +61,7 @@ void TransitionTable::update(const TransferFunction& tf) {
 void SurfaceNetTable::update(const Volume& v, const MaterialVolumeTable& raw, bool clutterRemoval, int smoothing) {
     if (!needsBuild({v.revision(), raw.revision(), clutterRemoval ? 1u : 0u, std::uint64_t(smoothing)})) return;
     normals_ = gl::Texture();
-    net_ = SurfaceNet();
+    surfaceCubes_ = gpuBytes_ = 0;
     const VolumeSize s = v.size();
     GLint max3D = 0;
     glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3D);
@@ -72,20 +72,22 @@ void SurfaceNetTable::update(const Volume& v, const MaterialVolumeTable& raw, bo
                              std::to_string(max3D) + ")",
                          std::to_string(s.x) + "×" + std::to_string(s.y) + "×" + std::to_string(s.z));
     const auto t0 = std::chrono::steady_clock::now();
-    net_ = clutterRemoval ? extractSurfaceNet(removeIsolatedVoxels(raw.data(), s), s, smoothing)
-                          : extractSurfaceNet(raw.data(), s, smoothing);
+    const SurfaceNet net = clutterRemoval ? extractSurfaceNet(removeIsolatedVoxels(raw.data(), s), s, smoothing)
+                                          : extractSurfaceNet(raw.data(), s, smoothing);
     seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const glm::ivec3 c = net_.cells;
+    const glm::ivec3 c = net.cells;
     gl::Texture vertices = gl::Texture::create3D(GL_RGBA32F, c.x, c.y, c.z);
     vertices.setFilter(GL_NEAREST, GL_NEAREST);
     vertices.setWrap(GL_CLAMP_TO_EDGE);
-    vertices.upload(GL_RGBA, GL_FLOAT, net_.vertices.data());
+    vertices.upload(GL_RGBA, GL_FLOAT, net.vertices.data());
     gl::Texture normals = gl::Texture::create3D(GL_RGBA16F, c.x, c.y, c.z);
     normals.setFilter(GL_NEAREST, GL_NEAREST);
     normals.setWrap(GL_CLAMP_TO_EDGE);
-    normals.upload(GL_RGBA, GL_FLOAT, net_.normals.data()); // half-precision values: converted exactly
+    normals.upload(GL_RGBA, GL_FLOAT, net.normals.data()); // half-precision values: converted exactly
     texture_ = std::move(vertices);
     normals_ = std::move(normals);
+    surfaceCubes_ = net.surfaceCubes;
+    gpuBytes_ = net.gpuBytes();
 }
 
 void SurfaceNetTable::release() {

@@ -74,11 +74,13 @@ public:
     void update(const Volume& v, const MaterialVolumeTable& raw, bool clutterRemoval, int smoothing);
     void release() override;
     const gl::Texture& normals() const { return normals_; }
-    const SurfaceNet& net() const { return net_; }
+    // Of the last build (the CPU arrays are dropped once uploaded).
+    std::int64_t surfaceCubes() const { return surfaceCubes_; }
+    std::int64_t gpuBytes() const { return gpuBytes_; }
     double lastExtractionSeconds() const { return seconds_; }
 private:
     gl::Texture normals_;
-    SurfaceNet net_;
+    std::int64_t surfaceCubes_ = 0, gpuBytes_ = 0;
     double seconds_ = 0.0;
 };
 

@@ -191,6 +191,7 @@ SurfaceNet extractSurfaceNet(const std::vector<std::uint8_t>& ids, VolumeSize si
         }
         std::swap(net.vertices, next);
     }
+    std::vector<float>().swap(next);
 
     // Normals: the quads' vector areas, each towards its higher material ID.
     for (std::int64_t s = 0; s < n; ++s) {
