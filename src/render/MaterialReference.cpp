@@ -210,8 +210,12 @@ MaterialReference::MaterialReference(const Scene& scene) : scene_(scene), mode_(
     ids_ = oracle::toImage(ids);
     transitions_ = oracle::transitionImage(tf);
     materials_ = oracle::voxelMaterials(v, *scene.embedding, ids);
-    if (mode_ == RenderMode::MaterialMC && scene.settings.clutterRemoval)
-        materials_ = oracle::withoutIsolatedVoxels(materials_, size_);
+    const bool voxelSurface = mode_ == RenderMode::MaterialMC || mode_ == RenderMode::MaterialSurfaceNets;
+    if (voxelSurface && scene.settings.clutterRemoval) materials_ = oracle::withoutIsolatedVoxels(materials_, size_);
+    // The surface net is the production extraction (core/derived/SurfaceNets), run on the oracle's
+    // material IDs; its own unit tests check it against hand-computed vertices.
+    if (mode_ == RenderMode::MaterialSurfaceNets)
+        net_ = extractSurfaceNet(materials_, v.size(), scene.settings.surfaceNetsSmoothing);
     if (mode_ == RenderMode::MaterialEmbedded) embedding_ = oracle::voxelEmbedding(v, *scene.embedding);
 }
 
@@ -352,13 +356,15 @@ glm::dvec4 MaterialReference::castEmbedded(const FloatRay& r, const glm::dvec3& 
     return s.acc;
 }
 
-glm::dvec4 MaterialReference::castMC(const FloatRay& r, const glm::dvec3& eye) const {
+glm::dvec4 MaterialReference::castMC(const FloatRay& r, const glm::dvec3& eye,
+                                     std::vector<MaterialCrossing>* log) const {
     const glm::vec3 p0 = r.origin + r.tEnter * r.dir;
     const float len = r.tExit - r.tEnter;
     const glm::dvec3 dir(r.dir), p0d(p0);
     glm::dvec3 lastNormal = entryNormal(r);
     TwoStepCompositor s = compositor();
     auto crossInto = [&](int to, const glm::dvec3& pos, const glm::dvec3& n) {
+        if (log) log->push_back({s.cur, to, pos, n});
         glm::dvec4 c = s.color(s.cur, to);
         if (s.wantsShading(c)) c = glm::dvec4(phongHeadlight(glm::dvec3(c), pos, n, eye, kPhongSmooth), c.a);
         s.cross(to, c);
@@ -472,10 +478,28 @@ glm::dvec4 MaterialReference::accumulate(const Camera& camera, int px, int py, i
         case RenderMode::MaterialNN: acc = castNN(r, eye); break;
         case RenderMode::MaterialEmbedded: acc = castEmbedded(r, eye); break;
         case RenderMode::MaterialMC: acc = castMC(r, eye); break;
+        case RenderMode::MaterialSurfaceNets: acc = castSN(r, eye); break;
         default: break;
         }
     }
     return acc;
+}
+
+std::vector<MaterialCrossing> MaterialReference::crossings(const Camera& camera, int px, int py, int width,
+                                                           int height) const {
+    if (mode_ != RenderMode::MaterialMC && mode_ != RenderMode::MaterialSurfaceNets)
+        throw InputError("<scene>", "settings.mode", "material-mc or material-surfacenets (surface crossings)",
+                         std::string(renderModeName(mode_)));
+    const RenderSettings& st = scene_.settings;
+    const FloatRay r = shaderRay(camera, glm::dvec3(boxLo_), glm::dvec3(boxHi_), float(st.stepSize), px, py, width,
+                                 height);
+    std::vector<MaterialCrossing> out;
+    if (r.samples > 0) {
+        const glm::dvec3 eye(glm::vec3(camera.eye));
+        if (mode_ == RenderMode::MaterialMC) castMC(r, eye, &out);
+        else castSN(r, eye, &out);
+    }
+    return out;
 }
 
 } // namespace mvr
