@@ -146,7 +146,8 @@ constexpr double kEdgeThreshold = 2.0 / 255.0;
 constexpr double kEdgeMaxFraction = 0.0005;
 constexpr std::int64_t kEdgeMaxPerRender = 3;
 constexpr double kEdgeMaxDiff = 12.0 / 255.0;   // material-nn, material-embedded
-constexpr double kEdgeMaxDiffMc = 128.0 / 255.0; // material-mc: the triangle-hit epsilons (above)
+constexpr double kEdgeMaxDiffMc = 128.0 / 255.0; // the triangle modes (material-mc, material-surfacenets): the
+                                                   // triangle-hit epsilons (above); surfacenets measured 45/255 in 1 px
 constexpr int kEdgeMaxCentreOff = 1;
 
 TEST_P(MaterialStress, SeededRandomCameras) {
@@ -238,7 +239,8 @@ TEST_P(MaterialStress, RaysAlongCubeEdgesAndFaces) {
                                 std::printf("  centre pixel over: %s: %.3f/255\n", what.c_str(), dc * 255);
                             }
                             drawn += alpha > 17 * 17 * 0.05 ? 1 : 0;
-                            EXPECT_LE(d.maxDiff, m == RenderMode::MaterialMC ? kEdgeMaxDiffMc : kEdgeMaxDiff)
+                            EXPECT_LE(d.maxDiff, m == RenderMode::MaterialMC || m == RenderMode::MaterialSurfaceNets ? kEdgeMaxDiffMc
+                                                                                                      : kEdgeMaxDiff)
                                 << what << ": " << d.worst;
                             EXPECT_LE(px, kEdgeMaxPerRender) << what << ": " << d.worst;
                         }
