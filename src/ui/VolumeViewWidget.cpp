@@ -5,11 +5,14 @@
 #include "render/gl/GlError.h"
 #include "render/gl/GlLimits.h"
 #include "render/gl/GlLoader.h"
+#include "pipeline/RayPlanner.h"
 
 #include "ui/VolumeViewWidget.h"
 
 #include "ui/SceneDocument.h"
 
+#include <QApplication>
+#include <QElapsedTimer>
 #include <QLabel>
 #include <QMouseEvent>
 #include <QOpenGLContext>
@@ -26,9 +29,39 @@ struct VolumeViewWidget::Gl {
     explicit Gl(const gl::GlLimits& limits) : renderer(limits) {}
     Renderer renderer;
     gl::Framebuffer blit; // reads the renderer's float target
+    // The last complete-looking image (a finished frame, a full-data run's image once its preview
+    // covers the view, or the quick preview after a camera change): shown instead of a run's image
+    // while that is still mostly background, so the view never goes black.
+    gl::Texture held;
+    bool heldValid = false;
+    Camera heldCamera;
 };
 
 namespace {
+// GL work of one event-loop turn: a progressive step is stopped after this (and resumed in the
+// next turn), and batches are planned small enough that a step rarely needs stopping.
+constexpr double kStepDeadlineMs = 20.0;
+constexpr int kInteractiveBudgetMB = 1;
+
+// The quick mode shown right after a camera change in a full-data mode, until the run's own
+// image covers the view: the same TF on interpolated positions (or materials).
+RenderMode quickModeOf(RenderMode m) { return m == RenderMode::MaterialFull ? RenderMode::MaterialEmbedded : RenderMode::Embedded; }
+
+// Whether a progressive run's image covers the view: every 8×8 tile's corner ray (the first rays
+// of RayPlanner's order) has a resolved sample, so PreviewFill gives every pixel a colour.
+bool runCoversView(const pipeline::PositionCache& cache) {
+    if (!cache.valid()) return true;
+    const pipeline::RayPlan& plan = cache.plan();
+    const int w = plan.view.width;
+    if (w <= 0) return true;
+    for (std::size_t r = 0; r < plan.rays.size(); ++r) {
+        const int px = plan.rays[r].pixel % w, py = plan.rays[r].pixel / w;
+        if (pipeline::RayPlanner::ditherRank(px, py) != 0) continue;
+        if (cache.resolved(r) == 0 && !cache.rayComplete(r)) return false;
+    }
+    return true;
+}
+
 QSurfaceFormat coreFormat() {
     QSurfaceFormat f;
     f.setRenderableType(QSurfaceFormat::OpenGL);
@@ -57,17 +90,34 @@ VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenG
     overlay_->setStyleSheet(QStringLiteral("QLabel { color: #ffe0e0; background: rgba(40, 0, 0, 190); padding: 8px;"
                                            " border-radius: 4px; }"));
     overlay_->hide();
+    busyLabel_ = new QLabel(this);
+    busyLabel_->setStyleSheet(QStringLiteral("QLabel { color: #f0f0f0; background: rgba(20, 20, 30, 200); padding: 6px 10px;"
+                                             " border-radius: 4px; }"));
+    busyLabel_->hide();
     connect(doc_, &SceneDocument::tfChanged, this, qOverload<>(&VolumeViewWidget::update));
-    connect(doc_, &SceneDocument::settingsChanged, this, qOverload<>(&VolumeViewWidget::update));
+    connect(doc_, &SceneDocument::settingsChanged, this, [this] {
+        const RenderMode mode = doc_->scene().settings.mode;
+        if (mode != lastMode_ && doc_->hasData() && modeMayBeSlow(mode)) {
+            // The first frame of another mode may build tables for seconds on the GUI thread: the
+            // indicator is painted first (paintGL renders one turn later).
+            setBusy(tr("Preparing %1…").arg(QString::fromUtf8(renderModeName(mode).data(),
+                                                                qsizetype(renderModeName(mode).size()))));
+            busyPending_ = true;
+        }
+        lastMode_ = mode;
+        update();
+    });
     connect(doc_, &SceneDocument::cameraChanged, this, [this] {
         if (!ownCameraChange_) trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
         update();
     });
     connect(doc_, &SceneDocument::dataChanged, this, [this] {
+        lastMode_ = doc_->scene().settings.mode;
         trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
         update();
     });
     trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
+    lastMode_ = doc_->scene().settings.mode;
     session_.onRunningChanged([this](bool on) { emit runningChanged(on); });
     session_.onProgress([this](double f, const std::string& stage) {
         emit progressChanged(f, QString::fromStdString(stage));
@@ -149,30 +199,97 @@ void VolumeViewWidget::showOverlay(const QString& text) {
 }
 
 void VolumeViewWidget::paintGL() {
+    QElapsedTimer clock;
+    clock.start();
+    ++paintCount_;
     const double dpr = devicePixelRatioF();
     const int w = std::max(1, int(width() * dpr)), h = std::max(1, int(height() * dpr));
     QString message = initError_;
-    bool blit = false;
+    bool queueNext = false, pausedForPopup = false;
     if (gl_) {
         try {
             ensureGlLoaded();
+            const GLuint target = defaultFramebufferObject();
+            const gl::Texture* show = nullptr;
             if (!doc_->hasData()) {
                 message = tr("No data loaded — File ▸ Open scene…, Open data… or New phantom…");
                 session_.reset();
+                gl_->heldValid = false;
+                setBusy(QString());
             } else {
-                const SessionFrame f = session_.frame(doc_->scene(), doc_->scene().effectiveCamera(), w, h);
-                if (f.rendered) emit frameRendered(f.stats.gpuMs);
-                message = QString::fromStdString(session_.error());
-                blit = session_.hasFrame();
+                const Scene& docScene = doc_->scene();
+                const Camera camera = docScene.effectiveCamera();
+                const RenderMode mode = docScene.settings.mode;
+                const bool full = isFullDataMode(mode);
+                if (busyPending_) {
+                    // The busy indicator is composed with this paint; the slow frame comes next turn.
+                    busyPending_ = false;
+                    queueNext = true;
+                    show = gl_->heldValid ? &gl_->held : nullptr;
+                } else {
+                    Scene scene = docScene; // shares the data; the batches are planned for interactive steps
+                    if (full && scene.settings.fullData.fieldFactor == 0) {
+                        scene.settings.fullData.memoryBudgetMB =
+                            std::min(scene.settings.fullData.memoryBudgetMB, kInteractiveBudgetMB);
+                    }
+                    const bool heldCurrent = gl_->heldValid && gl_->held.id() != 0 && gl_->held.width() == w && gl_->held.height() == h &&
+                                             gl_->heldCamera == camera;
+                    if (full && quickPreview_ && !heldCurrent && !heldCoversRun(w, h, camera)) {
+                        // A camera (or size) change during or before a run: the quick mode's image
+                        // of the new view now, the run's steps from the next turn on.
+                        Scene quick = scene;
+                        quick.settings.mode = quickModeOf(mode);
+                        try {
+                            gl_->renderer.render(quick, camera, w, h);
+                            keepTarget(w, h, camera);
+                        } catch (const std::exception&) {
+                            // No quick image (e.g. no embedding volume): the previous one stays.
+                        }
+                        session_.attach(&gl_->renderer); // the target no longer holds its frame
+                        show = gl_->heldValid ? &gl_->held : nullptr;
+                        queueNext = true;
+                    } else if (full && session_.running() && QApplication::activePopupWidget()) {
+                        // A menu (or a combo box's list) is open: it gets the turns, the run waits.
+                        show = session_.hasFrame() && runCoversView(gl_->renderer.fullData().pipeline().cache())
+                                   ? &gl_->renderer.colorTarget()
+                                   : (gl_->heldValid ? &gl_->held : nullptr);
+                        pausedForPopup = true;
+                    } else {
+                        const double progressBefore = session_.progress();
+                        deadline_.arm(stepDeadlineMs_, [r = &gl_->renderer] { r->fullData().requestCancel(); });
+                        const SessionFrame f = session_.frame(scene, camera, w, h);
+                        const bool cut = deadline_.disarm();
+                        // A step cut before it got anything done (a loaded machine) gets twice the
+                        // time next turn, so a run always advances; back to the bound once it did.
+                        if (cut && f.rendered && session_.progress() <= progressBefore)
+                            stepDeadlineMs_ = std::min(stepDeadlineMs_ * 2.0, 2000.0);
+                        else if (session_.progress() > progressBefore)
+                            stepDeadlineMs_ = kStepDeadlineMs;
+                        if (f.rendered) emit frameRendered(f.stats.gpuMs);
+                        message = QString::fromStdString(session_.error());
+                        const bool covers = !full || !session_.running() ||
+                                            scene.settings.fullData.fieldFactor > 0 ||
+                                            runCoversView(gl_->renderer.fullData().pipeline().cache());
+                        if (session_.hasFrame() && covers) {
+                            show = &gl_->renderer.colorTarget();
+                            if (f.rendered && (!session_.running() || !heldCurrent)) keepTarget(w, h, camera);
+                        } else if (gl_->heldValid && session_.error().empty()) {
+                            show = &gl_->held;
+                        } else if (session_.hasFrame()) {
+                            show = &gl_->renderer.colorTarget();
+                        }
+                        if (f.rendered || !session_.error().empty()) setBusy(QString());
+                    }
+                }
             }
-            const GLuint target = defaultFramebufferObject();
             glBindFramebuffer(GL_FRAMEBUFFER, target);
             glViewport(0, 0, w, h);
-            if (blit) {
-                gl_->blit.attachColor(0, gl_->renderer.colorTarget());
+            if (show) {
+                gl_->blit.attachColor(0, *show);
                 glBindFramebuffer(GL_READ_FRAMEBUFFER, gl_->blit.id());
                 glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target);
-                glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+                glBlitFramebuffer(0, 0, show->width(), show->height(), 0, 0, w, h, GL_COLOR_BUFFER_BIT,
+                                  show->width() == w && show->height() == h ? GL_NEAREST : GL_LINEAR);
                 glBindFramebuffer(GL_FRAMEBUFFER, target);
                 // The frame is composited over the background already; force alpha to 1 so a
                 // translucent background cannot make the window compositor blend it again.
@@ -180,28 +297,76 @@ void VolumeViewWidget::paintGL() {
                 glClearColor(0.f, 0.f, 0.f, 1.f);
                 glClear(GL_COLOR_BUFFER_BIT);
                 glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+                ++presentedCount_;
+                presentedCamera_ = show == &gl_->held ? gl_->heldCamera : doc_->scene().effectiveCamera();
             } else {
                 glClearColor(0.16f, 0.16f, 0.18f, 1.f);
                 glClear(GL_COLOR_BUFFER_BIT);
             }
+            hasShown_ = show != nullptr;
             glUseProgram(0);
             glBindVertexArray(0);
             blitError_ = false;
         } catch (const std::exception& e) {
+            deadline_.disarm();
             message = QString::fromStdString(e.what());
             blitError_ = true;
         }
     }
     showOverlay(message);
-    if (session_.wantsFrame() && !stepQueued_) {
+    if ((queueNext || session_.wantsFrame()) && !stepQueued_) {
         // Behind the input and timer events that arrived meanwhile (update() from here would
         // be merged into the paint in progress); a job is looked at again every 30 ms.
         stepQueued_ = true;
-        QTimer::singleShot(session_.pollIntervalMs(), this, [this] {
+        QTimer::singleShot(queueNext ? 0 : pausedForPopup ? 50 : session_.pollIntervalMs(), this, [this] {
             stepQueued_ = false;
             update();
         });
     }
+    maxPaintMs_ = std::max(maxPaintMs_, double(clock.nsecsElapsed()) / 1e6);
+}
+
+void VolumeViewWidget::keepTarget(int w, int h, const Camera& camera) {
+    if (gl_->held.id() == 0 || gl_->held.width() != w || gl_->held.height() != h)
+        gl_->held = gl::Texture::create2D(GL_RGBA32F, w, h);
+    glCopyImageSubData(gl_->renderer.colorTarget().id(), GL_TEXTURE_2D, 0, 0, 0, 0, gl_->held.id(), GL_TEXTURE_2D, 0, 0,
+                       0, 0, w, h, 1);
+    gl_->heldValid = true;
+    gl_->heldCamera = camera;
+}
+
+bool VolumeViewWidget::heldCoversRun(int w, int h, const Camera& camera) const {
+    // The run's own image is for this view and covers it already: no quick image needed.
+    const pipeline::PositionCache& c = gl_->renderer.fullData().pipeline().cache();
+    return session_.hasFrame() && c.valid() && c.plan().view.width == w && c.plan().view.height == h &&
+           presentedCamera_ == camera && runCoversView(c);
+}
+
+bool VolumeViewWidget::modeMayBeSlow(RenderMode m) const {
+    // Modes whose first frame builds per-voxel tables (materials, surfaces, the embedding volume);
+    // the full-data modes are progressive and show their own progress.
+    return m != RenderMode::NN && m != RenderMode::MIP && !isFullDataMode(m);
+}
+
+void VolumeViewWidget::setBusy(const QString& text) {
+    if (text == busyText_) return;
+    busyText_ = text;
+    if (text.isEmpty()) {
+        busyLabel_->hide();
+        if (busyCursor_) {
+            unsetCursor();
+            busyCursor_ = false;
+        }
+    } else {
+        busyLabel_->setText(text);
+        busyLabel_->adjustSize();
+        busyLabel_->move(std::max(0, (width() - busyLabel_->width()) / 2), std::max(0, height() - busyLabel_->height() - 12));
+        busyLabel_->show();
+        busyLabel_->raise();
+        setCursor(Qt::BusyCursor);
+        busyCursor_ = true;
+    }
+    emit busyChanged(!text.isEmpty(), text);
 }
 
 void VolumeViewWidget::cancelRun() { session_.cancel(); }

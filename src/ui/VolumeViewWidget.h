@@ -19,6 +19,7 @@
 #include "core/Camera.h"
 #include "pipeline/PipelineStats.h"
 #include "render/RenderSession.h"
+#include "ui/StepDeadline.h"
 
 #include <QOpenGLWidget>
 #include <QPointF>
@@ -68,6 +69,21 @@ public:
     QString stage() const { return QString::fromStdString(session_.stage()); }
     // What the current full-data run did (neighbour searches, batches, …); zero before one.
     pipeline::PipelineStats fullDataStats() const;
+    // The longest paintGL (ms) since the last resetPaintStats(): the GL work of one event-loop turn.
+    double maxPaintMs() const { return maxPaintMs_; }
+    void resetPaintStats() { maxPaintMs_ = 0.0; }
+    // Paints that showed an image, and the camera of the image shown last.
+    int presentedCount() const { return presentedCount_; }
+    const Camera& presentedCamera() const { return presentedCamera_; }
+    int paintCount() const { return paintCount_; }
+    // Whether the last paint showed an image (not the empty view).
+    bool hasShownImage() const { return hasShown_; }
+    // The busy indicator ("Preparing material-mc…"): shown, and painted, before the first frame of
+    // a mode that builds tables; gone with that frame. Empty when not busy.
+    QString busyText() const { return busyText_; }
+    // In full-data modes a camera change first shows the quick mode's image (`embedded`, or
+    // `material-embedded` for material-full) of the new view, then the run (default on).
+    void setQuickPreview(bool on) { quickPreview_ = on; }
 
 public slots:
     // Trackball reset (volume centre, distance 2·W), written to the scene.
@@ -82,6 +98,7 @@ signals:
     // of that stage; "index" before it starts), then "positions" (`fraction` of the run's planned
     // samples done, non-decreasing within a run, 1 when the image is final).
     void progressChanged(double fraction, const QString& stage);
+    void busyChanged(bool busy, const QString& text);
 
 protected:
     void initializeGL() override;
@@ -100,6 +117,10 @@ private:
     void ensureGlLoaded();
     void setCameraFromTrackball();
     void showOverlay(const QString& text);
+    void keepTarget(int w, int h, const Camera& camera);
+    bool heldCoversRun(int w, int h, const Camera& camera) const;
+    bool modeMayBeSlow(RenderMode m) const;
+    void setBusy(const QString& text);
 
     SceneDocument* doc_;
     RenderSession session_; // declared before gl_: detached from the renderer before it goes
@@ -114,6 +135,15 @@ private:
     bool blitError_ = false; // the last paint failed after the frame (shown as an error)
     bool stepQueued_ = false; // the next paint is posted
     QLabel* overlay_ = nullptr;
+    double maxPaintMs_ = 0.0;
+    StepDeadline deadline_;
+    double stepDeadlineMs_ = 20.0;
+    QLabel* busyLabel_ = nullptr;
+    QString busyText_;
+    bool busyPending_ = false, busyCursor_ = false, quickPreview_ = true, hasShown_ = false;
+    RenderMode lastMode_ = RenderMode::NN;
+    int presentedCount_ = 0, paintCount_ = 0;
+    Camera presentedCamera_;
 };
 
 } // namespace mvr::ui

@@ -23,7 +23,7 @@ if(NOT TARGET mvr_studio_lib)
 endif()
 find_program(MVR_XVFB_RUN xvfb-run)
 add_executable(mvr_studio_gui_tests UiTestMain.cpp UiTestUtil.h StudioTestUtil.h StudioGuiTest.cpp
-                                    ProgressiveViewTest.cpp)
+                                    ProgressiveViewTest.cpp ResponsiveViewTest.cpp)
 set_target_properties(mvr_studio_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(mvr_studio_gui_tests PRIVATE mvr_studio_lib Qt6::Test)
 target_compile_definitions(mvr_studio_gui_tests PRIVATE MVR_UI_GL_TESTS=1 MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -49,7 +49,10 @@ set(MVR_STUDIO_TESTS
     progressive-search-edit ProgressiveViewTest searchOnlyEditKeepsTheIndex
     progressive-index ProgressiveViewTest indexIsBuiltOffTheGuiThread
     progressive-close ProgressiveViewTest closingStopsTheIndexBuild
-    progressive-field ProgressiveViewTest fieldIsBuiltOffTheGuiThread)
+    progressive-field ProgressiveViewTest fieldIsBuiltOffTheGuiThread
+    responsive-menus ResponsiveViewTest menusOpenDuringAFullDataRun
+    responsive-never-black ResponsiveViewTest neverBlackAndQuickFeedback
+    responsive-busy ResponsiveViewTest busyIndicatorBeforeASlowModeSwitch)
 while(MVR_STUDIO_TESTS)
   list(POP_FRONT MVR_STUDIO_TESTS name cls fn)
   add_test(NAME ui.studio.${name}
@@ -65,4 +68,6 @@ while(MVR_STUDIO_TESTS)
     set_property(TEST ui.studio.${name} APPEND PROPERTY ENVIRONMENT ASAN_OPTIONS=detect_leaks=0:abort_on_error=1)
   endif()
 endwhile()
+# Full-data runs in a window of realistic size on a shared machine.
+set_tests_properties(ui.studio.responsive-menus ui.studio.responsive-never-black PROPERTIES TIMEOUT 300)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/xdg)

@@ -354,7 +354,10 @@ private slots:
         QVERIFY(!fractions.empty());
         qInfo("progress %.3f before the move, %.3f after its first step; rays %lld → %lld", before, fractions.front(),
               qlonglong(raysBefore), qlonglong(view->fullDataStats().rays));
-        QVERIFY2(fractions.front() < before, "the camera move did not start a new run");
+        // A new run starts over (its first step is at most one batch; the view cuts steps at a
+        // deadline, so the old run's first steps may have done no more) and plans the new rays.
+        QVERIFY2(fractions.front() < before || view->fullDataStats().rays != raysBefore,
+                 "the camera move did not start a new run");
         QCOMPARE(view->progress(), 1.0);
         const uitest::Diff d = againstHeadless(*w, QStringLiteral("progressive-camera"));
         QVERIFY2(double(d.over) <= 0.001 * double(d.pixels), "the image after the move differs from the headless one");
