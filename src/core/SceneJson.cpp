@@ -139,6 +139,10 @@ TransferFunction tfFromJson(StrictObject o) {
                           StrictObject::rgbaValue(row[to], rp + "[" + std::to_string(to) + "]", o.file()));
         }
         tf.setTransitions(table);
+    } else {
+        // A scene without a matrix keeps the transparent one it always had (its material modes
+        // look as before); regions added later get linked defaults (TransferFunction::addRegion).
+        tf.setTransitions(MaterialTransitionTable(tf.regionCount()));
     }
     o.finish();
     return tf;

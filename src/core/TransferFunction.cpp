@@ -110,6 +110,16 @@ int TransferFunction::addRegion(TfRegion r) {
     // Grow a copy of the matrix first so an allocation failure leaves both lists untouched.
     MaterialTransitionTable table = table_;
     table.addMaterial();
+    const int m = index + 1;
+    const Rgba own = r.color;
+    const auto cell = [](const Rgba& c, float a) { return Rgba{c.r, c.g, c.b, a}; };
+    table.set(m, m, cell(own, kNewInteriorAlpha));
+    table.set(0, m, cell(own, kNewSurfaceAlpha));
+    table.set(m, 0, cell(own, kNewExitAlpha));
+    for (int j = 1; j < m; ++j) {
+        table.set(j, m, cell(own, kNewInterfaceAlpha));
+        table.set(m, j, cell(regions_[std::size_t(j - 1)].color, kNewInterfaceAlpha));
+    }
     regions_.push_back(std::move(r));
     table_ = std::move(table);
     colorRevision_ = materialRevision_ = transitionRevision_ = nextRevision();
@@ -126,6 +136,7 @@ void TransferFunction::setRegion(int i, TfRegion r) {
     TfRegion& old = regions_[std::size_t(i)];
     const bool geometry = !sameGeometry(old, r);
     const bool look = geometry || !(old.color == r.color) || !(old.gradient == r.gradient);
+    if (!(old.color == r.color) && relinkCells(i + 1, r.color)) transitionRevision_ = nextRevision();
     old = std::move(r);
     if (look) colorRevision_ = nextRevision();
     if (geometry) materialRevision_ = nextRevision();
@@ -140,8 +151,45 @@ void TransferFunction::setRegionColor(int i, const Rgba& c) {
         rethrowAt(i, e);
     }
     if (r.color == c) return;
+    if (relinkCells(i + 1, c)) transitionRevision_ = nextRevision();
     r.color = c;
     colorRevision_ = nextRevision();
+}
+
+bool TransferFunction::relinkCells(int id, const Rgba& newColor) {
+    bool changed = false;
+    for (int from = 0; from < table_.order(); ++from)
+        for (int to = 0; to < table_.order(); ++to) {
+            if (linkSource(from, to) != id || transitionIsCustom(from, to)) continue;
+            const Rgba old = table_.at(from, to);
+            const Rgba now{newColor.r, newColor.g, newColor.b, old.a};
+            if (now == old) continue;
+            table_.set(from, to, now);
+            changed = true;
+        }
+    return changed;
+}
+
+Rgba TransferFunction::linkedTransition(int from, int to, float alpha) const {
+    (void)table_.at(from, to); // bounds
+    const int source = linkSource(from, to);
+    const Rgba c = source > 0 ? regions_[std::size_t(source - 1)].color : MaterialTransitionTable::kDefaultCell;
+    return Rgba{c.r, c.g, c.b, alpha};
+}
+
+bool TransferFunction::transitionIsCustom(int from, int to) const {
+    const Rgba& c = table_.at(from, to);
+    if (linkSource(from, to) == 0) return false;
+    if (c == MaterialTransitionTable::kDefaultCell) return false; // never set
+    const Rgba l = linkedTransition(from, to, c.a);
+    // Within half a step of 8 bits: a colour read back from JSON or a picker is still linked.
+    constexpr float tol = 0.5f / 255.f;
+    return std::abs(c.r - l.r) > tol || std::abs(c.g - l.g) > tol || std::abs(c.b - l.b) > tol;
+}
+
+void TransferFunction::resetTransition(int from, int to) {
+    if (linkSource(from, to) == 0) return;
+    setTransition(from, to, linkedTransition(from, to, table_.at(from, to).a));
 }
 
 void TransferFunction::setRegionGradient(int i, const AlphaGradient& g) {

@@ -9,6 +9,8 @@
 #include <QPainter>
 #include <QSignalBlocker>
 #include <QStyledItemDelegate>
+#include <QPushButton>
+#include <QHBoxLayout>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -47,6 +49,15 @@ public:
             p->setBrush(QColor(255, 255, 255, 200));
             p->drawPolygon(pts, 4);
         }
+        if (index.data(MaterialMatrixWidget::kCustomRole).toBool()) {
+            // Custom (set by hand, does not follow the region colour): a dark corner triangle.
+            const double t = r.width() * 0.42;
+            const QPointF pts[3] = {QPointF(r.right() + 1 - t, r.top()), QPointF(r.right() + 1, r.top()),
+                                    QPointF(r.right() + 1, r.top() + t)};
+            p->setPen(QPen(QColor(250, 250, 250), 1));
+            p->setBrush(QColor(20, 20, 20));
+            p->drawPolygon(pts, 3);
+        }
         if (opt.state & QStyle::State_Selected) {
             p->setBrush(Qt::NoBrush);
             p->setPen(QPen(QColor(20, 20, 20), 2));
@@ -64,7 +75,9 @@ MaterialMatrixWidget::MaterialMatrixWidget(SceneDocument* doc, QWidget* parent) 
     auto* root = new QVBoxLayout(this);
     root->setContentsMargins(4, 4, 4, 4);
     root->setSpacing(4);
-    auto* help = new QLabel(tr("Row = from, column = to · 0 = air · ◇ = interior (diagonal)"), this);
+    auto* help = new QLabel(tr("Row = from, column = to · 0 = air · ◇ = interior (diagonal) · ◥ = custom colour "
+                               "(other cells follow their region's colour)"),
+                            this);
     help->setWordWrap(true);
     root->addWidget(help);
     table_ = new QTableWidget(this);
@@ -86,8 +99,20 @@ MaterialMatrixWidget::MaterialMatrixWidget(SceneDocument* doc, QWidget* parent) 
     table_->verticalHeader()->setMinimumWidth(34);
     table_->setMinimumHeight(4 * kCellSize);
     root->addWidget(table_, 1);
+    auto* cellRow = new QHBoxLayout;
     cellLabel_ = new QLabel(this);
-    root->addWidget(cellLabel_);
+    cellRow->addWidget(cellLabel_, 1);
+    followButton_ = new QPushButton(tr("Follow region colour"), this);
+    followButton_->setToolTip(tr("Give the selected cell its region's colour again (its alpha stays); it then "
+                                 "follows that region's colour"));
+    cellRow->addWidget(followButton_);
+    root->addLayout(cellRow);
+    connect(followButton_, &QPushButton::clicked, this, [this] {
+        const int from = from_, to = to_;
+        doc_->endMerge();
+        doc_->editTf(tr("Cell %1 → %2 follows its region").arg(from).arg(to),
+                     [&](TransferFunction& tf) { tf.resetTransition(from, to); });
+    });
     picker_ = new ColorPicker(this);
     root->addWidget(picker_);
 
@@ -149,10 +174,14 @@ void MaterialMatrixWidget::rebuild() {
             h->setForeground(headerText(bg));
         }
     }
-    // Cells only when the matrix changed: a region drag re-emits tfChanged on every mouse move.
-    const bool cells = !cellsValid_ || cellsRevision_ != tf.transitionRevision();
+    // Cells only when the matrix (or a region colour, which decides which cells are custom)
+    // changed: a region drag re-emits tfChanged on every mouse move.
+    std::vector<Rgba> colors;
+    for (const TfRegion& r : tf.regions()) colors.push_back(r.color);
+    const bool cells = !cellsValid_ || cellsRevision_ != tf.transitionRevision() || colors != cellColors_;
     cellsValid_ = true;
     cellsRevision_ = tf.transitionRevision();
+    cellColors_ = std::move(colors);
     for (int from = 0; from < n && cells; ++from)
         for (int to = 0; to < n; ++to) {
             QTableWidgetItem* it = table_->item(from, to);
@@ -162,15 +191,21 @@ void MaterialMatrixWidget::rebuild() {
                 table_->setItem(from, to, it);
             }
             const Rgba& c = t.at(from, to);
+            const bool custom = tf.transitionIsCustom(from, to);
             it->setData(kColorRole, toQColor(c));
-            it->setToolTip(tr("%1 → %2%3: rgba(%4, %5, %6, %7)")
+            it->setData(kCustomRole, custom);
+            const int source = to > 0 ? to : from;
+            it->setToolTip(tr("%1 → %2%3: rgba(%4, %5, %6, %7)%8")
                                .arg(from)
                                .arg(to)
                                .arg(from == to ? tr(" (interior)") : tr(" (interface)"))
                                .arg(int(std::lround(c.r * 255)))
                                .arg(int(std::lround(c.g * 255)))
                                .arg(int(std::lround(c.b * 255)))
-                               .arg(int(std::lround(c.a * 255))));
+                               .arg(int(std::lround(c.a * 255)))
+                               .arg(source == 0 ? QString()
+                                    : custom    ? tr(" — custom colour (set by hand)")
+                                                : tr(" — follows the colour of material %1").arg(source)));
         }
     if (from_ >= n || to_ >= n) from_ = to_ = 0;
     table_->setCurrentCell(from_, to_);
@@ -185,6 +220,7 @@ void MaterialMatrixWidget::refreshPicker() {
     auto name = [](int k) { return k == 0 ? tr("air") : tr("material %1").arg(k); };
     cellLabel_->setText(tr("Cell %1 → %2 (%3)").arg(name(from_), name(to_), from_ == to_ ? tr("interior") : tr("interface")));
     picker_->setColor(toQColor(t.at(from_, to_)));
+    followButton_->setEnabled(doc_->tf().transitionIsCustom(from_, to_));
 }
 
 } // namespace mvr::ui

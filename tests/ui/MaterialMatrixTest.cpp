@@ -8,6 +8,7 @@
 #include "ui/SceneDocument.h"
 
 #include <QHeaderView>
+#include <QPushButton>
 #include <QSlider>
 #include <QSpinBox>
 #include <QTableWidget>
@@ -15,6 +16,7 @@
 #include <QUndoStack>
 
 #include <memory>
+#include <utility>
 
 using namespace mvr;
 using mvr::ui::ColorPicker;
@@ -115,6 +117,59 @@ private slots:
         QCOMPARE(t->rowCount(), 1);
         QCOMPARE(matrix->selectedFrom(), 0);
         QCOMPARE(matrix->selectedTo(), 0);
+    }
+
+    // Regions and materials linked: a new region's row and column are visible in its colour; a
+    // region colour change recolours the cells not set by hand; custom cells carry the corner mark
+    // (checked on the painted table) and "Follow region colour" links them again.
+    void cellsFollowRegionColoursUnlessCustom() {
+        QTableWidget* t = matrix->table();
+        const int m = doc->tf().regionCount() + 1;
+        doc->editTf("add", [](TransferFunction& tf) {
+            TfRegion r;
+            r.rectMin = {0.1, 0.1};
+            r.rectMax = {0.2, 0.2};
+            r.color = {0.f, 1.f, 0.f, 0.5f};
+            tf.addRegion(r);
+        });
+        for (const auto& [f, to] : {std::pair{0, m}, {m, m}, {1, m}}) {
+            const QColor c = t->item(f, to)->data(Qt::UserRole + 1).value<QColor>();
+            QVERIFY2(c.alpha() > 0, "a new region's cell is transparent");
+            QCOMPARE(QColor(c.red(), c.green(), c.blue()), QColor(0, 255, 0));
+            QVERIFY(!t->item(f, to)->data(MaterialMatrixWidget::kCustomRole).toBool());
+        }
+        // A cell set by hand: hue of (1 → m) moved through the picker.
+        clickCell(1, m);
+        QVERIFY(!matrix->followButton()->isEnabled());
+        matrix->colorPicker()->slider(ColorPicker::Hue)->setValue(240);
+        doc->endMerge();
+        QVERIFY(doc->tf().transitionIsCustom(1, m));
+        QVERIFY(t->item(1, m)->data(MaterialMatrixWidget::kCustomRole).toBool());
+        QVERIFY(matrix->followButton()->isEnabled());
+        const Rgba custom = doc->tf().transitions().at(1, m);
+        // The region's colour changes: linked cells follow, the custom one stays.
+        doc->editTf("recolour", [m](TransferFunction& tf) { tf.setRegionColor(m - 1, {1.f, 0.f, 0.f, 0.5f}); });
+        const QColor surface = t->item(0, m)->data(Qt::UserRole + 1).value<QColor>();
+        QCOMPARE(QColor(surface.red(), surface.green(), surface.blue()), QColor(255, 0, 0));
+        QVERIFY(doc->tf().transitions().at(1, m) == custom);
+        // Painted: the custom cell's top-right corner is the dark mark, a linked cell's is not.
+        QCoreApplication::processEvents();
+        const QImage img = t->viewport()->grab().toImage();
+        auto corner = [&](int f, int to) {
+            const QRect r = t->visualItemRect(t->item(f, to));
+            return img.pixelColor(r.right() - 3, r.top() + 3);
+        };
+        QVERIFY2(corner(1, m).lightness() < 60, "no custom mark on the cell set by hand");
+        QVERIFY2(corner(0, m).lightness() > 60, "a linked cell carries the custom mark");
+        // Follow region colour: the cell takes the region's rgb and keeps its alpha.
+        matrix->followButton()->click();
+        const Rgba linked = doc->tf().transitions().at(1, m);
+        QVERIFY(!doc->tf().transitionIsCustom(1, m));
+        QCOMPARE(linked.r, 1.f);
+        QCOMPARE(linked.g, 0.f);
+        QCOMPARE(linked.a, custom.a);
+        QVERIFY(!t->item(1, m)->data(MaterialMatrixWidget::kCustomRole).toBool());
+        QVERIFY(!matrix->followButton()->isEnabled());
     }
 };
 

@@ -277,8 +277,9 @@ TEST(TransitionReindex, DeletingRegion2MovesRowsAndColumns) {
     EXPECT_EQ(m.at(2, 2), tag(3, 3));
     EXPECT_EQ(m.at(0, 2), tag(0, 3));
     EXPECT_EQ(m.at(2, 0), tag(3, 0));
-    EXPECT_EQ(m.at(1, 1), MaterialTransitionTable::kDefaultCell);
-    EXPECT_EQ(m.at(0, 1), MaterialTransitionTable::kDefaultCell);
+    // Cells never set keep the linked defaults of region 1 (its colour, the default alphas).
+    EXPECT_EQ(m.at(1, 1), tf.linkedTransition(1, 1, TransferFunction::kNewInteriorAlpha));
+    EXPECT_EQ(m.at(0, 1), tf.linkedTransition(0, 1, TransferFunction::kNewSurfaceAlpha));
     EXPECT_EQ(m.at(0, 0), MaterialTransitionTable::kDefaultCell);
 }
 
@@ -290,8 +291,78 @@ TEST(TransitionReindex, AddingARegionAppendsDefaultsOnly) {
     tf.addRegion(rect({0.5, 0.5}, {1.0, 1.0}));
     EXPECT_EQ(tf.transitions().at(0, 1), tag(0, 1));
     EXPECT_EQ(tf.transitions().at(1, 1), tag(1, 1));
-    EXPECT_EQ(tf.transitions().at(2, 1), MaterialTransitionTable::kDefaultCell);
-    EXPECT_EQ(tf.transitions().at(1, 2), MaterialTransitionTable::kDefaultCell);
+    // The new row and column: linked defaults (the entered region's colour).
+    EXPECT_EQ(tf.transitions().at(2, 1), tf.linkedTransition(2, 1, TransferFunction::kNewInterfaceAlpha));
+    EXPECT_EQ(tf.transitions().at(1, 2), tf.linkedTransition(1, 2, TransferFunction::kNewInterfaceAlpha));
+}
+
+// ---- regions and materials linked --------------------------------------------------------------
+
+TfRegion colored(glm::dvec2 lo, glm::dvec2 hi, Rgba c) {
+    TfRegion r = rect(lo, hi);
+    r.color = c;
+    return r;
+}
+
+TEST(LinkedTransitions, ANewRegionsCellsAreVisibleInItsColour) {
+    TransferFunction tf;
+    const Rgba red{0.9f, 0.1f, 0.1f, 0.3f}, blue{0.1f, 0.2f, 0.9f, 0.5f};
+    tf.addRegion(colored({0.0, 0.0}, {0.4, 0.4}, red));
+    tf.addRegion(colored({0.5, 0.5}, {0.9, 0.9}, blue));
+    const MaterialTransitionTable& t = tf.transitions();
+    // Expected values written out: the entered region's rgb (the left one for → air).
+    expectRgba(t.at(0, 2), {0.1f, 0.2f, 0.9f, TransferFunction::kNewSurfaceAlpha});
+    expectRgba(t.at(2, 2), {0.1f, 0.2f, 0.9f, TransferFunction::kNewInteriorAlpha});
+    expectRgba(t.at(1, 2), {0.1f, 0.2f, 0.9f, TransferFunction::kNewInterfaceAlpha});
+    expectRgba(t.at(2, 1), {0.9f, 0.1f, 0.1f, TransferFunction::kNewInterfaceAlpha});
+    expectRgba(t.at(2, 0), {0.1f, 0.2f, 0.9f, TransferFunction::kNewExitAlpha});
+    EXPECT_GT(t.at(0, 1).a, 0.f); // the surface from air is visible
+    EXPECT_GT(t.at(1, 2).a, 0.f);
+    for (int f = 0; f < 3; ++f)
+        for (int to = 0; to < 3; ++to) EXPECT_FALSE(tf.transitionIsCustom(f, to)) << f << "," << to;
+}
+
+TEST(LinkedTransitions, AColourChangeUpdatesLinkedCellsOnly) {
+    TransferFunction tf;
+    tf.addRegion(colored({0.0, 0.0}, {0.4, 0.4}, {0.9f, 0.1f, 0.1f, 0.3f}));
+    tf.addRegion(colored({0.5, 0.5}, {0.9, 0.9}, {0.1f, 0.2f, 0.9f, 0.5f}));
+    tf.setTransition(1, 2, {0.f, 1.f, 0.f, 0.7f}); // by hand: custom
+    tf.setTransition(0, 2, {0.1f, 0.2f, 0.9f, 0.25f}); // alpha only: still linked
+    EXPECT_TRUE(tf.transitionIsCustom(1, 2));
+    EXPECT_FALSE(tf.transitionIsCustom(0, 2));
+    const Revision before = tf.transitionRevision();
+    tf.setRegionColor(1, {1.f, 1.f, 0.f, 0.5f});
+    EXPECT_NE(tf.transitionRevision(), before);
+    const MaterialTransitionTable& t = tf.transitions();
+    expectRgba(t.at(0, 2), {1.f, 1.f, 0.f, 0.25f});                             // alpha kept
+    expectRgba(t.at(2, 2), {1.f, 1.f, 0.f, TransferFunction::kNewInteriorAlpha});
+    expectRgba(t.at(2, 0), {1.f, 1.f, 0.f, TransferFunction::kNewExitAlpha});
+    expectRgba(t.at(1, 2), {0.f, 1.f, 0.f, 0.7f});                               // custom: untouched
+    expectRgba(t.at(2, 1), {0.9f, 0.1f, 0.1f, TransferFunction::kNewInterfaceAlpha}); // follows region 1
+    expectRgba(t.at(0, 1), {0.9f, 0.1f, 0.1f, TransferFunction::kNewSurfaceAlpha});
+    // setRegion with a new colour does the same; a reset makes the custom cell follow again.
+    TfRegion r = tf.region(1);
+    r.color = {0.f, 0.f, 0.f, 1.f};
+    tf.setRegion(1, r);
+    expectRgba(t.at(0, 2), {0.f, 0.f, 0.f, 0.25f});
+    tf.resetTransition(1, 2);
+    EXPECT_FALSE(tf.transitionIsCustom(1, 2));
+    expectRgba(t.at(1, 2), {0.f, 0.f, 0.f, 0.7f});
+}
+
+TEST(LinkedTransitions, AMatrixLoadedFromOldFilesKeepsItsLook) {
+    // Cells never set (the transparent grey default) follow their region but stay transparent;
+    // cells of another rgb are custom.
+    TransferFunction tf;
+    tf.addRegion(colored({0.0, 0.0}, {0.4, 0.4}, {0.9f, 0.1f, 0.1f, 0.3f}));
+    MaterialTransitionTable old(1);
+    old.set(0, 1, {0.5f, 0.5f, 0.5f, 0.8f});
+    tf.setTransitions(old);
+    EXPECT_TRUE(tf.transitionIsCustom(0, 1));
+    EXPECT_FALSE(tf.transitionIsCustom(1, 1));
+    tf.setRegionColor(0, {0.f, 0.f, 1.f, 0.3f});
+    expectRgba(tf.transitions().at(0, 1), {0.5f, 0.5f, 0.5f, 0.8f});
+    expectRgba(tf.transitions().at(1, 1), {0.f, 0.f, 1.f, 0.f});
 }
 
 // ---- revisions ------------------------------------------------------------------------------
@@ -301,7 +372,7 @@ struct Revs {
 };
 Revs revs(const TransferFunction& tf) { return {tf.colorRevision(), tf.materialRevision(), tf.transitionRevision()}; }
 
-TEST(TfRevision, ColourEditChangesOnlyTheColourRevision) {
+TEST(TfRevision, ColourEditChangesTheColourRevisionAndLinkedCells) {
     TransferFunction tf;
     tf.addRegion(rect({0.0, 0.0}, {0.5, 0.5}, kRed));
     const Revs a = revs(tf);
@@ -309,7 +380,12 @@ TEST(TfRevision, ColourEditChangesOnlyTheColourRevision) {
     const Revs b = revs(tf);
     EXPECT_GT(b.c, a.c);
     EXPECT_EQ(b.m, a.m);
-    EXPECT_EQ(b.t, a.t);
+    EXPECT_GT(b.t, a.t); // the region's linked matrix cells took its colour
+    // With every cell of the region custom, the matrix (and its revision) stays.
+    for (const auto& [f, t] : {std::pair{0, 1}, {1, 1}, {1, 0}}) tf.setTransition(f, t, {0.3f, 0.3f, 0.3f, 0.5f});
+    const Revs c = revs(tf);
+    tf.setRegionColor(0, kRed);
+    EXPECT_EQ(revs(tf).t, c.t);
 }
 
 TEST(TfRevision, GradientAndGlobalAlphaChangeOnlyTheColourRevision) {
