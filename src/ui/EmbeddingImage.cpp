@@ -45,32 +45,48 @@ QColor colorMapAt(ColorMap m, double t) {
     return QColor(mix(qRed(a), qRed(b)), mix(qGreen(a), qGreen(b)), mix(qBlue(a), qBlue(b)));
 }
 
-QImage densityImage(const Embedding& e, int side, ColorMap m) {
+QImage densityImage(const Embedding& e, int side, ColorMap m, const std::vector<std::uint8_t>& mask,
+                    MaskedDisplay masked) {
     side = std::max(side, 1);
     const int grid = std::max(16, side / 2);
-    std::vector<std::uint32_t> bins(std::size_t(grid) * std::size_t(grid), 0);
+    std::vector<std::uint32_t> bins(std::size_t(grid) * std::size_t(grid), 0), air(bins.size(), 0);
     const std::vector<float> uv = e.normalizedAll();
+    const bool useMask = mask.size() * 2 == uv.size();
     for (std::size_t i = 0; i + 1 < uv.size(); i += 2) {
         const int gx = std::clamp(int(uv[i] * grid), 0, grid - 1);
         const int gy = std::clamp(int((1.0f - uv[i + 1]) * grid), 0, grid - 1);
-        ++bins[std::size_t(gy) * std::size_t(grid) + std::size_t(gx)];
+        const std::size_t cell = std::size_t(gy) * std::size_t(grid) + std::size_t(gx);
+        if (useMask && mask[i / 2] != 0)
+            ++air[cell];
+        else
+            ++bins[cell];
     }
     const std::uint32_t maxCount = *std::max_element(bins.begin(), bins.end());
     const double norm = maxCount > 0 ? 1.0 / std::log1p(double(maxCount)) : 0.0;
+    const std::uint32_t maxAir = masked == MaskedDisplay::Grey ? *std::max_element(air.begin(), air.end()) : 0;
+    const double airNorm = maxAir > 0 ? 1.0 / std::log1p(double(maxAir)) : 0.0;
     std::array<QRgb, 256> lut;
     for (int i = 0; i < 256; ++i) lut[std::size_t(i)] = colorMapAt(m, i / 255.0).rgb();
     QImage small(grid, grid, QImage::Format_ARGB32);
     for (int y = 0; y < grid; ++y) {
         auto* row = reinterpret_cast<QRgb*>(small.scanLine(y));
         for (int x = 0; x < grid; ++x) {
-            const std::uint32_t n = bins[std::size_t(y) * std::size_t(grid) + std::size_t(x)];
-            row[x] = n == 0 ? qRgba(0, 0, 0, 0) : lut[std::size_t(std::lround(255.0 * std::log1p(double(n)) * norm))];
+            const std::size_t cell = std::size_t(y) * std::size_t(grid) + std::size_t(x);
+            const std::uint32_t n = bins[cell], a = maxAir > 0 ? air[cell] : 0;
+            if (n > 0) {
+                row[x] = lut[std::size_t(std::lround(255.0 * std::log1p(double(n)) * norm))];
+            } else if (a > 0) {
+                const int g = int(std::lround(150.0 + 70.0 * std::log1p(double(a)) * airNorm)); // 150 … 220
+                row[x] = qRgba(g, g, g, 255);
+            } else {
+                row[x] = qRgba(0, 0, 0, 0);
+            }
         }
     }
     return small.scaled(side, side, Qt::IgnoreAspectRatio, Qt::FastTransformation);
 }
 
-QImage pointsImage(const Embedding& e, int side) {
+QImage pointsImage(const Embedding& e, int side, const std::vector<std::uint8_t>& mask, MaskedDisplay masked) {
     side = std::max(side, 1);
     QImage img(side, side, QImage::Format_ARGB32_Premultiplied);
     img.fill(Qt::transparent);
@@ -79,9 +95,16 @@ QImage pointsImage(const Embedding& e, int side) {
     p.setPen(Qt::NoPen);
     p.setBrush(QColor(40, 40, 60, 128));
     const std::vector<float> uv = e.normalizedAll();
+    const bool useMask = mask.size() * 2 == uv.size();
     const double r = 1.5;
-    for (std::size_t i = 0; i + 1 < uv.size(); i += 2)
-        p.drawEllipse(QPointF(uv[i] * (side - 1), (1.0 - uv[i + 1]) * (side - 1)), r, r);
+    for (bool air : {true, false}) { // masked points (grey) below the others
+        if (air && (!useMask || masked == MaskedDisplay::Hidden)) continue;
+        p.setBrush(air ? QColor(170, 170, 170, 128) : QColor(40, 40, 60, 128));
+        for (std::size_t i = 0; i + 1 < uv.size(); i += 2) {
+            if (useMask && (mask[i / 2] != 0) != air) continue;
+            p.drawEllipse(QPointF(uv[i] * (side - 1), (1.0 - uv[i + 1]) * (side - 1)), r, r);
+        }
+    }
     return img;
 }
 

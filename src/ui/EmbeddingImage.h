@@ -19,11 +19,18 @@ enum class ColorMap { Viridis, Magma };
 // t in [0,1] (clamped); piecewise-linear through the maps' nine reference stops.
 QColor colorMapAt(ColorMap m, double t);
 
+// How masked voxels (the background, rendered as air) appear in the embedding pictures.
+enum class MaskedDisplay { Hidden, Grey };
+
 // side×side image of the normalised embedding (row 0 = top = v 1): points binned into a grid of
 // about 2 px cells, colour = colorMapAt(log(1 + n) / log(1 + max n)), empty cells transparent.
-QImage densityImage(const Embedding& e, int side, ColorMap m);
-// side×side image with one dot per point (meant for N ≤ kMaxPointsDisplay).
-QImage pointsImage(const Embedding& e, int side);
+// `mask` (one byte per point, empty = none): masked points are left out of the density; with
+// MaskedDisplay::Grey cells holding only masked points are drawn grey (their own log scale).
+QImage densityImage(const Embedding& e, int side, ColorMap m, const std::vector<std::uint8_t>& mask = {},
+                    MaskedDisplay masked = MaskedDisplay::Hidden);
+// side×side image with one dot per point (meant for N ≤ kMaxPointsDisplay); masked points as above.
+QImage pointsImage(const Embedding& e, int side, const std::vector<std::uint8_t>& mask = {},
+                   MaskedDisplay masked = MaskedDisplay::Hidden);
 inline constexpr std::int64_t kMaxPointsDisplay = 20000;
 
 // How many embedding points (= voxels) lie inside a region's shape, cached per geometry so

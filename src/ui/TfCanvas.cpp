@@ -119,6 +119,7 @@ void TfCanvas::onDataChanged() {
     std::vector<std::uint8_t> mask;
     if (s.volume && s.embedding && s.volume->hasMask() && s.volume->voxelCount() == s.embedding->size())
         mask = s.volume->mask();
+    mask_ = mask;
     counter_.setData(s.embedding, std::move(mask));
     embeddingImageValid_ = tfImageValid_ = false;
     drag_ = Drag::None;
@@ -127,6 +128,13 @@ void TfCanvas::onDataChanged() {
     if (!pointsAvailable()) display_ = Display::Density;
     update();
     emit displayChanged(display_, pointsAvailable());
+}
+
+void TfCanvas::setShowMasked(bool on) {
+    if (showMasked_ == on) return;
+    showMasked_ = on;
+    embeddingImageValid_ = false;
+    update();
 }
 
 void TfCanvas::resizeEvent(QResizeEvent* e) {
@@ -141,9 +149,9 @@ const QImage& TfCanvas::embeddingImage() {
         if (!e)
             embeddingImage_ = QImage();
         else if (display_ == Display::Points && pointsAvailable())
-            embeddingImage_ = pointsImage(*e, side);
+            embeddingImage_ = pointsImage(*e, side, mask_, showMasked_ ? MaskedDisplay::Grey : MaskedDisplay::Hidden);
         else
-            embeddingImage_ = densityImage(*e, side, colorMap_);
+            embeddingImage_ = densityImage(*e, side, colorMap_, mask_, showMasked_ ? MaskedDisplay::Grey : MaskedDisplay::Hidden);
         embeddingImageSize_ = QSize(side, side);
         embeddingImageValid_ = true;
     }

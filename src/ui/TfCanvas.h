@@ -47,6 +47,10 @@ public:
     Display display() const { return display_; }
     void setDisplay(Display d);
     bool pointsAvailable() const;
+    // Masked voxels (background, rendered as air) are left out of the embedding picture; on: grey.
+    bool showMasked() const { return showMasked_; }
+    void setShowMasked(bool on);
+    bool hasMask() const { return !mask_.empty(); }
     ColorMap colorMap() const { return colorMap_; }
     void setColorMap(ColorMap m);
 
@@ -102,6 +106,8 @@ private:
     Tool tool_ = Tool::Rectangle;
     Display display_ = Display::Density;
     ColorMap colorMap_ = ColorMap::Viridis;
+    std::vector<std::uint8_t> mask_;
+    bool showMasked_ = false;
     int selected_ = -1;
 
     Drag drag_ = Drag::None;

@@ -90,6 +90,9 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     colorMapBox_->addItem(QStringLiteral("viridis"));
     colorMapBox_->addItem(QStringLiteral("magma"));
     colorMapBox_->setToolTip(tr("Colour map of the log density"));
+    maskedBox_ = new QCheckBox(tr("Masked"), this);
+    maskedBox_->setToolTip(tr("Show the masked (background) voxels in the embedding, grey. They are left out of the "
+                              "density and of region voxel counts, and are never rendered."));
     auto* undo = new QToolButton(this);
     undo->setText(tr("↶"));
     undo->setToolTip(tr("Undo (Ctrl+Z)"));
@@ -102,6 +105,7 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     bar->addSpacing(8);
     bar->addWidget(displayBox_);
     bar->addWidget(colorMapBox_);
+    bar->addWidget(maskedBox_);
     bar->addStretch(1);
     bar->addWidget(undo);
     bar->addWidget(redo);
@@ -192,6 +196,9 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     connect(canvas_, &TfCanvas::toolChanged, this, [this](TfCanvas::Tool t) {
         (t == TfCanvas::Tool::Rectangle ? rectTool_ : lassoTool_)->setChecked(true);
     });
+    connect(maskedBox_, &QCheckBox::toggled, canvas_, &TfCanvas::setShowMasked);
+    connect(doc_, &SceneDocument::dataChanged, this, [this] { maskedBox_->setEnabled(canvas_->hasMask()); });
+    maskedBox_->setEnabled(canvas_->hasMask());
     connect(displayBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
         canvas_->setDisplay(i == 1 ? TfCanvas::Display::Points : TfCanvas::Display::Density);
     });

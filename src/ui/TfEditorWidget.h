@@ -43,6 +43,7 @@ public:
     QToolButton* rectangleTool() const { return rectTool_; }
     QToolButton* lassoTool() const { return lassoTool_; }
     QComboBox* displayBox() const { return displayBox_; }
+    QCheckBox* showMaskedBox() const { return maskedBox_; }
 
 private:
     void refreshSelection();  // the controls show the selected region
@@ -56,6 +57,7 @@ private:
     QToolButton* rectTool_ = nullptr;
     QToolButton* lassoTool_ = nullptr;
     QComboBox* displayBox_ = nullptr;
+    QCheckBox* maskedBox_ = nullptr;
     QComboBox* colorMapBox_ = nullptr;
     QLabel* hoverLabel_ = nullptr;
     QGroupBox* regionBox_ = nullptr;

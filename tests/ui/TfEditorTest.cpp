@@ -7,6 +7,7 @@
 #include "ui/MaterialMatrixWidget.h"
 #include "ui/QtConvert.h"
 #include "ui/SceneDocument.h"
+#include "ui/EmbeddingImage.h"
 #include "ui/TfCanvas.h"
 #include "ui/TfEditorWidget.h"
 
@@ -386,6 +387,58 @@ private slots:
         QCOMPARE(editor->displayBox()->currentIndex(), 0);
         editor->displayBox()->setCurrentIndex(1);
         QCOMPARE(canvas->display(), TfCanvas::Display::Points);
+    }
+
+    // Masked voxels (the phantom's background) are left out of the density by default; the
+    // "Masked" box shows them grey. A masked point far (2 cells) from every unmasked one marks a
+    // cell with masked points only; an unmasked point far from every masked one the opposite.
+    void maskedVoxelsLeftOutOfTheDensity() {
+        const Scene& s = doc->scene();
+        QVERIFY(s.volume->hasMask() && s.volume->maskedCount() > 0);
+        const std::vector<float> uv = s.embedding->normalizedAll();
+        const std::vector<std::uint8_t>& mask = s.volume->mask();
+        const int side = 256, grid = side / 2;
+        const double far = 2.5 / grid;
+        auto isolated = [&](bool masked) {
+            for (std::size_t i = 0; i < mask.size(); ++i) {
+                if ((mask[i] != 0) != masked) continue;
+                bool alone = true;
+                for (std::size_t j = 0; j < mask.size() && alone; ++j)
+                    if ((mask[j] != 0) != masked && std::abs(uv[2 * i] - uv[2 * j]) < far &&
+                        std::abs(uv[2 * i + 1] - uv[2 * j + 1]) < far)
+                        alone = false;
+                if (alone) return int(i);
+            }
+            return -1;
+        };
+        const int air = isolated(true), data = isolated(false);
+        QVERIFY2(air >= 0 && data >= 0, "no isolated masked / unmasked point in the phantom's embedding");
+        auto at = [&](const QImage& img, int i) {
+            return img.pixelColor(std::clamp(int(uv[2 * std::size_t(i)] * side), 0, side - 1),
+                                  std::clamp(int((1.0f - uv[2 * std::size_t(i) + 1]) * side), 0, side - 1));
+        };
+        const QImage all = ui::densityImage(*s.embedding, side, ui::ColorMap::Viridis); // no mask: as before
+        const QImage hidden = ui::densityImage(*s.embedding, side, ui::ColorMap::Viridis, mask);
+        const QImage grey = ui::densityImage(*s.embedding, side, ui::ColorMap::Viridis, mask, ui::MaskedDisplay::Grey);
+        QCOMPARE(at(all, air).alpha(), 255);    // without the mask the background is density
+        QCOMPARE(at(hidden, air).alpha(), 0);   // left out
+        const QColor g = at(grey, air);
+        QCOMPARE(g.alpha(), 255);
+        QVERIFY(g.red() == g.green() && g.green() == g.blue() && g.red() >= 150);
+        QCOMPARE(at(hidden, data), at(grey, data)); // data cells are the same either way
+        QVERIFY(at(hidden, data).alpha() == 255 && at(hidden, data) != QColor(g));
+        // The canvas: the box is enabled (a mask exists), off by default; on, the cell turns grey.
+        QVERIFY(editor->showMaskedBox()->isEnabled());
+        QVERIFY(!editor->showMaskedBox()->isChecked() && !canvas->showMasked());
+        const Plot P = plot();
+        const QPoint p = P.px(double(uv[2 * std::size_t(air)]), double(uv[2 * std::size_t(air) + 1]));
+        const QColor before = canvas->grab().toImage().pixelColor(p);
+        editor->showMaskedBox()->setChecked(true);
+        QVERIFY(canvas->showMasked());
+        const QColor after = canvas->grab().toImage().pixelColor(p);
+        QVERIFY2(after.red() == after.green() && after.green() == after.blue() && after.red() >= 150,
+                 qPrintable(QStringLiteral("masked cell on the canvas: %1").arg(after.name())));
+        QVERIFY(before != after);
     }
 };
 
