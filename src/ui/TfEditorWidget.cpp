@@ -90,6 +90,11 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     colorMapBox_->addItem(QStringLiteral("viridis"));
     colorMapBox_->addItem(QStringLiteral("magma"));
     colorMapBox_->setToolTip(tr("Colour map of the log density"));
+    for (QComboBox* b : {displayBox_, colorMapBox_}) {
+        // Narrow docks: the boxes shrink to a few characters rather than widening the editor.
+        b->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+        b->setMinimumContentsLength(6);
+    }
     maskedBox_ = new QCheckBox(tr("Masked"), this);
     maskedBox_->setToolTip(tr("Show the masked (background) voxels in the embedding, grey. They are left out of the "
                               "density and of region voxel counts, and are never rendered."));
@@ -105,7 +110,6 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     bar->addSpacing(8);
     bar->addWidget(displayBox_);
     bar->addWidget(colorMapBox_);
-    bar->addWidget(maskedBox_);
     bar->addStretch(1);
     bar->addWidget(undo);
     bar->addWidget(redo);
@@ -117,7 +121,10 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     hoverLabel_->setMinimumHeight(hoverLabel_->fontMetrics().height() + 2);
     hoverLabel_->setTextInteractionFlags(Qt::TextSelectableByMouse);
     hoverLabel_->setText(tr("Drag to draw a region; R / L switch tools."));
-    root->addWidget(hoverLabel_);
+    auto* below = new QHBoxLayout;
+    below->addWidget(hoverLabel_, 1);
+    below->addWidget(maskedBox_);
+    root->addLayout(below);
 
     // Selected region: colour and delete.
     regionBox_ = new QGroupBox(tr("Region"), this);
@@ -275,6 +282,15 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     });
     refreshSelection();
     refreshGlobalAlpha();
+}
+
+void TfEditorWidget::resizeEvent(QResizeEvent* e) {
+    QWidget::resizeEvent(e);
+    // The canvas is the main work surface: square at the editor's full width (up to 720 px), so in
+    // a short dock the panels below scroll instead of squeezing it.
+    const int visible = parentWidget() ? std::min(width(), parentWidget()->width()) : width(); // a scroll area's viewport
+    const int side = std::clamp(visible - 8, 160, 720);
+    if (canvas_->minimumHeight() != side) canvas_->setMinimumHeight(side);
 }
 
 void TfEditorWidget::editGradient(int mergeKey) {

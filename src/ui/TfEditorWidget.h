@@ -45,6 +45,9 @@ public:
     QComboBox* displayBox() const { return displayBox_; }
     QCheckBox* showMaskedBox() const { return maskedBox_; }
 
+protected:
+    void resizeEvent(QResizeEvent* e) override;
+
 private:
     void refreshSelection();  // the controls show the selected region
     void refreshGlobalAlpha();

@@ -23,7 +23,7 @@ if(NOT TARGET mvr_studio_lib)
 endif()
 find_program(MVR_XVFB_RUN xvfb-run)
 add_executable(mvr_studio_gui_tests UiTestMain.cpp UiTestUtil.h StudioTestUtil.h StudioGuiTest.cpp
-                                    ProgressiveViewTest.cpp ResponsiveViewTest.cpp)
+                                    ProgressiveViewTest.cpp ResponsiveViewTest.cpp LayoutTest.cpp)
 set_target_properties(mvr_studio_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(mvr_studio_gui_tests PRIVATE mvr_studio_lib Qt6::Test)
 target_compile_definitions(mvr_studio_gui_tests PRIVATE MVR_UI_GL_TESTS=1 MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -52,7 +52,10 @@ set(MVR_STUDIO_TESTS
     progressive-field ProgressiveViewTest fieldIsBuiltOffTheGuiThread
     responsive-menus ResponsiveViewTest menusOpenDuringAFullDataRun
     responsive-never-black ResponsiveViewTest neverBlackAndQuickFeedback
-    responsive-busy ResponsiveViewTest busyIndicatorBeforeASlowModeSwitch)
+    responsive-busy ResponsiveViewTest busyIndicatorBeforeASlowModeSwitch
+    layout-sizes LayoutTest fitsSmallAndLargeWindows
+    layout-shrink-enlarge LayoutTest shrinkingAndEnlargingKeepsTheDocksUsable
+    layout-persistence LayoutTest layoutAndRecentFilesSurviveARestart)
 while(MVR_STUDIO_TESTS)
   list(POP_FRONT MVR_STUDIO_TESTS name cls fn)
   add_test(NAME ui.studio.${name}

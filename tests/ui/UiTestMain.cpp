@@ -2,6 +2,8 @@
 #include "UiTestUtil.h"
 
 #include <QApplication>
+#include <QSettings>
+#include <QTemporaryDir>
 #include <QStyleFactory>
 #include <QTest>
 
@@ -17,6 +19,17 @@ int main(int argc, char** argv) {
     mvr::ui::VolumeViewWidget::setDefaultSurfaceFormat();
 #endif
     QApplication app(argc, argv);
+    // Never the user's settings: mvr-studio's layout and recent files go to a folder of this run.
+    QTemporaryDir settingsDir;
+    if (!settingsDir.isValid()) {
+        std::fprintf(stderr, "cannot create a temporary settings folder\n");
+        return 2;
+    }
+    QSettings::setDefaultFormat(QSettings::IniFormat);
+    QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, settingsDir.path());
+    QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, settingsDir.path());
+    QApplication::setOrganizationName(QStringLiteral("mvr-test"));
+    QApplication::setApplicationName(QStringLiteral("mvr-studio-test"));
     QApplication::setStyle(QStyleFactory::create(QStringLiteral("Fusion")));
     QString only;
     QStringList args{QString::fromLocal8Bit(argv[0])};

@@ -23,10 +23,14 @@
 #include <QMessageBox>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QSettings>
+#include <QShowEvent>
+#include <QTimer>
 #include <QSpinBox>
 #include <QStatusBar>
 #include <QUndoStack>
 
+#include <algorithm>
 #include <exception>
 
 namespace mvr::studio {
@@ -56,14 +60,18 @@ QWidget* fileRow(QWidget* parent, QLineEdit*& edit, const QString& caption, cons
     return w;
 }
 
-QWidget* scrollable(QWidget* content) {
+// A dock's content scrolls (both ways) instead of being clipped when the dock is small.
+QScrollArea* scrollable(QWidget* content) {
     auto* area = new QScrollArea;
     area->setWidget(content);
     area->setWidgetResizable(true);
     area->setFrameShape(QFrame::NoFrame);
-    area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    area->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+    area->setVerticalScrollBarPolicy(Qt::ScrollBarAsNeeded);
     return area;
 }
+
+constexpr int kMaxRecentFiles = 8;
 
 } // namespace
 
@@ -75,7 +83,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     tfEditor_ = new ui::TfEditorWidget(doc_);
     tfDock_ = new QDockWidget(tr("Transfer function"), this);
     tfDock_->setObjectName(QStringLiteral("tfDock"));
-    tfDock_->setWidget(tfEditor_);
+    tfDock_->setWidget(scrollable(tfEditor_));
     addDockWidget(Qt::LeftDockWidgetArea, tfDock_);
 
     settings_ = new ui::SettingsPanel(doc_);
@@ -87,11 +95,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     matrix_ = new ui::MaterialMatrixWidget(doc_);
     matrixDock_ = new QDockWidget(tr("Material transitions"), this);
     matrixDock_->setObjectName(QStringLiteral("matrixDock"));
-    matrixDock_->setWidget(matrix_);
+    matrixDock_->setWidget(scrollable(matrix_));
     addDockWidget(Qt::RightDockWidgetArea, matrixDock_);
-    resizeDocks({tfDock_}, {440}, Qt::Horizontal);
-    // Wide enough for the panel and its vertical scroll bar (the full-data group makes it tall).
-    resizeDocks({settingsDock_}, {350}, Qt::Horizontal);
+    applyDefaultDockSizes();
+    defaultState_ = saveState();
 
     buildMenus();
     connect(doc_, &ui::SceneDocument::dirtyChanged, this, [this] { updateTitle(); });
@@ -103,9 +110,74 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     progress_->setMaximumHeight(statusBar()->fontMetrics().height());
     statusBar()->addPermanentWidget(progress_);
     statusBar()->showMessage(tr("Open a scene (Ctrl+O), a volume + embedding (Ctrl+Shift+O) or a phantom (Ctrl+N)."));
+    restoreLayout();
 }
 
 MainWindow::~MainWindow() = default;
+
+void MainWindow::applyDefaultDockSizes() {
+    // The TF canvas is the main work surface: its dock gets the space first (it is square, so
+    // its width is its size); the settings get what their fields need.
+    // At least the editor's own minimum width (no sideways scrolling of the canvas).
+    const int w = std::max(width(), 800);
+    const int editor = tfEditor_->minimumSizeHint().width() + 24; // + a vertical scroll bar
+    const int settings = std::max(200, std::min(settings_->minimumSizeHint().width() + 24, int(w * 0.3)));
+    resizeDocks({tfDock_, settingsDock_}, {std::max(editor, int(w * 0.34)), settings}, Qt::Horizontal);
+}
+
+void MainWindow::restoreLayout() {
+    QSettings s;
+    const QByteArray geometry = s.value(QStringLiteral("window/geometry")).toByteArray();
+    const QByteArray state = s.value(QStringLiteral("window/state")).toByteArray();
+    if (!geometry.isEmpty()) restoreGeometry(geometry);
+    if (!state.isEmpty()) layoutRestored_ = restoreState(state);
+    refreshRecentMenu();
+}
+
+void MainWindow::saveLayout() {
+    QSettings s;
+    s.setValue(QStringLiteral("window/geometry"), saveGeometry());
+    s.setValue(QStringLiteral("window/state"), saveState());
+}
+
+void MainWindow::resetLayout() {
+    restoreState(defaultState_);
+    for (QDockWidget* d : {tfDock_, matrixDock_, settingsDock_}) {
+        d->setFloating(false);
+        d->show();
+    }
+    applyDefaultDockSizes();
+    statusBar()->showMessage(tr("Layout reset"), 4000);
+}
+
+QStringList MainWindow::recentFiles() const { return QSettings().value(QStringLiteral("recentFiles")).toStringList(); }
+
+void MainWindow::addRecentFile(const QString& path) {
+    const QString abs = QFileInfo(path).absoluteFilePath();
+    QStringList list = recentFiles();
+    list.removeAll(abs);
+    list.prepend(abs);
+    while (list.size() > kMaxRecentFiles) list.removeLast();
+    QSettings().setValue(QStringLiteral("recentFiles"), list);
+    refreshRecentMenu();
+}
+
+void MainWindow::refreshRecentMenu() {
+    if (!recentMenu_) return;
+    recentMenu_->clear();
+    const QStringList list = recentFiles();
+    for (int i = 0; i < list.size(); ++i) {
+        const QString path = list[i];
+        QAction* a = recentMenu_->addAction(QStringLiteral("&%1 %2").arg(i + 1).arg(QFileInfo(path).fileName()));
+        a->setToolTip(path);
+        a->setStatusTip(path);
+        connect(a, &QAction::triggered, this, [this, path] {
+            if (confirmDiscard()) openScene(path);
+        });
+    }
+    if (list.isEmpty()) recentMenu_->addAction(tr("(none)"))->setEnabled(false);
+    recentMenu_->setEnabled(true);
+}
 
 void MainWindow::buildMenus() {
     QMenu* file = menuBar()->addMenu(tr("&File"));
@@ -113,6 +185,8 @@ void MainWindow::buildMenus() {
     file->addAction(tr("&Open scene…"), QKeySequence::Open, this, &MainWindow::openSceneDialog);
     file->addAction(tr("Open &data…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O), this,
                     &MainWindow::openDataDialog);
+    recentMenu_ = file->addMenu(tr("Open &recent"));
+    refreshRecentMenu();
     file->addSeparator();
     file->addAction(tr("&Save"), QKeySequence::Save, this, [this] { save(); });
     file->addAction(tr("Save &as…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), this, [this] { saveAs(); });
@@ -133,6 +207,8 @@ void MainWindow::buildMenus() {
     view->addAction(tfDock_->toggleViewAction());
     view->addAction(matrixDock_->toggleViewAction());
     view->addAction(settingsDock_->toggleViewAction());
+    view->addSeparator();
+    view->addAction(tr("Reset &layout"), this, &MainWindow::resetLayout);
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     help->addAction(tr("&About mvr-studio"), this, [this] {
@@ -165,6 +241,7 @@ bool MainWindow::openScene(const QString& path) {
         return false;
     }
     lastError_.clear();
+    addRecentFile(path);
     statusBar()->showMessage(tr("Opened %1").arg(path));
     return true;
 }
@@ -204,6 +281,7 @@ bool MainWindow::saveTo(const QString& path) {
         return false;
     }
     lastError_.clear();
+    addRecentFile(path);
     statusBar()->showMessage(tr("Saved %1").arg(path));
     return true;
 }
@@ -246,11 +324,21 @@ bool MainWindow::confirmDiscard() {
     return true;
 }
 
+void MainWindow::showEvent(QShowEvent* e) {
+    QMainWindow::showEvent(e);
+    if (shownOnce_) return;
+    shownOnce_ = true;
+    // The default dock sizes for the size the window is shown at (not the constructor's).
+    if (!layoutRestored_) QTimer::singleShot(0, this, [this] { applyDefaultDockSizes(); });
+}
+
 void MainWindow::closeEvent(QCloseEvent* e) {
-    if (confirmDiscard())
+    if (confirmDiscard()) {
+        saveLayout();
         e->accept();
-    else
+    } else {
         e->ignore();
+    }
 }
 
 void MainWindow::openSceneDialog() {

@@ -6,10 +6,13 @@
 // shows a full-data run's progress with a Cancel button.
 #include "core/Phantom.h"
 
+#include <QByteArray>
 #include <QMainWindow>
 #include <QString>
+#include <QStringList>
 
 class QDockWidget;
+class QMenu;
 
 namespace mvr::ui {
 class FullDataProgressWidget;
@@ -46,13 +49,27 @@ public:
     bool save(); // to the current file, or Save As when there is none
 
     void setDialogsEnabled(bool on) { dialogs_ = on; }
+
+    // Layout and recent files live in QSettings (organisation "mvr", application "mvr-studio"):
+    // geometry and dock state are restored at construction and saved on close.
+    void resetLayout(); // View ▸ Reset layout: the docks where and how large they start
+    QStringList recentFiles() const;
+    QMenu* recentMenu() const { return recentMenu_; }
+    QDockWidget* matrixDock() const { return matrixDock_; }
+    QDockWidget* settingsDock() const { return settingsDock_; }
     QString lastError() const { return lastError_; }
 
 protected:
     void closeEvent(QCloseEvent* e) override;
+    void showEvent(QShowEvent* e) override;
 
 private:
     void buildMenus();
+    void applyDefaultDockSizes();
+    void restoreLayout();
+    void saveLayout();
+    void addRecentFile(const QString& path);
+    void refreshRecentMenu();
     void updateTitle();
     void report(const QString& what, const QString& message);
     bool saveAs();
@@ -71,6 +88,9 @@ private:
     QDockWidget* tfDock_ = nullptr;
     QDockWidget* matrixDock_ = nullptr;
     QDockWidget* settingsDock_ = nullptr;
+    QMenu* recentMenu_ = nullptr;
+    QByteArray defaultState_;
+    bool layoutRestored_ = false, shownOnce_ = false;
     bool dialogs_ = true;
     QString lastError_;
 };

@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
     } else {
         w.resize(1400, 900);
     }
+    if (screenshot) w.resetLayout(); // pictures for the docs do not depend on the user's saved layout
     if (!cli.positionalArguments().isEmpty()) {
         w.openScene(cli.positionalArguments().front());
     } else if (cli.isSet(phantom)) {
