@@ -21,6 +21,7 @@
 #include <QWheelEvent>
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 
 namespace mvr::ui {
@@ -42,6 +43,7 @@ namespace {
 // next turn), and batches are planned small enough that a step rarely needs stopping.
 constexpr double kStepDeadlineMs = 20.0;
 constexpr int kInteractiveBudgetMB = 1;
+constexpr double kZoomPerNotch = 0.08;
 
 // The quick mode shown right after a camera change in a full-data mode, until the run's own
 // image covers the view: the same TF on interpolated positions (or materials).
@@ -416,7 +418,12 @@ void VolumeViewWidget::mouseReleaseEvent(QMouseEvent* e) { e->accept(); }
 
 void VolumeViewWidget::wheelEvent(QWheelEvent* e) {
     if (!doc_->hasData()) return;
-    trackball_.zoom(e->angleDelta().y());
+    // Finer and proportional: a notch (120 units) moves the camera kZoomPerNotch of its distance
+    // closer (the trackball's own zoom is linear: 5 notches filled the view of a small volume).
+    const double notches = e->angleDelta().y() / 120.0;
+    const double d = trackball_.distance();
+    const double want = std::max(TrackballCamera::kMinDistance, d * std::pow(1.0 - kZoomPerNotch, notches));
+    trackball_.zoom((d - want) / TrackballCamera::kZoomPerUnit);
     setCameraFromTrackball();
     e->accept();
 }

@@ -23,11 +23,12 @@ if(NOT TARGET mvr_studio_lib)
 endif()
 find_program(MVR_XVFB_RUN xvfb-run)
 add_executable(mvr_studio_gui_tests UiTestMain.cpp UiTestUtil.h StudioTestUtil.h StudioGuiTest.cpp
-                                    ProgressiveViewTest.cpp ResponsiveViewTest.cpp LayoutTest.cpp)
+                                    ProgressiveViewTest.cpp ResponsiveViewTest.cpp LayoutTest.cpp FeedbackTest.cpp)
 set_target_properties(mvr_studio_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(mvr_studio_gui_tests PRIVATE mvr_studio_lib Qt6::Test)
 target_compile_definitions(mvr_studio_gui_tests PRIVATE MVR_UI_GL_TESTS=1 MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                       MVR_UI_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
+                                                       MVR_UI_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out"
+                                                       MVR_TEST_VERSION="${PROJECT_VERSION}")
 mvr_warnings(mvr_studio_gui_tests)
 if(NOT MVR_XVFB_RUN)
   # Not a silent skip: without xvfb-run the ui.studio.* tests would simply be missing from ctest.
@@ -55,7 +56,10 @@ set(MVR_STUDIO_TESTS
     responsive-busy ResponsiveViewTest busyIndicatorBeforeASlowModeSwitch
     layout-sizes LayoutTest fitsSmallAndLargeWindows
     layout-shrink-enlarge LayoutTest shrinkingAndEnlargingKeepsTheDocksUsable
-    layout-persistence LayoutTest layoutAndRecentFilesSurviveARestart)
+    layout-persistence LayoutTest layoutAndRecentFilesSurviveARestart
+    feedback-status FeedbackTest statusBarNamesEditsModesAndRuns
+    feedback-help FeedbackTest helpListsShortcutsAndVersion
+    view-wheel-zoom FeedbackTest wheelZoomIsFine)
 while(MVR_STUDIO_TESTS)
   list(POP_FRONT MVR_STUDIO_TESTS name cls fn)
   add_test(NAME ui.studio.${name}

@@ -7,6 +7,7 @@
 #include "ui/FullDataSettingsGroup.h"
 #include "ui/SceneDocument.h"
 #include "core/SettingsSchema.h"
+#include "ui/SettingsForm.h"
 #include "ui/SettingsPanel.h"
 
 #include <QCheckBox>
@@ -95,6 +96,27 @@ FullDataParams nonDefaultFullData() {
 class SettingsPanelTest : public QObject {
     Q_OBJECT
 private slots:
+    // Every setting of the schema has a control in the panel, and its tooltip is the schema's
+    // text with the key and the range.
+    void everySettingHasItsSchemaTooltip() {
+        SceneDocument doc;
+        SettingsPanel panel(&doc);
+        QStringList missing;
+        for (const SettingSpec& spec : settingsSchema()) {
+            QWidget* c = panel.form()->control(spec.key);
+            if (!c) c = panel.fullDataGroup()->form()->control(spec.key);
+            const QString key = QString::fromUtf8(spec.key.data(), qsizetype(spec.key.size()));
+            if (!c) {
+                missing << key + QStringLiteral(" (no control)");
+                continue;
+            }
+            const QString tip = c->toolTip();
+            const QString want = QString::fromUtf8(spec.tooltip.data(), qsizetype(spec.tooltip.size()));
+            if (want.isEmpty() || !tip.contains(want) || !tip.contains(key)) missing << key + QStringLiteral(": ") + tip;
+        }
+        QVERIFY2(missing.isEmpty(), qPrintable(missing.join(QStringLiteral("; "))));
+    }
+
     void listsEveryMode() {
         SceneDocument doc;
         SettingsPanel panel(&doc);

@@ -128,12 +128,12 @@ private slots:
         QVERIFY(glm::length(got.eye - expected.camera().eye) < 1e-9);
         QVERIFY(glm::length(got.up - expected.camera().up) < 1e-9);
         QVERIFY(QTest::qWaitFor([&] { return view->renderCount() == frames + 2; }, 20000));
-        // Wheel zoom: 12 units per notch.
+        // Wheel zoom: 8 % of the distance per notch (view-wheel-zoom checks it in detail).
         const double before = view->trackball().distance();
         QWheelEvent wheel(QPointF(c), view->mapToGlobal(QPointF(c)), QPoint(), QPoint(0, 120), Qt::NoButton,
                           Qt::NoModifier, Qt::NoScrollPhase, false);
         QApplication::sendEvent(view, &wheel);
-        QCOMPARE(view->trackball().distance(), before - 12.0);
+        QCOMPARE(view->trackball().distance(), before * 0.92);
         QVERIFY(QTest::qWaitFor([&] { return view->renderCount() == frames + 3; }, 20000));
         QVERIFY(w->document()->isDirty());
     }

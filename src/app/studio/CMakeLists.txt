@@ -4,6 +4,7 @@ add_library(mvr_studio_lib STATIC MainWindow.cpp MainWindow.h)
 set_target_properties(mvr_studio_lib PROPERTIES AUTOMOC ON)
 target_include_directories(mvr_studio_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(mvr_studio_lib PUBLIC mvr::ui)
+target_compile_definitions(mvr_studio_lib PRIVATE MVR_VERSION="${PROJECT_VERSION}")
 mvr_warnings(mvr_studio_lib)
 
 add_executable(mvr-studio main.cpp)

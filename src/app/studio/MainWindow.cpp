@@ -101,6 +101,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     defaultState_ = saveState();
 
     buildMenus();
+    connectFeedback();
+    shownMode_ = doc_->scene().settings.mode;
     connect(doc_, &ui::SceneDocument::dirtyChanged, this, [this] { updateTitle(); });
     connect(doc_, &ui::SceneDocument::filePathChanged, this, [this] { updateTitle(); });
     connect(doc_, &ui::SceneDocument::dataChanged, this, [this] { updateTitle(); });
@@ -113,7 +115,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     restoreLayout();
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() {
+    // The document (a child) clears its undo stack when it goes, after this part of the window:
+    // no status messages from a window half gone.
+    disconnect(doc_->undoStack(), nullptr, this, nullptr);
+    disconnect(doc_, nullptr, this, nullptr);
+    disconnect(view_, nullptr, this, nullptr);
+}
 
 void MainWindow::applyDefaultDockSizes() {
     // The TF canvas is the main work surface: its dock gets the space first (it is square, so
@@ -211,11 +219,83 @@ void MainWindow::buildMenus() {
     view->addAction(tr("Reset &layout"), this, &MainWindow::resetLayout);
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("&Keyboard shortcuts"), QKeySequence(Qt::Key_F1), this, [this] {
+        lastInfo_ = shortcutsText();
+        if (dialogs_) QMessageBox::information(this, tr("Keyboard shortcuts"), lastInfo_);
+    });
     help->addAction(tr("&About mvr-studio"), this, [this] {
-        QMessageBox::about(this, tr("About mvr-studio"),
-                           tr("<b>mvr-studio</b> — multivariate volume rendering with transfer functions painted on a "
-                              "2-D embedding of the voxels.<br><br>OpenGL: %1")
-                               .arg(view_->glDescription().toHtmlEscaped()));
+        lastInfo_ = aboutText();
+        if (dialogs_) QMessageBox::about(this, tr("About mvr-studio"), lastInfo_);
+    });
+}
+
+QString MainWindow::aboutText() const {
+    return tr("<b>mvr-studio %1</b> — multivariate volume rendering with transfer functions painted on a "
+              "2-D embedding of the voxels.<br><br>Qt %2<br>OpenGL: %3")
+        .arg(QStringLiteral(MVR_VERSION), QString::fromLatin1(qVersion()), view_->glDescription().toHtmlEscaped());
+}
+
+QString MainWindow::shortcutsText() const {
+    // The menus' own shortcuts (so the list cannot drift from them), then the views' keys and mouse.
+    QString rows;
+    const auto row = [&rows](const QString& keys, const QString& what) {
+        rows += QStringLiteral("<tr><td><b>%1</b></td><td>&nbsp;&nbsp;%2</td></tr>").arg(keys.toHtmlEscaped(), what.toHtmlEscaped());
+    };
+    for (QAction* top : menuBar()->actions()) {
+        if (!top->menu()) continue;
+        for (QAction* a : top->menu()->actions()) {
+            if (a->shortcuts().isEmpty()) continue;
+            QStringList keys;
+            for (const QKeySequence& k : a->shortcuts()) keys << k.toString(QKeySequence::NativeText);
+            row(keys.join(QStringLiteral(", ")), QString(a->text()).remove(QLatin1Char('&')).remove(QStringLiteral("…")));
+        }
+    }
+    row(tr("R / L"), tr("Transfer function: rectangle / lasso tool"));
+    row(tr("Delete"), tr("Transfer function: delete the selected region"));
+    row(tr("Left drag"), tr("3-D view: rotate"));
+    row(tr("Right drag"), tr("3-D view: pan"));
+    row(tr("Wheel"), tr("3-D view: zoom"));
+    return QStringLiteral("<table>%1</table>").arg(rows);
+}
+
+void MainWindow::connectFeedback() {
+    // The status bar says what happened: edits (and undo/redo), mode changes, full-data runs.
+    QUndoStack* stack = doc_->undoStack();
+    connect(stack, &QUndoStack::indexChanged, this, [this, stack](int index) {
+        if (index > undoIndex_ && index > 0)
+            statusBar()->showMessage(tr("Edited: %1").arg(stack->text(index - 1)), 5000);
+        else if (index < undoIndex_)
+            statusBar()->showMessage(tr("Undone: %1").arg(stack->text(index)), 5000);
+        undoIndex_ = index;
+    });
+    connect(doc_, &ui::SceneDocument::dataChanged, this, [this, stack] {
+        undoIndex_ = stack->index();
+        shownMode_ = doc_->scene().settings.mode;
+    });
+    connect(doc_, &ui::SceneDocument::settingsChanged, this, [this] {
+        const RenderMode m = doc_->scene().settings.mode;
+        if (m == shownMode_) return;
+        shownMode_ = m;
+        const ModeInfo& info = modeInfo(m);
+        statusBar()->showMessage(tr("Render mode: %1 — %2")
+                                     .arg(QString::fromUtf8(info.name.data(), qsizetype(info.name.size())),
+                                          QString::fromUtf8(info.label.data(), qsizetype(info.label.size()))),
+                                 5000);
+    });
+    connect(view_, &ui::VolumeViewWidget::runningChanged, this, [this](bool on) {
+        if (on) {
+            runClock_.start();
+            return;
+        }
+        const double s = runClock_.isValid() ? double(runClock_.elapsed()) / 1000.0 : 0.0;
+        if (!view_->errorText().isEmpty())
+            statusBar()->showMessage(tr("Full-data run stopped by an error after %1 s").arg(s, 0, 'f', 1));
+        else if (view_->progress() >= 1.0)
+            statusBar()->showMessage(tr("Full-data run finished in %1 s").arg(s, 0, 'f', 1));
+        else
+            statusBar()->showMessage(tr("Full-data run cancelled after %1 s (%2 % done); the next change resumes it")
+                                         .arg(s, 0, 'f', 1)
+                                         .arg(int(view_->progress() * 100.0)));
     });
 }
 

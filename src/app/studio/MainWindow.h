@@ -6,7 +6,10 @@
 // shows a full-data run's progress with a Cancel button.
 #include "core/Phantom.h"
 
+#include "core/RenderMode.h"
+
 #include <QByteArray>
+#include <QElapsedTimer>
 #include <QMainWindow>
 #include <QString>
 #include <QStringList>
@@ -58,6 +61,10 @@ public:
     QDockWidget* matrixDock() const { return matrixDock_; }
     QDockWidget* settingsDock() const { return settingsDock_; }
     QString lastError() const { return lastError_; }
+    // The text the last Help ▸ Keyboard shortcuts / About showed (also with dialogs off).
+    QString lastInfo() const { return lastInfo_; }
+    QString aboutText() const;     // name, version, Qt, GL renderer
+    QString shortcutsText() const; // every menu shortcut, the canvas keys, the view's mouse
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -65,6 +72,7 @@ protected:
 
 private:
     void buildMenus();
+    void connectFeedback();
     void applyDefaultDockSizes();
     void restoreLayout();
     void saveLayout();
@@ -93,6 +101,10 @@ private:
     bool layoutRestored_ = false, shownOnce_ = false;
     bool dialogs_ = true;
     QString lastError_;
+    QString lastInfo_;
+    int undoIndex_ = 0;
+    RenderMode shownMode_ = RenderMode::NN;
+    QElapsedTimer runClock_;
 };
 
 } // namespace mvr::studio
