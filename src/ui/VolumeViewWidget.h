@@ -7,9 +7,13 @@
 //
 // What to draw when, and the full-data modes' background work, belong to a RenderSession (Qt-free,
 // src/render/RenderSession.h): this widget calls its frame() from paintGL and forwards its
-// callbacks as signals. The full-data modes render progressively: one step (one batch of rays) per
-// paint, and the next paint is queued behind the events that arrived meanwhile, so the window
-// stays responsive. The run's state goes out through signals (runningChanged, progressChanged);
+// callbacks as signals. The full-data modes render progressively: one step per paint, planned in
+// 1 MB batches and stopped after 20 ms (StepDeadline; resumed next turn), the next paint queued
+// behind the events that arrived meanwhile and held back while a menu is open, so the window stays
+// responsive. The last complete image is shown until a run's preview covers the view (never the
+// empty view while the index or field is built); a camera change shows the quick mode's image of
+// the new view in the very next paint. A mode whose first frame builds tables shows a busy
+// indicator, painted before that frame. The run's state goes out through signals (runningChanged, progressChanged);
 // the host shows it (mvr-studio: FullDataProgressWidget in the status bar) and may cancelRun().
 // A cancelled run keeps its partial image; the next change of anything the frame depends on
 // starts a new run (camera, size, data, parameters) or resumes the cached one (TF, mode).
