@@ -18,6 +18,8 @@
 #include <QLabel>
 #include <QPainter>
 #include <QPushButton>
+#include <QResizeEvent>
+#include <QScrollArea>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QSpinBox>
@@ -288,8 +290,11 @@ void TfEditorWidget::resizeEvent(QResizeEvent* e) {
     QWidget::resizeEvent(e);
     // The canvas is the main work surface: square at the editor's full width (up to 720 px), so in
     // a short dock the panels below scroll instead of squeezing it.
-    const int visible = parentWidget() ? std::min(width(), parentWidget()->width()) : width(); // a scroll area's viewport
-    const int side = std::clamp(visible - 8, 160, 720);
+    // Only inside a scroll area (mvr-studio's dock): a host that lays the editor out itself (the
+    // ManiVault view) keeps the canvas's own minimum.
+    QWidget* viewport = parentWidget();
+    if (!viewport || !qobject_cast<QScrollArea*>(viewport->parentWidget())) return;
+    const int side = std::clamp(std::min(width(), viewport->width()) - 8, 160, 720);
     if (canvas_->minimumHeight() != side) canvas_->setMinimumHeight(side);
 }
 
