@@ -110,20 +110,29 @@ int TransferFunction::addRegion(TfRegion r) {
     // Grow a copy of the matrix first so an allocation failure leaves both lists untouched.
     MaterialTransitionTable table = table_;
     table.addMaterial();
-    const int m = index + 1;
-    const Rgba own = r.color;
-    const auto cell = [](const Rgba& c, float a) { return Rgba{c.r, c.g, c.b, a}; };
-    table.set(m, m, cell(own, kNewInteriorAlpha));
-    table.set(0, m, cell(own, kNewSurfaceAlpha));
-    table.set(m, 0, cell(own, kNewExitAlpha));
-    for (int j = 1; j < m; ++j) {
-        table.set(j, m, cell(own, kNewInterfaceAlpha));
-        table.set(m, j, cell(regions_[std::size_t(j - 1)].color, kNewInterfaceAlpha));
-    }
     regions_.push_back(std::move(r));
     table_ = std::move(table);
     colorRevision_ = materialRevision_ = transitionRevision_ = nextRevision();
     return index;
+}
+
+void TransferFunction::linkNewRegionCells(int i) {
+    requireIndex(i, regionCount(), "linkNewRegionCells");
+    const int m = i + 1;
+    const auto cell = [](const Rgba& c, float a) { return Rgba{c.r, c.g, c.b, a}; };
+    MaterialTransitionTable table = table_;
+    const Rgba own = regions_[std::size_t(i)].color;
+    table.set(m, m, cell(own, kNewInteriorAlpha));
+    table.set(0, m, cell(own, kNewSurfaceAlpha));
+    table.set(m, 0, cell(own, kNewExitAlpha));
+    for (int j = 1; j < table.order(); ++j) {
+        if (j == m) continue;
+        table.set(j, m, cell(own, kNewInterfaceAlpha));
+        table.set(m, j, cell(regions_[std::size_t(j - 1)].color, kNewInterfaceAlpha));
+    }
+    if (table == table_) return;
+    table_ = std::move(table);
+    transitionRevision_ = nextRevision();
 }
 
 void TransferFunction::setRegion(int i, TfRegion r) {
@@ -180,7 +189,6 @@ Rgba TransferFunction::linkedTransition(int from, int to, float alpha) const {
 bool TransferFunction::transitionIsCustom(int from, int to) const {
     const Rgba& c = table_.at(from, to);
     if (linkSource(from, to) == 0) return false;
-    if (c == MaterialTransitionTable::kDefaultCell) return false; // never set
     const Rgba l = linkedTransition(from, to, c.a);
     // Within half a step of 8 bits: a colour read back from JSON or a picker is still linked.
     constexpr float tol = 0.5f / 255.f;

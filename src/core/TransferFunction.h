@@ -53,8 +53,8 @@ public:
     int regionCount() const { return int(regions_.size()); }
     const TfRegion& region(int i) const { return regions_.at(std::size_t(i)); }
 
-    // Adds a region (material id = new count) and its row/column in the matrix with visible
-    // defaults that follow the region colours (see "Linked cells" below).
+    // Adds a region (material id = new count) and a transparent row/column in the matrix (an
+    // editor then calls linkNewRegionCells for visible defaults).
     // Throws std::invalid_argument for a degenerate shape or past kMaxRegions.
     // Returns the new region's index (its material id is index + 1).
     int addRegion(TfRegion r);
@@ -73,10 +73,10 @@ public:
     const MaterialTransitionTable& transitions() const { return table_; }
     // Linked cells: a cell's colour (rgb) comes from a region — the one entered (`to`), or the one
     // left for air (`from` when `to` is air); air → air has none. A cell whose rgb is that region's
-    // (or is still MaterialTransitionTable::kDefaultCell, never set) follows it: a region colour
-    // change rewrites its rgb and keeps its alpha (the opacity of an interface is its own). A cell
-    // given another rgb (setTransition, a loaded matrix) is custom and is left alone. Nothing
-    // extra is stored: the scene JSON is unchanged.
+    // follows it: a region colour change rewrites its rgb and keeps its alpha (the opacity of an
+    // interface is its own). A cell of another rgb (the transparent grey default included, set by
+    // setTransition or loaded) is custom and is left alone. Nothing extra is stored: the scene
+    // JSON is unchanged.
     bool transitionIsCustom(int from, int to) const;
     // The rgb a linked cell has now (with `alpha`); air → air gives kDefaultCell's rgb.
     Rgba linkedTransition(int from, int to, float alpha) const;
@@ -84,6 +84,10 @@ public:
     static constexpr float kNewInteriorAlpha = 0.04f, kNewSurfaceAlpha = 0.8f, kNewInterfaceAlpha = 0.5f,
                            kNewExitAlpha = 0.f;
     void setTransition(int from, int to, const Rgba& c);
+    // Gives region i's row and column (a region just drawn in an editor) visible linked cells:
+    // surface from air kNewSurfaceAlpha, interfaces kNewInterfaceAlpha, interior kNewInteriorAlpha,
+    // to air kNewExitAlpha.
+    void linkNewRegionCells(int i);
     // Makes a custom cell follow its region again (its alpha stays).
     void resetTransition(int from, int to);
     // Replaces the whole matrix; its order must be regionCount()+1 (std::invalid_argument).

@@ -460,7 +460,10 @@ void TfCanvas::finishCreate(const QPointF& p) {
     }
     int created = -1;
     const bool ok = doc_->editTf(kind == Drag::CreateRect ? tr("Add rectangle") : tr("Add lasso"),
-                                 [&](TransferFunction& tf) { created = tf.addRegion(r); });
+                                 [&](TransferFunction& tf) {
+                                     created = tf.addRegion(r);
+                                     tf.linkNewRegionCells(created); // visible in the material modes
+                                 });
     if (!ok) return; // e.g. a lasso without area, or the 255-region limit
     pickNextColor();
     setSelectedRegion(created);

@@ -130,7 +130,7 @@ private slots:
             r.rectMin = {0.1, 0.1};
             r.rectMax = {0.2, 0.2};
             r.color = {0.f, 1.f, 0.f, 0.5f};
-            tf.addRegion(r);
+            tf.linkNewRegionCells(tf.addRegion(r)); // as the canvas does for a drawn region
         });
         for (const auto& [f, to] : {std::pair{0, m}, {m, m}, {1, m}}) {
             const QColor c = t->item(f, to)->data(Qt::UserRole + 1).value<QColor>();

@@ -47,12 +47,13 @@ TEST_P(MaterialTablesTest, EditsRebuildOnlyTheTablesThatDependOnThem) {
     EXPECT_EQ(changed(before, r.buildCounts()), (Counts{{"transitions", 1}}));
     before = r.buildCounts();
 
-    // Region colour edit (the colour TF): no material table at all.
+    // Region colour edit (the colour TF): no material ids or volume; the phantom's cells follow
+    // their region's colour (TransferFunction's linked cells), so the transition texture only.
     Rgba c = s.tf.region(1).color;
     c.r = 1.f - c.r;
     s.tf.setRegionColor(1, c);
     r.render(s, cam, 32, 24);
-    EXPECT_EQ(changed(before, r.buildCounts()), Counts{});
+    EXPECT_EQ(changed(before, r.buildCounts()), (Counts{{"transitions", 1}}));
     before = r.buildCounts();
 
     // Region geometry edit: the ID image and the material volume, not the embedding volume.

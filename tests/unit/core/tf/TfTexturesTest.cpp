@@ -264,7 +264,7 @@ TEST(TransitionTexture, AddressedByToAlongXAndFromAlongY) {
     EXPECT_EQ(img.texels[1 * 256 + 2], oneToTwo); // row = from, column = to
     EXPECT_EQ(img.texels[0 * 256 + 1], airToOne);
     EXPECT_EQ(img.at(0, 0), MaterialTransitionTable::kDefaultCell);
-    EXPECT_EQ(img.at(2, 2), tf.transitions().at(2, 2)); // a linked default (TransferFunction::addRegion)
+    EXPECT_EQ(img.at(2, 2), MaterialTransitionTable::kDefaultCell);
     // Outside the 3×3 table: transparent black, not the grey default.
     for (auto [to, from] : {std::pair{3, 0}, std::pair{0, 3}, std::pair{3, 3}, std::pair{255, 255}, std::pair{2, 200}})
         EXPECT_TRUE(bitEqual(img.at(to, from), Rgba{})) << to << "," << from;
@@ -276,7 +276,7 @@ TEST(TransitionTexture, FullTableFillsTheTexture) {
     tf.setTransition(255, 254, {0.f, 1.f, 0.f, 1.f});
     const TransitionImage img = rasterizeTransitions(tf);
     EXPECT_EQ(img.at(254, 255), (Rgba{0.f, 1.f, 0.f, 1.f}));
-    EXPECT_EQ(img.at(255, 255), tf.transitions().at(255, 255));
+    EXPECT_EQ(img.at(255, 255), MaterialTransitionTable::kDefaultCell);
 }
 
 // ---- lookup and arguments -------------------------------------------------------------------

@@ -277,9 +277,8 @@ TEST(TransitionReindex, DeletingRegion2MovesRowsAndColumns) {
     EXPECT_EQ(m.at(2, 2), tag(3, 3));
     EXPECT_EQ(m.at(0, 2), tag(0, 3));
     EXPECT_EQ(m.at(2, 0), tag(3, 0));
-    // Cells never set keep the linked defaults of region 1 (its colour, the default alphas).
-    EXPECT_EQ(m.at(1, 1), tf.linkedTransition(1, 1, TransferFunction::kNewInteriorAlpha));
-    EXPECT_EQ(m.at(0, 1), tf.linkedTransition(0, 1, TransferFunction::kNewSurfaceAlpha));
+    EXPECT_EQ(m.at(1, 1), MaterialTransitionTable::kDefaultCell);
+    EXPECT_EQ(m.at(0, 1), MaterialTransitionTable::kDefaultCell);
     EXPECT_EQ(m.at(0, 0), MaterialTransitionTable::kDefaultCell);
 }
 
@@ -291,9 +290,8 @@ TEST(TransitionReindex, AddingARegionAppendsDefaultsOnly) {
     tf.addRegion(rect({0.5, 0.5}, {1.0, 1.0}));
     EXPECT_EQ(tf.transitions().at(0, 1), tag(0, 1));
     EXPECT_EQ(tf.transitions().at(1, 1), tag(1, 1));
-    // The new row and column: linked defaults (the entered region's colour).
-    EXPECT_EQ(tf.transitions().at(2, 1), tf.linkedTransition(2, 1, TransferFunction::kNewInterfaceAlpha));
-    EXPECT_EQ(tf.transitions().at(1, 2), tf.linkedTransition(1, 2, TransferFunction::kNewInterfaceAlpha));
+    EXPECT_EQ(tf.transitions().at(2, 1), MaterialTransitionTable::kDefaultCell);
+    EXPECT_EQ(tf.transitions().at(1, 2), MaterialTransitionTable::kDefaultCell);
 }
 
 // ---- regions and materials linked --------------------------------------------------------------
@@ -308,7 +306,9 @@ TEST(LinkedTransitions, ANewRegionsCellsAreVisibleInItsColour) {
     TransferFunction tf;
     const Rgba red{0.9f, 0.1f, 0.1f, 0.3f}, blue{0.1f, 0.2f, 0.9f, 0.5f};
     tf.addRegion(colored({0.0, 0.0}, {0.4, 0.4}, red));
+    tf.linkNewRegionCells(tf.regionCount() - 1);
     tf.addRegion(colored({0.5, 0.5}, {0.9, 0.9}, blue));
+    tf.linkNewRegionCells(tf.regionCount() - 1);
     const MaterialTransitionTable& t = tf.transitions();
     // Expected values written out: the entered region's rgb (the left one for → air).
     expectRgba(t.at(0, 2), {0.1f, 0.2f, 0.9f, TransferFunction::kNewSurfaceAlpha});
@@ -325,7 +325,9 @@ TEST(LinkedTransitions, ANewRegionsCellsAreVisibleInItsColour) {
 TEST(LinkedTransitions, AColourChangeUpdatesLinkedCellsOnly) {
     TransferFunction tf;
     tf.addRegion(colored({0.0, 0.0}, {0.4, 0.4}, {0.9f, 0.1f, 0.1f, 0.3f}));
+    tf.linkNewRegionCells(tf.regionCount() - 1);
     tf.addRegion(colored({0.5, 0.5}, {0.9, 0.9}, {0.1f, 0.2f, 0.9f, 0.5f}));
+    tf.linkNewRegionCells(tf.regionCount() - 1);
     tf.setTransition(1, 2, {0.f, 1.f, 0.f, 0.7f}); // by hand: custom
     tf.setTransition(0, 2, {0.1f, 0.2f, 0.9f, 0.25f}); // alpha only: still linked
     EXPECT_TRUE(tf.transitionIsCustom(1, 2));
@@ -351,18 +353,23 @@ TEST(LinkedTransitions, AColourChangeUpdatesLinkedCellsOnly) {
 }
 
 TEST(LinkedTransitions, AMatrixLoadedFromOldFilesKeepsItsLook) {
-    // Cells never set (the transparent grey default) follow their region but stay transparent;
-    // cells of another rgb are custom.
+    // A loaded matrix: cells of another rgb than their region's (the transparent grey default
+    // included) are custom and keep their look when the region is recoloured.
     TransferFunction tf;
     tf.addRegion(colored({0.0, 0.0}, {0.4, 0.4}, {0.9f, 0.1f, 0.1f, 0.3f}));
+    tf.linkNewRegionCells(tf.regionCount() - 1);
     MaterialTransitionTable old(1);
     old.set(0, 1, {0.5f, 0.5f, 0.5f, 0.8f});
     tf.setTransitions(old);
+    old.set(1, 1, {0.9f, 0.1f, 0.1f, 0.05f}); // the region's rgb: linked
+    tf.setTransitions(old);
     EXPECT_TRUE(tf.transitionIsCustom(0, 1));
     EXPECT_FALSE(tf.transitionIsCustom(1, 1));
+    EXPECT_TRUE(tf.transitionIsCustom(1, 0)); // never set: grey, custom
     tf.setRegionColor(0, {0.f, 0.f, 1.f, 0.3f});
     expectRgba(tf.transitions().at(0, 1), {0.5f, 0.5f, 0.5f, 0.8f});
-    expectRgba(tf.transitions().at(1, 1), {0.f, 0.f, 1.f, 0.f});
+    expectRgba(tf.transitions().at(1, 1), {0.f, 0.f, 1.f, 0.05f});
+    EXPECT_EQ(tf.transitions().at(1, 0), MaterialTransitionTable::kDefaultCell);
 }
 
 // ---- revisions ------------------------------------------------------------------------------
@@ -372,9 +379,22 @@ struct Revs {
 };
 Revs revs(const TransferFunction& tf) { return {tf.colorRevision(), tf.materialRevision(), tf.transitionRevision()}; }
 
+TEST(TfRevision, ColourEditChangesOnlyTheColourRevision) {
+    // A region whose cells are all the transparent default (custom): the matrix stays.
+    TransferFunction tf;
+    tf.addRegion(rect({0.0, 0.0}, {0.5, 0.5}, kRed));
+    const Revs a = revs(tf);
+    tf.setRegionColor(0, kBlue);
+    const Revs b = revs(tf);
+    EXPECT_GT(b.c, a.c);
+    EXPECT_EQ(b.m, a.m);
+    EXPECT_EQ(b.t, a.t);
+}
+
 TEST(TfRevision, ColourEditChangesTheColourRevisionAndLinkedCells) {
     TransferFunction tf;
     tf.addRegion(rect({0.0, 0.0}, {0.5, 0.5}, kRed));
+    tf.linkNewRegionCells(0);
     const Revs a = revs(tf);
     tf.setRegionColor(0, kBlue);
     const Revs b = revs(tf);
