@@ -169,8 +169,9 @@ bool TransferFunction::relinkCells(int id, const Rgba& newColor) {
     bool changed = false;
     for (int from = 0; from < table_.order(); ++from)
         for (int to = 0; to < table_.order(); ++to) {
-            if (linkSource(from, to) != id || transitionIsCustom(from, to)) continue;
             const Rgba old = table_.at(from, to);
+            if (linkSource(from, to) != id || old == MaterialTransitionTable::kDefaultCell || transitionIsCustom(from, to))
+                continue;
             const Rgba now{newColor.r, newColor.g, newColor.b, old.a};
             if (now == old) continue;
             table_.set(from, to, now);
@@ -188,7 +189,7 @@ Rgba TransferFunction::linkedTransition(int from, int to, float alpha) const {
 
 bool TransferFunction::transitionIsCustom(int from, int to) const {
     const Rgba& c = table_.at(from, to);
-    if (linkSource(from, to) == 0) return false;
+    if (linkSource(from, to) == 0 || c == MaterialTransitionTable::kDefaultCell) return false; // never set
     const Rgba l = linkedTransition(from, to, c.a);
     // Within half a step of 8 bits: a colour read back from JSON or a picker is still linked.
     constexpr float tol = 0.5f / 255.f;

@@ -74,9 +74,9 @@ public:
     // Linked cells: a cell's colour (rgb) comes from a region — the one entered (`to`), or the one
     // left for air (`from` when `to` is air); air → air has none. A cell whose rgb is that region's
     // follows it: a region colour change rewrites its rgb and keeps its alpha (the opacity of an
-    // interface is its own). A cell of another rgb (the transparent grey default included, set by
-    // setTransition or loaded) is custom and is left alone. Nothing extra is stored: the scene
-    // JSON is unchanged.
+    // interface is its own). A cell of another rgb (set by setTransition or loaded) is custom and
+    // is left alone; one still at MaterialTransitionTable::kDefaultCell (never set) is neither: it
+    // is not marked and not rewritten. Nothing extra is stored: the scene JSON is unchanged.
     bool transitionIsCustom(int from, int to) const;
     // The rgb a linked cell has now (with `alpha`); air → air gives kDefaultCell's rgb.
     Rgba linkedTransition(int from, int to, float alpha) const;

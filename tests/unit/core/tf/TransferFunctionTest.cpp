@@ -353,8 +353,8 @@ TEST(LinkedTransitions, AColourChangeUpdatesLinkedCellsOnly) {
 }
 
 TEST(LinkedTransitions, AMatrixLoadedFromOldFilesKeepsItsLook) {
-    // A loaded matrix: cells of another rgb than their region's (the transparent grey default
-    // included) are custom and keep their look when the region is recoloured.
+    // A loaded matrix: cells of another rgb than their region's are custom and keep their look
+    // when the region is recoloured; cells never set stay the transparent grey default.
     TransferFunction tf;
     tf.addRegion(colored({0.0, 0.0}, {0.4, 0.4}, {0.9f, 0.1f, 0.1f, 0.3f}));
     tf.linkNewRegionCells(tf.regionCount() - 1);
@@ -365,7 +365,7 @@ TEST(LinkedTransitions, AMatrixLoadedFromOldFilesKeepsItsLook) {
     tf.setTransitions(old);
     EXPECT_TRUE(tf.transitionIsCustom(0, 1));
     EXPECT_FALSE(tf.transitionIsCustom(1, 1));
-    EXPECT_TRUE(tf.transitionIsCustom(1, 0)); // never set: grey, custom
+    EXPECT_FALSE(tf.transitionIsCustom(1, 0)); // never set: not custom, and not rewritten below
     tf.setRegionColor(0, {0.f, 0.f, 1.f, 0.3f});
     expectRgba(tf.transitions().at(0, 1), {0.5f, 0.5f, 0.5f, 0.8f});
     expectRgba(tf.transitions().at(1, 1), {0.f, 0.f, 1.f, 0.05f});
