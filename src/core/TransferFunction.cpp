@@ -116,6 +116,25 @@ int TransferFunction::addRegion(TfRegion r) {
     return index;
 }
 
+void TransferFunction::linkNewRegionCells(int i) {
+    requireIndex(i, regionCount(), "linkNewRegionCells");
+    const int m = i + 1;
+    const auto cell = [](const Rgba& c, float a) { return Rgba{c.r, c.g, c.b, a}; };
+    MaterialTransitionTable table = table_;
+    const Rgba own = regions_[std::size_t(i)].color;
+    table.set(m, m, cell(own, kNewInteriorAlpha));
+    table.set(0, m, cell(own, kNewSurfaceAlpha));
+    table.set(m, 0, cell(own, kNewExitAlpha));
+    for (int j = 1; j < table.order(); ++j) {
+        if (j == m) continue;
+        table.set(j, m, cell(own, kNewInterfaceAlpha));
+        table.set(m, j, cell(regions_[std::size_t(j - 1)].color, kNewInterfaceAlpha));
+    }
+    if (table == table_) return;
+    table_ = std::move(table);
+    transitionRevision_ = nextRevision();
+}
+
 void TransferFunction::setRegion(int i, TfRegion r) {
     requireIndex(i, regionCount(), "setRegion");
     try {
@@ -126,6 +145,7 @@ void TransferFunction::setRegion(int i, TfRegion r) {
     TfRegion& old = regions_[std::size_t(i)];
     const bool geometry = !sameGeometry(old, r);
     const bool look = geometry || !(old.color == r.color) || !(old.gradient == r.gradient);
+    if (!(old.color == r.color) && relinkCells(i + 1, r.color)) transitionRevision_ = nextRevision();
     old = std::move(r);
     if (look) colorRevision_ = nextRevision();
     if (geometry) materialRevision_ = nextRevision();
@@ -140,8 +160,45 @@ void TransferFunction::setRegionColor(int i, const Rgba& c) {
         rethrowAt(i, e);
     }
     if (r.color == c) return;
+    if (relinkCells(i + 1, c)) transitionRevision_ = nextRevision();
     r.color = c;
     colorRevision_ = nextRevision();
+}
+
+bool TransferFunction::relinkCells(int id, const Rgba& newColor) {
+    bool changed = false;
+    for (int from = 0; from < table_.order(); ++from)
+        for (int to = 0; to < table_.order(); ++to) {
+            const Rgba old = table_.at(from, to);
+            if (linkSource(from, to) != id || old == MaterialTransitionTable::kDefaultCell || transitionIsCustom(from, to))
+                continue;
+            const Rgba now{newColor.r, newColor.g, newColor.b, old.a};
+            if (now == old) continue;
+            table_.set(from, to, now);
+            changed = true;
+        }
+    return changed;
+}
+
+Rgba TransferFunction::linkedTransition(int from, int to, float alpha) const {
+    (void)table_.at(from, to); // bounds
+    const int source = linkSource(from, to);
+    const Rgba c = source > 0 ? regions_[std::size_t(source - 1)].color : MaterialTransitionTable::kDefaultCell;
+    return Rgba{c.r, c.g, c.b, alpha};
+}
+
+bool TransferFunction::transitionIsCustom(int from, int to) const {
+    const Rgba& c = table_.at(from, to);
+    if (linkSource(from, to) == 0 || c == MaterialTransitionTable::kDefaultCell) return false; // never set
+    const Rgba l = linkedTransition(from, to, c.a);
+    // Within half a step of 8 bits: a colour read back from JSON or a picker is still linked.
+    constexpr float tol = 0.5f / 255.f;
+    return std::abs(c.r - l.r) > tol || std::abs(c.g - l.g) > tol || std::abs(c.b - l.b) > tol;
+}
+
+void TransferFunction::resetTransition(int from, int to) {
+    if (linkSource(from, to) == 0) return;
+    setTransition(from, to, linkedTransition(from, to, table_.at(from, to).a));
 }
 
 void TransferFunction::setRegionGradient(int i, const AlphaGradient& g) {

@@ -18,6 +18,8 @@
 #include <QLabel>
 #include <QPainter>
 #include <QPushButton>
+#include <QResizeEvent>
+#include <QScrollArea>
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QSpinBox>
@@ -90,6 +92,14 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     colorMapBox_->addItem(QStringLiteral("viridis"));
     colorMapBox_->addItem(QStringLiteral("magma"));
     colorMapBox_->setToolTip(tr("Colour map of the log density"));
+    for (QComboBox* b : {displayBox_, colorMapBox_}) {
+        // Narrow docks: the boxes shrink to a few characters rather than widening the editor.
+        b->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+        b->setMinimumContentsLength(6);
+    }
+    maskedBox_ = new QCheckBox(tr("Masked"), this);
+    maskedBox_->setToolTip(tr("Show the masked (background) voxels in the embedding, grey. They are left out of the "
+                              "density and of region voxel counts, and are never rendered."));
     auto* undo = new QToolButton(this);
     undo->setText(tr("↶"));
     undo->setToolTip(tr("Undo (Ctrl+Z)"));
@@ -113,7 +123,10 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     hoverLabel_->setMinimumHeight(hoverLabel_->fontMetrics().height() + 2);
     hoverLabel_->setTextInteractionFlags(Qt::TextSelectableByMouse);
     hoverLabel_->setText(tr("Drag to draw a region; R / L switch tools."));
-    root->addWidget(hoverLabel_);
+    auto* below = new QHBoxLayout;
+    below->addWidget(hoverLabel_, 1);
+    below->addWidget(maskedBox_);
+    root->addLayout(below);
 
     // Selected region: colour and delete.
     regionBox_ = new QGroupBox(tr("Region"), this);
@@ -192,6 +205,9 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     connect(canvas_, &TfCanvas::toolChanged, this, [this](TfCanvas::Tool t) {
         (t == TfCanvas::Tool::Rectangle ? rectTool_ : lassoTool_)->setChecked(true);
     });
+    connect(maskedBox_, &QCheckBox::toggled, canvas_, &TfCanvas::setShowMasked);
+    connect(doc_, &SceneDocument::dataChanged, this, [this] { maskedBox_->setEnabled(canvas_->hasMask()); });
+    maskedBox_->setEnabled(canvas_->hasMask());
     connect(displayBox_, &QComboBox::currentIndexChanged, this, [this](int i) {
         canvas_->setDisplay(i == 1 ? TfCanvas::Display::Points : TfCanvas::Display::Density);
     });
@@ -268,6 +284,18 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     });
     refreshSelection();
     refreshGlobalAlpha();
+}
+
+void TfEditorWidget::resizeEvent(QResizeEvent* e) {
+    QWidget::resizeEvent(e);
+    // The canvas is the main work surface: square at the editor's full width (up to 720 px), so in
+    // a short dock the panels below scroll instead of squeezing it.
+    // Only inside a scroll area (mvr-studio's dock): a host that lays the editor out itself (the
+    // ManiVault view) keeps the canvas's own minimum.
+    QWidget* viewport = parentWidget();
+    if (!viewport || !qobject_cast<QScrollArea*>(viewport->parentWidget())) return;
+    const int side = std::clamp(std::min(width(), viewport->width()) - 8, 160, 720);
+    if (canvas_->minimumHeight() != side) canvas_->setMinimumHeight(side);
 }
 
 void TfEditorWidget::editGradient(int mergeKey) {

@@ -7,9 +7,13 @@
 //
 // What to draw when, and the full-data modes' background work, belong to a RenderSession (Qt-free,
 // src/render/RenderSession.h): this widget calls its frame() from paintGL and forwards its
-// callbacks as signals. The full-data modes render progressively: one step (one batch of rays) per
-// paint, and the next paint is queued behind the events that arrived meanwhile, so the window
-// stays responsive. The run's state goes out through signals (runningChanged, progressChanged);
+// callbacks as signals. The full-data modes render progressively: one step per paint, planned in
+// 1 MB batches and stopped after 20 ms (StepDeadline; resumed next turn), the next paint queued
+// behind the events that arrived meanwhile and held back while a menu is open, so the window stays
+// responsive. The last complete image is shown until a run's preview covers the view (never the
+// empty view while the index or field is built); a camera change shows the quick mode's image of
+// the new view in the very next paint. A mode whose first frame builds tables shows a busy
+// indicator, painted before that frame. The run's state goes out through signals (runningChanged, progressChanged);
 // the host shows it (mvr-studio: FullDataProgressWidget in the status bar) and may cancelRun().
 // A cancelled run keeps its partial image; the next change of anything the frame depends on
 // starts a new run (camera, size, data, parameters) or resumes the cached one (TF, mode).
@@ -19,6 +23,7 @@
 #include "core/Camera.h"
 #include "pipeline/PipelineStats.h"
 #include "render/RenderSession.h"
+#include "ui/StepDeadline.h"
 
 #include <QOpenGLWidget>
 #include <QPointF>
@@ -68,6 +73,21 @@ public:
     QString stage() const { return QString::fromStdString(session_.stage()); }
     // What the current full-data run did (neighbour searches, batches, …); zero before one.
     pipeline::PipelineStats fullDataStats() const;
+    // The longest paintGL (ms) since the last resetPaintStats(): the GL work of one event-loop turn.
+    double maxPaintMs() const { return maxPaintMs_; }
+    void resetPaintStats() { maxPaintMs_ = 0.0; }
+    // Paints that showed an image, and the camera of the image shown last.
+    int presentedCount() const { return presentedCount_; }
+    const Camera& presentedCamera() const { return presentedCamera_; }
+    int paintCount() const { return paintCount_; }
+    // Whether the last paint showed an image (not the empty view).
+    bool hasShownImage() const { return hasShown_; }
+    // The busy indicator ("Preparing material-mc…"): shown, and painted, before the first frame of
+    // a mode that builds tables; gone with that frame. Empty when not busy.
+    QString busyText() const { return busyText_; }
+    // In full-data modes a camera change first shows the quick mode's image (`embedded`, or
+    // `material-embedded` for material-full) of the new view, then the run (default on).
+    void setQuickPreview(bool on) { quickPreview_ = on; }
 
 public slots:
     // The default view (Camera::framing: three-quarter view fitted to the drawn voxels for this
@@ -86,6 +106,7 @@ signals:
     // of that stage; "index" before it starts), then "positions" (`fraction` of the run's planned
     // samples done, non-decreasing within a run, 1 when the image is final).
     void progressChanged(double fraction, const QString& stage);
+    void busyChanged(bool busy, const QString& text);
 
 protected:
     void initializeGL() override;
@@ -106,6 +127,10 @@ private:
     double aspect() const;
     void refitFramingCamera(); // while the document's camera is its default framing
     void showOverlay(const QString& text);
+    void keepTarget(int w, int h, const Camera& camera);
+    bool heldCoversRun(int w, int h, const Camera& camera) const;
+    bool modeMayBeSlow(RenderMode m) const;
+    void setBusy(const QString& text);
 
     SceneDocument* doc_;
     RenderSession session_; // declared before gl_: detached from the renderer before it goes
@@ -120,6 +145,15 @@ private:
     bool blitError_ = false; // the last paint failed after the frame (shown as an error)
     bool stepQueued_ = false; // the next paint is posted
     QLabel* overlay_ = nullptr;
+    double maxPaintMs_ = 0.0;
+    StepDeadline deadline_;
+    double stepDeadlineMs_ = 20.0;
+    QLabel* busyLabel_ = nullptr;
+    QString busyText_;
+    bool busyPending_ = false, busyCursor_ = false, quickPreview_ = true, hasShown_ = false;
+    RenderMode lastMode_ = RenderMode::NN;
+    int presentedCount_ = 0, paintCount_ = 0;
+    Camera presentedCamera_;
 };
 
 } // namespace mvr::ui

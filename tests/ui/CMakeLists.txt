@@ -23,11 +23,13 @@ if(NOT TARGET mvr_studio_lib)
 endif()
 find_program(MVR_XVFB_RUN xvfb-run)
 add_executable(mvr_studio_gui_tests UiTestMain.cpp UiTestUtil.h StudioTestUtil.h StudioGuiTest.cpp
-                                    ProgressiveViewTest.cpp ViewMenuTest.cpp)
+                                    ProgressiveViewTest.cpp ViewMenuTest.cpp ResponsiveViewTest.cpp LayoutTest.cpp
+                                    FeedbackTest.cpp)
 set_target_properties(mvr_studio_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(mvr_studio_gui_tests PRIVATE mvr_studio_lib Qt6::Test)
 target_compile_definitions(mvr_studio_gui_tests PRIVATE MVR_UI_GL_TESTS=1 MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                       MVR_UI_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out")
+                                                       MVR_UI_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/out"
+                                                       MVR_TEST_VERSION="${PROJECT_VERSION}")
 mvr_warnings(mvr_studio_gui_tests)
 if(NOT MVR_XVFB_RUN)
   # Not a silent skip: without xvfb-run the ui.studio.* tests would simply be missing from ctest.
@@ -50,7 +52,16 @@ set(MVR_STUDIO_TESTS
     progressive-index ProgressiveViewTest indexIsBuiltOffTheGuiThread
     progressive-close ProgressiveViewTest closingStopsTheIndexBuild
     progressive-field ProgressiveViewTest fieldIsBuiltOffTheGuiThread
-    view-framing ViewMenuTest tallViewIsFittedAndPresetsWork)
+    view-framing ViewMenuTest tallViewIsFittedAndPresetsWork
+    responsive-menus ResponsiveViewTest menusOpenDuringAFullDataRun
+    responsive-never-black ResponsiveViewTest neverBlackAndQuickFeedback
+    responsive-busy ResponsiveViewTest busyIndicatorBeforeASlowModeSwitch
+    layout-sizes LayoutTest fitsSmallAndLargeWindows
+    layout-shrink-enlarge LayoutTest shrinkingAndEnlargingKeepsTheDocksUsable
+    layout-persistence LayoutTest layoutAndRecentFilesSurviveARestart
+    feedback-status FeedbackTest statusBarNamesEditsModesAndRuns
+    feedback-help FeedbackTest helpListsShortcutsAndVersion
+    view-wheel-zoom FeedbackTest wheelZoomIsFine)
 while(MVR_STUDIO_TESTS)
   list(POP_FRONT MVR_STUDIO_TESTS name cls fn)
   add_test(NAME ui.studio.${name}
@@ -66,4 +77,6 @@ while(MVR_STUDIO_TESTS)
     set_property(TEST ui.studio.${name} APPEND PROPERTY ENVIRONMENT ASAN_OPTIONS=detect_leaks=0:abort_on_error=1)
   endif()
 endwhile()
+# Full-data runs in a window of realistic size on a shared machine.
+set_tests_properties(ui.studio.responsive-menus ui.studio.responsive-never-black PROPERTIES TIMEOUT 300)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/xdg)

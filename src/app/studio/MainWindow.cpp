@@ -23,10 +23,14 @@
 #include <QMessageBox>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QSettings>
+#include <QShowEvent>
+#include <QTimer>
 #include <QSpinBox>
 #include <QStatusBar>
 #include <QUndoStack>
 
+#include <algorithm>
 #include <exception>
 
 namespace mvr::studio {
@@ -56,14 +60,18 @@ QWidget* fileRow(QWidget* parent, QLineEdit*& edit, const QString& caption, cons
     return w;
 }
 
-QWidget* scrollable(QWidget* content) {
+// A dock's content scrolls (both ways) instead of being clipped when the dock is small.
+QScrollArea* scrollable(QWidget* content) {
     auto* area = new QScrollArea;
     area->setWidget(content);
     area->setWidgetResizable(true);
     area->setFrameShape(QFrame::NoFrame);
-    area->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    area->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+    area->setVerticalScrollBarPolicy(Qt::ScrollBarAsNeeded);
     return area;
 }
+
+constexpr int kMaxRecentFiles = 8;
 
 } // namespace
 
@@ -75,7 +83,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     tfEditor_ = new ui::TfEditorWidget(doc_);
     tfDock_ = new QDockWidget(tr("Transfer function"), this);
     tfDock_->setObjectName(QStringLiteral("tfDock"));
-    tfDock_->setWidget(tfEditor_);
+    tfDock_->setWidget(scrollable(tfEditor_));
     addDockWidget(Qt::LeftDockWidgetArea, tfDock_);
 
     settings_ = new ui::SettingsPanel(doc_);
@@ -87,13 +95,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     matrix_ = new ui::MaterialMatrixWidget(doc_);
     matrixDock_ = new QDockWidget(tr("Material transitions"), this);
     matrixDock_->setObjectName(QStringLiteral("matrixDock"));
-    matrixDock_->setWidget(matrix_);
+    matrixDock_->setWidget(scrollable(matrix_));
     addDockWidget(Qt::RightDockWidgetArea, matrixDock_);
-    resizeDocks({tfDock_}, {440}, Qt::Horizontal);
-    // Wide enough for the panel and its vertical scroll bar (the full-data group makes it tall).
-    resizeDocks({settingsDock_}, {350}, Qt::Horizontal);
+    applyDefaultDockSizes();
+    defaultState_ = saveState();
 
     buildMenus();
+    connectFeedback();
+    shownMode_ = doc_->scene().settings.mode;
     connect(doc_, &ui::SceneDocument::dirtyChanged, this, [this] { updateTitle(); });
     connect(doc_, &ui::SceneDocument::filePathChanged, this, [this] { updateTitle(); });
     connect(doc_, &ui::SceneDocument::dataChanged, this, [this] { updateTitle(); });
@@ -103,9 +112,80 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     progress_->setMaximumHeight(statusBar()->fontMetrics().height());
     statusBar()->addPermanentWidget(progress_);
     statusBar()->showMessage(tr("Open a scene (Ctrl+O), a volume + embedding (Ctrl+Shift+O) or a phantom (Ctrl+N)."));
+    restoreLayout();
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() {
+    // The document (a child) clears its undo stack when it goes, after this part of the window:
+    // no status messages from a window half gone.
+    disconnect(doc_->undoStack(), nullptr, this, nullptr);
+    disconnect(doc_, nullptr, this, nullptr);
+    disconnect(view_, nullptr, this, nullptr);
+}
+
+void MainWindow::applyDefaultDockSizes() {
+    // The TF canvas is the main work surface: its dock gets the space first (it is square, so
+    // its width is its size); the settings get what their fields need.
+    // At least the editor's own minimum width (no sideways scrolling of the canvas).
+    const int w = std::max(width(), 800);
+    const int editor = tfEditor_->minimumSizeHint().width() + 24; // + a vertical scroll bar
+    const int settings = std::max(200, std::min(settings_->minimumSizeHint().width() + 24, int(w * 0.3)));
+    resizeDocks({tfDock_, settingsDock_}, {std::max(editor, int(w * 0.34)), settings}, Qt::Horizontal);
+}
+
+void MainWindow::restoreLayout() {
+    QSettings s;
+    const QByteArray geometry = s.value(QStringLiteral("window/geometry")).toByteArray();
+    const QByteArray state = s.value(QStringLiteral("window/state")).toByteArray();
+    if (!geometry.isEmpty()) restoreGeometry(geometry);
+    if (!state.isEmpty()) layoutRestored_ = restoreState(state);
+    refreshRecentMenu();
+}
+
+void MainWindow::saveLayout() {
+    QSettings s;
+    s.setValue(QStringLiteral("window/geometry"), saveGeometry());
+    s.setValue(QStringLiteral("window/state"), saveState());
+}
+
+void MainWindow::resetLayout() {
+    restoreState(defaultState_);
+    for (QDockWidget* d : {tfDock_, matrixDock_, settingsDock_}) {
+        d->setFloating(false);
+        d->show();
+    }
+    applyDefaultDockSizes();
+    statusBar()->showMessage(tr("Layout reset"), 4000);
+}
+
+QStringList MainWindow::recentFiles() const { return QSettings().value(QStringLiteral("recentFiles")).toStringList(); }
+
+void MainWindow::addRecentFile(const QString& path) {
+    const QString abs = QFileInfo(path).absoluteFilePath();
+    QStringList list = recentFiles();
+    list.removeAll(abs);
+    list.prepend(abs);
+    while (list.size() > kMaxRecentFiles) list.removeLast();
+    QSettings().setValue(QStringLiteral("recentFiles"), list);
+    refreshRecentMenu();
+}
+
+void MainWindow::refreshRecentMenu() {
+    if (!recentMenu_) return;
+    recentMenu_->clear();
+    const QStringList list = recentFiles();
+    for (int i = 0; i < list.size(); ++i) {
+        const QString path = list[i];
+        QAction* a = recentMenu_->addAction(QStringLiteral("&%1 %2").arg(i + 1).arg(QFileInfo(path).fileName()));
+        a->setToolTip(path);
+        a->setStatusTip(path);
+        connect(a, &QAction::triggered, this, [this, path] {
+            if (confirmDiscard()) openScene(path);
+        });
+    }
+    if (list.isEmpty()) recentMenu_->addAction(tr("(none)"))->setEnabled(false);
+    recentMenu_->setEnabled(true);
+}
 
 void MainWindow::buildMenus() {
     QMenu* file = menuBar()->addMenu(tr("&File"));
@@ -113,6 +193,8 @@ void MainWindow::buildMenus() {
     file->addAction(tr("&Open scene…"), QKeySequence::Open, this, &MainWindow::openSceneDialog);
     file->addAction(tr("Open &data…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O), this,
                     &MainWindow::openDataDialog);
+    recentMenu_ = file->addMenu(tr("Open &recent"));
+    refreshRecentMenu();
     file->addSeparator();
     file->addAction(tr("&Save"), QKeySequence::Save, this, [this] { save(); });
     file->addAction(tr("Save &as…"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), this, [this] { saveAs(); });
@@ -139,13 +221,87 @@ void MainWindow::buildMenus() {
     view->addAction(tfDock_->toggleViewAction());
     view->addAction(matrixDock_->toggleViewAction());
     view->addAction(settingsDock_->toggleViewAction());
+    view->addSeparator();
+    view->addAction(tr("Reset &layout"), this, &MainWindow::resetLayout);
 
     QMenu* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("&Keyboard shortcuts"), QKeySequence(Qt::Key_F1), this, [this] {
+        lastInfo_ = shortcutsText();
+        if (dialogs_) QMessageBox::information(this, tr("Keyboard shortcuts"), lastInfo_);
+    });
     help->addAction(tr("&About mvr-studio"), this, [this] {
-        QMessageBox::about(this, tr("About mvr-studio"),
-                           tr("<b>mvr-studio</b> — multivariate volume rendering with transfer functions painted on a "
-                              "2-D embedding of the voxels.<br><br>OpenGL: %1")
-                               .arg(view_->glDescription().toHtmlEscaped()));
+        lastInfo_ = aboutText();
+        if (dialogs_) QMessageBox::about(this, tr("About mvr-studio"), lastInfo_);
+    });
+}
+
+QString MainWindow::aboutText() const {
+    return tr("<b>mvr-studio %1</b> — multivariate volume rendering with transfer functions painted on a "
+              "2-D embedding of the voxels.<br><br>Qt %2<br>OpenGL: %3")
+        .arg(QStringLiteral(MVR_VERSION), QString::fromLatin1(qVersion()), view_->glDescription().toHtmlEscaped());
+}
+
+QString MainWindow::shortcutsText() const {
+    // The menus' own shortcuts (so the list cannot drift from them), then the views' keys and mouse.
+    QString rows;
+    const auto row = [&rows](const QString& keys, const QString& what) {
+        rows += QStringLiteral("<tr><td><b>%1</b></td><td>&nbsp;&nbsp;%2</td></tr>").arg(keys.toHtmlEscaped(), what.toHtmlEscaped());
+    };
+    for (QAction* top : menuBar()->actions()) {
+        if (!top->menu()) continue;
+        for (QAction* a : top->menu()->actions()) {
+            if (a->shortcuts().isEmpty()) continue;
+            QStringList keys;
+            for (const QKeySequence& k : a->shortcuts()) keys << k.toString(QKeySequence::NativeText);
+            row(keys.join(QStringLiteral(", ")), QString(a->text()).remove(QLatin1Char('&')).remove(QStringLiteral("…")));
+        }
+    }
+    row(tr("R / L"), tr("Transfer function: rectangle / lasso tool"));
+    row(tr("Delete"), tr("Transfer function: delete the selected region"));
+    row(tr("Left drag"), tr("3-D view: rotate"));
+    row(tr("Right drag"), tr("3-D view: pan"));
+    row(tr("Wheel"), tr("3-D view: zoom"));
+    return QStringLiteral("<table>%1</table>").arg(rows);
+}
+
+void MainWindow::connectFeedback() {
+    // The status bar says what happened: edits (and undo/redo), mode changes, full-data runs.
+    QUndoStack* stack = doc_->undoStack();
+    connect(stack, &QUndoStack::indexChanged, this, [this, stack](int index) {
+        if (index > undoIndex_ && index > 0)
+            statusBar()->showMessage(tr("Edited: %1").arg(stack->text(index - 1)), 5000);
+        else if (index < undoIndex_)
+            statusBar()->showMessage(tr("Undone: %1").arg(stack->text(index)), 5000);
+        undoIndex_ = index;
+    });
+    connect(doc_, &ui::SceneDocument::dataChanged, this, [this, stack] {
+        undoIndex_ = stack->index();
+        shownMode_ = doc_->scene().settings.mode;
+    });
+    connect(doc_, &ui::SceneDocument::settingsChanged, this, [this] {
+        const RenderMode m = doc_->scene().settings.mode;
+        if (m == shownMode_) return;
+        shownMode_ = m;
+        const ModeInfo& info = modeInfo(m);
+        statusBar()->showMessage(tr("Render mode: %1 — %2")
+                                     .arg(QString::fromUtf8(info.name.data(), qsizetype(info.name.size())),
+                                          QString::fromUtf8(info.label.data(), qsizetype(info.label.size()))),
+                                 5000);
+    });
+    connect(view_, &ui::VolumeViewWidget::runningChanged, this, [this](bool on) {
+        if (on) {
+            runClock_.start();
+            return;
+        }
+        const double s = runClock_.isValid() ? double(runClock_.elapsed()) / 1000.0 : 0.0;
+        if (!view_->errorText().isEmpty())
+            statusBar()->showMessage(tr("Full-data run stopped by an error after %1 s").arg(s, 0, 'f', 1));
+        else if (view_->progress() >= 1.0)
+            statusBar()->showMessage(tr("Full-data run finished in %1 s").arg(s, 0, 'f', 1));
+        else
+            statusBar()->showMessage(tr("Full-data run cancelled after %1 s (%2 % done); the next change resumes it")
+                                         .arg(s, 0, 'f', 1)
+                                         .arg(int(view_->progress() * 100.0)));
     });
 }
 
@@ -171,6 +327,7 @@ bool MainWindow::openScene(const QString& path) {
         return false;
     }
     lastError_.clear();
+    addRecentFile(path);
     statusBar()->showMessage(tr("Opened %1").arg(path));
     return true;
 }
@@ -210,6 +367,7 @@ bool MainWindow::saveTo(const QString& path) {
         return false;
     }
     lastError_.clear();
+    addRecentFile(path);
     statusBar()->showMessage(tr("Saved %1").arg(path));
     return true;
 }
@@ -252,11 +410,21 @@ bool MainWindow::confirmDiscard() {
     return true;
 }
 
+void MainWindow::showEvent(QShowEvent* e) {
+    QMainWindow::showEvent(e);
+    if (shownOnce_) return;
+    shownOnce_ = true;
+    // The default dock sizes for the size the window is shown at (not the constructor's).
+    if (!layoutRestored_) QTimer::singleShot(0, this, [this] { applyDefaultDockSizes(); });
+}
+
 void MainWindow::closeEvent(QCloseEvent* e) {
-    if (confirmDiscard())
+    if (confirmDiscard()) {
+        saveLayout();
         e->accept();
-    else
+    } else {
         e->ignore();
+    }
 }
 
 void MainWindow::openSceneDialog() {

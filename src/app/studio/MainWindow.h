@@ -6,10 +6,16 @@
 // shows a full-data run's progress with a Cancel button.
 #include "core/Phantom.h"
 
+#include "core/RenderMode.h"
+
+#include <QByteArray>
+#include <QElapsedTimer>
 #include <QMainWindow>
 #include <QString>
+#include <QStringList>
 
 class QDockWidget;
+class QMenu;
 
 namespace mvr::ui {
 class FullDataProgressWidget;
@@ -46,13 +52,32 @@ public:
     bool save(); // to the current file, or Save As when there is none
 
     void setDialogsEnabled(bool on) { dialogs_ = on; }
+
+    // Layout and recent files live in QSettings (organisation "mvr", application "mvr-studio"):
+    // geometry and dock state are restored at construction and saved on close.
+    void resetLayout(); // View ▸ Reset layout: the docks where and how large they start
+    QStringList recentFiles() const;
+    QMenu* recentMenu() const { return recentMenu_; }
+    QDockWidget* matrixDock() const { return matrixDock_; }
+    QDockWidget* settingsDock() const { return settingsDock_; }
     QString lastError() const { return lastError_; }
+    // The text the last Help ▸ Keyboard shortcuts / About showed (also with dialogs off).
+    QString lastInfo() const { return lastInfo_; }
+    QString aboutText() const;     // name, version, Qt, GL renderer
+    QString shortcutsText() const; // every menu shortcut, the canvas keys, the view's mouse
 
 protected:
     void closeEvent(QCloseEvent* e) override;
+    void showEvent(QShowEvent* e) override;
 
 private:
     void buildMenus();
+    void connectFeedback();
+    void applyDefaultDockSizes();
+    void restoreLayout();
+    void saveLayout();
+    void addRecentFile(const QString& path);
+    void refreshRecentMenu();
     void updateTitle();
     void report(const QString& what, const QString& message);
     bool saveAs();
@@ -71,8 +96,15 @@ private:
     QDockWidget* tfDock_ = nullptr;
     QDockWidget* matrixDock_ = nullptr;
     QDockWidget* settingsDock_ = nullptr;
+    QMenu* recentMenu_ = nullptr;
+    QByteArray defaultState_;
+    bool layoutRestored_ = false, shownOnce_ = false;
     bool dialogs_ = true;
     QString lastError_;
+    QString lastInfo_;
+    int undoIndex_ = 0;
+    RenderMode shownMode_ = RenderMode::NN;
+    QElapsedTimer runClock_;
 };
 
 } // namespace mvr::studio

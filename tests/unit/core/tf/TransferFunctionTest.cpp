@@ -294,6 +294,84 @@ TEST(TransitionReindex, AddingARegionAppendsDefaultsOnly) {
     EXPECT_EQ(tf.transitions().at(1, 2), MaterialTransitionTable::kDefaultCell);
 }
 
+// ---- regions and materials linked --------------------------------------------------------------
+
+TfRegion colored(glm::dvec2 lo, glm::dvec2 hi, Rgba c) {
+    TfRegion r = rect(lo, hi);
+    r.color = c;
+    return r;
+}
+
+TEST(LinkedTransitions, ANewRegionsCellsAreVisibleInItsColour) {
+    TransferFunction tf;
+    const Rgba red{0.9f, 0.1f, 0.1f, 0.3f}, blue{0.1f, 0.2f, 0.9f, 0.5f};
+    tf.addRegion(colored({0.0, 0.0}, {0.4, 0.4}, red));
+    tf.linkNewRegionCells(tf.regionCount() - 1);
+    tf.addRegion(colored({0.5, 0.5}, {0.9, 0.9}, blue));
+    tf.linkNewRegionCells(tf.regionCount() - 1);
+    const MaterialTransitionTable& t = tf.transitions();
+    // Expected values written out: the entered region's rgb (the left one for → air).
+    expectRgba(t.at(0, 2), {0.1f, 0.2f, 0.9f, TransferFunction::kNewSurfaceAlpha});
+    expectRgba(t.at(2, 2), {0.1f, 0.2f, 0.9f, TransferFunction::kNewInteriorAlpha});
+    expectRgba(t.at(1, 2), {0.1f, 0.2f, 0.9f, TransferFunction::kNewInterfaceAlpha});
+    expectRgba(t.at(2, 1), {0.9f, 0.1f, 0.1f, TransferFunction::kNewInterfaceAlpha});
+    expectRgba(t.at(2, 0), {0.1f, 0.2f, 0.9f, TransferFunction::kNewExitAlpha});
+    EXPECT_GT(t.at(0, 1).a, 0.f); // the surface from air is visible
+    EXPECT_GT(t.at(1, 2).a, 0.f);
+    for (int f = 0; f < 3; ++f)
+        for (int to = 0; to < 3; ++to) EXPECT_FALSE(tf.transitionIsCustom(f, to)) << f << "," << to;
+}
+
+TEST(LinkedTransitions, AColourChangeUpdatesLinkedCellsOnly) {
+    TransferFunction tf;
+    tf.addRegion(colored({0.0, 0.0}, {0.4, 0.4}, {0.9f, 0.1f, 0.1f, 0.3f}));
+    tf.linkNewRegionCells(tf.regionCount() - 1);
+    tf.addRegion(colored({0.5, 0.5}, {0.9, 0.9}, {0.1f, 0.2f, 0.9f, 0.5f}));
+    tf.linkNewRegionCells(tf.regionCount() - 1);
+    tf.setTransition(1, 2, {0.f, 1.f, 0.f, 0.7f}); // by hand: custom
+    tf.setTransition(0, 2, {0.1f, 0.2f, 0.9f, 0.25f}); // alpha only: still linked
+    EXPECT_TRUE(tf.transitionIsCustom(1, 2));
+    EXPECT_FALSE(tf.transitionIsCustom(0, 2));
+    const Revision before = tf.transitionRevision();
+    tf.setRegionColor(1, {1.f, 1.f, 0.f, 0.5f});
+    EXPECT_NE(tf.transitionRevision(), before);
+    const MaterialTransitionTable& t = tf.transitions();
+    expectRgba(t.at(0, 2), {1.f, 1.f, 0.f, 0.25f});                             // alpha kept
+    expectRgba(t.at(2, 2), {1.f, 1.f, 0.f, TransferFunction::kNewInteriorAlpha});
+    expectRgba(t.at(2, 0), {1.f, 1.f, 0.f, TransferFunction::kNewExitAlpha});
+    expectRgba(t.at(1, 2), {0.f, 1.f, 0.f, 0.7f});                               // custom: untouched
+    expectRgba(t.at(2, 1), {0.9f, 0.1f, 0.1f, TransferFunction::kNewInterfaceAlpha}); // follows region 1
+    expectRgba(t.at(0, 1), {0.9f, 0.1f, 0.1f, TransferFunction::kNewSurfaceAlpha});
+    // setRegion with a new colour does the same; a reset makes the custom cell follow again.
+    TfRegion r = tf.region(1);
+    r.color = {0.f, 0.f, 0.f, 1.f};
+    tf.setRegion(1, r);
+    expectRgba(t.at(0, 2), {0.f, 0.f, 0.f, 0.25f});
+    tf.resetTransition(1, 2);
+    EXPECT_FALSE(tf.transitionIsCustom(1, 2));
+    expectRgba(t.at(1, 2), {0.f, 0.f, 0.f, 0.7f});
+}
+
+TEST(LinkedTransitions, AMatrixLoadedFromOldFilesKeepsItsLook) {
+    // A loaded matrix: cells of another rgb than their region's are custom and keep their look
+    // when the region is recoloured; cells never set stay the transparent grey default.
+    TransferFunction tf;
+    tf.addRegion(colored({0.0, 0.0}, {0.4, 0.4}, {0.9f, 0.1f, 0.1f, 0.3f}));
+    tf.linkNewRegionCells(tf.regionCount() - 1);
+    MaterialTransitionTable old(1);
+    old.set(0, 1, {0.5f, 0.5f, 0.5f, 0.8f});
+    tf.setTransitions(old);
+    old.set(1, 1, {0.9f, 0.1f, 0.1f, 0.05f}); // the region's rgb: linked
+    tf.setTransitions(old);
+    EXPECT_TRUE(tf.transitionIsCustom(0, 1));
+    EXPECT_FALSE(tf.transitionIsCustom(1, 1));
+    EXPECT_FALSE(tf.transitionIsCustom(1, 0)); // never set: not custom, and not rewritten below
+    tf.setRegionColor(0, {0.f, 0.f, 1.f, 0.3f});
+    expectRgba(tf.transitions().at(0, 1), {0.5f, 0.5f, 0.5f, 0.8f});
+    expectRgba(tf.transitions().at(1, 1), {0.f, 0.f, 1.f, 0.05f});
+    EXPECT_EQ(tf.transitions().at(1, 0), MaterialTransitionTable::kDefaultCell);
+}
+
 // ---- revisions ------------------------------------------------------------------------------
 
 struct Revs {
@@ -302,6 +380,7 @@ struct Revs {
 Revs revs(const TransferFunction& tf) { return {tf.colorRevision(), tf.materialRevision(), tf.transitionRevision()}; }
 
 TEST(TfRevision, ColourEditChangesOnlyTheColourRevision) {
+    // A region whose cells are all the transparent default (custom): the matrix stays.
     TransferFunction tf;
     tf.addRegion(rect({0.0, 0.0}, {0.5, 0.5}, kRed));
     const Revs a = revs(tf);
@@ -310,6 +389,23 @@ TEST(TfRevision, ColourEditChangesOnlyTheColourRevision) {
     EXPECT_GT(b.c, a.c);
     EXPECT_EQ(b.m, a.m);
     EXPECT_EQ(b.t, a.t);
+}
+
+TEST(TfRevision, ColourEditChangesTheColourRevisionAndLinkedCells) {
+    TransferFunction tf;
+    tf.addRegion(rect({0.0, 0.0}, {0.5, 0.5}, kRed));
+    tf.linkNewRegionCells(0);
+    const Revs a = revs(tf);
+    tf.setRegionColor(0, kBlue);
+    const Revs b = revs(tf);
+    EXPECT_GT(b.c, a.c);
+    EXPECT_EQ(b.m, a.m);
+    EXPECT_GT(b.t, a.t); // the region's linked matrix cells took its colour
+    // With every cell of the region custom, the matrix (and its revision) stays.
+    for (const auto& [f, t] : {std::pair{0, 1}, {1, 1}, {1, 0}}) tf.setTransition(f, t, {0.3f, 0.3f, 0.3f, 0.5f});
+    const Revs c = revs(tf);
+    tf.setRegionColor(0, kRed);
+    EXPECT_EQ(revs(tf).t, c.t);
 }
 
 TEST(TfRevision, GradientAndGlobalAlphaChangeOnlyTheColourRevision) {
