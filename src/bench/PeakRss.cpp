@@ -14,11 +14,13 @@ bool resetPeakRss() {
     return bool(f);
 }
 
-std::int64_t peakRssBytes() {
+namespace {
+// The value of a "Name:  N kB" line of /proc/self/status in bytes, or −1.
+std::int64_t statusBytes(const std::string& name) {
     std::ifstream f("/proc/self/status");
     for (std::string line; std::getline(f, line);) {
-        if (line.rfind("VmHWM:", 0) != 0) continue;
-        std::istringstream in(line.substr(6));
+        if (line.rfind(name, 0) != 0) continue;
+        std::istringstream in(line.substr(name.size()));
         long long kb = -1;
         std::string unit;
         in >> kb >> unit;
@@ -26,5 +28,10 @@ std::int64_t peakRssBytes() {
     }
     return -1;
 }
+} // namespace
+
+std::int64_t peakRssBytes() { return statusBytes("VmHWM:"); }
+
+std::int64_t currentRssBytes() { return statusBytes("VmRSS:"); }
 
 } // namespace mvr::bench

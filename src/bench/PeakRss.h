@@ -13,5 +13,7 @@ namespace mvr::bench {
 bool resetPeakRss();
 // VmHWM in bytes, or −1 where /proc/self/status has none.
 std::int64_t peakRssBytes();
+// VmRSS in bytes (what the process has in RAM now), or −1 where /proc/self/status has none.
+std::int64_t currentRssBytes();
 
 } // namespace mvr::bench

@@ -178,6 +178,12 @@ Scene makePhantomScene(Phantom ph) {
 }
 
 Scene writePhantom(const Phantom& ph, const std::filesystem::path& dir) {
+    Scene s = writePhantomFiles(ph, dir);
+    loadSceneData(s);
+    return s;
+}
+
+Scene writePhantomFiles(const Phantom& ph, const std::filesystem::path& dir) {
     std::filesystem::create_directories(dir);
     io::writeVolume(ph.volume, dir / "volume.nrrd");
     io::writeEmbedding(ph.embedding, dir / "embedding.npy");
@@ -189,7 +195,7 @@ Scene writePhantom(const Phantom& ph, const std::filesystem::path& dir) {
     s.tf = ph.tf;
     s.camera = phantomCamera(ph.params.size);
     saveScene(s, dir / "scene.json");
-    return loadScene(dir / "scene.json");
+    return loadScene(dir / "scene.json", /*loadData=*/false);
 }
 
 } // namespace mvr

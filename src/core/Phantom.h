@@ -49,5 +49,8 @@ Camera phantomCamera(int n);
 // Writes DIR/volume.nrrd, DIR/embedding.npy, DIR/mask.npy, DIR/labels.npy and DIR/scene.json
 // (created folder if needed); returns the scene as loaded from those files.
 Scene writePhantom(const Phantom& ph, const std::filesystem::path& dir);
+// The same files, returning the scene as parsed from DIR/scene.json without loading its data: a
+// caller that still holds `ph` (`mvr phantom`) would otherwise hold the volume twice.
+Scene writePhantomFiles(const Phantom& ph, const std::filesystem::path& dir);
 
 } // namespace mvr

@@ -20,7 +20,7 @@ glm::ivec3 volumeSize(const Scene& s) { return {s.volume->width(), s.volume->hei
 const OccupancyTable* bindColorVolume(DerivedTables& t, const Scene& s, TextureBinder& b) {
     t.colorTf.update(s.tf);
     t.colorVolume.update(*s.volume, *s.embedding, t.colorTf);
-    t.occupancyColor.updateFromColorVolume(*s.volume, t.colorVolume, Revision(t.colorVolume.builds()));
+    t.occupancyColor.updateFromColorVolume(*s.volume, *s.embedding, t.colorTf, Revision(t.colorVolume.builds()));
     b.bind("uColorVolume", t.colorVolume.texture());
     return &t.occupancyColor;
 }

@@ -3,6 +3,9 @@
 #include "core/derived/VoxelTables.h"
 #include "render/gl/GlError.h"
 
+#include <algorithm>
+#include <vector>
+
 namespace mvr {
 
 namespace {
@@ -11,6 +14,25 @@ gl::Texture makeVolumeTexture(GLenum format, VolumeSize s, GLenum filter) {
     t.setFilter(filter, filter);
     t.setWrap(GL_CLAMP_TO_EDGE);
     return t;
+}
+
+// Fills and uploads a per-voxel float table into `t` (already sized to s) a slab of z slices at a
+// time: fill(first, count, out) writes `floatsPerVoxel` floats for each of the voxels
+// [first, first + count). A slab holds at most kSlabBytes (at least one slice), so the CPU holds a
+// slab, not a second whole table next to the texture (with a software GL the texture itself lives
+// in this process).
+template <typename Fill>
+void uploadInSlabs(gl::Texture& t, VolumeSize s, int floatsPerVoxel, GLenum format, Fill&& fill) {
+    constexpr std::int64_t kSlabBytes = std::int64_t(8) << 20;
+    const std::int64_t slice = std::int64_t(s.x) * s.y;
+    const std::int64_t sliceBytes = slice * floatsPerVoxel * std::int64_t(sizeof(float));
+    const int slabSlices = int(std::clamp<std::int64_t>(kSlabBytes / std::max<std::int64_t>(sliceBytes, 1), 1, s.z));
+    std::vector<float> slab(std::size_t(slice * slabSlices * floatsPerVoxel));
+    for (int z0 = 0; z0 < s.z; z0 += slabSlices) {
+        const int nz = std::min(slabSlices, s.z - z0);
+        fill(slice * z0, slice * nz, slab.data());
+        t.uploadRegion(0, 0, z0, s.x, s.y, nz, format, GL_FLOAT, slab.data());
+    }
 }
 } // namespace
 
@@ -32,25 +54,27 @@ void ColorTfTable::update(const TransferFunction& tf) {
 
 bool ColorVolumeTable::update(const Volume& v, const Embedding& e, const ColorTfTable& tf) {
     if (!needsBuild({v.revision(), e.revision(), tf.revision(), 0})) return false;
-    data_ = premultipliedColorVolume(v, e, tf.image());
-    if (!texture_ || texture_.width() != v.width() || texture_.height() != v.height() || texture_.depth() != v.depth())
-        texture_ = makeVolumeTexture(GL_RGBA32F, v.size(), GL_LINEAR);
-    texture_.upload(GL_RGBA, GL_FLOAT, data_.data());
+    texture_ = makeVolumeTexture(GL_RGBA32F, v.size(), GL_LINEAR);
+    uploadInSlabs(texture_, v.size(), 4, GL_RGBA, [&](std::int64_t first, std::int64_t count, float* out) {
+        premultipliedColorVoxels(v, e, tf.image(), first, count, out);
+    });
     return true;
 }
 
 void EmbeddingVolumeTable::update(const Volume& v, const Embedding& e) {
     if (!needsBuild({v.revision(), e.revision(), 0, 0})) return;
-    const std::vector<float> data = embeddingVolume(v, e);
     texture_ = makeVolumeTexture(GL_RGBA32F, v.size(), GL_LINEAR);
-    texture_.upload(GL_RGBA, GL_FLOAT, data.data());
+    uploadInSlabs(texture_, v.size(), 4, GL_RGBA, [&](std::int64_t first, std::int64_t count, float* out) {
+        embeddingVoxels(v, e, first, count, out);
+    });
 }
 
 void ChannelVolumeTable::update(const Volume& v, int channel) {
     if (!needsBuild({v.revision(), std::uint64_t(channel), 0, 0})) return;
-    const std::vector<float> data = channelVolume(v, channel);
     texture_ = makeVolumeTexture(GL_RG32F, v.size(), GL_LINEAR);
-    texture_.upload(GL_RG, GL_FLOAT, data.data());
+    uploadInSlabs(texture_, v.size(), 2, GL_RG, [&](std::int64_t first, std::int64_t count, float* out) {
+        channelVoxels(v, channel, first, count, out);
+    });
 }
 
 void RampTable::update() {
@@ -76,9 +100,10 @@ void OccupancyTable::upload() {
     texture_.upload(GL_RED_INTEGER, GL_UNSIGNED_BYTE, grid_.occupied.data());
 }
 
-void OccupancyTable::updateFromColorVolume(const Volume& v, const ColorVolumeTable& colors, Revision colorsBuild) {
+void OccupancyTable::updateFromColorVolume(const Volume& v, const Embedding& e, const ColorTfTable& tf,
+                                           Revision colorsBuild) {
     if (!needsBuild({v.revision(), colorsBuild, 1, 0})) return;
-    grid_ = occupancyFromColorVolume(v.size(), colors.data());
+    grid_ = occupancyFromColorTf(v, e, tf.image());
     upload();
 }
 

@@ -22,15 +22,13 @@ private:
     Revision revision_ = 0;
 };
 
-// Premultiplied per-voxel colours (RGBA32F, LINEAR) for `nn` and `preclass`.
+// Premultiplied per-voxel colours (RGBA32F, LINEAR) for `nn` and `preclass`. Filled and uploaded
+// slab by slab (the volume tables below too): no CPU copy of the table is kept.
 class ColorVolumeTable : public GpuTable {
 public:
     ColorVolumeTable() : GpuTable("color-volume") {}
     // Returns true when rebuilt.
     bool update(const Volume& v, const Embedding& e, const ColorTfTable& tf);
-    const std::vector<float>& data() const { return data_; }
-private:
-    std::vector<float> data_;
 };
 
 // (u·o, v·o, o) per voxel (RGBA32F, LINEAR) for `embedded`.
@@ -55,13 +53,15 @@ public:
     void update();
 };
 
-// Brick occupancy (R8UI, NEAREST). From the colour volume (nn, preclass) or from per-brick
+// Brick occupancy (R8UI, NEAREST). From the colour volume's alphas (nn, preclass; computed from the
+// colour TF at each voxel's embedding position, the values the colour volume holds) or from per-brick
 // embedding bounds against the TF's visibility (embedded); the latter rebuilds only when the
 // visible set of the TF changed, not on a pure colour edit.
 class OccupancyTable : public GpuTable {
 public:
     OccupancyTable() : GpuTable("occupancy") {}
-    void updateFromColorVolume(const Volume& v, const ColorVolumeTable& colors, Revision colorsBuild);
+    // `colorsBuild` names the colour volume's build (its builds()) the grid belongs to.
+    void updateFromColorVolume(const Volume& v, const Embedding& e, const ColorTfTable& tf, Revision colorsBuild);
     void updateFromEmbedding(const Volume& v, const Embedding& e, const ColorTfTable& tf);
     const BrickGrid& grid() const { return grid_; }
     int boundsBuilds() const { return boundsBuilds_; }

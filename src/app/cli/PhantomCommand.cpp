@@ -46,11 +46,12 @@ Action addPhantomCommand(CLI::App& app) {
         checkPhantomBytes(o->p.size, o->p.dims, "--size/--dims");
         const auto t0 = std::chrono::steady_clock::now();
         const Phantom ph = makePhantom(o->p);
-        const Scene s = writePhantom(ph, o->out);
+        // The files only: loading them back would hold a second copy of the volume next to `ph`.
+        const Scene s = writePhantomFiles(ph, o->out);
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         std::printf("phantom %s: %d³ voxels × %d values, %lld background voxels masked, %d TF regions, written to %s "
                     "in %.0f ms\n",
-                    s.name.c_str(), o->p.size, o->p.dims, static_cast<long long>(s.volume->maskedCount()),
+                    s.name.c_str(), o->p.size, o->p.dims, static_cast<long long>(ph.volume.maskedCount()),
                     s.tf.regionCount(), o->out.c_str(), ms);
         std::printf("structures: ");
         std::vector<long long> counts(kPhantomClusters, 0);

@@ -35,10 +35,10 @@ void forEachBrickFootprint(VolumeSize s, int b, F&& f) {
 }
 } // namespace
 
-BrickGrid occupancyFromColorVolume(VolumeSize s, const std::vector<float>& rgba, int b) {
-    if (rgba.size() != std::size_t(s.voxels()) * 4)
-        throw std::invalid_argument("occupancyFromColorVolume: " + std::to_string(rgba.size()) + " floats for " +
-                                    std::to_string(s.voxels()) + " voxels (4 each)");
+namespace {
+// Bricks whose footprint holds a voxel with visible(v) true.
+template <typename Visible>
+BrickGrid occupancyOfVisibleVoxels(VolumeSize s, int b, Visible&& visible) {
     BrickGrid g;
     g.brickSize = b;
     g.bricks = brickCount(s, b);
@@ -48,13 +48,30 @@ BrickGrid occupancyFromColorVolume(VolumeSize s, const std::vector<float>& rgba,
             for (int y = y0; y <= y1; ++y)
                 for (int x = x0; x <= x1; ++x) {
                     const std::int64_t v = x + std::int64_t(s.x) * (y + std::int64_t(s.y) * z);
-                    if (rgba[std::size_t(4 * v + 3)] > 0.f) {
+                    if (visible(v)) {
                         g.occupied[std::size_t(idx)] = 1;
                         return;
                     }
                 }
     });
     return g;
+}
+} // namespace
+
+BrickGrid occupancyFromColorVolume(VolumeSize s, const std::vector<float>& rgba, int b) {
+    if (rgba.size() != std::size_t(s.voxels()) * 4)
+        throw std::invalid_argument("occupancyFromColorVolume: " + std::to_string(rgba.size()) + " floats for " +
+                                    std::to_string(s.voxels()) + " voxels (4 each)");
+    return occupancyOfVisibleVoxels(s, b, [&](std::int64_t v) { return rgba[std::size_t(4 * v + 3)] > 0.f; });
+}
+
+BrickGrid occupancyFromColorTf(const Volume& vol, const Embedding& e, const ColorTfImage& tf, int b) {
+    e.requireSize(vol.voxelCount());
+    return occupancyOfVisibleVoxels(vol.size(), b, [&](std::int64_t v) {
+        if (vol.masked(v)) return false;
+        const glm::dvec2 q = e.normalized(v);
+        return tf.at(texelIndex(q.x, tf.size), texelIndex(q.y, tf.size)).a > 0.f;
+    });
 }
 
 BrickEmbeddingBounds brickEmbeddingBounds(const Volume& v, const Embedding& e, int b) {

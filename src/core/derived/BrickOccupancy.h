@@ -27,6 +27,11 @@ glm::ivec3 brickCount(VolumeSize s, int brickSize);
 // Occupancy from per-voxel premultiplied colours (4 floats/voxel): any alpha > 0 in the footprint.
 BrickGrid occupancyFromColorVolume(VolumeSize s, const std::vector<float>& rgba, int brickSize = 8);
 
+// The same grid without the colour volume: a voxel's premultiplied alpha is the colour-TF texel's
+// alpha at its embedding position (premultipliedColorVoxels), 0 when masked, so this equals
+// occupancyFromColorVolume(s, premultipliedColorVolume(v, e, tf)) and needs no per-voxel table.
+BrickGrid occupancyFromColorTf(const Volume& v, const Embedding& e, const ColorTfImage& tf, int brickSize = 8);
+
 // Per-brick bounding boxes (normalised embedding units) of the unmasked voxels in each footprint.
 struct BrickEmbeddingBounds {
     int brickSize = 8;

@@ -22,6 +22,15 @@ std::vector<float> embeddingVolume(const Volume& v, const Embedding& e);
 // mode's rule), so MIP neither shows masked voxels nor lets them drag their neighbours.
 std::vector<float> channelVolume(const Volume& v, int channel);
 
+// The same three tables for the voxels [first, first + count) only (v in x-fastest order), written
+// to out (4, 4 and 2 floats per voxel): the renderer fills and uploads a table slab by slab into its
+// texture, so the whole table is never held on the CPU next to the texture. The whole-volume
+// functions above are these over all voxels, so both give the same values.
+void premultipliedColorVoxels(const Volume& v, const Embedding& e, const ColorTfImage& tf, std::int64_t first,
+                              std::int64_t count, float* out);
+void embeddingVoxels(const Volume& v, const Embedding& e, std::int64_t first, std::int64_t count, float* out);
+void channelVoxels(const Volume& v, int channel, std::int64_t first, std::int64_t count, float* out);
+
 // Material ID per voxel (uint8): the material-ID texel at the voxel's embedding position; masked → 0.
 std::vector<std::uint8_t> materialVolume(const Volume& v, const Embedding& e, const MaterialIdImage& ids);
 
