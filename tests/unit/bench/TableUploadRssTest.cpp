@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <functional>
 
 using namespace mvr;
@@ -28,9 +29,9 @@ std::int64_t peakRise(const std::function<void()>& build) {
 } // namespace
 
 // 160³ voxels: a 4-float table is 65.5 MB, a 2-float one 32.8 MB, both well above the few MB of
-// GL bookkeeping and the slab. k = 1.3: measured on llvmpipe the rises were 1.04–1.13× the table
-// (the slab and the occupancy grid on top of the texture); the whole table built first measured
-// 2.0–2.1×.
+// GL bookkeeping and the slab. k = 1.3: measured on llvmpipe the rises were 1.00–1.13× the table
+// (the texture, and the 8 MiB slab on top of it for the 4-float tables); with the whole table built
+// first (the slab as large as the volume) they were 2.00–2.13×.
 TEST(TableUploadRss, APerVoxelTableCostsItsTextureNotASecondCopy) {
     auto ctx = HeadlessContext::create(isGlBackendAvailable(GlBackend::OsMesa) ? GlBackend::OsMesa : GlBackend::Egl);
     ctx->makeCurrent();
@@ -46,19 +47,21 @@ TEST(TableUploadRss, APerVoxelTableCostsItsTextureNotASecondCopy) {
         const std::int64_t rise = peakRise([&] { t.embeddingVolume.update(ph.volume, ph.embedding); });
         ASSERT_TRUE(t.embeddingVolume.valid());
         EXPECT_GE(rise, table * 9 / 10) << "the texture is not in the process: is this a hardware GL?";
+        std::printf("embedding volume: rise %.2f × its %lld bytes\n", double(rise) / double(table), (long long)table);
         EXPECT_LE(rise, std::int64_t(k * double(table))) << "embedding volume: a second copy of the table?";
         t.release();
     }
     {
         DerivedTables t;
         const std::int64_t table = voxels * 4 * std::int64_t(sizeof(float));
+        t.colorTf.update(ph.tf); // 512² texels, not per voxel: outside the measured span
         const std::int64_t rise = peakRise([&] {
-            t.colorTf.update(ph.tf);
             t.colorVolume.update(ph.volume, ph.embedding, t.colorTf);
             t.occupancyColor.updateFromColorVolume(ph.volume, ph.embedding, t.colorTf, 1);
         });
         ASSERT_TRUE(t.colorVolume.valid() && t.occupancyColor.valid());
         EXPECT_GE(rise, table * 9 / 10);
+        std::printf("colour volume: rise %.2f × its %lld bytes\n", double(rise) / double(table), (long long)table);
         EXPECT_LE(rise, std::int64_t(k * double(table))) << "colour volume: a second copy of the table?";
         t.release();
     }
@@ -68,6 +71,7 @@ TEST(TableUploadRss, APerVoxelTableCostsItsTextureNotASecondCopy) {
         const std::int64_t rise = peakRise([&] { t.channelVolume.update(ph.volume, 0); });
         ASSERT_TRUE(t.channelVolume.valid());
         EXPECT_GE(rise, table * 9 / 10);
+        std::printf("channel volume: rise %.2f × its %lld bytes\n", double(rise) / double(table), (long long)table);
         EXPECT_LE(rise, std::int64_t(k * double(table))) << "channel volume: a second copy of the table?";
         t.release();
     }
