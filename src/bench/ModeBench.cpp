@@ -146,17 +146,28 @@ private:
         if (p_.tick) p_.tick({name_, c.label(), run, o_.runs, ms, first, last});
     }
 
-    // One frame from a renderer of its own between a reset and a read of the high-water mark.
+    // One frame from a renderer of its own between a reset and a read of the high-water mark, in a
+    // GL context of its own: a driver may keep the textures of a context's last draw referenced
+    // until that context draws again (llvmpipe, whose textures live in this process, does), so a
+    // renderer dropped in the shared context would leave its tables in the next mode's peak.
+    // Destroying the context releases them. The context is made before the reset: its own few MB
+    // are no part of the mode.
     void measureRss(Config& c) {
-        if (!resetPeakRss()) {
-            if (p_.rss) p_.rss(name_, c.label(), -1);
-            return;
-        }
         {
-            Renderer own(ctx_.limits());
-            renderWith(c, own, own);
+            std::unique_ptr<HeadlessContext> ownContext = HeadlessContext::create(ctx_.backend());
+            if (!resetPeakRss()) {
+                ownContext.reset();
+                ctx_.makeCurrent();
+                if (p_.rss) p_.rss(name_, c.label(), -1);
+                return;
+            }
+            {
+                Renderer own(ownContext->limits());
+                renderWith(c, own, own);
+            }
+            c.row.peakRssBytes = peakRssBytes();
         }
-        c.row.peakRssBytes = peakRssBytes();
+        ctx_.makeCurrent();
         if (p_.rss) p_.rss(name_, c.label(), c.row.peakRssBytes);
     }
 
