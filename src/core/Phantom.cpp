@@ -62,35 +62,39 @@ Rgba clusterColor(int k, float alpha) {
 
 } // namespace
 
-Phantom makePhantom(const PhantomParams& p) {
+namespace {
+
+void checkParams(const PhantomParams& p) {
     if (p.size < 1 || p.size > 1024) throw std::invalid_argument("phantom size must be in [1, 1024]");
     if (p.dims < 1 || p.dims > Volume::kMaxDims)
         throw std::invalid_argument("phantom dims must be in [1, " + std::to_string(Volume::kMaxDims) + "]");
-    Phantom ph;
-    ph.params = p;
-    Random rng(p.seed);
+}
 
+// The clusters' D-dim centres and 2-D layout positions; draws the centres from `rng`.
+void makeClusters(const PhantomParams& p, Random& rng, std::vector<std::vector<float>>& centres,
+                  std::vector<std::array<float, 2>>& layout) {
     // Cluster centres: background exactly 0 (identical voxels); the others well separated. For
     // small D the first coordinate alone separates them (k/5), so D = 1 still has distinct clusters.
-    ph.centres.assign(kPhantomClusters, std::vector<float>(std::size_t(p.dims), 0.f));
+    centres.assign(kPhantomClusters, std::vector<float>(std::size_t(p.dims), 0.f));
     for (int k = 1; k < kPhantomClusters; ++k)
         for (int d = 0; d < p.dims; ++d)
-            ph.centres[std::size_t(k)][std::size_t(d)] =
-                d == 0 ? float(k) / 5.f : float(rng.uniform(0.2, 1.0));
-    ph.layout.resize(kPhantomClusters);
-    ph.layout[0] = {0.f, 0.f};
+            centres[std::size_t(k)][std::size_t(d)] = d == 0 ? float(k) / 5.f : float(rng.uniform(0.2, 1.0));
+    layout.resize(kPhantomClusters);
+    layout[0] = {0.f, 0.f};
     for (int k = 1; k < kPhantomClusters; ++k) {
         const double a = 1.5707963267948966 + (k - 1) * 1.2566370614359172; // 90° + k·72°
-        ph.layout[std::size_t(k)] = {float(10.0 * std::cos(a)), float(10.0 * std::sin(a))};
+        layout[std::size_t(k)] = {float(10.0 * std::cos(a)), float(10.0 * std::sin(a))};
     }
+}
 
+// Calls f(v, hard label, D values, x, y) for every voxel v in order (x fastest), drawing the
+// random numbers in one fixed order, so every caller sees the same phantom.
+template <typename F>
+void forEachVoxel(const PhantomParams& p, const std::vector<std::vector<float>>& centres,
+                  const std::vector<std::array<float, 2>>& layout, Random& rng, F&& f) {
     const int n = p.size;
-    const std::int64_t voxels = std::int64_t(n) * n * n;
-    std::vector<float> values(static_cast<std::size_t>(voxels * p.dims));
-    std::vector<float> xy(static_cast<std::size_t>(voxels * 2));
-    std::vector<std::uint8_t> mask(static_cast<std::size_t>(voxels));
-    ph.labels.resize(std::size_t(voxels));
     const double half = n / 2.0;
+    std::vector<float> values(std::size_t(p.dims));
     for (int z = 0; z < n; ++z)
         for (int y = 0; y < n; ++y)
             for (int x = 0; x < n; ++x) {
@@ -100,33 +104,33 @@ Phantom makePhantom(const PhantomParams& p) {
                 const int a = int(s.label), b = int(s.blend);
                 const double w = s.weight;
                 const PhantomLabel hard = (s.label == PhantomLabel::Blob && w <= 0.5) ? s.blend : s.label;
-                ph.labels[std::size_t(v)] = std::uint8_t(hard);
-                float* out = values.data() + v * p.dims;
                 if (s.label == PhantomLabel::Background) {
-                    mask[std::size_t(v)] = 1;
-                    for (int d = 0; d < p.dims; ++d) out[d] = 0.f;
+                    for (int d = 0; d < p.dims; ++d) values[std::size_t(d)] = 0.f;
                 } else {
                     for (int d = 0; d < p.dims; ++d) {
-                        const double c = w * ph.centres[std::size_t(a)][std::size_t(d)] +
-                                         (1.0 - w) * ph.centres[std::size_t(b)][std::size_t(d)];
-                        out[d] = float(c + p.dataNoise * rng.normal());
+                        const double c = w * centres[std::size_t(a)][std::size_t(d)] +
+                                         (1.0 - w) * centres[std::size_t(b)][std::size_t(d)];
+                        values[std::size_t(d)] = float(c + p.dataNoise * rng.normal());
                     }
                 }
-                const double ex = w * ph.layout[std::size_t(a)][0] + (1.0 - w) * ph.layout[std::size_t(b)][0];
-                const double ey = w * ph.layout[std::size_t(a)][1] + (1.0 - w) * ph.layout[std::size_t(b)][1];
-                xy[std::size_t(2 * v)] = float(ex + p.embeddingSpread * rng.normal());
-                xy[std::size_t(2 * v + 1)] = float(ey + p.embeddingSpread * rng.normal());
+                const double ex = w * layout[std::size_t(a)][0] + (1.0 - w) * layout[std::size_t(b)][0];
+                const double ey = w * layout[std::size_t(a)][1] + (1.0 - w) * layout[std::size_t(b)][1];
+                const float px = float(ex + p.embeddingSpread * rng.normal());
+                const float py = float(ey + p.embeddingSpread * rng.normal());
+                f(v, hard, s.label == PhantomLabel::Background, values.data(), px, py);
             }
+}
 
-    ph.volume = Volume({n, n, n}, p.dims, std::move(values), "<phantom>");
+std::vector<std::string> channelNames(int dims) {
     std::vector<std::string> names;
-    for (int d = 0; d < p.dims; ++d) names.push_back("channel" + std::to_string(d));
-    ph.volume.setDimensionNames(std::move(names));
-    ph.volume.setMask(std::move(mask));
-    ph.embedding = Embedding(std::move(xy), "<phantom>");
+    for (int d = 0; d < dims; ++d) names.push_back("channel" + std::to_string(d));
+    return names;
+}
 
-    // Default TF: a rectangle of ±3σ around each cluster's layout position, in normalised units.
-    const EmbeddingBounds& eb = ph.embedding.bounds();
+// Default TF: a rectangle of ±3σ around each cluster's layout position, in normalised units.
+TransferFunction phantomTf(const PhantomParams& p, const std::vector<std::array<float, 2>>& layout,
+                           const EmbeddingBounds& eb) {
+    TransferFunction tf;
     const double sx = eb.maxX > eb.minX ? 1.0 / (eb.maxX - eb.minX) : 0.0;
     const double sy = eb.maxY > eb.minY ? 1.0 / (eb.maxY - eb.minY) : 0.0;
     static const float tfAlpha[kPhantomClusters] = {0.f, 0.05f, 0.3f, 0.6f, 0.6f, 0.01f};
@@ -136,21 +140,52 @@ Phantom makePhantom(const PhantomParams& p) {
         TfRegion reg;
         reg.name = std::string(phantomLabelName(PhantomLabel(k)));
         reg.shape = RegionShape::Rectangle;
-        const double cx = ph.layout[std::size_t(k)][0], cy = ph.layout[std::size_t(k)][1];
+        const double cx = layout[std::size_t(k)][0], cy = layout[std::size_t(k)][1];
         reg.rectMin = {(cx - r - eb.minX) * sx, (cy - r - eb.minY) * sy};
         reg.rectMax = {(cx + r - eb.minX) * sx, (cy + r - eb.minY) * sy};
         // A constant embedding axis (a one-voxel phantom) normalises to ½: span the whole axis.
         if (sx == 0.0) reg.rectMin.x = 0.0, reg.rectMax.x = 1.0;
         if (sy == 0.0) reg.rectMin.y = 0.0, reg.rectMax.y = 1.0;
         reg.color = clusterColor(k, tfAlpha[k]);
-        ph.tf.addRegion(reg);
+        tf.addRegion(reg);
     }
     for (int k = 1; k < kPhantomClusters; ++k) {
-        ph.tf.setTransition(k, k, clusterColor(k, interiorAlpha[k]));       // interior
-        ph.tf.setTransition(0, k, clusterColor(k, 0.85f));                  // air → k surface
+        tf.setTransition(k, k, clusterColor(k, interiorAlpha[k]));       // interior
+        tf.setTransition(0, k, clusterColor(k, 0.85f));                  // air → k surface
         for (int j = 1; j < kPhantomClusters; ++j)
-            if (j != k) ph.tf.setTransition(j, k, clusterColor(k, k == int(PhantomLabel::Tissue) ? 0.f : 0.6f));
+            if (j != k) tf.setTransition(j, k, clusterColor(k, k == int(PhantomLabel::Tissue) ? 0.f : 0.6f));
     }
+    return tf;
+}
+
+} // namespace
+
+Phantom makePhantom(const PhantomParams& p) {
+    checkParams(p);
+    Phantom ph;
+    ph.params = p;
+    Random rng(p.seed);
+    makeClusters(p, rng, ph.centres, ph.layout);
+
+    const std::int64_t voxels = std::int64_t(p.size) * p.size * p.size;
+    std::vector<float> values(static_cast<std::size_t>(voxels * p.dims));
+    std::vector<float> xy(static_cast<std::size_t>(voxels * 2));
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(voxels));
+    ph.labels.resize(std::size_t(voxels));
+    forEachVoxel(p, ph.centres, ph.layout, rng,
+                 [&](std::int64_t v, PhantomLabel hard, bool background, const float* d, float x, float y) {
+                     ph.labels[std::size_t(v)] = std::uint8_t(hard);
+                     mask[std::size_t(v)] = background ? 1 : 0;
+                     std::copy(d, d + p.dims, values.data() + v * p.dims);
+                     xy[std::size_t(2 * v)] = x;
+                     xy[std::size_t(2 * v + 1)] = y;
+                 });
+
+    ph.volume = Volume({p.size, p.size, p.size}, p.dims, std::move(values), "<phantom>");
+    ph.volume.setDimensionNames(channelNames(p.dims));
+    ph.volume.setMask(std::move(mask));
+    ph.embedding = Embedding(std::move(xy), "<phantom>");
+    ph.tf = phantomTf(p, ph.layout, ph.embedding.bounds());
     return ph;
 }
 
@@ -183,19 +218,68 @@ Scene writePhantom(const Phantom& ph, const std::filesystem::path& dir) {
     return s;
 }
 
+namespace {
+Scene writeSceneFile(const PhantomParams& p, const TransferFunction& tf, const std::filesystem::path& dir) {
+    Scene s;
+    s.name = phantomName(p);
+    s.files = {"volume.nrrd", "mask.npy", "embedding.npy"};
+    s.tf = tf;
+    s.camera = phantomCamera(p.size);
+    saveScene(s, dir / "scene.json");
+    return loadScene(dir / "scene.json", /*loadData=*/false);
+}
+} // namespace
+
 Scene writePhantomFiles(const Phantom& ph, const std::filesystem::path& dir) {
     std::filesystem::create_directories(dir);
     io::writeVolume(ph.volume, dir / "volume.nrrd");
     io::writeEmbedding(ph.embedding, dir / "embedding.npy");
     io::writeMaskNpy(ph.volume.mask(), ph.volume.size(), dir / "mask.npy");
     io::writeNpyUint8(dir / "labels.npy", ph.labels.data(), {std::int64_t(ph.labels.size())});
-    Scene s;
-    s.name = phantomName(ph.params);
-    s.files = {"volume.nrrd", "mask.npy", "embedding.npy"};
-    s.tf = ph.tf;
-    s.camera = phantomCamera(ph.params.size);
-    saveScene(s, dir / "scene.json");
-    return loadScene(dir / "scene.json", /*loadData=*/false);
+    return writeSceneFile(ph.params, ph.tf, dir);
+}
+
+PhantomWritten writePhantomInPasses(const PhantomParams& p, const std::filesystem::path& dir) {
+    checkParams(p);
+    std::filesystem::create_directories(dir);
+    const std::int64_t voxels = std::int64_t(p.size) * p.size * p.size;
+    std::vector<std::vector<float>> centres;
+    std::vector<std::array<float, 2>> layout;
+    PhantomWritten out;
+    {
+        // Pass 1: values, mask, labels.
+        Random rng(p.seed);
+        makeClusters(p, rng, centres, layout);
+        std::vector<float> values(static_cast<std::size_t>(voxels * p.dims));
+        std::vector<std::uint8_t> mask(static_cast<std::size_t>(voxels));
+        std::vector<std::uint8_t> labels(static_cast<std::size_t>(voxels));
+        forEachVoxel(p, centres, layout, rng,
+                     [&](std::int64_t v, PhantomLabel hard, bool background, const float* d, float, float) {
+                         labels[std::size_t(v)] = std::uint8_t(hard);
+                         mask[std::size_t(v)] = background ? 1 : 0;
+                         std::copy(d, d + p.dims, values.data() + v * p.dims);
+                     });
+        for (std::uint8_t l : labels) ++out.labelCounts[l];
+        Volume volume({p.size, p.size, p.size}, p.dims, std::move(values), "<phantom>");
+        volume.setDimensionNames(channelNames(p.dims));
+        volume.setMask(std::move(mask));
+        out.masked = volume.maskedCount();
+        io::writeVolume(volume, dir / "volume.nrrd");
+        io::writeMaskNpy(volume.mask(), volume.size(), dir / "mask.npy");
+        io::writeNpyUint8(dir / "labels.npy", labels.data(), {voxels});
+    }
+    // Pass 2: the same random numbers again, keeping only the embedding.
+    Random rng(p.seed);
+    makeClusters(p, rng, centres, layout);
+    std::vector<float> xy(static_cast<std::size_t>(voxels * 2));
+    forEachVoxel(p, centres, layout, rng, [&](std::int64_t v, PhantomLabel, bool, const float*, float x, float y) {
+        xy[std::size_t(2 * v)] = x;
+        xy[std::size_t(2 * v + 1)] = y;
+    });
+    const Embedding embedding(std::move(xy), "<phantom>");
+    io::writeEmbedding(embedding, dir / "embedding.npy");
+    out.scene = writeSceneFile(p, phantomTf(p, layout, embedding.bounds()), dir);
+    return out;
 }
 
 } // namespace mvr

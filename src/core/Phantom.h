@@ -53,4 +53,17 @@ Scene writePhantom(const Phantom& ph, const std::filesystem::path& dir);
 // caller that still holds `ph` (`mvr phantom`) would otherwise hold the volume twice.
 Scene writePhantomFiles(const Phantom& ph, const std::filesystem::path& dir);
 
+// What writePhantomInPasses wrote: the scene as parsed from DIR/scene.json (no data loaded), the
+// number of masked (background) voxels and the voxels of each label.
+struct PhantomWritten {
+    Scene scene;
+    std::int64_t masked = 0;
+    std::array<std::int64_t, kPhantomClusters> labelCounts{};
+};
+// The files of writePhantomFiles(makePhantom(p), dir), byte for byte, without holding the volume
+// and the embedding at once (`mvr phantom`): the voxels are generated twice with the same random
+// numbers, first for the values, mask and labels (written, then freed), then for the embedding. The
+// peak is about the volume's bytes instead of volume + embedding + mask + labels.
+PhantomWritten writePhantomInPasses(const PhantomParams& p, const std::filesystem::path& dir);
+
 } // namespace mvr

@@ -45,19 +45,19 @@ Action addPhantomCommand(CLI::App& app) {
         (void)std::from_chars(o->seed.data(), o->seed.data() + o->seed.size(), o->p.seed);
         checkPhantomBytes(o->p.size, o->p.dims, "--size/--dims");
         const auto t0 = std::chrono::steady_clock::now();
-        const Phantom ph = makePhantom(o->p);
-        // The files only: loading them back would hold a second copy of the volume next to `ph`.
-        const Scene s = writePhantomFiles(ph, o->out);
+        // Generated in two passes (values, then embedding) and never loaded back: the peak is about
+        // the volume's bytes, not volume + embedding + a loaded copy.
+        const PhantomWritten w = writePhantomInPasses(o->p, o->out);
+        const Scene& s = w.scene;
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         std::printf("phantom %s: %d³ voxels × %d values, %lld background voxels masked, %d TF regions, written to %s "
                     "in %.0f ms\n",
-                    s.name.c_str(), o->p.size, o->p.dims, static_cast<long long>(ph.volume.maskedCount()),
-                    s.tf.regionCount(), o->out.c_str(), ms);
+                    s.name.c_str(), o->p.size, o->p.dims, static_cast<long long>(w.masked), s.tf.regionCount(),
+                    o->out.c_str(), ms);
         std::printf("structures: ");
-        std::vector<long long> counts(kPhantomClusters, 0);
-        for (auto l : ph.labels) ++counts[l];
         for (int k = 0; k < kPhantomClusters; ++k)
-            std::printf("%s%s %lld", k ? ", " : "", std::string(phantomLabelName(PhantomLabel(k))).c_str(), counts[std::size_t(k)]);
+            std::printf("%s%s %lld", k ? ", " : "", std::string(phantomLabelName(PhantomLabel(k))).c_str(),
+                        static_cast<long long>(w.labelCounts[std::size_t(k)]));
         std::printf(" voxels\n");
         return 0;
     };

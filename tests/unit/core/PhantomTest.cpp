@@ -4,6 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <unistd.h>
+#include <utility>
+#include <vector>
 
 using namespace mvr;
 
@@ -87,4 +92,38 @@ TEST(Phantom, ExtremeDims) {
     p.size = 1;
     p.dims = 1;
     EXPECT_EQ(makePhantom(p).volume.voxelCount(), 1);
+}
+
+namespace {
+std::string fileBytes(const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+} // namespace
+
+// `mvr phantom` generates in two passes to hold less; its files must be the one-pass phantom's.
+TEST(Phantom, TheTwoPassWriterWritesTheSameFilesByteForByte) {
+    const auto base = std::filesystem::temp_directory_path() / ("mvr_phantom_passes_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(base);
+    for (const auto& [size, dims] : std::vector<std::pair<int, int>>{{13, 5}, {8, 1}}) {
+        PhantomParams p;
+        p.size = size;
+        p.dims = dims;
+        p.seed = 7;
+        const Phantom ph = makePhantom(p);
+        writePhantomFiles(ph, base / "one");
+        const PhantomWritten w = writePhantomInPasses(p, base / "two");
+        for (const char* f : {"volume.nrrd", "embedding.npy", "mask.npy", "labels.npy", "scene.json"}) {
+            const std::string a = fileBytes(base / "one" / f), b = fileBytes(base / "two" / f);
+            EXPECT_FALSE(a.empty()) << f;
+            EXPECT_TRUE(a == b) << f << " differs for " << size << "³ × " << dims;
+        }
+        EXPECT_EQ(w.masked, ph.volume.maskedCount());
+        std::array<std::int64_t, kPhantomClusters> counts{};
+        for (auto l : ph.labels) ++counts[l];
+        EXPECT_EQ(w.labelCounts, counts);
+        EXPECT_EQ(w.scene.tf, ph.tf);
+        EXPECT_EQ(w.scene.volume, nullptr) << "the scene's data is not loaded back";
+        std::filesystem::remove_all(base);
+    }
 }
