@@ -1,5 +1,6 @@
 #include "ann/HnswIndex.h"
 
+#include "ann/HnswIndexRelink.h"
 #include "ann/HnswSearch.h"
 #include "ann/IndexFile.h"
 #include "ann/ThreadCount.h"
@@ -84,8 +85,13 @@ HnswIndex::HnswIndex(int M, int efConstruction, int ef, int buildThreads)
 
 HnswIndex::~HnswIndex() = default;
 
+int HnswIndex::effectiveBuildThreads() const { return buildThreads_ == 0 ? 1 : resolveThreads(buildThreads_); }
+
 std::string HnswIndex::buildParams() const {
-    return "M=" + std::to_string(M_) + ";efC=" + std::to_string(efConstruction_) + ";seed=" + std::to_string(kSeed);
+    // A threaded graph differs from build to build: its key says so, so that it never stands for
+    // the reproducible serial build (whose key has no such part). Re-linked graphs are keyed apart.
+    return "M=" + std::to_string(M_) + ";efC=" + std::to_string(efConstruction_) + ";seed=" + std::to_string(kSeed) +
+           (effectiveBuildThreads() > 1 ? ";build=threaded" : "") + (relink_ ? ";relink" : "");
 }
 
 SearchParams HnswIndex::searchParams() const {
@@ -113,7 +119,7 @@ void HnswIndex::buildImpl(const float* data, std::int64_t n, int d, const Progre
     ProgressReporter report(progress, "add", n);
     // Internal label = position; NeighborIndex maps positions to the caller's labels.
     alg->addPoint(data, 0);
-    const int threads = std::min<std::int64_t>(resolveThreads(buildThreads_), std::max<std::int64_t>(n / 64, 1));
+    const int threads = int(std::min<std::int64_t>(effectiveBuildThreads(), std::max<std::int64_t>(n / 64, 1)));
     if (threads <= 1) {
         for (std::int64_t i = 1; i < n; ++i) {
             alg->addPoint(data + std::size_t(i) * std::size_t(d), std::size_t(i));
@@ -142,6 +148,7 @@ void HnswIndex::buildImpl(const float* data, std::int64_t n, int d, const Progre
         if (error) std::rethrow_exception(error);
     }
     report.finish();
+    relinked_ = relink_ ? ann::relinkUnreachable(*alg).linksAdded : 0;
     alg->setEf(std::size_t(ef_));
     impl_->adopt(std::move(alg), std::move(space));
 }
@@ -267,6 +274,7 @@ void HnswIndex::readPayload(std::FILE* f, std::uint64_t bytes, std::int64_t n, i
     if (std::int64_t(alg->cur_element_count) != n || alg->data_size_ != std::size_t(d) * sizeof(float) ||
         alg->M_ != std::size_t(M_))
         throw std::runtime_error("hnsw payload does not match its header (n, d or M)");
+    relinked_ = 0;
     alg->setEf(std::size_t(ef_));
     impl_->adopt(std::move(alg), std::move(space));
 }

@@ -121,6 +121,10 @@ std::vector<SettingSpec> buildSchema() {
     add({"clutter_removal", T::Bool, 0, 0, "", "Clutter removal", kMaterial,
          "Ignore isolated voxels whose material differs from their neighbours'."},
         MVR_MEMBER(clutterRemoval));
+    add({"surfacenets_smoothing", T::Int, 0, 64, "", "SurfaceNets smoothing", kMaterial,
+         "Smoothing iterations of the SurfaceNets vertices (each stays inside its cube); 0 = edge-crossing means."},
+        MVR_MEMBER(surfaceNetsSmoothing));
+    zeroShows("off");
     {
         SettingSpec s = make({"mip_dimension", T::Int, 0, kBig, "", "MIP dimension", kMip,
                               "The data dimension the mip mode shows; [0, D)."});
@@ -193,7 +197,7 @@ std::vector<SettingSpec> buildSchema() {
          "Memory for one batch of samples; a smaller budget means more, smaller batches."},
         MVR_MEMBER(fullData.memoryBudgetMB));
     add({"full_data.threads", T::Int, 0, 1024, "", "Threads", kFull,
-         "Search threads (0 = all cores; 1 builds indexes deterministically)."},
+         "Search threads (0 = all cores); hnsw graphs build serially (reproducible) unless this is 2 or more."},
         MVR_MEMBER(fullData.threads));
     zeroShows("all cores");
     add({"full_data.skip_masked", T::Bool, 0, 0, "", "Skip masked samples", kFull,

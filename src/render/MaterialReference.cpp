@@ -1,6 +1,7 @@
 #include "render/MaterialReference.h"
 
 #include "render/LinearSample.h"
+#include "render/oracle/ClassificationOracle.h"
 
 #include "core/Error.h"
 #include "core/MarchingCubesTables.h"
@@ -203,12 +204,19 @@ MaterialReference::MaterialReference(const Scene& scene) : scene_(scene), mode_(
     const FloatBox box = shaderClipBox(scene);
     boxLo_ = box.lo;
     boxHi_ = box.hi;
-    ids_ = rasterizeMaterialIds(scene.tf);
-    transitions_ = rasterizeTransitions(scene.tf);
-    materials_ = materialVolume(v, *scene.embedding, ids_);
-    if (mode_ == RenderMode::MaterialMC && scene.settings.clutterRemoval)
-        materials_ = removeIsolatedVoxels(materials_, v.size());
-    if (mode_ == RenderMode::MaterialEmbedded) embedding_ = embeddingVolume(v, *scene.embedding);
+    // The independent classification (render/oracle), never the tables the GPU path uploads.
+    const oracle::TfOracle tf(scene.tf);
+    const oracle::MaterialGrid ids(tf, kMaterialIdSize);
+    ids_ = oracle::toImage(ids);
+    transitions_ = oracle::transitionImage(tf);
+    materials_ = oracle::voxelMaterials(v, *scene.embedding, ids);
+    const bool voxelSurface = mode_ == RenderMode::MaterialMC || mode_ == RenderMode::MaterialSurfaceNets;
+    if (voxelSurface && scene.settings.clutterRemoval) materials_ = oracle::withoutIsolatedVoxels(materials_, size_);
+    // The surface net is the production extraction (core/derived/SurfaceNets), run on the oracle's
+    // material IDs; its own unit tests check it against hand-computed vertices.
+    if (mode_ == RenderMode::MaterialSurfaceNets)
+        net_ = extractSurfaceNet(materials_, v.size(), scene.settings.surfaceNetsSmoothing);
+    if (mode_ == RenderMode::MaterialEmbedded) embedding_ = oracle::voxelEmbedding(v, *scene.embedding);
 }
 
 TwoStepCompositor MaterialReference::compositor() const {
@@ -229,7 +237,7 @@ int MaterialReference::materialAt(const glm::dvec3& p) const {
     // GL_LINEAR with CLAMP_TO_EDGE on (u·o, v·o, o): texel centres at i + ½.
     const glm::dvec4 e = sampleLinear3D<4>(embedding_.data(), size_, p);
     if (e.z < 0.5) return 0;
-    return ids_.at(texelIndex(e.x / e.z, ids_.size), texelIndex(e.y / e.z, ids_.size));
+    return ids_.at(oracle::nearestTexel(e.x / e.z, ids_.size), oracle::nearestTexel(e.y / e.z, ids_.size));
 }
 
 std::optional<glm::dvec3> MaterialReference::findSurface(glm::dvec3 low, const glm::dvec3& stepVec, int iterations,
@@ -348,13 +356,15 @@ glm::dvec4 MaterialReference::castEmbedded(const FloatRay& r, const glm::dvec3& 
     return s.acc;
 }
 
-glm::dvec4 MaterialReference::castMC(const FloatRay& r, const glm::dvec3& eye) const {
+glm::dvec4 MaterialReference::castMC(const FloatRay& r, const glm::dvec3& eye,
+                                     std::vector<MaterialCrossing>* log) const {
     const glm::vec3 p0 = r.origin + r.tEnter * r.dir;
     const float len = r.tExit - r.tEnter;
     const glm::dvec3 dir(r.dir), p0d(p0);
     glm::dvec3 lastNormal = entryNormal(r);
     TwoStepCompositor s = compositor();
     auto crossInto = [&](int to, const glm::dvec3& pos, const glm::dvec3& n) {
+        if (log) log->push_back({s.cur, to, pos, n});
         glm::dvec4 c = s.color(s.cur, to);
         if (s.wantsShading(c)) c = glm::dvec4(phongHeadlight(glm::dvec3(c), pos, n, eye, kPhongSmooth), c.a);
         s.cross(to, c);
@@ -375,10 +385,9 @@ glm::dvec4 MaterialReference::castMC(const FloatRay& r, const glm::dvec3& eye) c
         std::array<int, 8> mats{};
         int index = 0;
         for (int k = 0; k < 8; ++k) {
-            const auto& o = mc::kCornerOffsets[std::size_t(k)];
-            mats[std::size_t(k)] = voxelMaterial(d.cell + glm::ivec3(o[0], o[1], o[2]));
-            if (mats[std::size_t(k)] != s.cur) index |= 1 << k;
+            mats[std::size_t(k)] = voxelMaterial(d.cell + oracle::mcCorner(k));
         }
+        index = oracle::mcCase(mats, s.cur);
         if (index != 0) {
             const int other = majorityOther(mats, s.cur);
             if (index == 255) {
@@ -392,10 +401,8 @@ glm::dvec4 MaterialReference::castMC(const FloatRay& r, const glm::dvec3& eye) c
                 const double segLen = double(tEnd - tStart);
                 const glm::dvec3 origin = glm::dvec3(glm::vec3(d.cell) + 0.5f);
                 auto mid = [&](int e) {
-                    const auto& ec = mc::kEdgeCorners[std::size_t(e)];
-                    const auto& c0 = mc::kCornerOffsets[std::size_t(ec[0])];
-                    const auto& c1 = mc::kCornerOffsets[std::size_t(ec[1])];
-                    return origin + 0.5 * glm::dvec3(c0[0] + c1[0], c0[1] + c1[1], c0[2] + c1[2]);
+                    const std::array<int, 2> ec = oracle::mcEdge(e);
+                    return origin + 0.5 * glm::dvec3(oracle::mcCorner(ec[0]) + oracle::mcCorner(ec[1]));
                 };
                 double ht[3];
                 glm::dvec3 hn[3];
@@ -471,10 +478,28 @@ glm::dvec4 MaterialReference::accumulate(const Camera& camera, int px, int py, i
         case RenderMode::MaterialNN: acc = castNN(r, eye); break;
         case RenderMode::MaterialEmbedded: acc = castEmbedded(r, eye); break;
         case RenderMode::MaterialMC: acc = castMC(r, eye); break;
+        case RenderMode::MaterialSurfaceNets: acc = castSN(r, eye); break;
         default: break;
         }
     }
     return acc;
+}
+
+std::vector<MaterialCrossing> MaterialReference::crossings(const Camera& camera, int px, int py, int width,
+                                                           int height) const {
+    if (mode_ != RenderMode::MaterialMC && mode_ != RenderMode::MaterialSurfaceNets)
+        throw InputError("<scene>", "settings.mode", "material-mc or material-surfacenets (surface crossings)",
+                         std::string(renderModeName(mode_)));
+    const RenderSettings& st = scene_.settings;
+    const FloatRay r = shaderRay(camera, glm::dvec3(boxLo_), glm::dvec3(boxHi_), float(st.stepSize), px, py, width,
+                                 height);
+    std::vector<MaterialCrossing> out;
+    if (r.samples > 0) {
+        const glm::dvec3 eye(glm::vec3(camera.eye));
+        if (mode_ == RenderMode::MaterialMC) castMC(r, eye, &out);
+        else castSN(r, eye, &out);
+    }
+    return out;
 }
 
 } // namespace mvr

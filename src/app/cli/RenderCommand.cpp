@@ -1,5 +1,10 @@
 // `mvr render --scene S.json [--mode M] [--set key=value …] [--size WxH] [--gl osmesa|egl] [--repeat N]
-//            --out out.png`
+//            [--view iso|±x|±y|±z] [--azimuth A] [--elevation E] [--zoom Z] --out out.png`
+//
+// The camera: the scene's (or the default framing, fitted to the image's aspect); --view, --azimuth
+// or --elevation replace it by that view fitted to the drawn voxels (Camera::fitted: the preset's
+// angles, default iso, with the given ones instead); --zoom divides the camera's distance to its
+// target (2 = closer, the object about twice as large).
 //
 // The options (--mode, --size, --gl) are checked before the scene is loaded. The first frame builds
 // the mode's derived resources (colour volume, occupancy, …), so it is reported apart (its GPU time
@@ -9,6 +14,7 @@
 #include "CliCommon.h"
 
 #include "core/Scene.h"
+#include "core/io/AtomicFile.h"
 #include "core/io/Png.h"
 #include "render/HeadlessContext.h"
 #include "render/RenderSession.h"
@@ -29,6 +35,8 @@ Action addRenderCommand(CLI::App& app) {
         std::string scene, mode, size = "512x512", gl, out, roi;
         std::vector<std::string> set;
         int repeat = 1, downsample = 0;
+        std::string view;
+        std::optional<double> azimuth, elevation, zoom;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("--scene", o->scene, "scene JSON")->required();
@@ -46,8 +54,23 @@ Action addRenderCommand(CLI::App& app) {
     cmd->add_option("--downsample", o->downsample,
                     "keep every f-th voxel per axis (the one nearest each f-block's centre), overrides the scene's")
         ->check(CLI::Range(1, VolumeRegion::kMaxDownsample));
+    cmd->add_option("--view", o->view, "view the volume from " + viewPresetChoices() +
+                                           " (iso: the three-quarter view; +x: from the +x side), fitted to the image")
+        ->check(CLI::IsMember([] {
+            std::vector<std::string> names;
+            for (ViewPreset p : kViewPresets) names.emplace_back(viewPresetName(p));
+            return names;
+        }()));
+    cmd->add_option("--azimuth", o->azimuth, "degrees about +y from +z towards +x (default: the view's)")
+        ->check(CLI::Range(-360.0, 360.0));
+    cmd->add_option("--elevation", o->elevation, "degrees towards +y (default: the view's)")
+        ->check(CLI::Range(-90.0, 90.0));
+    cmd->add_option("--zoom", o->zoom, "divide the camera's distance to its target by Z (2 = twice as close)")
+        ->check(CLI::Range(0.01, 100.0));
     return [o]() {
-        // Options first: a typo must not wait for (or be hidden by) loading the scene.
+        // Options first: a typo must not wait for (or be hidden by) loading the scene; an unusable
+        // --out fails now, not after the whole frame was rendered.
+        io::checkWritableTarget(o->out);
         const bool hasMode = !o->mode.empty();
         const RenderMode mode = hasMode ? parseModeOption(o->mode) : RenderMode::NN;
         const auto [w, h] = parseSize(o->size);
@@ -69,9 +92,29 @@ Action addRenderCommand(CLI::App& app) {
         loadSceneData(scene);
         if (hasMode) scene.settings.mode = mode;
         applySettings(scene, o->set);
+        if (isMaterialMode(scene.settings.mode)) { // material modes draw only the transitions
+            const auto& t = scene.tf.transitions();
+            bool visible = false;
+            for (int a = 0; a < t.order() && !visible; ++a)
+                for (int b = 0; b < t.order() && !visible; ++b) visible = t.at(a, b).a > 0.f;
+            if (!visible)
+                std::fprintf(stderr,
+                             "warning: %s: every material transition (transfer_function.transitions) is transparent "
+                             "(absent or α = 0): the %s image shows only the background\n",
+                             o->scene.c_str(), std::string(renderModeName(scene.settings.mode)).c_str());
+        }
         auto ctx = HeadlessContext::create(backend);
         Renderer renderer(ctx->limits());
-        const Camera cam = scene.effectiveCamera();
+        Camera cam = scene.effectiveCamera(double(w) / double(h));
+        if (!o->view.empty() || o->azimuth || o->elevation) {
+            ViewAngles a = viewPresetAngles(parseViewPreset(o->view.empty() ? "iso" : o->view).value());
+            if (o->azimuth) a.azimuthDeg = *o->azimuth;
+            if (o->elevation) a.elevationDeg = *o->elevation;
+            std::vector<glm::dvec3> pts = framingPoints(*scene.volume);
+            if (pts.empty()) pts = framingPoints(scene.volume->size());
+            cam = Camera::fitted(pts, a, double(w) / double(h), 1.0, cam.fovYDeg);
+        }
+        if (o->zoom) cam.eye = cam.target + (cam.eye - cam.target) / *o->zoom;
         std::vector<double> times, prepares; // frames 2..N
         FrameStats st, first;
         if (isFullDataMode(scene.settings.mode)) {

@@ -1,5 +1,7 @@
 #include "core/derived/VoxelTables.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -46,10 +48,11 @@ void embeddingVoxels(const Volume& v, const Embedding& e, std::int64_t first, st
 
 void channelVoxels(const Volume& v, int channel, std::int64_t first, std::int64_t count, float* out) {
     checkVoxelRange(v, first, count);
+    const double s = channelScale(v, channel);
     for (std::int64_t i = first; i < first + count; ++i, out += 2) {
         out[0] = out[1] = 0.f;
         if (v.masked(i)) continue;
-        out[0] = v.voxel(i)[channel];
+        out[0] = float(double(v.voxel(i)[channel]) * s);
         out[1] = 1.f;
     }
 }
@@ -66,6 +69,14 @@ std::vector<float> embeddingVolume(const Volume& v, const Embedding& e) {
     std::vector<float> out(static_cast<std::size_t>(v.voxelCount() * 4));
     embeddingVoxels(v, e, 0, v.voxelCount(), out.data());
     return out;
+}
+
+double channelScale(const Volume& v, int channel) {
+    const ValueRange r = v.range(channel);
+    const double maxAbs = std::max(std::fabs(double(r.min)), std::fabs(double(r.max)));
+    if (maxAbs == 0.0) return 1.0;
+    const int e = std::ilogb(maxAbs);
+    return e >= -40 && e <= 40 ? 1.0 : std::ldexp(1.0, -e);
 }
 
 std::vector<float> channelVolume(const Volume& v, int channel) {

@@ -66,7 +66,7 @@ TEST(VoxelTableSlabs, EachSlabHoldsTheTablesDefinition) {
         ASSERT_EQ(emb[i4 + 1], float(q.y)) << i;
         ASSERT_EQ(emb[i4 + 2], 1.f) << i;
         ASSERT_EQ(emb[i4 + 3], 0.f) << i;
-        ASSERT_EQ(chan[i2], v.voxel(i)[2]) << i;
+        ASSERT_EQ(chan[i2], float(double(v.voxel(i)[2]) * channelScale(v, 2))) << i;
         ASSERT_EQ(chan[i2 + 1], 1.f) << i;
     }
     ASSERT_GT(visible, 0) << "the phantom's TF shows nothing: the colour check would be vacuous";

@@ -1,7 +1,7 @@
 #pragma once
 // Shared fixtures of the pipeline tests: a small phantom, views of it, and an exact CPU oracle
-// (ExactIndex over every unmasked voxel, the same estimator, no skipping) that resolves every
-// planned sample from first principles.
+// (brute force over every unique unmasked voxel vector with its own plain estimator, no index, no
+// skipping) that resolves every planned sample from first principles.
 #include "ann/ExactIndex.h"
 #include "ann/VoxelIndexSource.h"
 #include "core/Phantom.h"
@@ -11,10 +11,15 @@
 #include "pipeline/FullDataPipeline.h"
 #include "pipeline/LabelPositions.h"
 #include "pipeline/PositionResolver.h"
+#include "render/oracle/PlainEstimator.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <unistd.h>
@@ -78,30 +83,40 @@ inline FullDataParams exactParams(int k = 8) {
     return p;
 }
 
-// Every sample of every planned ray resolved by brute force (no strategies, no batches).
+// Every sample of every planned ray resolved by brute force with the plain estimator (no index,
+// no strategies, no batches).
 inline std::vector<glm::vec2> oraclePositions(const Volume& v, const Embedding& e, const RayPlan& plan,
                                               const FullDataParams& params) {
-    const ann::VoxelIndexSource src = ann::VoxelIndexSource::fromVolume(v);
-    const std::vector<float> unique = src.gatherUnique(v);
-    ann::ExactIndex index;
-    index.build(unique.data(), src.uniqueCount(), v.dims(), src.representatives());
-    const LabelPositions pos(v, e, src);
-    const PositionEstimator est(EstimatorParams::from(params));
+    const oracle::PlainEstimator est(v, e, params);
     std::vector<glm::vec2> out(std::size_t(plan.totalSamples), glm::vec2(kAirPosition));
     std::vector<float> x(std::size_t(v.dims()));
-    std::vector<std::int64_t> labels(std::size_t(params.k));
-    std::vector<float> dist(std::size_t(params.k));
     for (const PlannedRay& r : plan.rays) {
         for (std::int32_t i = 0; i < r.samples; ++i) {
             const float o = CpuSampleCollector::sampleAt(v, r.samplePosition(i, plan.view.step), x.data());
             if (o < 0.5f) continue;
-            index.search(x.data(), 1, params.k, labels.data(), dist.data(), 1);
             glm::dvec2 p;
-            if (PositionResolver::estimateFromRow(est, pos, labels.data(), dist.data(), params.k, p))
-                out[std::size_t(r.firstSample + i)] = glm::vec2(p);
+            if (est.estimate(x.data(), p)) out[std::size_t(r.firstSample + i)] = glm::vec2(p);
         }
     }
     return out;
+}
+
+// Positions against the oracle's: the oracle computes distances in double, the index in float, so
+// a position may differ in its last bits (≤ 1e-5), and a neighbour at a float-level distance tie
+// may rank differently (at most `tieFraction` of the samples). Returns a message, empty when they agree.
+inline std::string compareWithOracle(const std::vector<glm::vec2>& got, const std::vector<glm::vec2>& oracle,
+                                     double tieFraction = 0.002) {
+    if (got.size() != oracle.size()) return "sizes differ";
+    std::size_t off = 0, worstAt = 0;
+    double worst = 0;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+        const double d = std::max(std::abs(double(got[i].x) - oracle[i].x), std::abs(double(got[i].y) - oracle[i].y));
+        if (d > 1e-5) ++off;
+        if (d > worst) worst = d, worstAt = i;
+    }
+    if (double(off) <= tieFraction * double(got.size())) return "";
+    return std::to_string(off) + " of " + std::to_string(got.size()) + " positions differ by > 1e-5 (worst " +
+           std::to_string(worst) + " at sample " + std::to_string(worstAt) + ")";
 }
 
 inline std::vector<glm::dvec4> compositeAll(const RayCompositor& c, const RayPlan& plan,
