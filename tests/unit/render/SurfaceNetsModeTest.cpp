@@ -89,12 +89,15 @@ TEST_P(SurfaceNetsMode, OnlyAMaterialAssignmentChangeRebuildsTheSurface) {
     r.render(s, test::orbitCamera(20, 80, -10, 1.5), 32, 24);
     EXPECT_EQ(changed(before, r.buildCounts()), (Counts{{"transitions", 1}}));
     before = r.buildCounts();
-    // Region colour edit: nothing.
+    // Region colour edit: no material table (the matrix cells that follow the region's colour,
+    // docs/decisions.md K4, may rebuild the transition texture, nothing else).
     Rgba c = s.tf.region(1).color;
     c.g = 1.f - c.g;
     s.tf.setRegionColor(1, c);
     r.render(s, cam, 32, 24);
-    EXPECT_EQ(changed(before, r.buildCounts()), Counts{});
+    Counts colourEdit = changed(before, r.buildCounts());
+    colourEdit.erase("transitions");
+    EXPECT_EQ(colourEdit, Counts{});
     before = r.buildCounts();
     // Region geometry edit (a new material assignment): the IDs, the material volume, the surface.
     TfRegion g = s.tf.region(1);
