@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include <QLabel>
+#include <QScrollArea>
 #include <QTimer>
 #include <QVBoxLayout>
 
@@ -150,11 +151,17 @@ void MvrViewPlugin::init() {
 
     settings_ = new SettingsActions(this, doc_.get());
     auto* tfAction = new EditorAction(this, "Transfer function", [this](QWidget* parent) {
-        auto* editor = new ui::TfEditorWidget(doc_.get(), parent);
+        // In a scroll area, as in mvr-studio's dock: the canvas (the main work surface) then takes
+        // the panel's width and the controls below it scroll instead of squeezing it.
+        auto* scroll = new QScrollArea(parent);
+        scroll->setWidgetResizable(true);
+        scroll->setFrameShape(QFrame::NoFrame);
+        auto* editor = new ui::TfEditorWidget(doc_.get(), scroll);
+        scroll->setWidget(editor);
         connect(editor->canvas(), &ui::TfCanvas::selectionChanged, this, [this](int region) {
             if (region >= 0) selectionRegion_.setValue(region + 1);
         });
-        return editor;
+        return static_cast<QWidget*>(scroll);
     });
     auto* materialAction = new EditorAction(
         this, "Material matrix", [this](QWidget* parent) { return new ui::MaterialMatrixWidget(doc_.get(), parent); });
@@ -429,7 +436,14 @@ void MvrViewPlugin::setViewSize(int width, int height) {
     }
 }
 
-QImage MvrViewPlugin::grabView() { return view_ ? view_->grabFramebuffer() : QImage(); }
+QImage MvrViewPlugin::grabView() {
+    if (!view_) return {};
+    QImage img = view_->grabFramebuffer();
+    // A mode whose first frame builds tables paints its busy indicator over the held image first
+    // and renders the frame in the next paint: grab until that frame is there (VolumeViewWidget.h).
+    for (int i = 0; i < 20 && !view_->busyText().isEmpty(); ++i) img = view_->grabFramebuffer();
+    return img;
+}
 
 QObject* MvrViewPlugin::progressTask() const { return task_; }
 

@@ -70,6 +70,7 @@ public:
     Q_INVOKABLE int renderAttempts() const;
     // Gives the view a fixed size in pixels (0 = free again).
     Q_INVOKABLE void setViewSize(int width, int height);
+    // The view's current image (the frame of the current scene, not a busy indicator over the last one).
     Q_INVOKABLE QImage grabView();
     // The ManiVault task that shows the full-data runs' progress (abort = cancel), and whether a run goes.
     Q_INVOKABLE QObject* progressTask() const;

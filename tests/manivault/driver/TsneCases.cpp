@@ -307,6 +307,7 @@ void caseUserFlow() {
     s.tf = clusterBoxes(Embedding(exportXy(out), "t-SNE"));
     s.settings.mode = RenderMode::Embedded;
     s.settings.background = {0.12f, 0.12f, 0.14f, 1.f};
+    s.camera.reset(); // the view frames the volume for its own size (and again after the docks are arranged)
     check(s.tf.regionCount() >= 2, QString("a first TF: %1 regions around the t-SNE clusters").arg(s.tf.regionCount()));
     const QString e = call<QString>(v, "applySceneJson", Q_ARG(QString, QString::fromStdString(sceneToJson(s).dump())));
     check(e.isEmpty(), "the TF applies (" + e + ")");
