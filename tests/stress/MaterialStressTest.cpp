@@ -27,18 +27,12 @@ namespace mvr {
 namespace {
 
 using test::GlContextTest;
+using test::labelsWhere;
 
 constexpr RenderMode kModes[] = {RenderMode::MaterialNN, RenderMode::MaterialEmbedded, RenderMode::MaterialMC,
                                  RenderMode::MaterialSurfaceNets};
 constexpr int kModeCount = int(std::size(kModes));
 
-std::vector<std::uint8_t> labelsWhere(VolumeSize s, const std::function<int(int, int, int)>& f) {
-    std::vector<std::uint8_t> l(std::size_t(s.x) * s.y * s.z);
-    for (int z = 0; z < s.z; ++z)
-        for (int y = 0; y < s.y; ++y)
-            for (int x = 0; x < s.x; ++x) l[std::size_t(x + s.x * (y + s.y * z))] = std::uint8_t(f(x, y, z));
-    return l;
-}
 
 // Every transition visible and distinct: interiors translucent, interfaces half opaque, so every
 // crossing and segment shows in the image.

@@ -19,15 +19,9 @@ namespace mvr {
 namespace {
 
 using test::GlContextTest;
+using test::labelsWhere;
 using test::labelScene;
 
-std::vector<std::uint8_t> labelsWhere(VolumeSize s, const std::function<int(int, int, int)>& f) {
-    std::vector<std::uint8_t> l(std::size_t(s.x) * s.y * s.z);
-    for (int z = 0; z < s.z; ++z)
-        for (int y = 0; y < s.y; ++y)
-            for (int x = 0; x < s.x; ++x) l[std::size_t(x + s.x * (y + s.y * z))] = std::uint8_t(f(x, y, z));
-    return l;
-}
 
 // Looking down −z at the centre of the x/y extent from `height` above; with an odd image the
 // centre pixel's ray is exactly the axis.

@@ -14,17 +14,9 @@ namespace mvr {
 namespace {
 
 using test::GlContextTest;
-using Counts = std::map<std::string, int>;
+using test::Counts;
+using test::changed;
 
-Counts changed(const Counts& before, const Counts& after) {
-    Counts d;
-    for (const auto& [name, n] : after) {
-        const auto it = before.find(name);
-        const int prev = it == before.end() ? 0 : it->second;
-        if (n != prev) d[name] = n - prev;
-    }
-    return d;
-}
 
 using MaterialTablesTest = GlContextTest;
 

@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -109,6 +111,29 @@ inline io::Image8 toImage8(const std::vector<float>& f, int w, int h) {
         img.rgba[i] = std::uint8_t(std::lround(v * 255.f));
     }
     return img;
+}
+
+
+// The renderer's derived-table build counts (Renderer::buildCounts) and the tables whose count
+// differs between two snapshots, with the increment.
+using Counts = std::map<std::string, int>;
+inline Counts changed(const Counts& before, const Counts& after) {
+    Counts d;
+    for (const auto& [name, n] : after) {
+        const auto it = before.find(name);
+        const int prev = it == before.end() ? 0 : it->second;
+        if (n != prev) d[name] = n - prev;
+    }
+    return d;
+}
+
+// A label per voxel from f(x, y, z), x fastest.
+inline std::vector<std::uint8_t> labelsWhere(VolumeSize s, const std::function<int(int, int, int)>& f) {
+    std::vector<std::uint8_t> l(std::size_t(s.x) * s.y * s.z);
+    for (int z = 0; z < s.z; ++z)
+        for (int y = 0; y < s.y; ++y)
+            for (int x = 0; x < s.x; ++x) l[std::size_t(x + s.x * (y + s.y * z))] = std::uint8_t(f(x, y, z));
+    return l;
 }
 
 } // namespace mvr::test

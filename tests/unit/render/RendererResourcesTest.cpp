@@ -2,6 +2,7 @@
 // switching modes back and forth reuses what was built. Also: empty-space skipping never changes
 // a pixel (bit-exact float images with it on and off).
 #include "GlTestContext.h"
+#include "MaterialTestUtil.h"
 
 #include "core/Phantom.h"
 #include "render/GpuTable.h"
@@ -18,7 +19,8 @@ namespace mvr {
 namespace {
 
 using test::GlContextTest;
-using Counts = std::map<std::string, int>;
+using test::Counts;
+using test::changed;
 
 constexpr int kW = 64, kH = 64;
 
@@ -36,16 +38,6 @@ Scene phantomScene(int size = 32, int dims = 4) {
     return s;
 }
 
-// Every table whose count differs between `before` and `after`, with the increment.
-Counts changed(const Counts& before, const Counts& after) {
-    Counts d;
-    for (const auto& [name, n] : after) {
-        const auto it = before.find(name);
-        const int prev = it == before.end() ? 0 : it->second;
-        if (n != prev) d[name] = n - prev;
-    }
-    return d;
-}
 
 int regionIndex(const TransferFunction& tf, PhantomLabel label) {
     for (int i = 0; i < tf.regionCount(); ++i)

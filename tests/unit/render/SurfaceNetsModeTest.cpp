@@ -23,25 +23,11 @@ namespace mvr {
 namespace {
 
 using test::GlContextTest;
-using Counts = std::map<std::string, int>;
+using test::labelsWhere;
+using test::Counts;
+using test::changed;
 
-Counts changed(const Counts& before, const Counts& after) {
-    Counts d;
-    for (const auto& [name, n] : after) {
-        const auto it = before.find(name);
-        const int prev = it == before.end() ? 0 : it->second;
-        if (n != prev) d[name] = n - prev;
-    }
-    return d;
-}
 
-std::vector<std::uint8_t> labelsWhere(VolumeSize s, const std::function<int(int, int, int)>& f) {
-    std::vector<std::uint8_t> l(std::size_t(s.x) * s.y * s.z);
-    for (int z = 0; z < s.z; ++z)
-        for (int y = 0; y < s.y; ++y)
-            for (int x = 0; x < s.x; ++x) l[std::size_t(x + s.x * (y + s.y * z))] = std::uint8_t(f(x, y, z));
-    return l;
-}
 
 // Every crossing visible and translucent (ERT never ends a ray early); interiors clear.
 void translucentTransitions(TransferFunction& tf) {
