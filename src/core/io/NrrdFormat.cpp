@@ -195,8 +195,12 @@ void precheckDataFileField(const std::filesystem::path& header) {
         }
         // Teem formats a line it cannot parse into a fixed 1 025-byte message buffer (biffAddf):
         // a longer field line smashes its stack. No field of a 3-D/4-D header needs that much;
-        // comments and key/value pairs (":=", e.g. the channel names) are not limited.
-        if (line.size() > kMaxHeaderLine && line[0] != '#' && line.find(":=") == std::string::npos)
+        // comments and key/value pairs (e.g. the channel names) are not limited. A key/value
+        // pair is a line whose ":=" comes before any ": " — "type: …:=…" is a (bad) field line,
+        // and a long one crashed Teem the same way (found by the fuzz run).
+        const std::size_t assign = line.find(":="), fieldSep = line.find(": ");
+        const bool keyValue = assign != std::string::npos && (fieldSep == std::string::npos || assign < fieldSep);
+        if (line.size() > kMaxHeaderLine && line[0] != '#' && !keyValue)
             throw InputError(header.string(), "header",
                              "header lines of at most " + std::to_string(kMaxHeaderLine) + " characters",
                              "a line of " + std::to_string(line.size()) + " characters: '" +

@@ -52,6 +52,12 @@ TEST_F(HostileInputTest, NrrdLongFieldLineAndBadMagicAreRefusedBeforeTeem) {
     writeFile(path("k.nrrd"), "NRRD0004\n# " + std::string(2000, 'c') + "\ntype: float\ndimension: 3\nsizes: 1 1 1\n" + names +
                                   "\nencoding: ascii\n\n1.5\n");
     EXPECT_FLOAT_EQ(readNrrdVolume(path("k.nrrd")).values()[0], 1.5f);
+    // Found by the CI fuzz run: a long field line that holds ":=" after its "type: " is a field line
+    // to Teem (a key/value pair has its ":=" first) and crashed it the same way.
+    const fs::path a = kRegress / "nrrd-long-field-with-assign.nrrd";
+    const auto ea = expectInputError([&] { readNrrdVolume(a); }, a, "header");
+    ASSERT_TRUE(ea);
+    EXPECT_TRUE(contains(ea->what(), "at most 512 characters")) << ea->what();
 }
 
 // Found by fuzz_nrrd under LeakSanitizer: a corrupt gzip-encoded NRRD leaked zlib's state in Teem
