@@ -120,11 +120,45 @@ std::vector<std::string> channelNames(const nifti_image& nim, std::int64_t dims)
     return {};
 }
 
+// nifticlib decides a header's byte order from dim[0] and recurses without end (a stack overflow,
+// found by the fuzz run) on a header whose dim[0] is out of [1, 7] in both orders. The header is
+// checked here first, in the byte order its sizeof_hdr (348: NIfTI-1, 540: NIfTI-2) gives.
+void checkHeaderBeforeNiftiLib(const std::string& file) {
+    gzFile g = gzopen(file.c_str(), "rb"); // reads plain files as they are
+    if (!g) return;                        // nifticlib says why
+    unsigned char h[80] = {};
+    const int got = gzread(g, h, sizeof h);
+    gzclose(g);
+    if (got < 4) return; // "short header read", nifticlib's own check
+    auto i32 = [&](int at, bool big) {
+        std::uint32_t v = 0;
+        for (int k = 0; k < 4; ++k) v |= std::uint32_t(h[at + (big ? 3 - k : k)]) << (8 * k);
+        return std::int32_t(v);
+    };
+    auto i64 = [&](int at, bool big) {
+        std::uint64_t v = 0;
+        for (int k = 0; k < 8; ++k) v |= std::uint64_t(h[at + (big ? 7 - k : k)]) << (8 * k);
+        return std::int64_t(v);
+    };
+    auto i16 = [&](int at, bool big) { return std::int16_t(big ? (h[at] << 8 | h[at + 1]) : (h[at + 1] << 8 | h[at])); };
+    for (bool big : {false, true}) {
+        const std::int32_t size = i32(0, big);
+        if (size != 348 && size != 540) continue;
+        const std::int64_t dim0 = size == 348 ? (got >= 42 ? i16(40, big) : 1) : (got >= 24 ? i64(16, big) : 1);
+        if (dim0 < 1 || dim0 > 7)
+            throw InputError(file, "dim[0]", "a dimension count in [1, 7]", std::to_string(dim0));
+        return;
+    }
+    throw InputError(file, "header", "a NIfTI-1 or NIfTI-2 header (sizeof_hdr 348 or 540, in either byte order)",
+                     "sizeof_hdr " + std::to_string(i32(0, false)));
+}
+
 } // namespace
 
 Volume readNiftiVolume(const std::filesystem::path& p) {
     const std::string file = p.string();
     regularFileSize(p); // a clear "no such file" before nifticlib's own message
+    checkHeaderBeforeNiftiLib(file);
 
     // Header only: sizes are validated before nifticlib allocates the data.
     NiftiImagePtr nim(nifti_image_read(file.c_str(), 0));

@@ -60,6 +60,13 @@ TEST_F(HostileInputTest, NrrdLongFieldLineAndBadMagicAreRefusedBeforeTeem) {
     EXPECT_TRUE(contains(ea->what(), "at most 512 characters")) << ea->what();
 }
 
+// Found by the CI fuzz run (fuzz_nifti): a NIfTI-2 header whose dim[0] is out of [1, 7] in both
+// byte orders sent nifticlib into endless recursion (a stack overflow); refused before nifticlib.
+TEST_F(HostileInputTest, NiftiDim0OutOfRangeInBothOrdersIsRefusedBeforeNiftiLib) {
+    const fs::path f = kRegress / "nifti2-dim0-both-orders.nii.gz";
+    expectInputError([&] { readNiftiVolume(f); }, f, "dim[0]");
+}
+
 // Found by fuzz_nrrd under LeakSanitizer: a corrupt gzip-encoded NRRD leaked zlib's state in Teem
 // (its decoder returns without closing the stream); the stream is checked before Teem reads it.
 TEST_F(HostileInputTest, NrrdCorruptGzipIsAnInputErrorBeforeTeem) {
