@@ -7,7 +7,7 @@
 # usage: run_fuzz.sh BIN NAME SRC_DIR BUILD_DIR SECONDS
 set -uo pipefail
 bin=$1 name=$2 src=$3 build=$4 secs=$5
-work="$build/work/$name"
+work="$build/runs/$name" # the run's scratch corpus and log
 art="$build/artifacts/$name"
 rm -rf "$work"
 mkdir -p "$work/corpus" "$art"
