@@ -533,7 +533,7 @@ RenderSettings settingsFromJson(StrictObject o) {
 void applySettingAssignment(RenderSettings& r, std::string_view assignment, const std::string& source) {
     const std::size_t eq = assignment.find('=');
     if (eq == std::string_view::npos)
-        throw InputError(source, "--set", "key=value", std::string(assignment));
+        throw InputError(source, "assignment", "key=value", std::string(assignment));
     const std::string key(trim(assignment.substr(0, eq)));
     const std::string_view text = assignment.substr(eq + 1);
     if (key == "full_data.preset") {
@@ -550,7 +550,7 @@ void applySettingAssignment(RenderSettings& r, std::string_view assignment, cons
     if (!s) {
         std::string keys;
         for (const SettingSpec& x : settingsSchema()) keys += (keys.empty() ? "" : ", ") + std::string(x.key);
-        throw InputError(source, "--set " + key, "a setting key (" + keys + ", full_data.preset)", key);
+        throw InputError(source, "key", "a setting key (" + keys + ", full_data.preset)", key);
     }
     std::string why;
     const std::optional<SettingValue> v = parseSettingValue(*s, text, &why);

@@ -103,3 +103,9 @@ foreach(check view info progress-log progress-terminal)
                    ${MVR_TEST_GL_BACKEND} "${PROJECT_SOURCE_DIR}")
   set_tests_properties(cli.${check} PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT "XDG_CACHE_HOME=${out}/cache-${check}")
 endforeach()
+# A bad --set names the option once, the part of the assignment that is wrong and what was expected
+# (it said "--set: --set: field '--set foo'").
+add_test(NAME cli.set.message-names-once
+         COMMAND sh -c "rm -rf '${out}/set' && mkdir -p '${out}/set' && cd '${out}/set' && '${mvr}' phantom --out p --size 6 --dims 2 >/dev/null && \
+           for a in foo=1 mode step_size=-1; do if '${mvr}' render --scene p/scene.json --set \"\$a\" --out a.png > \"\$a.log\" 2>&1; then exit 1; fi; cat \"\$a.log\"; test \$(grep -o -- '--set:' \"\$a.log\" | wc -l) -eq 1 || exit 1; done; \
+           grep -q \"field 'key': expected a setting key\" foo=1.log && grep -q \"field 'assignment': expected key=value, found mode\" mode.log && grep -q \"field 'settings.step_size'\" step_size=-1.log && test ! -e a.png")

@@ -37,7 +37,7 @@ void checkSettingAssignments(const std::vector<std::string>& assignments) {
         try {
             applySettingAssignment(scratch, a, "--set");
         } catch (const InputError& e) {
-            throw CLI::ValidationError("--set", e.what());
+            throw CLI::ValidationError(std::string(e.what())); // already names "--set" (its source)
         }
     }
 }
