@@ -1,6 +1,7 @@
 #include "render/MaterialReference.h"
 
 #include "render/LinearSample.h"
+#include "render/OracleTriangleHits.h"
 #include "render/oracle/ClassificationOracle.h"
 
 #include "core/Error.h"
@@ -404,56 +405,33 @@ glm::dvec4 MaterialReference::castMC(const FloatRay& r, const glm::dvec3& eye,
                     const std::array<int, 2> ec = oracle::mcEdge(e);
                     return origin + 0.5 * glm::dvec3(oracle::mcCorner(ec[0]) + oracle::mcCorner(ec[1]));
                 };
-                double ht[3];
-                glm::dvec3 hn[3];
-                int hits = 0;
+                struct McHit {
+                    double t;
+                    glm::dvec3 n;
+                };
+                oracle_hits::SortedHits<McHit, 3> hits;
                 const auto& row = mc::kTriTable[std::size_t(index)];
                 for (int k = 0; k < 15; k += 3) {
                     if (row[std::size_t(k)] < 0) break;
                     const glm::dvec3 q0 = mid(row[std::size_t(k)]), q1 = mid(row[std::size_t(k + 1)]),
                                      q2 = mid(row[std::size_t(k + 2)]);
-                    // Möller–Trumbore (material_mc.frag triangleHit).
-                    const glm::dvec3 e1 = q1 - q0, e2 = q2 - q0;
-                    const glm::dvec3 pv = glm::cross(dir, e2);
-                    const double det = glm::dot(e1, pv);
-                    if (std::abs(det) < 1e-4) continue;
-                    const double inv = 1.0 / det;
-                    const glm::dvec3 tv = a - q0;
-                    const double u = glm::dot(tv, pv) * inv;
-                    if (u < -1e-6 || u > 1.0 + 1e-6) continue;
-                    const glm::dvec3 qv = glm::cross(tv, e1);
-                    const double vv = glm::dot(dir, qv) * inv;
-                    if (vv < -1e-6 || u + vv > 1.0 + 1e-6) continue;
-                    const double t = glm::dot(e2, qv) * inv;
-                    if (!(t > 1e-5 && t <= segLen)) continue;
-                    bool dup = false;
-                    for (int h = 0; h < hits; ++h) dup = dup || std::abs(ht[h] - t) < 1e-5;
-                    if (dup) continue;
+                    // Möller–Trumbore with material_mc.frag triangleHit's tolerances.
+                    glm::dvec3 bary(0.0);
+                    const double t = oracle_hits::triangleHit(a, dir, q0, q1, q2, {1e-4, 1e-6}, bary);
+                    if (!(t > 1e-5 && t <= segLen) || hits.nearKept(t, 1e-5)) continue;
                     glm::dvec3 nrm = glm::cross(q1 - q0, q2 - q0);
                     const double nl = glm::length(nrm);
                     nrm = nl > 1e-12 ? nrm / nl : lastNormal;
                     if (glm::dot(nrm, dir) > 0.0) nrm = -nrm;
-                    int pos = hits;
-                    while (pos > 0 && ht[pos - 1] > t) {
-                        if (pos < 3) {
-                            ht[pos] = ht[pos - 1];
-                            hn[pos] = hn[pos - 1];
-                        }
-                        --pos;
-                    }
-                    if (pos < 3) {
-                        ht[pos] = t;
-                        hn[pos] = nrm;
-                        hits = std::min(hits + 1, 3);
-                    }
+                    hits.insert({t, nrm}, 1e-5);
                 }
                 const int here = s.cur;
-                for (int h = 0; h < hits; ++h) {
-                    const double th = double(tStart) + ht[h];
+                for (int h = 0; h < hits.count; ++h) {
+                    const double th = double(tStart) + hits.hit[h].t;
                     s.interiorOver(th - tLast);
                     tLast = th;
-                    crossInto(h % 2 == 0 ? other : here, p0d + th * dir, hn[h]);
-                    lastNormal = hn[h];
+                    crossInto(h % 2 == 0 ? other : here, p0d + th * dir, hits.hit[h].n);
+                    lastNormal = hits.hit[h].n;
                     if (s.done()) break;
                 }
             }

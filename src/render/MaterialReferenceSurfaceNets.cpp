@@ -2,6 +2,7 @@
 // common/surface_net.glsl and common/triangle_hit.glsl. The traversal is evaluated in float (as
 // for material-mc), the triangle tests, normals, shading and compositing in double.
 #include "render/MaterialReference.h"
+#include "render/OracleTriangleHits.h"
 
 #include "core/RayGeometry.h"
 
@@ -16,32 +17,13 @@ using namespace material;
 
 namespace {
 
-constexpr double kSnParallel = 1e-7;
-constexpr double kMtBaryEps = 1e-6;
+constexpr oracle_hits::TriangleTolerance kSnTriangle{1e-7, 1e-6}; // common/triangle_hit.glsl
 constexpr double kMtMinT = 1e-5;
 constexpr double kMtDuplicate = 1e-5;
 constexpr int kSnMaxHits = 4;
 
 glm::ivec3 clampCube(const SurfaceNet& net, const glm::ivec3& c) {
     return glm::clamp(c, glm::ivec3(-1), net.cells - 2);
-}
-
-// triangleHitBary: t or −1; bary = (u, v, det).
-double triangleHitBary(const glm::dvec3& o, const glm::dvec3& dir, const glm::dvec3& v0, const glm::dvec3& v1,
-                       const glm::dvec3& v2, glm::dvec3& bary) {
-    const glm::dvec3 e1 = v1 - v0, e2 = v2 - v0;
-    const glm::dvec3 pv = glm::cross(dir, e2);
-    const double det = glm::dot(e1, pv);
-    if (std::abs(det) < kSnParallel) return -1.0;
-    const double inv = 1.0 / det;
-    const glm::dvec3 tv = o - v0;
-    const double u = glm::dot(tv, pv) * inv;
-    if (u < -kMtBaryEps || u > 1.0 + kMtBaryEps) return -1.0;
-    const glm::dvec3 qv = glm::cross(tv, e1);
-    const double v = glm::dot(dir, qv) * inv;
-    if (v < -kMtBaryEps || u + v > 1.0 + kMtBaryEps) return -1.0;
-    bary = {u, v, det};
-    return glm::dot(e2, qv) * inv;
 }
 
 struct Hit {
@@ -103,8 +85,7 @@ glm::dvec4 MaterialReference::castSN(const FloatRay& r, const glm::dvec3& eye,
         if (pattern != 0) {
             const glm::dvec3 a(p0 + tStart * r.dir);
             const double segLen = double(tEnd - tStart);
-            Hit hits[kSnMaxHits];
-            int count = 0;
+            oracle_hits::SortedHits<Hit, kSnMaxHits> hits;
             for (int k = 0; k < 12; ++k) {
                 if (!(pattern >> k & 1)) continue;
                 const auto ring = surfacenet::quadCubes(surfacenet::edgeLowVoxel(cube, k), surfacenet::edgeAxis(k));
@@ -112,25 +93,13 @@ glm::dvec4 MaterialReference::castSN(const FloatRay& r, const glm::dvec3& eye,
                 for (int j = 0; j < 4; ++j) q[j] = vertex(ring[std::size_t(j)]);
                 for (int tri = 0; tri < 2; ++tri) {
                     glm::dvec3 bary(0.0);
-                    const double t = triangleHitBary(a, dir, q[0], q[1 + tri], q[2 + tri], bary);
+                    const double t = oracle_hits::triangleHit(a, dir, q[0], q[1 + tri], q[2 + tri], kSnTriangle, bary);
                     if (!(t > kMtMinT && t <= segLen)) continue;
-                    bool dup = false;
-                    for (int h = 0; h < count; ++h) dup = dup || std::abs(hits[h].t - t) < kMtDuplicate;
-                    if (dup) continue;
-                    const Hit hit{t, k, tri, bary.z < 0.0, {bary.x, bary.y}};
-                    int pos = count;
-                    while (pos > 0 && hits[pos - 1].t > t) {
-                        if (pos < kSnMaxHits) hits[pos] = hits[pos - 1];
-                        --pos;
-                    }
-                    if (pos < kSnMaxHits) {
-                        hits[pos] = hit;
-                        count = std::min(count + 1, kSnMaxHits);
-                    }
+                    hits.insert(Hit{t, k, tri, bary.z < 0.0, {bary.x, bary.y}}, kMtDuplicate);
                 }
             }
-            for (int h = 0; h < count; ++h) {
-                const Hit& hit = hits[h];
+            for (int h = 0; h < hits.count; ++h) {
+                const Hit& hit = hits.hit[h];
                 const auto pair = surfacenet::faceMaterials(materials_, scene_.volume->size(), cube, hit.edge);
                 const int far = hit.high ? pair[1] : pair[0];
                 if (far == s.cur) continue;
