@@ -85,6 +85,29 @@ void SceneDocument::setScene(Scene s, const QString& filePath) {
     emit cameraChanged();
 }
 
+void SceneDocument::setRegionData(const VolumeRegion& region, std::shared_ptr<const Volume> volume,
+                                  std::shared_ptr<const Embedding> embedding, std::optional<Camera> camera) {
+    Scene next = scene_;
+    next.region = region;
+    next.volume = std::move(volume);
+    next.embedding = std::move(embedding);
+    next.camera = std::move(camera);
+    checkSceneData(next, next.name.empty() ? "<scene>" : next.name);
+    if (!next.volume || !next.embedding) throw InputError(next.name, "volume", "loaded data", "none");
+    if (next.camera) next.camera->validate();
+    cameraIsFraming_ = !next.camera;
+    if (cameraIsFraming_) next.camera = Camera::framing(*next.volume);
+    scene_ = std::move(next);
+    ++mergeSerial_; // no drag merges across the switch
+    lastMergeKey_ = 0;
+    viewDirty_ = true;
+    updateDirty();
+    emit dataChanged();
+    emit tfChanged();
+    emit settingsChanged();
+    emit cameraChanged();
+}
+
 void SceneDocument::loadFile(const QString& sceneJson) {
     Scene s = loadScene(fs::path(pathString(sceneJson)));
     setScene(std::move(s), sceneJson);

@@ -14,6 +14,8 @@
 #include <QUndoStack>
 
 #include <functional>
+#include <memory>
+#include <optional>
 
 namespace mvr::ui {
 
@@ -35,6 +37,13 @@ public:
     void setScene(Scene s, const QString& filePath = {});
     // Each loader either replaces the scene or throws InputError and changes nothing.
     void loadFile(const QString& sceneJson);
+    // Shows another region or level of the same files (RegionOfInterestLoader): region, volume and
+    // embedding replaced; TF, settings, file path and undo history kept (the TF is the same at every
+    // level: a region's embedding keeps the file's bounds). `camera` absent = the framing of the new
+    // volume. Marks the document dirty (the file no longer says what is shown). Checked like
+    // setScene (InputError, nothing changes); emits every signal.
+    void setRegionData(const VolumeRegion& region, std::shared_ptr<const Volume> volume,
+                       std::shared_ptr<const Embedding> embedding, std::optional<Camera> camera = std::nullopt);
     void loadData(const QString& volumeFile, const QString& embeddingFile, const QString& maskFile = {});
     void newPhantom(const PhantomParams& p);
     // Writes the scene JSON (TF, camera, settings; data files are referenced, not rewritten).

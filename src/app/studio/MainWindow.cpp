@@ -2,6 +2,8 @@
 
 #include "ui/FullDataProgressWidget.h"
 #include "ui/MaterialMatrixWidget.h"
+#include "ui/RegionOfInterestDialog.h"
+#include "ui/RegionOfInterestLoader.h"
 #include "ui/SceneDocument.h"
 #include "ui/SettingsPanel.h"
 #include "ui/TfEditorWidget.h"
@@ -78,6 +80,7 @@ constexpr int kMaxRecentFiles = 8;
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     doc_ = new ui::SceneDocument(this);
     view_ = new ui::VolumeViewWidget(doc_, this);
+    regions_ = new ui::RegionOfInterestLoader(doc_, this);
     setCentralWidget(view_);
 
     tfEditor_ = new ui::TfEditorWidget(doc_);
@@ -224,6 +227,20 @@ void MainWindow::buildMenus() {
     view->addSeparator();
     view->addAction(tr("Reset &layout"), this, &MainWindow::resetLayout);
 
+    QMenu* volume = menuBar()->addMenu(tr("V&olume"));
+    volume->addAction(tr("Load &region…"), QKeySequence(Qt::CTRL | Qt::Key_R), this, &MainWindow::loadRegionDialog)
+        ->setObjectName(QStringLiteral("load-region"));
+    QAction* back = volume->addAction(tr("&Back to overview"), QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_R), regions_,
+                                      &ui::RegionOfInterestLoader::backToOverview);
+    back->setObjectName(QStringLiteral("back-to-overview"));
+    back->setEnabled(false);
+    connect(regions_, &ui::RegionOfInterestLoader::overviewChanged, back, &QAction::setEnabled);
+    connect(regions_, &ui::RegionOfInterestLoader::stageChanged, this, [this](const QString& m) { statusBar()->showMessage(m); });
+    connect(regions_, &ui::RegionOfInterestLoader::finished, this, [this](bool ok, const QString& m) {
+        if (ok) statusBar()->showMessage(tr("Showing %1").arg(m));
+        else report(tr("Cannot load the region"), m);
+    });
+
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     help->addAction(tr("&Keyboard shortcuts"), QKeySequence(Qt::Key_F1), this, [this] {
         lastInfo_ = shortcutsText();
@@ -309,6 +326,8 @@ void MainWindow::updateTitle() {
     const ui::SceneDocument& d = *doc_;
     QString name = d.filePath().isEmpty() ? QString::fromStdString(d.scene().name) : QFileInfo(d.filePath()).fileName();
     if (name.isEmpty()) name = tr("untitled");
+    if (d.hasData() && !d.scene().region.whole()) // which part and level is shown
+        name += QStringLiteral(" [%1]").arg(ui::RegionOfInterestLoader::describe(d.scene().region, d.scene().volume->size()));
     setWindowTitle(tr("%1[*] — mvr-studio").arg(name));
     setWindowModified(d.isDirty());
 }
@@ -448,6 +467,11 @@ void MainWindow::openDataDialog() {
     connect(buttons, &QDialogButtonBox::rejected, &dlg, &QDialog::reject);
     if (dlg.exec() != QDialog::Accepted) return;
     openData(volume->text().trimmed(), embedding->text().trimmed(), mask->text().trimmed());
+}
+
+void MainWindow::loadRegionDialog() {
+    ui::RegionOfInterestDialog dlg(regions_, this);
+    dlg.exec();
 }
 
 void MainWindow::newPhantomDialog() {

@@ -20,6 +20,7 @@ class QMenu;
 namespace mvr::ui {
 class FullDataProgressWidget;
 class MaterialMatrixWidget;
+class RegionOfInterestLoader;
 class SceneDocument;
 class SettingsPanel;
 class TfEditorWidget;
@@ -39,6 +40,8 @@ public:
     ui::TfEditorWidget* tfEditor() const { return tfEditor_; }
     ui::MaterialMatrixWidget* materialMatrix() const { return matrix_; }
     ui::SettingsPanel* settingsPanel() const { return settings_; }
+    // Volume ▸ Load region… / Back to overview (src/ui/RegionOfInterestLoader.h).
+    ui::RegionOfInterestLoader* regionLoader() const { return regions_; }
     QDockWidget* tfDock() const { return tfDock_; }
     // In the status bar while a full-data run is in progress: stage, progress, Cancel.
     ui::FullDataProgressWidget* runProgress() const { return progress_; }
@@ -84,6 +87,7 @@ private:
     void openSceneDialog();
     void openDataDialog();
     void newPhantomDialog();
+    void loadRegionDialog();
     bool confirmDiscard();
     void commitPendingEdit(); // the focused field's typed value, before a save or a discard prompt
 
@@ -93,6 +97,7 @@ private:
     ui::MaterialMatrixWidget* matrix_ = nullptr;
     ui::SettingsPanel* settings_ = nullptr;
     ui::FullDataProgressWidget* progress_ = nullptr;
+    ui::RegionOfInterestLoader* regions_ = nullptr;
     QDockWidget* tfDock_ = nullptr;
     QDockWidget* matrixDock_ = nullptr;
     QDockWidget* settingsDock_ = nullptr;
