@@ -71,15 +71,15 @@ std::vector<float> projectMax(const Volume& v, int channel, int z0, int z1) {
     z0 = std::clamp(z0, 0, s.z);
     z1 = std::clamp(z1, z0, s.z);
     float floor = std::numeric_limits<float>::infinity();
-    for (std::int64_t i = 0; i < v.voxelCount(); ++i) floor = std::min(floor, v.voxel(i)[channel]);
-    if (v.voxelCount() == 0) floor = 0.f;
+    for (std::int64_t i = 0; i < v.voxelCount(); ++i)
+        if (!v.masked(i)) floor = std::min(floor, v.voxel(i)[channel]);
+    if (!std::isfinite(floor)) floor = 0.f; // every voxel masked
     const std::size_t plane = std::size_t(s.x) * std::size_t(s.y);
     std::vector<float> out(plane, -std::numeric_limits<float>::infinity());
-    const bool masked = v.hasMask();
     for (int z = z0; z < z1; ++z)
         for (std::size_t p = 0; p < plane; ++p) {
             const std::int64_t i = std::int64_t(p) + std::int64_t(z) * std::int64_t(plane);
-            if (masked && !v.mask()[std::size_t(i)]) continue;
+            if (v.masked(i)) continue; // background
             out[p] = std::max(out[p], v.voxel(i)[channel]);
         }
     for (float& x : out)

@@ -55,8 +55,8 @@ std::uint64_t regionBytes(VolumeSize size, int dims, bool mask);
 std::string byteText(std::uint64_t bytes); // "12.3 MiB"
 
 // The maximum along z of channel `channel` of `v` over the shown slices [z0, z1), W·H values,
-// x fastest, row y = 0 first; masked-out voxels do not count (a column with none gives the
-// channel's minimum). Slices are clamped into [0, Z); an empty range gives the channel's minimum.
+// x fastest, row y = 0 first; background voxels (the mask's 1s) do not count, and a column with
+// none else gives the minimum over the non-background voxels. Slices are clamped into [0, Z).
 std::vector<float> projectMax(const Volume& v, int channel, int z0, int z1);
 
 } // namespace mvr::ui

@@ -3,6 +3,7 @@
 #include "core/Scene.h"
 #include "ui/SceneDocument.h"
 
+#include <algorithm>
 #include <atomic>
 #include <exception>
 #include <utility>
@@ -89,6 +90,10 @@ void RegionOfInterestLoader::cancel() {
     endJob();
     emit stageChanged(tr("Cancelled; the scene is as it was"));
     emit cancelled();
+}
+
+int RegionOfInterestLoader::runningReads() const {
+    return int(std::count_if(workers_.begin(), workers_.end(), [](const Worker& w) { return !w.job->done; }));
 }
 
 void RegionOfInterestLoader::joinEnded() {

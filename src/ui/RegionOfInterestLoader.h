@@ -50,6 +50,8 @@ public:
     // Abandons the running load (nothing changes); emits cancelled().
     void cancel();
     bool busy() const { return job_ != nullptr; }
+    // Reads still running on their threads (an abandoned one too, until its read ends).
+    int runningReads() const;
 
     // The document shows a region loaded here; backToOverview() shows the scene from before again.
     bool hasOverview() const { return overview_.has_value(); }

@@ -7,12 +7,12 @@ if(NOT TARGET mvr_ui)
 endif()
 
 add_executable(mvr_ui_tests UiTestMain.cpp UiTestUtil.h SceneDocumentTest.cpp TfEditorTest.cpp MaterialMatrixTest.cpp
-                            SettingsPanelTest.cpp)
+                            SettingsPanelTest.cpp RegionOfInterestTest.cpp RegionTestUtil.h)
 set_target_properties(mvr_ui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(mvr_ui_tests PRIVATE mvr::ui Qt6::Test)
 target_compile_definitions(mvr_ui_tests PRIVATE MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mvr_warnings(mvr_ui_tests)
-foreach(cls SceneDocumentTest TfEditorTest MaterialMatrixTest SettingsPanelTest)
+foreach(cls SceneDocumentTest TfEditorTest MaterialMatrixTest SettingsPanelTest RegionOfInterestTest)
   add_test(NAME ui.widgets.${cls} COMMAND mvr_ui_tests ${cls})
   set_tests_properties(ui.widgets.${cls} PROPERTIES LABELS ui TIMEOUT 60)
   set_property(TEST ui.widgets.${cls} APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=offscreen)
@@ -24,7 +24,7 @@ endif()
 find_program(MVR_XVFB_RUN xvfb-run)
 add_executable(mvr_studio_gui_tests UiTestMain.cpp UiTestUtil.h StudioTestUtil.h StudioGuiTest.cpp
                                     ProgressiveViewTest.cpp ViewMenuTest.cpp ResponsiveViewTest.cpp LayoutTest.cpp
-                                    FeedbackTest.cpp)
+                                    FeedbackTest.cpp RegionOfInterestStudioTest.cpp RegionTestUtil.h)
 set_target_properties(mvr_studio_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(mvr_studio_gui_tests PRIVATE mvr_studio_lib Qt6::Test)
 target_compile_definitions(mvr_studio_gui_tests PRIVATE MVR_UI_GL_TESTS=1 MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -59,6 +59,7 @@ set(MVR_STUDIO_TESTS
     layout-sizes LayoutTest fitsSmallAndLargeWindows
     layout-shrink-enlarge LayoutTest shrinkingAndEnlargingKeepsTheDocksUsable
     layout-persistence LayoutTest layoutAndRecentFilesSurviveARestart
+    region-overview RegionOfInterestStudioTest regionRendersAndOverviewReturns
     feedback-status FeedbackTest statusBarNamesEditsModesAndRuns
     feedback-help FeedbackTest helpListsShortcutsAndVersion
     view-wheel-zoom FeedbackTest wheelZoomIsFine)
