@@ -125,17 +125,19 @@ void RegionOfInterestLoader::deliver(const std::shared_ptr<Job>& job) {
         emit finished(false, tr("The scene changed while the region was read; nothing was loaded."));
         return;
     }
-    if (!overview_) {
-        const Scene& cur = doc_->scene();
-        overview_ = Overview{cur.region, cur.volume, cur.embedding,
-                             doc_->cameraIsFraming() ? std::nullopt : std::optional<Camera>(cur.camera)};
-        emit overviewChanged(true);
-    }
+    // The first region remembers the scene it was loaded from (later ones keep that overview).
+    const Scene& cur = doc_->scene();
+    Overview before{cur.region, cur.volume, cur.embedding,
+                    doc_->cameraIsFraming() ? std::nullopt : std::optional<Camera>(cur.camera)};
     try {
         show(job->scene.region, job->scene.volume, job->scene.embedding, std::nullopt);
     } catch (const std::exception& e) {
         emit finished(false, QString::fromStdString(e.what()));
         return;
+    }
+    if (!overview_) {
+        overview_ = std::move(before);
+        emit overviewChanged(true);
     }
     emit finished(true, describe(job->scene.region, job->scene.volume->size()));
 }
