@@ -74,6 +74,7 @@ TfRegion regionFromJson(StrictObject o) {
     }
     if (o.has("color")) r.color = StrictObject::rgbaValue(o.at("color"), o.keyPath("color"), o.file());
     if (o.has("gradient")) r.gradient = gradientFromJson(o.object("gradient"));
+    r.hidden = o.boolean("hidden", false);
     o.finish();
     return r;
 }
@@ -93,6 +94,7 @@ json regionToJson(const TfRegion& r) {
     }
     j["color"] = rgbaJson(r.color);
     j["gradient"] = gradientToJson(r.gradient);
+    if (r.hidden) j["hidden"] = true; // written only when set: shown regions read as before
     return j;
 }
 

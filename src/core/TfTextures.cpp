@@ -74,6 +74,7 @@ ColorTfImage rasterizeColorTf(const TransferFunction& tf, int size) {
     img.texels.assign(std::size_t(size) * std::size_t(size), Rgba{}); // transparent, never left unset
     std::vector<double> xs;
     for (const TfRegion& region : tf.regions()) {
+        if (region.hidden) continue; // classifies nothing (TfRegion::hidden)
         const detail::RegionGradientEval gradient(region);
         forEachSpan(region, size, xs, [&](int r, int x0, int x1) {
             const double y = texelCentre(r, size);
@@ -98,6 +99,7 @@ MaterialIdImage rasterizeMaterialIds(const TransferFunction& tf, int size) {
     for (int i = 0; i < n; ++i) {
         // Painting in list order lets later regions overwrite earlier ones, as materialAt() decides.
         const auto id = std::uint8_t(i + 1);
+        if (tf.region(i).hidden) continue; // classifies nothing (TfRegion::hidden)
         forEachSpan(tf.region(i), size, xs, [&](int r, int x0, int x1) {
             std::uint8_t* row = img.texels.data() + std::size_t(r) * std::size_t(size);
             std::fill(row + x0, row + x1, id);

@@ -143,7 +143,9 @@ void TransferFunction::setRegion(int i, TfRegion r) {
         rethrowAt(i, e);
     }
     TfRegion& old = regions_[std::size_t(i)];
-    const bool geometry = !sameGeometry(old, r);
+    bool geometry = !sameGeometry(old, r);
+    const bool shown = old.hidden != r.hidden;
+    geometry = geometry || shown; // a shown/hidden change classifies differently, like a move
     const bool look = geometry || !(old.color == r.color) || !(old.gradient == r.gradient);
     if (!(old.color == r.color) && relinkCells(i + 1, r.color)) transitionRevision_ = nextRevision();
     old = std::move(r);
@@ -223,6 +225,36 @@ void TransferFunction::removeRegion(int i) {
     colorRevision_ = materialRevision_ = transitionRevision_ = nextRevision();
 }
 
+void TransferFunction::setRegionHidden(int i, bool hidden) {
+    requireIndex(i, regionCount(), "setRegionHidden");
+    TfRegion& r = regions_[std::size_t(i)];
+    if (r.hidden == hidden) return;
+    r.hidden = hidden;
+    colorRevision_ = materialRevision_ = nextRevision();
+}
+
+void TransferFunction::moveRegion(int from, int to) {
+    requireIndex(from, regionCount(), "moveRegion");
+    requireIndex(to, regionCount(), "moveRegion");
+    if (from == to) return;
+    // Position k of the new list holds old region order[k]; matrix index 0 (air) stays.
+    std::vector<int> order(regions_.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = int(k);
+    const int moved = order[std::size_t(from)];
+    order.erase(order.begin() + from);
+    order.insert(order.begin() + to, moved);
+    const auto oldId = [&order](int m) { return m == 0 ? 0 : order[std::size_t(m - 1)] + 1; };
+    MaterialTransitionTable table(regionCount());
+    for (int a = 0; a < table.order(); ++a)
+        for (int b = 0; b < table.order(); ++b) table.set(a, b, table_.at(oldId(a), oldId(b)));
+    std::vector<TfRegion> regions;
+    regions.reserve(regions_.size());
+    for (int k : order) regions.push_back(regions_[std::size_t(k)]);
+    regions_ = std::move(regions);
+    table_ = std::move(table);
+    colorRevision_ = materialRevision_ = transitionRevision_ = nextRevision();
+}
+
 void TransferFunction::setGlobalAlpha(const GlobalAlpha& g) {
     if (!(std::isfinite(g.value) && g.value >= 0.f && g.value <= 1.f)) {
         std::ostringstream msg;
@@ -258,14 +290,14 @@ float TransferFunction::regionAlphaAt(int i, const glm::dvec2& p) const {
 
 int TransferFunction::materialAt(const glm::dvec2& p) const {
     for (int i = regionCount() - 1; i >= 0; --i)
-        if (regions_[std::size_t(i)].contains(p)) return i + 1;
+        if (!regions_[std::size_t(i)].hidden && regions_[std::size_t(i)].contains(p)) return i + 1;
     return 0;
 }
 
 Rgba TransferFunction::colorAt(const glm::dvec2& p) const {
     Rgba out{};
     for (const TfRegion& r : regions_) {
-        if (!r.contains(p)) continue;
+        if (r.hidden || !r.contains(p)) continue;
         const float a = detail::regionAlpha(r, globalAlpha_, detail::RegionGradientEval(r)(p));
         out = detail::sourceOver({r.color.r, r.color.g, r.color.b, a}, out);
     }

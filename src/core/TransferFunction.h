@@ -25,6 +25,9 @@ struct TfRegion {
     std::vector<glm::dvec2> polygon;
     Rgba color{122.f / 255.f, 122.f / 255.f, 1.f, 50.f / 255.f};
     AlphaGradient gradient;
+    // A hidden region classifies nothing: colorAt, materialAt and the rasterised tables skip it
+    // (its voxels fall to the regions below it, or to air), it keeps its place and material id.
+    bool hidden = false;
 
     // Axis-aligned bounds (the rectangle itself, or the polygon's bounding box).
     glm::dvec2 boundsMin() const;
@@ -64,6 +67,12 @@ public:
     void setRegion(int i, TfRegion r);
     void setRegionColor(int i, const Rgba& c);
     void setRegionGradient(int i, const AlphaGradient& g);
+    // Shows or hides region i (TfRegion::hidden); std::out_of_range for a bad index.
+    void setRegionHidden(int i, bool hidden);
+    // Moves region `from` to position `to` (both 0-based, std::out_of_range outside the list):
+    // later regions win where regions overlap, so this changes what overlaps show. Material ids
+    // follow the positions and the matrix's rows and columns move with their regions.
+    void moveRegion(int from, int to);
     // Removes region i: material ids of later regions shift down, matrix re-indexed (docs/decisions.md D5).
     void removeRegion(int i);
 
@@ -95,9 +104,9 @@ public:
 
     // Effective alpha of region i at p (global alpha override and gradient applied).
     float regionAlphaAt(int i, const glm::dvec2& p) const;
-    // Material at normalised position p: 1 + index of the last region containing p, 0 = air.
+    // Material at normalised position p: 1 + index of the last shown region containing p, 0 = air.
     int materialAt(const glm::dvec2& p) const;
-    // Colour at p: every containing region composited SourceOver in list order (straight alpha).
+    // Colour at p: every shown region containing p composited SourceOver in list order (straight alpha).
     Rgba colorAt(const glm::dvec2& p) const;
 
     // Revisions of the three derived tables, so a renderer re-uploads only what changed.

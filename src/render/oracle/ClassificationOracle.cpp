@@ -16,6 +16,7 @@ TfOracle::TfOracle(const TransferFunction& tf) : tf_(tf) {}
 
 bool TfOracle::inside(int region, const glm::dvec2& p) const {
     const TfRegion& r = tf_.regions()[std::size_t(region)];
+    if (r.hidden) return false; // a hidden region classifies nothing
     if (r.shape == RegionShape::Rectangle)
         return r.rectMin.x <= p.x && p.x <= r.rectMax.x && r.rectMin.y <= p.y && p.y <= r.rectMax.y;
     // Crossing number (even-odd): walk every edge (a, b) of the closed outline.
