@@ -45,8 +45,13 @@ QColor colorMapAt(ColorMap m, double t) {
     return QColor(mix(qRed(a), qRed(b)), mix(qGreen(a), qGreen(b)), mix(qBlue(a), qBlue(b)));
 }
 
+double densityLevel(std::uint32_t n, std::uint32_t maxCount) {
+    if (maxCount == 0) return 0.0;
+    return std::log1p(double(n)) / std::log1p(double(maxCount));
+}
+
 QImage densityImage(const Embedding& e, int side, ColorMap m, const std::vector<std::uint8_t>& mask,
-                    MaskedDisplay masked) {
+                    MaskedDisplay masked, std::uint32_t* maxCountOut) {
     side = std::max(side, 1);
     const int grid = std::max(16, side / 2);
     std::vector<std::uint32_t> bins(std::size_t(grid) * std::size_t(grid), 0), air(bins.size(), 0);
@@ -62,6 +67,7 @@ QImage densityImage(const Embedding& e, int side, ColorMap m, const std::vector<
             ++bins[cell];
     }
     const std::uint32_t maxCount = *std::max_element(bins.begin(), bins.end());
+    if (maxCountOut) *maxCountOut = maxCount;
     const double norm = maxCount > 0 ? 1.0 / std::log1p(double(maxCount)) : 0.0;
     const std::uint32_t maxAir = masked == MaskedDisplay::Grey ? *std::max_element(air.begin(), air.end()) : 0;
     const double airNorm = maxAir > 0 ? 1.0 / std::log1p(double(maxAir)) : 0.0;
@@ -115,6 +121,27 @@ void RegionVoxelCounter::setData(std::shared_ptr<const Embedding> e, std::vector
     mask_ = mask.size() == n ? std::move(mask) : std::vector<std::uint8_t>{};
     total_ = std::int64_t(n) - std::int64_t(std::count_if(mask_.begin(), mask_.end(), [](std::uint8_t m) { return m != 0; }));
     cache_.clear();
+    classifiedValid_ = false;
+}
+
+const std::vector<std::int64_t>& RegionVoxelCounter::classifiedCounts(const TransferFunction& tf) {
+    if (classifiedValid_ && classifiedRevision_ == tf.materialRevision() &&
+        classified_.size() == std::size_t(tf.regionCount()))
+        return classified_;
+    std::vector<std::int64_t> counts(std::size_t(tf.regionCount() + 1), 0);
+    if (embedding_) {
+        const std::int64_t points = embedding_->size();
+        for (std::int64_t i = 0; i < points; ++i) {
+            if (!mask_.empty() && mask_[std::size_t(i)]) continue;
+            ++counts[std::size_t(tf.materialAt(embedding_->normalized(i)))];
+        }
+    }
+    counts.erase(counts.begin()); // air
+    classified_ = std::move(counts);
+    classifiedRevision_ = tf.materialRevision();
+    classifiedValid_ = true;
+    ++classifications_;
+    return classified_;
 }
 
 std::int64_t RegionVoxelCounter::count(const TfRegion& r) {

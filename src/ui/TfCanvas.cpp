@@ -1,12 +1,15 @@
 #include "ui/TfCanvas.h"
 
 #include "ui/QtConvert.h"
+#include "ui/RegionPalette.h"
 #include "ui/SceneDocument.h"
 
+#include <QFontMetricsF>
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <QPainterPathStroker>
 
 #include <algorithm>
 #include <cmath>
@@ -26,6 +29,17 @@ glm::dvec2 clamp01(const glm::dvec2& v) { return {std::clamp(v.x, 0.0, 1.0), std
 
 double distance(const QPointF& a, const QPointF& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
 
+// A count in at most five characters (the legend's column is that wide): 12345, 123k, 1.23M.
+QString compactCount(std::uint32_t n) {
+    if (n < 100000) return QString::number(n);
+    if (n < 1000000) return QString::number(n / 1000) + QLatin1Char('k');
+    return QString::number(double(n) / 1e6, 'f', n < 10000000 ? 2 : 1) + QLatin1Char('M');
+}
+
+constexpr double kLabelGap = 3.0;     // px between a label and what it labels
+constexpr double kStrokeWidth = 7.0;  // px: an outline and the selection frame around it
+constexpr int kMaxNamedRegions = 64;  // more regions: only the list names them
+
 } // namespace
 
 TfCanvas::TfCanvas(SceneDocument* doc, QWidget* parent) : QWidget(parent), doc_(doc) {
@@ -40,11 +54,136 @@ TfCanvas::TfCanvas(SceneDocument* doc, QWidget* parent) : QWidget(parent), doc_(
     onDataChanged();
 }
 
+QFont TfCanvas::labelFont() const {
+    QFont f = font();
+    f.setPointSizeF(std::max(6.0, f.pointSizeF() * 0.8));
+    return f;
+}
+
+QRectF TfCanvas::outerArea() const {
+    const QFontMetricsF fm(labelFont());
+    const double text = std::ceil(fm.height());
+    const double left = text + 2.0, bottom = text + 2.0;
+    const double right = kLegendBar + kLabelGap + std::ceil(std::max(fm.horizontalAdvance(QStringLiteral("00000")), text)) + 2.0;
+    return {left, 0.0, std::max(1.0, width() - left - right), std::max(1.0, height() - bottom)};
+}
+
 QRectF TfCanvas::plotRect() const {
     // Whole pixels, so widget positions map to normalised coordinates without half-pixel offsets.
-    const double side = std::max(1.0, std::floor(std::min(width(), height()) - 2.0 * kMargin));
-    const double left = std::floor((width() - side) / 2.0), top = std::floor((height() - side) / 2.0);
+    const QRectF a = outerArea();
+    const double side = std::max(1.0, std::floor(std::min(a.width(), a.height()) - 2.0 * kMargin));
+    const double left = a.left() + std::floor((a.width() - side) / 2.0), top = a.top() + std::floor((a.height() - side) / 2.0);
     return {left, top, side, side};
+}
+
+QRectF TfCanvas::legendBar() const {
+    if (!doc_->scene().embedding || display_ != Display::Density) return {};
+    const QRectF plot = plotRect();
+    return {plot.right() + kMargin, plot.top(), kLegendBar, plot.height()};
+}
+
+void TfCanvas::setAxisNames(const QString& x, const QString& y) {
+    if (x == axisX_ && y == axisY_) return;
+    axisX_ = x;
+    axisY_ = y;
+    update();
+}
+
+QPainterPath TfCanvas::outlineStroke(int i) const {
+    const TfRegion& r = doc_->tf().region(i);
+    QPainterPath path;
+    if (r.shape == RegionShape::Rectangle) {
+        path.addRect(regionRect(r));
+    } else {
+        QPolygonF poly;
+        for (const glm::dvec2& v : r.polygon) poly << toWidget(v);
+        path.addPolygon(poly);
+        path.closeSubpath();
+    }
+    QPainterPathStroker stroker;
+    stroker.setWidth(kStrokeWidth);
+    return stroker.createStroke(path);
+}
+
+QVector<TfCanvas::Label> TfCanvas::placedLabels() const {
+    QVector<Label> out;
+    const Scene& scene = doc_->scene();
+    if (!scene.embedding) return out;
+    const QFontMetricsF fm(labelFont());
+    const double th = std::ceil(fm.height());
+    const QRectF plot = plotRect(), bounds = rect();
+    const TransferFunction& tf = doc_->tf();
+    // What labels must not cover: every delete handle and outline stroke.
+    QVector<QRectF> handles;
+    QVector<QPainterPath> strokes;
+    QVector<QRectF> strokeBounds;
+    for (int i = 0; i < tf.regionCount(); ++i) {
+        handles << deleteHandle(i).adjusted(-2, -2, 2, 2);
+        strokes << outlineStroke(i);
+        strokeBounds << strokes.back().boundingRect();
+    }
+    auto free = [&](const QRectF& r) {
+        if (!bounds.contains(r)) return false;
+        for (const QRectF& h : handles)
+            if (h.intersects(r)) return false;
+        for (qsizetype k = 0; k < strokes.size(); ++k)
+            if (strokeBounds[k].intersects(r) && strokes[k].intersects(r)) return false;
+        for (const Label& l : out)
+            if (l.rect.intersects(r)) return false;
+        return true;
+    };
+    // The first free candidate is taken; none free: the label is left out.
+    auto place = [&](Label::Kind kind, const QString& text, const QVector<QRectF>& candidates, int region = -1,
+                     bool vertical = false) {
+        for (const QRectF& c : candidates)
+            if (free(c)) {
+                out.push_back({kind, text, c, region, vertical});
+                return;
+            }
+    };
+    auto width = [&fm](const QString& t) { return std::ceil(fm.horizontalAdvance(t)) + 2.0; };
+
+    // Axes: ranges at the plot's ends and the names in the middle, outside the handle margin.
+    const EmbeddingBounds& b = scene.embedding->bounds();
+    const QString xName = axisX_.isEmpty() ? tr("embedding x") : axisX_;
+    const QString yName = axisY_.isEmpty() ? tr("embedding y") : axisY_;
+    const QString x0 = QString::number(b.minX, 'g', 4), x1 = QString::number(b.maxX, 'g', 4);
+    const QString y0 = QString::number(b.minY, 'g', 4), y1 = QString::number(b.maxY, 'g', 4);
+    const double below = plot.bottom() + kMargin, left = plot.left() - kMargin - th;
+    place(Label::AxisRange, x0, {QRectF(plot.left(), below, width(x0), th)});
+    place(Label::AxisRange, x1, {QRectF(plot.right() - width(x1), below, width(x1), th)});
+    place(Label::AxisName, xName, {QRectF(plot.center().x() - width(xName) / 2, below, width(xName), th)});
+    place(Label::AxisRange, y0, {QRectF(left, plot.bottom() - width(y0), th, width(y0))}, -1, true);
+    place(Label::AxisRange, y1, {QRectF(left, plot.top(), th, width(y1))}, -1, true);
+    place(Label::AxisName, yName, {QRectF(left, plot.center().y() - width(yName) / 2, th, width(yName))}, -1, true);
+
+    // Legend: the largest count at the bar's top, 1 at its bottom, the scale's name between.
+    const QRectF bar = legendBar();
+    if (!bar.isEmpty()) {
+        const double x = bar.right() + kLabelGap;
+        const QString top = compactCount(densityMax_), caption = tr("voxels / bin (log)");
+        place(Label::Legend, top, {QRectF(x, bar.top(), width(top), th)});
+        place(Label::Legend, QStringLiteral("1"), {QRectF(x, bar.bottom() - th, width(QStringLiteral("1")), th)});
+        if (width(caption) < bar.height() - 2.0 * th - 4.0)
+            place(Label::Legend, caption, {QRectF(x, bar.center().y() - width(caption) / 2, th, width(caption))}, -1, true);
+    }
+
+    // Region numbers and names: inside the top-left corner, else below, above or right of the shape.
+    if (tf.regionCount() <= kMaxNamedRegions)
+        for (int i = 0; i < tf.regionCount(); ++i) {
+            const TfRegion& r = tf.region(i);
+            QString text = QString::number(i + 1);
+            if (!r.name.empty()) text += QLatin1Char(' ') + fm.elidedText(qstr(r.name), Qt::ElideRight, 160);
+            const double w = width(text);
+            const QRectF rr = regionRect(r);
+            const double g = kStrokeWidth / 2 + 1;
+            place(Label::RegionName, text,
+                  {QRectF(rr.left() + g, rr.top() + g, w, th), QRectF(rr.left(), rr.bottom() + g, w, th),
+                   QRectF(rr.left(), rr.top() - g - th, w, th), QRectF(rr.right() + g, rr.bottom() - th, w, th),
+                   QRectF(rr.left() - g - w, rr.top(), w, th)},
+                  i);
+        }
+    return out;
 }
 
 QPointF TfCanvas::toWidget(const glm::dvec2& uv) const {
@@ -104,13 +243,22 @@ void TfCanvas::setSelectedRegion(int i) {
 }
 
 void TfCanvas::pickNextColor() {
-    const int hue = int(rng_.bounded(360));
-    newColor_ = toRgba(QColor::fromHsl(hue, 200, 130, 50));
+    std::vector<Rgba> existing;
+    for (const TfRegion& r : doc_->tf().regions()) existing.push_back(r.color);
+    newColor_ = distinctRegionColor(existing, rng_.generate());
 }
 
 void TfCanvas::onTfChanged() {
     tfImageValid_ = false;
     if (selected_ >= doc_->tf().regionCount()) setSelectedRegion(-1);
+    // A loaded, recoloured or undone TF may now hold the next colour (or one close to it).
+    for (const TfRegion& r : doc_->tf().regions())
+        if (deltaE(r.color, newColor_) < kMinColorDistance) {
+            pickNextColor();
+            break;
+        }
+    // The read-out names regions by position: re-read it for the TF as it is now.
+    if (hoverValid_) updateHover(hoverPos_);
     update();
 }
 
@@ -124,6 +272,11 @@ void TfCanvas::onDataChanged() {
     embeddingImageValid_ = tfImageValid_ = false;
     drag_ = Drag::None;
     selected_ = -1;
+    hoverValid_ = false;
+    if (!hoverText_.isEmpty()) {
+        hoverText_.clear();
+        emit hoverTextChanged(hoverText_);
+    }
     emit selectionChanged(-1);
     if (!pointsAvailable()) display_ = Display::Density;
     update();
@@ -151,7 +304,8 @@ const QImage& TfCanvas::embeddingImage() {
         else if (display_ == Display::Points && pointsAvailable())
             embeddingImage_ = pointsImage(*e, side, mask_, showMasked_ ? MaskedDisplay::Grey : MaskedDisplay::Hidden);
         else
-            embeddingImage_ = densityImage(*e, side, colorMap_, mask_, showMasked_ ? MaskedDisplay::Grey : MaskedDisplay::Hidden);
+            embeddingImage_ = densityImage(*e, side, colorMap_, mask_, showMasked_ ? MaskedDisplay::Grey : MaskedDisplay::Hidden,
+                                           &densityMax_);
         embeddingImageSize_ = QSize(side, side);
         embeddingImageValid_ = true;
     }
@@ -210,18 +364,16 @@ void TfCanvas::paintEvent(QPaintEvent*) {
     p.setBrush(Qt::NoBrush);
     p.drawRect(plot.adjusted(-0.5, -0.5, 0.5, 0.5));
 
-    // Raw embedding units at the plot's corners (the TF itself lives in normalised units).
-    {
-        const EmbeddingBounds& b = scene.embedding->bounds();
-        QFont f = font();
-        f.setPointSizeF(std::max(6.0, f.pointSizeF() * 0.8));
-        p.setFont(f);
-        p.setPen(QColor(110, 110, 110));
-        const QString lo = QStringLiteral("(%1, %2)").arg(b.minX, 0, 'g', 4).arg(b.minY, 0, 'g', 4);
-        const QString hi = QStringLiteral("(%1, %2)").arg(b.maxX, 0, 'g', 4).arg(b.maxY, 0, 'g', 4);
-        p.drawText(QRectF(plot.left() + 3, plot.bottom() - 16, plot.width() / 2, 14), Qt::AlignLeft | Qt::AlignVCenter, lo);
-        p.drawText(QRectF(plot.center().x(), plot.top() + 2, plot.width() / 2 - 3, 14), Qt::AlignRight | Qt::AlignVCenter,
-                   hi);
+    // The density legend: the colour map from the level of one voxel per bin up to the largest count.
+    if (const QRectF bar = legendBar(); !bar.isEmpty()) {
+        const double lo = densityLevel(1, std::max<std::uint32_t>(densityMax_, 1));
+        const int h = int(bar.height());
+        for (int y = 0; y < h; ++y) {
+            const double t = h > 1 ? lo + (1.0 - lo) * (1.0 - double(y) / double(h - 1)) : 1.0;
+            p.fillRect(QRectF(bar.left(), bar.top() + y, bar.width(), 1.0), colorMapAt(colorMap_, t));
+        }
+        p.setPen(QPen(QColor(150, 150, 150), 1));
+        p.drawRect(bar.adjusted(-0.5, -0.5, 0.5, 0.5));
     }
 
     p.setRenderHint(QPainter::Antialiasing);
@@ -242,7 +394,8 @@ void TfCanvas::paintEvent(QPaintEvent*) {
             p.setPen(QPen(Qt::white, 5));
             p.drawPath(path);
         }
-        p.setPen(QPen(opaque(r.color), 2));
+        // A hidden region (it classifies nothing) keeps a dashed outline, so it can be found again.
+        p.setPen(QPen(opaque(r.color), 2, r.hidden ? Qt::DashLine : Qt::SolidLine));
         p.drawPath(path);
         if (sel) {
             p.setPen(QPen(Qt::black, 1, Qt::DashLine));
@@ -256,6 +409,27 @@ void TfCanvas::paintEvent(QPaintEvent*) {
         p.drawLine(h.topLeft() + QPointF(2.5, 2.5), h.bottomRight() - QPointF(2.5, 2.5));
         p.drawLine(h.topRight() + QPointF(-2.5, 2.5), h.bottomLeft() + QPointF(2.5, -2.5));
         p.setBrush(Qt::NoBrush);
+    }
+
+    // Labels last, where placedLabels() found room for them.
+    p.setRenderHint(QPainter::Antialiasing, false);
+    p.setFont(labelFont());
+    for (const Label& l : placedLabels()) {
+        if (l.kind == Label::RegionName) {
+            p.fillRect(l.rect, QColor(255, 255, 255, 190));
+            p.setPen(QColor(30, 30, 30));
+        } else {
+            p.setPen(l.kind == Label::AxisName ? QColor(60, 60, 60) : QColor(110, 110, 110));
+        }
+        if (l.vertical) {
+            p.save();
+            p.translate(l.rect.left(), l.rect.bottom());
+            p.rotate(-90);
+            p.drawText(QRectF(0, 0, l.rect.height(), l.rect.width()), Qt::AlignCenter, l.text);
+            p.restore();
+        } else {
+            p.drawText(l.rect, Qt::AlignCenter, l.text);
+        }
     }
 
     if (drag_ == Drag::CreateRect) {
@@ -540,6 +714,7 @@ void TfCanvas::keyPressEvent(QKeyEvent* e) {
 }
 
 void TfCanvas::leaveEvent(QEvent* e) {
+    hoverValid_ = false;
     if (!hoverText_.isEmpty()) {
         hoverText_.clear();
         emit hoverTextChanged(hoverText_);
@@ -551,6 +726,8 @@ void TfCanvas::updateHover(const QPointF& p) {
     QString text;
     const Scene& s = doc_->scene();
     const glm::dvec2 uv = toNormalized(p);
+    hoverPos_ = p;
+    hoverValid_ = true;
     if (s.embedding && uv.x >= 0.0 && uv.x <= 1.0 && uv.y >= 0.0 && uv.y <= 1.0) {
         const EmbeddingBounds& b = s.embedding->bounds();
         const double x = b.minX + uv.x * (b.maxX - b.minX), y = b.minY + uv.y * (b.maxY - b.minY);
@@ -558,7 +735,7 @@ void TfCanvas::updateHover(const QPointF& p) {
         const TransferFunction& tf = doc_->tf();
         for (int i = tf.regionCount() - 1; i >= 0; --i) {
             const TfRegion& r = tf.region(i);
-            if (!r.contains(uv)) continue;
+            if (r.hidden || !r.contains(uv)) continue; // a hidden region classifies nothing
             const std::int64_t n = counter_.count(r);
             const double pct = counter_.total() > 0 ? 100.0 * double(n) / double(counter_.total()) : 0.0;
             text += tr(" · region %1%2: %3 voxels (%4 %)")

@@ -2,6 +2,7 @@
 
 #include "ui/ColorPicker.h"
 #include "ui/QtConvert.h"
+#include "ui/RegionListWidget.h"
 #include "ui/SceneDocument.h"
 #include "ui/TfCanvas.h"
 
@@ -122,11 +123,14 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     hoverLabel_ = new QLabel(this);
     hoverLabel_->setMinimumHeight(hoverLabel_->fontMetrics().height() + 2);
     hoverLabel_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    hoverLabel_->setText(tr("Drag to draw a region; R / L switch tools."));
+    hoverLabel_->setText(hoverHint());
     auto* below = new QHBoxLayout;
     below->addWidget(hoverLabel_, 1);
     below->addWidget(maskedBox_);
     root->addLayout(below);
+
+    regionList_ = new RegionListWidget(doc_, canvas_, this);
+    root->addWidget(regionList_);
 
     // Selected region: colour and delete.
     regionBox_ = new QGroupBox(tr("Region"), this);
@@ -229,9 +233,10 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     connect(doc_->undoStack(), &QUndoStack::canRedoChanged, redo, &QToolButton::setEnabled);
     undo->setEnabled(false);
     redo->setEnabled(false);
-    connect(canvas_, &TfCanvas::hoverTextChanged, this, [this](const QString& t) {
-        if (!t.isEmpty()) hoverLabel_->setText(t);
-    });
+    // The read-out is the canvas's, never an older one: after a delete, an undo or another scene
+    // it names only regions that exist (the canvas re-reads it on every TF change).
+    connect(canvas_, &TfCanvas::hoverTextChanged, this,
+            [this](const QString& t) { hoverLabel_->setText(t.isEmpty() ? hoverHint() : t); });
 
     // Selected region's colour.
     connect(picker_, &ColorPicker::colorEdited, this, [this](const QColor& c) {
@@ -285,6 +290,8 @@ TfEditorWidget::TfEditorWidget(SceneDocument* doc, QWidget* parent) : QWidget(pa
     refreshSelection();
     refreshGlobalAlpha();
 }
+
+QString TfEditorWidget::hoverHint() { return tr("Drag to draw a region; R / L switch tools."); }
 
 void TfEditorWidget::resizeEvent(QResizeEvent* e) {
     QWidget::resizeEvent(e);
@@ -352,7 +359,20 @@ void TfEditorWidget::refreshSelection() {
         gradType_->setEnabled(g.enabled);
         gradRotation_->setEnabled(g.enabled);
     } else {
+        // Nothing selected (also after another scene was opened): the disabled controls show
+        // the defaults of a new region, never the values of a region that is gone.
         regionLabel_->setText(tr("No region selected"));
+        picker_->setColor(toQColor(TfRegion().color));
+        const AlphaGradient g;
+        const QSignalBlocker b0(gradEnabled_), b1(gradType_), b2(gradSpins_[0]), b3(gradSpins_[1]), b4(gradSpins_[2]),
+            b5(gradSpins_[3]), b6(gradRotation_);
+        gradEnabled_->setChecked(false);
+        gradType_->setCurrentIndex(g.type == GradientType::Radial ? 1 : 0);
+        gradSpins_[XOffset]->setValue(g.xOffset);
+        gradSpins_[YOffset]->setValue(g.yOffset);
+        gradSpins_[Width]->setValue(g.width);
+        gradSpins_[Height]->setValue(g.height);
+        gradRotation_->setValue(int(std::lround(g.rotationDeg)));
     }
     updating_ = false;
     refreshPreview();

@@ -1,7 +1,8 @@
 #pragma once
 // The transfer-function editor (docs/decisions.md K2, K3): the embedding canvas with its tool bar (rectangle /
 // lasso, density / points, colour map, undo / redo), the hover read-out (raw embedding
-// coordinates and the voxels the region under the cursor covers), and the selected region's
+// coordinates and the voxels the region under the cursor covers), the region list (rename, hide,
+// solo, reorder, voxel counts; RegionListWidget.h), and the selected region's
 // colour (with alpha), alpha gradient (with a live preview) and the global alpha. No GL.
 #include "core/AlphaGradient.h"
 
@@ -20,6 +21,7 @@ class QToolButton;
 namespace mvr::ui {
 
 class ColorPicker;
+class RegionListWidget;
 class SceneDocument;
 class TfCanvas;
 
@@ -44,6 +46,10 @@ public:
     QToolButton* lassoTool() const { return lassoTool_; }
     QComboBox* displayBox() const { return displayBox_; }
     QCheckBox* showMaskedBox() const { return maskedBox_; }
+    RegionListWidget* regionList() const { return regionList_; }
+    QLabel* regionLabel() const { return regionLabel_; }
+    // What the read-out shows when the cursor is over no point of the plot.
+    static QString hoverHint();
 
 protected:
     void resizeEvent(QResizeEvent* e) override;
@@ -63,6 +69,7 @@ private:
     QCheckBox* maskedBox_ = nullptr;
     QComboBox* colorMapBox_ = nullptr;
     QLabel* hoverLabel_ = nullptr;
+    RegionListWidget* regionList_ = nullptr;
     QGroupBox* regionBox_ = nullptr;
     QLabel* regionLabel_ = nullptr;
     ColorPicker* picker_ = nullptr;
