@@ -58,7 +58,10 @@ RegionListWidget::RegionListWidget(SceneDocument* doc, TfCanvas* canvas, QWidget
     table_->horizontalHeader()->setSectionResizeMode(NameColumn, QHeaderView::Stretch);
     for (int c : {VoxelsColumn, HideColumn, SoloColumn})
         table_->horizontalHeader()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
-    table_->setMinimumHeight(4 * table_->verticalHeader()->defaultSectionSize());
+    // Four to eight rows; more scroll.
+    const int rowH = table_->verticalHeader()->defaultSectionSize(), header = table_->horizontalHeader()->sizeHint().height();
+    table_->setMinimumHeight(header + 4 * rowH + 4);
+    table_->setMaximumHeight(header + 8 * rowH + 4);
     root->addWidget(table_);
 
     auto* buttons = new QHBoxLayout;
