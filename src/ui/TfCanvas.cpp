@@ -257,8 +257,9 @@ void TfCanvas::onTfChanged() {
             pickNextColor();
             break;
         }
-    // The read-out names regions by position: re-read it for the TF as it is now.
-    if (hoverValid_) updateHover(hoverPos_);
+    // The read-out names regions by position: re-read it for the TF as it is now (not while a
+    // drag edits the TF at every move: the release re-reads it once).
+    if (hoverValid_ && drag_ == Drag::None) updateHover(hoverPos_);
     update();
 }
 
@@ -557,6 +558,7 @@ void TfCanvas::mouseReleaseEvent(QMouseEvent* e) {
         finishCreate(p);
     }
     doc_->endMerge();
+    updateHover(p);
     update();
 }
 

@@ -302,7 +302,14 @@ void TfEditorWidget::resizeEvent(QResizeEvent* e) {
     QWidget* viewport = parentWidget();
     if (!viewport || !qobject_cast<QScrollArea*>(viewport->parentWidget())) return;
     const int side = std::clamp(std::min(width(), viewport->width()) - 8, 160, 720);
-    if (canvas_->minimumHeight() != side) canvas_->setMinimumHeight(side);
+    if (canvas_->minimumHeight() == side) return;
+    canvas_->setMinimumHeight(side);
+    // The scroll area checked the editor's minimum before this resize event raised it: grow to
+    // the new minimum now (the scroll area then re-sizes the editor and shows its scroll bar;
+    // else the editor stays squeezed in a tall dock, the canvas under the read-out, until the
+    // next layout pass).
+    const int h = minimumSizeHint().height();
+    if (height() < h) resize(width(), h);
 }
 
 void TfEditorWidget::editGradient(int mergeKey) {
