@@ -7,12 +7,13 @@ if(NOT TARGET mvr_ui)
 endif()
 
 add_executable(mvr_ui_tests UiTestMain.cpp UiTestUtil.h SceneDocumentTest.cpp TfEditorTest.cpp MaterialMatrixTest.cpp
-                            SettingsPanelTest.cpp RegionOfInterestTest.cpp RegionTestUtil.h)
+                            SettingsPanelTest.cpp RegionOfInterestTest.cpp RegionTestUtil.h
+                            EmbeddingViewTest.cpp)
 set_target_properties(mvr_ui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(mvr_ui_tests PRIVATE mvr::ui Qt6::Test)
 target_compile_definitions(mvr_ui_tests PRIVATE MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 mvr_warnings(mvr_ui_tests)
-foreach(cls SceneDocumentTest TfEditorTest MaterialMatrixTest SettingsPanelTest RegionOfInterestTest)
+foreach(cls SceneDocumentTest TfEditorTest MaterialMatrixTest SettingsPanelTest RegionOfInterestTest EmbeddingViewTest)
   add_test(NAME ui.widgets.${cls} COMMAND mvr_ui_tests ${cls})
   set_tests_properties(ui.widgets.${cls} PROPERTIES LABELS ui TIMEOUT 60)
   set_property(TEST ui.widgets.${cls} APPEND PROPERTY ENVIRONMENT QT_QPA_PLATFORM=offscreen)
