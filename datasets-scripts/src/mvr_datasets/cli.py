@@ -237,6 +237,8 @@ def embed_main(argv=None) -> int:
     p.add_argument("--no-scene", action="store_true", help="only write the embedding")
     p.add_argument("--name", help="scene name (default: the volume's file name)")
     p.add_argument("--mode", choices=MODES, default="embedded", help="render mode stored in the scene")
+    p.add_argument("--progress-lines", action="store_true",
+                   help="also print 'progress <done>/<total> <stage>' lines on stdout (for mvr-studio; progress.py)")
     g = p.add_argument_group("embedding")
     g.add_argument("--method", choices=("tsne", "umap"), default=d.method)
     g.add_argument("--seed", type=int, default=d.seed)
@@ -309,6 +311,10 @@ def embed_main(argv=None) -> int:
     if emb_p is None or (scene_p is None and not a.no_scene):
         raise DatasetError(None, "--out-dir", "an output folder (or --embedding and --scene)", "none")
     require_npy(emb_p, "--embedding")
+    from . import progress
+
+    progress.enable(a.progress_lines)
+    progress.report(0, "reading the volume")
     vol = read_nifti(a.volume)
     mask = read_mask(a.mask, vol.size) if a.mask else None
     opts = EmbedOptions(method=a.method, seed=a.seed, threads=a.threads, max_points=a.max_points,
@@ -316,7 +322,9 @@ def embed_main(argv=None) -> int:
                         n_iter=a.iterations, neighbors=a.neighbors, umap_neighbors=a.umap_neighbors,
                         umap_min_dist=a.umap_min_dist, quiet=a.quiet, dask=a.dask, dask_workers=a.dask_workers,
                         place_chunk=a.place_chunk)
+    progress.report(5, "finding the unique value vectors")
     res = embed_features(vol.features(), mask, opts, source=a.volume)
+    progress.report(90, "default transfer function" if scene_p is not None else "writing")
     with AtomicGroup() as grp:
         save_npy(grp.path(emb_p), embedding_array(res.embedding, vol.n_voxels))
         if scene_p is not None:
@@ -330,8 +338,10 @@ def embed_main(argv=None) -> int:
                                 name=a.name or Path(a.volume).name, tf=tf, mode=a.mode)
             with open(grp.path(scene_p), "w", encoding="utf-8") as f:
                 f.write(dumps(scene))
+            progress.report(95, "writing")
             log(f"mvr-embed: {len(tf.regions)} regions (k-means, silhouette {tf.silhouette:.3f})", quiet=a.quiet)
         grp.commit()
+    progress.report(100, "done")
     log(f"mvr-embed: wrote {emb_p}" + (f" and {scene_p}" if scene_p else ""), quiet=a.quiet)
     return 0
 

@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import progress
 from .errors import DatasetError, log
 
 METHODS = ("tsne", "umap")
@@ -111,6 +112,7 @@ class TsneProgress:
         done = sum(self.phase_len[:ph]) + min(int(iteration), self.phase_len[ph])
         self.error = float(error)
         f = done / self.total
+        progress.span(progress.FIT, f, f"t-SNE fit ({self.PHASES[min(ph, 1)]})")
         el = time.perf_counter() - self.t0
         left = f", about {_seconds(el * (1 - f) / f)} left" if 0 < f < 1 else ""
         log(f"  t-SNE fit: {100 * f:.0f} % ({self.PHASES[min(ph, 1)]}), {_seconds(el)} so far{left}",
@@ -169,7 +171,8 @@ def _fit_tsne(X: np.ndarray, opts: EmbedOptions):
     log(f"  t-SNE on {n} points: perplexity {perplexity:g}, gradient {chosen}"
         f"{' (auto)' if grad == 'auto' else ''}, neighbours {opts.neighbors}, {opts.threads} thread(s), "
         f"seed {opts.seed}", quiet=opts.quiet)
-    cb = None if opts.quiet else TsneProgress([opts.early_exaggeration_iter, opts.n_iter])
+    cb = None if opts.quiet and not progress.enabled() else TsneProgress([opts.early_exaggeration_iter, opts.n_iter],
+                                                                           quiet=opts.quiet)
     tsne = openTSNE.TSNE(
         n_components=2, perplexity=perplexity, n_iter=opts.n_iter,
         early_exaggeration_iter=opts.early_exaggeration_iter, initialization=pca_init(X, opts.seed),
@@ -264,6 +267,7 @@ def _embed(feat, mask, opts: EmbedOptions, source) -> EmbedResult:
     log(f"embed: {n} voxels, {int(mask.sum())} background, {nu} unique; fitting {fit_idx.size}"
         + (f", placing {rest_idx.size} by {placement}" if rest_idx.size else ""), quiet=opts.quiet)
     Xfit = uniq[fit_idx]
+    progress.report(progress.FIT[0], f"fitting {'t-SNE' if opts.method == 'tsne' else 'UMAP'} on {fit_idx.size} points")
     t1 = time.perf_counter()
     if opts.method == "tsne":
         model, label = _fit_tsne(Xfit, opts)
@@ -272,6 +276,7 @@ def _embed(feat, mask, opts: EmbedOptions, source) -> EmbedResult:
         model, label = _fit_umap(Xfit, opts)
         Yfit = np.asarray(model.embedding_, dtype=np.float64).copy()
     timings["fit"] = time.perf_counter() - t1
+    progress.report(progress.FIT[1], "fit done" + (f", placing {rest_idx.size} points" if rest_idx.size else ""))
     Yu = np.empty((nu, 2), dtype=np.float64)
     Yu[fit_idx] = Yfit
     if rest_idx.size:

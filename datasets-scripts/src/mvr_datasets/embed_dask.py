@@ -75,8 +75,11 @@ def _progress(label: str, done_chunks: int, n_chunks: int, done: int, n: int, t0
     # The same words as the fit's progress (embed.py): a share, counts a person reads, time left.
     from .embed import _seconds
 
+    from . import progress
+
     el = time.perf_counter() - t0
     f = done / max(n, 1)
+    progress.span(progress.PLACE, f, f"placing the points not fitted ({label}, {done_chunks} of {n_chunks} chunks)")
     left = f", about {_seconds(el * (1 - f) / f)} left" if 0 < f < 1 else ""
     log(f"  placing the points not fitted ({label}): {100 * f:.0f} % ({done:,} of {n:,} voxel values, "
         f"{done_chunks} of {n_chunks} chunks), {_seconds(el)} so far{left}", quiet=quiet)
