@@ -24,7 +24,7 @@ endif()
 find_program(MVR_XVFB_RUN xvfb-run)
 add_executable(mvr_studio_gui_tests UiTestMain.cpp UiTestUtil.h StudioTestUtil.h StudioGuiTest.cpp
                                     ProgressiveViewTest.cpp ViewMenuTest.cpp ResponsiveViewTest.cpp LayoutTest.cpp
-                                    FeedbackTest.cpp)
+                                    FeedbackTest.cpp EmbedFlowTest.cpp)
 set_target_properties(mvr_studio_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(mvr_studio_gui_tests PRIVATE mvr_studio_lib Qt6::Test)
 target_compile_definitions(mvr_studio_gui_tests PRIVATE MVR_UI_GL_TESTS=1 MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -61,7 +61,12 @@ set(MVR_STUDIO_TESTS
     layout-persistence LayoutTest layoutAndRecentFilesSurviveARestart
     feedback-status FeedbackTest statusBarNamesEditsModesAndRuns
     feedback-help FeedbackTest helpListsShortcutsAndVersion
-    view-wheel-zoom FeedbackTest wheelZoomIsFine)
+    view-wheel-zoom FeedbackTest wheelZoomIsFine
+    embed-fake-run EmbedFlowTest fakeRunOpensTheScene
+    embed-cancel EmbedFlowTest cancelKillsItAndLeavesNoScene
+    embed-failure EmbedFlowTest failureShowsTheLogTail
+    embed-missing EmbedFlowTest missingProgramSaysHowToInstall
+    embed-real EmbedFlowTest realMvrEmbedOnATinyPhantom)
 while(MVR_STUDIO_TESTS)
   list(POP_FRONT MVR_STUDIO_TESTS name cls fn)
   add_test(NAME ui.studio.${name}
@@ -79,4 +84,7 @@ while(MVR_STUDIO_TESTS)
 endwhile()
 # Full-data runs in a window of realistic size on a shared machine.
 set_tests_properties(ui.studio.responsive-menus ui.studio.responsive-never-black PROPERTIES TIMEOUT 300)
+# The real mvr-embed needs the datasets-scripts venv (cmake/setup-venv.sh); without it the test
+# prints SKIP and CTest reports it skipped, never passed.
+set_tests_properties(ui.studio.embed-real PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIP   : ")
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/xdg)

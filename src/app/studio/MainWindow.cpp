@@ -1,5 +1,7 @@
 #include "MainWindow.h"
 
+#include "EmbedDialog.h"
+
 #include "ui/FullDataProgressWidget.h"
 #include "ui/MaterialMatrixWidget.h"
 #include "ui/SceneDocument.h"
@@ -18,6 +20,7 @@
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
+#include <QLabel>
 #include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -344,6 +347,23 @@ bool MainWindow::openData(const QString& volume, const QString& embedding, const
     return true;
 }
 
+EmbedDialog* MainWindow::computeEmbedding(const QString& volume, const QString& mask) {
+    const EmbedLocation loc = EmbedRunner::locate();
+    if (loc.program.isEmpty()) {
+        report(tr("Cannot compute an embedding"), loc.error);
+        return nullptr;
+    }
+    auto* dlg = new EmbedDialog(loc.program, volume, mask, this);
+    dlg->setAttribute(Qt::WA_DeleteOnClose);
+    connect(dlg, &EmbedDialog::sceneReady, this, [this](const QString& scene) { openScene(scene); });
+    connect(dlg, &EmbedDialog::failed, this, [this](const QString& message) { // the dialog shows it in full
+        lastError_ = message;
+        statusBar()->showMessage(tr("mvr-embed: ") + message.section(QLatin1Char('\n'), 0, 0));
+    });
+    dlg->open();
+    return dlg;
+}
+
 bool MainWindow::newPhantom(const PhantomParams& p) {
     try {
         doc_->newPhantom(p);
@@ -442,12 +462,16 @@ void MainWindow::openDataDialog() {
     form->addRow(tr("Volume"), fileRow(&dlg, volume, tr("Volume file"), kVolumeFilter));
     form->addRow(tr("Embedding (N×2)"), fileRow(&dlg, embedding, tr("Embedding file"), kEmbeddingFilter));
     form->addRow(tr("Mask (optional)"), fileRow(&dlg, mask, tr("Mask file"), kMaskFilter));
+    form->addRow(new QLabel(tr("No embedding yet? Leave it empty to compute one with mvr-embed."), &dlg));
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Open | QDialogButtonBox::Cancel, &dlg);
     form->addRow(buttons);
     connect(buttons, &QDialogButtonBox::accepted, &dlg, &QDialog::accept);
     connect(buttons, &QDialogButtonBox::rejected, &dlg, &QDialog::reject);
     if (dlg.exec() != QDialog::Accepted) return;
-    openData(volume->text().trimmed(), embedding->text().trimmed(), mask->text().trimmed());
+    if (embedding->text().trimmed().isEmpty() && !volume->text().trimmed().isEmpty())
+        computeEmbedding(volume->text().trimmed(), mask->text().trimmed());
+    else
+        openData(volume->text().trimmed(), embedding->text().trimmed(), mask->text().trimmed());
 }
 
 void MainWindow::newPhantomDialog() {

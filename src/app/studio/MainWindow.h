@@ -28,6 +28,8 @@ class VolumeViewWidget;
 
 namespace mvr::studio {
 
+class EmbedDialog;
+
 class MainWindow : public QMainWindow {
     Q_OBJECT
 public:
@@ -48,6 +50,10 @@ public:
     bool openScene(const QString& path);
     bool openData(const QString& volume, const QString& embedding, const QString& mask = {});
     bool newPhantom(const PhantomParams& p);
+    // Open data… with a volume but no embedding: the "Compute an embedding with mvr-embed" dialog
+    // (EmbedDialog.h, shown window-modal; it opens the scene it wrote), or nullptr after reporting
+    // that mvr-embed is missing and how to install it (EmbedRunner::locate).
+    EmbedDialog* computeEmbedding(const QString& volume, const QString& mask = {});
     bool saveTo(const QString& path);
     bool save(); // to the current file, or Save As when there is none
 
