@@ -57,6 +57,7 @@ set(MVR_STUDIO_TESTS
     responsive-never-black ResponsiveViewTest neverBlackAndQuickFeedback
     responsive-busy ResponsiveViewTest busyIndicatorBeforeASlowModeSwitch
     layout-sizes LayoutTest fitsSmallAndLargeWindows
+    layout-tf-canvas LayoutTest tfCanvasGetsTheSpaceFirst
     layout-shrink-enlarge LayoutTest shrinkingAndEnlargingKeepsTheDocksUsable
     layout-persistence LayoutTest layoutAndRecentFilesSurviveARestart
     feedback-status FeedbackTest statusBarNamesEditsModesAndRuns

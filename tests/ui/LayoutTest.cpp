@@ -3,7 +3,10 @@
 // first (its dock is the widest, its plot the largest pane after the view), shrinking and enlarging
 // leaves the docks usable; geometry, dock state and recent files survive a restart through
 // QSettings (in the run's temporary folder, never the user's); View ▸ Reset layout restores the
-// start. Screenshots of both sizes go to out/layout-*.png and are checked by pixel rules.
+// start. Screenshots of both sizes go to out/layout-*.png and are checked by pixel rules. With a
+// region selected (the docs' screenshot) at 1400×880 and 800×600 the TF editor is never laid out
+// below its minimum after any event-loop round, its canvas keeps its square side and the panels
+// under it scroll (src/app/studio/DockScrollArea.h).
 // glad (through the render headers) must come before Qt's GL headers.
 #include "StudioTestUtil.h"
 
@@ -16,14 +19,17 @@
 #include "ui/VolumeViewWidget.h"
 
 #include <QDir>
+#include <QElapsedTimer>
 #include <QFileInfo>
 #include <QDockWidget>
 #include <QMenu>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QTemporaryDir>
 #include <QTest>
 
+#include <algorithm>
 #include <memory>
 
 using namespace mvr;
@@ -102,6 +108,91 @@ private slots:
             const QRect plot(c->mapTo(w.get(), c->plotRect().topLeft().toPoint()), c->plotRect().size().toSize());
             const QRect dock(w->tfDock()->mapTo(w.get(), QPoint(0, 0)), w->tfDock()->size());
             QVERIFY2(dock.contains(plot), "the TF plot is cut off by its dock");
+        }
+    }
+
+    // The screenshot's case (docs/screenshots/README.md): a region selected, so the region and
+    // gradient panels show below the canvas. The canvas keeps its square side (the main work
+    // surface gets the space first), the editor is never laid out below its minimum (that squeezed
+    // the rows under the canvas into it and cut off the last ones), no two of its widgets overlap,
+    // and the last row is reached by scrolling.
+    void tfCanvasGetsTheSpaceFirst() {
+        for (const QSize size : {QSize(1400, 880), QSize(800, 600)}) {
+            auto w = std::make_unique<MainWindow>();
+            w->setDialogsEnabled(false);
+            PhantomParams p;
+            p.size = 24;
+            QVERIFY(w->newPhantom(p));
+            w->tfEditor()->canvas()->setSelectedRegion(1);
+            w->resize(size);
+            w->show();
+            auto* area = qobject_cast<QScrollArea*>(w->tfDock()->widget());
+            QVERIFY(area);
+            QWidget* ed = w->tfEditor();
+            ui::TfCanvas* canvas = w->tfEditor()->canvas();
+            const auto squeezed = [&] {
+                const QSize min = ed->minimumSizeHint();
+                return ed->height() < min.height() || ed->width() < min.width();
+            };
+            // After every event-loop round from the window's showing until a second after the first
+            // frame (frames are painted between rounds; mvr-studio --screenshot grabs after the
+            // first frame): the editor is never laid out below its minimum. The old layout caught
+            // up with the editor's minimum (raised in its resizeEvent as the dock takes its default
+            // width) only a few rounds later, and the screenshot showed that.
+            int rounds = 0;
+            qint64 frameAt = -1;
+            QElapsedTimer clock;
+            clock.start();
+            while (frameAt < 0 ? clock.elapsed() < 30000 : clock.elapsed() - frameAt < 1000) {
+                QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+                ++rounds;
+                if (frameAt < 0 && w->view()->hasFrame()) frameAt = clock.elapsed();
+                QVERIFY2(!squeezed(), qPrintable(QStringLiteral("round %1 (%2 ms after show, first frame at %3 ms): the TF "
+                                                                "editor is %4 px tall, below its minimum %5 px (its rows "
+                                                                "squeezed)")
+                                                     .arg(rounds)
+                                                     .arg(clock.elapsed())
+                                                     .arg(frameAt)
+                                                     .arg(ed->height())
+                                                     .arg(ed->minimumSizeHint().height())));
+            }
+            QVERIFY2(frameAt >= 0, "no first frame");
+            QTest::qWait(100);
+            w->grab().save(uitest::outDir() + QStringLiteral("/layout-tf-%1x%2.png").arg(size.width()).arg(size.height()));
+            qInfo("%d×%d: TF viewport %d×%d, editor %d×%d (its minimum %d×%d), canvas %d×%d", size.width(), size.height(),
+                  area->viewport()->width(), area->viewport()->height(), ed->width(), ed->height(),
+                  ed->minimumSizeHint().width(), ed->minimumSizeHint().height(), canvas->width(), canvas->height());
+            QVERIFY2(!squeezed(), "the TF editor is laid out below its minimum size (its bottom rows squeezed)");
+            // The canvas: square at the visible width, and large.
+            const int side = std::min(canvas->width(), area->viewport()->width());
+            QVERIFY2(canvas->height() >= side - 10, "the TF canvas is not square at the dock's width");
+            QVERIFY(canvas->height() >= (size.width() >= 1400 ? 420 : 300));
+            // No two visible widgets of the editor overlap; each lies inside it.
+            QList<QWidget*> kids;
+            for (QObject* o : ed->children())
+                if (auto* c = qobject_cast<QWidget*>(o); c && c->isVisible()) kids << c;
+            for (int i = 0; i < kids.size(); ++i) {
+                QVERIFY2(ed->rect().contains(kids[i]->geometry()),
+                         qPrintable(QStringLiteral("%1 outside the editor").arg(kids[i]->metaObject()->className())));
+                for (int j = i + 1; j < kids.size(); ++j)
+                    QVERIFY2(!kids[i]->geometry().intersects(kids[j]->geometry()),
+                             qPrintable(QStringLiteral("%1 (y %2, h %3) overlaps %4 (y %5, h %6)")
+                                            .arg(kids[i]->metaObject()->className())
+                                            .arg(kids[i]->y())
+                                            .arg(kids[i]->height())
+                                            .arg(kids[j]->metaObject()->className())
+                                            .arg(kids[j]->y())
+                                            .arg(kids[j]->height())));
+            }
+            // The last row is reached by scrolling to the end.
+            QWidget* last = *std::max_element(kids.begin(), kids.end(), [](QWidget* a, QWidget* b) {
+                return a->geometry().bottom() < b->geometry().bottom();
+            });
+            area->verticalScrollBar()->setValue(area->verticalScrollBar()->maximum());
+            QTest::qWait(50);
+            const QRect shown(last->mapTo(area->viewport(), QPoint(0, 0)), last->size());
+            QVERIFY2(area->viewport()->rect().contains(QRect(0, shown.top(), 1, shown.height())),
+                     "the TF editor's last row cannot be scrolled into view");
         }
     }
 

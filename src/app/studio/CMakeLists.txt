@@ -1,6 +1,7 @@
 # mvr-studio: the standalone Qt application. The window is a library of its own so the GUI tests
 # (tests/ui) drive the very MainWindow users see.
-add_library(mvr_studio_lib STATIC MainWindow.cpp MainWindow.h EmbedRunner.cpp EmbedRunner.h EmbedDialog.cpp EmbedDialog.h)
+add_library(mvr_studio_lib STATIC MainWindow.cpp MainWindow.h EmbedRunner.cpp EmbedRunner.h EmbedDialog.cpp EmbedDialog.h
+            DockScrollArea.cpp DockScrollArea.h)
 set_target_properties(mvr_studio_lib PROPERTIES AUTOMOC ON)
 target_include_directories(mvr_studio_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(mvr_studio_lib PUBLIC mvr::ui)

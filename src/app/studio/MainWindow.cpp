@@ -1,5 +1,6 @@
 #include "MainWindow.h"
 
+#include "DockScrollArea.h"
 #include "EmbedDialog.h"
 
 #include "ui/FullDataProgressWidget.h"
@@ -63,17 +64,6 @@ QWidget* fileRow(QWidget* parent, QLineEdit*& edit, const QString& caption, cons
     return w;
 }
 
-// A dock's content scrolls (both ways) instead of being clipped when the dock is small.
-QScrollArea* scrollable(QWidget* content) {
-    auto* area = new QScrollArea;
-    area->setWidget(content);
-    area->setWidgetResizable(true);
-    area->setFrameShape(QFrame::NoFrame);
-    area->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
-    area->setVerticalScrollBarPolicy(Qt::ScrollBarAsNeeded);
-    return area;
-}
-
 constexpr int kMaxRecentFiles = 8;
 
 } // namespace
@@ -86,19 +76,20 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     tfEditor_ = new ui::TfEditorWidget(doc_);
     tfDock_ = new QDockWidget(tr("Transfer function"), this);
     tfDock_->setObjectName(QStringLiteral("tfDock"));
-    tfDock_->setWidget(scrollable(tfEditor_));
+    // The canvas's height follows the dock's width: the vertical bar stays (DockScrollArea.h).
+    tfDock_->setWidget(new DockScrollArea(tfEditor_, true));
     addDockWidget(Qt::LeftDockWidgetArea, tfDock_);
 
     settings_ = new ui::SettingsPanel(doc_);
     settingsDock_ = new QDockWidget(tr("Render settings"), this);
     settingsDock_->setObjectName(QStringLiteral("settingsDock"));
-    settingsDock_->setWidget(scrollable(settings_));
+    settingsDock_->setWidget(new DockScrollArea(settings_));
     addDockWidget(Qt::RightDockWidgetArea, settingsDock_);
 
     matrix_ = new ui::MaterialMatrixWidget(doc_);
     matrixDock_ = new QDockWidget(tr("Material transitions"), this);
     matrixDock_->setObjectName(QStringLiteral("matrixDock"));
-    matrixDock_->setWidget(scrollable(matrix_));
+    matrixDock_->setWidget(new DockScrollArea(matrix_));
     addDockWidget(Qt::RightDockWidgetArea, matrixDock_);
     applyDefaultDockSizes();
     defaultState_ = saveState();
