@@ -1,5 +1,8 @@
 #include "MainWindow.h"
 
+#include "DockScrollArea.h"
+#include "EmbedDialog.h"
+
 #include "ui/FullDataProgressWidget.h"
 #include "ui/MaterialMatrixWidget.h"
 #include "ui/RegionOfInterestDialog.h"
@@ -20,6 +23,7 @@
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
+#include <QLabel>
 #include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -62,17 +66,6 @@ QWidget* fileRow(QWidget* parent, QLineEdit*& edit, const QString& caption, cons
     return w;
 }
 
-// A dock's content scrolls (both ways) instead of being clipped when the dock is small.
-QScrollArea* scrollable(QWidget* content) {
-    auto* area = new QScrollArea;
-    area->setWidget(content);
-    area->setWidgetResizable(true);
-    area->setFrameShape(QFrame::NoFrame);
-    area->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
-    area->setVerticalScrollBarPolicy(Qt::ScrollBarAsNeeded);
-    return area;
-}
-
 constexpr int kMaxRecentFiles = 8;
 
 } // namespace
@@ -86,19 +79,20 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     tfEditor_ = new ui::TfEditorWidget(doc_);
     tfDock_ = new QDockWidget(tr("Transfer function"), this);
     tfDock_->setObjectName(QStringLiteral("tfDock"));
-    tfDock_->setWidget(scrollable(tfEditor_));
+    // The canvas's height follows the dock's width: the vertical bar stays (DockScrollArea.h).
+    tfDock_->setWidget(new DockScrollArea(tfEditor_, true));
     addDockWidget(Qt::LeftDockWidgetArea, tfDock_);
 
     settings_ = new ui::SettingsPanel(doc_);
     settingsDock_ = new QDockWidget(tr("Render settings"), this);
     settingsDock_->setObjectName(QStringLiteral("settingsDock"));
-    settingsDock_->setWidget(scrollable(settings_));
+    settingsDock_->setWidget(new DockScrollArea(settings_));
     addDockWidget(Qt::RightDockWidgetArea, settingsDock_);
 
     matrix_ = new ui::MaterialMatrixWidget(doc_);
     matrixDock_ = new QDockWidget(tr("Material transitions"), this);
     matrixDock_->setObjectName(QStringLiteral("matrixDock"));
-    matrixDock_->setWidget(scrollable(matrix_));
+    matrixDock_->setWidget(new DockScrollArea(matrix_));
     addDockWidget(Qt::RightDockWidgetArea, matrixDock_);
     applyDefaultDockSizes();
     defaultState_ = saveState();
@@ -363,6 +357,23 @@ bool MainWindow::openData(const QString& volume, const QString& embedding, const
     return true;
 }
 
+EmbedDialog* MainWindow::computeEmbedding(const QString& volume, const QString& mask) {
+    const EmbedLocation loc = EmbedRunner::locate();
+    if (loc.program.isEmpty()) {
+        report(tr("Cannot compute an embedding"), loc.error);
+        return nullptr;
+    }
+    auto* dlg = new EmbedDialog(loc.program, volume, mask, this);
+    dlg->setAttribute(Qt::WA_DeleteOnClose);
+    connect(dlg, &EmbedDialog::sceneReady, this, [this](const QString& scene) { openScene(scene); });
+    connect(dlg, &EmbedDialog::failed, this, [this](const QString& message) { // the dialog shows it in full
+        lastError_ = message;
+        statusBar()->showMessage(tr("mvr-embed: ") + message.section(QLatin1Char('\n'), 0, 0));
+    });
+    dlg->open();
+    return dlg;
+}
+
 bool MainWindow::newPhantom(const PhantomParams& p) {
     try {
         doc_->newPhantom(p);
@@ -461,12 +472,16 @@ void MainWindow::openDataDialog() {
     form->addRow(tr("Volume"), fileRow(&dlg, volume, tr("Volume file"), kVolumeFilter));
     form->addRow(tr("Embedding (N×2)"), fileRow(&dlg, embedding, tr("Embedding file"), kEmbeddingFilter));
     form->addRow(tr("Mask (optional)"), fileRow(&dlg, mask, tr("Mask file"), kMaskFilter));
+    form->addRow(new QLabel(tr("No embedding yet? Leave it empty to compute one with mvr-embed."), &dlg));
     auto* buttons = new QDialogButtonBox(QDialogButtonBox::Open | QDialogButtonBox::Cancel, &dlg);
     form->addRow(buttons);
     connect(buttons, &QDialogButtonBox::accepted, &dlg, &QDialog::accept);
     connect(buttons, &QDialogButtonBox::rejected, &dlg, &QDialog::reject);
     if (dlg.exec() != QDialog::Accepted) return;
-    openData(volume->text().trimmed(), embedding->text().trimmed(), mask->text().trimmed());
+    if (embedding->text().trimmed().isEmpty() && !volume->text().trimmed().isEmpty())
+        computeEmbedding(volume->text().trimmed(), mask->text().trimmed());
+    else
+        openData(volume->text().trimmed(), embedding->text().trimmed(), mask->text().trimmed());
 }
 
 void MainWindow::loadRegionDialog() {
