@@ -83,7 +83,7 @@ std::vector<std::string_view> modeResourceNames(std::uint32_t set) {
 
 bool isCommonSetting(std::string_view key) {
     return key == "mode" || key == "step_size" || key == "clip_min" || key == "clip_max" || key == "ert_threshold" ||
-           key == "background";
+           key == "background" || key == "show_axes" || key == "show_bbox";
 }
 
 bool ModeInfo::reads(std::string_view key) const {

@@ -101,6 +101,10 @@ struct RenderSettings {
     int mipDimension = 0;
     bool emptySpaceSkipping = true;
     glm::dvec4 background{0.0, 0.0, 0.0, 1.0};
+    // Drawn over the image (render/ViewOverlay.h), never into the volume rendering: an orientation
+    // triad in the lower-left corner and the volume's box as lines.
+    bool showAxes = false;
+    bool showBbox = false;
     FullDataParams fullData = FullDataParams::defaults();
 
     // Throws InputError naming the field (settings.<key>) for out-of-range values; `dims` is the

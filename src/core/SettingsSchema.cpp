@@ -70,7 +70,7 @@ SettingSpec make(const Row& r) {
 
 #define MVR_MEMBER(m) [](RenderSettings & settings_) -> auto& { return settings_.m; }
 
-constexpr std::string_view kRender = "Rendering", kClip = "Clip box", kMaterial = "Materials", kMip = "MIP",
+constexpr std::string_view kRender = "Rendering", kView = "View", kClip = "Clip box", kMaterial = "Materials", kMip = "MIP",
                            kFull = "Full-data search";
 constexpr double kBig = 1 << 20;
 
@@ -110,6 +110,12 @@ std::vector<SettingSpec> buildSchema() {
         MVR_MEMBER(emptySpaceSkipping));
     add({"background", T::Rgba, 0.0, 1.0, "", "Background", kRender, "Colour behind the volume (straight RGBA)."},
         MVR_MEMBER(background));
+    add({"show_axes", T::Bool, 0, 0, "", "Orientation axes", kView,
+         "Draw an x/y/z triad (red, green, blue) in the lower-left corner that turns with the camera."},
+        MVR_MEMBER(showAxes));
+    add({"show_bbox", T::Bool, 0, 0, "", "Bounding box", kView,
+         "Draw the volume's box as lines on top of the image (not hidden by the volume)."},
+        MVR_MEMBER(showBbox));
     add({"clip_min", T::Vec3, 0.0, 1.0, "", "Clip box minimum", kClip,
          "Lower corner of the clip box, normalised per axis (≤ clip_max).", 0.05},
         MVR_MEMBER(clipMin));

@@ -10,6 +10,9 @@
 #include "ui/VolumeViewWidget.h"
 
 #include "ui/SceneDocument.h"
+#include "ui/ViewOverlayWidget.h"
+
+#include "render/VoxelPick.h"
 
 #include <QApplication>
 #include <QElapsedTimer>
@@ -23,6 +26,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <optional>
 
 namespace mvr::ui {
 
@@ -96,6 +100,16 @@ VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenG
     busyLabel_->setStyleSheet(QStringLiteral("QLabel { color: #f0f0f0; background: rgba(20, 20, 30, 200); padding: 6px 10px;"
                                              " border-radius: 4px; }"));
     busyLabel_->hide();
+    overlayLines_ = new ViewOverlayWidget([this] { return overlaySegments(); }, this);
+    overlayLines_->lower(); // under the error and busy labels
+    static const QElapsedTimer sinceStart = [] {
+        QElapsedTimer t;
+        t.start();
+        return t;
+    }();
+    clock_ = [] { return sinceStart.elapsed(); };
+    setMouseTracking(true); // the hover read-out
+    lastSettings_ = doc_->scene().settings;
     connect(doc_, &SceneDocument::tfChanged, this, qOverload<>(&VolumeViewWidget::update));
     connect(doc_, &SceneDocument::settingsChanged, this, [this] {
         const RenderMode mode = doc_->scene().settings.mode;
@@ -107,16 +121,24 @@ VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenG
             busyPending_ = true;
         }
         lastMode_ = mode;
+        noteClipChange(lastSettings_, doc_->scene().settings);
+        lastSettings_ = doc_->scene().settings;
+        overlayLines_->update();
         update();
     });
     connect(doc_, &SceneDocument::cameraChanged, this, [this] {
         if (!ownCameraChange_) trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
+        overlayLines_->update();
         update();
     });
     connect(doc_, &SceneDocument::dataChanged, this, [this] {
         lastMode_ = doc_->scene().settings.mode;
         trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
         refitFramingCamera();
+        lastSettings_ = doc_->scene().settings;
+        clipOutlines_.clear();
+        setHover(QString());
+        overlayLines_->update();
         update();
     });
     trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
@@ -189,6 +211,7 @@ void VolumeViewWidget::resizeGL(int, int) {
 
 void VolumeViewWidget::resizeEvent(QResizeEvent* e) {
     QOpenGLWidget::resizeEvent(e);
+    overlayLines_->setGeometry(rect());
     overlay_->setMaximumWidth(std::max(100, width() - 24));
     overlay_->move(12, 12);
     overlay_->adjustSize();
@@ -234,6 +257,8 @@ void VolumeViewWidget::paintGL() {
                     show = gl_->heldValid ? &gl_->held : nullptr;
                 } else {
                     Scene scene = docScene; // shares the data; the batches are planned for interactive steps
+                    // The overlay's settings are drawn over the frame (ViewOverlayWidget): no new frame for them.
+                    scene.settings.showAxes = scene.settings.showBbox = false;
                     if (full && scene.settings.fullData.fieldFactor == 0) {
                         scene.settings.fullData.memoryBudgetMB =
                             std::min(scene.settings.fullData.memoryBudgetMB, kInteractiveBudgetMB);
@@ -434,6 +459,10 @@ void VolumeViewWidget::mouseMoveEvent(QMouseEvent* e) {
     const double dx = p.x() - lastPos_.x(), dy = p.y() - lastPos_.y();
     lastPos_ = p;
     if (!doc_->hasData()) return;
+    if (e->buttons() == Qt::NoButton) {
+        setHover(readoutAt(p));
+        return;
+    }
     // Only exactly-left or exactly-right drags navigate (docs/decisions.md K1).
     if (e->buttons() == Qt::LeftButton)
         trackball_.rotate(dx, dy);
@@ -456,6 +485,64 @@ void VolumeViewWidget::wheelEvent(QWheelEvent* e) {
     trackball_.zoom((d - want) / TrackballCamera::kZoomPerUnit);
     setCameraFromTrackball();
     e->accept();
+}
+
+void VolumeViewWidget::leaveEvent(QEvent* e) {
+    setHover(QString());
+    QOpenGLWidget::leaveEvent(e);
+}
+
+QString VolumeViewWidget::readoutAt(const QPointF& pos) const {
+    if (!doc_->hasData()) return {};
+    const double dpr = devicePixelRatioF();
+    const int w = std::max(1, int(width() * dpr)), h = std::max(1, int(height() * dpr));
+    const int px = int(std::floor(pos.x() * dpr)), py = int(std::floor(pos.y() * dpr));
+    const Scene& s = doc_->scene();
+    const std::optional<VoxelPick> pick = pickVoxel(s, s.effectiveCamera(), w, h, px, py);
+    return pick ? QString::fromStdString(pickText(*pick)) : QString();
+}
+
+void VolumeViewWidget::setHover(const QString& text) {
+    if (text == hoverText_) return;
+    hoverText_ = text;
+    if (hoverToolTip_) setToolTip(text);
+    emit hoverChanged(text);
+}
+
+void VolumeViewWidget::setOverlayClock(std::function<qint64()> nowMs) {
+    clock_ = std::move(nowMs);
+    overlayLines_->update();
+}
+
+void VolumeViewWidget::noteClipChange(const RenderSettings& before, const RenderSettings& after) {
+    const std::vector<ClipFace> moved = changedClipFaces(before, after);
+    if (moved.empty()) return;
+    const qint64 until = clock_() + kClipOutlineMs;
+    for (const ClipFace& f : moved) {
+        auto it = std::find_if(clipOutlines_.begin(), clipOutlines_.end(), [&](const ClipOutline& o) { return o.face == f; });
+        if (it != clipOutlines_.end())
+            it->untilMs = until;
+        else
+            clipOutlines_.push_back({f, until});
+    }
+    // Repaint once the outline is due to go (a little after, so the clock has passed it).
+    QTimer::singleShot(int(kClipOutlineMs) + 20, overlayLines_, qOverload<>(&QWidget::update));
+}
+
+std::vector<ClipFace> VolumeViewWidget::activeClipFaces() const {
+    const qint64 now = clock_();
+    std::vector<ClipFace> out;
+    for (const ClipOutline& o : clipOutlines_)
+        if (now < o.untilMs) out.push_back(o.face);
+    return out;
+}
+
+std::vector<OverlaySegment> VolumeViewWidget::overlaySegments() const {
+    const Scene& s = doc_->scene();
+    if (!doc_->hasData() || !s.volume) return {};
+    const double dpr = devicePixelRatioF();
+    const int w = std::max(1, int(width() * dpr)), h = std::max(1, int(height() * dpr));
+    return viewOverlaySegments(s.effectiveCamera(), s.volume->size(), s.settings, activeClipFaces(), w, h);
 }
 
 } // namespace mvr::ui

@@ -18,24 +18,34 @@
 // A cancelled run keeps its partial image; the next change of anything the frame depends on
 // starts a new run (camera, size, data, parameters) or resumes the cached one (TF, mode).
 //
+// Over the frame (ViewOverlayWidget, render/ViewOverlay.h): the orientation triad (show_axes), the
+// volume's box (show_bbox), and for kClipOutlineMs after a clip_min/clip_max change the outline
+// of each clip plane that moved. Hovering reports the voxel under the mouse (render/VoxelPick.h)
+// through hoverChanged / hoverText() (mvr-studio: the status bar; the ManiVault view: a tooltip).
+//
 // Include this header after any glad/render header in one translation unit: Qt's qopengl.h must
 // not come before glad's gl.h.
 #include "core/Camera.h"
+#include "core/RenderSettings.h"
 #include "pipeline/PipelineStats.h"
 #include "render/RenderSession.h"
+#include "render/ViewOverlay.h"
 #include "ui/StepDeadline.h"
 
 #include <QOpenGLWidget>
 #include <QPointF>
 #include <QString>
 
+#include <functional>
 #include <memory>
+#include <vector>
 
 class QLabel;
 
 namespace mvr::ui {
 
 class SceneDocument;
+class ViewOverlayWidget;
 
 class VolumeViewWidget : public QOpenGLWidget {
     Q_OBJECT
@@ -89,6 +99,21 @@ public:
     // `material-embedded` for material-full) of the new view, then the run (default on).
     void setQuickPreview(bool on) { quickPreview_ = on; }
 
+    // How long a moved clip plane's outline stays after the last clip change.
+    static constexpr qint64 kClipOutlineMs = 1000;
+    // The clock of the clip outlines (ms, monotonic); tests replace it to step time exactly.
+    void setOverlayClock(std::function<qint64()> nowMs);
+    // The clip faces whose outline is drawn now.
+    std::vector<ClipFace> activeClipFaces() const;
+    // The overlay's lines now, in device pixels of the frame (what ViewOverlayWidget paints).
+    std::vector<OverlaySegment> overlaySegments() const;
+    // The read-out of the voxel under the mouse (VoxelPick.h pickText), empty when the mouse is
+    // outside the view or its pixel shows no voxel. readoutAt: the same for any point (logical px).
+    QString hoverText() const { return hoverText_; }
+    QString readoutAt(const QPointF& pos) const;
+    // Also show the read-out as the view's tooltip (hosts without a status bar; off by default).
+    void setHoverToolTip(bool on) { hoverToolTip_ = on; }
+
 public slots:
     // The default view (Camera::framing: three-quarter view fitted to the drawn voxels for this
     // view's aspect), written to the scene.
@@ -107,6 +132,8 @@ signals:
     // samples done, non-decreasing within a run, 1 when the image is final).
     void progressChanged(double fraction, const QString& stage);
     void busyChanged(bool busy, const QString& text);
+    // The hover read-out changed (empty: nothing under the mouse).
+    void hoverChanged(const QString& text);
 
 protected:
     void initializeGL() override;
@@ -117,6 +144,7 @@ protected:
     void mouseReleaseEvent(QMouseEvent* e) override;
     void wheelEvent(QWheelEvent* e) override;
     void resizeEvent(QResizeEvent* e) override;
+    void leaveEvent(QEvent* e) override;
 
 private:
     struct Gl; // renderer + blit framebuffer; keeps glad out of this header
@@ -131,6 +159,8 @@ private:
     bool heldCoversRun(int w, int h, const Camera& camera) const;
     bool modeMayBeSlow(RenderMode m) const;
     void setBusy(const QString& text);
+    void noteClipChange(const RenderSettings& before, const RenderSettings& after);
+    void setHover(const QString& text);
 
     SceneDocument* doc_;
     RenderSession session_; // declared before gl_: detached from the renderer before it goes
@@ -154,6 +184,16 @@ private:
     RenderMode lastMode_ = RenderMode::NN;
     int presentedCount_ = 0, paintCount_ = 0;
     Camera presentedCamera_;
+    ViewOverlayWidget* overlayLines_ = nullptr;
+    std::function<qint64()> clock_;
+    struct ClipOutline {
+        ClipFace face;
+        qint64 untilMs;
+    };
+    std::vector<ClipOutline> clipOutlines_;
+    RenderSettings lastSettings_;
+    QString hoverText_;
+    bool hoverToolTip_ = false;
 };
 
 } // namespace mvr::ui

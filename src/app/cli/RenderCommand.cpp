@@ -19,6 +19,7 @@
 #include "render/HeadlessContext.h"
 #include "render/RenderSession.h"
 #include "render/Renderer.h"
+#include "render/ViewOverlay.h"
 
 #include <chrono>
 #include <cstdio>
@@ -144,7 +145,10 @@ Action addRenderCommand(CLI::App& app) {
                 prepares.push_back(st.cpuPrepareMs);
             }
         }
-        io::writePng(o->out, renderer.readImage());
+        io::Image8 image = renderer.readImage();
+        // show_axes / show_bbox: the view overlay's lines over the frame, as mvr-studio draws them.
+        drawSegments(image, viewOverlaySegments(cam, scene.volume->size(), scene.settings, {}, w, h));
+        io::writePng(o->out, image);
         if (isFullDataMode(scene.settings.mode)) {
             // The first frame computes the positions; a repeat of the same view finds them (and the
             // image) cached, so the two are reported apart.

@@ -18,6 +18,7 @@
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
+#include <QLabel>
 #include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -111,6 +112,10 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     // No taller than the status bar's text line: the bar keeps its height whether a run shows or not.
     progress_->setMaximumHeight(statusBar()->fontMetrics().height());
     statusBar()->addPermanentWidget(progress_);
+    // The view's hover read-out (voxel, region, top channels) on the right of the status bar.
+    auto* hover = new QLabel(statusBar());
+    statusBar()->addPermanentWidget(hover);
+    connect(view_, &ui::VolumeViewWidget::hoverChanged, hover, &QLabel::setText);
     statusBar()->showMessage(tr("Open a scene (Ctrl+O), a volume + embedding (Ctrl+Shift+O) or a phantom (Ctrl+N)."));
     restoreLayout();
 }

@@ -147,6 +147,7 @@ void MvrViewPlugin::init() {
     message_->hide();
     layout->addWidget(message_);
     view_ = new ui::VolumeViewWidget(doc_.get(), &w);
+    view_->setHoverToolTip(true); // the hover read-out (no status bar of its own)
     layout->addWidget(view_, 1);
 
     settings_ = new SettingsActions(this, doc_.get());
