@@ -13,7 +13,6 @@
 namespace mvr::ui {
 
 class ViewOverlayWidget : public QWidget {
-    Q_OBJECT
 public:
     using Provider = std::function<std::vector<OverlaySegment>()>;
     ViewOverlayWidget(Provider provider, QWidget* parent);

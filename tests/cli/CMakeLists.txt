@@ -60,6 +60,16 @@ add_test(NAME cli.render.set
            '${mvr}' render --scene p/edited.json --mode preclass --size 24x24 --out edited.png >/dev/null && \
            '${mvr}' render --scene p/scene.json --mode preclass --set background=1,1,1,1 --size 24x24 --out white.png >/dev/null && \
            ! cmp -s base.png set.png && cmp set.png edited.png && ! cmp -s base.png white.png")
+# show_bbox / show_axes: `mvr render` draws the view overlay's lines over its image (their pixels are
+# checked in tests/unit/render/ViewOverlayTest.cpp and tests/ui/View3dTest.cpp); off, the image is the plain one.
+add_test(NAME cli.render.overlay
+         COMMAND sh -c "rm -rf '${out}/overlay' && mkdir -p '${out}/overlay' && cd '${out}/overlay' && \
+           '${mvr}' phantom --out p --size 12 --dims 4 >/dev/null && \
+           '${mvr}' render --scene p/scene.json --mode nn --size 96x96 --out base.png >/dev/null && \
+           '${mvr}' render --scene p/scene.json --mode nn --size 96x96 --set show_bbox=true --out box.png >/dev/null && \
+           '${mvr}' render --scene p/scene.json --mode nn --size 96x96 --set show_axes=true --out axes.png >/dev/null && \
+           '${mvr}' render --scene p/scene.json --mode nn --size 96x96 --set show_bbox=false --set show_axes=false --out off.png >/dev/null && \
+           ! cmp -s base.png box.png && ! cmp -s base.png axes.png && ! cmp -s box.png axes.png && cmp base.png off.png")
 # bench-surface: both surface modes measured on a small phantom, material-surfacenets closer to the
 # sphere than material-mc (its ratio line prints > 1 for both measures).
 add_test(NAME cli.bench-surface.runs

@@ -24,7 +24,7 @@ endif()
 find_program(MVR_XVFB_RUN xvfb-run)
 add_executable(mvr_studio_gui_tests UiTestMain.cpp UiTestUtil.h StudioTestUtil.h StudioGuiTest.cpp
                                     ProgressiveViewTest.cpp ViewMenuTest.cpp ResponsiveViewTest.cpp LayoutTest.cpp
-                                    FeedbackTest.cpp)
+                                    FeedbackTest.cpp View3dTest.cpp)
 set_target_properties(mvr_studio_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(mvr_studio_gui_tests PRIVATE mvr_studio_lib Qt6::Test)
 target_compile_definitions(mvr_studio_gui_tests PRIVATE MVR_UI_GL_TESTS=1 MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -61,7 +61,11 @@ set(MVR_STUDIO_TESTS
     layout-persistence LayoutTest layoutAndRecentFilesSurviveARestart
     feedback-status FeedbackTest statusBarNamesEditsModesAndRuns
     feedback-help FeedbackTest helpListsShortcutsAndVersion
-    view-wheel-zoom FeedbackTest wheelZoomIsFine)
+    view-wheel-zoom FeedbackTest wheelZoomIsFine
+    view-bbox View3dTest boundingBoxToggle
+    view-axes View3dTest axesTriadFollowsTheCamera
+    view-clip-outline View3dTest clipOutlineWhileChangedThenGone
+    view-hover View3dTest hoverNamesTheVoxelAndItsStructure)
 while(MVR_STUDIO_TESTS)
   list(POP_FRONT MVR_STUDIO_TESTS name cls fn)
   add_test(NAME ui.studio.${name}
