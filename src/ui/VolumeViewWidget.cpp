@@ -102,6 +102,7 @@ VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenG
     busyLabel_->hide();
     overlayLines_ = new ViewOverlayWidget([this] { return overlaySegments(); }, this);
     overlayLines_->lower(); // under the error and busy labels
+    overlayLines_->hide();
     static const QElapsedTimer sinceStart = [] {
         QElapsedTimer t;
         t.start();
@@ -123,12 +124,12 @@ VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenG
         lastMode_ = mode;
         noteClipChange(lastSettings_, doc_->scene().settings);
         lastSettings_ = doc_->scene().settings;
-        overlayLines_->update();
+        refreshOverlay();
         update();
     });
     connect(doc_, &SceneDocument::cameraChanged, this, [this] {
         if (!ownCameraChange_) trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
-        overlayLines_->update();
+        refreshOverlay();
         update();
     });
     connect(doc_, &SceneDocument::dataChanged, this, [this] {
@@ -138,7 +139,7 @@ VolumeViewWidget::VolumeViewWidget(SceneDocument* doc, QWidget* parent) : QOpenG
         lastSettings_ = doc_->scene().settings;
         clipOutlines_.clear();
         setHover(QString());
-        overlayLines_->update();
+        refreshOverlay();
         update();
     });
     trackball_ = TrackballCamera(doc_->scene().effectiveCamera());
@@ -511,7 +512,7 @@ void VolumeViewWidget::setHover(const QString& text) {
 
 void VolumeViewWidget::setOverlayClock(std::function<qint64()> nowMs) {
     clock_ = std::move(nowMs);
-    overlayLines_->update();
+    refreshOverlay();
 }
 
 void VolumeViewWidget::noteClipChange(const RenderSettings& before, const RenderSettings& after) {
@@ -526,7 +527,13 @@ void VolumeViewWidget::noteClipChange(const RenderSettings& before, const Render
             clipOutlines_.push_back({f, until});
     }
     // Repaint once the outline is due to go (a little after, so the clock has passed it).
-    QTimer::singleShot(int(kClipOutlineMs) + 20, overlayLines_, qOverload<>(&QWidget::update));
+    QTimer::singleShot(int(kClipOutlineMs) + 20, this, [this] { refreshOverlay(); });
+}
+
+void VolumeViewWidget::refreshOverlay() {
+    const bool any = !overlaySegments().empty();
+    if (any != overlayLines_->isVisible()) overlayLines_->setVisible(any);
+    if (any) overlayLines_->update();
 }
 
 std::vector<ClipFace> VolumeViewWidget::activeClipFaces() const {

@@ -161,6 +161,7 @@ private:
     void setBusy(const QString& text);
     void noteClipChange(const RenderSettings& before, const RenderSettings& after);
     void setHover(const QString& text);
+    void refreshOverlay(); // shown only while it has lines: no repaint of it per frame otherwise
 
     SceneDocument* doc_;
     RenderSession session_; // declared before gl_: detached from the renderer before it goes

@@ -114,6 +114,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusBar()->addPermanentWidget(progress_);
     // The view's hover read-out (voxel, region, top channels) on the right of the status bar.
     auto* hover = new QLabel(statusBar());
+    hover->setMinimumWidth(1); // a long read-out is cut, never widens the window
     statusBar()->addPermanentWidget(hover);
     connect(view_, &ui::VolumeViewWidget::hoverChanged, hover, &QLabel::setText);
     statusBar()->showMessage(tr("Open a scene (Ctrl+O), a volume + embedding (Ctrl+Shift+O) or a phantom (Ctrl+N)."));
