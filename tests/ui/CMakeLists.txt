@@ -26,7 +26,7 @@ find_program(MVR_XVFB_RUN xvfb-run)
 add_executable(mvr_studio_gui_tests UiTestMain.cpp UiTestUtil.h StudioTestUtil.h StudioGuiTest.cpp
                                     ProgressiveViewTest.cpp ViewMenuTest.cpp ResponsiveViewTest.cpp LayoutTest.cpp
                                     FeedbackTest.cpp RegionOfInterestStudioTest.cpp RegionTestUtil.h
-                                    EmbedFlowTest.cpp)
+                                    EmbedFlowTest.cpp View3dTest.cpp)
 set_target_properties(mvr_studio_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(mvr_studio_gui_tests PRIVATE mvr_studio_lib Qt6::Test)
 target_compile_definitions(mvr_studio_gui_tests PRIVATE MVR_UI_GL_TESTS=1 MVR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -70,7 +70,12 @@ set(MVR_STUDIO_TESTS
     embed-cancel EmbedFlowTest cancelKillsItAndLeavesNoScene
     embed-failure EmbedFlowTest failureShowsTheLogTail
     embed-missing EmbedFlowTest missingProgramSaysHowToInstall
-    embed-real EmbedFlowTest realMvrEmbedOnATinyPhantom)
+    embed-real EmbedFlowTest realMvrEmbedOnATinyPhantom
+
+    view-bbox View3dTest boundingBoxToggle
+    view-axes View3dTest axesTriadFollowsTheCamera
+    view-clip-outline View3dTest clipOutlineWhileChangedThenGone
+    view-hover View3dTest hoverNamesTheVoxelAndItsStructure)
 while(MVR_STUDIO_TESTS)
   list(POP_FRONT MVR_STUDIO_TESTS name cls fn)
   add_test(NAME ui.studio.${name}
