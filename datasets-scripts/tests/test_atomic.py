@@ -66,3 +66,18 @@ def test_group_rejects_same_target_twice(tmp_path):
         g.path(tmp_path / "x")
         with pytest.raises(ValueError):
             g.path(tmp_path / "x")
+
+
+def test_group_makes_missing_folders_and_its_errors_name_the_target(tmp_path):
+    deep = tmp_path / "a" / "b" / "c.txt"
+    with AtomicGroup() as g:
+        g.path(deep).write_text("x")
+        with pytest.raises(ValueError, match=r"c\.txt: written twice in one group"):
+            g.path(deep)
+        g.commit()
+    assert deep.read_text() == "x"
+    with pytest.raises(FileNotFoundError, match=r"never\.txt: nothing was written to .*\.tmp-"):
+        with AtomicGroup() as g:
+            g.path(tmp_path / "a" / "never.txt")
+            g.commit()
+    assert no_temp_files(tmp_path) == []

@@ -145,3 +145,103 @@ def test_palette_distinct():
     assert d.min() > 15, d.min()  # every pair clearly apart (CIELAB ΔE76)
     np.testing.assert_allclose(srgb_to_lab([1.0, 1.0, 1.0]), [100, 0, 0], atol=0.05)
     np.testing.assert_allclose(srgb_to_lab([1.0, 0.0, 0.0]), [53.24, 80.09, 67.20], atol=0.05)
+
+
+def _run_lengths_brute_force(lab, size, k):
+    """Mean run length per label, walking every line along x, y and z voxel by voxel."""
+    w, h, z = size
+    at = lambda x, y, zz: int(lab[x + w * (y + h * zz)])  # noqa: E731 (x fastest)
+    total, runs = [0] * k, [0] * k
+    lines = ([[(x, y, zz) for x in range(w)] for y in range(h) for zz in range(z)]
+             + [[(x, y, zz) for y in range(h)] for x in range(w) for zz in range(z)]
+             + [[(x, y, zz) for zz in range(z)] for x in range(w) for y in range(h)])
+    for line in lines:
+        prev = None
+        for p in line:
+            c = at(*p)
+            if 0 <= c < k:
+                total[c] += 1
+                if c != prev:
+                    runs[c] += 1
+            prev = c
+    return [t / r if r else 0.0 for t, r in zip(total, runs)]
+
+
+def test_run_lengths_equal_a_voxel_by_voxel_walk():
+    from mvr_datasets.default_tf import run_lengths
+
+    rng = np.random.default_rng(11)
+    for size in [(5, 4, 3), (7, 1, 2), (1, 6, 5), (4, 4, 4)]:
+        n = int(np.prod(size))
+        for k in (1, 3):
+            # blocky labels (runs longer than one voxel) with background (-1) and an absent label
+            lab = np.repeat(rng.integers(-1, k, size=(n + 2) // 2), 2)[:n]
+            np.testing.assert_allclose(run_lengths(lab, size, k + 1), _run_lengths_brute_force(lab, size, k + 1))
+    # a run that ends and starts again on one line: x line 0 1 1 0 0 0 -> label 0: 4 voxels in 2
+    # runs along x, 4 runs of one voxel along y and along z each: 12 / 10
+    np.testing.assert_allclose(run_lengths(np.array([0, 1, 1, 0, 0, 0]), (6, 1, 1), 2), [12 / 10, 6 / 5])
+
+
+def _greedy_palette(n):
+    """palette() worked out the slow way: Tableau 10 without its grey, then, one colour at a time,
+    the colour of the 9-level sRGB grid (r outermost, b innermost) with chroma >= 35 and
+    35 <= L* <= 85 that is farthest (CIELAB ΔE76) from every colour chosen so far; ties: the first."""
+    import itertools
+
+    from mvr_datasets.default_tf import TABLEAU10, srgb_to_lab
+
+    out = [c for c in TABLEAU10 if c != (0.498, 0.498, 0.498)][:n]
+    cands = []
+    for rgb in itertools.product([i / 8 for i in range(9)], repeat=3):
+        L, a, b = (float(v) for v in srgb_to_lab(rgb))
+        if (a * a + b * b) ** 0.5 >= 35 and 35 <= L <= 85:
+            cands.append((rgb, (L, a, b)))
+    chosen_lab = [tuple(float(v) for v in srgb_to_lab(c)) for c in out]
+    used = set()
+    while len(out) < n:
+        best, best_d = None, -1.0
+        for i, (rgb, lab) in enumerate(cands):
+            if i in used:
+                continue
+            d = min(sum((p - q) ** 2 for p, q in zip(lab, c)) ** 0.5 for c in chosen_lab)
+            if d > best_d:
+                best, best_d = i, d
+        used.add(best)
+        out.append(tuple(round(v, 3) for v in cands[best][0]))
+        chosen_lab.append(cands[best][1])
+    return out
+
+
+def test_palette_is_the_greedy_farthest_point_choice_on_the_grid():
+    from mvr_datasets.default_tf import srgb_to_lab
+
+    want = _greedy_palette(24)
+    for n in (1, 8, 9, 10, 13, 24):
+        assert palette(n) == want[:n], n
+    extra = np.array(want[9:])
+    assert np.allclose(extra * 8, np.round(extra * 8), atol=0.005)  # on the 1/8 grid
+    lab = srgb_to_lab(extra)
+    assert (np.hypot(lab[:, 1], lab[:, 2]) >= 35).all() and (lab[:, 0] >= 35).all() and (lab[:, 0] <= 85).all()
+
+
+def test_opacities_interpolate_by_cluster_size():
+    # three islands of 300, 150 and 60 points: sizes s = 1 - n / n_max = 0, 0.5, 0.8
+    rng = np.random.default_rng(5)
+    emb = np.concatenate([rng.normal(c, 0.3, size=(n, 2)) for c, n in
+                          (((0, 0), 300), ((10, 0), 150), ((0, 10), 60))]).astype(np.float32)
+    opts = TfOptions(max_regions=3, min_regions=3)
+    tf = default_tf(emb, opts=opts)
+    T = np.array(tf.transitions)
+    counts = np.array([r.points for r in tf.regions], float)
+    assert sorted(counts.tolist()) == [60, 150, 300]
+    s = 1 - counts / counts.max()
+    lerp = lambda lo_hi, t: lo_hi[0] + (lo_hi[1] - lo_hi[0]) * t  # noqa: E731
+    for i, r in enumerate(tf.regions, start=1):
+        assert T[0, i, 3] == pytest.approx(lerp(opts.air_interface_range, s[i - 1]), abs=1e-4)
+        for j in range(1, 4):
+            if j != i:
+                assert T[j, i, 3] == pytest.approx(lerp(opts.interface_range, s[i - 1]), abs=1e-4)
+        # basic alpha: crossing the cluster's thickness (no volume size: cube root of its count)
+        o = lerp(opts.crossing_opacity, s[i - 1])
+        L = max(float(np.cbrt(counts[i - 1])), 1.0)
+        assert r.color[3] == pytest.approx(1 - (1 - o) ** (1 / L), abs=1e-4)

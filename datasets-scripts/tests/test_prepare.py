@@ -104,3 +104,83 @@ def test_read_mask_shapes(tmp_path):
     np.save(tmp_path / "f.npy", np.asfortranarray(m))
     with pytest.raises(DatasetError, match="f.npy: fortran_order"):
         read_mask(tmp_path / "f.npy", (2, 3, 4))
+
+
+def _error(fn, *args, **kw) -> DatasetError:
+    with pytest.raises(DatasetError) as e:
+        fn(*args, **kw)
+    return e.value
+
+
+def test_threshold_errors_name_the_file_the_option_and_the_choices():
+    feat, names = np.ones((3, 2)), ["a", "b"]
+    e = _error(background_mask, feat, names, threshold=1, statistic="median", source="in.nii")
+    assert (e.file, e.field, e.expected, e.found) == ("in.nii", "--threshold-on", "max, mean, sum or channel:NAME",
+                                                      "'median'")
+    e = _error(background_mask, feat, names, threshold=1, statistic="channel:c", source="in.nii")
+    assert (e.file, e.field) == ("in.nii", "channels") and "names: a, b" in e.expected and e.found == "'c'"
+
+
+def test_sum_and_channel_statistics_and_their_combination_with_zero_voxels():
+    feat = np.array([[0, 0, 0], [1, 0.5, 2], [0.1, 0.2, 0.3], [4, 0, 0], [0, 0, 0.9]], float)
+    names = ["a", "b", "c"]
+    sums = feat.sum(axis=1)  # 0, 3.5, 0.6, 4, 0.9
+    assert background_mask(feat, names, threshold=1, statistic="sum").tolist() == (sums < 1).tolist()
+    assert background_mask(feat, names, threshold=1, statistic="channel:c").tolist() == (feat[:, 2] < 1).tolist()
+    assert background_mask(feat, names, threshold=0.5, statistic="channel:b").tolist() == \
+        [True, False, True, True, True]
+    # neither option: nothing is background, an all-zero voxel included
+    assert not background_mask(feat, names).any()
+    assert not background_mask(feat, names, threshold=-1).any()
+    # both: the union (the zero voxel is masked although a negative threshold masks nothing)
+    assert background_mask(feat, names, mask_zero=True, threshold=-1).tolist() == [True, False, False, False, False]
+    assert background_mask(feat, names, mask_zero=True, threshold=1, statistic="mean").tolist() == \
+        [True, False, True, False, True]
+
+
+def test_mean_and_sum_statistics_accumulate_in_double():
+    # float32 voxels: 2^25 + 1 + 1 + 1 summed in float32 is 2^25 (the ones are lost), in double
+    # exactly 33554435 (mean 8388608.75); a threshold at that value must not mask the voxel
+    feat = np.array([[2.0 ** 25, 1, 1, 1]], np.float32)
+    names = list("abcd")
+    assert background_mask(feat, names, threshold=33554435.0, statistic="sum").tolist() == [False]
+    assert background_mask(feat, names, threshold=8388608.75, statistic="mean").tolist() == [False]
+    assert background_mask(feat, names, threshold=33554435.5, statistic="sum").tolist() == [True]
+
+
+def test_zscore_in_double_for_float32_input(rng):
+    # large offset: float32 statistics would be off by ~0.1 standard deviations
+    v = (1e6 + rng.normal(size=(50, 1))).astype(np.float32)
+    out, _ = normalise(v, "zscore")
+    a = v.astype(np.float64)
+    np.testing.assert_allclose(out, (a - a.mean()) / a.std(), atol=1e-6)
+
+
+def test_zscore_small_spread_and_constant_tolerance():
+    # a channel with std < 1 is scaled by its std too
+    x = np.column_stack([np.array([0.0, 0.5, 1.0, 1.5]), np.array([1e6, 1e6 + 1e-7, 1e6, 1e6 + 1e-7]),
+                         np.array([-1.5e-12, 1.5e-12, -1.5e-12, 1.5e-12]), np.array([0.0, 2e-12, 0.0, 2e-12])])
+    out, const = normalise(x, "zscore")
+    np.testing.assert_allclose(out[:, 0], (x[:, 0] - 0.75) / np.std(x[:, 0]), rtol=1e-6)
+    # constant up to 1e-12 relative to the mean (channel 1: sd 5e-8 <= 1e-12 * 1e6), or absolute
+    # 1e-12 for means below 1 (channel 2: sd 1.5e-12 is a real spread; channel 3: sd exactly 1e-12)
+    assert const == [1, 3]
+    assert (out[:, [1, 3]] == 0).all()
+    np.testing.assert_allclose(out[:, 2], [-1, 1, -1, 1], rtol=1e-6)
+
+
+def test_zscore_with_every_voxel_background_uses_all_voxels():
+    x = np.column_stack([np.arange(4.0), np.full(4, 2.0)])
+    out, const = normalise(x, "zscore", background=np.ones(4, bool))
+    assert const == [1] and (out == 0).all()
+
+
+def test_arcsinh_default_cofactor_and_cofactor_errors():
+    x = np.array([[0.0, 5.0], [10.0, 50.0]])
+    a, _ = normalise(x, "arcsinh")
+    np.testing.assert_allclose(a, np.arcsinh(x / 5), rtol=1e-6)
+    h, _ = normalise(x, "arcsinh", cofactor=0.5)  # a cofactor below 1 is allowed
+    np.testing.assert_allclose(h, np.arcsinh(x / 0.5), rtol=1e-6)
+    for bad in (0.0, -1.0, np.inf, np.nan):
+        e = _error(normalise, x, "arcsinh", cofactor=bad, source="in.nii")
+        assert (e.file, e.field, e.expected, e.found) == ("in.nii", "--cofactor", "a positive number", str(bad))
