@@ -51,8 +51,8 @@ done
 modules=(
   "default_tf.py|palette run_lengths _lerp|tests/test_default_tf.py"
   "prepare.py|background_mask normalise|tests/test_prepare.py"
-  "pyramid.py|level_slices check_level spacing_of_level|tests/test_pyramid.py tests/test_convert_pyramids.py"
-  "volume.py|parse_crop|tests/test_pyramid.py tests/test_convert_pyramids.py"
+  "pyramid.py|level_slices check_level spacing_of_level|tests/test_pyramid.py"
+  "volume.py|parse_crop|tests/test_pyramid.py"
   "atomic.py|*|tests/test_atomic.py"
 )
 

@@ -184,3 +184,21 @@ def test_arcsinh_default_cofactor_and_cofactor_errors():
     for bad in (0.0, -1.0, np.inf, np.nan):
         e = _error(normalise, x, "arcsinh", cofactor=bad, source="in.nii")
         assert (e.file, e.field, e.expected, e.found) == ("in.nii", "--cofactor", "a positive number", str(bad))
+
+
+def test_log1p_and_method_errors_name_the_channel_and_the_first_negative_value():
+    x = np.array([[1.0, 2.0], [3.0, -4.0], [-5.0, 6.0]])  # negatives at (1, 1) and (2, 0), in voxel order
+    e = _error(normalise, x, "log1p", names=["CD3", "CD8"], source="in.nii")
+    assert (e.file, e.field, e.expected, e.found) == ("in.nii", "channel CD8", "non-negative counts for log1p",
+                                                      "2 negative values (the first at voxel 1: -4)")
+    e = _error(normalise, x, "log1p", source="in.nii")  # no names: the channel's index
+    assert e.field == "channel 1"
+    e = _error(normalise, x, "minmax", source="in.nii")
+    assert (e.file, e.field, e.expected, e.found) == ("in.nii", "--normalise", "none | zscore | arcsinh | log1p",
+                                                      "'minmax'")
+
+
+@pytest.mark.parametrize("method", ["none", "zscore", "arcsinh", "log1p"])
+def test_every_normalisation_returns_float32(method):
+    out, _ = normalise(np.array([[0.0, 1.0], [2.0, 4.0]]), method)  # float64 in
+    assert out.dtype == np.float32

@@ -132,6 +132,10 @@ def test_parse_crop_errors_name_axis_and_expectation(spec, field, expected):
 
 
 def test_parse_crop_error_shows_what_was_given():
+    e = pytest.raises(DatasetError, parse_crop, "0:2,0:2", (4, 5, 6), "v.nii").value
+    assert e.found == "'0:2,0:2'"
+    e = pytest.raises(DatasetError, parse_crop, "0:2,x:1,0:2", (4, 5, 6), "v.nii").value
+    assert e.found == "'x:1'"
     with pytest.raises(DatasetError) as e:
         parse_crop("0:2,0:9,0:2", (4, 5, 6), "v.nii")
     assert "0:9" in str(e.value)
