@@ -2,7 +2,7 @@
 # Mutation testing of the Python package (datasets-scripts/src/mvr_datasets) with mutmut: every
 # small change mutmut makes to the modules below must make one of the pytest tests that run the
 # changed function fail. Run on demand, not in CI (tests/mutation/README.md, "Python").
-#   bash scripts/mutate_py.sh                       # every module below (about 15 min on 2 cores)
+#   bash scripts/mutate_py.sh                       # the selection below (about 22 min on 2 busy cores)
 #   bash scripts/mutate_py.sh --only 'pyramid|prepare'  # modules whose name matches (grep -E)
 #   bash scripts/mutate_py.sh --scratch DIR --jobs N    # scratch folder (default build/mutmut-py), workers
 # Prints killed / survived / timeout / no tests per module, a total, and the diff of every survivor.
@@ -22,7 +22,7 @@
 # * Each mutant's tests run in a process forked from mutmut's fork server (process_isolation =
 #   forkserver), which has only collected the tests. Forked from mutmut's main process (the
 #   default), which ran the whole selection first, every test that computes a dask array hung
-#   until the timeout (150 s each; dask's thread pool does not survive the fork).
+#   until the timeout (150 s each: a process forked while other threads run can deadlock).
 # * mutmut and its own dependencies are pinned in datasets-scripts/tools/mutmut-requirements.txt and
 #   installed with --no-deps into <scratch>/../mutmut-py-site (PYTHONPATH), so datasets-scripts/.venv
 #   stays exactly requirements.lock (and its pytest does not load their plugins in CI).

@@ -136,6 +136,8 @@ def test_parse_crop_error_shows_what_was_given():
     assert e.found == "'0:2,0:2'"
     e = pytest.raises(DatasetError, parse_crop, "0:2,x:1,0:2", (4, 5, 6), "v.nii").value
     assert e.found == "'x:1'"
+    e = pytest.raises(DatasetError, parse_crop, "0:2,0:2, 1 ", (4, 5, 6), "v.nii").value
+    assert e.found == "'1'"  # the part, stripped
     with pytest.raises(DatasetError) as e:
         parse_crop("0:2,0:9,0:2", (4, 5, 6), "v.nii")
     assert "0:9" in str(e.value)
