@@ -9,6 +9,8 @@
 #include "render/FullDataRenderer.h"
 #include "render/HeadlessContext.h"
 #include "render/Renderer.h"
+#include "render/gl/GpuBytes.h"
+#include "pipeline/SearchResources.h"
 
 #include <algorithm>
 #include <cmath>
@@ -161,11 +163,17 @@ private:
                 if (p_.rss) p_.rss(name_, c.label(), -1);
                 return;
             }
+            const std::int64_t gpuBefore = gl::liveGpuBytes();
+            gl::resetPeakGpuBytes();
             {
                 Renderer own(ownContext->limits());
                 renderWith(c, own, own);
             }
             c.row.peakRssBytes = peakRssBytes();
+            c.row.gpuTableBytes = gl::peakGpuBytes() - gpuBefore;
+            c.row.indexBytes = std::int64_t(pipeline::IndexProvider::shared().memoryBytes());
+            c.row.budgetBytes = scene_.volume->voxelCount() * scene_.volume->dims() * std::int64_t(sizeof(float)) +
+                                c.row.indexBytes + c.row.gpuTableBytes;
         }
         ctx_.makeCurrent();
         if (p_.rss) p_.rss(name_, c.label(), c.row.peakRssBytes);
@@ -260,7 +268,8 @@ void writeBenchCsv(const ModeBenchResult& res, const std::filesystem::path& path
     io::AtomicFile file(path);
     std::ofstream& csv = file.stream();
     csv << "size,mode,ess,median_ms,min_ms,max_ms,ratio_to_baseline,runs,backend,renderer_string,"
-           "peak_rss_bytes,volume_bytes,rss_to_volume,gl_renderer\n";
+           "peak_rss_bytes,volume_bytes,rss_to_volume,gl_renderer,index_bytes,gpu_table_bytes,budget_bytes,"
+           "rss_to_budget\n";
     char buf[160];
     for (const ModeBenchRow& r : res.rows) {
         std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f,%.4f,%d", r.median, r.min, r.max, r.ratio, int(r.times.size()));
@@ -274,7 +283,16 @@ void writeBenchCsv(const ModeBenchResult& res, const std::filesystem::path& path
         } else {
             csv << ',' << res.volumeBytes << ',';
         }
-        csv << ',' << csvField(res.glRenderer) << '\n';
+        csv << ',' << csvField(res.glRenderer) << ',';
+        if (r.peakRssBytes >= 0 && r.budgetBytes > 0) {
+            std::snprintf(buf, sizeof buf, "%lld,%lld,%lld,%.3f", static_cast<long long>(r.indexBytes),
+                          static_cast<long long>(r.gpuTableBytes), static_cast<long long>(r.budgetBytes),
+                          double(r.peakRssBytes) / double(r.budgetBytes));
+            csv << buf;
+        } else {
+            csv << ",,,";
+        }
+        csv << '\n';
     }
     file.commit();
 }
@@ -291,22 +309,30 @@ void writeEssSpeedupCsv(const ModeBenchResult& res, const std::filesystem::path&
 std::string formatModeBenchTable(const ModeBenchResult& res) {
     std::string out;
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%-10s %-17s %-4s %10s %10s %10s %8s %10s %7s\n", "size", "mode", "ess", "median ms",
-                  "min ms", "max ms", "ratio", "peak RSS", "/data");
+    std::snprintf(buf, sizeof buf, "%-10s %-17s %-4s %10s %10s %10s %8s %10s %7s %10s %8s\n", "size", "mode", "ess", "median ms",
+                  "min ms", "max ms", "ratio", "peak RSS", "/data", "budget", "/budget");
     out += buf;
     for (const ModeBenchRow& r : res.rows) {
-        std::string rss = "n/a", per = "n/a";
+        std::string rss = "n/a", per = "n/a", budget = "n/a", perBudget = "n/a";
+        if (r.peakRssBytes >= 0 && r.budgetBytes > 0) {
+            std::snprintf(buf, sizeof buf, "%.0f MB", double(r.budgetBytes) / 1e6);
+            budget = buf;
+            std::snprintf(buf, sizeof buf, "%.2fx", double(r.peakRssBytes) / double(r.budgetBytes));
+            perBudget = buf;
+        }
         if (r.peakRssBytes >= 0) {
             std::snprintf(buf, sizeof buf, "%.0f MB", double(r.peakRssBytes) / 1e6);
             rss = buf;
             std::snprintf(buf, sizeof buf, "%.2fx", double(r.peakRssBytes) / double(std::max<std::int64_t>(res.volumeBytes, 1)));
             per = buf;
         }
-        std::snprintf(buf, sizeof buf, "%-10s %-17s %-4s %10.1f %10.1f %10.1f %7.2fx %10s %7s\n", r.size.c_str(),
-                      r.mode.c_str(), r.ess.c_str(), r.median, r.min, r.max, r.ratio, rss.c_str(), per.c_str());
+        std::snprintf(buf, sizeof buf, "%-10s %-17s %-4s %10.1f %10.1f %10.1f %7.2fx %10s %7s %10s %8s\n", r.size.c_str(),
+                      r.mode.c_str(), r.ess.c_str(), r.median, r.min, r.max, r.ratio, rss.c_str(), per.c_str(),
+                      budget.c_str(), perBudget.c_str());
         out += buf;
     }
-    std::snprintf(buf, sizeof buf, "volume %.4g MB of voxel values; peak RSS: the process while one frame renders from a fresh renderer\n",
+    std::snprintf(buf, sizeof buf, "volume %.4g MB of voxel values; peak RSS: the process while one frame renders from a fresh renderer; "
+                  "budget: volume + index + the mode's GL textures/buffers\n",
                   double(res.volumeBytes) / 1e6);
     out += buf;
     if (!res.essBoth) return out;

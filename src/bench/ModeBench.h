@@ -71,6 +71,11 @@ struct ModeBenchRow {
     double median = 0, min = 0, max = 0, ratio = 0; // ratio = median / median(baseline of this size)
     std::int64_t bricks = 0;     // 0: the pass used no occupancy grid
     std::int64_t peakRssBytes = -1; // −1: not measured (option off, or no /proc/self/clear_refs)
+    // The memory budget of the row (measured with the RSS): the volume's values + the
+    // neighbour indexes in memory (pipeline::IndexProvider, full-data modes) + the most the mode's
+    // own GL textures and buffers held during its frame (gl::peakGpuBytes less what was live
+    // before it). −1 when the RSS was not measured.
+    std::int64_t indexBytes = -1, gpuTableBytes = -1, budgetBytes = -1;
 };
 
 struct EssSpeedup {
@@ -111,7 +116,8 @@ ModeBenchResult runModeBench(Scene& scene, HeadlessContext& ctx, const ModeBench
                              const ModeBenchProgress& progress = {});
 
 // bench.csv: size,mode,ess,median_ms,min_ms,max_ms,ratio_to_baseline,runs,backend,renderer_string,
-// peak_rss_bytes,volume_bytes,rss_to_volume (the RSS fields empty when not measured),gl_renderer.
+// peak_rss_bytes,volume_bytes,rss_to_volume (the RSS fields empty when not measured),gl_renderer,
+// index_bytes,gpu_table_bytes,budget_bytes,rss_to_budget (empty when not measured).
 void writeBenchCsv(const ModeBenchResult& result, const std::filesystem::path& file);
 // ess_speedup.csv: size,mode,speedup ("n/a" for a mode without ESS).
 void writeEssSpeedupCsv(const ModeBenchResult& result, const std::filesystem::path& file);

@@ -270,19 +270,21 @@ json sceneToJson(const Scene& s) {
 }
 
 void loadSceneData(Scene& s) {
-    auto volume = std::make_shared<Volume>(io::readVolume(s.resolve(s.files.volume)));
+    // Only the region is read where the format allows (io::readVolume); mask and embedding are
+    // of the whole volume and cropped to it here.
+    const auto volumePath = s.resolve(s.files.volume);
+    VolumeSize full;
+    auto volume = std::make_shared<Volume>(io::readVolume(volumePath, s.region, io::VolumeFormat::Auto, &full));
     if (!s.files.mask.empty()) {
         const auto maskPath = s.resolve(s.files.mask);
-        volume->setMask(io::readMask(maskPath, volume->size()), maskPath.string());
+        volume->setMask(extractRegion(io::readMask(maskPath, full), full, s.region, volumePath.string()), maskPath.string());
     }
     // readEmbedding refuses a wrong N from the file's header already, before reading the points.
-    auto embedding = std::make_shared<Embedding>(io::readEmbedding(s.resolve(s.files.embedding), volume->voxelCount()));
-    if (!s.region.whole()) {
-        // The region's voxels with their mask bits and embedding points; the embedding keeps the
-        // whole embedding's bounds, so the TF's regions mean what they meant (VolumeRegion.h).
-        embedding = std::make_shared<Embedding>(extractRegion(*embedding, volume->size(), s.region, volume->source()));
-        volume = std::make_shared<Volume>(extractRegion(*volume, s.region));
-    }
+    auto embedding = std::make_shared<Embedding>(io::readEmbedding(s.resolve(s.files.embedding), full.voxels()));
+    // The region's embedding points; the embedding keeps the whole embedding's bounds, so the
+    // TF's regions mean what they meant (VolumeRegion.h).
+    if (!s.region.whole())
+        embedding = std::make_shared<Embedding>(extractRegion(*embedding, full, s.region, volumePath.string()));
     s.volume = std::move(volume);
     s.embedding = std::move(embedding);
     checkSceneData(s, s.resolve(s.files.volume).string());

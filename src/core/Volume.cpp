@@ -2,8 +2,10 @@
 
 #include "core/Error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace mvr {
 
@@ -26,28 +28,64 @@ std::int64_t Volume::checkedValueCount(VolumeSize size, std::int64_t dims, const
     return n;
 }
 
+namespace {
+class OwnedValues final : public VolumeStorage {
+public:
+    explicit OwnedValues(std::vector<float> v) : v_(std::move(v)) {}
+    const float* data() const override { return v_.data(); }
+    std::size_t size() const override { return v_.size(); }
+
+private:
+    std::vector<float> v_;
+};
+
+// Validation and range passes walk the values in chunks of this many voxels' worth of bytes and
+// give a mapping's pages back after each, so a pass holds one chunk of a mapped file, not all of it.
+constexpr std::int64_t kChunkBytes = std::int64_t(32) << 20;
+} // namespace
+
 Volume::Volume(VolumeSize size, int dims, std::vector<float> values, std::string source)
-    : size_(size), dims_(dims), values_(std::move(values)), source_(std::move(source)) {
-    const std::int64_t n = checkedValueCount(size, dims, source_);
-    if (std::int64_t(values_.size()) != n)
-        throw InputError(source_, "values", std::to_string(n) + " values (W·H·Z·D)", std::to_string(values_.size()));
+    : Volume(size, dims, std::make_shared<OwnedValues>(std::move(values)), std::move(source)) {}
+
+Volume::Volume(VolumeSize size, int dims, std::shared_ptr<const VolumeStorage> storage, std::string source)
+    : size_(size), dims_(dims), storage_(std::move(storage)), source_(std::move(source)) {
+    if (!storage_) throw std::invalid_argument(source_ + ": Volume without storage");
+    data_ = storage_->data();
+    count_ = storage_->size();
+    validate();
+}
+
+void Volume::validate() {
+    const std::int64_t n = checkedValueCount(size_, dims_, source_);
+    if (std::int64_t(count_) != n)
+        throw InputError(source_, "values", std::to_string(n) + " values (W·H·Z·D)", std::to_string(count_));
     ranges_.assign(std::size_t(dims_), ValueRange{std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest()});
     const std::int64_t voxels = size_.voxels();
-    for (std::int64_t v = 0; v < voxels; ++v) {
-        const float* p = voxel(v);
-        for (int k = 0; k < dims_; ++k) {
-            const float x = p[k];
-            if (!std::isfinite(x)) {
-                const std::int64_t xx = v % size_.x, yy = (v / size_.x) % size_.y, zz = v / (std::int64_t(size_.x) * size_.y);
-                throw InputError(source_, "values", "finite values",
-                                 std::string(std::isnan(x) ? "NaN" : "Inf") + " at voxel (" + std::to_string(xx) + "," +
-                                     std::to_string(yy) + "," + std::to_string(zz) + ") dimension " + std::to_string(k));
+    const std::int64_t chunk = std::max<std::int64_t>(1, kChunkBytes / (std::int64_t(dims_) * 4));
+    for (std::int64_t v0 = 0; v0 < voxels; v0 += chunk) {
+        const std::int64_t v1 = std::min(voxels, v0 + chunk);
+        for (std::int64_t v = v0; v < v1; ++v) {
+            const float* p = voxel(v);
+            for (int k = 0; k < dims_; ++k) {
+                const float x = p[k];
+                if (!std::isfinite(x)) {
+                    const std::int64_t xx = v % size_.x, yy = (v / size_.x) % size_.y, zz = v / (std::int64_t(size_.x) * size_.y);
+                    throw InputError(source_, "values", "finite values",
+                                     std::string(std::isnan(x) ? "NaN" : "Inf") + " at voxel (" + std::to_string(xx) + "," +
+                                         std::to_string(yy) + "," + std::to_string(zz) + ") dimension " + std::to_string(k));
+                }
+                ranges_[std::size_t(k)].min = std::min(ranges_[std::size_t(k)].min, x);
+                ranges_[std::size_t(k)].max = std::max(ranges_[std::size_t(k)].max, x);
             }
-            ranges_[std::size_t(k)].min = std::min(ranges_[std::size_t(k)].min, x);
-            ranges_[std::size_t(k)].max = std::max(ranges_[std::size_t(k)].max, x);
         }
+        dropResidentValues(v0, v1 - v0);
     }
     unmaskedRanges_ = ranges_;
+}
+
+void Volume::dropResidentValues(std::int64_t firstVoxel, std::int64_t voxels) const {
+    if (storage_ && storage_->mapped() && voxels > 0)
+        storage_->dropResident(std::size_t(firstVoxel * dims_), std::size_t(voxels * dims_));
 }
 
 void Volume::setSpacing(const glm::dvec3& s) {
@@ -93,13 +131,18 @@ void Volume::setMask(std::vector<std::uint8_t> mask, const std::string& source) 
         unmaskedRanges_.assign(std::size_t(dims_),
                                ValueRange{std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest()});
         const std::int64_t voxels = voxelCount();
-        for (std::int64_t v = 0; v < voxels; ++v) {
-            if (mask_[std::size_t(v)]) continue;
-            const float* p = voxel(v);
-            for (int k = 0; k < dims_; ++k) {
-                unmaskedRanges_[std::size_t(k)].min = std::min(unmaskedRanges_[std::size_t(k)].min, p[k]);
-                unmaskedRanges_[std::size_t(k)].max = std::max(unmaskedRanges_[std::size_t(k)].max, p[k]);
+        const std::int64_t chunk = std::max<std::int64_t>(1, kChunkBytes / (std::int64_t(dims_) * 4));
+        for (std::int64_t v0 = 0; v0 < voxels; v0 += chunk) {
+            const std::int64_t v1 = std::min(voxels, v0 + chunk);
+            for (std::int64_t v = v0; v < v1; ++v) {
+                if (mask_[std::size_t(v)]) continue;
+                const float* p = voxel(v);
+                for (int k = 0; k < dims_; ++k) {
+                    unmaskedRanges_[std::size_t(k)].min = std::min(unmaskedRanges_[std::size_t(k)].min, p[k]);
+                    unmaskedRanges_[std::size_t(k)].max = std::max(unmaskedRanges_[std::size_t(k)].max, p[k]);
+                }
             }
+            dropResidentValues(v0, v1 - v0);
         }
     }
     revision_ = nextRevision();

@@ -15,15 +15,14 @@ std::string ivec(const glm::ivec3& v) {
     return "[" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + "]";
 }
 
-// The kept coordinate of block b along an axis of [lo, hi) with factor f: the block's voxel
-// nearest its centre, clamped into the (possibly shorter) last block.
-int keptCoordinate(int lo, int hi, int f, int b) {
+} // namespace
+
+int VolumeRegion::keptCoordinate(int lo, int hi, int b) const {
+    const int f = downsample;
     const int start = lo + b * f;
     const int end = std::min(start + f, hi);
     return start + (end - start - 1) / 2;
 }
-
-} // namespace
 
 void VolumeRegion::resolve(VolumeSize full, glm::ivec3& lo, glm::ivec3& hi, const std::string& source) const {
     if (downsample < 1 || downsample > kMaxDownsample)
@@ -61,11 +60,11 @@ std::vector<std::int64_t> VolumeRegion::sourceVoxels(VolumeSize full, const std:
     std::vector<std::int64_t> v;
     v.reserve(std::size_t(out.voxels()));
     for (int z = 0; z < out.z; ++z) {
-        const std::int64_t sz = keptCoordinate(lo.z, hi.z, downsample, z);
+        const std::int64_t sz = keptCoordinate(lo.z, hi.z, z);
         for (int y = 0; y < out.y; ++y) {
-            const std::int64_t sy = keptCoordinate(lo.y, hi.y, downsample, y);
+            const std::int64_t sy = keptCoordinate(lo.y, hi.y, y);
             for (int x = 0; x < out.x; ++x)
-                v.push_back(keptCoordinate(lo.x, hi.x, downsample, x) + full.x * (sy + std::int64_t(full.y) * sz));
+                v.push_back(keptCoordinate(lo.x, hi.x, x) + full.x * (sy + std::int64_t(full.y) * sz));
         }
     }
     return v;
@@ -125,14 +124,23 @@ Volume extractRegion(const Volume& v, const VolumeRegion& r) {
     }
     glm::ivec3 lo, hi;
     r.resolve(v.size(), lo, hi, v.source());
-    const glm::ivec3 first(keptCoordinate(lo.x, hi.x, r.downsample, 0), keptCoordinate(lo.y, hi.y, r.downsample, 0),
-                           keptCoordinate(lo.z, hi.z, r.downsample, 0));
+    const glm::ivec3 first(r.keptCoordinate(lo.x, hi.x, 0), r.keptCoordinate(lo.y, hi.y, 0), r.keptCoordinate(lo.z, hi.z, 0));
     res.setSpacing(v.spacing() * double(r.downsample));
     res.setOrigin(v.origin() + glm::dvec3(first) * v.spacing());
     std::vector<std::string> names;
     for (int k = 0; k < d && !v.dimensionNames().empty(); ++k) names.push_back(v.dimensionName(k));
     if (!names.empty()) res.setDimensionNames(std::move(names));
     return res;
+}
+
+std::vector<std::uint8_t> extractRegion(const std::vector<std::uint8_t>& mask, VolumeSize full, const VolumeRegion& r,
+                                        const std::string& source) {
+    if (r.whole() || mask.empty()) return mask;
+    std::vector<std::uint8_t> out;
+    const std::vector<std::int64_t> src = r.sourceVoxels(full, source);
+    out.reserve(src.size());
+    for (std::int64_t s : src) out.push_back(mask.at(std::size_t(s)));
+    return out;
 }
 
 Embedding extractRegion(const Embedding& e, VolumeSize full, const VolumeRegion& r, const std::string& source) {

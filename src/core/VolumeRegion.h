@@ -38,6 +38,9 @@ struct VolumeRegion {
     VolumeSize resultSize(VolumeSize full, const std::string& source) const;
     // The source voxel index of each result voxel, x fastest (validated as resolve does).
     std::vector<std::int64_t> sourceVoxels(VolumeSize full, const std::string& source) const;
+    // The source coordinate of result voxel b along an axis resolved to [lo, hi): the voxel of
+    // block b nearest the block's centre, clamped into the (possibly shorter) last block.
+    int keptCoordinate(int lo, int hi, int b) const;
 };
 
 // "x0:x1,y0:y1,z0:z1" (half-open voxel ranges; an empty bound = the volume's start or end, e.g.
@@ -47,6 +50,9 @@ std::string roiText(const VolumeRegion& r);
 
 // The region of `v`: values, mask, spacing, origin and names (validated; throws InputError).
 Volume extractRegion(const Volume& v, const VolumeRegion& r);
+// The mask bits of the region's voxels (a mask of `full`'s voxels; empty stays empty).
+std::vector<std::uint8_t> extractRegion(const std::vector<std::uint8_t>& mask, VolumeSize full, const VolumeRegion& r,
+                                        const std::string& source);
 // The embedding points of the region's voxels, in the result's voxel order.
 Embedding extractRegion(const Embedding& e, VolumeSize full, const VolumeRegion& r, const std::string& source);
 

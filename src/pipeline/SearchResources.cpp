@@ -13,6 +13,14 @@ IndexProvider& IndexProvider::shared() {
     return p;
 }
 
+std::size_t IndexProvider::memoryBytes() {
+    std::lock_guard lock(mutex_);
+    std::size_t n = 0;
+    for (const Entry& e : entries_)
+        if (e.handle.index) n += e.handle.index->memoryBytes();
+    return n;
+}
+
 void IndexProvider::clear() {
     std::lock_guard lock(mutex_);
     entries_.clear();

@@ -50,6 +50,8 @@ public:
     static std::string identity(const FullDataParams& params, const Volume& volume);
     IndexHandle get(const Volume& volume, const FullDataParams& params, const ann::ProgressFn& progress = {});
     void clear();
+    // The heap bytes of every index it holds (ann::NeighborIndex::memoryBytes summed).
+    std::size_t memoryBytes();
     void setCapacity(std::size_t n) { capacity_ = n; }
 
 private:

@@ -34,21 +34,29 @@ void FullDataAtlas::update(const Volume& v, const gl::GlLimits& limits) {
     texture_ = gl::Texture::create3D(GL_RGBA32F, layout_.size.x, layout_.size.y, layout_.size.z);
     texture_.setFilter(GL_LINEAR, GL_LINEAR);
     texture_.setWrap(GL_CLAMP_TO_EDGE);
+    // Each brick is filled and uploaded a slab of z slices at a time (at most ~8 MB, at least a
+    // slice), so the CPU holds a slab, not a copy of the brick next to the texture.
     const std::int64_t plane = std::int64_t(v.width()) * v.height();
-    std::vector<float> brick(std::size_t(plane) * std::size_t(v.depth()) * 4);
+    const int slabSlices = int(std::clamp<std::int64_t>((std::int64_t(8) << 20) / std::max<std::int64_t>(plane * 16, 1), 1, v.depth()));
+    std::vector<float> slab(std::size_t(plane) * std::size_t(slabSlices) * 4);
     for (int b = 0; b < layout_.bricks; ++b) {
-        for (std::int64_t i = 0; i < v.voxelCount(); ++i) {
-            const float o = v.masked(i) ? 0.f : 1.f;
-            const float* x = v.voxel(i);
-            for (int c = 0; c < 4; ++c) {
-                const int j = b * 4 + c;
-                brick[std::size_t(4 * i + c)] = j < dims_ ? x[j] * o : (j == dims_ ? o : 0.f);
-            }
-        }
         const glm::ivec3 g(b % layout_.grid.x, (b / layout_.grid.x) % layout_.grid.y,
                            b / (layout_.grid.x * layout_.grid.y));
-        texture_.uploadRegion(g.x * v.width(), g.y * v.height(), g.z * v.depth(), v.width(), v.height(), v.depth(),
-                              GL_RGBA, GL_FLOAT, brick.data());
+        for (int z0 = 0; z0 < v.depth(); z0 += slabSlices) {
+            const int nz = std::min(slabSlices, v.depth() - z0);
+            const std::int64_t first = plane * z0, count = plane * nz;
+            for (std::int64_t i = 0; i < count; ++i) {
+                const float o = v.masked(first + i) ? 0.f : 1.f;
+                const float* x = v.voxel(first + i);
+                for (int c = 0; c < 4; ++c) {
+                    const int j = b * 4 + c;
+                    slab[std::size_t(4 * i + c)] = j < dims_ ? x[j] * o : (j == dims_ ? o : 0.f);
+                }
+            }
+            texture_.uploadRegion(g.x * v.width(), g.y * v.height(), g.z * v.depth() + z0, v.width(), v.height(), nz,
+                                  GL_RGBA, GL_FLOAT, slab.data());
+            if (b + 1 == layout_.bricks) v.dropResidentValues(first, count); // a mapped volume's pages, once uploaded
+        }
     }
 }
 

@@ -74,6 +74,9 @@ void ChannelVolumeTable::update(const Volume& v, int channel) {
     texture_ = makeVolumeTexture(GL_RG32F, v.size(), GL_LINEAR);
     uploadInSlabs(texture_, v.size(), 2, GL_RG, [&](std::int64_t first, std::int64_t count, float* out) {
         channelVoxels(v, channel, first, count, out);
+        // The slab is in the texture: a mapped volume's pages leave RAM until read again (the
+        // mode keeps no CPU copy of the D-dim data; Volume::dropResidentValues).
+        v.dropResidentValues(first, count);
     });
 }
 

@@ -1,4 +1,5 @@
 #include "core/io/NiftiFormat.h"
+#include "core/io/MappedVolume.h"
 
 #include "core/Error.h"
 #include "core/io/AtomicFile.h"
@@ -155,7 +156,7 @@ void checkHeaderBeforeNiftiLib(const std::string& file) {
 
 } // namespace
 
-Volume readNiftiVolume(const std::filesystem::path& p) {
+Volume readNiftiVolume(const std::filesystem::path& p, const VolumeRegion& region, VolumeSize* fullSize) {
     const std::string file = p.string();
     regularFileSize(p); // a clear "no such file" before nifticlib's own message
     checkHeaderBeforeNiftiLib(file);
@@ -213,6 +214,37 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
             throw InputError(nim->iname, "file length", std::to_string(need) + " bytes (header + W·H·Z·D·" + std::to_string(type->size) + ")",
                              std::to_string(have) + " bytes");
     }
+    const bool storedBigEndian = nim->byteorder == 2; // MSB_FIRST, which nifti2_io.h defines only for its own .c
+
+    double slope = nim->scl_slope, inter = nim->scl_inter;
+    const bool scaled = std::isfinite(slope) && slope != 0.0 && !(slope == 1.0 && inter == 0.0);
+    if (!std::isfinite(inter)) inter = 0.0;
+    const std::vector<std::string> names = channelNames(*nim, dims);
+    glm::dvec3 spacing(usableSpacing(nim->dx), usableSpacing(nim->dy), usableSpacing(nim->dz));
+    glm::dvec3 origin(0.0);
+    if (nim->qform_code > 0) origin = {finiteOr0(nim->qoffset_x), finiteOr0(nim->qoffset_y), finiteOr0(nim->qoffset_z)};
+    else if (nim->sform_code > 0)
+        origin = {finiteOr0(nim->sto_xyz.m[0][3]), finiteOr0(nim->sto_xyz.m[1][3]), finiteOr0(nim->sto_xyz.m[2][3])};
+
+    // Uncompressed and unscaled: mapped, the region only (io/MappedVolume.h; each component is a
+    // brick of its own, so D = 1 float32 in host order is the mapping itself, the rest is decoded).
+    if (!gz && !scaled && !mappingDisabled()) {
+        DiskLayout l;
+        l.file = nim->iname;
+        l.offset = std::uint64_t(nim->iname_offset);
+        l.type = *type;
+        l.bigEndian = storedBigEndian;
+        l.size = size;
+        l.dims = int(dims);
+        l.componentsLast = true;
+        l.spacing = spacing;
+        l.origin = origin;
+        l.names = names;
+        l.source = file;
+        nim.reset();
+        if (fullSize) *fullSize = l.size;
+        return loadMapped(l, region);
+    }
     std::vector<unsigned char> raw;
     {
         // Closed on every path (an exception below must not leak the handle and zlib's state).
@@ -257,12 +289,6 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
                              std::to_string(std::uint64_t(nim->iname_offset) + bytes) + " bytes of (uncompressed) header and data",
                              std::to_string(std::uint64_t(nim->iname_offset) + raw.size()) + " bytes");
     }
-    const bool storedBigEndian = nim->byteorder == 2; // MSB_FIRST, which nifti2_io.h defines only for its own .c
-
-    double slope = nim->scl_slope, inter = nim->scl_inter;
-    const bool scaled = std::isfinite(slope) && slope != 0.0 && !(slope == 1.0 && inter == 0.0);
-    if (!std::isfinite(inter)) inter = 0.0;
-
     // NIfTI stores each component as its own 3-D brick; interleave to values[v·D + k].
     const std::int64_t voxels = size.voxels();
     const unsigned char* src = raw.data();
@@ -279,12 +305,6 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
             }
         }
     }
-    const std::vector<std::string> names = channelNames(*nim, dims);
-    glm::dvec3 spacing(usableSpacing(nim->dx), usableSpacing(nim->dy), usableSpacing(nim->dz));
-    glm::dvec3 origin(0.0);
-    if (nim->qform_code > 0) origin = {finiteOr0(nim->qoffset_x), finiteOr0(nim->qoffset_y), finiteOr0(nim->qoffset_z)};
-    else if (nim->sform_code > 0)
-        origin = {finiteOr0(nim->sto_xyz.m[0][3]), finiteOr0(nim->sto_xyz.m[1][3]), finiteOr0(nim->sto_xyz.m[2][3])};
     nim.reset();
     raw = {}; // release the file's copy before the Volume validates ours
 
@@ -292,7 +312,8 @@ Volume readNiftiVolume(const std::filesystem::path& p) {
     vol.setSpacing(spacing);
     vol.setOrigin(origin);
     if (!names.empty()) vol.setDimensionNames(names);
-    return vol;
+    if (fullSize) *fullSize = vol.size();
+    return extractRegion(vol, region);
 }
 
 void writeNiftiVolume(const Volume& v, const std::filesystem::path& p) {

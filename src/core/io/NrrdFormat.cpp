@@ -6,6 +6,7 @@
 #include "core/io/ByteOrder.h"
 #include "core/io/ChannelNames.h"
 #include "core/io/Extent.h"
+#include "core/io/MappedVolume.h"
 #include "core/io/ScalarDecode.h"
 
 #include <teem/nrrd.h>
@@ -408,9 +409,27 @@ double usableSpacing(double s) {
     return std::isfinite(s) && s > 0.0 ? s : 1.0;
 }
 
+// Spacing, origin and dimension names from the header (loaded with or without the data).
+void metadataOf(Nrrd* n, const Layout& layout, glm::dvec3& spacing, glm::dvec3& origin, std::vector<std::string>& names) {
+    for (int i = 0; i < 3; ++i) {
+        double s = AIR_NAN, dir[NRRD_SPACE_DIM_MAX];
+        const int status = nrrdSpacingCalculate(n, layout.spatial[i], &s, dir);
+        if (status == nrrdSpacingStatusScalarNoSpace || status == nrrdSpacingStatusScalarWithSpace ||
+            status == nrrdSpacingStatusDirection)
+            spacing[i] = usableSpacing(s);
+    }
+    double o[NRRD_SPACE_DIM_MAX];
+    const unsigned sdim = nrrdSpaceOriginGet(n, o);
+    if (sdim >= 3 && std::isfinite(o[0]) && std::isfinite(o[1]) && std::isfinite(o[2])) origin = {o[0], o[1], o[2]};
+    if (char* kv = nrrdKeyValueGet(n, kChannelNamesKey)) { // a copy (Teem's default)
+        names = parseChannelNames(kv, layout.dims);
+        std::free(kv);
+    }
+}
+
 } // namespace
 
-Volume readNrrdVolume(const std::filesystem::path& p) {
+Volume readNrrdVolume(const std::filesystem::path& p, const VolumeRegion& region, VolumeSize* fullSize) {
     const std::string file = p.string();
     regularFileSize(p);
     precheckDataFileField(p);
@@ -460,6 +479,26 @@ Volume readNrrdVolume(const std::filesystem::path& p) {
             for (const std::filesystem::path& f : files)
                 checkAsciiTokens(f, attached ? attachedDataOffset(p) : lineSkipOffset(f, io.nio->lineSkip), p);
         }
+        // Raw data in one file at a known offset: mapped (io/MappedVolume.h), the region only.
+        const std::vector<std::filesystem::path> files = dataFiles(io.nio, p);
+        if (enc == nrrdEncodingRaw && files.size() == 1 && io.nio->byteSkip >= 0 && !mappingDisabled()) {
+            const bool attached = files[0] == p;
+            if (!attached || (io.nio->lineSkip == 0 && io.nio->byteSkip == 0)) {
+                DiskLayout l;
+                l.file = files[0];
+                l.offset = attached ? attachedDataOffset(p)
+                                    : lineSkipOffset(files[0], io.nio->lineSkip) + std::uint64_t(io.nio->byteSkip);
+                l.type = *scalarTypeOf(layout.type);
+                l.bigEndian = io.nio->endian == airEndianBig;
+                l.size = layout.size;
+                l.dims = int(layout.dims);
+                l.componentsLast = layout.componentsLast;
+                metadataOf(h.n, layout, l.spacing, l.origin, l.names);
+                l.source = file;
+                if (fullSize) *fullSize = l.size;
+        return loadMapped(l, region);
+            }
+        }
     }
     auto h = std::make_unique<NrrdHandle>();
     if (nrrdLoad(h->n, file.c_str(), nullptr)) throw InputError(file, "data", "a complete NRRD data section", biffMessage());
@@ -482,28 +521,16 @@ Volume readNrrdVolume(const std::filesystem::path& p) {
     }
 
     glm::dvec3 spacing(1.0), origin(0.0);
-    for (int i = 0; i < 3; ++i) {
-        double s = AIR_NAN, dir[NRRD_SPACE_DIM_MAX];
-        const int status = nrrdSpacingCalculate(h->n, layout.spatial[i], &s, dir);
-        if (status == nrrdSpacingStatusScalarNoSpace || status == nrrdSpacingStatusScalarWithSpace ||
-            status == nrrdSpacingStatusDirection)
-            spacing[i] = usableSpacing(s);
-    }
-    double o[NRRD_SPACE_DIM_MAX];
-    const unsigned sdim = nrrdSpaceOriginGet(h->n, o);
-    if (sdim >= 3 && std::isfinite(o[0]) && std::isfinite(o[1]) && std::isfinite(o[2])) origin = {o[0], o[1], o[2]};
     std::vector<std::string> names;
-    if (char* kv = nrrdKeyValueGet(h->n, kChannelNamesKey)) { // a copy (Teem's default)
-        names = parseChannelNames(kv, D);
-        std::free(kv);
-    }
+    metadataOf(h->n, layout, spacing, origin, names);
     h.reset(); // free Teem's copy of the data before the Volume validates ours
 
     Volume vol(layout.size, int(D), std::move(values), file);
     vol.setSpacing(spacing);
     vol.setOrigin(origin);
     if (!names.empty()) vol.setDimensionNames(std::move(names));
-    return vol;
+    if (fullSize) *fullSize = vol.size();
+    return extractRegion(vol, region);
 }
 
 void writeNrrdVolume(const Volume& v, const std::filesystem::path& p) {
@@ -555,6 +582,13 @@ void writeNrrdVolume(const Volume& v, const std::filesystem::path& p) {
     std::free(header);
     // With skipData Teem leaves out the blank line that ends an attached header.
     if (text.size() < 2 || text.compare(text.size() - 2, 2, "\n\n") != 0) text += text.empty() || text.back() != '\n' ? "\n\n" : "\n";
+    // The data starts at a multiple of 64 bytes (a comment line pads the header), so a reader can
+    // map the floats in place (io/MappedVolume.h needs them 4-byte aligned in the file).
+    if (const std::size_t rest = text.size() % 64; rest != 0) {
+        std::size_t pad = 64 - rest;
+        if (pad < 3) pad += 64; // "#" + at least one character + "\n"
+        text.insert(text.size() - 1, "#" + std::string(pad - 2, ' ') + "\n");
+    }
 
     AtomicFile f(p);
     writeBytes(f, text.data(), text.size(), p);

@@ -5,6 +5,7 @@
 #include "core/io/BinaryFile.h"
 #include "core/io/ByteOrder.h"
 #include "core/io/Extent.h"
+#include "core/io/MappedVolume.h"
 #include "core/io/ScalarDecode.h"
 
 #include <nlohmann/json.hpp>
@@ -61,7 +62,7 @@ std::filesystem::path rawSidecarPath(const std::filesystem::path& data) {
     return s;
 }
 
-Volume readRawVolume(const std::filesystem::path& p) {
+Volume readRawVolume(const std::filesystem::path& p, const VolumeRegion& region, VolumeSize* fullSize) {
     const std::string file = p.string();
     const std::filesystem::path sidecarPath = rawSidecarPath(p);
     const std::string sidecar = sidecarPath.string();
@@ -133,6 +134,20 @@ Volume readRawVolume(const std::filesystem::path& p) {
                              std::to_string(dims) + "·" + std::to_string(type->size) + ")",
                          std::to_string(found) + " bytes");
 
+    if (!mappingDisabled()) {
+        DiskLayout l;
+        l.file = p;
+        l.type = *type;
+        l.bigEndian = bigEndian;
+        l.size = size;
+        l.dims = int(dims);
+        l.spacing = spacing;
+        l.origin = origin;
+        l.names = std::move(names);
+        l.source = file;
+        if (fullSize) *fullSize = l.size;
+        return loadMapped(l, region);
+    }
     std::vector<float> values(static_cast<std::size_t>(n));
     std::ifstream in(p, std::ios::binary);
     if (!in) throw InputError(file, "file", "a readable file", "cannot open: " + errnoText());
@@ -155,7 +170,8 @@ Volume readRawVolume(const std::filesystem::path& p) {
     v.setSpacing(spacing);
     v.setOrigin(origin);
     v.setDimensionNames(std::move(names));
-    return v;
+    if (fullSize) *fullSize = v.size();
+    return extractRegion(v, region);
 }
 
 void writeRawVolume(const Volume& v, const std::filesystem::path& p) {

@@ -57,12 +57,14 @@ VolumeFormat volumeFormatFromPath(const std::filesystem::path& p) {
                      p.extension().empty() ? "no extension" : "'" + p.extension().string() + "'");
 }
 
-Volume readVolume(const std::filesystem::path& p, VolumeFormat f) {
+Volume readVolume(const std::filesystem::path& p, VolumeFormat f) { return readVolume(p, VolumeRegion{}, f); }
+
+Volume readVolume(const std::filesystem::path& p, const VolumeRegion& region, VolumeFormat f, VolumeSize* fullSize) {
     if (f == VolumeFormat::Auto) f = volumeFormatFromPath(p);
     switch (f) {
-    case VolumeFormat::Nifti: return readNiftiVolume(p);
-    case VolumeFormat::Nrrd: return readNrrdVolume(p);
-    case VolumeFormat::Raw: return readRawVolume(p);
+    case VolumeFormat::Nifti: return readNiftiVolume(p, region, fullSize);
+    case VolumeFormat::Nrrd: return readNrrdVolume(p, region, fullSize);
+    case VolumeFormat::Raw: return readRawVolume(p, region, fullSize);
     case VolumeFormat::Auto: break;
     }
     throw std::logic_error("readVolume: unhandled format");

@@ -9,6 +9,7 @@
 // NaN/Inf, and throws InputError naming the file, the field and what was expected.
 // Writers write to a temporary file beside the target and rename it, so a failed write leaves nothing.
 #include "core/Volume.h"
+#include "core/VolumeRegion.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -20,6 +21,12 @@ enum class VolumeFormat { Auto, Nifti, Nrrd, Raw };
 
 VolumeFormat volumeFormatFromPath(const std::filesystem::path& p); // throws InputError if unknown
 Volume readVolume(const std::filesystem::path& p, VolumeFormat f = VolumeFormat::Auto);
+// Only `region` of the volume (extractRegion of the whole read, without reading the whole file
+// where the format allows: uncompressed raw, NIfTI and NRRD are memory-mapped and only the
+// region's rows are read, io/MappedVolume.h; gzip/bzip2 data is decompressed whole, then cropped).
+// `fullSize` (if given) receives the size of the whole volume in the file.
+Volume readVolume(const std::filesystem::path& p, const VolumeRegion& region, VolumeFormat f = VolumeFormat::Auto,
+                  VolumeSize* fullSize = nullptr);
 void writeVolume(const Volume& v, const std::filesystem::path& p, VolumeFormat f = VolumeFormat::Auto);
 
 // A per-voxel mask: .npy (bool/uint8/any integer/float, shape (N,) or (Z,Y,X)) or any volume file

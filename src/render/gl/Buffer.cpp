@@ -1,6 +1,7 @@
 #include "render/gl/Buffer.h"
 
 #include "render/gl/GlError.h"
+#include "render/gl/GpuBytes.h"
 
 #include <string>
 #include <utility>
@@ -21,6 +22,7 @@ Buffer::Buffer(std::size_t bytes, const void* data, GLbitfield flags) : size_(by
                       (err == GL_OUT_OF_MEMORY ? std::string(": out of memory")
                                                : ": GL error " + std::to_string(err)));
     }
+    countGpuBytes(std::int64_t(bytes));
 }
 
 Buffer::Buffer(Buffer&& o) noexcept
@@ -28,7 +30,10 @@ Buffer::Buffer(Buffer&& o) noexcept
 
 Buffer& Buffer::operator=(Buffer&& o) noexcept {
     if (this != &o) {
-        if (id_ != 0) glDeleteBuffers(1, &id_);
+        if (id_ != 0) {
+            glDeleteBuffers(1, &id_);
+            countGpuBytes(-std::int64_t(size_));
+        }
         id_ = std::exchange(o.id_, 0);
         size_ = std::exchange(o.size_, 0);
         flags_ = std::exchange(o.flags_, 0);
@@ -37,7 +42,10 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
 }
 
 Buffer::~Buffer() {
-    if (id_ != 0) glDeleteBuffers(1, &id_);
+    if (id_ != 0) {
+        glDeleteBuffers(1, &id_);
+        countGpuBytes(-std::int64_t(size_));
+    }
 }
 
 void Buffer::checkRange(const char* what, std::size_t offset, std::size_t bytes) const {

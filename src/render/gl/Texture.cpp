@@ -1,6 +1,7 @@
 #include "render/gl/Texture.h"
 
 #include "render/gl/GlError.h"
+#include "render/gl/GpuBytes.h"
 
 #include <algorithm>
 #include <limits>
@@ -123,16 +124,20 @@ Texture Texture::create(GLenum target, GLenum internalFormat, int w, int h, int 
                                : (levels > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
     t.setFilter(min, mag);
     t.setWrap(GL_CLAMP_TO_EDGE);
+    for (int level = 0; level < levels; ++level) t.bytes_ += std::int64_t(t.texelCount(level)) * bytesPerTexel(internalFormat);
+    countGpuBytes(t.bytes_);
     return t;
 }
 
 Texture::Texture(Texture&& o) noexcept
     : id_(std::exchange(o.id_, 0)), target_(o.target_), internalFormat_(o.internalFormat_), width_(o.width_),
-      height_(o.height_), depth_(o.depth_), levels_(o.levels_) {}
+      height_(o.height_), depth_(o.depth_), levels_(o.levels_), bytes_(std::exchange(o.bytes_, 0)) {}
 
 Texture& Texture::operator=(Texture&& o) noexcept {
     if (this != &o) {
         if (id_ != 0) glDeleteTextures(1, &id_);
+        countGpuBytes(-bytes_);
+        bytes_ = std::exchange(o.bytes_, 0);
         id_ = std::exchange(o.id_, 0);
         target_ = o.target_;
         internalFormat_ = o.internalFormat_;
@@ -146,6 +151,7 @@ Texture& Texture::operator=(Texture&& o) noexcept {
 
 Texture::~Texture() {
     if (id_ != 0) glDeleteTextures(1, &id_);
+    countGpuBytes(-bytes_);
 }
 
 int Texture::width(int level) const { return std::max(1, width_ >> level); }

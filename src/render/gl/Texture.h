@@ -54,6 +54,7 @@ public:
     int depth(int level = 0) const; // layers for 2-D arrays (not halved per level), 1 for 2-D
     int levels() const { return levels_; }
     std::size_t texelCount(int level = 0) const;
+    std::int64_t storageBytes() const { return bytes_; } // every level, as counted in GpuBytes.h
 
     // Any client format/type (GL_RED_INTEGER, GL_HALF_FLOAT, packed types …). Rows are tightly
     // packed (alignment 1). For download, `bytes` is the size of `data`; the driver checks it.
@@ -104,6 +105,7 @@ private:
     GLenum target_ = 0;
     GLenum internalFormat_ = 0;
     int width_ = 0, height_ = 0, depth_ = 0, levels_ = 0;
+    std::int64_t bytes_ = 0; // the storage of every level (GpuBytes.h)
 };
 
 } // namespace mvr::gl

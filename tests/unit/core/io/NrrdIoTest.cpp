@@ -111,7 +111,7 @@ TEST_F(NrrdIo, TruncatedDataIsAnInputError) {
     bytes.resize(bytes.size() - 3);
     const fs::path p = path("cut.nrrd");
     writeFile(p, bytes);
-    expectInputError([&] { readVolume(p); }, p, "data");
+    expectInputError([&] { readVolume(p); }, p, "file length"); // refused by the length check before Teem (the data is mapped)
 }
 
 TEST_F(NrrdIo, AbsurdSizesAreRejectedBeforeAllocating) {
