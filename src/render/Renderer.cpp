@@ -8,7 +8,9 @@
 #include "render/gl/GlError.h"
 
 #include <chrono>
+#include <unistd.h>
 #include <cmath>
+#include <limits>
 
 namespace mvr {
 
@@ -22,7 +24,14 @@ void requireData(const Scene& s) {
 }
 } // namespace
 
-Renderer::Renderer(const gl::GlLimits& limits) : limits_(limits) {}
+namespace {
+std::int64_t physicalMemoryBytes() {
+    const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && pageSize > 0 ? std::int64_t(pages) * pageSize : std::numeric_limits<std::int64_t>::max();
+}
+} // namespace
+
+Renderer::Renderer(const gl::GlLimits& limits) : limits_(limits), memoryBudget_(physicalMemoryBytes()) {}
 Renderer::~Renderer() = default;
 
 void Renderer::releaseGl() {
@@ -52,6 +61,17 @@ void Renderer::validateFrame(const Scene& scene, const Camera& camera) const {
                              " (show a part or a coarser level: the scene's volume.region, mvr render --roi / "
                              "--downsample " + std::to_string((maxExtent + limits_.max3DTextureSize - 1) / limits_.max3DTextureSize) + ")",
                          std::to_string(maxExtent));
+    const std::int64_t tableBytes = vol.voxelCount() * kTableBytesPerVoxel;
+    if (tableBytes > memoryBudget_) {
+        int f = 1; // the reduction factor whose tables fit: voxels / f³
+        while (f < VolumeRegion::kMaxDownsample && tableBytes > memoryBudget_ * std::int64_t(f) * f * f) ++f;
+        throw InputError(vol.source(), "size",
+                         "a volume whose per-voxel tables (" + std::to_string(kTableBytesPerVoxel) +
+                             " bytes a voxel) fit the memory budget of " + std::to_string(memoryBudget_) +
+                             " bytes (show a part or a coarser level: the scene's volume.region, mvr render --roi / "
+                             "--downsample " + std::to_string(f) + ")",
+                         std::to_string(vol.voxelCount()) + " voxels, " + std::to_string(tableBytes) + " bytes of table");
+    }
     scene.settings.validate(scene.name, vol.dims());
     camera.validate();
 }

@@ -59,6 +59,13 @@ public:
     // Drops every GL resource (call with the context current, e.g. before Qt replaces it).
     void releaseGl();
 
+    // The memory a frame's per-voxel tables may take (default: this machine's physical memory). A
+    // volume whose largest per-voxel table (kTableBytesPerVoxel) exceeds it is refused with an
+    // InputError naming the region options that make it fit. Hosts and tests may lower it.
+    static constexpr std::int64_t kTableBytesPerVoxel = 16; // RGBA32F, the colour and embedding tables
+    void setMemoryBudget(std::int64_t bytes) { memoryBudget_ = bytes; }
+    std::int64_t memoryBudget() const { return memoryBudget_; }
+
 private:
     const gl::Program& program(const std::string& fragment, const ShaderLibrary& lib);
     // Data sizes against each other and the GL limits, settings, camera (InputError naming them).
@@ -69,6 +76,7 @@ private:
     FrameStats renderFullData(const Scene& scene, const Camera& camera, int width, int height, bool step, bool* done);
 
     gl::GlLimits limits_;
+    std::int64_t memoryBudget_;
     std::unique_ptr<gl::VertexArray> vao_;
     std::unique_ptr<gl::Framebuffer> fbo_;
     gl::Texture target_;

@@ -8,13 +8,16 @@
 // an earlier run is removed), then draw DIR/bench.png with `mvr-plot bench` when that program is
 // installed ($MVR_PLOT, else PATH: PlotScript.h); without it the CSVs stand alone and a line names
 // the command that draws the figure. The options (--modes, --sizes without duplicates, --gl) are
-// checked before the scene is loaded or the phantom generated.
+// checked before the scene is loaded or the phantom generated. --phantom writes the phantom's files
+// to DIR/phantom-N-D and benches the scene loaded from them (its volume memory-mapped, as a scene
+// from disk is), then removes the folder.
 #ifdef MVR_HAVE_RENDER
 #include "CliCommon.h"
 #include "Commands.h"
 #include "PlotScript.h"
 
 #include "bench/ModeBench.h"
+#include "core/Phantom.h"
 #include "core/Scene.h"
 #include "render/HeadlessContext.h"
 
@@ -68,7 +71,7 @@ Action addBenchCommand(CLI::App& app) {
     };
     auto o = std::make_shared<Opts>();
     auto* sceneOpt = cmd->add_option("--scene", o->scene, "scene JSON");
-    auto* phantomOpt = cmd->add_option("--phantom", o->phantom, "benchmark the phantom N³ with D values: N[,D] (D 8)");
+    auto* phantomOpt = cmd->add_option("--phantom", o->phantom, "benchmark the phantom N³ with D values: N[,D] (D 8), written to OUT/phantom-N-D and loaded from there");
     sceneOpt->excludes(phantomOpt);
     cmd->add_option("--modes", o->modes, "comma-separated modes: " + renderModeChoices())->capture_default_str();
     cmd->add_option("--sizes", o->sizes, "comma-separated image sizes WxH")->capture_default_str();
@@ -94,7 +97,29 @@ Action addBenchCommand(CLI::App& app) {
         const GlBackend glBackend = glBackendOption(o->gl);
         checkSettingAssignments(o->set);
 
-        Scene scene = o->scene.empty() ? phantomSceneOption(o->phantom) : loadScene(o->scene);
+        // --phantom: written to DIR/phantom-N-D (io as `mvr phantom`, slab by slab) and loaded from
+        // there like any scene, so its volume is memory-mapped as a user's file is: the RSS columns
+        // then measure what a scene from disk costs. The folder goes when the run ends.
+        const std::filesystem::path dir(o->out);
+        struct RemoveFolder {
+            std::filesystem::path path;
+            ~RemoveFolder() {
+                std::error_code ec;
+                if (!path.empty()) std::filesystem::remove_all(path, ec);
+            }
+        } phantomFolder;
+        Scene scene;
+        if (o->scene.empty()) {
+            const PhantomParams p = phantomOption(o->phantom);
+            phantomFolder.path = dir / ("phantom-" + std::to_string(p.size) + "-" + std::to_string(p.dims));
+            std::printf("writing the phantom %d³ × %d to %s (removed after the run) ...\n", p.size, p.dims,
+                        phantomFolder.path.string().c_str());
+            std::fflush(stdout);
+            writePhantomInPasses(p, phantomFolder.path);
+            scene = loadScene(phantomFolder.path / "scene.json");
+        } else {
+            scene = loadScene(o->scene);
+        }
         if (scene.name.empty()) scene.name = o->scene;
         applySettings(scene, o->set);
         auto ctx = HeadlessContext::create(glBackend);
@@ -104,7 +129,6 @@ Action addBenchCommand(CLI::App& app) {
         const bench::ModeBenchResult res = bench::runModeBench(scene, *ctx, opts, consoleProgress());
         std::printf("\n%s", bench::formatModeBenchTable(res).c_str());
 
-        const std::filesystem::path dir(o->out);
         std::filesystem::create_directories(dir);
         bench::writeBenchCsv(res, dir / "bench.csv");
         const std::filesystem::path essCsv = dir / "ess_speedup.csv";

@@ -76,7 +76,7 @@ GlBackend glBackendOption(const std::string& gl) {
 }
 #endif
 
-Scene phantomSceneOption(const std::string& spec) {
+PhantomParams phantomOption(const std::string& spec) {
     const std::vector<std::string> parts = splitCommas(spec);
     PhantomParams p;
     try {
@@ -95,6 +95,11 @@ Scene phantomSceneOption(const std::string& spec) {
         throw CLI::ValidationError("--phantom", "expected N or N,D (2 ≤ N ≤ 1024, 1 ≤ D ≤ 4096), got '" + spec + "'");
     }
     checkPhantomBytes(p.size, p.dims, "--phantom");
+    return p;
+}
+
+Scene phantomSceneOption(const std::string& spec) {
+    const PhantomParams p = phantomOption(spec);
     std::printf("generating the phantom %d³ × %d ...\n", p.size, p.dims);
     std::fflush(stdout);
     return makePhantomScene(makePhantom(p));

@@ -1,6 +1,7 @@
 #pragma once
 // Small parsing helpers shared by the CLI commands.
 #include "core/Median.h"      // median (mvr::, found from mvr::cli)
+#include "core/Phantom.h"
 #include "core/RenderSettings.h"
 #include "core/Scene.h"
 #include "core/SplitCommas.h" // splitCommas
@@ -41,6 +42,8 @@ GlBackend glBackendOption(const std::string& gl);
 // --phantom N[,D]: generates the phantom (core/Phantom) as an in-memory scene, with the camera
 // `mvr phantom` writes; throws CLI::ValidationError for a bad spec.
 Scene phantomSceneOption(const std::string& spec);
+// The same option's parameters alone (checked as phantomSceneOption checks them).
+PhantomParams phantomOption(const std::string& spec);
 // The phantom N³ × D holds N³·D·4 bytes of voxel values (the embedding, mask and labels add 10
 // bytes per voxel). Throws CLI::ValidationError naming `options` and the byte count when the values
 // exceed phantomByteLimit(), instead of failing later with a bare std::bad_alloc.

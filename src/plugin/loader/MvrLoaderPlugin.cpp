@@ -94,7 +94,7 @@ void MvrLoaderPlugin::createDatasets(const LoadedFiles& f, Dataset<Points>& volu
         const Volume& v = *f.volume;
         volume = mv::data().createDataset<Points>("Points", QString::fromStdString(f.volumeName));
         made.push_back(volume);
-        volume->setData(v.values(), std::size_t(v.dims()));
+        volume->setData(v.values().data(), std::size_t(v.voxelCount()), std::size_t(v.dims()));
         std::vector<QString> names;
         for (int k = 0; k < v.dims(); ++k) names.push_back(QString::fromStdString(v.dimensionName(k)));
         volume->setDimensionNames(names);

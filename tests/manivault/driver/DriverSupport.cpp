@@ -101,7 +101,7 @@ Data makeData() {
     p.size = kSize;
     p.dims = kDims;
     d.phantom = makePhantom(p);
-    d.volume = makeVolume("phantom", d.phantom.volume.values(), kDims, d.phantom.volume.size());
+    d.volume = makeVolume("phantom", {d.phantom.volume.values().begin(), d.phantom.volume.values().end()}, kDims, d.phantom.volume.size());
     d.embedding = makeEmbedding("phantom embedding", d.volume, d.phantom.embedding.raw());
     return d;
 }
@@ -111,7 +111,7 @@ Data makeData() {
 Scene referenceScene(const Data& d, QObject* view) {
     Scene s = sceneFromJson(nlohmann::json::parse(call<QString>(view, "sceneJson").toStdString()), "<view>");
     const Volume& pv = d.phantom.volume;
-    auto vol = std::make_shared<Volume>(pv.size(), pv.dims(), pv.values(), "reference");
+    auto vol = std::make_shared<Volume>(pv.size(), pv.dims(), std::vector<float>(pv.values().begin(), pv.values().end()), "reference");
     s.volume = vol;
     s.embedding = std::make_shared<Embedding>(d.phantom.embedding.raw(), "reference");
     return s;
@@ -120,7 +120,8 @@ Scene referenceScene(const Data& d, QObject* view) {
 // The same with other data: `xy` one embedding point per voxel, `mask` 1 = background (empty = none).
 Scene referenceSceneWith(const Data& d, QObject* view, std::vector<float> xy, std::vector<std::uint8_t> mask) {
     Scene s = referenceScene(d, view);
-    auto vol = std::make_shared<Volume>(d.phantom.volume.size(), d.phantom.volume.dims(), d.phantom.volume.values(),
+    auto vol = std::make_shared<Volume>(d.phantom.volume.size(), d.phantom.volume.dims(),
+                                        std::vector<float>(d.phantom.volume.values().begin(), d.phantom.volume.values().end()),
                                         "reference");
     if (!mask.empty()) vol->setMask(std::move(mask), "reference");
     s.volume = vol;

@@ -113,7 +113,7 @@ void caseBadData() {
         Datasets ds;
         QString expect;
     };
-    std::vector<float> vals = d.phantom.volume.values();
+    std::vector<float> vals(d.phantom.volume.values().begin(), d.phantom.volume.values().end());
     // N ≠ W·H·Z: one slice fewer than the grid says.
     std::vector<float> fewer(vals.begin(), vals.end() - std::ptrdiff_t(kSize * kSize * kDims));
     Dataset<Points> shortVol = makeVolume("short", fewer, kDims, d.phantom.volume.size());

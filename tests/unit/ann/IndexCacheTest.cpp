@@ -45,7 +45,7 @@ FullDataParams cacheParams(const TempDir& dir, AnnBackend backend = AnnBackend::
 }
 
 std::vector<float> voxelQueries(const Volume& vol, std::int64_t nq, std::uint64_t seed) {
-    return interpolatedQueries(vol.values(), vol.dims(), nq, seed);
+    return interpolatedQueries(std::vector<float>(vol.values().begin(), vol.values().end()), vol.dims(), nq, seed);
 }
 
 // Ground truth over the same unique points with the same labels.

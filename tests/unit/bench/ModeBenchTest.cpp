@@ -7,12 +7,15 @@
 #include "core/Error.h"
 #include "core/Median.h"
 #include "core/Phantom.h"
+#include "core/Scene.h"
+#include "pipeline/SearchResources.h"
 #include "render/HeadlessContext.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 
@@ -153,6 +156,7 @@ TEST(ModeBench, RowsPerSizeModeAndEssTheMedianAndTheRatioToTheSameRunsBaseline) 
 }
 
 TEST(ModeBench, TheCsvHasItsColumnsOneRowPerMeasurementAndTheRssPerVolume) {
+    pipeline::IndexProvider::shared().clear(); // no index of an earlier test in this process's budget
     auto ctx = context();
     Scene scene = tinyPhantom();
     bench::ModeBenchOptions o;
@@ -168,7 +172,8 @@ TEST(ModeBench, TheCsvHasItsColumnsOneRowPerMeasurementAndTheRssPerVolume) {
     const test::CsvTable t = test::readCsv(dir / "bench.csv");
     EXPECT_EQ(t.header, (std::vector<std::string>{"size", "mode", "ess", "median_ms", "min_ms", "max_ms",
                                                    "ratio_to_baseline", "runs", "backend", "renderer_string",
-                                                   "peak_rss_bytes", "volume_bytes", "rss_to_volume", "gl_renderer"}));
+                                                   "peak_rss_bytes", "volume_bytes", "rss_to_volume", "gl_renderer",
+                                                   "index_bytes", "gpu_table_bytes", "budget_bytes", "rss_to_budget"}));
     ASSERT_EQ(t.rows.size(), 4u); // baseline, nn on, nn off, mip n/a
     for (std::size_t i = 0; i < t.rows.size(); ++i) {
         EXPECT_EQ(t.fieldCounts[i], t.header.size());
@@ -180,6 +185,14 @@ TEST(ModeBench, TheCsvHasItsColumnsOneRowPerMeasurementAndTheRssPerVolume) {
         EXPECT_GT(rss, 0);
         EXPECT_EQ(vol, 12.0 * 12 * 12 * 4 * 4);
         EXPECT_NEAR(std::stod(r.at("rss_to_volume")), rss / vol, 1e-3 * rss / vol);
+        // The budget: volume + index (none for these modes) + the mode's own GL tables, which
+        // hold at least its per-voxel table (the channel table of mip and the baseline: RG32F).
+        const double index = std::stod(r.at("index_bytes")), gpu = std::stod(r.at("gpu_table_bytes")),
+                     budget = std::stod(r.at("budget_bytes"));
+        EXPECT_EQ(index, 0.0);
+        EXPECT_GE(gpu, 12.0 * 12 * 12 * 8) << r.at("mode");
+        EXPECT_EQ(budget, vol + index + gpu);
+        EXPECT_NEAR(std::stod(r.at("rss_to_budget")), rss / budget, 1e-3 * rss / budget);
     }
     EXPECT_EQ(t.rows[3].at("mode"), "mip");
     EXPECT_EQ(t.rows[3].at("ess"), "n/a");
@@ -208,4 +221,44 @@ TEST(ModeBench, ThePeakRssOfEveryModeHoldsTheVolume) {
         EXPECT_GE(r.peakRssBytes, res.volumeBytes) << r.mode;
         EXPECT_LT(r.peakRssBytes, 20 * res.volumeBytes) << r.mode; // bytes, not a unit off by 1024
     }
+}
+
+// A scene whose volume file is memory-mapped (core/io/MappedVolume.h): the modes that never read the
+// D-dim values (embedded, preclass, the material modes: they classify the embedding) must not
+// hold them — the peak RSS of their frame stays below the volume's bytes — and a mode that reads
+// them (the baseline's channel table) gives each slab's pages back once uploaded, so the mode
+// measured after it does not inherit them. Read into RAM instead (MVR_NO_MMAP=1) every mode holds
+// the volume, which is what this test would see without the mapping and the page hand-back.
+TEST(ModeBench, ModesThatDoNotReadTheValuesLeaveAMappedVolumeOutOfRam) {
+    PhantomParams p;
+    p.size = 100;
+    p.dims = 50; // 200 MB of values against ≈ 100 MB of libraries and GL
+    const auto dir = tempDir("mapped");
+    writePhantomInPasses(p, dir);
+    auto ctx = context();
+    Scene scene = loadScene(dir / "scene.json");
+    ASSERT_TRUE(scene.volume->mappedValues());
+    bench::ModeBenchOptions o;
+    o.modes = {RenderMode::Embedded, RenderMode::Preclass, RenderMode::MaterialEmbedded};
+    o.sizes = {{8, 8}};
+    o.runs = 1;
+    o.warmup = 0;
+    const bench::ModeBenchResult res = bench::runModeBench(scene, *ctx, o);
+    ASSERT_EQ(res.rows.size(), 4u);
+    for (const bench::ModeBenchRow& r : res.rows) {
+        if (r.mode == "baseline") continue;
+        EXPECT_GT(r.peakRssBytes, 0) << r.mode;
+        EXPECT_LT(r.peakRssBytes, res.volumeBytes) << r.mode << ": the mapped values stayed in RAM";
+        EXPECT_LT(r.peakRssBytes, r.budgetBytes) << r.mode;
+    }
+    // The same scene read into RAM: the values are in every mode's peak.
+    ::setenv("MVR_NO_MMAP", "1", 1);
+    scene = loadScene(dir / "scene.json");
+    ::unsetenv("MVR_NO_MMAP");
+    ASSERT_FALSE(scene.volume->mappedValues());
+    o.modes = {RenderMode::Embedded};
+    const bench::ModeBenchResult copied = bench::runModeBench(scene, *ctx, o);
+    ASSERT_EQ(copied.rows.size(), 2u);
+    EXPECT_GE(copied.rows[1].peakRssBytes, copied.volumeBytes);
+    std::filesystem::remove_all(dir);
 }

@@ -420,7 +420,7 @@ TEST(FullDataPipeline, CacheKeyHasEveryPositionInputAndNothingElse) {
     EXPECT_TRUE(changes([](P&, V& vv, Vol&, Emb&) { vv.clipMax.x = 0.9; }));
     EXPECT_TRUE(changes([](P&, V& vv, Vol&, Emb&) { vv.camera.eye.x += 0.01; }));
     EXPECT_TRUE(changes([](P&, V&, Vol& vol, Emb&) {
-        std::vector<float> values = vol->values();
+        std::vector<float> values(vol->values().begin(), vol->values().end());
         values[0] += 0.5f; // other data of the same shape (a copy would share the revision)
         auto changed = std::make_shared<Volume>(vol->size(), vol->dims(), values);
         changed->setMask(vol->mask());

@@ -209,7 +209,7 @@ TEST(OracleMip, MaskedVoxelsDoNotChangeTheNormalisation) {
     s.settings.mode = RenderMode::MIP;
     s.settings.mipDimension = 0;
     const Camera cam = orbit(16, 30, 20, 2.0);
-    std::vector<float> values = s.volume->values();
+    std::vector<float> values(s.volume->values().begin(), s.volume->values().end());
     const int d = s.volume->dims();
     const float top = s.volume->unmaskedRange(0).max;
     for (std::int64_t v = 0; v < s.volume->voxelCount(); ++v)

@@ -4,6 +4,7 @@
 #include "GlTestContext.h"
 #include "MaterialTestUtil.h"
 
+#include "core/Error.h"
 #include "core/Phantom.h"
 #include "render/GpuTable.h"
 #include "render/Renderer.h"
@@ -190,6 +191,33 @@ TEST_P(RendererResourcesTest, FullDataModesShareTheRenderersTables) {
     s.tf.setRegionColor(0, Rgba{0.2f, 0.9f, 0.3f, 0.4f});
     r.render(s, cam, 24, 24);
     EXPECT_EQ(changed(afterColor, r.buildCounts()), (Counts{{"color-tf", 1}}));
+}
+
+// A volume whose per-voxel tables exceed the memory budget is refused before any table is built,
+// with a message naming the region options and the factor that makes it fit; at that factor it
+// renders. 32³ voxels · 16 B = 524288 B against 100000 B: f = 2 (4096 · 16 = 65536 B fits).
+TEST_P(RendererResourcesTest, AVolumeOverTheMemoryBudgetNamesTheOptionThatMakesItFit) {
+    Scene s = phantomScene(32, 4);
+    s.settings.mode = RenderMode::Embedded;
+    Renderer r(context().limits());
+    r.setMemoryBudget(100000);
+    try {
+        r.render(s, *s.camera, 16, 16);
+        ADD_FAILURE() << "no error for 524288 bytes of tables against a budget of 100000";
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("--roi"), std::string::npos) << what;
+        EXPECT_NE(what.find("--downsample 2)"), std::string::npos) << what;
+        EXPECT_NE(what.find("100000"), std::string::npos) << what;
+    }
+    EXPECT_EQ(r.buildCounts().at("embedding-volume"), 0);
+    VolumeRegion half;
+    half.downsample = 2;
+    s.volume = std::make_shared<Volume>(extractRegion(*s.volume, half));
+    s.embedding = std::make_shared<Embedding>(extractRegion(*s.embedding, VolumeSize{32, 32, 32}, half, "test"));
+    s.camera = std::nullopt;
+    r.render(s, s.effectiveCamera(), 16, 16);
+    EXPECT_GT(test::colorSum(r.readFloat()), 0.01);
 }
 
 MVR_INSTANTIATE_FOR_BACKENDS(RendererResourcesTest);
