@@ -62,7 +62,10 @@ std::string IndexCacheResult::describe() const {
         s << "loaded from " << file.string() << " in " << loadSeconds << " s";
     else
         s << "built in " << buildSeconds << " s" << (saved ? ", saved to " + file.string() : std::string(", not saved"));
-    if (source)
+    if (source && subsample.active())
+        s << "; subsample " << subsample.describe() << ": " << source->uniqueCount() << " of "
+          << source->fullUniqueCount() << " unique points (chosen in " << subsampleSeconds << " s)";
+    else if (source)
         s << "; " << source->uniqueCount() << " unique of " << source->keptCount() << " voxels ("
           << source->duplicatesRemoved() << " duplicates, " << source->maskedCount() << " masked)";
     s << "; key " << hex16(key);
@@ -90,7 +93,14 @@ std::string IndexCache::fileName(AnnBackend backend, std::uint64_t key) {
     return std::string(annBackendName(backend)) + "-" + hex16(key) + ".mvrann";
 }
 
-std::uint64_t IndexCache::key(const Volume& volume, const VoxelIndexSource& source, const NeighborIndex& index) {
+std::string IndexCache::subsampleIdentity(const FullDataParams& params, const Volume& volume) {
+    const IndexSubsample s = effectiveSubsample(params, volume.voxelCount() - volume.maskedCount());
+    if (s == IndexSubsample::Off) return "off";
+    return std::string(indexSubsampleName(s)) + ":" + std::to_string(params.indexSubsampleFraction);
+}
+
+std::uint64_t IndexCache::key(const Volume& volume, const VoxelIndexSource& source, const NeighborIndex& index,
+                              const SubsamplePlan& subsample) {
     ContentHash h;
     h.addString("mvr::ann::IndexCache");
     h.add(kKeyVersion);
@@ -105,6 +115,7 @@ std::uint64_t IndexCache::key(const Volume& volume, const VoxelIndexSource& sour
     h.add(std::uint8_t(volume.hasMask()));
     h.update(volume.mask().data(), volume.mask().size());
     source.hashInto(h);
+    if (subsample.active()) h.addString("subsample " + subsample.describe()); // absent: the keys of before
     return h.digest();
 }
 
@@ -117,11 +128,12 @@ IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& 
     std::unique_ptr<NeighborIndex> fresh = makeNeighborIndex(params); // validates the parameters
     const std::string buildParams = fresh->buildParams();
     const SearchParams search = SearchParams::from(params);
+    const std::string subsampleId = subsampleIdentity(params, volume);
 
     // Same Volume revision (values and mask cannot change without a new revision) and same build:
     // nothing on disk can be better than what we hold.
     if (last_.result.index && last_.revision == volume.revision() && last_.backend == params.backend &&
-        last_.buildParams == buildParams) {
+        last_.buildParams == buildParams && last_.subsample == subsampleId) {
         IndexCacheResult r = last_.result;
         r.loaded = true;
         r.fromMemory = true;
@@ -137,10 +149,11 @@ IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& 
     auto source = std::make_shared<VoxelIndexSource>(VoxelIndexSource::fromVolume(volume, progress, params.threads));
     r.source = source;
     r.dedupSeconds = secondsSince(t0);
+    r.subsample = planSubsample(params, source->uniqueCount());
 
     t0 = std::chrono::steady_clock::now();
     if (progress) progress(0.0, "hash");
-    r.key = key(volume, *source, *fresh);
+    r.key = key(volume, *source, *fresh, r.subsample);
     if (progress) progress(1.0, "hash");
     r.hashSeconds = secondsSince(t0);
 
@@ -168,11 +181,25 @@ IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& 
         try {
             if (progress) progress(0.0, "load");
             const IndexFileHeader h = IndexFile::peek(r.file);
-            if (h.key != r.key || h.backend != params.backend || h.params != buildParams || h.n != source->uniqueCount() ||
-                h.d != volume.dims())
+            const bool nOk = r.subsample.active() ? h.n >= 1 && h.n <= r.subsample.points : h.n == source->uniqueCount();
+            if (h.key != r.key || h.backend != params.backend || h.params != buildParams || !nOk || h.d != volume.dims())
                 throw std::runtime_error("header does not match this dataset/parameters");
             fresh->load(r.file);
-            if (fresh->labels() != source->representatives()) throw std::runtime_error("labels do not match this dataset");
+            if (r.subsample.active()) { // the file's labels say which groups it holds
+                std::vector<std::int64_t> groups;
+                groups.reserve(fresh->labels().size());
+                for (const std::int64_t label : fresh->labels()) {
+                    groups.push_back(source->groupOf(label));
+                    if (groups.back() < 0) throw std::runtime_error("labels do not match this dataset");
+                }
+                try {
+                    r.source = std::make_shared<VoxelIndexSource>(source->subset(groups));
+                } catch (const std::invalid_argument&) {
+                    throw std::runtime_error("labels do not match this dataset");
+                }
+            } else if (fresh->labels() != source->representatives()) {
+                throw std::runtime_error("labels do not match this dataset");
+            }
             fresh->setSearchParams(search);
             if (progress) progress(1.0, "load");
             r.loadSeconds = secondsSince(t0);
@@ -183,6 +210,7 @@ IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& 
             r.note = "rejected cache file (" + std::string(e.what()) + "), rebuilding";
             log(r.note);
             fresh = makeNeighborIndex(params); // a failed load may have left nothing usable
+            r.source = source;
         }
     }
 
@@ -190,7 +218,15 @@ IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& 
         t0 = std::chrono::steady_clock::now();
         {
             std::vector<float> unique = source->gatherUnique(volume, params.threads);
-            fresh->build(unique.data(), source->uniqueCount(), volume.dims(), source->representatives(), progress);
+            if (r.subsample.active()) {
+                const auto ts = std::chrono::steady_clock::now();
+                auto chosen = std::make_shared<VoxelIndexSource>(
+                    source->subset(chooseSubsample(unique.data(), source->uniqueCount(), volume.dims(), r.subsample, progress)));
+                r.subsampleSeconds = secondsSince(ts);
+                r.source = chosen;
+                unique = chosen->gatherUnique(volume, params.threads);
+            }
+            fresh->build(unique.data(), r.source->uniqueCount(), volume.dims(), r.source->representatives(), progress);
         }
         fresh->setSearchParams(search);
         r.buildSeconds = secondsSince(t0);
@@ -214,7 +250,7 @@ IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& 
     }
 
     r.index = std::shared_ptr<NeighborIndex>(std::move(fresh));
-    last_ = Last{volume.revision(), params.backend, buildParams, r};
+    last_ = Last{volume.revision(), params.backend, buildParams, subsampleId, r};
     log(r.describe());
     return r;
 }

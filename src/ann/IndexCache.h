@@ -21,6 +21,7 @@
 // Not thread-safe: one IndexCache per thread, or external locking. The returned index may be shared
 // with earlier callers (same volume revision + parameters): do not call getOrBuild while another
 // thread searches that index, because the search parameters of the request are applied to it.
+#include "ann/IndexSubsample.h"
 #include "ann/NeighborIndex.h"
 #include "ann/VoxelIndexSource.h"
 #include "core/RenderSettings.h"
@@ -36,13 +37,17 @@ namespace mvr::ann {
 
 struct IndexCacheResult {
     std::shared_ptr<NeighborIndex> index;
+    // What the index points stand for: the unique voxels, or with a subsample (`subsample`) the
+    // chosen ones (VoxelIndexSource::subset; fullUniqueCount() is the unique count before).
     std::shared_ptr<const VoxelIndexSource> source;
+    SubsamplePlan subsample;
     bool loaded = false;     // true: read from the cache file (or reused from memory); false: built
     bool fromMemory = false; // reused this process's previous result without touching the disk
     bool saved = false;      // built and written to `file`
     std::uint64_t key = 0;
     std::filesystem::path file; // empty when the backend is not cached or the folder is unusable
-    double dedupSeconds = 0, hashSeconds = 0, loadSeconds = 0, buildSeconds = 0, saveSeconds = 0;
+    // buildSeconds includes choosing the subsample (subsampleSeconds of it).
+    double dedupSeconds = 0, hashSeconds = 0, loadSeconds = 0, buildSeconds = 0, saveSeconds = 0, subsampleSeconds = 0;
     std::string note; // why a cache file was rejected, or why saving failed/was skipped
 
     std::string describe() const; // one line for logs
@@ -52,6 +57,9 @@ class IndexCache {
 public:
     // 2: HNSW's default build became serial (issue 21); files of 1 may hold threaded graphs.
     static constexpr std::uint32_t kKeyVersion = 2;
+    // The key of an index with a subsample also holds SubsamplePlan::describe() (method, M, seed):
+    // the full source's merge result and the plan determine the picks, so a cached file is found
+    // without choosing them again; its labels then say which groups it holds.
     using LogFn = std::function<void(const std::string&)>;
 
     IndexCache() = default;
@@ -67,7 +75,12 @@ public:
 
     static std::filesystem::path defaultFolder();
     static std::filesystem::path folderFor(const FullDataParams& params);
-    static std::uint64_t key(const Volume& volume, const VoxelIndexSource& source, const NeighborIndex& index);
+    static std::uint64_t key(const Volume& volume, const VoxelIndexSource& source, const NeighborIndex& index,
+                             const SubsamplePlan& subsample = {});
+    // The identity of the subsample settings (what tells in-memory indexes apart before the unique
+    // count is known): "off" (also auto on a volume with at most kAutoSubsampleAbove non-masked
+    // voxels: effectiveSubsample), or method and fraction.
+    static std::string subsampleIdentity(const FullDataParams& params, const Volume& volume);
     static std::string fileName(AnnBackend backend, std::uint64_t key);
     static bool isCached(AnnBackend backend);
 
@@ -81,6 +94,7 @@ private:
         Revision revision = 0;
         AnnBackend backend = AnnBackend::Exact;
         std::string buildParams;
+        std::string subsample;
         IndexCacheResult result;
     } last_;
 };

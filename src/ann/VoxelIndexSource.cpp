@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace mvr::ann {
 namespace {
@@ -155,6 +156,29 @@ std::span<const std::int64_t> VoxelIndexSource::members(std::int64_t representat
     return groupMembers(groupOf(representative));
 }
 
+VoxelIndexSource VoxelIndexSource::subset(const std::vector<std::int64_t>& groups) const {
+    VoxelIndexSource s;
+    s.dims_ = dims_;
+    s.voxels_ = voxels_;
+    s.masked_ = masked_;
+    s.fullUnique_ = fullUniqueCount();
+    s.reps_.reserve(groups.size());
+    s.groupStart_.reserve(groups.size() + 1);
+    s.groupStart_.push_back(0);
+    std::int64_t previous = -1;
+    for (const std::int64_t g : groups) {
+        if (g <= previous || g >= uniqueCount())
+            throw std::invalid_argument("VoxelIndexSource::subset: group " + std::to_string(g) +
+                                        " is out of range or out of order");
+        previous = g;
+        s.reps_.push_back(reps_[std::size_t(g)]);
+        const auto m = groupMembers(g);
+        s.members_.insert(s.members_.end(), m.begin(), m.end());
+        s.groupStart_.push_back(std::int64_t(s.members_.size()));
+    }
+    return s;
+}
+
 std::vector<float> VoxelIndexSource::gatherUnique(const Volume& vol, int threads) const {
     if (vol.dims() != dims_ || vol.voxelCount() != voxels_)
         throw std::invalid_argument("VoxelIndexSource::gatherUnique: volume differs from the one analysed");
@@ -172,6 +196,7 @@ void VoxelIndexSource::hashInto(ContentHash& hash) const {
     hash.add(voxels_);
     hash.add(masked_);
     hash.add(std::uint64_t(reps_.size()));
+    if (fullUnique_ >= 0) hash.add(fullUnique_); // a subset (never hashed by IndexCache, which keys the full source)
     hash.update(reps_.data(), reps_.size() * sizeof(std::int64_t));
     hash.update(groupStart_.data(), groupStart_.size() * sizeof(std::int64_t));
     hash.update(members_.data(), members_.size() * sizeof(std::int64_t));

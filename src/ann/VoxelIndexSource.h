@@ -40,6 +40,14 @@ public:
     std::span<const std::int64_t> members(std::int64_t representative) const;
     std::span<const std::int64_t> groupMembers(std::int64_t group) const;
 
+    // The same analysis restricted to some groups (`groups`: ascending group numbers of this
+    // source, e.g. ann::chooseSubsample's picks): their representatives and members only, so the
+    // voxels of the other groups are in no group. Throws std::invalid_argument for a group
+    // number out of range or out of order.
+    VoxelIndexSource subset(const std::vector<std::int64_t>& groups) const;
+    // Unique points of the source a subset() was taken from (= uniqueCount() for a full one).
+    std::int64_t fullUniqueCount() const { return fullUnique_ >= 0 ? fullUnique_ : uniqueCount(); }
+
     // The unique vectors, uniqueCount() × dims() floats, in representative order.
     std::vector<float> gatherUnique(const Volume& volume, int threads = 0) const;
 
@@ -49,6 +57,7 @@ public:
 private:
     int dims_ = 0;
     std::int64_t voxels_ = 0, masked_ = 0;
+    std::int64_t fullUnique_ = -1; // set by subset()
     std::vector<std::int64_t> reps_;
     std::vector<std::int64_t> groupStart_; // uniqueCount()+1 offsets into members_
     std::vector<std::int64_t> members_;

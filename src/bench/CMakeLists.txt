@@ -8,7 +8,7 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/FullDataGridJson.cpp.in ${grid_cpp} @
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${grid_json})
 file(GLOB MVR_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 set(MVR_BENCH_RENDER_SOURCES ModeBench.cpp FullDataBench.cpp FullDataBenchCsv.cpp FullDataBenchErrors.cpp
-    FullDataBenchTruth.cpp ExactKnn.cpp)
+    FullDataBenchTruth.cpp ExactKnn.cpp IndexScaling.cpp)
 list(TRANSFORM MVR_BENCH_RENDER_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 if(NOT TARGET mvr_render)
   list(REMOVE_ITEM MVR_BENCH_SOURCES ${MVR_BENCH_RENDER_SOURCES})

@@ -11,6 +11,7 @@ namespace {
 constexpr std::array<std::string_view, 7> kBackendNames = {"hnsw",  "faiss-ivf", "faiss-hnsw", "faiss-flat",
                                                            "flann", "exact",     "kdtree"};
 constexpr std::array<std::string_view, 3> kAggregationNames = {"weighted-mean", "median", "nearest"};
+constexpr std::array<std::string_view, 4> kSubsampleNames = {"auto", "off", "random", "kmeans"};
 
 template <typename E, std::size_t N>
 std::optional<E> parseName(const std::array<std::string_view, N>& names, std::string_view s) {
@@ -25,6 +26,10 @@ std::optional<AnnBackend> parseAnnBackend(std::string_view s) { return parseName
 std::string_view aggregationName(Aggregation a) { return kAggregationNames[std::size_t(a)]; }
 std::optional<Aggregation> parseAggregation(std::string_view s) {
     return parseName<Aggregation>(kAggregationNames, s);
+}
+std::string_view indexSubsampleName(IndexSubsample s) { return kSubsampleNames[std::size_t(s)]; }
+std::optional<IndexSubsample> parseIndexSubsample(std::string_view s) {
+    return parseName<IndexSubsample>(kSubsampleNames, s);
 }
 
 FullDataParams FullDataParams::reference() {
@@ -95,6 +100,9 @@ FullDataParams FullDataParams::defaults() {
     p.fieldFactor = 0;
     p.exactMaxPoints = 2048;
     p.mixtureSearch = true;
+    //  * the index over all unique voxels up to ann::kAutoSubsampleAbove points, a subsample above
+    //    (auto: ann/IndexSubsample.h; the measurement behind it in src/ann/README.md).
+    p.indexSubsample = IndexSubsample::Auto;
     return p;
 }
 

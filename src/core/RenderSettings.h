@@ -22,6 +22,13 @@ enum class Aggregation { WeightedMean, Median, Nearest };
 std::string_view aggregationName(Aggregation a);
 std::optional<Aggregation> parseAggregation(std::string_view s);
 
+// Which voxels the full-data index holds (ann/IndexSubsample.h): all unique ones (Off), a seeded
+// random subset or k-means medoids of them (a fraction of the unique points), or Auto: the rule of
+// ann/IndexSubsample.h (off below its point count, measured in src/ann/README.md).
+enum class IndexSubsample { Auto, Off, Random, KMeans };
+std::string_view indexSubsampleName(IndexSubsample s);
+std::optional<IndexSubsample> parseIndexSubsample(std::string_view s);
+
 // Parameters of the full-data pipeline (docs/decisions.md D7). `reference()` is the reference plugin's choice,
 // `defaults()` mvr's, picked from the run-time-vs-error benchmark. The member initialisers are not
 // a preset (tests and the benchmark's base configuration start from them): a scene's settings
@@ -83,6 +90,12 @@ struct FullDataParams {
     // mutex for its visited list and allocates per query. The `reference` preset sets it, so the
     // benchmark's reference is the reference plugin's search; positions do not depend on it.
     bool librarySearch = false;
+    // The index over a representative subset of the unique voxel vectors: every index point is a
+    // real voxel with its own embedding position; voxels left out are not found by searches.
+    // indexSubsampleFraction: the share of the unique points kept by random / kmeans (and by auto
+    // where it subsamples), (0, 1]. Off here; defaults() says auto.
+    IndexSubsample indexSubsample = IndexSubsample::Off;
+    double indexSubsampleFraction = 0.25;
 
     static FullDataParams reference();
     static FullDataParams defaults();

@@ -245,6 +245,18 @@ std::vector<SettingSpec> buildSchema() {
          "hnsw: search with hnswlib's searchKnn as the reference plugin does (same neighbours, slower)."},
         MVR_MEMBER(fullData.librarySearch));
     when([](const RenderSettings& r) { return r.fullData.backend == AnnBackend::Hnsw; });
+    {
+        SettingSpec s = make({"full_data.index_subsample", T::Choice, 0, 0, "", "Index subsample", kFull,
+                              "Index only a representative subset of the unique voxels: off, random, kmeans "
+                              "(k-means medoids) or auto (a subset only for large volumes)."});
+        bindChoice<IndexSubsample>(s, MVR_MEMBER(fullData.indexSubsample), &indexSubsampleName, &parseIndexSubsample,
+                                   enumChoices<4, IndexSubsample>(&indexSubsampleName));
+        v.push_back(std::move(s));
+    }
+    add({"full_data.index_subsample_fraction", T::Double, 1e-6, 1.0, "", "Subsample fraction", kFull,
+         "Share of the unique voxels the subsampled index keeps (random, kmeans, and auto where it subsamples).", 0.05},
+        MVR_MEMBER(fullData.indexSubsampleFraction));
+    when([](const RenderSettings& r) { return r.fullData.indexSubsample != IndexSubsample::Off; });
     return v;
 }
 

@@ -1,5 +1,6 @@
 #include "pipeline/PositionCacheKey.h"
 
+#include "ann/IndexSubsample.h"
 #include "ann/MixtureSearch.h"
 #include "pipeline/SearchResources.h"
 
@@ -65,6 +66,9 @@ PositionCacheKey PositionCacheKey::make(const ViewSpec& view, const Volume& v, c
     k.indexGeneration = indexGeneration;
     // The search that really runs: the small-volume exact rule may have replaced the backend.
     k.search = positionParams(IndexProvider::indexParams(p, v));
+    // The index's points (the generation changes with the index object too; this says why).
+    k.search.indexSubsample = ann::effectiveSubsample(p, v.voxelCount() - v.maskedCount());
+    if (k.search.indexSubsample != IndexSubsample::Off) k.search.indexSubsampleFraction = p.indexSubsampleFraction;
     return k;
 }
 

@@ -29,7 +29,9 @@ FullDataParams IndexProvider::indexParams(const FullDataParams& params, const Vo
 
 std::string IndexProvider::identity(const FullDataParams& requested, const Volume& volume) {
     const FullDataParams params = indexParams(requested, volume);
-    return std::string(annBackendName(params.backend)) + " " + ann::makeNeighborIndex(params)->buildParams();
+    const std::string subsample = ann::IndexCache::subsampleIdentity(params, volume);
+    return std::string(annBackendName(params.backend)) + " " + ann::makeNeighborIndex(params)->buildParams() +
+           (subsample == "off" ? std::string() : " subsample=" + subsample);
 }
 
 IndexHandle IndexProvider::get(const Volume& given, const FullDataParams& requested, const ann::ProgressFn& progress) {
@@ -37,7 +39,7 @@ IndexHandle IndexProvider::get(const Volume& given, const FullDataParams& reques
     const Volume& volume = scaled ? *scaled : given;
     const FullDataParams params = indexParams(requested, volume);
     const std::string build = ann::makeNeighborIndex(params)->buildParams(); // validates too
-    const Key key{volume.revision(), params.backend, build};
+    const Key key{volume.revision(), params.backend, build, ann::IndexCache::subsampleIdentity(params, volume)};
     std::unique_lock lock(mutex_);
     for (;;) {
         for (auto it = entries_.begin(); it != entries_.end(); ++it) {

@@ -44,8 +44,9 @@ public:
     // `params` after the exact-search rule: an approximate backend becomes FaissFlat for a volume
     // with at most params.exactMaxPoints unmasked voxels; otherwise unchanged. get() applies it.
     static FullDataParams indexParams(const FullDataParams& params, const Volume& volume);
-    // What tells get()'s indexes of one volume apart: the backend after the exact-search rule and
-    // its build parameters (search-only ones such as ef or nprobe are not in it). Throws for
+    // What tells get()'s indexes of one volume apart: the backend after the exact-search rule, its
+    // build parameters (search-only ones such as ef or nprobe are not in it) and the index
+    // subsample settings (ann::IndexCache::subsampleIdentity). Throws for
     // parameters no index can be made of.
     static std::string identity(const FullDataParams& params, const Volume& volume);
     IndexHandle get(const Volume& volume, const FullDataParams& params, const ann::ProgressFn& progress = {});
@@ -57,6 +58,7 @@ private:
         Revision volume;
         AnnBackend backend;
         std::string buildParams;
+        std::string subsample; // ann::IndexCache::subsampleIdentity
         bool operator==(const Key&) const = default;
     };
     struct Entry {

@@ -17,7 +17,8 @@ Action addModesCommand(CLI::App& app);
 Action addRenderCommand(CLI::App& app);
 Action addBenchCommand(CLI::App& app);
 Action addBenchFullCommand(CLI::App& app); // BenchFullCommand.cpp: the full-data pipeline
-Action addBenchSurfaceCommand(CLI::App& app); // BenchSurfaceCommand.cpp: material-surfacenets vs material-mc
+Action addBenchSurfaceCommand(CLI::App& app);
+Action addBenchIndexCommand(CLI::App& app); // BenchIndexCommand.cpp: index build time/memory against N // BenchSurfaceCommand.cpp: material-surfacenets vs material-mc
 #endif
 
 } // namespace mvr::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     add("bench", &mvr::cli::addBenchCommand);
     add("bench-full", &mvr::cli::addBenchFullCommand);
     add("bench-surface", &mvr::cli::addBenchSurfaceCommand);
+    add("bench-index", &mvr::cli::addBenchIndexCommand);
 #endif
     try {
         app.parse(argc, argv);
