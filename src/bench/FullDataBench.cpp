@@ -101,6 +101,7 @@ struct FullDataBench::Impl {
         row.index = info.loaded ? "disk" : fresh ? "built" : "shared";
         row.indexBuildSeconds = info.loaded ? 0.0 : info.dedupSeconds + info.buildSeconds;
         row.indexLoadSeconds = info.loaded ? info.dedupSeconds + info.hashSeconds + info.loadSeconds : 0.0;
+        row.indexPoints = info.source ? info.source->uniqueCount() : 0;
         if (row.index == "disk")
             say("    index from disk: %s in %.3g s", fresh ? "loaded" : ("loaded by '" + it->second + "'").c_str(),
                 row.indexLoadSeconds);

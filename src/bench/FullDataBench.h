@@ -71,7 +71,8 @@ struct FullDataBenchRow {
     std::int64_t relevant = 0;
     std::int64_t relevantTight = -1, differTight = 0; // own truth, samples in tight cells (−1: no map)
     std::string index;                                // built | shared | disk
-    double indexBuildSeconds = 0, indexLoadSeconds = 0;
+    double indexBuildSeconds = 0, indexLoadSeconds = 0; // build: dedup + any subsample + build
+    std::int64_t indexPoints = 0;                     // points in the index (fewer with index_subsample)
 };
 
 struct FullDataFrameRow {

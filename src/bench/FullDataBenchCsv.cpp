@@ -31,6 +31,7 @@ void writeFullDataCsv(const std::vector<FullDataBenchRow>& rows, const FullDataB
     std::ofstream& f = file.stream();
     f << "config,group,backend,M,efC,ef,nlist,nprobe,k,mst,mst_slack,aggregation,skip_masked,wave_ert,retire_factor,"
          "refine_spread,refine_ef,tight_cells,corner_seed,field,exact_max_points,mixture_search,library_search,"
+         "index_subsample,index_subsample_fraction,index_points,"
          "rays_measured,rays_frame,samples_measured,samples_frame,searched,searched_by_cell,tight,corner,air,"
          "air_searched,retired_rays,seconds_measured,seconds_per_frame,us_per_sample,speedup_vs_reference,"
          "field_build_s,region_error,region_error_common,image_mean_abs,image_over_2_255,relevant_samples,relevant_tight,"
@@ -42,7 +43,8 @@ void writeFullDataCsv(const std::vector<FullDataBenchRow>& rows, const FullDataB
           << ',' << p.mstSlack << ',' << aggregationName(p.aggregation) << ',' << p.skipMasked << ',' << p.waveErt << ','
           << p.retireFactor << ',' << p.refineSpread << ',' << p.refineEf << ',' << p.skipTightCells << ','
           << p.seedFromCorner << ',' << p.fieldFactor << ',' << p.exactMaxPoints << ',' << p.mixtureSearch << ','
-          << p.librarySearch << ',' << run.raysMeasured << ',' << run.raysFrame << ',' << run.samplesMeasured << ','
+          << p.librarySearch << ',' << indexSubsampleName(p.indexSubsample) << ',' << p.indexSubsampleFraction << ','
+          << r.indexPoints << ',' << run.raysMeasured << ',' << run.raysFrame << ',' << run.samplesMeasured << ','
           << run.samplesFrame << ',' << r.counts.searched << ',' << r.counts.byCell << ',' << r.counts.tight << ','
           << r.counts.corner << ',' << r.counts.air << ',' << r.counts.airSearched << ',' << r.retired << ','
           << fmt(r.seconds, "%.6g") << ',' << fmt(r.frameSeconds, "%.6g") << ',' << fmt(r.usPerSample, "%.6g") << ','

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <malloc.h>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -52,6 +53,7 @@ std::vector<IndexScalingRow> runIndexScaling(const IndexScalingOptions& o,
                 row.dims = d;
                 row.round = round;
                 row.voxels = vol.voxelCount();
+                ::malloc_trim(0); // the previous round's freed heap back to the system, else it is reused unseen
                 const bool reset = resetPeakRss();
                 row.rssBefore = currentRssBytes();
                 auto t0 = std::chrono::steady_clock::now();

@@ -5,7 +5,9 @@
 // (ann::IndexSubsample, from params), the build of the index params name (no cache: every round
 // builds), timed apart; the index's own bytes (NeighborIndex::memoryBytes) and the process's
 // peak RSS during dedup + gather + build above the RSS right before (PeakRss.h; −1 where the mark
-// cannot be reset). The phantom is made before the round and is not in the delta.
+// cannot be reset). The phantom is made before the round and is not in the delta; before each
+// round the freed heap is handed back (malloc_trim), else a later round reuses the first one's
+// freed pages and its delta reads near 0.
 #include "core/RenderSettings.h"
 
 #include <cstdint>

@@ -18,6 +18,10 @@ else()
 endif()
 set(mvr_plot "${_venv_bin}/mvr-plot")
 set(check_png "sh '${CMAKE_CURRENT_SOURCE_DIR}/check_png.sh'")
+# mvr bench-index: a row per phantom and round in the CSV, the medians' table; a bad --sides is
+# refused before anything runs (no CSV).
+add_test(NAME bench.smoke.index
+         COMMAND sh -c "rm -rf '${out}/index' && mkdir -p '${out}' && '$<TARGET_FILE:mvr>' bench-index --sides 8,10 --dims 4 --repeat 2 --set full_data.ef_construction=40 --out '${out}/index' > '${out}/index.log' 2>&1; rc=$?; cat '${out}/index.log'; test $rc -eq 0 && test $(wc -l < '${out}/index/bench_index.csv') -eq 5 && grep -q '^10,4,2,1000,' '${out}/index/bench_index.csv' && grep -q '^ *10³ × *4 ' '${out}/index.log' || exit 1; if '$<TARGET_FILE:mvr>' bench-index --sides 8,x --out '${out}/index-bad' > '${out}/index-bad.log' 2>&1; then exit 1; fi; cat '${out}/index-bad.log'; grep -q -- '--sides' '${out}/index-bad.log' && test ! -e '${out}/index-bad/bench_index.csv'")
 add_test(NAME bench.smoke.modes
          COMMAND sh -c "rm -rf '${out}/modes' && mkdir -p '${out}' && '$<TARGET_FILE:mvr>' bench --phantom 16,4 --sizes 32x32 --runs 1 --warmup 0 --ess both --out '${out}/modes' > '${out}/modes.log' 2>&1; rc=$?; cat '${out}/modes.log'; test $rc -eq 0 && test -s '${out}/modes/bench.csv' && grep -q '^32x32,embedded,on,' '${out}/modes/bench.csv' && head -1 '${out}/modes/bench.csv' | grep -q ',peak_rss_bytes,volume_bytes,rss_to_volume,gl_renderer$' && grep -q '^wrote ${out}/modes/bench.png$' '${out}/modes.log' && ${check_png} '${out}/modes/bench.png' 600 400 20000")
 add_test(NAME bench.smoke.full

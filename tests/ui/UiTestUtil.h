@@ -62,6 +62,8 @@ inline std::string fullDataDifference(const FullDataParams& a, const FullDataPar
     if (a.exactMaxPoints != b.exactMaxPoints) return "full_data.exact_max_points";
     if (a.mixtureSearch != b.mixtureSearch) return "full_data.mixture_search";
     if (a.librarySearch != b.librarySearch) return "full_data.library_search";
+    if (a.indexSubsample != b.indexSubsample) return "full_data.index_subsample";
+    if (!near(a.indexSubsampleFraction, b.indexSubsampleFraction, tol)) return "full_data.index_subsample_fraction";
     // A field added later without a line above still counts.
     FullDataParams x = a;
     x.mstSlack = b.mstSlack;
@@ -69,6 +71,7 @@ inline std::string fullDataDifference(const FullDataParams& a, const FullDataPar
     x.refineSpread = b.refineSpread;
     x.tightCellDataEps = b.tightCellDataEps;
     x.tightCellEmbeddingEps = b.tightCellEmbeddingEps;
+    x.indexSubsampleFraction = b.indexSubsampleFraction;
     if (!(x == b)) return "full_data (a field not compared above)";
     return {};
 }
