@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <malloc.h>
+#include <sys/resource.h>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -21,6 +22,13 @@ namespace {
 
 double since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double cpuSeconds() {
+    rusage u{};
+    ::getrusage(RUSAGE_SELF, &u);
+    auto sec = [](const timeval& t) { return double(t.tv_sec) + 1e-6 * double(t.tv_usec); };
+    return sec(u.ru_utime) + sec(u.ru_stime);
 }
 
 } // namespace
@@ -65,25 +73,29 @@ std::vector<IndexScalingRow> runIndexScaling(const IndexScalingOptions& o,
                 ann::VoxelIndexSource chosen = full;
                 if (plan.active()) {
                     t0 = std::chrono::steady_clock::now();
+                    const double c0 = cpuSeconds();
                     chosen = full.subset(ann::chooseSubsample(data.data(), full.uniqueCount(), d, plan));
                     row.subsampleSeconds = since(t0);
+                    row.subsampleCpuSeconds = cpuSeconds() - c0;
                     data = chosen.gatherUnique(vol, o.params.threads);
                 }
                 row.points = chosen.uniqueCount();
                 auto index = ann::makeNeighborIndex(o.params);
                 t0 = std::chrono::steady_clock::now();
+                const double c0 = cpuSeconds();
                 index->build(data.data(), chosen.uniqueCount(), d, chosen.representatives());
                 row.buildSeconds = since(t0);
+                row.buildCpuSeconds = cpuSeconds() - c0;
                 row.indexBytes = std::int64_t(index->memoryBytes());
                 const std::int64_t peak = peakRssBytes();
                 row.peakRssDelta = reset && peak >= 0 && row.rssBefore >= 0 ? peak - row.rssBefore : -1;
                 row.index = index->name() + (plan.active() ? " " + plan.describe() : std::string());
                 if (log) {
                     char buf[256];
-                    std::snprintf(buf, sizeof buf, "%d³×%d round %d: %lld points, build %.2f s (+ subsample %.2f s), "
+                    std::snprintf(buf, sizeof buf, "%d³×%d round %d: %lld points, build %.2f s (CPU %.2f s; + subsample %.2f s), "
                                   "index %.1f MB, peak RSS +%.1f MB",
                                   side, d, round, static_cast<long long>(row.points), row.buildSeconds,
-                                  row.subsampleSeconds, double(row.indexBytes) / 1e6, double(row.peakRssDelta) / 1e6);
+                                  row.buildCpuSeconds, row.subsampleSeconds, double(row.indexBytes) / 1e6, double(row.peakRssDelta) / 1e6);
                     log(buf);
                 }
                 rows.push_back(row);
@@ -98,11 +110,13 @@ void writeIndexScalingCsv(const std::vector<IndexScalingRow>& rows, const std::f
     {
         std::ofstream f(tmp);
         if (!f) throw InputError(path.string(), "", "a writable file", "cannot open");
-        f << "side,dims,round,voxels,unique,points,dedup_s,subsample_s,build_s,index_bytes,rss_before_bytes,"
+        f << "side,dims,round,voxels,unique,points,dedup_s,subsample_s,build_s,subsample_cpu_s,build_cpu_s,index_bytes,"
+             "rss_before_bytes,"
              "peak_rss_delta_bytes,index\n";
         for (const IndexScalingRow& r : rows)
             f << r.side << ',' << r.dims << ',' << r.round << ',' << r.voxels << ',' << r.unique << ',' << r.points
-              << ',' << r.dedupSeconds << ',' << r.subsampleSeconds << ',' << r.buildSeconds << ',' << r.indexBytes
+              << ',' << r.dedupSeconds << ',' << r.subsampleSeconds << ',' << r.buildSeconds << ',' << r.subsampleCpuSeconds
+              << ',' << r.buildCpuSeconds << ',' << r.indexBytes
               << ',' << r.rssBefore << ',' << r.peakRssDelta << ",\"" << r.index << "\"\n";
         if (!f.flush()) throw InputError(path.string(), "", "a writable file", "write failed");
     }
@@ -112,7 +126,7 @@ void writeIndexScalingCsv(const std::vector<IndexScalingRow>& rows, const std::f
 std::string formatIndexScalingTable(const std::vector<IndexScalingRow>& rows) {
     struct Agg {
         std::int64_t points = 0;
-        std::vector<double> build, sub, bytes, rss;
+        std::vector<double> build, cpu, sub, bytes, rss;
     };
     std::vector<std::pair<std::pair<int, int>, Agg>> order;
     for (const IndexScalingRow& r : rows) {
@@ -123,19 +137,21 @@ std::string formatIndexScalingTable(const std::vector<IndexScalingRow>& rows) {
         }
         it->second.points = r.points;
         it->second.build.push_back(r.buildSeconds);
+        it->second.cpu.push_back(r.buildCpuSeconds);
         it->second.sub.push_back(r.subsampleSeconds);
         it->second.bytes.push_back(double(r.indexBytes));
         it->second.rss.push_back(double(r.peakRssDelta));
     }
     std::ostringstream s;
-    s << "   N³ ×  D      points  rounds  build s (median)  subsample s  µs/point  per-point vs first  index MB  peak RSS +MB\n";
+    s << "   N³ ×  D      points  rounds  build s (median)  build CPU s  subsample s  CPU µs/point  per-point vs first  "
+         "index MB  peak RSS +MB\n";
     double first = 0;
     for (const auto& [key, a] : order) {
-        const double b = median(a.build), perPoint = b / double(std::max<std::int64_t>(a.points, 1));
+        const double b = median(a.build), c = median(a.cpu), perPoint = c / double(std::max<std::int64_t>(a.points, 1));
         if (first == 0) first = perPoint;
         char buf[256];
-        std::snprintf(buf, sizeof buf, "%4d³ × %2d  %10lld  %6zu  %16.2f  %11.2f  %8.2f  %18.2f  %8.1f  %12.1f\n",
-                      key.first, key.second, static_cast<long long>(a.points), a.build.size(), b, median(a.sub),
+        std::snprintf(buf, sizeof buf, "%4d³ × %2d  %10lld  %6zu  %16.2f  %11.2f  %11.2f  %12.2f  %18.2f  %8.1f  %12.1f\n",
+                      key.first, key.second, static_cast<long long>(a.points), a.build.size(), b, c, median(a.sub),
                       perPoint * 1e6, perPoint / first, median(a.bytes) / 1e6, median(a.rss) / 1e6);
         s << buf;
     }

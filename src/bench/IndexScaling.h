@@ -28,7 +28,10 @@ struct IndexScalingOptions {
 struct IndexScalingRow {
     int side = 0, dims = 0, round = 0;
     std::int64_t voxels = 0, unique = 0, points = 0; // points: in the index (after any subsample)
-    double dedupSeconds = 0, subsampleSeconds = 0, buildSeconds = 0;
+    double dedupSeconds = 0, subsampleSeconds = 0, buildSeconds = 0; // wall clock
+    // Process CPU time (user + system, every thread) of the subsample and the build: on a shared
+    // machine the serial build's wall time grows with the load, its CPU time much less.
+    double subsampleCpuSeconds = 0, buildCpuSeconds = 0;
     std::int64_t indexBytes = 0, rssBefore = -1, peakRssDelta = -1;
     std::string index; // NeighborIndex::name()
 };
@@ -37,10 +40,10 @@ struct IndexScalingRow {
 void checkIndexScalingOptions(const IndexScalingOptions& o);
 std::vector<IndexScalingRow> runIndexScaling(const IndexScalingOptions& o,
                                              const std::function<void(const std::string&)>& log = {});
-// side,dims,round,voxels,unique,points,dedup_s,subsample_s,build_s,index_bytes,rss_before_bytes,
-// peak_rss_delta_bytes,index
+// side,dims,round,voxels,unique,points,dedup_s,subsample_s,build_s,subsample_cpu_s,build_cpu_s,
+// index_bytes,rss_before_bytes,peak_rss_delta_bytes,index
 void writeIndexScalingCsv(const std::vector<IndexScalingRow>& rows, const std::filesystem::path& path);
-// One line per (N, D): medians of the rounds, and build time / N relative to the first row.
+// One line per (N, D): medians of the rounds, and build CPU time / point relative to the first row.
 std::string formatIndexScalingTable(const std::vector<IndexScalingRow>& rows);
 
 } // namespace mvr::bench
