@@ -26,7 +26,7 @@
 namespace mvr::ann {
 
 inline constexpr std::int64_t kAutoSubsampleAbove = 1'000'000;
-inline constexpr IndexSubsample kAutoMethod = IndexSubsample::KMeans;
+inline constexpr IndexSubsample kAutoMethod = IndexSubsample::Random; // k-means medoids measured worse
 inline constexpr std::int64_t kFlatKMeansMax = 4096;
 inline constexpr std::uint64_t kSubsampleSeed = 1;
 
