@@ -137,7 +137,7 @@ TEST(IndexSubsample, AutoKeepsTheFullIndexUpToItsThreshold) {
 TEST(IndexSubsample, AFractionOfOneIsTheFullIndex) {
     TempDir dir;
     const Volume vol = makeVolume(1);
-    const auto q = interpolatedQueries(vol.values(), vol.dims(), 300, 2);
+    const auto q = interpolatedQueries(std::vector<float>(vol.values().begin(), vol.values().end()), vol.dims(), 300, 2);
     IndexCache a, b;
     const IndexCacheResult full = a.lookup(vol, params(IndexSubsample::Off, 0.25, dir));
     const IndexCacheResult same = b.lookup(vol, params(IndexSubsample::KMeans, 1.0, dir));
