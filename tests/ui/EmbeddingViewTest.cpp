@@ -235,8 +235,8 @@ private slots:
         list->table()->item(1, RegionListWidget::HideColumn)->setCheckState(Qt::Checked);
         QVERIFY(doc->tf().region(1).hidden);
         QVERIFY(rasterizeMaterialIds(doc->tf(), 64).texels != idsBefore.texels);
-        QVERIFY(std::none_of(rasterizeMaterialIds(doc->tf(), 64).texels.begin(), rasterizeMaterialIds(doc->tf(), 64).texels.end(),
-                             [](std::uint8_t m) { return m == 2; }));
+        const MaterialIdImage idsHidden = rasterizeMaterialIds(doc->tf(), 64);
+        QVERIFY(std::none_of(idsHidden.texels.begin(), idsHidden.texels.end(), [](std::uint8_t m) { return m == 2; }));
         checkCountsAgainstOracle();
         QCOMPARE(list->shownCount(1), std::int64_t(0));
         // Solo: only that region shown; solo again shows all.
