@@ -89,8 +89,7 @@ void TfCanvas::setAxisNames(const QString& x, const QString& y) {
     update();
 }
 
-QPainterPath TfCanvas::outlineStroke(int i) const {
-    const TfRegion& r = doc_->tf().region(i);
+QPainterPath TfCanvas::regionPath(const TfRegion& r) const {
     QPainterPath path;
     if (r.shape == RegionShape::Rectangle) {
         path.addRect(regionRect(r));
@@ -100,6 +99,11 @@ QPainterPath TfCanvas::outlineStroke(int i) const {
         path.addPolygon(poly);
         path.closeSubpath();
     }
+    return path;
+}
+
+QPainterPath TfCanvas::outlineStroke(int i) const {
+    const QPainterPath path = regionPath(doc_->tf().region(i));
     QPainterPathStroker stroker;
     stroker.setWidth(kStrokeWidth);
     return stroker.createStroke(path);
@@ -381,15 +385,7 @@ void TfCanvas::paintEvent(QPaintEvent*) {
     const TransferFunction& tf = doc_->tf();
     for (int i = 0; i < tf.regionCount(); ++i) {
         const TfRegion& r = tf.region(i);
-        QPainterPath path;
-        if (r.shape == RegionShape::Rectangle) {
-            path.addRect(regionRect(r));
-        } else {
-            QPolygonF poly;
-            for (const glm::dvec2& v : r.polygon) poly << toWidget(v);
-            path.addPolygon(poly);
-            path.closeSubpath();
-        }
+        const QPainterPath path = regionPath(r);
         const bool sel = i == selected_;
         if (sel) {
             p.setPen(QPen(Qt::white, 5));

@@ -124,6 +124,7 @@ private:
     void onTfChanged();
     void onDataChanged();
     QRectF regionRect(const TfRegion& r) const; // widget-space bounds
+    QPainterPath regionPath(const TfRegion& r) const; // the region's outline in widget space
     Edges edgesAt(const TfRegion& r, const QPointF& p) const;
     Qt::CursorShape cursorFor(const QPointF& p) const;
     // Candidates for a press, in the order they are checked: the selected region, then topmost first.
