@@ -43,6 +43,10 @@ info)
   "$mvr" info --all p/volume.nrrd > all.log 2>&1 && grep -q '\[ 11\] channel11' all.log \
     && ! grep -q 'more dimensions' all.log || fail "info --all: $(cat all.log)"
   "$mvr" info --all p/scene.json > scene.log 2>&1 && grep -q '\[ 11\] channel11' scene.log || fail "scene --all"
+  # A hidden region (regions[].hidden) is marked; the others are not.
+  sed 's/"name": "inner-shell"/"hidden": true, "name": "inner-shell"/' p/scene.json > p/hidden.json
+  "$mvr" info p/hidden.json > hidden.log 2>&1 && grep 'inner-shell' hidden.log | grep -q 'hidden (classifies nothing)' \
+    && test "$(grep -c 'hidden (classifies nothing)' hidden.log)" -eq 1 || fail "info on a hidden region: $(cat hidden.log)"
   head -c 32 /dev/zero > v.raw && printf '{"size": [2, 2, 2], "dims": 1, "dtype": "float32"}' > v.raw.json
   "$mvr" info v.raw.json > raw.log 2>&1 && grep -q 'describes the raw volume' raw.log \
     && grep -q '2 x 2 x 2 voxels' raw.log || fail "info on a raw sidecar: $(cat raw.log)"

@@ -56,9 +56,10 @@ void printScene(const Scene& s, bool all) {
                 s.tf.transitions().order(), s.tf.transitions().order(), s.tf.globalAlpha().enabled ? "on" : "off");
     for (int i = 0; i < s.tf.regionCount(); ++i) {
         const auto& r = s.tf.region(i);
-        std::printf("  material %3d %-12s %-9s rgba %.3f %.3f %.3f %.3f%s\n", i + 1, r.name.c_str(),
+        std::printf("  material %3d %-12s %-9s rgba %.3f %.3f %.3f %.3f%s%s\n", i + 1, r.name.c_str(),
                     r.shape == RegionShape::Rectangle ? "rectangle" : "polygon", double(r.color.r), double(r.color.g),
-                    double(r.color.b), double(r.color.a), r.gradient.enabled ? " gradient" : "");
+                    double(r.color.b), double(r.color.a), r.gradient.enabled ? " gradient" : "",
+                    r.hidden ? " hidden (classifies nothing)" : "");
     }
     const Camera c = s.effectiveCamera();
     std::printf("camera     eye %g %g %g  target %g %g %g  fov %g%s\n", c.eye.x, c.eye.y, c.eye.z, c.target.x,
