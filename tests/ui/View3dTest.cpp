@@ -8,6 +8,7 @@
 
 #include "MainWindow.h"
 #include "UiTestUtil.h"
+#include "../unit/common/DenseRayHit.h"
 
 #include "render/ViewOverlay.h"
 #include "render/VoxelPick.h"
@@ -95,22 +96,6 @@ std::vector<QPointF> boxPoints(const Camera& c, const glm::dvec3& lo, const glm:
                     if (p.x() >= 3 && p.y() >= 3 && p.x() < img.width() - 3 && p.y() < img.height() - 3) out.push_back(p);
                 }
     return out;
-}
-
-// The first voxel along the ray drawn in the current mode, by dense sampling (no DDA).
-std::optional<glm::ivec3> sampledHit(const Scene& s, const Ray& r) {
-    const Volume& v = *s.volume;
-    const glm::dvec3 n(v.width(), v.height(), v.depth());
-    const glm::dvec3 lo = s.settings.clipMin * n, hi = s.settings.clipMax * n;
-    const double far = glm::length(n) + glm::length(r.origin - n * 0.5) + 1.0;
-    for (double t = 0.0; t < far; t += 0.002) {
-        const glm::dvec3 p = r.origin + r.direction * t;
-        if (p.x < lo.x || p.y < lo.y || p.z < lo.z || p.x >= hi.x || p.y >= hi.y || p.z >= hi.z) continue;
-        const glm::ivec3 c(std::floor(p.x), std::floor(p.y), std::floor(p.z));
-        const std::int64_t i = v.index(c.x, c.y, c.z);
-        if (!v.masked(i) && s.tf.colorAt(s.embedding->normalized(i)).a > 0.f) return c;
-    }
-    return std::nullopt;
 }
 
 // The camera moved back so that the whole box is in the view (the framing fits the drawn voxels).
@@ -255,7 +240,7 @@ private slots:
         for (const QPoint& q : {v->rect().center(), v->rect().center() + QPoint(15, -10), v->rect().center() + QPoint(-20, 12),
                                 QPoint(2, 2)}) {
             sendMove(v, QPointF(q) + QPointF(0.5, 0.5));
-            const std::optional<glm::ivec3> want = sampledHit(s, cam.pixelRay(q.x(), q.y(), W, H));
+            const std::optional<glm::ivec3> want = test::denseRayHit(s, cam.pixelRay(q.x(), q.y(), W, H));
             if (!want) {
                 ++misses;
                 QVERIFY2(v->hoverText().isEmpty(), qPrintable(v->hoverText()));

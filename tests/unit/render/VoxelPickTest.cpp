@@ -2,6 +2,7 @@
 // pixel's ray sampled every 0.002 voxels (no DDA, no slab test), the first sample inside the clip
 // box whose voxel is drawn; its region from the phantom's own labels (the TF region of a phantom
 // structure has the structure's name); its top channels ranked from a scan of the volume.
+#include "common/DenseRayHit.h"
 #include "render/VoxelPick.h"
 
 #include "core/Phantom.h"
@@ -14,24 +15,6 @@
 
 namespace mvr {
 namespace {
-
-// First drawn voxel along the ray by dense sampling; `mip`: every unmasked voxel is drawn.
-std::optional<glm::ivec3> sampledHit(const Scene& s, const Ray& r, bool mip) {
-    const Volume& v = *s.volume;
-    const glm::dvec3 n(v.width(), v.height(), v.depth());
-    const glm::dvec3 lo = s.settings.clipMin * n, hi = s.settings.clipMax * n;
-    const double far = glm::length(n) + glm::length(r.origin - n * 0.5) + 1.0;
-    for (double t = 0.0; t < far; t += 0.002) {
-        const glm::dvec3 p = r.origin + r.direction * t;
-        if (p.x < lo.x || p.y < lo.y || p.z < lo.z || p.x >= hi.x || p.y >= hi.y || p.z >= hi.z) continue;
-        const glm::ivec3 c(std::floor(p.x), std::floor(p.y), std::floor(p.z));
-        const std::int64_t i = v.index(c.x, c.y, c.z);
-        if (v.masked(i)) continue;
-        if (!mip && !(s.tf.colorAt(s.embedding->normalized(i)).a > 0.f)) continue;
-        return c;
-    }
-    return std::nullopt;
-}
 
 struct PhantomCase {
     Phantom ph;
@@ -59,7 +42,7 @@ void expectPicksMatchSampling(const Scene& s, const char* what) {
     int hits = 0, misses = 0;
     for (int py = 1; py < kH; py += 4)
         for (int px = 1; px < kW; px += 4) {
-            const std::optional<glm::ivec3> want = sampledHit(s, s.camera->pixelRay(px, py, kW, kH), mip);
+            const std::optional<glm::ivec3> want = test::denseRayHit(s, s.camera->pixelRay(px, py, kW, kH), mip);
             const std::optional<VoxelPick> got = pickVoxel(s, *s.camera, kW, kH, px, py);
             ASSERT_EQ(got.has_value(), want.has_value()) << what << " pixel " << px << "," << py;
             if (!want) {
