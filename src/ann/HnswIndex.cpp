@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 
 #include <atomic>
+#include <functional>
 #include <cerrno>
 #include <cstring>
 #include <exception>
@@ -114,15 +115,25 @@ void HnswIndex::clearImpl() {
 }
 
 void HnswIndex::buildImpl(const float* data, std::int64_t n, int d, const ProgressFn& progress) {
+    addPoints(n, d, progress, [&](std::int64_t i) { return data + std::size_t(i) * std::size_t(d); });
+}
+
+void HnswIndex::buildRowsImpl(const float* base, const std::int64_t* rows, std::int64_t n, int d,
+                              const ProgressFn& progress) {
+    addPoints(n, d, progress, [&](std::int64_t i) { return base + std::size_t(rows[i]) * std::size_t(d); });
+}
+
+void HnswIndex::addPoints(std::int64_t n, int d, const ProgressFn& progress,
+                          const std::function<const float*(std::int64_t)>& point) {
     auto space = std::make_unique<hnswlib::L2Space>(std::size_t(d));
     auto alg = std::make_unique<Hnsw>(space.get(), std::size_t(n), std::size_t(M_), std::size_t(efConstruction_), kSeed);
     ProgressReporter report(progress, "add", n);
     // Internal label = position; NeighborIndex maps positions to the caller's labels.
-    alg->addPoint(data, 0);
+    alg->addPoint(point(0), 0);
     const int threads = int(std::min<std::int64_t>(effectiveBuildThreads(), std::max<std::int64_t>(n / 64, 1)));
     if (threads <= 1) {
         for (std::int64_t i = 1; i < n; ++i) {
-            alg->addPoint(data + std::size_t(i) * std::size_t(d), std::size_t(i));
+            alg->addPoint(point(i), std::size_t(i));
             report.update(i + 1);
         }
     } else {
@@ -134,7 +145,7 @@ void HnswIndex::buildImpl(const float* data, std::int64_t n, int d, const Progre
         for (std::int64_t i = 1; i < n; ++i) {
             if (failed.load(std::memory_order_relaxed)) continue; // an error or a Cancelled: stop adding
             try {
-                alg->addPoint(data + std::size_t(i) * std::size_t(d), std::size_t(i));
+                alg->addPoint(point(i), std::size_t(i));
                 const std::int64_t c = done.fetch_add(1, std::memory_order_relaxed) + 1;
                 // One thread talks to the callback, so a ProgressFn need not be thread-safe (it may
                 // throw ann::Cancelled: caught here, never let out of the OpenMP region).

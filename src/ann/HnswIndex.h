@@ -11,6 +11,7 @@
 // `ef` is a search-time parameter hnswlib does not store in its files; it is re-applied after load.
 #include "ann/NeighborIndex.h"
 
+#include <functional>
 #include <memory>
 
 namespace mvr::ann {
@@ -57,6 +58,9 @@ public:
 
 protected:
     void buildImpl(const float* data, std::int64_t n, int d, const ProgressFn& progress) override;
+    // hnswlib copies every point it adds: added straight from the rows, no gathered copy.
+    void buildRowsImpl(const float* base, const std::int64_t* rows, std::int64_t n, int d,
+                       const ProgressFn& progress) override;
     void searchImpl(const float* queries, std::int64_t nq, int k, std::int64_t* ids, float* sqDist,
                     int threads) const override;
     void writePayload(std::FILE* f, const std::filesystem::path& scratchDir) const override;
@@ -69,6 +73,9 @@ private:
     std::unique_ptr<Impl> impl_;
     void searchLibrary(const float* queries, std::int64_t nq, int k, std::int64_t* ids, float* sqDist,
                        int threads) const;
+    // Builds the graph from point(0 … n−1) (hnswlib copies each point as it is added).
+    void addPoints(std::int64_t n, int d, const ProgressFn& progress,
+                   const std::function<const float*(std::int64_t)>& point);
 
     int M_, efConstruction_, ef_, buildThreads_;
     bool librarySearch_ = false;

@@ -216,18 +216,19 @@ IndexCacheResult IndexCache::lookup(const Volume& volume, const FullDataParams& 
 
     if (!r.loaded) {
         t0 = std::chrono::steady_clock::now();
-        {
+        if (r.subsample.active()) {
             std::vector<float> unique = source->gatherUnique(volume, params.threads);
-            if (r.subsample.active()) {
-                const auto ts = std::chrono::steady_clock::now();
-                auto chosen = std::make_shared<VoxelIndexSource>(
-                    source->subset(chooseSubsample(unique.data(), source->uniqueCount(), volume.dims(), r.subsample, progress)));
-                r.subsampleSeconds = secondsSince(ts);
-                r.source = chosen;
-                unique = chosen->gatherUnique(volume, params.threads);
-            }
-            fresh->build(unique.data(), r.source->uniqueCount(), volume.dims(), r.source->representatives(), progress);
+            const auto ts = std::chrono::steady_clock::now();
+            auto chosen = std::make_shared<VoxelIndexSource>(
+                source->subset(chooseSubsample(unique.data(), source->uniqueCount(), volume.dims(), r.subsample, progress)));
+            r.subsampleSeconds = secondsSince(ts);
+            r.source = chosen;
+            unique = {};
         }
+        // The representatives' rows of the volume itself (its file mapping, K8 in
+        // docs/decisions.md): no gathered copy of the unique vectors where the backend keeps its own.
+        fresh->buildRows(volume.values().data(), r.source->representatives(), volume.dims(),
+                         r.source->representatives(), progress);
         fresh->setSearchParams(search);
         r.buildSeconds = secondsSince(t0);
         if (folderOk) {

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <functional>
 #include <numeric>
 #include <stdexcept>
 #include <string_view>
@@ -51,21 +52,51 @@ std::string NeighborIndex::name() const {
     return std::string(annBackendName(backend())) + "(" + params + ")";
 }
 
+namespace {
+
+// A point's value that breaks every backend's ordering (an exact scan's heap rejects all points
+// after one NaN, the k-d tree's nth_element is undefined); Volume rejects it, direct callers are
+// told here.
+void requireFinite(const float* p, std::int64_t i, int d) {
+    for (int j = 0; j < d; ++j)
+        if (!std::isfinite(p[j]))
+            throw std::invalid_argument("NeighborIndex::build: point " + std::to_string(i) + ", value " +
+                                        std::to_string(j) + " is not finite");
+}
+
+} // namespace
+
 void NeighborIndex::build(const float* data, std::int64_t n, int d, const std::vector<std::int64_t>& labels,
                           const ProgressFn& progress) {
+    buildChecked(n, d, data != nullptr, labels, [&](std::int64_t i) { return data + std::size_t(i) * std::size_t(d); },
+                 [&] { buildImpl(data, n, d, progress); });
+}
+
+void NeighborIndex::buildRows(const float* base, const std::vector<std::int64_t>& rows, int d,
+                              const std::vector<std::int64_t>& labels, const ProgressFn& progress) {
+    const auto n = std::int64_t(rows.size());
+    buildChecked(n, d, base != nullptr, labels, [&](std::int64_t i) { return base + std::size_t(rows[std::size_t(i)]) * std::size_t(d); },
+                 [&] { buildRowsImpl(base, rows.data(), n, d, progress); });
+}
+
+void NeighborIndex::buildRowsImpl(const float* base, const std::int64_t* rows, std::int64_t n, int d,
+                                  const ProgressFn& progress) {
+    std::vector<float> gathered(std::size_t(n) * std::size_t(d));
+    for (std::int64_t i = 0; i < n; ++i)
+        std::copy_n(base + std::size_t(rows[i]) * std::size_t(d), d, gathered.data() + std::size_t(i) * std::size_t(d));
+    buildImpl(gathered.data(), n, d, progress);
+}
+
+void NeighborIndex::buildChecked(std::int64_t n, int d, bool haveData, const std::vector<std::int64_t>& labels,
+                                 const std::function<const float*(std::int64_t)>& point,
+                                 const std::function<void()>& buildIt) {
     if (n < 0) throw std::invalid_argument("NeighborIndex::build: negative point count");
     if (d < 1) throw std::invalid_argument("NeighborIndex::build: dimension must be ≥ 1");
-    if (n > 0 && !data) throw std::invalid_argument("NeighborIndex::build: null data");
+    if (n > 0 && !haveData) throw std::invalid_argument("NeighborIndex::build: null data");
     if (!labels.empty() && std::int64_t(labels.size()) != n)
         throw std::invalid_argument("NeighborIndex::build: " + std::to_string(labels.size()) + " labels for " +
                                     std::to_string(n) + " points");
-    // NaN breaks every backend's ordering (an exact scan's heap rejects all points after one NaN,
-    // the k-d tree's nth_element is undefined); Volume rejects it, direct callers are told here.
-    for (std::int64_t i = 0; i < n; ++i)
-        for (int j = 0; j < d; ++j)
-            if (!std::isfinite(data[std::size_t(i) * std::size_t(d) + std::size_t(j)]))
-                throw std::invalid_argument("NeighborIndex::build: point " + std::to_string(i) + ", value " +
-                                            std::to_string(j) + " is not finite");
+    for (std::int64_t i = 0; i < n; ++i) requireFinite(point(i), i, d);
     std::vector<std::int64_t> newLabels = labels;
     if (newLabels.empty()) {
         newLabels.resize(std::size_t(n));
@@ -77,7 +108,7 @@ void NeighborIndex::build(const float* data, std::int64_t n, int d, const std::v
     } else {
         // Labels are in place before the build so backends that break ties by label can use them.
         labels_ = std::move(newLabels);
-        buildImpl(data, n, d, progress);
+        buildIt();
     }
     if (n == 0) labels_.clear();
     n_ = n;

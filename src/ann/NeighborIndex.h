@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,12 @@ public:
     // outlive it. Throws std::invalid_argument for bad sizes.
     void build(const float* data, std::int64_t n, int d, const std::vector<std::int64_t>& labels,
                const ProgressFn& progress = {});
+    // The same over rows of a larger row-major table: point i is the d floats at
+    // base + rows[i]·d (e.g. the representatives' values in a memory-mapped volume), so no
+    // gathered copy of the points is needed where the backend stores its own (hnsw); the others
+    // gather them first. `rows` must be valid indexes into the table (not checked).
+    void buildRows(const float* base, const std::vector<std::int64_t>& rows, int d,
+                   const std::vector<std::int64_t>& labels, const ProgressFn& progress = {});
 
     // k nearest neighbours of nq row-major queries: outLabels/outSqDist hold nq·k entries each,
     // row q sorted by ascending squared distance (ties by smaller label), missing results last as
@@ -71,6 +78,9 @@ protected:
 
     // Builds over points 0…n−1 (internal ids). n ≥ 1.
     virtual void buildImpl(const float* data, std::int64_t n, int d, const ProgressFn& progress) = 0;
+    // Point i at base + rows[i]·d. Default: gathers the rows, then buildImpl.
+    virtual void buildRowsImpl(const float* base, const std::int64_t* rows, std::int64_t n, int d,
+                               const ProgressFn& progress);
     // Internal ids (−1 = none) and squared distances, k per query, 1 ≤ k ≤ size().
     virtual void searchImpl(const float* queries, std::int64_t nq, int k, std::int64_t* ids, float* sqDist,
                             int threads) const = 0;
@@ -88,6 +98,10 @@ protected:
     std::int64_t labelOf(std::int64_t id) const { return labels_[std::size_t(id)]; }
 
 private:
+    // build/buildRows: checks sizes, labels and that every point is finite, then runs `buildIt`.
+    void buildChecked(std::int64_t n, int d, bool haveData, const std::vector<std::int64_t>& labels,
+                      const std::function<const float*(std::int64_t)>& point, const std::function<void()>& buildIt);
+
     std::int64_t n_ = 0;
     int d_ = 0;
     bool built_ = false;

@@ -68,22 +68,21 @@ std::vector<IndexScalingRow> runIndexScaling(const IndexScalingOptions& o,
                 const ann::VoxelIndexSource full = ann::VoxelIndexSource::fromVolume(vol, {}, o.params.threads);
                 row.dedupSeconds = since(t0);
                 row.unique = full.uniqueCount();
-                std::vector<float> data = full.gatherUnique(vol, o.params.threads);
                 const ann::SubsamplePlan plan = ann::planSubsample(o.params, full.uniqueCount());
                 ann::VoxelIndexSource chosen = full;
-                if (plan.active()) {
+                if (plan.active()) { // as ann::IndexCache builds: the subsample is chosen from a gathered copy
+                    const std::vector<float> data = full.gatherUnique(vol, o.params.threads);
                     t0 = std::chrono::steady_clock::now();
                     const double c0 = cpuSeconds();
                     chosen = full.subset(ann::chooseSubsample(data.data(), full.uniqueCount(), d, plan));
                     row.subsampleSeconds = since(t0);
                     row.subsampleCpuSeconds = cpuSeconds() - c0;
-                    data = chosen.gatherUnique(vol, o.params.threads);
                 }
                 row.points = chosen.uniqueCount();
                 auto index = ann::makeNeighborIndex(o.params);
                 t0 = std::chrono::steady_clock::now();
                 const double c0 = cpuSeconds();
-                index->build(data.data(), chosen.uniqueCount(), d, chosen.representatives());
+                index->buildRows(vol.values().data(), chosen.representatives(), d, chosen.representatives());
                 row.buildSeconds = since(t0);
                 row.buildCpuSeconds = cpuSeconds() - c0;
                 row.indexBytes = std::int64_t(index->memoryBytes());

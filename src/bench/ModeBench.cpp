@@ -173,7 +173,7 @@ private:
             c.row.gpuTableBytes = gl::peakGpuBytes() - gpuBefore;
             c.row.indexBytes = std::int64_t(pipeline::IndexProvider::shared().memoryBytes());
             c.row.budgetBytes = scene_.volume->voxelCount() * scene_.volume->dims() * std::int64_t(sizeof(float)) +
-                                c.row.indexBytes + c.row.gpuTableBytes;
+                                c.row.indexBytes + c.row.gpuTableBytes + c.row.cpuTableBytes;
         }
         ctx_.makeCurrent();
         if (p_.rss) p_.rss(name_, c.label(), c.row.peakRssBytes);
@@ -193,6 +193,7 @@ private:
             if (p_.stages) fresh.fullData().setProgress(p_.stages("[" + name_ + " " + c.label() + "]"));
             const FrameStats st = fresh.render(scene_, cam_, w, h);
             c.row.bricks = st.bricks;
+            c.row.cpuTableBytes = std::int64_t(fresh.fullData().cpuTableBytes());
             return st.cpuPrepareMs + st.gpuMs;
         }
         const FrameStats st = r.render(scene_, cam_, w, h);
@@ -268,8 +269,8 @@ void writeBenchCsv(const ModeBenchResult& res, const std::filesystem::path& path
     io::AtomicFile file(path);
     std::ofstream& csv = file.stream();
     csv << "size,mode,ess,median_ms,min_ms,max_ms,ratio_to_baseline,runs,backend,renderer_string,"
-           "peak_rss_bytes,volume_bytes,rss_to_volume,gl_renderer,index_bytes,gpu_table_bytes,budget_bytes,"
-           "rss_to_budget\n";
+           "peak_rss_bytes,volume_bytes,rss_to_volume,gl_renderer,index_bytes,gpu_table_bytes,cpu_table_bytes,"
+           "budget_bytes,rss_to_budget\n";
     char buf[160];
     for (const ModeBenchRow& r : res.rows) {
         std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f,%.4f,%d", r.median, r.min, r.max, r.ratio, int(r.times.size()));
@@ -285,12 +286,12 @@ void writeBenchCsv(const ModeBenchResult& res, const std::filesystem::path& path
         }
         csv << ',' << csvField(res.glRenderer) << ',';
         if (r.peakRssBytes >= 0 && r.budgetBytes > 0) {
-            std::snprintf(buf, sizeof buf, "%lld,%lld,%lld,%.3f", static_cast<long long>(r.indexBytes),
-                          static_cast<long long>(r.gpuTableBytes), static_cast<long long>(r.budgetBytes),
-                          double(r.peakRssBytes) / double(r.budgetBytes));
+            std::snprintf(buf, sizeof buf, "%lld,%lld,%lld,%lld,%.3f", static_cast<long long>(r.indexBytes),
+                          static_cast<long long>(r.gpuTableBytes), static_cast<long long>(r.cpuTableBytes),
+                          static_cast<long long>(r.budgetBytes), double(r.peakRssBytes) / double(r.budgetBytes));
             csv << buf;
         } else {
-            csv << ",,,";
+            csv << ",,,,";
         }
         csv << '\n';
     }
@@ -332,7 +333,7 @@ std::string formatModeBenchTable(const ModeBenchResult& res) {
         out += buf;
     }
     std::snprintf(buf, sizeof buf, "volume %.4g MB of voxel values; peak RSS: the process while one frame renders from a fresh renderer; "
-                  "budget: volume + index + the mode's GL textures/buffers\n",
+                  "budget: volume + index + the mode's GL textures/buffers (or the CPU copies it composites from instead)\n",
                   double(res.volumeBytes) / 1e6);
     out += buf;
     if (!res.essBoth) return out;

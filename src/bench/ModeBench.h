@@ -74,8 +74,12 @@ struct ModeBenchRow {
     // The memory budget of the row (measured with the RSS): the volume's values + the
     // neighbour indexes in memory (pipeline::IndexProvider, full-data modes) + the most the mode's
     // own GL textures and buffers held during its frame (gl::peakGpuBytes less what was live
-    // before it). −1 when the RSS was not measured.
+    // before it) + cpuTableBytes. −1 when the RSS was not measured.
     std::int64_t indexBytes = -1, gpuTableBytes = -1, budgetBytes = -1;
+    // What stands in for GL buffers where a mode composites on the CPU: the full-data modes'
+    // per-sample positions on a software GL (FullDataRenderer::cpuTableBytes; on a GPU they are
+    // the GL buffers counted in gpuTableBytes). 0 for every other mode.
+    std::int64_t cpuTableBytes = 0;
 };
 
 struct EssSpeedup {

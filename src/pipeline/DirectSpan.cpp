@@ -10,7 +10,7 @@ namespace mvr::pipeline {
 
 DirectSpan::DirectSpan(VolumeSize size, const std::vector<std::uint64_t>* airCells,
                        const CpuSampleCollector::AirBricks* airBricks, const TightCellMap* tight,
-                       const std::vector<float>& own)
+                       const Embedding& own)
     : size_(size), air_(airCells && !airCells->empty() ? airCells : nullptr),
       bricks_(air_ && airBricks && !airBricks->empty() ? airBricks : nullptr), tight_(tight), own_(own) {}
 
@@ -46,7 +46,6 @@ std::int32_t DirectSpan::pastAirBrick(const PlannedRay& ray, std::int32_t i, dou
 DirectSpan::Run DirectSpan::resolve(const PlannedRay& ray, std::int32_t begin, double step, std::int32_t maxTight,
                                     glm::vec2* out) const {
     Run run;
-    const float* own = own_.data();
     std::int32_t i = begin;
     while (i < ray.samples) {
         const glm::dvec3 p = ray.samplePosition(i, step);
@@ -60,7 +59,7 @@ DirectSpan::Run DirectSpan::resolve(const PlannedRay& ray, std::int32_t begin, d
             continue;
         }
         if (!tight_ || run.tight >= maxTight || !tight_->tightUnmasked(cell)) break;
-        out[run.count++] = interpolateOwn(footprint(p, size_), own, nullptr);
+        out[run.count++] = interpolateOwn(footprint(p, size_), own_, nullptr);
         ++run.tight;
         ++i;
     }

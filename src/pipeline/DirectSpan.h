@@ -5,6 +5,7 @@
 // positions are exactly what the collector + resolver path gives them (kAirPosition, and
 // interpolateOwn), but they skip that path's per-row buffers (points, weights, classes) and its
 // copies: on a masked volume most samples are one of the two kinds.
+#include "core/Embedding.h"
 #include "core/Volume.h"
 #include "pipeline/CpuSampleCollector.h"
 #include "pipeline/Footprint.h"
@@ -22,10 +23,10 @@ class TightCellMap;
 class DirectSpan {
 public:
     // airCells: one bit per dual cell whose corners are all masked (null: no air runs); tight:
-    // null for none; own: N×2 normalised positions per voxel. All must outlive this object.
+    // null for none; own: the embedding (its normalised positions per voxel). All must outlive this object.
     // airBricks: null or empty for none (then air runs go sample by sample).
     DirectSpan(VolumeSize size, const std::vector<std::uint64_t>* airCells,
-               const CpuSampleCollector::AirBricks* airBricks, const TightCellMap* tight, const std::vector<float>& own);
+               const CpuSampleCollector::AirBricks* airBricks, const TightCellMap* tight, const Embedding& own);
 
     bool active() const { return air_ || tight_; }
 
@@ -47,7 +48,7 @@ private:
     const std::vector<std::uint64_t>* air_;
     const CpuSampleCollector::AirBricks* bricks_;
     const TightCellMap* tight_;
-    const std::vector<float>& own_;
+    const Embedding& own_;
 };
 
 } // namespace mvr::pipeline

@@ -4,6 +4,7 @@
 // i1 = clamp(⌊p−½⌋ + 1), weights from the fractional part. Corner c uses bit 0/1/2 for x/y/z.
 // `cell` numbers the (W+1)×(H+1)×(Z+1) dual cells (the clamped half cells at the faces included),
 // so every position maps to exactly one cell and every cell to one corner set.
+#include "core/Embedding.h"
 #include "core/Volume.h"
 
 #include <glm/vec2.hpp>
@@ -87,15 +88,18 @@ inline void cellCorners(std::int64_t cell, const VolumeSize& s, std::int64_t out
 
 // The tight-cell position of a sample: the o-weighted trilinear interpolation of its unmasked
 // corners' own (normalised) embedding positions, o = Σ weights of those corners (the `embedded`
-// mode's rule). `mask` null: no corner is masked. The caller guarantees o > 0.
-inline glm::vec2 interpolateOwn(const Footprint& fp, const float* own, const Volume* mask) {
+// mode's rule). `mask` null: no corner is masked. The caller guarantees o > 0. A corner's position
+// is Embedding::normalized rounded to float, as Embedding::normalizedAll stores it: computed here
+// instead of read from an N×2 copy (8 bytes per voxel the full-data modes no longer hold).
+inline glm::vec2 interpolateOwn(const Footprint& fp, const Embedding& own, const Volume* mask) {
     double ax = 0.0, ay = 0.0, o = 0.0;
     for (int c = 0; c < 8; ++c) {
         if (mask && mask->masked(fp.voxel[c])) continue;
         const double w = fp.weight[c];
+        const glm::vec2 q(own.normalized(fp.voxel[c]));
         o += w;
-        ax += w * double(own[2 * fp.voxel[c]]);
-        ay += w * double(own[2 * fp.voxel[c] + 1]);
+        ax += w * double(q.x);
+        ay += w * double(q.y);
     }
     return glm::vec2(float(ax / o), float(ay / o));
 }

@@ -263,7 +263,7 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
     const bool seed = params_.seedFromCorner && !res_.mixture();
     const double tau2 = std::pow(params_.tightCellDataEps * res_.dataSpread(), 2.0);
     const double embR2 = params_.tightCellEmbeddingEps * params_.tightCellEmbeddingEps;
-    const std::vector<float>& own = res_.ownPositions();
+    const Embedding& own = res_.ownPositions();
     const LabelPositions& labelPos = res_.labelPositions();
     cls_.resize(std::size_t(n));
 
@@ -278,7 +278,7 @@ void PositionResolver::resolve(std::int64_t n, const glm::dvec3* points, const f
         const Footprint fp = footprint(points[i], size);
         if (tight && tight->tight(fp.cell)) {
             // o ≥ ½: this is not an air sample. Without a masked corner no mask lookups are needed.
-            out[i] = interpolateOwn(fp, own.data(), tight->tightUnmasked(fp.cell) ? nullptr : &volume_);
+            out[i] = interpolateOwn(fp, own, tight->tightUnmasked(fp.cell) ? nullptr : &volume_);
             cls_[std::size_t(i)] = kTight;
             continue;
         }

@@ -103,10 +103,7 @@ void SearchResources::update(const Volume& given, const Embedding& embedding, co
         labelsVolume_ = volume.revision();
         labelsEmbedding_ = embedding.revision();
     }
-    if (ownEmbedding_ != embedding.revision()) {
-        own_ = embedding.normalizedAll();
-        ownEmbedding_ = embedding.revision();
-    }
+    own_ = &embedding;
     if (spreadVolume_ != volume.revision()) {
         spread_ = TightCellMap::dataSpread(volume);
         spreadVolume_ = volume.revision();

@@ -83,7 +83,9 @@ public:
 
     const IndexHandle& index() const { return index_; }
     const LabelPositions& labelPositions() const { return labels_; }
-    const std::vector<float>& ownPositions() const { return own_; } // N×2 normalised, per voxel
+    // The embedding of the last update() (its normalised positions are the voxels' own): the
+    // caller keeps it alive while it searches (FullDataPipeline holds the scene's shared_ptr).
+    const Embedding& ownPositions() const { return *own_; }
     const TightCellMap* tightCells() const { return tight_.cells() ? &tight_ : nullptr; }
     double dataSpread() const { return spread_; }
     // The exact per-cell search over the index's points (ann::MixtureSearch), when the index is
@@ -96,8 +98,7 @@ private:
     Revision labelsVolume_ = 0, labelsEmbedding_ = 0;
     std::uint64_t labelsGeneration_ = 0;
     LabelPositions labels_;
-    Revision ownEmbedding_ = 0;
-    std::vector<float> own_;
+    const Embedding* own_ = nullptr;
     TightCellMap tight_;
     std::shared_ptr<const ann::MixtureSearch> mixture_;
     std::uint64_t mixtureGeneration_ = 0;

@@ -174,6 +174,10 @@ bool FullDataRenderer::compositesOnCpu() const {
            r.find("swrast") != std::string::npos;
 }
 
+std::size_t FullDataRenderer::cpuTableBytes() const {
+    return compositesOnCpu() && pipeline_.cache().valid() ? pipeline_.cache().memoryBytes() : 0;
+}
+
 bool FullDataRenderer::compositeBatchCpu(std::size_t b, const Scene& scene, const CompositeSpec& spec, int width,
                                          int height) {
     const pipeline::PositionCache& cache = pipeline_.cache();

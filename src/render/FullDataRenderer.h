@@ -78,6 +78,11 @@ public:
     FullDataCollector collector() const { return collectorKind_; }
     void setCompositing(FullDataCompositing c) { compositing_ = c; }
     bool compositesOnCpu() const;
+    // Bytes of what the CPU compositor reads where a GPU would read GL buffers: the cached
+    // per-sample positions (and the per-ray arrays) when compositesOnCpu(), else 0 (the GPU
+    // path's copies are gl::Buffers, counted by gl::liveGpuBytes). For the memory budget of
+    // `mvr bench` (src/bench/README.md).
+    std::size_t cpuTableBytes() const;
     // (fraction, stage) of index builds, field builds and runs; default: a line on stderr when
     // stderr is a terminal.
     void setProgress(ann::ProgressFn progress);

@@ -109,6 +109,55 @@ TEST_P(AnnBackendContract, SaveThenLoadSearchesIdentically) {
     EXPECT_GT(b->memoryBytes(), std::size_t(3000 * 8 * 4));
 }
 
+// buildRows (the index over some rows of a larger table, as IndexCache builds over a volume's
+// representatives) answers exactly as build over the gathered rows, and names the point (its
+// position in `rows`) that is not finite.
+TEST_P(AnnBackendContract, BuildOverRowsOfATableEqualsBuildOverTheGatheredRows) {
+    const int d = 8;
+    const auto table = clusteredPoints(5000, d, 8, 31);
+    std::vector<std::int64_t> rows;
+    for (std::int64_t r = 4999; r >= 0; r -= 3) rows.push_back(r); // every third row, descending
+    std::vector<float> gathered;
+    for (const std::int64_t r : rows)
+        gathered.insert(gathered.end(), table.begin() + r * d, table.begin() + (r + 1) * d);
+    std::vector<std::int64_t> labels(rows.size());
+    for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = rows[i] * 10 + 1;
+    const auto q = interpolatedQueries(gathered, d, 300, 32);
+    auto a = makeNeighborIndex(paramsFor(GetParam()));
+    a->build(gathered.data(), std::int64_t(rows.size()), d, labels);
+    auto b = makeNeighborIndex(paramsFor(GetParam()));
+    b->buildRows(table.data(), rows, d, labels);
+    EXPECT_EQ(b->size(), std::int64_t(rows.size()));
+    EXPECT_EQ(b->labels(), labels);
+    const Knn x = search(*a, q, 6), y = search(*b, q, 6);
+    // Every answer is a row of the table at its true distance (label → row: (label − 1) / 10).
+    for (std::size_t i = 0; i < y.labels.size(); ++i) {
+        ASSERT_GE(y.labels[i], 1);
+        const std::int64_t row = (y.labels[i] - 1) / 10;
+        double s2 = 0.0;
+        for (int j = 0; j < d; ++j) {
+            const double t = double(q[i / 6 * d + std::size_t(j)]) - double(table[std::size_t(row * d + j)]);
+            s2 += t * t;
+        }
+        EXPECT_NEAR(y.dist[i], s2, 1e-4 * (1.0 + s2)) << i;
+    }
+    // FLANN 1.9 shuffles with std::random_device: two of its builds differ, whatever the seed.
+    if (GetParam() != AnnBackend::Flann) {
+        EXPECT_EQ(y.labels, x.labels);
+        EXPECT_EQ(y.dist, x.dist);
+    }
+
+    auto bad = table;
+    bad[std::size_t(rows[41]) * d + 5] = std::nanf("");
+    auto c = makeNeighborIndex(paramsFor(GetParam()));
+    try {
+        c->buildRows(bad.data(), rows, d, {});
+        ADD_FAILURE() << "accepted a NaN row";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("point 41, value 5"), std::string::npos) << e.what();
+    }
+}
+
 TEST_P(AnnBackendContract, LoadRejectsOtherBackendsAndOtherBuildParameters) {
     TempDir dir;
     const auto x = clusteredPoints(500, 4, 4, 31);

@@ -8,7 +8,9 @@
 #include "core/Median.h"
 #include "core/Phantom.h"
 #include "core/Scene.h"
+#include "pipeline/RayPlanner.h"
 #include "pipeline/SearchResources.h"
+#include "render/FullDataRenderer.h"
 #include "render/HeadlessContext.h"
 
 #include <gtest/gtest.h>
@@ -173,7 +175,8 @@ TEST(ModeBench, TheCsvHasItsColumnsOneRowPerMeasurementAndTheRssPerVolume) {
     EXPECT_EQ(t.header, (std::vector<std::string>{"size", "mode", "ess", "median_ms", "min_ms", "max_ms",
                                                    "ratio_to_baseline", "runs", "backend", "renderer_string",
                                                    "peak_rss_bytes", "volume_bytes", "rss_to_volume", "gl_renderer",
-                                                   "index_bytes", "gpu_table_bytes", "budget_bytes", "rss_to_budget"}));
+                                                   "index_bytes", "gpu_table_bytes", "cpu_table_bytes", "budget_bytes",
+                                                   "rss_to_budget"}));
     ASSERT_EQ(t.rows.size(), 4u); // baseline, nn on, nn off, mip n/a
     for (std::size_t i = 0; i < t.rows.size(); ++i) {
         EXPECT_EQ(t.fieldCounts[i], t.header.size());
@@ -188,8 +191,9 @@ TEST(ModeBench, TheCsvHasItsColumnsOneRowPerMeasurementAndTheRssPerVolume) {
         // The budget: volume + index (none for these modes) + the mode's own GL tables, which
         // hold at least its per-voxel table (the channel table of mip and the baseline: RG32F).
         const double index = std::stod(r.at("index_bytes")), gpu = std::stod(r.at("gpu_table_bytes")),
-                     budget = std::stod(r.at("budget_bytes"));
+                     cpu = std::stod(r.at("cpu_table_bytes")), budget = std::stod(r.at("budget_bytes"));
         EXPECT_EQ(index, 0.0);
+        EXPECT_EQ(cpu, 0.0) << r.at("mode"); // only the full-data modes composite on the CPU
         EXPECT_GE(gpu, 12.0 * 12 * 12 * 8) << r.at("mode");
         EXPECT_EQ(budget, vol + index + gpu);
         EXPECT_NEAR(std::stod(r.at("rss_to_budget")), rss / budget, 1e-3 * rss / budget);
@@ -260,5 +264,47 @@ TEST(ModeBench, ModesThatDoNotReadTheValuesLeaveAMappedVolumeOutOfRam) {
     const bench::ModeBenchResult copied = bench::runModeBench(scene, *ctx, o);
     ASSERT_EQ(copied.rows.size(), 2u);
     EXPECT_GE(copied.rows[1].peakRssBytes, copied.volumeBytes);
+    std::filesystem::remove_all(dir);
+}
+
+// The full-data mode composites its cached positions on the CPU under a software GL: those
+// positions are its table (on a GPU they would be GL buffers), so the budget counts them
+// (cpu_table_bytes), at least 8 bytes per planned sample of the view, counted independently
+// here from the ray plan; the index it searches is in index_bytes.
+TEST(ModeBench, TheFullDataRowsBudgetHoldsItsIndexAndItsCachedPositions) {
+    pipeline::IndexProvider::shared().clear();
+    auto ctx = context();
+    Scene scene = tinyPhantom(12, 4);
+    const auto dir = tempDir("full-budget");
+    scene.settings.fullData.indexCache = (dir / "cache").string();
+    bench::ModeBenchOptions o;
+    o.modes = {RenderMode::Full};
+    o.sizes = {{16, 12}};
+    o.runs = 1;
+    o.warmup = 0;
+    const bench::ModeBenchResult res = bench::runModeBench(scene, *ctx, o);
+    ASSERT_EQ(res.rows.size(), 2u);
+    const bench::ModeBenchRow& base = res.rows[0];
+    const bench::ModeBenchRow& full = res.rows[1];
+    ASSERT_EQ(full.mode, "full");
+    ASSERT_GT(full.peakRssBytes, 0);
+    EXPECT_EQ(base.cpuTableBytes, 0);
+    EXPECT_GT(full.indexBytes, 0);
+    Scene s = scene;
+    s.settings.mode = RenderMode::Full;
+    const std::int64_t samples =
+        pipeline::RayPlanner::plan(FullDataRenderer::viewOf(s, s.effectiveCamera(), 16, 12)).totalSamples;
+    ASSERT_GT(samples, 0);
+    const bool cpu = ctx->limits().renderer.find("llvmpipe") != std::string::npos ||
+                     ctx->limits().renderer.find("softpipe") != std::string::npos ||
+                     ctx->limits().renderer.find("swrast") != std::string::npos;
+    if (cpu) {
+        EXPECT_GE(full.cpuTableBytes, samples * 8);
+        EXPECT_LT(full.cpuTableBytes, samples * 8 + 65536); // + the per-ray arrays of 192 rays
+    } else {
+        EXPECT_EQ(full.cpuTableBytes, 0);
+        EXPECT_GE(full.gpuTableBytes, samples * 8); // the positions' GL buffers
+    }
+    EXPECT_EQ(full.budgetBytes, res.volumeBytes + full.indexBytes + full.gpuTableBytes + full.cpuTableBytes);
     std::filesystem::remove_all(dir);
 }

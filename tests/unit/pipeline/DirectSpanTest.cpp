@@ -48,9 +48,22 @@ TEST(DirectSpan, ResolvesAirAndTightSamplesExactlyAsOneByOne) {
     for (std::uint8_t b : collector.airBricks().allAir) airBricks += b;
     ASSERT_GT(airBricks, 0);
     const TightCellMap tight(vol, *s.embedding, 0.6, 0.2, 2);
+    // The oracle interpolates the stored copy of the normalised positions; DirectSpan computes
+    // them from the embedding.
     const std::vector<float> own = s.embedding->normalizedAll();
-    const DirectSpan withBricks(size, &collector.airCells(), &collector.airBricks(), &tight, own);
-    const DirectSpan perSample(size, &collector.airCells(), nullptr, &tight, own);
+    auto ownOracle = [&](const Footprint& fp) {
+        double ax = 0.0, ay = 0.0, o = 0.0;
+        for (int c = 0; c < 8; ++c) {
+            if (vol.masked(fp.voxel[c])) continue;
+            const double w = fp.weight[c];
+            o += w;
+            ax += w * double(own[std::size_t(2 * fp.voxel[c])]);
+            ay += w * double(own[std::size_t(2 * fp.voxel[c] + 1)]);
+        }
+        return glm::vec2(float(ax / o), float(ay / o));
+    };
+    const DirectSpan withBricks(size, &collector.airCells(), &collector.airBricks(), &tight, *s.embedding);
+    const DirectSpan perSample(size, &collector.airCells(), nullptr, &tight, *s.embedding);
 
     auto airCell = [&](std::int64_t cell) {
         std::int64_t c[8];
@@ -89,8 +102,10 @@ TEST(DirectSpan, ResolvesAirAndTightSamplesExactlyAsOneByOne) {
                         ASSERT_TRUE(airCell(fp.cell)) << "ray " << n << " sample " << begin + i;
                     } else {
                         ASSERT_TRUE(tight.tightUnmasked(fp.cell));
-                        const glm::vec2 want = interpolateOwn(fp, own.data(), &vol);
-                        ASSERT_EQ(a[std::size_t(i)], want);
+                        // (to rounding: the compiler may fuse the two sums differently)
+                        const glm::vec2 want = ownOracle(fp);
+                        ASSERT_NEAR(a[std::size_t(i)].x, want.x, 1e-6);
+                        ASSERT_NEAR(a[std::size_t(i)].y, want.y, 1e-6);
                     }
                 }
                 // It stops at the ray's end, at the tight budget, or at a sample that is neither.
