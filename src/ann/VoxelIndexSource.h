@@ -51,6 +51,11 @@ public:
     // The unique vectors, uniqueCount() × dims() floats, in representative order.
     std::vector<float> gatherUnique(const Volume& volume, int threads = 0) const;
 
+    // Heap bytes of the groups (representatives, offsets, members).
+    std::size_t memoryBytes() const {
+        return (reps_.capacity() + groupStart_.capacity() + members_.capacity()) * sizeof(std::int64_t);
+    }
+
     // Feeds the merge result into a hash (part of the index-cache key).
     void hashInto(ContentHash& hash) const;
 

@@ -47,7 +47,7 @@ struct FullDataParams {
     bool mstFilter = true;
     double mstSlack = 0.02;      // normalised embedding units
     std::string indexCache;      // empty = user cache directory
-    int memoryBudgetMB = 256;
+    int memoryBudgetMB = 32;
     int threads = 0;             // 0 = all cores
     bool skipMasked = true;
     bool waveErt = true;

@@ -17,7 +17,7 @@
 namespace mvr::pipeline {
 
 struct BatchLimits {
-    std::int64_t memoryBudgetBytes = 256ll << 20; // in-flight collection/search memory per batch
+    std::int64_t memoryBudgetBytes = 32ll << 20; // in-flight collection/search memory per batch
     std::int64_t bytesPerSample = 64;             // bytesPerInFlightSample(D, k)
     // Cap on all planned samples of one batch (its positions are uploaded as one buffer; keep it
     // under the GPU's SSBO binding limit): samples × 8 bytes ≤ this.

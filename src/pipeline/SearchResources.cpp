@@ -17,7 +17,7 @@ std::size_t IndexProvider::memoryBytes() {
     std::lock_guard lock(mutex_);
     std::size_t n = 0;
     for (const Entry& e : entries_)
-        if (e.handle.index) n += e.handle.index->memoryBytes();
+        if (e.handle.index) n += e.handle.index->memoryBytes() + (e.handle.source ? e.handle.source->memoryBytes() : 0);
     return n;
 }
 

@@ -51,7 +51,8 @@ public:
     static std::string identity(const FullDataParams& params, const Volume& volume);
     IndexHandle get(const Volume& volume, const FullDataParams& params, const ann::ProgressFn& progress = {});
     void clear();
-    // The heap bytes of every index it holds (ann::NeighborIndex::memoryBytes summed).
+    // The heap bytes of every index it holds with its voxel groups (ann::NeighborIndex::memoryBytes
+    // + ann::VoxelIndexSource::memoryBytes: a search's labels mean nothing without the groups).
     std::size_t memoryBytes();
     void setCapacity(std::size_t n) { capacity_ = n; }
 

@@ -306,5 +306,11 @@ TEST(ModeBench, TheFullDataRowsBudgetHoldsItsIndexAndItsCachedPositions) {
         EXPECT_GE(full.gpuTableBytes, samples * 8); // the positions' GL buffers
     }
     EXPECT_EQ(full.budgetBytes, res.volumeBytes + full.indexBytes + full.gpuTableBytes + full.cpuTableBytes);
+    // The index the frame searched (still held by the provider), with its voxel groups: one member
+    // entry per unmasked voxel.
+    const pipeline::IndexHandle h = pipeline::IndexProvider::shared().get(*s.volume, s.settings.fullData);
+    ASSERT_TRUE(h.index && h.source);
+    EXPECT_EQ(std::size_t(full.indexBytes), h.index->memoryBytes() + h.source->memoryBytes());
+    EXPECT_GE(h.source->memoryBytes(), std::size_t(s.volume->voxelCount() - s.volume->maskedCount()) * 8);
     std::filesystem::remove_all(dir);
 }
