@@ -30,7 +30,9 @@ private:
     std::size_t count_;
 };
 
-void applyMetadata(Volume& v, const DiskLayout& l, const VolumeRegion& r) {
+} // namespace
+
+void applyRegionMetadata(Volume& v, const DiskLayout& l, const VolumeRegion& r) {
     glm::ivec3 lo, hi;
     r.resolve(l.size, lo, hi, l.source);
     const glm::ivec3 first(r.keptCoordinate(lo.x, hi.x, 0), r.keptCoordinate(lo.y, hi.y, 0), r.keptCoordinate(lo.z, hi.z, 0));
@@ -38,8 +40,6 @@ void applyMetadata(Volume& v, const DiskLayout& l, const VolumeRegion& r) {
     v.setOrigin(l.origin + glm::dvec3(first) * l.spacing);
     if (!l.names.empty()) v.setDimensionNames(l.names);
 }
-
-} // namespace
 
 bool mappingDisabled() {
     const char* e = std::getenv("MVR_NO_MMAP");
@@ -61,7 +61,7 @@ Volume loadMapped(const DiskLayout& l, const VolumeRegion& region) {
                          std::to_string(file->size()) + " bytes");
     if (region.whole() && mapsWithoutCopy(l)) {
         Volume v(l.size, l.dims, std::make_shared<MappedValues>(file, l.offset, std::size_t(n)), l.source);
-        applyMetadata(v, l, region);
+        applyRegionMetadata(v, l, region);
         return v;
     }
 
@@ -118,7 +118,7 @@ Volume loadMapped(const DiskLayout& l, const VolumeRegion& region) {
         region.whole() ? l.source
                        : l.source + " (region " + roiText(region) + ", f " + std::to_string(region.downsample) + ")";
     Volume v(out, l.dims, std::move(values), source);
-    applyMetadata(v, l, region);
+    applyRegionMetadata(v, l, region);
     return v;
 }
 

@@ -47,6 +47,9 @@ bool mapsWithoutCopy(const DiskLayout& l);
 // shorter than offset + bytes, a region outside the volume, NaN/Inf in what is read.
 Volume loadMapped(const DiskLayout& l, const VolumeRegion& region = {});
 
+// The spacing, origin and names of `l` as the region `r` of it has them (as extractRegion gives them).
+void applyRegionMetadata(Volume& v, const DiskLayout& l, const VolumeRegion& r);
+
 // Set MVR_NO_MMAP=1 to read into RAM instead (the readers' previous path, for comparisons).
 bool mappingDisabled();
 

@@ -8,6 +8,7 @@
 #include "core/io/ChannelNames.h"
 #include "core/io/Extent.h"
 #include "core/io/ScalarDecode.h"
+#include "core/io/StreamedVolume.h"
 
 #include <nifti2_io.h>
 #include <zlib.h>
@@ -154,6 +155,69 @@ void checkHeaderBeforeNiftiLib(const std::string& file) {
                      "sizeof_hdr " + std::to_string(i32(0, false)));
 }
 
+// The data of a .nii.gz (or of a scaled .nii) through znzlib, for loadStreamed: corrupt and short
+// streams are reported with the messages of the whole-file read below.
+class ZnzDataStream final : public ByteStream {
+public:
+    ZnzDataStream(const char* iname, std::uint64_t offset, bool gz) : file_(iname), offset_(offset), gz_(gz) {
+        f_ = znzopen(iname, "rb", gz ? 1 : 0);
+        if (znz_isnull(f_)) throw InputError(file_, "file", "a readable file", "cannot open: " + errnoText());
+        // fseek and gzseek disagree on return values; the position afterwards is what matters.
+        znzseek(f_, znz_off_t(offset), SEEK_SET);
+        atOffset_ = znztell(f_) == znz_off_t(offset);
+    }
+    ~ZnzDataStream() override { znzclose(f_); }
+    ZnzDataStream(const ZnzDataStream&) = delete;
+    ZnzDataStream& operator=(const ZnzDataStream&) = delete;
+
+    std::size_t read(unsigned char* dst, std::size_t n) override {
+        if (!atOffset_) return 0;
+        const std::size_t want = std::min<std::size_t>(n, std::size_t(1) << 30);
+        const std::size_t got = znzread(dst, 1, want, f_);
+        // gzread's −1 (a CRC or deflate error) comes back as a huge size_t.
+        if (got > want)
+            throw InputError(file_, "data", gz_ ? "an intact gzip stream" : "a readable file",
+                             gz_ ? "a corrupt gzip stream (CRC or deflate error) after uncompressed byte " +
+                                       std::to_string(offset_ + total_)
+                                 : "a read error");
+        total_ += got;
+        return got;
+    }
+    [[noreturn]] void shortData(std::uint64_t got, std::uint64_t need) override {
+        throw InputError(file_, "file length", std::to_string(offset_ + need) + " bytes of (uncompressed) header and data",
+                         std::to_string(offset_ + got) + " bytes");
+    }
+    void finish() override {
+        // zlib checks the CRC only when it reaches the trailer: read past the data to get there.
+        unsigned char extra[64];
+        if (gz_ && znzread(extra, 1, sizeof extra, f_) > sizeof extra)
+            throw InputError(file_, "data", "an intact gzip stream",
+                             "a corrupt gzip stream (CRC or deflate error) after the " + std::to_string(offset_ + total_) +
+                                 " bytes of header and data");
+    }
+
+private:
+    std::string file_;
+    std::uint64_t offset_;
+    bool gz_;
+    znzFile f_;
+    bool atOffset_ = false;
+    std::uint64_t total_ = 0;
+};
+
+// Reads the whole stream, holding nothing: throws what reading it for the values would.
+void checkZnzData(const char* iname, std::uint64_t offset, bool gz, std::uint64_t bytes) {
+    ZnzDataStream in(iname, offset, gz);
+    std::vector<unsigned char> scratch(std::size_t(1) << 20);
+    std::uint64_t total = 0;
+    while (total < bytes) {
+        const std::size_t got = in.read(scratch.data(), std::size_t(std::min<std::uint64_t>(scratch.size(), bytes - total)));
+        if (got == 0) in.shortData(total, bytes);
+        total += got;
+    }
+    in.finish();
+}
+
 } // namespace
 
 Volume readNiftiVolume(const std::filesystem::path& p, const VolumeRegion& region, VolumeSize* fullSize) {
@@ -244,6 +308,33 @@ Volume readNiftiVolume(const std::filesystem::path& p, const VolumeRegion& regio
         nim.reset();
         if (fullSize) *fullSize = l.size;
         return loadMapped(l, region);
+    }
+    // Otherwise (compressed, or scaled): streamed, decompressed once and only the region's values
+    // kept (io/StreamedVolume.h). MVR_NO_MMAP=1 keeps the previous whole-file read, for comparisons.
+    if (!mappingDisabled()) {
+        DiskLayout l;
+        l.type = *type;
+        l.bigEndian = storedBigEndian;
+        l.size = size;
+        l.dims = int(dims);
+        l.componentsLast = true;
+        l.spacing = spacing;
+        l.origin = origin;
+        l.names = names;
+        l.source = file;
+        const std::string iname = nim->iname;
+        const std::uint64_t offset = std::uint64_t(nim->iname_offset);
+        nim.reset();
+        if (fullSize) *fullSize = l.size;
+        // The region's values are allocated before the stream is read: a small .nii.gz claiming
+        // gigabytes is read through once first, holding nothing.
+        const VolumeSize out = region.resultSize(l.size, file);
+        const std::uint64_t outBytes = std::uint64_t(out.voxels()) * std::uint64_t(l.dims) * 4;
+        if (gz && outBytes > (std::uint64_t(64) << 20) && bytes / 32 > regularFileSize(iname))
+            checkZnzData(iname.c_str(), offset, gz, bytes);
+        ZnzDataStream in(iname.c_str(), offset, gz);
+        const ValueScale scale{scaled, slope, inter};
+        return loadStreamed(l, in, region, &scale);
     }
     std::vector<unsigned char> raw;
     {

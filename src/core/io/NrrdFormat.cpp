@@ -8,6 +8,7 @@
 #include "core/io/Extent.h"
 #include "core/io/MappedVolume.h"
 #include "core/io/ScalarDecode.h"
+#include "core/io/StreamedVolume.h"
 
 #include <teem/nrrd.h>
 #include <zlib.h>
@@ -380,6 +381,134 @@ void checkBzip2Data(const std::vector<std::filesystem::path>& files, const std::
                          std::to_string(total) + " bytes in the bzip2 data");
 }
 
+// How far past the data a stream is read to reach its end (and a gzip trailer's CRC check), as
+// the checks above do; what lies further is trailing data, ignored as Teem ignores it.
+constexpr std::uint64_t kTrailingReadBytes = std::uint64_t(1) << 20;
+
+// gzip data decoded by zlib (as checkGzipData reads it, corrupt and short streams reported with the
+// same messages) for loadStreamed: the data is decompressed once, straight into the Volume.
+class GzipDataStream final : public ByteStream {
+public:
+    GzipDataStream(const std::filesystem::path& f, std::uint64_t offset, const std::filesystem::path& header)
+        : file_(f), header_(header) {
+        const int fd = ::open(f.c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0) throw InputError(f.string(), "file", "a readable file", "cannot open: " + errnoText());
+        if (::lseek(fd, off_t(offset), SEEK_SET) != off_t(offset)) {
+            ::close(fd);
+            throw InputError(f.string(), "file", "a seekable file", "cannot seek to byte " + std::to_string(offset));
+        }
+        g_ = gzdopen(fd, "rb"); // owns fd
+        if (!g_) {
+            ::close(fd);
+            throw InputError(f.string(), "file", "a readable gzip stream", "zlib cannot open it");
+        }
+        gzbuffer(g_, 1u << 16);
+    }
+    ~GzipDataStream() override { gzclose(g_); }
+    GzipDataStream(const GzipDataStream&) = delete;
+    GzipDataStream& operator=(const GzipDataStream&) = delete;
+
+    std::size_t read(unsigned char* dst, std::size_t n) override {
+        const int got = gzread(g_, dst, unsigned(std::min<std::size_t>(n, 1u << 30)));
+        if (got < 0) {
+            int err = 0;
+            const std::string why = gzerror(g_, &err);
+            throw InputError(header_.string(), "data", "an intact gzip stream",
+                             "a corrupt gzip stream in " + file_.string() + " (" + why + ") after " + std::to_string(total_) +
+                                 " bytes");
+        }
+        total_ += std::uint64_t(got);
+        return std::size_t(got);
+    }
+    [[noreturn]] void shortData(std::uint64_t got, std::uint64_t need) override {
+        throw InputError(header_.string(), "file length", std::to_string(need) + " bytes of data once decompressed",
+                         std::to_string(got) + " bytes in the gzip data");
+    }
+    void finish() override {
+        std::vector<unsigned char> scratch(std::size_t(1) << 16);
+        for (std::uint64_t past = 0; past <= kTrailingReadBytes;) {
+            const std::size_t got = read(scratch.data(), scratch.size());
+            if (got == 0) break;
+            past += got;
+        }
+    }
+
+private:
+    std::filesystem::path file_, header_;
+    gzFile g_ = nullptr;
+    std::uint64_t total_ = 0;
+};
+
+// The same for bzip2 (libbz2, as checkBzip2Data reads it).
+class Bzip2DataStream final : public ByteStream {
+public:
+    Bzip2DataStream(const std::filesystem::path& f, std::uint64_t offset, const std::filesystem::path& header)
+        : file_(f), header_(header) {
+        f_ = std::fopen(f.c_str(), "rb");
+        if (!f_) throw InputError(f.string(), "file", "a readable file", "cannot open: " + errnoText());
+        if (std::fseek(f_, long(offset), SEEK_SET) != 0) {
+            std::fclose(f_);
+            throw InputError(f.string(), "file", "a seekable file", "cannot seek to byte " + std::to_string(offset));
+        }
+        int err = BZ_OK;
+        b_ = BZ2_bzReadOpen(&err, f_, 0, 0, nullptr, 0);
+        if (err != BZ_OK) {
+            if (b_) BZ2_bzReadClose(&err, b_);
+            std::fclose(f_);
+            throw InputError(header.string(), "data", "an intact bzip2 stream",
+                             "a bzip2 stream libbz2 cannot open in " + f.string() + " (libbz2 error " + std::to_string(err) + ")");
+        }
+    }
+    ~Bzip2DataStream() override {
+        int err = BZ_OK;
+        BZ2_bzReadClose(&err, b_);
+        std::fclose(f_);
+    }
+    Bzip2DataStream(const Bzip2DataStream&) = delete;
+    Bzip2DataStream& operator=(const Bzip2DataStream&) = delete;
+
+    std::size_t read(unsigned char* dst, std::size_t n) override {
+        std::size_t done = 0;
+        while (done < n && !ended_) { // libbz2 may return less than asked before the end
+            int err = BZ_OK;
+            const int got = BZ2_bzRead(&err, b_, dst + done, int(std::min<std::size_t>(n - done, 1u << 30)));
+            if (err != BZ_OK && err != BZ_STREAM_END)
+                throw InputError(header_.string(), "data", "an intact bzip2 stream",
+                                 "a corrupt bzip2 stream in " + file_.string() + " (libbz2 error " + std::to_string(err) +
+                                     ") after " + std::to_string(total_) + " bytes");
+            ended_ = err == BZ_STREAM_END;
+            done += std::size_t(std::max(got, 0));
+            total_ += std::uint64_t(std::max(got, 0));
+            if (got <= 0 && !ended_) break;
+        }
+        return done;
+    }
+    [[noreturn]] void shortData(std::uint64_t got, std::uint64_t need) override {
+        throw InputError(header_.string(), "file length", std::to_string(need) + " bytes of data once decompressed",
+                         std::to_string(got) + " bytes in the bzip2 data");
+    }
+    void finish() override {
+        std::vector<unsigned char> scratch(std::size_t(1) << 16);
+        for (std::uint64_t past = 0; past <= kTrailingReadBytes && !ended_;) {
+            const std::size_t got = read(scratch.data(), scratch.size());
+            if (got == 0) break;
+            past += got;
+        }
+    }
+
+private:
+    std::filesystem::path file_, header_;
+    std::FILE* f_ = nullptr;
+    BZFILE* b_ = nullptr;
+    bool ended_ = false;
+    std::uint64_t total_ = 0;
+};
+
+// A stream is checked whole before its region's values are allocated when those would exceed
+// kStreamPrecheckBytes and the data is more than kStreamPrecheckRatio times the file.
+constexpr std::uint64_t kStreamPrecheckBytes = std::uint64_t(64) << 20;
+constexpr std::uint64_t kStreamPrecheckRatio = 32;
+
 // Deflate's output is at least 1/1032 of its input (RFC 1951: a 258-byte match in 2 bits, ≈ 1032:1).
 constexpr std::uint64_t kMaxDeflateRatio = 1032;
 
@@ -464,7 +593,45 @@ Volume readNrrdVolume(const std::filesystem::path& p, const VolumeRegion& region
         // (bzip2 and the zero run-length encoding have no useful ratio bound: left to Teem.)
         if (!need.empty())
             throw InputError(file, "file length", "at least " + need, std::to_string(have) + " bytes in the data file(s)");
-        if ((enc == nrrdEncodingGzip || enc == nrrdEncodingBzip2) && io.nio->byteSkip == 0) {
+        const std::vector<std::filesystem::path> dataFileList = dataFiles(io.nio, p);
+        const bool compressed = enc == nrrdEncodingGzip || enc == nrrdEncodingBzip2;
+        const bool oneAttached = dataFileList.size() == 1 && dataFileList[0] == p;
+        // gzip / bzip2 data in one file, no byte skip (Teem skips those bytes of the decompressed
+        // data), a known byte order: decompressed once, straight into the region's values
+        // (io/StreamedVolume.h), not checked here and then inflated by Teem into a buffer of its own.
+        // The rest — several data files (LIST, "%d"), a byte skip, line skip with attached data —
+        // and MVR_NO_MMAP=1 (the previous path, for comparisons) go the way below.
+        if (compressed && !mappingDisabled() && dataFileList.size() == 1 && io.nio->byteSkip == 0 &&
+            (!oneAttached || io.nio->lineSkip == 0) &&
+            (scalarTypeOf(layout.type)->size == 1 || io.nio->endian == airEndianLittle || io.nio->endian == airEndianBig)) {
+            DiskLayout l;
+            l.file = dataFileList[0];
+            l.offset = oneAttached ? attachedDataOffset(p) : lineSkipOffset(l.file, io.nio->lineSkip);
+            l.type = *scalarTypeOf(layout.type);
+            l.bigEndian = io.nio->endian == airEndianBig;
+            l.size = layout.size;
+            l.dims = int(layout.dims);
+            l.componentsLast = layout.componentsLast;
+            metadataOf(h.n, layout, l.spacing, l.origin, l.names);
+            l.source = file;
+            if (fullSize) *fullSize = l.size;
+            // The region's values are allocated before the stream is read. Where they would be
+            // large and the data file compresses suspiciously well (a small file claiming
+            // gigabytes), the stream is checked whole first, holding nothing, as before.
+            const VolumeSize out = region.resultSize(l.size, file);
+            const std::uint64_t outBytes = std::uint64_t(out.voxels()) * std::uint64_t(l.dims) * 4;
+            if (outBytes > kStreamPrecheckBytes && bytes / kStreamPrecheckRatio > regularFileSize(l.file)) {
+                if (enc == nrrdEncodingGzip) checkGzipData({l.file}, {l.offset}, bytes, p);
+                else checkBzip2Data({l.file}, {l.offset}, bytes, p);
+            }
+            if (enc == nrrdEncodingGzip) {
+                GzipDataStream in(l.file, l.offset, p);
+                return loadStreamed(l, in, region);
+            }
+            Bzip2DataStream in(l.file, l.offset, p);
+            return loadStreamed(l, in, region);
+        }
+        if (compressed && io.nio->byteSkip == 0) {
             const std::vector<std::filesystem::path> files = dataFiles(io.nio, p);
             const bool attached = files.size() == 1 && files[0] == p;
             std::vector<std::uint64_t> offsets;
@@ -496,7 +663,7 @@ Volume readNrrdVolume(const std::filesystem::path& p, const VolumeRegion& region
                 metadataOf(h.n, layout, l.spacing, l.origin, l.names);
                 l.source = file;
                 if (fullSize) *fullSize = l.size;
-        return loadMapped(l, region);
+                return loadMapped(l, region);
             }
         }
     }
