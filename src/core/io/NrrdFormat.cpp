@@ -556,6 +556,54 @@ void metadataOf(Nrrd* n, const Layout& layout, glm::dvec3& spacing, glm::dvec3& 
     }
 }
 
+// The data as one gzip member (zlib) or one bzip2 stream (libbz2), in pieces into `f`.
+void writeGzip(AtomicFile& f, const unsigned char* data, std::size_t n, const std::filesystem::path& p) {
+    z_stream z{};
+    if (deflateInit2(&z, Z_DEFAULT_COMPRESSION, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+        throw std::runtime_error(p.string() + ": cannot initialise gzip compression");
+    std::unique_ptr<z_stream, int (*)(z_stream*)> end(&z, deflateEnd);
+    std::vector<unsigned char> out(std::size_t(1) << 16);
+    int rc = Z_OK;
+    do {
+        const std::size_t piece = std::min<std::size_t>(n, 1u << 30);
+        z.next_in = const_cast<unsigned char*>(data);
+        z.avail_in = uInt(piece);
+        data += piece;
+        n -= piece;
+        const int mode = n == 0 ? Z_FINISH : Z_NO_FLUSH;
+        do {
+            z.next_out = out.data();
+            z.avail_out = uInt(out.size());
+            rc = deflate(&z, mode);
+            if (rc == Z_STREAM_ERROR) throw std::runtime_error(p.string() + ": gzip compression failed");
+            writeBytes(f, out.data(), out.size() - z.avail_out, p);
+        } while (z.avail_out == 0 || (mode == Z_FINISH && rc != Z_STREAM_END));
+    } while (n > 0);
+}
+
+void writeBzip2(AtomicFile& f, const unsigned char* data, std::size_t n, const std::filesystem::path& p) {
+    bz_stream b{};
+    if (BZ2_bzCompressInit(&b, 9, 0, 0) != BZ_OK) throw std::runtime_error(p.string() + ": cannot initialise bzip2 compression");
+    std::unique_ptr<bz_stream, int (*)(bz_stream*)> end(&b, BZ2_bzCompressEnd);
+    std::vector<char> out(std::size_t(1) << 16);
+    int rc = BZ_RUN_OK;
+    do {
+        const std::size_t piece = std::min<std::size_t>(n, 1u << 30);
+        b.next_in = reinterpret_cast<char*>(const_cast<unsigned char*>(data));
+        b.avail_in = unsigned(piece);
+        data += piece;
+        n -= piece;
+        const int mode = n == 0 ? BZ_FINISH : BZ_RUN;
+        do {
+            b.next_out = out.data();
+            b.avail_out = unsigned(out.size());
+            rc = BZ2_bzCompress(&b, mode);
+            if (rc < 0) throw std::runtime_error(p.string() + ": bzip2 compression failed (libbz2 error " + std::to_string(rc) + ")");
+            writeBytes(f, out.data(), out.size() - b.avail_out, p);
+        } while (mode == BZ_FINISH ? rc != BZ_STREAM_END : b.avail_in > 0);
+    } while (n > 0);
+}
+
 } // namespace
 
 Volume readNrrdVolume(const std::filesystem::path& p, const VolumeRegion& region, VolumeSize* fullSize) {
@@ -700,7 +748,7 @@ Volume readNrrdVolume(const std::filesystem::path& p, const VolumeRegion& region
     return extractRegion(vol, region);
 }
 
-void writeNrrdVolume(const Volume& v, const std::filesystem::path& p) {
+void writeNrrdVolume(const Volume& v, const std::filesystem::path& p, NrrdDataEncoding encoding) {
     const int D = v.dims();
     const unsigned dim = D > 1 ? 4 : 3;
     std::size_t sizes[4];
@@ -738,7 +786,10 @@ void writeNrrdVolume(const Volume& v, const std::filesystem::path& p) {
     IoHandle io;
     io.nio->skipData = AIR_TRUE;
     io.nio->skipFormatURL = AIR_TRUE;
-    if (nrrdIoStateEncodingSet(io.nio, nrrdEncodingRaw) || nrrdIoStateFormatSet(io.nio, nrrdFormatNRRD))
+    const NrrdEncoding_t* teemEncoding = encoding == NrrdDataEncoding::Gzip    ? nrrdEncodingGzip
+                                         : encoding == NrrdDataEncoding::Bzip2 ? nrrdEncodingBzip2
+                                                                           : nrrdEncodingRaw;
+    if (nrrdIoStateEncodingSet(io.nio, teemEncoding) || nrrdIoStateFormatSet(io.nio, nrrdFormatNRRD))
         throw std::runtime_error(p.string() + ": cannot configure the NRRD writer: " + biffMessage());
     char* header = nullptr;
     if (nrrdStringWrite(&header, h.n, io.nio)) {
@@ -760,7 +811,11 @@ void writeNrrdVolume(const Volume& v, const std::filesystem::path& p) {
     AtomicFile f(p);
     writeBytes(f, text.data(), text.size(), p);
     // The header says "endian: <host>", and the data is written in host order to match.
-    writeBytes(f, v.values().data(), v.values().size() * sizeof(float), p);
+    const auto* data = reinterpret_cast<const unsigned char*>(v.values().data());
+    const std::size_t bytes = v.values().size() * sizeof(float);
+    if (encoding == NrrdDataEncoding::Raw) writeBytes(f, data, bytes, p);
+    else if (encoding == NrrdDataEncoding::Gzip) writeGzip(f, data, bytes, p);
+    else writeBzip2(f, data, bytes, p);
     f.commit();
 }
 

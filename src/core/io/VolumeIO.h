@@ -23,7 +23,9 @@ VolumeFormat volumeFormatFromPath(const std::filesystem::path& p); // throws Inp
 Volume readVolume(const std::filesystem::path& p, VolumeFormat f = VolumeFormat::Auto);
 // Only `region` of the volume (extractRegion of the whole read, without reading the whole file
 // where the format allows: uncompressed raw, NIfTI and NRRD are memory-mapped and only the
-// region's rows are read, io/MappedVolume.h; gzip/bzip2 data is decompressed whole, then cropped).
+// region's rows are read, io/MappedVolume.h; gzip/bzip2 NRRD and .nii.gz are decompressed once as
+// a stream and only the region's rows kept, io/StreamedVolume.h — except NRRD data in several files
+// or with a byte skip, decompressed whole by Teem, then cropped).
 // `fullSize` (if given) receives the size of the whole volume in the file.
 Volume readVolume(const std::filesystem::path& p, const VolumeRegion& region, VolumeFormat f = VolumeFormat::Auto,
                   VolumeSize* fullSize = nullptr);

@@ -2,10 +2,12 @@
 // on-disk layout, readVolume(file, region) must equal the old path's answer — the whole file read
 // into RAM (MVR_NO_MMAP=1) and then cropped with extractRegion — value for value, with the same
 // size, spacing, origin and names; the volumes that can be the mapping itself are mapped.
+#include "GzipBytes.h"
 #include "IoTestUtil.h"
 
 #include "core/VolumeRegion.h"
 #include "core/io/MappedVolume.h"
+#include "core/io/NrrdFormat.h"
 #include "core/io/RawFormat.h"
 #include "core/io/VolumeIO.h"
 
@@ -136,10 +138,74 @@ TEST_F(RegionReadIo, NiftiScalarFloatIsMappedAndVectorsAreDecoded) {
     expectRegionReadsMatch(three, false); // NIfTI keeps each component as a brick: transposed
 }
 
-TEST_F(RegionReadIo, CompressedFilesAreReadWholeThenCropped) {
+// Compressed data is streamed (io/StreamedVolume.h): decompressed once, only the region's rows
+// kept. The reference reads it the previous way (MVR_NO_MMAP=1: Teem's own inflate for NRRD, the
+// whole-file read for NIfTI), then crops; the whole read also equals the values written.
+TEST_F(RegionReadIo, NiftiGzipIsStreamedAndItsRegionsMatchTheCrop) {
     const fs::path p = path("v.nii.gz");
-    writeVolume(namedSample(2), p);
+    const Volume ref = namedSample(2);
+    writeVolume(ref, p);
     expectRegionReadsMatch(p, false);
+    expectSameVolume(ref, readVolume(p));
+}
+
+TEST_F(RegionReadIo, NiftiGzipScalarIsStreamedAndItsRegionsMatchTheCrop) {
+    const fs::path p = path("one.nii.gz");
+    writeVolume(namedSample(1), p);
+    expectRegionReadsMatch(p, false);
+}
+
+TEST_F(RegionReadIo, NrrdGzipAndBzip2AreStreamedAndTheirRegionsMatchTeemsReadThenCrop) {
+    for (const auto enc : {NrrdDataEncoding::Gzip, NrrdDataEncoding::Bzip2}) {
+        for (const int dims : {1, 4}) {
+            const fs::path p = path("v" + std::to_string(int(enc)) + "_" + std::to_string(dims) + ".nrrd");
+            const Volume ref = namedSample(dims);
+            writeNrrdVolume(ref, p, enc);
+            EXPECT_NE(readFile(p).find(enc == NrrdDataEncoding::Gzip ? "encoding: gzip" : "encoding: bzip2"), std::string::npos);
+            expectRegionReadsMatch(p, false);
+            expectSameVolume(ref, readVolume(p));
+            EXPECT_EQ(readVolume(p).dimensionNames(), ref.dimensionNames());
+        }
+    }
+}
+
+TEST_F(RegionReadIo, NrrdGzipRowsLongerThanTheChunkAreReadInPieces) {
+    // A row of 20 000 voxels × 16 float values (1.28 MB) is read in pieces of 16 384 voxels
+    // (io/StreamedVolume.h kStreamChunkBytes): regions across the piece boundary, and every 3rd voxel.
+    const Volume ref = sampleVolume({20000, 2, 3}, 16);
+    const fs::path p = path("wide.nrrd");
+    writeNrrdVolume(ref, p, NrrdDataEncoding::Gzip);
+    VolumeRegion across;
+    across.min = {16000, 1, 0};
+    across.max = {18000, 2, -1};
+    VolumeRegion coarse;
+    coarse.downsample = 3;
+    for (const VolumeRegion& r : {VolumeRegion{}, across, coarse}) {
+        SCOPED_TRACE(roiText(r) + " f " + std::to_string(r.downsample));
+        expectSameVolume(extractRegion(ref, r), readVolume(p, r));
+    }
+}
+
+TEST_F(RegionReadIo, NrrdGzipComponentsLastBigEndianDetachedWithLineSkipIsStreamed) {
+    // 4-D with the vector axis last (values[k][z][y][x]), big-endian int16, in a detached gzip
+    // file after two text lines ("line skip: 2").
+    std::vector<std::int16_t> data(std::size_t(7 * 5 * 6 * 3));
+    for (std::size_t i = 0; i < data.size(); ++i) data[i] = std::int16_t(int(i * 53 % 4001) - 2000);
+    writeFile(path("last.raw.gz"), "line one\nline two\n" + gzipBytes(bytesOf(data, /*bigEndian=*/true)));
+    const fs::path p = path("last.nhdr");
+    writeFile(p, "NRRD0004\ntype: short\ndimension: 4\nsizes: 7 5 6 3\nkinds: space space space vector\n"
+                 "endian: big\nencoding: gzip\nline skip: 2\nspacings: 1 1 1 nan\ndata file: last.raw.gz\n");
+    expectRegionReadsMatch(p, false);
+    // And against the numbers themselves: value k of voxel (x, y, z) is data[((k·Z + z)·H + y)·W + x].
+    VolumeRegion r;
+    r.min = {2, 1, 3};
+    r.max = {5, 4, 5};
+    const Volume v = readVolume(p, r);
+    for (int z = 0; z < 2; ++z)
+        for (int y = 0; y < 3; ++y)
+            for (int x = 0; x < 3; ++x)
+                for (int k = 0; k < 3; ++k)
+                    EXPECT_EQ(v.at(x, y, z, k), float(data[std::size_t(((k * 6 + z + 3) * 5 + y + 1) * 7 + x + 2)]));
 }
 
 TEST_F(RegionReadIo, TheMappingOutlivesTheVolumeItCameFromAndSurvivesGivingPagesBack) {
