@@ -44,6 +44,10 @@ private:
 constexpr std::int64_t kChunkBytes = std::int64_t(32) << 20;
 } // namespace
 
+std::shared_ptr<const VolumeStorage> VolumeStorage::owning(std::vector<float> values) {
+    return std::make_shared<OwnedValues>(std::move(values));
+}
+
 Volume::Volume(VolumeSize size, int dims, std::vector<float> values, std::string source)
     : Volume(size, dims, std::make_shared<OwnedValues>(std::move(values)), std::move(source)) {}
 

@@ -48,6 +48,8 @@ public:
     virtual bool mapped() const { return false; }
     // A hint: values [first, first + count) are not needed in RAM now.
     virtual void dropResident(std::size_t /*first*/, std::size_t /*count*/) const {}
+    // Storage that owns `values` (also what core/Embedding keeps its owned positions in).
+    static std::shared_ptr<const VolumeStorage> owning(std::vector<float> values);
 };
 
 class Volume {

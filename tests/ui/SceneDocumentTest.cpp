@@ -157,7 +157,7 @@ private slots:
         QVERIFY(again.scene().settings == doc.scene().settings);
         QVERIFY(*again.scene().camera == c);
         QCOMPARE(again.scene().volume->values(), doc.scene().volume->values());
-        QCOMPARE(again.scene().embedding->raw(), doc.scene().embedding->raw());
+        QCOMPARE(again.scene().embedding->rawCopy(), doc.scene().embedding->rawCopy());
         QCOMPARE(again.scene().volume->mask(), doc.scene().volume->mask());
     }
 
@@ -217,7 +217,7 @@ private slots:
         QCOMPARE(doc.scene().files.mask, std::string("data/mask.npy"));
         SceneDocument again;
         again.loadFile(dir.filePath("s.json"));
-        QCOMPARE(again.scene().embedding->raw(), doc.scene().embedding->raw());
+        QCOMPARE(again.scene().embedding->rawCopy(), doc.scene().embedding->rawCopy());
         // An embedding of another size is refused with both counts; the document keeps its scene.
         PhantomParams q = p;
         q.size = 8;

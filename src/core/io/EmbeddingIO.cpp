@@ -4,6 +4,8 @@
 #include "core/io/AtomicFile.h"
 #include "core/io/BinaryFile.h"
 #include "core/io/ByteOrder.h"
+#include "core/io/MappedFile.h"
+#include "core/io/MappedVolume.h"
 #include "core/io/Npy.h"
 #include "core/io/ScalarDecode.h"
 
@@ -40,14 +42,31 @@ std::string shapeString(const std::vector<std::int64_t>& shape) {
     return s + (shape.size() == 1 ? ",)" : ")");
 }
 
+// Native float32 (little-endian on this host) at a 4-byte aligned offset: the positions can be
+// the file's pages themselves, without a copy (MVR_NO_MMAP=1 reads them into RAM instead).
+bool mapsWithoutCopy(ScalarType t, bool bigEndian, std::uint64_t offset) {
+    return !mappingDisabled() && t == ScalarType{'f', 4} && bigEndian == kHostBigEndian && offset % alignof(float) == 0;
+}
+
+Embedding mappedEmbedding(const std::filesystem::path& p, std::uint64_t offset, std::size_t count) {
+    auto file = std::make_shared<const MappedFile>(p);
+    if (file->size() < offset || (file->size() - offset) / 4 < count)
+        throw InputError(p.string(), "file length", std::to_string(offset + 4 * std::uint64_t(count)) + " bytes",
+                         std::to_string(file->size()) + " bytes (the file changed while read)");
+    return Embedding(mappedFloats(std::move(file), offset, count), p.string());
+}
+
 Embedding readNpyEmbedding(const std::filesystem::path& p, std::int64_t expectedN) {
+    const NpyHeader h = readNpyHeader(p); // the file's length checked against the shape
+    if (h.shape.size() != 2 || h.shape[1] != 2) throw InputError(p.string(), "shape", "(N, 2)", shapeString(h.shape));
+    if (h.kind != 'f' || (h.itemSize != 4 && h.itemSize != 8))
+        throw InputError(p.string(), "dtype", "float32 or float64", scalarTypeName(ScalarType{h.kind, h.itemSize}));
+    checkCount(p, h.shape[0], expectedN);
+    const ScalarType t{h.kind, h.itemSize};
+    if (mapsWithoutCopy(t, h.bigEndian, h.dataOffset)) return mappedEmbedding(p, h.dataOffset, std::size_t(h.count()));
     const NpyArray a = readNpy(p);
-    if (a.shape.size() != 2 || a.shape[1] != 2) throw InputError(p.string(), "shape", "(N, 2)", shapeString(a.shape));
-    if (a.kind != 'f' || (a.itemSize != 4 && a.itemSize != 8))
-        throw InputError(p.string(), "dtype", "float32 or float64", scalarTypeName(ScalarType{a.kind, a.itemSize}));
-    checkCount(p, a.shape[0], expectedN);
     std::vector<float> xy(std::size_t(a.count()));
-    decodeToFloat(ScalarType{a.kind, a.itemSize}, a.bigEndian, a.data.data(), xy.size(), xy.data());
+    decodeToFloat(t, a.bigEndian, a.data.data(), xy.size(), xy.data());
     return Embedding(std::move(xy), p.string());
 }
 
@@ -57,6 +76,7 @@ Embedding readF32Embedding(const std::filesystem::path& p, std::int64_t expected
         throw InputError(p.string(), "file length", "a multiple of 8 bytes (little-endian float32 x, y pairs)",
                          std::to_string(size) + " bytes");
     checkCount(p, std::int64_t(size / 8), expectedN); // before allocating
+    if (size > 0 && mapsWithoutCopy(ScalarType{'f', 4}, false, 0)) return mappedEmbedding(p, 0, std::size_t(size / 4));
     std::vector<float> xy(std::size_t(size / 4));
     if (size) readExact(p, 0, xy.data(), std::size_t(size));
     if constexpr (kHostBigEndian) swapBytes(reinterpret_cast<unsigned char*>(xy.data()), 4, xy.size());
@@ -159,7 +179,7 @@ Embedding readEmbedding(const std::filesystem::path& p, std::int64_t expectedN) 
 
 void writeEmbedding(const Embedding& e, const std::filesystem::path& p) {
     const std::string ext = lowerExtension(p);
-    const std::vector<float>& xy = e.raw();
+    const ValueSpan xy = e.raw();
     if (ext == ".npy") {
         writeNpyFloat32(p, xy.data(), {e.size(), 2});
     } else if (ext == ".f32") {

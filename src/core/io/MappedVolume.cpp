@@ -32,6 +32,11 @@ private:
 
 } // namespace
 
+std::shared_ptr<const VolumeStorage> mappedFloats(std::shared_ptr<const MappedFile> file, std::uint64_t offset,
+                                                  std::size_t count) {
+    return std::make_shared<MappedValues>(std::move(file), offset, count);
+}
+
 void applyRegionMetadata(Volume& v, const DiskLayout& l, const VolumeRegion& r) {
     glm::ivec3 lo, hi;
     r.resolve(l.size, lo, hi, l.source);

@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,13 @@ struct DiskLayout {
 
     std::uint64_t bytes() const { return std::uint64_t(size.voxels()) * std::uint64_t(dims) * std::uint64_t(type.size); }
 };
+
+class MappedFile;
+
+// `count` float32 values in host byte order at `offset` (4-byte aligned) of a mapping, as storage
+// that keeps the mapping alive (a mapped Volume's values, a mapped core/Embedding's positions).
+std::shared_ptr<const VolumeStorage> mappedFloats(std::shared_ptr<const MappedFile> file, std::uint64_t offset,
+                                                  std::size_t count);
 
 // True when the whole volume can be the mapping itself.
 bool mapsWithoutCopy(const DiskLayout& l);

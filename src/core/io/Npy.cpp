@@ -142,7 +142,7 @@ private:
     std::size_t pos_ = 0;
 };
 
-void parseDescr(const std::string& d, NpyArray& a, const std::string& file) {
+template <class A> void parseDescr(const std::string& d, A& a, const std::string& file) {
     auto bad = [&] {
         throw InputError(file, "descr", "a numeric dtype such as '<f4', '>f8', '|u1', '|b1', '<i2'", "'" + d + "'");
     };
@@ -218,7 +218,13 @@ double NpyArray::value(std::int64_t i) const {
     return decodeOne(ScalarType{kind, itemSize}, bigEndian, data.data() + std::size_t(i) * std::size_t(itemSize));
 }
 
-NpyArray readNpy(const std::filesystem::path& p) {
+std::int64_t NpyHeader::count() const {
+    std::int64_t n = 1;
+    for (const std::int64_t d : shape) n *= d;
+    return n;
+}
+
+NpyHeader readNpyHeader(const std::filesystem::path& p) {
     const std::string file = p.string();
     const std::uint64_t fileSize = regularFileSize(p);
     unsigned char pre[12] = {};
@@ -256,7 +262,8 @@ NpyArray readNpy(const std::filesystem::path& p) {
         if (it->second.kind != kind) throw InputError(file, key, what, "another type");
         return it->second;
     };
-    NpyArray a;
+    NpyHeader a;
+    a.dataOffset = dataOffset;
     parseDescr(get("descr", HeaderParser::Value::String, "a dtype string such as '<f4'").str, a, file);
     if (get("fortran_order", HeaderParser::Value::Bool, "True or False").b)
         throw InputError(file, "fortran_order", "False (C order; save with numpy.ascontiguousarray)", "True");
@@ -272,8 +279,18 @@ NpyArray readNpy(const std::filesystem::path& p) {
                          std::to_string(dataOffset + std::uint64_t(bytes)) + " bytes (header + " + std::to_string(n) +
                              " elements of shape " + shapeString(a.shape) + " × " + std::to_string(a.itemSize) + " bytes)",
                          std::to_string(fileSize) + " bytes");
-    a.data.resize(std::size_t(bytes));
-    if (bytes) readExact(p, dataOffset, a.data.data(), a.data.size());
+    return a;
+}
+
+NpyArray readNpy(const std::filesystem::path& p) {
+    const NpyHeader h = readNpyHeader(p);
+    NpyArray a;
+    a.kind = h.kind;
+    a.itemSize = h.itemSize;
+    a.bigEndian = h.bigEndian;
+    a.shape = h.shape;
+    a.data.resize(std::size_t(h.count()) * std::size_t(h.itemSize));
+    if (!a.data.empty()) readExact(p, h.dataOffset, a.data.data(), a.data.size());
     return a;
 }
 

@@ -18,6 +18,18 @@ struct NpyArray {
     double value(std::int64_t i) const;
 };
 
+// The header of a .npy file, validated, with the file's length checked against it: where the
+// C-order data starts (a reader may map it, io/EmbeddingIO.cpp).
+struct NpyHeader {
+    char kind = 'f';
+    int itemSize = 4;
+    bool bigEndian = false;
+    std::vector<std::int64_t> shape;
+    std::uint64_t dataOffset = 0;
+    std::int64_t count() const;
+};
+
+NpyHeader readNpyHeader(const std::filesystem::path& p);
 NpyArray readNpy(const std::filesystem::path& p);
 void writeNpyFloat32(const std::filesystem::path& p, const float* data, const std::vector<std::int64_t>& shape);
 void writeNpyUint8(const std::filesystem::path& p, const std::uint8_t* data, const std::vector<std::int64_t>& shape);

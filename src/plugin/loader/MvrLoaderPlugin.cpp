@@ -119,14 +119,14 @@ void MvrLoaderPlugin::createDatasets(const LoadedFiles& f, Dataset<Points>& volu
         if (f.embedding) {
             std::vector<float> xy;
             if (f.masks()) {
-                const std::vector<float>& raw = f.embedding->raw();
+                const ValueSpan raw = f.embedding->raw();
                 xy.reserve(kept.size() * 2);
                 for (std::uint32_t i : kept) {
                     xy.push_back(raw[2 * std::size_t(i)]);
                     xy.push_back(raw[2 * std::size_t(i) + 1]);
                 }
             } else {
-                xy = f.embedding->raw();
+                xy = f.embedding->rawCopy();
             }
             embedding = mv::data().createDerivedDataset<Points>(QString::fromStdString(f.embeddingName), source, source);
             made.push_back(embedding);

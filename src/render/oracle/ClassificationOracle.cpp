@@ -173,7 +173,7 @@ TransitionImage transitionImage(const TfOracle& tf) {
 // Per-voxel tables.
 
 NormalisedEmbedding::NormalisedEmbedding(const Embedding& e) : e_(e) {
-    const std::vector<float>& xy = e.raw();
+    const ValueSpan xy = e.raw();
     double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
     double hi[2] = {-lo[0], -lo[1]};
     for (std::size_t i = 0; i < xy.size(); ++i) {

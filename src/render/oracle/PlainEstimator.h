@@ -27,7 +27,7 @@ namespace mvr::oracle {
 class PlainEstimator {
 public:
     PlainEstimator(const Volume& v, const Embedding& e, const FullDataParams& p) : dims_(v.dims()), p_(p) {
-        const std::vector<float>& xy = e.raw();
+        const ValueSpan xy = e.raw();
         double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
         for (std::size_t i = 0; i < xy.size(); ++i) {
             lo[i % 2] = std::min(lo[i % 2], double(xy[i]));

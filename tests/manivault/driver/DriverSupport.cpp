@@ -102,7 +102,7 @@ Data makeData() {
     p.dims = kDims;
     d.phantom = makePhantom(p);
     d.volume = makeVolume("phantom", {d.phantom.volume.values().begin(), d.phantom.volume.values().end()}, kDims, d.phantom.volume.size());
-    d.embedding = makeEmbedding("phantom embedding", d.volume, d.phantom.embedding.raw());
+    d.embedding = makeEmbedding("phantom embedding", d.volume, d.phantom.embedding.rawCopy());
     return d;
 }
 
@@ -113,7 +113,7 @@ Scene referenceScene(const Data& d, QObject* view) {
     const Volume& pv = d.phantom.volume;
     auto vol = std::make_shared<Volume>(pv.size(), pv.dims(), std::vector<float>(pv.values().begin(), pv.values().end()), "reference");
     s.volume = vol;
-    s.embedding = std::make_shared<Embedding>(d.phantom.embedding.raw(), "reference");
+    s.embedding = std::make_shared<Embedding>(d.phantom.embedding.rawCopy(), "reference");
     return s;
 }
 

@@ -105,7 +105,7 @@ void caseLoaderVolume() {
           "fmri1 (NIfTI + .npy) loads as volume + embedding (" + r.dialog + ")");
     if (ids.size() == 2) {
         checkVolumeDataset(datasetById(ids[0]), fref, "fmri1");
-        checkEmbeddingDataset(datasetById(ids[1]), datasetById(ids[0]), femb.raw(), "fmri1");
+        checkEmbeddingDataset(datasetById(ids[1]), datasetById(ids[0]), femb.rawCopy(), "fmri1");
     }
 
     // Raw + JSON sidecar (written here by mvr's writer from the phantom), no embedding.

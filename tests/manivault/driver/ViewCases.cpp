@@ -121,19 +121,19 @@ void caseBadData() {
                                              std::vector<float>(std::size_t(kSize * kSize * (kSize - 1) * 2), 0.5f));
     // No grid properties at all.
     Dataset<Points> noGrid = makeVolume("no grid", vals, kDims, {}, false);
-    Dataset<Points> noGridEmb = makeEmbedding("no grid emb", noGrid, d.phantom.embedding.raw());
+    Dataset<Points> noGridEmb = makeEmbedding("no grid emb", noGrid, d.phantom.embedding.rawCopy());
     // A 3-D "embedding".
     std::vector<float> xyz(std::size_t(kSize * kSize * kSize * 3), 0.25f);
     Dataset<Points> emb3 = mv::data().createDerivedDataset<Points>("3-D", d.volume, d.volume);
     emb3->setData(std::move(xyz), 3);
     // An embedding of another dataset (same size).
     Dataset<Points> other = makeVolume("other", vals, kDims, d.phantom.volume.size());
-    Dataset<Points> otherEmb = makeEmbedding("other emb", other, d.phantom.embedding.raw());
+    Dataset<Points> otherEmb = makeEmbedding("other emb", other, d.phantom.embedding.rawCopy());
     // NaN values in the volume.
     std::vector<float> nanVals = vals;
     nanVals[37] = std::nanf("");
     Dataset<Points> nanVol = makeVolume("nan", nanVals, kDims, d.phantom.volume.size());
-    Dataset<Points> nanEmb = makeEmbedding("nan emb", nanVol, d.phantom.embedding.raw());
+    Dataset<Points> nanEmb = makeEmbedding("nan emb", nanVol, d.phantom.embedding.rawCopy());
 
     const std::vector<Bad> cases = {
         {"N != W*H*Z", {shortVol, shortEmb}, "W·H·Z"},
@@ -201,7 +201,7 @@ void caseProjectSave() {
     showOnly->setChecked(true);
     const int masked = int(mask.size() - sel.size());
     check(waitFor([&] { return call<int>(view, "maskedVoxels") == masked; }, 10000), "the selection is shown");
-    compareWithHeadless(view, referenceSceneWith(d, view, d.phantom.embedding.raw(), mask), "project-saved");
+    compareWithHeadless(view, referenceSceneWith(d, view, d.phantom.embedding.rawCopy(), mask), "project-saved");
     const QImage saved = call<QImage>(view, "grabView");
     QDir().mkpath(QFileInfo(projectFile()).absolutePath());
     QFile::remove(projectFile());
@@ -307,7 +307,7 @@ void caseSelection() {
         const int want = int(n) - int(idx.size());
         const bool masked = waitFor([&] { return call<int>(view, "maskedVoxels") == want; }, 10000);
         check(masked, name + QString(": the view masks the %1 unselected voxels (%2)").arg(want).arg(call<int>(view, "maskedVoxels")));
-        Scene ref = referenceSceneWith(d, view, d.phantom.embedding.raw(), mask);
+        Scene ref = referenceSceneWith(d, view, d.phantom.embedding.rawCopy(), mask);
         maybeBreak(ref);
         compareWithHeadless(view, ref, name);
     };
@@ -333,7 +333,7 @@ void caseSubset() {
     const std::vector<std::uint8_t>& mask = o.mask;
     auto subsetXy = [&](bool swap) {
         std::vector<float> xy;
-        const std::vector<float>& raw = d.phantom.embedding.raw();
+        const ValueSpan raw = d.phantom.embedding.raw();
         for (std::uint32_t v : sub) {
             xy.push_back(raw[2 * v + (swap ? 1 : 0)]);
             xy.push_back(raw[2 * v + (swap ? 0 : 1)]);

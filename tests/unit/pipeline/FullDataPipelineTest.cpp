@@ -426,7 +426,7 @@ TEST(FullDataPipeline, CacheKeyHasEveryPositionInputAndNothingElse) {
         changed->setMask(vol->mask());
         vol = changed;
     }));
-    EXPECT_TRUE(changes([](P&, V&, Vol&, Emb& emb) { emb = std::make_shared<const Embedding>(emb->raw()); }));
+    EXPECT_TRUE(changes([](P&, V&, Vol&, Emb& emb) { emb = std::make_shared<const Embedding>(emb->rawCopy()); }));
     FullDataParams h = p, h2 = p;
     h.backend = h2.backend = AnnBackend::Hnsw;
     h2.ef = h.ef + 1;

@@ -39,7 +39,7 @@ TEST(PositionEstimator, SlackIsInNormalisedUnitsSoTheEmbeddingScaleDoesNotMatter
     // The same embedding at two raw scales normalises to the same [0,1]² positions, so the filter
     // (and the position) must agree bit for bit — the reference used texture pixels (512 vs 1024).
     SmallScene s = smallPhantom(10, 3);
-    std::vector<float> raw = s.embedding->raw();
+    std::vector<float> raw = s.embedding->rawCopy();
     for (float& v : raw) v *= 37.5f;
     const Embedding scaled(raw);
     const ann::VoxelIndexSource src = ann::VoxelIndexSource::fromVolume(*s.volume);
