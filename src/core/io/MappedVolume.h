@@ -58,7 +58,9 @@ Volume loadMapped(const DiskLayout& l, const VolumeRegion& region = {});
 // The spacing, origin and names of `l` as the region `r` of it has them (as extractRegion gives them).
 void applyRegionMetadata(Volume& v, const DiskLayout& l, const VolumeRegion& r);
 
-// Set MVR_NO_MMAP=1 to read into RAM instead (the readers' previous path, for comparisons).
+// Set MVR_NO_MMAP=1 to read into RAM instead (the readers' previous path, for comparisons): no
+// mapping of volumes or embeddings, and compressed volumes read whole by the previous path (Teem's
+// inflate for NRRD, the whole-file read for .nii.gz), then cropped, instead of io/StreamedVolume.h.
 bool mappingDisabled();
 
 } // namespace mvr::io
