@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,13 @@ struct DiskLayout {
     std::uint64_t bytes() const { return std::uint64_t(size.voxels()) * std::uint64_t(dims) * std::uint64_t(type.size); }
 };
 
+class MappedFile;
+
+// `count` float32 values in host byte order at `offset` (4-byte aligned) of a mapping, as storage
+// that keeps the mapping alive (a mapped Volume's values, a mapped core/Embedding's positions).
+std::shared_ptr<const VolumeStorage> mappedFloats(std::shared_ptr<const MappedFile> file, std::uint64_t offset,
+                                                  std::size_t count);
+
 // True when the whole volume can be the mapping itself.
 bool mapsWithoutCopy(const DiskLayout& l);
 
@@ -47,7 +55,12 @@ bool mapsWithoutCopy(const DiskLayout& l);
 // shorter than offset + bytes, a region outside the volume, NaN/Inf in what is read.
 Volume loadMapped(const DiskLayout& l, const VolumeRegion& region = {});
 
-// Set MVR_NO_MMAP=1 to read into RAM instead (the readers' previous path, for comparisons).
+// The spacing, origin and names of `l` as the region `r` of it has them (as extractRegion gives them).
+void applyRegionMetadata(Volume& v, const DiskLayout& l, const VolumeRegion& r);
+
+// Set MVR_NO_MMAP=1 to read into RAM instead (the readers' previous path, for comparisons): no
+// mapping of volumes or embeddings, and compressed volumes read whole by the previous path (Teem's
+// inflate for NRRD, the whole-file read for .nii.gz), then cropped, instead of io/StreamedVolume.h.
 bool mappingDisabled();
 
 } // namespace mvr::io
