@@ -377,19 +377,11 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
         shownVersion_[b] = cache.batchVersion(b);
         ++info.compositedBatches;
     }
-    if (all || info.compositedBatches > 0) {
-        // Until every ray has a resolved sample, pixels still waiting show their block's corner
-        // (render/PreviewFill.h) instead of stripes of background.
-        const std::vector<std::uint8_t> pending = pendingPixels(cache, width, height);
-        info.previewFilled = !pending.empty();
-        // In place: a pending pixel is rewritten by its own ray's composite once that ray has a
-        // resolved sample (its batch's version changes), and the fill is redone every step.
-        if (cpu) {
-            fillPendingPixels(image_.data(), width, height, pending);
-            target.upload(GL_RGBA, GL_FLOAT, image_.data());
-        } else if (!pending.empty()) {
-            fillPendingOnGpu(pending, width, height, target);
-        }
+    if (all || info.compositedBatches > 0 || presentPending_) {
+        // render() shows only its last step: the steps before it skip the preview and the upload
+        // (one full-image pass each, which at small batches cost more than their searches).
+        presentPending_ = true;
+        if (!deferPresent_ || step.done || pipeline_.done()) info.previewFilled = present(width, height, target);
     }
     glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT);
     glFinish();
@@ -400,10 +392,31 @@ FullDataFrameInfo FullDataRenderer::renderStep(const Scene& scene, const Camera&
     return info;
 }
 
+bool FullDataRenderer::present(int width, int height, gl::Texture& target) {
+    presentPending_ = false;
+    // Until every ray has a resolved sample, pixels still waiting show their block's corner
+    // (render/PreviewFill.h) instead of stripes of background.
+    const std::vector<std::uint8_t> pending = pendingPixels(pipeline_.cache(), width, height);
+    // In place: a pending pixel is rewritten by its own ray's composite once that ray has a
+    // resolved sample (its batch's version changes), and the fill is redone every step.
+    if (compositesOnCpu()) {
+        fillPendingPixels(image_.data(), width, height, pending);
+        target.upload(GL_RGBA, GL_FLOAT, image_.data());
+    } else if (!pending.empty()) {
+        fillPendingOnGpu(pending, width, height, target);
+    }
+    return !pending.empty();
+}
+
 FullDataFrameInfo FullDataRenderer::render(const Scene& scene, const Camera& camera, int width, int height,
                                            gl::Texture& target) {
     FullDataFrameInfo total;
     bool first = true;
+    struct Defer { // every exit (a cancel, an exception) leaves steps presenting again
+        bool& flag;
+        explicit Defer(bool& f) : flag(f) { flag = true; }
+        ~Defer() { flag = false; }
+    } defer(deferPresent_);
     for (;;) {
         FullDataFrameInfo i = renderStep(scene, camera, width, height, target);
         total.newRun = total.newRun || i.newRun;
@@ -419,6 +432,10 @@ FullDataFrameInfo FullDataRenderer::render(const Scene& scene, const Camera& cam
         total.stats = i.stats;
         first = false;
         if (i.done || pipeline_.cancelRequested()) break;
+    }
+    if (presentPending_ && !total.field) { // a cancelled run: show what it has
+        total.previewFilled = present(width, height, target);
+        glFinish();
     }
     return total;
 }

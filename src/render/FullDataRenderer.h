@@ -128,6 +128,9 @@ private:
     // Returns whether the batch's colour-basis weights were composited anew.
     bool compositeBatchCpu(std::size_t b, const Scene& scene, const CompositeSpec& spec, int width, int height);
     void uploadBatch(std::size_t b);
+    // The composited batches onto `target`: the preview fill of pixels still waiting and, on the
+    // CPU path, the image upload. True when some pixels were preview-filled.
+    bool present(int width, int height, gl::Texture& target);
     void compositeBatch(std::size_t b, const Scene& scene, const CompositeSpec& spec, bool material, int width,
                         int height, gl::Texture& target);
     void fillPendingOnGpu(const std::vector<std::uint8_t>& pending, int width, int height, gl::Texture& target);
@@ -170,6 +173,8 @@ private:
     GLuint shownTarget_ = 0;
     int shownWidth_ = 0, shownHeight_ = 0;
     std::vector<std::uint64_t> shownVersion_;
+    bool deferPresent_ = false;  // inside render(): only the last step presents
+    bool presentPending_ = false; // composited since the last present()
 
     // Field path.
     pipeline::SearchResources fieldResources_;
