@@ -37,6 +37,15 @@ std::shared_ptr<const VolumeStorage> mappedFloats(std::shared_ptr<const MappedFi
     return std::make_shared<MappedValues>(std::move(file), offset, count);
 }
 
+Volume regionVolume(const DiskLayout& l, const VolumeRegion& region, VolumeSize out, std::vector<float> values) {
+    const std::string source =
+        region.whole() ? l.source
+                       : l.source + " (region " + roiText(region) + ", f " + std::to_string(region.downsample) + ")";
+    Volume v(out, l.dims, std::move(values), source);
+    applyRegionMetadata(v, l, region);
+    return v;
+}
+
 void applyRegionMetadata(Volume& v, const DiskLayout& l, const VolumeRegion& r) {
     glm::ivec3 lo, hi;
     r.resolve(l.size, lo, hi, l.source);
@@ -119,12 +128,7 @@ Volume loadMapped(const DiskLayout& l, const VolumeRegion& region) {
             for (std::int64_t k = 0; k < D; ++k) file->dropResident(l.offset + std::uint64_t(k * Z + z) * sliceBytes, sliceBytes);
         }
     }
-    const std::string source =
-        region.whole() ? l.source
-                       : l.source + " (region " + roiText(region) + ", f " + std::to_string(region.downsample) + ")";
-    Volume v(out, l.dims, std::move(values), source);
-    applyRegionMetadata(v, l, region);
-    return v;
+    return regionVolume(l, region, out, std::move(values));
 }
 
 } // namespace mvr::io

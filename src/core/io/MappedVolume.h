@@ -57,6 +57,9 @@ Volume loadMapped(const DiskLayout& l, const VolumeRegion& region = {});
 
 // The spacing, origin and names of `l` as the region `r` of it has them (as extractRegion gives them).
 void applyRegionMetadata(Volume& v, const DiskLayout& l, const VolumeRegion& r);
+// The Volume of the region's decoded values (`out` voxels of l.dims), named after l.source and the
+// region, with the region's metadata.
+Volume regionVolume(const DiskLayout& l, const VolumeRegion& region, VolumeSize out, std::vector<float> values);
 
 // Set MVR_NO_MMAP=1 to read into RAM instead (the readers' previous path, for comparisons): no
 // mapping of volumes or embeddings, and compressed volumes read whole by the previous path (Teem's

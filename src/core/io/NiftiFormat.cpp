@@ -290,12 +290,9 @@ Volume readNiftiVolume(const std::filesystem::path& p, const VolumeRegion& regio
     else if (nim->sform_code > 0)
         origin = {finiteOr0(nim->sto_xyz.m[0][3]), finiteOr0(nim->sto_xyz.m[1][3]), finiteOr0(nim->sto_xyz.m[2][3])};
 
-    // Uncompressed and unscaled: mapped, the region only (io/MappedVolume.h; each component is a
-    // brick of its own, so D = 1 float32 in host order is the mapping itself, the rest is decoded).
-    if (!gz && !scaled && !mappingDisabled()) {
+    // The data's layout on disk (each component is a brick of its own: components last).
+    auto diskLayout = [&] {
         DiskLayout l;
-        l.file = nim->iname;
-        l.offset = std::uint64_t(nim->iname_offset);
         l.type = *type;
         l.bigEndian = storedBigEndian;
         l.size = size;
@@ -305,6 +302,14 @@ Volume readNiftiVolume(const std::filesystem::path& p, const VolumeRegion& regio
         l.origin = origin;
         l.names = names;
         l.source = file;
+        return l;
+    };
+    // Uncompressed and unscaled: mapped, the region only (io/MappedVolume.h; D = 1 float32 in host
+    // order is the mapping itself, the rest is decoded).
+    if (!gz && !scaled && !mappingDisabled()) {
+        DiskLayout l = diskLayout();
+        l.file = nim->iname;
+        l.offset = std::uint64_t(nim->iname_offset);
         nim.reset();
         if (fullSize) *fullSize = l.size;
         return loadMapped(l, region);
@@ -312,16 +317,7 @@ Volume readNiftiVolume(const std::filesystem::path& p, const VolumeRegion& regio
     // Otherwise (compressed, or scaled): streamed, decompressed once and only the region's values
     // kept (io/StreamedVolume.h). MVR_NO_MMAP=1 keeps the previous whole-file read, for comparisons.
     if (!mappingDisabled()) {
-        DiskLayout l;
-        l.type = *type;
-        l.bigEndian = storedBigEndian;
-        l.size = size;
-        l.dims = int(dims);
-        l.componentsLast = true;
-        l.spacing = spacing;
-        l.origin = origin;
-        l.names = names;
-        l.source = file;
+        const DiskLayout l = diskLayout();
         const std::string iname = nim->iname;
         const std::uint64_t offset = std::uint64_t(nim->iname_offset);
         nim.reset();

@@ -94,12 +94,7 @@ Volume loadStreamed(const DiskLayout& l, ByteStream& in, const VolumeRegion& reg
     }
     in.finish();
     buf = {};
-    const std::string source =
-        region.whole() ? l.source
-                       : l.source + " (region " + roiText(region) + ", f " + std::to_string(region.downsample) + ")";
-    Volume v(out, l.dims, std::move(values), source);
-    applyRegionMetadata(v, l, region);
-    return v;
+    return regionVolume(l, region, out, std::move(values));
 }
 
 } // namespace mvr::io
