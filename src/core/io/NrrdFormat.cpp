@@ -424,14 +424,7 @@ public:
         throw InputError(header_.string(), "file length", std::to_string(need) + " bytes of data once decompressed",
                          std::to_string(got) + " bytes in the gzip data");
     }
-    void finish() override {
-        std::vector<unsigned char> scratch(std::size_t(1) << 16);
-        for (std::uint64_t past = 0; past <= kTrailingReadBytes;) {
-            const std::size_t got = read(scratch.data(), scratch.size());
-            if (got == 0) break;
-            past += got;
-        }
-    }
+    void finish() override { readPast(kTrailingReadBytes); }
 
 private:
     std::filesystem::path file_, header_;
@@ -487,14 +480,7 @@ public:
         throw InputError(header_.string(), "file length", std::to_string(need) + " bytes of data once decompressed",
                          std::to_string(got) + " bytes in the bzip2 data");
     }
-    void finish() override {
-        std::vector<unsigned char> scratch(std::size_t(1) << 16);
-        for (std::uint64_t past = 0; past <= kTrailingReadBytes && !ended_;) {
-            const std::size_t got = read(scratch.data(), scratch.size());
-            if (got == 0) break;
-            past += got;
-        }
-    }
+    void finish() override { readPast(kTrailingReadBytes); } // read() gives 0 once ended_
 
 private:
     std::filesystem::path file_, header_;
@@ -624,9 +610,12 @@ Volume readNrrdVolume(const std::filesystem::path& p, const VolumeRegion& region
         // regular files that can hold the data in this encoding.
         const std::uint64_t values = std::uint64_t(layout.size.voxels() * layout.dims);
         const std::uint64_t bytes = values * std::uint64_t(scalarTypeOf(layout.type)->size);
+        // The data files, resolved once for every check and path below.
+        const std::vector<std::filesystem::path> files = dataFiles(io.nio, p);
+        const bool attached = files.size() == 1 && files[0] == p;
         std::uint64_t have = 0;
         // ('-' and non-regular files were refused before Teem; a missing one is named here.)
-        for (const std::filesystem::path& f : dataFiles(io.nio, p)) have += regularFileSize(f);
+        for (const std::filesystem::path& f : files) have += regularFileSize(f);
         const NrrdEncoding* enc = io.nio->encoding;
         std::string need; // what the data needs at the least, in this encoding
         if (enc == nrrdEncodingRaw && have < bytes)
@@ -641,20 +630,12 @@ Volume readNrrdVolume(const std::filesystem::path& p, const VolumeRegion& region
         // (bzip2 and the zero run-length encoding have no useful ratio bound: left to Teem.)
         if (!need.empty())
             throw InputError(file, "file length", "at least " + need, std::to_string(have) + " bytes in the data file(s)");
-        const std::vector<std::filesystem::path> dataFileList = dataFiles(io.nio, p);
         const bool compressed = enc == nrrdEncodingGzip || enc == nrrdEncodingBzip2;
-        const bool oneAttached = dataFileList.size() == 1 && dataFileList[0] == p;
-        // gzip / bzip2 data in one file, no byte skip (Teem skips those bytes of the decompressed
-        // data), a known byte order: decompressed once, straight into the region's values
-        // (io/StreamedVolume.h), not checked here and then inflated by Teem into a buffer of its own.
-        // The rest — several data files (LIST, "%d"), a byte skip, line skip with attached data —
-        // and MVR_NO_MMAP=1 (the previous path, for comparisons) go the way below.
-        if (compressed && !mappingDisabled() && dataFileList.size() == 1 && io.nio->byteSkip == 0 &&
-            (!oneAttached || io.nio->lineSkip == 0) &&
-            (scalarTypeOf(layout.type)->size == 1 || io.nio->endian == airEndianLittle || io.nio->endian == airEndianBig)) {
+        // The layout of the data in `file` at `offset`, for the mapped and the streamed reads.
+        auto diskLayout = [&](const std::filesystem::path& dataFile, std::uint64_t offset) {
             DiskLayout l;
-            l.file = dataFileList[0];
-            l.offset = oneAttached ? attachedDataOffset(p) : lineSkipOffset(l.file, io.nio->lineSkip);
+            l.file = dataFile;
+            l.offset = offset;
             l.type = *scalarTypeOf(layout.type);
             l.bigEndian = io.nio->endian == airEndianBig;
             l.size = layout.size;
@@ -663,6 +644,18 @@ Volume readNrrdVolume(const std::filesystem::path& p, const VolumeRegion& region
             metadataOf(h.n, layout, l.spacing, l.origin, l.names);
             l.source = file;
             if (fullSize) *fullSize = l.size;
+            return l;
+        };
+        // gzip / bzip2 data in one file, no byte skip (Teem skips those bytes of the decompressed
+        // data), a known byte order: decompressed once, straight into the region's values
+        // (io/StreamedVolume.h), not checked here and then inflated by Teem into a buffer of its own.
+        // The rest — several data files (LIST, "%d"), a byte skip, line skip with attached data —
+        // and MVR_NO_MMAP=1 (the previous path, for comparisons) go the way below.
+        if (compressed && !mappingDisabled() && files.size() == 1 && io.nio->byteSkip == 0 &&
+            (!attached || io.nio->lineSkip == 0) &&
+            (scalarTypeOf(layout.type)->size == 1 || io.nio->endian == airEndianLittle || io.nio->endian == airEndianBig)) {
+            const DiskLayout l =
+                diskLayout(files[0], attached ? attachedDataOffset(p) : lineSkipOffset(files[0], io.nio->lineSkip));
             // The region's values are allocated before the stream is read. Where they would be
             // large and the data file compresses suspiciously well (a small file claiming
             // gigabytes), the stream is checked whole first, holding nothing, as before.
@@ -680,8 +673,6 @@ Volume readNrrdVolume(const std::filesystem::path& p, const VolumeRegion& region
             return loadStreamed(l, in, region);
         }
         if (compressed && io.nio->byteSkip == 0) {
-            const std::vector<std::filesystem::path> files = dataFiles(io.nio, p);
-            const bool attached = files.size() == 1 && files[0] == p;
             std::vector<std::uint64_t> offsets;
             for (const std::filesystem::path& f : files)
                 offsets.push_back(attached ? attachedDataOffset(p) : lineSkipOffset(f, io.nio->lineSkip));
@@ -689,31 +680,16 @@ Volume readNrrdVolume(const std::filesystem::path& p, const VolumeRegion& region
             else checkBzip2Data(files, offsets, bytes, p);
         }
         if (enc == nrrdEncodingAscii) {
-            const std::vector<std::filesystem::path> files = dataFiles(io.nio, p);
-            const bool attached = files.size() == 1 && files[0] == p;
             for (const std::filesystem::path& f : files)
                 checkAsciiTokens(f, attached ? attachedDataOffset(p) : lineSkipOffset(f, io.nio->lineSkip), p);
         }
         // Raw data in one file at a known offset: mapped (io/MappedVolume.h), the region only.
-        const std::vector<std::filesystem::path> files = dataFiles(io.nio, p);
-        if (enc == nrrdEncodingRaw && files.size() == 1 && io.nio->byteSkip >= 0 && !mappingDisabled()) {
-            const bool attached = files[0] == p;
-            if (!attached || (io.nio->lineSkip == 0 && io.nio->byteSkip == 0)) {
-                DiskLayout l;
-                l.file = files[0];
-                l.offset = attached ? attachedDataOffset(p)
-                                    : lineSkipOffset(files[0], io.nio->lineSkip) + std::uint64_t(io.nio->byteSkip);
-                l.type = *scalarTypeOf(layout.type);
-                l.bigEndian = io.nio->endian == airEndianBig;
-                l.size = layout.size;
-                l.dims = int(layout.dims);
-                l.componentsLast = layout.componentsLast;
-                metadataOf(h.n, layout, l.spacing, l.origin, l.names);
-                l.source = file;
-                if (fullSize) *fullSize = l.size;
-                return loadMapped(l, region);
-            }
-        }
+        if (enc == nrrdEncodingRaw && files.size() == 1 && io.nio->byteSkip >= 0 && !mappingDisabled() &&
+            (!attached || (io.nio->lineSkip == 0 && io.nio->byteSkip == 0)))
+            return loadMapped(diskLayout(files[0], attached ? attachedDataOffset(p)
+                                                             : lineSkipOffset(files[0], io.nio->lineSkip) +
+                                                                   std::uint64_t(io.nio->byteSkip)),
+                              region);
     }
     auto h = std::make_unique<NrrdHandle>();
     if (nrrdLoad(h->n, file.c_str(), nullptr)) throw InputError(file, "data", "a complete NRRD data section", biffMessage());

@@ -97,4 +97,13 @@ Volume loadStreamed(const DiskLayout& l, ByteStream& in, const VolumeRegion& reg
     return regionVolume(l, region, out, std::move(values));
 }
 
+void ByteStream::readPast(std::uint64_t limit) {
+    std::vector<unsigned char> scratch(std::size_t(1) << 16);
+    for (std::uint64_t past = 0; past <= limit;) {
+        const std::size_t got = read(scratch.data(), scratch.size());
+        if (got == 0) break;
+        past += got;
+    }
+}
+
 } // namespace mvr::io

@@ -23,6 +23,10 @@ public:
     [[noreturn]] virtual void shortData(std::uint64_t got, std::uint64_t need) = 0;
     // After the last value: checks what follows where the format can (a gzip trailer's CRC).
     virtual void finish() {}
+
+protected:
+    // Reads on and discards up to `limit` bytes or to the end of the stream (to reach a trailer).
+    void readPast(std::uint64_t limit);
 };
 
 // NIfTI's scl_slope / scl_inter: values decoded through double, scaled when `scaled`, then

@@ -295,10 +295,8 @@ TEST(ModeBench, TheFullDataRowsBudgetHoldsItsIndexAndItsCachedPositions) {
     const std::int64_t samples =
         pipeline::RayPlanner::plan(FullDataRenderer::viewOf(s, s.effectiveCamera(), 16, 12)).totalSamples;
     ASSERT_GT(samples, 0);
-    const bool cpu = ctx->limits().renderer.find("llvmpipe") != std::string::npos ||
-                     ctx->limits().renderer.find("softpipe") != std::string::npos ||
-                     ctx->limits().renderer.find("swrast") != std::string::npos;
-    if (cpu) {
+    // Which path the frame took (the positions are CPU tables or GL buffers): the renderer's own rule.
+    if (FullDataRenderer(ctx->limits()).compositesOnCpu()) {
         EXPECT_GE(full.cpuTableBytes, samples * 8);
         EXPECT_LT(full.cpuTableBytes, samples * 8 + 65536); // + the per-ray arrays of 192 rays
     } else {
